@@ -1,0 +1,121 @@
+"""Figures of the search (walkfit.plotting.fitting): data drawn is the data given, bad input refused."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from walkfit.plotting import fitting as pf
+
+
+def test_schedules_figure_draws_each_curve_as_given():
+    rng = np.random.default_rng(1)
+    curves = {"linear": np.linspace(400, 0, 50), "noise": rng.uniform(0, 10, 50)}
+    fig = pf.schedules_figure(curves)
+    assert [t.name for t in fig.data] == ["linear", "noise"]
+    for trace, (name, values) in zip(fig.data, curves.items()):
+        np.testing.assert_allclose(trace.y, values)
+        np.testing.assert_array_equal(trace.x, np.arange(values.size))
+    assert fig.layout.uirevision == "schedules"
+
+
+@pytest.mark.parametrize("bad", [{}, {"a": []}, {"a": [[1.0, 2.0]]}, [1.0, 2.0]])
+def test_schedules_figure_refuses_bad_input(bad):
+    with pytest.raises(ValueError, match="temperatures"):
+        pf.schedules_figure(bad)
+
+
+@settings(max_examples=50, deadline=None)
+@given(de=st.floats(-5, 5), c=st.floats(0, 1e4), t=st.floats(0, 1e3))
+def test_acceptance_probability_matches_the_metropolis_rule(de, c, t):
+    p = float(pf.acceptance_probability(de, c, t))
+    if de <= 0:
+        expected = 1.0
+    elif t <= 0:
+        expected = 0.0
+    else:
+        expected = math.exp(-c * de / t)
+    assert p == pytest.approx(expected, rel=1e-12, abs=1e-300)
+    assert 0.0 <= p <= 1.0
+
+
+def test_acceptance_probability_falls_with_c_and_rises_with_temperature():
+    temps = np.linspace(1.0, 100.0, 30)
+    low_c = pf.acceptance_probability(0.5, 10.0, temps)
+    high_c = pf.acceptance_probability(0.5, 100.0, temps)
+    assert np.all(high_c < low_c)
+    assert np.all(np.diff(low_c) > 0)
+
+
+@pytest.mark.parametrize("c", [-1.0, float("nan"), float("inf")])
+def test_acceptance_probability_refuses_bad_c(c):
+    with pytest.raises(ValueError, match="c must be"):
+        pf.acceptance_probability(1.0, c, 1.0)
+
+
+def test_acceptance_figure_plots_the_probability_of_each_schedule():
+    temps = {"a": np.linspace(10, 0, 11), "b": np.full(11, 5.0)}
+    fig = pf.acceptance_figure(temps, delta_e=2.0, c=3.0)
+    for trace, values in zip(fig.data, temps.values()):
+        expected = [math.exp(-3.0 * 2.0 / t) if t > 0 else 0.0 for t in values]
+        np.testing.assert_allclose(trace.y, expected)
+    assert "C = 3" in fig.layout.title.text
+
+
+def test_objective_figure_best_is_running_minimum_and_marks_iteration():
+    rng = np.random.default_rng(3)
+    cur = rng.uniform(0, 1, 40)
+    fig = pf.objective_figure(cur, temperature=np.linspace(1, 0, 40), iteration=7, local_search_end=10)
+    names = [t.name for t in fig.data]
+    assert names == ["current", "best", "temperature"]
+    best = np.asarray(fig.data[1].y)
+    assert np.all(np.diff(best) <= 0)
+    np.testing.assert_allclose(best, [cur[: i + 1].min() for i in range(cur.size)])
+    assert fig.data[2].yaxis == "y2"
+    xs = [shape.x0 for shape in fig.layout.shapes]
+    assert 7 in xs  # the replay marker
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(best=[1.0, 2.0]), "best"),
+    (dict(temperature=[1.0]), "temperature"),
+    (dict(iteration=3), "iteration"),
+    (dict(local_search_end=9), "local_search_end"),
+])
+def test_objective_figure_refuses_inconsistent_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        pf.objective_figure([3.0, 2.0, 1.0], **kwargs)
+
+
+def test_joint_group_error_figure_bars_and_missing_group():
+    errors = {"head": 0.2, "elbows": 0.5, "wrists": 1.5}
+    fig = pf.joint_group_error_figure(errors, compare={"head": 1, "elbows": 1, "wrists": 1})
+    assert list(fig.data[0].x) == list(errors)
+    np.testing.assert_allclose(fig.data[0].y, list(errors.values()))
+    with pytest.raises(ValueError, match="missing joint groups"):
+        pf.joint_group_error_figure(errors, compare={"head": 1})
+
+
+def test_attribute_comparison_places_values_in_their_ranges():
+    lower = np.array([0.0, -1.0, 10.0])
+    upper = np.array([2.0, 1.0, 20.0])
+    fitted = np.array([0.5, 0.0, 20.0])
+    default = lower.copy()
+    hidden = upper.copy()
+    fig = pf.attribute_comparison_figure(["a", "b", "c"], fitted, default, lower, upper, hidden=hidden,
+                                         units=["m", "m", "deg"])
+    by_name = {t.name: np.asarray(t.x) for t in fig.data}
+    np.testing.assert_allclose(by_name["fitted"], (fitted - lower) / (upper - lower))
+    np.testing.assert_allclose(by_name["default"], 0.0)
+    np.testing.assert_allclose(by_name["hidden"], 1.0)
+    assert "c = 20 deg" in fig.data[1].text
+
+
+def test_attribute_comparison_refuses_bad_shapes_and_ranges():
+    with pytest.raises(ValueError, match="fitted must have shape"):
+        pf.attribute_comparison_figure(["a", "b"], [1.0], [0.0, 0.0], [0.0, 0.0], [1.0, 1.0])
+    with pytest.raises(ValueError, match="upper must exceed lower"):
+        pf.attribute_comparison_figure(["a"], [1.0], [0.0], [1.0], [1.0])

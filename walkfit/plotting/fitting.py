@@ -1,0 +1,354 @@
+"""Plotly figures of the search: cooling schedules, acceptance probability, objective curves.
+
+Every function takes plain arrays (or mappings of them) and returns a :class:`plotly.graph_objects.Figure`;
+nothing here runs an optimiser or imports Streamlit, so notebooks and the app draw the same
+pictures. Each figure sets ``layout.uirevision`` (the ``uirevision`` argument) so that a viewer's
+zoom and legend choices survive when the figure is redrawn with new data.
+
+Functions
+---------
+schedules_figure
+    Temperature against iteration for several cooling schedules.
+acceptance_probability
+    ``exp(-C * dE / T)``, the chance that simulated annealing accepts a worse neighbour.
+acceptance_figure
+    That probability over the iterations of each schedule.
+objective_figure
+    Current and best objective value per iteration, with the temperature on a second axis.
+joint_group_error_figure
+    Error per joint group (head, elbows, wrists, ankles, feet), optionally for two walks.
+attribute_comparison_figure
+    Fitted against default (and, for synthetic targets, hidden) attribute values, each placed
+    inside its allowed range.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import plotly.graph_objects as go
+
+#: Colours used throughout walkfit's figures: the procedural walk is red, the mocap walk blue (Fig. 5).
+PROCEDURAL_COLOUR = "#d62728"
+MOCAP_COLOUR = "#1f77b4"
+_SCHEDULE_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2")
+
+
+def _as_curve(name, values) -> np.ndarray:
+    arr = np.asarray(values, dtype=float)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name}: expected a non-empty 1-D array, got shape {arr.shape}")
+    return arr
+
+
+def _check_mapping(name, curves) -> dict[str, np.ndarray]:
+    if not isinstance(curves, Mapping) or len(curves) == 0:
+        raise ValueError(f"{name}: expected a non-empty mapping of name -> 1-D array, got {type(curves).__name__}")
+    return {str(key): _as_curve(f"{name}[{key!r}]", val) for key, val in curves.items()}
+
+
+def schedules_figure(temperatures, *, title="Cooling schedules", uirevision="schedules") -> go.Figure:
+    """Temperature against iteration, one line per schedule.
+
+    Parameters
+    ----------
+    temperatures : mapping of str to array_like, each of shape (n,)
+        Schedule name -> temperature at iterations ``0 .. n-1``.
+    title : str
+        Figure title.
+    uirevision : str
+        Kept in ``layout.uirevision`` so zoom survives a redraw.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Scatter`` line per schedule, x = iteration, y = temperature.
+
+    Examples
+    --------
+    >>> fig = schedules_figure({"linear": [400.0, 200.0, 0.0], "cos": [400.0, 200.0, 0.0]})
+    >>> [trace.name for trace in fig.data]
+    ['linear', 'cos']
+    >>> fig.layout.yaxis.title.text
+    'temperature T'
+    """
+    curves = _check_mapping("temperatures", temperatures)
+    fig = go.Figure()
+    for i, (name, temps) in enumerate(curves.items()):
+        fig.add_trace(go.Scatter(x=np.arange(temps.size), y=temps, mode="lines", name=name,
+                                 line=dict(color=_SCHEDULE_COLOURS[i % len(_SCHEDULE_COLOURS)], width=2)))
+    fig.update_layout(title=title, xaxis_title="iteration i", yaxis_title="temperature T",
+                      uirevision=uirevision, legend=dict(orientation="h", y=1.02, yanchor="bottom"),
+                      margin=dict(l=50, r=20, t=60, b=40))
+    return fig
+
+
+def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
+    """The probability that simulated annealing moves to a neighbour that is ``delta_e`` worse.
+
+    ``p = 1`` when ``delta_e <= 0`` (better or equal neighbours are always taken, as in the paper's
+    Fig. 3), else ``p = exp(-c * delta_e / T)``, and ``p = 0`` when ``T <= 0`` (the search has frozen).
+
+    Parameters
+    ----------
+    delta_e : float or array_like
+        Energy difference ``f(neighbour) - f(current)``.
+    c : float
+        The paper's "probability suppress" constant C, >= 0: larger C, fewer uphill moves.
+    temperature : float or array_like
+        Temperature(s) T; broadcast against ``delta_e``.
+
+    Returns
+    -------
+    ndarray
+        Probabilities in [0, 1], of the broadcast shape of ``delta_e`` and ``temperature``.
+
+    Examples
+    --------
+    >>> acceptance_probability(0.01, 100.0, [1.0, 0.5, 0.0]).round(4)
+    array([0.3679, 0.1353, 0.    ])
+    >>> float(acceptance_probability(-1.0, 100.0, 0.0))
+    1.0
+    """
+    c = float(c)
+    if not np.isfinite(c) or c < 0:
+        raise ValueError(f"c must be a finite number >= 0, got {c!r}")
+    de = np.asarray(delta_e, dtype=float)
+    temps = np.asarray(temperature, dtype=float)
+    de, temps = np.broadcast_arrays(de, temps)
+    out = np.zeros(de.shape)
+    better = de <= 0
+    out[better] = 1.0
+    warm = ~better & (temps > 0)
+    out[warm] = np.exp(-c * de[warm] / temps[warm])
+    return out
+
+
+def acceptance_figure(temperatures, delta_e, c, *, uirevision="acceptance") -> go.Figure:
+    """``exp(-C dE / T_i)`` over the iterations ``i`` of each schedule, for one fixed ``dE``.
+
+    Parameters
+    ----------
+    temperatures : mapping of str to array_like, each of shape (n,)
+        Schedule name -> temperature per iteration.
+    delta_e : float
+        How much worse the proposed neighbour is (``> 0`` for an interesting picture).
+    c : float
+        The constant C (>= 0).
+    uirevision : str
+        Kept in ``layout.uirevision``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One line per schedule, y in [0, 1].
+
+    Examples
+    --------
+    >>> fig = acceptance_figure({"linear": [2.0, 1.0, 0.0]}, delta_e=0.01, c=100.0)
+    >>> np.round(fig.data[0].y, 3).tolist()
+    [0.607, 0.368, 0.0]
+    """
+    curves = _check_mapping("temperatures", temperatures)
+    de = float(delta_e)
+    if not np.isfinite(de):
+        raise ValueError(f"delta_e must be finite, got {delta_e!r}")
+    fig = go.Figure()
+    for i, (name, temps) in enumerate(curves.items()):
+        fig.add_trace(go.Scatter(x=np.arange(temps.size), y=acceptance_probability(de, c, temps),
+                                 mode="lines", name=name,
+                                 line=dict(color=_SCHEDULE_COLOURS[i % len(_SCHEDULE_COLOURS)], width=2)))
+    fig.update_layout(title=f"Acceptance probability exp(-C·ΔE/T) for ΔE = {de:g}, C = {float(c):g}",
+                      xaxis_title="iteration i", yaxis_title="probability of accepting",
+                      yaxis_range=[0, 1.05], uirevision=uirevision,
+                      legend=dict(orientation="h", y=1.02, yanchor="bottom"),
+                      margin=dict(l=50, r=20, t=60, b=40))
+    return fig
+
+
+def objective_figure(current, best=None, temperature=None, *, iteration=None, local_search_end=None,
+                     uirevision="objective") -> go.Figure:
+    """Objective value per iteration (current and best so far), temperature on a second axis.
+
+    Parameters
+    ----------
+    current : array_like, shape (n,)
+        Objective of the current walk after each iteration.
+    best : array_like of shape (n,), optional
+        Best objective so far; computed as the running minimum of ``current`` when omitted.
+    temperature : array_like of shape (n,), optional
+        Temperature per iteration, drawn dashed on the right axis.
+    iteration : int, optional
+        Marks one iteration with a vertical line (the replay slider's position).
+    local_search_end : int, optional
+        Iteration where hill climbing ended and annealing began; shaded.
+    uirevision : str
+        Kept in ``layout.uirevision``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Traces named ``'current'``, ``'best'`` and, with ``temperature``, ``'temperature'``.
+
+    Examples
+    --------
+    >>> fig = objective_figure([3.0, 2.0, 2.5, 1.0], temperature=[3, 2, 1, 0])
+    >>> [trace.name for trace in fig.data]
+    ['current', 'best', 'temperature']
+    >>> np.asarray(fig.data[1].y).tolist()
+    [3.0, 2.0, 2.0, 1.0]
+    """
+    cur = _as_curve("current", current)
+    best_arr = np.minimum.accumulate(cur) if best is None else _as_curve("best", best)
+    if best_arr.shape != cur.shape:
+        raise ValueError(f"best must have the shape of current {cur.shape}, got {best_arr.shape}")
+    x = np.arange(cur.size)
+    fig = go.Figure()
+    fig.add_trace(go.Scatter(x=x, y=cur, mode="lines", name="current",
+                             line=dict(color=PROCEDURAL_COLOUR, width=1)))
+    fig.add_trace(go.Scatter(x=x, y=best_arr, mode="lines", name="best",
+                             line=dict(color="black", width=2)))
+    if temperature is not None:
+        temps = _as_curve("temperature", temperature)
+        if temps.shape != cur.shape:
+            raise ValueError(f"temperature must have the shape of current {cur.shape}, got {temps.shape}")
+        fig.add_trace(go.Scatter(x=x, y=temps, mode="lines", name="temperature", yaxis="y2",
+                                 line=dict(color="#7f7f7f", width=1, dash="dash")))
+        fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
+                                      showgrid=False, rangemode="tozero"))
+    if local_search_end is not None:
+        end = int(local_search_end)
+        if not 0 <= end <= cur.size:
+            raise ValueError(f"local_search_end must be in [0, {cur.size}], got {local_search_end!r}")
+        if end > 0:
+            fig.add_vrect(x0=0, x1=end, fillcolor="#bcbd22", opacity=0.15, line_width=0,
+                          annotation_text="hill climbing", annotation_position="top left")
+    if iteration is not None:
+        k = int(iteration)
+        if not 0 <= k < cur.size:
+            raise ValueError(f"iteration must be in [0, {cur.size - 1}], got {iteration!r}")
+        fig.add_vline(x=k, line=dict(color="#17becf", width=2))
+    fig.update_layout(title="Objective f (metres², weighted) per iteration", xaxis_title="iteration",
+                      yaxis_title="objective f", uirevision=uirevision,
+                      legend=dict(orientation="h", y=1.02, yanchor="bottom"),
+                      margin=dict(l=50, r=60, t=60, b=40))
+    return fig
+
+
+def joint_group_error_figure(errors, *, compare=None, labels=("fitted", "default"),
+                             unit="objective share", uirevision="joint-error") -> go.Figure:
+    """Bar chart of the error per joint group.
+
+    Parameters
+    ----------
+    errors : mapping of str to float
+        Joint group -> error (e.g. from ``WalkObjective.breakdown``).
+    compare : mapping of str to float, optional
+        A second walk's errors (e.g. the default attributes) drawn beside; same keys.
+    labels : tuple of two str
+        Legend names of ``errors`` and ``compare``.
+    unit : str
+        Y-axis title.
+    uirevision : str
+        Kept in ``layout.uirevision``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Bar`` trace (two with ``compare``), x = joint group.
+
+    Examples
+    --------
+    >>> fig = joint_group_error_figure({"head": 1.0, "wrists": 2.0}, compare={"head": 3.0, "wrists": 4.0})
+    >>> [list(bar.x) for bar in fig.data]
+    [['head', 'wrists'], ['head', 'wrists']]
+    """
+    if not isinstance(errors, Mapping) or len(errors) == 0:
+        raise ValueError("errors: expected a non-empty mapping of joint group -> error")
+    groups = [str(k) for k in errors]
+    values = np.array([float(errors[k]) for k in errors])
+    fig = go.Figure()
+    fig.add_trace(go.Bar(x=groups, y=values, name=labels[0], marker_color=PROCEDURAL_COLOUR))
+    if compare is not None:
+        missing = [k for k in errors if k not in compare]
+        if missing:
+            raise ValueError(f"compare is missing joint groups {missing}")
+        fig.add_trace(go.Bar(x=groups, y=[float(compare[k]) for k in errors], name=labels[1],
+                             marker_color="#aaaaaa"))
+    fig.update_layout(title="Error per joint group", yaxis_title=unit, barmode="group",
+                      uirevision=uirevision, legend=dict(orientation="h", y=1.02, yanchor="bottom"),
+                      margin=dict(l=50, r=20, t=60, b=40))
+    return fig
+
+
+def attribute_comparison_figure(names, fitted, default, lower, upper, *, hidden=None,
+                                units=None, uirevision="attributes") -> go.Figure:
+    """Fitted, default (and hidden) attribute values, each drawn at its place in its allowed range.
+
+    The x axis is the position inside the attribute's range, ``(v - lower) / (upper - lower)``, so
+    centimetres and degrees share one picture; hovering shows the actual values.
+
+    Parameters
+    ----------
+    names : sequence of str, length D
+        Attribute names (e.g. ``walkfit.attributes.VECTOR_NAMES``).
+    fitted, default : array_like, shape (D,)
+        The fitted and the default attribute vectors.
+    lower, upper : array_like, shape (D,)
+        The allowed range of each attribute, ``upper > lower``.
+    hidden : array_like of shape (D,), optional
+        The answer, for synthetic targets.
+    units : sequence of str of length D, optional
+        Units shown on hover.
+    uirevision : str
+        Kept in ``layout.uirevision``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        Marker traces named ``'default'``, ``'fitted'`` and, with ``hidden``, ``'hidden'``;
+        y = attribute name.
+
+    Examples
+    --------
+    >>> fig = attribute_comparison_figure(["a", "b"], [1.0, 5.0], [0.0, 0.0], [0.0, 0.0], [2.0, 10.0])
+    >>> [np.asarray(t.x).tolist() for t in fig.data]
+    [[0.0, 0.0], [0.5, 0.5]]
+    """
+    labels = [str(n) for n in names]
+    d = len(labels)
+    arrays = {}
+    for key, val in (("fitted", fitted), ("default", default), ("lower", lower), ("upper", upper),
+                     ("hidden", hidden)):
+        if val is None:
+            continue
+        arr = np.asarray(val, dtype=float)
+        if arr.shape != (d,):
+            raise ValueError(f"{key} must have shape ({d},) like names, got {arr.shape}")
+        arrays[key] = arr
+    span = arrays["upper"] - arrays["lower"]
+    if np.any(span <= 0):
+        bad = labels[int(np.argmax(span <= 0))]
+        raise ValueError(f"upper must exceed lower for every attribute; not for {bad!r}")
+    unit_list = [""] * d if units is None else [str(u) for u in units]
+    if len(unit_list) != d:
+        raise ValueError(f"units must have length {d}, got {len(unit_list)}")
+    fig = go.Figure()
+    styles = (("default", "#aaaaaa", "circle-open"), ("fitted", PROCEDURAL_COLOUR, "circle"),
+              ("hidden", MOCAP_COLOUR, "x"))
+    for key, colour, symbol in styles:
+        if key not in arrays:
+            continue
+        vals = arrays[key]
+        frac = (vals - arrays["lower"]) / span
+        text = [f"{n} = {v:.4g} {u}".rstrip() for n, v, u in zip(labels, vals, unit_list)]
+        fig.add_trace(go.Scatter(x=frac, y=labels, mode="markers", name=key, text=text,
+                                 hovertemplate="%{text}<extra>" + key + "</extra>",
+                                 marker=dict(color=colour, size=11, symbol=symbol, line=dict(width=2))))
+    fig.update_layout(title="Attributes inside their ranges (0 = lower bound, 1 = upper bound)",
+                      xaxis=dict(title="position in range", range=[-0.05, 1.05]),
+                      yaxis=dict(autorange="reversed"), uirevision=uirevision, height=80 + 28 * d,
+                      legend=dict(orientation="h", y=1.02, yanchor="bottom"),
+                      margin=dict(l=120, r=20, t=70, b=40))
+    return fig
+

@@ -1,0 +1,417 @@
+"""BVH reader (Biovision hierarchy) into a :class:`~walkfit.mocap.motion.Motion`.
+
+Supported: any rotation order per joint (the channels' order, applied intrinsically, i.e.
+``Zrotation Yrotation Xrotation`` gives ``R = Rz @ Ry @ Rx``), End Sites (they become joints with
+no channels, named ``<parent>_End``), any frame time, position channels on any joint (their
+values replace the joint's OFFSET, as Blender and MotionBuilder read them), LF or CRLF line
+endings. Units are converted to metres (see :func:`guess_scale`); +Y is taken as up, as in
+every common BVH exporter.
+
+Every problem in a file raises :class:`walkfit.errors.MocapFormatError` with the file and line.
+Memory is bounded by the file's size: the ``Frames:`` header is checked against the data, never
+used to preallocate.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from walkfit.errors import MocapFormatError
+from walkfit.mocap.motion import Motion, read_text_source
+from walkfit.skeleton import Skeleton
+
+#: Metres per file unit for the units :func:`guess_scale` chooses between.
+UNIT_SCALES = {
+    "metre": 1.0,
+    "centimetre": 0.01,
+    "millimetre": 0.001,
+    "inch": 0.0254,
+    "cmu (0.45 inch)": 0.0254 / 0.45,
+}
+#: Rest-pose vertical joint extent (m) of a typical adult: the target of :func:`guess_scale`.
+TYPICAL_EXTENT_M = 1.5
+
+_CHANNELS = {
+    "xposition": ("pos", 0), "yposition": ("pos", 1), "zposition": ("pos", 2),
+    "xrotation": ("rot", "x"), "yrotation": ("rot", "y"), "zrotation": ("rot", "z"),
+}
+_MAX_CHANNELS_PER_JOINT = 6
+
+
+def guess_scale(skeleton_offsets: np.ndarray, parents: np.ndarray) -> float:
+    """Metres per file unit, chosen from :data:`UNIT_SCALES` by the rest pose's height.
+
+    The rest pose (all rotations identity) is built from the offsets; its vertical extent in
+    file units, times each candidate scale, is compared with :data:`TYPICAL_EXTENT_M` on a log
+    scale and the closest candidate wins. CMU's cgspeed BVH (extent about 25 units) gives
+    ``0.0254 / 0.45``; a skeleton in centimetres (about 150) gives 0.01.
+
+    Parameters
+    ----------
+    skeleton_offsets : ndarray, shape (J, 3)
+    parents : ndarray, shape (J,)
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> offs = np.array([[0, 0, 0], [0, 80.0, 0], [0, -90.0, 0]])
+    >>> guess_scale(offs, np.array([-1, 0, 0]))
+    0.01
+    """
+    offsets = np.asarray(skeleton_offsets, dtype=float)
+    rest = np.zeros_like(offsets)
+    for j in range(1, len(offsets)):
+        rest[j] = rest[parents[j]] + offsets[j]
+    extent = float(np.ptp(rest[:, 1])) if len(rest) else 0.0
+    if extent <= 0:
+        extent = float(np.max(np.linalg.norm(rest, axis=1), initial=0.0))
+    if extent <= 0:
+        return 1.0
+    scales = np.array(list(UNIT_SCALES.values()))
+    best = np.argmin(np.abs(np.log(extent * scales / TYPICAL_EXTENT_M)))
+    return float(scales[best])
+
+
+def _rotation_matrices(angles_deg: np.ndarray, axes: list[str]) -> np.ndarray:
+    """Intrinsic composition of single-axis rotations: (F, n) degrees -> (F, 3, 3)."""
+    out = np.tile(np.eye(3), (angles_deg.shape[0], 1, 1))
+    for k, axis in enumerate(axes):
+        out = out @ Rotation.from_euler(axis, angles_deg[:, k:k + 1], degrees=True).as_matrix()
+    return out
+
+
+def read_bvh(source, name=None, scale="auto") -> Motion:
+    """Read a BVH file into a :class:`Motion` (metres, +Y up).
+
+    Parameters
+    ----------
+    source : str, os.PathLike or bytes
+        A path, or the file's content (``bytes``, or ``str`` holding a newline).
+    name : str or None
+        Display name for content given as text (errors say ``'<upload NAME>'``).
+    scale : float or 'auto'
+        Metres per file unit; ``'auto'`` (default) uses :func:`guess_scale`.
+
+    Returns
+    -------
+    Motion
+        All the file's frames (for CMU's cgspeed files, frame 0 is the conversion's reference
+        pose; see :func:`has_reference_pose`). ``source`` is ``'file:<path>'`` or the upload name.
+
+    Raises
+    ------
+    MocapFormatError
+        For any defect of the file, naming the file and line.
+    ValueError
+        For a bad ``scale``.
+
+    Examples
+    --------
+    >>> text = '''HIERARCHY
+    ... ROOT Hips
+    ... {
+    ...   OFFSET 0 0 0
+    ...   CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation
+    ...   End Site
+    ...   {
+    ...     OFFSET 0 1 0
+    ...   }
+    ... }
+    ... MOTION
+    ... Frames: 2
+    ... Frame Time: 0.01
+    ... 0 1 0 0 0 0
+    ... 0 1 0 90 0 0
+    ... '''
+    >>> m = read_bvh(text, scale=1.0)
+    >>> m.skeleton.names, m.n_frames, m.frame_rate
+    (('Hips', 'Hips_End'), 2, 100.0)
+    >>> np.round(m.positions()[1, 1], 6).tolist()   # the 90 deg Z turn tips the end site to -x
+    [-1.0, 1.0, 0.0]
+    """
+    if not (isinstance(scale, str) and scale == "auto"):
+        try:
+            scale_value = float(scale)
+        except (TypeError, ValueError):
+            raise ValueError(f"scale must be a positive number or 'auto', got {scale!r}") from None
+        if not (np.isfinite(scale_value) and scale_value > 0):
+            raise ValueError(f"scale must be a positive number or 'auto', got {scale!r}")
+    else:
+        scale_value = None
+    text, where = read_text_source(source, name)
+    lines = text.splitlines()
+    names, parents, offsets, channels, motion_line = _parse_hierarchy(lines, where)
+    n_channels = sum(len(c) for c in channels)
+    data, frame_time = _parse_motion(lines, motion_line, n_channels, where)
+
+    offsets = np.asarray(offsets, dtype=float)
+    parents = np.asarray(parents, dtype=int)
+    if scale_value is None:
+        scale_value = guess_scale(offsets, parents)
+    n_frames = data.shape[0]
+    n_joints = len(names)
+    rotations = np.tile(np.eye(3), (n_frames, n_joints, 1, 1))
+    translations = np.tile(offsets, (n_frames, 1, 1))
+    moved = np.zeros(n_joints, dtype=bool)
+    col = 0
+    for j, chans in enumerate(channels):
+        rot_axes, rot_cols = [], []
+        for kind, what in chans:
+            if kind == "rot":
+                rot_axes.append(what)
+                rot_cols.append(col)
+            else:
+                translations[:, j, what] = data[:, col]
+                moved[j] = True
+            col += 1
+        if rot_axes:
+            rotations[:, j] = _rotation_matrices(data[:, rot_cols], rot_axes)
+    translations *= scale_value
+    root_positions = translations[:, 0].copy()
+    skel_offsets = offsets * scale_value
+    skel_offsets[0] = 0.0
+    extra = None
+    if moved[1:].any():
+        extra = translations
+        extra[:, 0] = 0.0
+    skeleton = Skeleton(tuple(names), parents, skel_offsets)
+    src = f"file:{where}" if not where.startswith("<") else where
+    return Motion(skeleton, root_positions, rotations, frame_rate_from_time(frame_time), src, extra)
+
+
+def frame_rate_from_time(frame_time: float) -> float:
+    """Frames per second from a BVH ``Frame Time``, snapped to a whole rate when within 0.01 %.
+
+    Files store rounded frame times (``.0083333``); 120.0005 fps is meant as 120 fps.
+
+    Examples
+    --------
+    >>> frame_rate_from_time(0.0083333)
+    120.0
+    >>> frame_rate_from_time(0.03)
+    33.333333333333336
+    """
+    rate = 1.0 / float(frame_time)
+    whole = round(rate)
+    if whole > 0 and abs(rate - whole) <= 1e-4 * rate:
+        return float(whole)
+    return rate
+
+
+def _parse_hierarchy(lines, where):
+    """Parse HIERARCHY up to MOTION; returns names, parents, offsets, channels, motion line index."""
+    tokens = []  # (token, 1-based line)
+    motion_line = None
+    for i, line in enumerate(lines):
+        parts = line.split()
+        if parts and parts[0].upper() == "MOTION":
+            motion_line = i
+            break
+        tokens.extend((p, i + 1) for p in parts)
+    last_line = len(lines)
+    if not tokens or tokens[0][0].upper() != "HIERARCHY":
+        line = tokens[0][1] if tokens else 1
+        raise MocapFormatError(where, line, "expected 'HIERARCHY' at the start of a BVH file")
+    names, parents, offsets, channels = [], [], [], []
+    stack = []  # joint index per open brace
+    pending = None  # (name, parent, is_end) awaiting '{'
+    seen_root = False
+    pos = 1
+    n_tok = len(tokens)
+
+    def need(k, what):
+        if pos + k > n_tok:
+            line = tokens[-1][1] if tokens else last_line
+            raise MocapFormatError(where, line, f"file ends inside the hierarchy: expected {what}")
+
+    while pos < n_tok:
+        tok, line = tokens[pos]
+        key = tok.upper()
+        if key in ("ROOT", "JOINT"):
+            if key == "ROOT" and (seen_root or stack):
+                raise MocapFormatError(where, line, "only one ROOT is supported")
+            if key == "JOINT" and not stack:
+                raise MocapFormatError(where, line, "JOINT outside of the ROOT's braces")
+            if pending is not None:
+                raise MocapFormatError(where, line, f"expected '{{' after {pending[0]!r}")
+            need(1, "a joint name")
+            jname = tokens[pos + 1][0]
+            if jname in names:
+                raise MocapFormatError(where, line, f"joint name {jname!r} appears twice")
+            pending = (jname, stack[-1] if stack else -1)
+            seen_root = True
+            pos += 2
+        elif key == "END":
+            if not stack:
+                raise MocapFormatError(where, line, "End Site outside of a joint")
+            need(1, "'Site'")
+            if tokens[pos + 1][0].upper() != "SITE":
+                raise MocapFormatError(where, line, f"expected 'End Site', got 'End {tokens[pos + 1][0]}'")
+            base = f"{names[stack[-1]]}_End"
+            jname, k = base, 2
+            while jname in names:
+                jname, k = f"{base}{k}", k + 1
+            pending = (jname, stack[-1])
+            pos += 2
+        elif tok == "{":
+            if pending is None:
+                raise MocapFormatError(where, line, "'{' without a ROOT, JOINT or End Site before it")
+            names.append(pending[0])
+            parents.append(pending[1])
+            offsets.append(None)
+            channels.append([])
+            stack.append(len(names) - 1)
+            pending = None
+            pos += 1
+        elif tok == "}":
+            if not stack:
+                raise MocapFormatError(where, line, "unbalanced '}'")
+            j = stack.pop()
+            if offsets[j] is None:
+                raise MocapFormatError(where, line, f"joint {names[j]!r} has no OFFSET")
+            pos += 1
+        elif key == "OFFSET":
+            if not stack or pending is not None:
+                raise MocapFormatError(where, line, "OFFSET outside of a joint's braces")
+            need(3, "three OFFSET numbers")
+            vals = []
+            for t, ln in tokens[pos + 1: pos + 4]:
+                vals.append(_number(t, where, ln, "OFFSET value"))
+            offsets[stack[-1]] = vals
+            pos += 4
+        elif key == "CHANNELS":
+            if not stack or pending is not None:
+                raise MocapFormatError(where, line, "CHANNELS outside of a joint's braces")
+            need(1, "the channel count")
+            count_tok = tokens[pos + 1][0]
+            if not count_tok.isdigit() or int(count_tok) > _MAX_CHANNELS_PER_JOINT:
+                raise MocapFormatError(
+                    where, line,
+                    f"channel count must be an integer 0..{_MAX_CHANNELS_PER_JOINT}, got {count_tok!r}")
+            count = int(count_tok)
+            need(1 + count, f"{count} channel names")
+            chans = []
+            for t, ln in tokens[pos + 2: pos + 2 + count]:
+                spec = _CHANNELS.get(t.lower())
+                if spec is None:
+                    raise MocapFormatError(
+                        where, ln, f"unknown channel {t!r} (expected e.g. Xposition or Zrotation); "
+                        f"is the CHANNELS count {count} right?")
+                if spec in chans:
+                    raise MocapFormatError(where, ln, f"channel {t!r} appears twice for one joint")
+                chans.append(spec)
+            channels[stack[-1]] = chans
+            pos += 2 + count
+        else:
+            raise MocapFormatError(where, line, f"unexpected token {tok!r} in the hierarchy")
+    if pending is not None or stack:
+        line = tokens[-1][1]
+        raise MocapFormatError(where, line, "file ends inside the hierarchy (missing '}')")
+    if not names:
+        raise MocapFormatError(where, tokens[0][1], "the hierarchy holds no ROOT")
+    if motion_line is None:
+        raise MocapFormatError(where, last_line, "no MOTION section")
+    return names, parents, offsets, channels, motion_line
+
+
+def _number(token, where, line, what):
+    try:
+        value = float(token)
+    except ValueError:
+        raise MocapFormatError(where, line, f"{what} {token!r} is not a number") from None
+    if not np.isfinite(value):
+        raise MocapFormatError(where, line, f"{what} {token!r} is not finite")
+    return value
+
+
+def _parse_motion(lines, motion_line, n_channels, where):
+    """Parse the MOTION section: (F, C) data array and the frame time."""
+    i = motion_line + 1
+    header = {}
+    for key in ("frames", "frame time"):
+        while i < len(lines) and not lines[i].strip():
+            i += 1
+        if i >= len(lines):
+            raise MocapFormatError(where, len(lines), f"file ends before the '{key.title()}:' line")
+        label, sep, value = lines[i].partition(":")
+        if not sep or label.strip().lower() != key:
+            raise MocapFormatError(where, i + 1, f"expected '{key.title()}: ...', got {lines[i].strip()[:40]!r}")
+        header[key] = (value.strip(), i + 1)
+        i += 1
+    frames_tok, frames_line = header["frames"]
+    if not frames_tok.isdigit():
+        raise MocapFormatError(where, frames_line, f"Frames must be a whole number, got {frames_tok!r}")
+    n_frames = int(frames_tok)
+    if n_frames < 1:
+        raise MocapFormatError(where, frames_line, "Frames is 0: the file holds no motion")
+    ft_tok, ft_line = header["frame time"]
+    frame_time = _number(ft_tok, where, ft_line, "Frame Time")
+    if frame_time <= 0:
+        raise MocapFormatError(where, ft_line, f"Frame Time must be positive, got {ft_tok!r}")
+    rows = []
+    for k in range(i, len(lines)):
+        parts = lines[k].split()
+        if not parts:
+            continue
+        if len(rows) >= n_frames:
+            raise MocapFormatError(
+                where, k + 1, f"more motion lines than 'Frames: {n_frames}' (line {frames_line}) says")
+        if len(parts) != n_channels:
+            raise MocapFormatError(
+                where, k + 1, f"frame {len(rows) + 1} has {len(parts)} values; the hierarchy "
+                f"declares {n_channels} channels")
+        try:
+            row = np.array(parts, dtype=float)
+        except ValueError:
+            bad = next(p for p in parts if not _is_float(p))
+            raise MocapFormatError(where, k + 1, f"value {bad!r} is not a number") from None
+        if not np.all(np.isfinite(row)):
+            bad = parts[int(np.flatnonzero(~np.isfinite(row))[0])]
+            raise MocapFormatError(where, k + 1, f"value {bad!r} is not finite (NaN or inf)")
+        rows.append(row)
+    if len(rows) != n_frames:
+        raise MocapFormatError(
+            where, len(lines), f"'Frames: {n_frames}' (line {frames_line}) but the file holds "
+            f"{len(rows)} motion lines (truncated?)")
+    data = np.vstack(rows) if n_channels else np.zeros((n_frames, 0))
+    return data, frame_time
+
+
+def _is_float(token):
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
+
+
+def has_reference_pose(motion: Motion, tolerance_deg: float = 1e-6) -> bool:
+    """Whether frame 0 is a conversion's reference pose rather than captured motion.
+
+    CMU's cgspeed BVH files start with a pose whose every rotation angle is a whole number of
+    degrees (all zero except a few legs/neck/arm angles) at the root position of the first
+    captured frame. Captured frames never have all-integer angles. This returns True when frame
+    0's Euler angles (ZYX, degrees) are all integers within ``tolerance_deg`` and frame 1's are not.
+
+    Parameters
+    ----------
+    motion : Motion
+    tolerance_deg : float
+
+    Returns
+    -------
+    bool
+    """
+    if motion.n_frames < 2:
+        return False
+
+    def all_integer(frame):
+        eul = Rotation.from_matrix(motion.local_rotations[frame].reshape(-1, 3, 3)).as_euler(
+            "ZYX", degrees=True)
+        return bool(np.all(np.abs(eul - np.round(eul)) < max(tolerance_deg, 1e-4)))
+
+    return all_integer(0) and not all_integer(1)

@@ -1,0 +1,797 @@
+"""The CMU motion-capture catalogue, downloads from CMU's site, and a local folder of clips.
+
+Three sources of clips for walkfit:
+
+* **the catalogue**: CMU trial ids (``'07_01'`` = subject 7, take 1) and their descriptions, read
+  from an index file in the format of B. Hahne's ``cmu-mocap-index-text.txt`` when one is at hand
+  (walkfit ships no copy of CMU's files);
+* **downloads**: :func:`download_trial` fetches a subject's ASF and a trial's AMC from
+  ``http://mocap.cs.cmu.edu/subjects/`` into a user cache folder (:func:`default_cache_dir`), with
+  timeouts, a size limit, sha256 checks where the hash is known, atomic writes and resume;
+* **a local folder** (``$WALKFIT_MOCAP_DIR`` or a folder the app passes from a setting):
+  :func:`list_local_clips` finds BVH files and AMC files with their ASF beside.
+
+Only the standard library is used for the network (``urllib``).
+"""
+from __future__ import annotations
+
+import errno
+import hashlib
+import http.client
+import os
+import re
+import socket
+import tempfile
+import time
+import urllib.error
+import urllib.request
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Mapping, NamedTuple
+
+from walkfit.errors import DownloadError, MocapFormatError
+
+#: CMU's folder of subjects; a trial's files are ``{base}/07/07.asf`` and ``{base}/07/07_01.amc``.
+CMU_BASE_URL = "http://mocap.cs.cmu.edu/subjects"
+
+#: File name of the CMU index (descriptions of every trial) looked for in folders and the cache.
+INDEX_FILENAME = "cmu-mocap-index-text.txt"
+
+#: The four walking styles walkfit fits (the paper's four unnamed CMU clips), name -> trial id.
+DEFAULT_STYLES: Mapping[str, str] = {
+    "normal": "07_01",
+    "slow": "07_05",
+    "brisk": "07_12",
+    "exaggerated stride": "08_07",
+}
+
+#: sha256 of CMU files whose original bytes are known (``35.asf`` and ``35_01.amc`` match the
+#: hashes recorded for CMU's own downloads; see ``../shared/mocap/README.md``).
+KNOWN_SHA256: Mapping[str, str] = {
+    "35.asf": "2a8e2eda3c0d7d828566b2a9a8ab36b2b8b3864110574e8b73c8f069fded416c",
+    "35_01.amc": "0743f4ea48e7e199cd56b2810b5ce81f8ede08d32ff79aa4e363c44cc4fe33aa",
+}
+
+#: Largest file :func:`download_trial` accepts by default (CMU's largest AMC files are a few MB).
+DEFAULT_MAX_BYTES = 64 * 1024 * 1024
+
+_TRIAL_RE = re.compile(r"(\d{2,3})_(\d{2})")
+_SUBJECT_RE = re.compile(r"\d{1,3}")
+_SUBJECT_LINE_RE = re.compile(r"Subject\s*#\s*(\d{1,3})\s*(?:\((.*)\))?\s*$")
+_TRIAL_LINE_RE = re.compile(r"(\d{2,3}_\d{2})\t(.*)$")
+_CHUNK = 64 * 1024
+_OFFLINE_ERRNOS = {errno.ENETUNREACH, errno.EHOSTUNREACH, errno.ENETDOWN, errno.EHOSTDOWN}
+
+ProgressCallback = Callable[[int, "int | None"], None]
+
+
+# ---------------------------------------------------------------------------------------------
+# Trial and subject ids
+
+
+class TrialId(NamedTuple):
+    """A CMU trial id split into its parts, e.g. ``TrialId('07', '01')`` for ``'07_01'``."""
+
+    subject: str
+    take: str
+
+    @property
+    def name(self) -> str:
+        """The trial id as CMU writes it, e.g. ``'07_01'``."""
+        return f"{self.subject}_{self.take}"
+
+
+def parse_trial_id(trial) -> TrialId:
+    """Validate a CMU trial id such as ``'07_01'`` and split it.
+
+    Parameters
+    ----------
+    trial : str
+        ``SS_TT``: the subject as two or three digits (``07``, ``131``), an underscore, the take as
+        two digits.
+
+    Returns
+    -------
+    TrialId
+        ``(subject, take)`` as strings.
+
+    Raises
+    ------
+    ValueError
+        If `trial` is not of that form.
+
+    Examples
+    --------
+    >>> parse_trial_id('07_01')
+    TrialId(subject='07', take='01')
+    >>> parse_trial_id('131_02').name
+    '131_02'
+    >>> parse_trial_id('7_1')
+    Traceback (most recent call last):
+    ...
+    ValueError: trial='7_1' is not a CMU trial id: expected SS_TT with a 2- or 3-digit subject and a 2-digit take, e.g. '07_01'
+    """
+    text = trial.strip() if isinstance(trial, str) else None
+    match = _TRIAL_RE.fullmatch(text) if text is not None else None
+    if match is None or int(match.group(1)) == 0 or int(match.group(2)) == 0:
+        raise ValueError(f"trial={trial!r} is not a CMU trial id: expected SS_TT with a 2- or "
+                         "3-digit subject and a 2-digit take, e.g. '07_01'")
+    return TrialId(match.group(1), match.group(2))
+
+
+def subject_id(subject) -> str:
+    """Normalise a CMU subject number to CMU's spelling (at least two digits).
+
+    Parameters
+    ----------
+    subject : int or str
+        A subject number 1-999 (``7``, ``'7'``, ``'07'``, ``'131'``) or a trial id (``'07_01'``),
+        whose subject is returned.
+
+    Returns
+    -------
+    str
+        ``'07'``, ``'131'``.
+
+    Examples
+    --------
+    >>> subject_id(7), subject_id('131'), subject_id('08_07')
+    ('07', '131', '08')
+    """
+    if isinstance(subject, str) and "_" in subject:
+        return parse_trial_id(subject).subject
+    if isinstance(subject, bool):
+        raise ValueError(f"subject={subject!r} is not a CMU subject number (1-999)")
+    if isinstance(subject, int):
+        number = subject
+    elif isinstance(subject, str) and _SUBJECT_RE.fullmatch(subject.strip()):
+        number = int(subject.strip())
+    else:
+        raise ValueError(f"subject={subject!r} is not a CMU subject number (1-999)")
+    if not 1 <= number <= 999:
+        raise ValueError(f"subject={subject!r} is not a CMU subject number (1-999)")
+    return f"{number:02d}"
+
+
+def trial_urls(trial, base_url: str = CMU_BASE_URL) -> tuple[str, str]:
+    """The URLs of a trial's ASF (its subject's skeleton) and AMC (the motion) on CMU's site.
+
+    Examples
+    --------
+    >>> trial_urls('07_01')
+    ('http://mocap.cs.cmu.edu/subjects/07/07.asf', 'http://mocap.cs.cmu.edu/subjects/07/07_01.amc')
+    """
+    tid = parse_trial_id(trial)
+    base = _check_base_url(base_url)
+    return f"{base}/{tid.subject}/{tid.subject}.asf", f"{base}/{tid.subject}/{tid.name}.amc"
+
+
+def _check_base_url(base_url) -> str:
+    if not isinstance(base_url, str) or not re.match(r"https?://[^/]", base_url):
+        raise ValueError(f"base_url={base_url!r} must be an http:// or https:// URL")
+    return base_url.rstrip("/")
+
+
+# ---------------------------------------------------------------------------------------------
+# The index of descriptions
+
+
+@dataclass(frozen=True)
+class CmuIndex:
+    """Descriptions of CMU subjects and trials, read from an index file.
+
+    Attributes
+    ----------
+    subjects : dict[str, str]
+        Subject id (``'07'``) -> description (``'walk'``).
+    trials : dict[str, str]
+        Trial id (``'07_01'``) -> description, in file order.
+    source : str
+        Where the index was read from (a path, or ``'<text>'``).
+    """
+
+    subjects: dict
+    trials: dict
+    source: str = "<text>"
+
+    def describe(self, trial) -> str | None:
+        """The description of a trial, or None when the index does not list it."""
+        return self.trials.get(parse_trial_id(trial).name)
+
+    def trials_of(self, subject) -> tuple[str, ...]:
+        """The trial ids of one subject, in file order."""
+        prefix = subject_id(subject) + "_"
+        return tuple(t for t in self.trials if t.startswith(prefix))
+
+    def search(self, words: str) -> tuple[str, ...]:
+        """Trial ids whose description contains every word of `words` (case-insensitive).
+
+        Examples
+        --------
+        >>> index = parse_index("Subject #7 (walk)\\n\\n07_01\\twalk\\n07_12\\tbrisk walk\\n")
+        >>> index.search('brisk WALK')
+        ('07_12',)
+        """
+        wanted = words.lower().split()
+        return tuple(t for t, d in self.trials.items() if all(w in d.lower() for w in wanted))
+
+    def __len__(self) -> int:
+        return len(self.trials)
+
+
+def parse_index(text: str, source: str = "<text>") -> CmuIndex:
+    """Parse an index in the format of ``cmu-mocap-index-text.txt``.
+
+    The format: free header lines, then per subject a line ``Subject #7 (walk)`` followed by one
+    line per trial, ``07_01<TAB>description``. Other lines are ignored. CRLF or LF.
+
+    Parameters
+    ----------
+    text : str
+        The index's text.
+    source : str
+        Name used in error messages.
+
+    Returns
+    -------
+    CmuIndex
+
+    Raises
+    ------
+    MocapFormatError
+        If no trial line is found, a trial is listed twice, or a trial line follows a subject
+        line of another subject.
+
+    Examples
+    --------
+    >>> index = parse_index("Subject #8 (walk)\\n\\n08_07\\twalk, exaggerated stride\\n")
+    >>> index.describe('08_07'), index.subjects['08']
+    ('walk, exaggerated stride', 'walk')
+    """
+    subjects: dict[str, str] = {}
+    trials: dict[str, str] = {}
+    current = None
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.rstrip("\r")
+        subject_match = _SUBJECT_LINE_RE.match(line.strip())
+        if subject_match:
+            current = subject_id(subject_match.group(1))
+            subjects[current] = (subject_match.group(2) or "").strip()
+            continue
+        trial_match = _TRIAL_LINE_RE.match(line)
+        if not trial_match:
+            continue
+        trial = trial_match.group(1)
+        if trial in trials:
+            raise MocapFormatError(source, number, f"trial {trial} is listed twice")
+        if current is not None and parse_trial_id(trial).subject != current:
+            raise MocapFormatError(source, number,
+                                   f"trial {trial} is listed under subject {current}")
+        trials[trial] = trial_match.group(2).strip()
+    if not trials:
+        raise MocapFormatError(source, None, "no trial lines ('07_01<TAB>description') found: "
+                                             "not a CMU index file")
+    return CmuIndex(subjects=subjects, trials=trials, source=source)
+
+
+def read_index(path) -> CmuIndex:
+    """Read a CMU index file (see :func:`parse_index`); UTF-8, with a Latin-1 fallback.
+
+    Raises
+    ------
+    MocapFormatError
+        If the file cannot be read or holds no trial lines.
+    """
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise MocapFormatError(path, None, f"cannot read the CMU index: {exc.strerror}") from exc
+    if b"\0" in data[:4096]:
+        raise MocapFormatError(path, None, "binary data, not a CMU index text file")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        text = data.decode("latin-1")
+    return parse_index(text, source=str(path))
+
+
+def find_index(index=None, folders=(), cache_dir=None) -> Path | None:
+    """Where a CMU index file is at hand, or None.
+
+    Looked for in this order: `index` (a path given explicitly; must exist), ``INDEX_FILENAME`` in
+    each of `folders`, in ``$WALKFIT_MOCAP_DIR``, and in the cache's ``cmu/`` folder.
+
+    Parameters
+    ----------
+    index : str or Path, optional
+        An explicit index file.
+    folders : sequence of str or Path
+        Extra folders to look in (e.g. the app's clip folder).
+    cache_dir : str or Path, optional
+        The cache folder (default :func:`default_cache_dir`).
+
+    Raises
+    ------
+    ValueError
+        If `index` is given but is not a file.
+    """
+    if index is not None:
+        path = Path(index)
+        if not path.is_file():
+            raise ValueError(f"index={str(index)!r} is not a file")
+        return path
+    candidates = [Path(folder) / INDEX_FILENAME for folder in folders]
+    env = os.environ.get("WALKFIT_MOCAP_DIR")
+    if env:
+        candidates.append(Path(env) / INDEX_FILENAME)
+    candidates.append(cmu_cache_dir(cache_dir) / INDEX_FILENAME)
+    return next((path for path in candidates if path.is_file()), None)
+
+
+def load_index(index=None, folders=(), cache_dir=None) -> CmuIndex | None:
+    """The CMU index found by :func:`find_index`, parsed, or None when there is none."""
+    path = find_index(index, folders, cache_dir)
+    return None if path is None else read_index(path)
+
+
+# ---------------------------------------------------------------------------------------------
+# The cache folder and downloads
+
+
+def default_cache_dir() -> Path:
+    """walkfit's cache folder: ``$WALKFIT_CACHE_DIR``, else ``$XDG_CACHE_HOME/walkfit``, else
+    ``~/.cache/walkfit``. Not created here."""
+    env = os.environ.get("WALKFIT_CACHE_DIR")
+    if env:
+        return Path(env).expanduser()
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    if xdg:
+        return Path(xdg).expanduser() / "walkfit"
+    return Path.home() / ".cache" / "walkfit"
+
+
+def cmu_cache_dir(cache_dir=None) -> Path:
+    """The ``cmu/`` sub-folder of `cache_dir` (default :func:`default_cache_dir`)."""
+    return (default_cache_dir() if cache_dir is None else Path(cache_dir)) / "cmu"
+
+
+@dataclass(frozen=True)
+class TrialFiles:
+    """The files of a downloaded CMU trial.
+
+    Attributes
+    ----------
+    trial : str
+        The trial id, e.g. ``'07_01'``.
+    asf : Path
+        The subject's skeleton file.
+    amc : Path
+        The trial's motion file.
+    downloaded : tuple of Path
+        The files fetched by this call (empty when both were already cached).
+    """
+
+    trial: str
+    asf: Path
+    amc: Path
+    downloaded: tuple = ()
+
+
+def cached_trial(trial, cache_dir=None) -> TrialFiles | None:
+    """The trial's files when both are in the cache already, else None (nothing is fetched)."""
+    tid = parse_trial_id(trial)
+    folder = cmu_cache_dir(cache_dir)
+    asf, amc = folder / f"{tid.subject}.asf", folder / f"{tid.name}.amc"
+    return TrialFiles(tid.name, asf, amc) if asf.is_file() and amc.is_file() else None
+
+
+def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout: float = 10.0,
+                   max_bytes: int = DEFAULT_MAX_BYTES, retries: int = 2, backoff: float = 0.5,
+                   sha256: Mapping[str, str] | None = None,
+                   progress: ProgressCallback | None = None) -> TrialFiles:
+    """Download a CMU trial's ASF and AMC into the cache (files already there are kept).
+
+    The subject's ASF (``{base_url}/07/07.asf``) and the trial's AMC (``{base_url}/07/07_01.amc``)
+    are saved as ``{cache}/cmu/07.asf`` and ``{cache}/cmu/07_01.amc``, each by
+    :func:`download_file` (timeouts, size limit, sha256 where known, atomic write, resume).
+    A cached file whose known sha256 does not match is fetched again.
+
+    Parameters
+    ----------
+    trial : str
+        CMU trial id, e.g. ``'07_01'``.
+    cache_dir : str or Path, optional
+        The cache folder (default :func:`default_cache_dir`); files go to its ``cmu/`` sub-folder.
+    base_url : str
+        The server's folder of subjects (default CMU's; tests point it at a local server).
+    timeout : float
+        Seconds to wait for the connection and for each read, > 0.
+    max_bytes : int
+        Largest accepted file, > 0.
+    retries : int
+        Further attempts after a dropped connection, a timeout or a server error, >= 0.
+    backoff : float
+        Seconds to wait before the k-th retry is ``k * backoff``, >= 0.
+    sha256 : mapping of str to str, optional
+        File name -> expected hex sha256; default :data:`KNOWN_SHA256`.
+    progress : callable, optional
+        ``progress(bytes_done, bytes_total_or_None)``, counted over both files (the total grows
+        when the AMC's size becomes known).
+
+    Returns
+    -------
+    TrialFiles
+
+    Raises
+    ------
+    ValueError
+        For a bad trial id or parameter.
+    DownloadError
+        Naming the URL and what happened: offline, timeout, HTTP error (e.g. 404: no such trial),
+        too large, not an ASF/AMC file, or checksum mismatch. No partial file is left behind.
+    """
+    tid = parse_trial_id(trial)
+    asf_url, amc_url = trial_urls(tid.name, base_url)
+    hashes = KNOWN_SHA256 if sha256 is None else sha256
+    folder = cmu_cache_dir(cache_dir)
+    jobs = [(asf_url, folder / f"{tid.subject}.asf", _looks_like_asf),
+            (amc_url, folder / f"{tid.name}.amc", _looks_like_amc)]
+    fetched = []
+    done_before = 0
+    for url, dest, check in jobs:
+        expected = hashes.get(dest.name)
+        if dest.is_file():
+            if expected is None or _file_sha256(dest) == expected:
+                done_before += dest.stat().st_size
+                continue
+            dest.unlink()
+        offset = done_before
+
+        def file_progress(done, total, offset=offset):
+            if progress is not None:
+                progress(offset + done, None if total is None else offset + total)
+
+        download_file(url, dest, timeout=timeout, max_bytes=max_bytes, sha256=expected,
+                      retries=retries, backoff=backoff, progress=file_progress, check=check)
+        fetched.append(dest)
+        done_before += dest.stat().st_size
+    return TrialFiles(tid.name, jobs[0][1], jobs[1][1], tuple(fetched))
+
+
+def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEFAULT_MAX_BYTES,
+                  sha256: str | None = None, retries: int = 2, backoff: float = 0.5,
+                  progress: ProgressCallback | None = None,
+                  check: Callable[[bytes], str | None] | None = None) -> Path:
+    """Download one URL to `dest` atomically, resuming a dropped connection.
+
+    Bytes go to a temporary file beside `dest`, which is renamed to `dest` (``os.replace``) only
+    when complete, within `max_bytes`, matching `sha256` and passing `check`; on any failure it is
+    removed, so `dest` never holds a partial file. After a dropped connection or timeout the next
+    attempt asks for the rest with an HTTP ``Range`` header; a server that answers with the whole
+    file instead is read again from the start (a clean retry).
+
+    Parameters
+    ----------
+    url : str
+        An http:// or https:// URL.
+    dest : str or Path
+        The final file; its folder is created when missing.
+    timeout : float
+        Seconds for the connection and for each read, > 0.
+    max_bytes : int
+        Largest accepted size, > 0 (checked against Content-Length and while reading).
+    sha256 : str, optional
+        Expected hex digest of the whole file.
+    retries : int
+        Further attempts after a transient failure (dropped connection, timeout, HTTP 5xx), >= 0.
+    backoff : float
+        Seconds before the k-th retry is ``k * backoff``, >= 0.
+    progress : callable, optional
+        ``progress(bytes_done, bytes_total_or_None)`` after each chunk.
+    check : callable, optional
+        ``check(first_bytes) -> None or reason``: rejects content that is not what was asked for
+        (e.g. an HTML error page served with status 200).
+
+    Returns
+    -------
+    Path
+        `dest`.
+
+    Raises
+    ------
+    DownloadError
+        Naming `url` and what happened.
+    """
+    _check_base_url(url)
+    timeout = _positive(timeout, "timeout")
+    max_bytes = int(_positive(max_bytes, "max_bytes"))
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ValueError(f"retries={retries!r} must be an integer >= 0")
+    if isinstance(backoff, bool) or not isinstance(backoff, (int, float)) or not backoff >= 0:
+        raise ValueError(f"backoff={backoff!r} must be a number >= 0")
+    if sha256 is not None and not re.fullmatch(r"[0-9a-fA-F]{64}", str(sha256)):
+        raise ValueError(f"sha256={sha256!r} must be 64 hex digits")
+    dest = Path(dest)
+    try:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp_name = tempfile.mkstemp(dir=dest.parent, prefix=f".{dest.name}.", suffix=".part")
+    except OSError as exc:
+        raise DownloadError(f"cannot write {dest}: {exc.strerror or exc}") from exc
+    tmp = Path(tmp_name)
+    try:
+        with os.fdopen(fd, "r+b") as out:
+            _fetch_with_retries(url, out, timeout, max_bytes, retries, backoff, progress)
+            out.flush()
+            os.fsync(out.fileno())
+            out.seek(0)
+            head = out.read(4096)
+        if check is not None:
+            reason = check(head)
+            if reason is not None:
+                raise DownloadError(f"download of {url} failed: {reason}; the file was removed")
+        if sha256 is not None:
+            actual = _file_sha256(tmp)
+            if actual != sha256.lower():
+                raise DownloadError(f"download of {url} failed: checksum mismatch (sha256 "
+                                    f"{actual}, expected {sha256.lower()}); the file was removed")
+        os.replace(tmp, dest)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return dest
+
+
+def _positive(value, name) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
+        raise ValueError(f"{name}={value!r} must be a finite number > 0")
+    return float(value)
+
+
+class _Transient(Exception):
+    """A failure worth retrying (internal; turned into DownloadError at the end)."""
+
+
+def _fetch_with_retries(url, out, timeout, max_bytes, retries, backoff, progress):
+    """Fill `out` with the body of `url`, resuming with Range after transient failures."""
+    last = None
+    for attempt in range(retries + 1):
+        if attempt:
+            time.sleep(attempt * backoff)
+        try:
+            _fetch_once(url, out, timeout, max_bytes, progress)
+            return
+        except _Transient as exc:
+            last = exc
+    raise DownloadError(f"download of {url} failed after {retries + 1} attempt(s): {last}")
+
+
+def _fetch_once(url, out, timeout, max_bytes, progress):
+    """One HTTP request appending to `out` from its current size (Range when > 0)."""
+    out.seek(0, os.SEEK_END)
+    have = out.tell()
+    headers = {"User-Agent": "walkfit (teaching app; Python urllib)",
+               "Accept-Encoding": "identity"}
+    if have:
+        headers["Range"] = f"bytes={have}-"
+    request = urllib.request.Request(url, headers=headers)
+    try:
+        response = urllib.request.urlopen(request, timeout=timeout)
+    except urllib.error.HTTPError as exc:
+        exc.close()
+        if exc.code == 416 and have:
+            out.seek(0)
+            out.truncate()
+            raise _Transient("server refused to resume (HTTP 416); starting again") from exc
+        message = f"HTTP {exc.code} {exc.reason}"
+        if exc.code == 404:
+            message += " (no such file on the server: check the trial id)"
+        if exc.code >= 500 or exc.code == 429:
+            raise _Transient(message) from exc
+        raise DownloadError(f"download of {url} failed: {message}") from exc
+    except urllib.error.URLError as exc:
+        raise _connection_error(url, exc.reason, timeout) from exc
+    except (TimeoutError, socket.timeout) as exc:
+        raise _Transient(f"timed out after {timeout:g} s waiting for the server") from exc
+    except (OSError, http.client.HTTPException) as exc:
+        raise _Transient(f"connection failed: {exc}") from exc
+    with response:
+        status = response.status
+        length = _content_length(response)
+        if have and status == 206:
+            start = _range_start(response.headers.get("Content-Range"))
+            if start != have:
+                out.seek(0)
+                out.truncate()
+                raise _Transient(f"server resumed at byte {start}, not {have}; starting again")
+            total = None if length is None else have + length
+        else:
+            if have:
+                out.seek(0)
+                out.truncate()
+                have = 0
+            total = length
+        if total is not None and total > max_bytes:
+            raise DownloadError(f"download of {url} failed: the file is {total} bytes, more "
+                                f"than max_bytes={max_bytes}")
+        done = have
+        if progress is not None:
+            progress(done, total)
+        while True:
+            try:
+                chunk = response.read(_CHUNK)
+            except (TimeoutError, socket.timeout) as exc:
+                raise _Transient(f"timed out after {timeout:g} s with {done} of "
+                                 f"{total if total is not None else '?'} bytes") from exc
+            except (OSError, http.client.HTTPException) as exc:
+                raise _Transient(f"connection dropped after {done} bytes: {exc!r}") from exc
+            if not chunk:
+                break
+            done += len(chunk)
+            if done > max_bytes:
+                raise DownloadError(f"download of {url} failed: more than max_bytes={max_bytes} "
+                                    "bytes received")
+            out.write(chunk)
+            if progress is not None:
+                progress(done, total)
+        if total is not None and done < total:
+            raise _Transient(f"connection dropped after {done} of {total} bytes")
+
+
+def _connection_error(url, reason, timeout):
+    """A URLError's reason as a retryable failure or, when the network is down, a DownloadError."""
+    if isinstance(reason, (TimeoutError, socket.timeout)):
+        return _Transient(f"timed out after {timeout:g} s waiting for the server")
+    offline = isinstance(reason, (ConnectionRefusedError, socket.gaierror)) or (
+        isinstance(reason, OSError) and reason.errno in _OFFLINE_ERRNOS)
+    if offline:
+        return DownloadError(f"cannot reach {url}: {reason}. Are you offline? Without a network, "
+                             "put clips in a local folder ($WALKFIT_MOCAP_DIR) instead")
+    return _Transient(f"cannot reach the server: {reason}")
+
+
+def _content_length(response) -> int | None:
+    value = response.headers.get("Content-Length")
+    try:
+        length = int(value) if value is not None else None
+    except ValueError:
+        return None
+    return length if length is not None and length >= 0 else None
+
+
+def _range_start(content_range) -> int | None:
+    match = re.match(r"\s*bytes\s+(\d+)-", content_range or "")
+    return int(match.group(1)) if match else None
+
+
+def _file_sha256(path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(_CHUNK), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _looks_like_html(head: bytes) -> bool:
+    start = head.lstrip()[:200].lower()
+    return start.startswith((b"<!doctype", b"<html", b"<?xml", b"<head", b"<body"))
+
+
+def _looks_like_asf(head: bytes) -> str | None:
+    if _looks_like_html(head) or b":" not in head or b"\0" in head:
+        return "the server sent something that is not an ASF skeleton file"
+    return None
+
+
+def _looks_like_amc(head: bytes) -> str | None:
+    if _looks_like_html(head) or b"\0" in head or not re.search(rb"(?m)^\s*\d+\s*$", head):
+        return "the server sent something that is not an AMC motion file"
+    return None
+
+
+# ---------------------------------------------------------------------------------------------
+# A local folder of clips
+
+
+@dataclass(frozen=True)
+class LocalClip:
+    """A motion-capture clip found in a local folder.
+
+    Attributes
+    ----------
+    name : str
+        The file name without extension, e.g. ``'07_01'``.
+    path : Path
+        The BVH or AMC file.
+    format : str
+        ``'bvh'`` or ``'amc'``.
+    asf : Path or None
+        The ASF skeleton beside an AMC (None for BVH).
+    trial : str or None
+        The CMU trial id when the name is one.
+    description : str or None
+        The CMU description when an index lists the trial.
+    """
+
+    name: str
+    path: Path
+    format: str
+    asf: Path | None = None
+    trial: str | None = None
+    description: str | None = None
+
+    @property
+    def label(self) -> str:
+        """A one-line label for menus, e.g. ``'07_01 (walk) [bvh]'``."""
+        text = self.name if self.description is None else f"{self.name} ({self.description})"
+        return f"{text} [{self.format}]"
+
+
+def mocap_dir() -> Path | None:
+    """The folder named by ``$WALKFIT_MOCAP_DIR``, or None when the variable is unset or empty."""
+    env = os.environ.get("WALKFIT_MOCAP_DIR")
+    return Path(env).expanduser() if env else None
+
+
+def list_local_clips(folder=None, index=None) -> list[LocalClip]:
+    """The clips in a local folder: BVH files, and AMC files with their ASF beside.
+
+    An AMC's ASF is the subject's (``07.asf`` for ``07_05.amc``), else one with the AMC's own name,
+    else the only ASF in the folder; an AMC with none of these is left out. Descriptions come from
+    a CMU index: `index` if given, else one found in the folder (:func:`find_index`).
+
+    Parameters
+    ----------
+    folder : str or Path, optional
+        The folder (not searched recursively); default ``$WALKFIT_MOCAP_DIR``. With neither, the
+        result is empty.
+    index : CmuIndex or str or Path, optional
+        Descriptions of CMU trials.
+
+    Returns
+    -------
+    list of LocalClip
+        Sorted by name, then format.
+
+    Raises
+    ------
+    ValueError
+        If `folder` is given (or set in the environment) but is not a folder.
+    """
+    if folder is None:
+        folder = mocap_dir()
+        if folder is None:
+            return []
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"folder={str(folder)!r} is not a folder")
+    if index is not None and not isinstance(index, CmuIndex):
+        index = read_index(index)
+    if index is None:
+        path = folder / INDEX_FILENAME
+        index = read_index(path) if path.is_file() else None
+    files = sorted(p for p in folder.iterdir() if p.is_file())
+    asfs = {p.stem.lower(): p for p in files if p.suffix.lower() == ".asf"}
+    clips = []
+    for path in files:
+        kind = path.suffix.lower().lstrip(".")
+        if kind not in ("bvh", "amc"):
+            continue
+        asf = _asf_for(path, asfs) if kind == "amc" else None
+        if kind == "amc" and asf is None:
+            continue
+        trial = path.stem if _TRIAL_RE.fullmatch(path.stem) else None
+        description = None
+        if trial is not None and index is not None:
+            description = index.trials.get(trial)
+        clips.append(LocalClip(path.stem, path, kind, asf, trial, description))
+    return sorted(clips, key=lambda clip: (clip.name, clip.format))
+
+
+def _asf_for(amc: Path, asfs: dict) -> Path | None:
+    stem = amc.stem.lower()
+    match = _TRIAL_RE.fullmatch(stem)
+    if match and match.group(1) in asfs:
+        return asfs[match.group(1)]
+    if stem in asfs:
+        return asfs[stem]
+    return next(iter(asfs.values())) if len(asfs) == 1 else None

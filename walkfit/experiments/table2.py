@@ -1,0 +1,537 @@
+"""Table 2 of the paper: walking styles x local search x cooling schedule x N runs.
+
+For every *cell* (a clip, local search yes/no, a schedule) :func:`run_table2` runs ``runs``
+independent annealing fits of ``iterations`` iterations each as batched chains
+(:func:`walkfit.fitting.anneal_chains`), finds each run's convergence point on its objective curve
+(:func:`walkfit.fitting.convergence`: the first iteration from which the next ``window`` values
+stay within ``tol`` of it) and reports, per cell, the mean and standard deviation (ddof=1) of the
+iterations to converge and of the converged value.
+
+Seeds: one master ``seed`` is turned into one seed per run by :func:`derive_seed`, a
+:class:`numpy.random.SeedSequence` whose ``spawn_key`` is made from the cell (clip name,
+local-search flag, schedule) and the run index, never from the order in which the work is done.
+So a cell's runs are the same whichever other cells are in the grid, however the grid is split
+across processes or a Dask cluster, and any run can be repeated from the ``seed`` recorded in
+:attr:`Table2Result.runs` (see :meth:`Table2Result.rerun_cell`).
+
+Clips are given as names in a folder (``'07_01'`` finds ``07_01.bvh`` or ``07_01.amc``), paths
+to files, folders (every ``.bvh``/``.amc`` inside), ready :class:`~walkfit.reference.ReferenceWalk`
+objects, or ``'synthetic'`` / ``'synthetic:K'`` (a synthetic target made with seed ``K``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+import time
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from walkfit.experiments.distributed import run_tasks
+
+__all__ = [
+    "SCHEDULES",
+    "DEFAULT_STYLES",
+    "default_clip_dir",
+    "derive_seed",
+    "cell_seeds",
+    "resolve_references",
+    "make_objective",
+    "start_vector",
+    "attribute_box",
+    "run_table2",
+    "summarise_runs",
+    "markdown_table",
+    "Table2Result",
+]
+
+#: Cooling schedules of Table 2, in the paper's order, plus ``tanh`` (walkfit's own definition).
+SCHEDULES: tuple[str, ...] = ("cos", "power", "linear", "tanh")
+#: The paper's four styles as CMU trials (clip name -> style).
+DEFAULT_STYLES: dict[str, str] = {
+    "07_01": "normal",
+    "07_05": "slow",
+    "07_12": "brisk",
+    "08_07": "exaggerated stride",
+}
+#: Environment variable naming the folder of CMU clips.
+CLIP_DIR_ENV = "WALKFIT_CMU_DIR"
+
+
+def default_clip_dir() -> Path:
+    """Folder of the CMU clips: ``$WALKFIT_CMU_DIR``, else ``../shared/mocap/cmu`` beside the repo.
+
+    Examples
+    --------
+    >>> default_clip_dir().name
+    'cmu'
+    """
+    env = os.environ.get(CLIP_DIR_ENV)
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu"
+
+
+def _check_count(name, value, minimum=1) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def _key(part) -> int:
+    """A stable 32-bit key for a spawn key: ints as they are, strings by CRC-32, bools as 0/1."""
+    if isinstance(part, (bool, np.bool_)):
+        return int(part)
+    if isinstance(part, (int, np.integer)):
+        if part < 0:
+            raise ValueError(f"seed key parts must be >= 0, got {part}")
+        return int(part)
+    return zlib.crc32(str(part).encode("utf-8"))
+
+
+def derive_seed(master, *keys) -> int:
+    """A 63-bit seed for one run, from the master seed and the run's identity.
+
+    Parameters
+    ----------
+    master : int
+        Master seed (>= 0).
+    *keys : str, int or bool
+        What identifies the run, e.g. ``('07_01', True, 'power', 3)``; strings enter by CRC-32.
+
+    Returns
+    -------
+    int
+        ``SeedSequence(master, spawn_key=keys).generate_state(1, uint64) >> 1``.
+
+    Examples
+    --------
+    >>> derive_seed(0, '07_01', True, 'cos', 0) == derive_seed(0, '07_01', True, 'cos', 0)
+    True
+    >>> derive_seed(0, '07_01', True, 'cos', 0) != derive_seed(0, '07_01', True, 'cos', 1)
+    True
+    """
+    if isinstance(master, bool) or not isinstance(master, (int, np.integer)) or master < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {master!r}")
+    seq = np.random.SeedSequence(int(master), spawn_key=tuple(_key(k) for k in keys))
+    return int(seq.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
+
+
+def cell_seeds(master, clip, local_search, schedule, runs) -> tuple[int, ...]:
+    """The seeds of a Table 2 cell's runs (see :func:`derive_seed`).
+
+    Examples
+    --------
+    >>> s = cell_seeds(0, '07_01', True, 'power', 3)
+    >>> len(s), len(set(s)), s == cell_seeds(0, '07_01', True, 'power', 3)
+    (3, 3, True)
+    """
+    return tuple(
+        derive_seed(master, "table2", clip, bool(local_search), schedule, k) for k in range(runs)
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Clips, objectives, start vectors
+
+
+def _load_file(path: Path):
+    from walkfit import mocap
+
+    if hasattr(mocap, "load_reference"):
+        return mocap.load_reference(path)
+    motion = mocap.load_motion(path)  # pragma: no cover - older mocap API
+    return mocap.reference_from_motion(motion, path.stem)  # pragma: no cover
+
+
+def _synthetic(name: str):
+    from walkfit.fitting import synthetic_reference
+
+    _, _, suffix = name.partition(":")
+    try:
+        seed = int(suffix) if suffix else 0
+    except ValueError:
+        raise ValueError(
+            f"clips: a synthetic target is 'synthetic' or 'synthetic:K' with an integer K, "
+            f"got {name!r}"
+        ) from None
+    ref = synthetic_reference(seed=seed)
+    return dataclasses.replace(ref, name=name)
+
+
+def resolve_references(clips=None, clip_dir=None) -> list:
+    """Turn a clip list into reference walks.
+
+    Parameters
+    ----------
+    clips : sequence or None
+        Items are :class:`~walkfit.reference.ReferenceWalk` objects, ``'synthetic'`` or
+        ``'synthetic:K'``, paths to ``.bvh``/``.amc`` files, folders (every clip inside, sorted),
+        or names looked up in ``clip_dir`` (``NAME.bvh``, else ``NAME.amc``). Default: the four
+        styles of :data:`DEFAULT_STYLES`.
+    clip_dir : str or Path or None
+        Folder for names (default :func:`default_clip_dir`).
+
+    Returns
+    -------
+    list of ReferenceWalk
+        One per clip, in the given order.
+
+    Raises
+    ------
+    ValueError
+        When a name matches no file or two clips have the same name.
+    walkfit.errors.WalkfitError
+        When a file cannot be read.
+    """
+    folder = Path(clip_dir) if clip_dir is not None else default_clip_dir()
+    if clips is None:
+        clips = list(DEFAULT_STYLES)
+    if isinstance(clips, (str, Path)):
+        clips = [clips]
+    references = []
+    for item in clips:
+        if not isinstance(item, (str, Path)):
+            if not hasattr(item, "positions") or not hasattr(item, "name"):
+                raise ValueError(f"clips: expected a name, a path or a ReferenceWalk, got {item!r}")
+            references.append(item)
+            continue
+        text = str(item)
+        if text == "synthetic" or text.startswith("synthetic:"):
+            references.append(_synthetic(text))
+            continue
+        path = Path(text)
+        if path.is_dir():
+            files = sorted(p for p in path.iterdir() if p.suffix.lower() in (".bvh", ".amc"))
+            if not files:
+                raise ValueError(f"clips: folder {path} holds no .bvh or .amc clip")
+            references.extend(_load_file(p) for p in files)
+            continue
+        if path.is_file():
+            references.append(_load_file(path))
+            continue
+        for ext in (".bvh", ".amc"):
+            candidate = folder / f"{text}{ext}"
+            if candidate.is_file():
+                references.append(_load_file(candidate))
+                break
+        else:
+            raise ValueError(
+                f"clips: {text!r} is not a file, a folder, 'synthetic[:K]' or a clip name in "
+                f"{folder} (looked for {text}.bvh and {text}.amc)"
+            )
+    names = [ref.name for ref in references]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise ValueError(f"clips: clip names must be unique, got {duplicates} more than once")
+    return references
+
+
+def make_objective(reference, factory=None):
+    """The objective of a clip: ``factory(reference)``, default :class:`walkfit.fitting.WalkObjective`."""
+    if factory is None:
+        from walkfit.fitting import WalkObjective
+
+        factory = WalkObjective
+    return factory(reference)
+
+
+def start_vector(reference) -> np.ndarray:
+    """The start of every fit on ``reference``: the default attributes for its skeleton, (14,)."""
+    from walkfit.attributes import default_attributes
+
+    return np.asarray(default_attributes(reference.skeleton).to_vector(), dtype=float)
+
+
+def attribute_box(reference) -> tuple[np.ndarray, np.ndarray]:
+    """The attribute box (Table 1) for the reference's leg length: ``(lower (14,), upper (14,))``."""
+    from walkfit.attributes import bounds
+    from walkfit.skeleton import limb_lengths
+
+    lower, upper = bounds(limb_lengths(reference.skeleton).leg_length)
+    return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+
+
+# --------------------------------------------------------------------------------------------
+# One task = some runs of one cell
+
+
+@dataclass(frozen=True)
+class _CellTask:
+    reference: object
+    style: str
+    local_search: bool
+    schedule: str
+    runs: tuple[int, ...]   # run indices
+    seeds: tuple[int, ...]  # one per run
+    iterations: int
+    options: dict           # t0, c (only those set)
+    window: int
+    tol: float | None
+    rtol: float | None
+    objective_factory: object
+
+
+def _trace_values(trace, name):
+    if isinstance(trace, pd.DataFrame):
+        return trace[name].to_numpy(dtype=float)
+    return np.asarray(trace[name], dtype=float)
+
+
+def convergence_point(values, window=200, tol=None, rtol=None):
+    """Iterations to converge and converged value of one objective curve.
+
+    Wraps :func:`walkfit.fitting.convergence` (``tol`` absolute or ``rtol`` relative; neither:
+    its default) and returns ``(iteration, value)``, both NaN when the curve never settles.
+
+    Examples
+    --------
+    >>> convergence_point([5.0, 2.0, 1.0, 1.0, 1.0], window=3, tol=0.01)
+    (2, 1.0)
+    >>> convergence_point([5.0, 2.0, 1.0], window=3, tol=0.01)
+    (nan, nan)
+    """
+    from walkfit.fitting import convergence
+
+    out = convergence(values, window=window, tol=tol, rtol=rtol)
+    if not out.converged:
+        return float("nan"), float("nan")
+    return int(out.iteration), float(out.value)
+
+
+def _run_cell(task: _CellTask) -> list[dict]:
+    from walkfit.fitting import anneal_chains
+
+    start = time.perf_counter()
+    objective = make_objective(task.reference, task.objective_factory)
+    x0 = start_vector(task.reference)
+    results = anneal_chains(
+        objective, x0, seeds=list(task.seeds), schedule=task.schedule,
+        iterations=task.iterations, local_search=task.local_search, **task.options,
+    )
+    wall = time.perf_counter() - start
+    rows = []
+    for run, seed, res in zip(task.runs, task.seeds, results):
+        curve = _trace_values(res.trace, "current")
+        it, value = convergence_point(curve, task.window, task.tol, task.rtol)
+        rows.append({
+            "clip": task.reference.name,
+            "style": task.style,
+            "local_search": task.local_search,
+            "schedule": task.schedule,
+            "run": run,
+            "seed": seed,
+            "iterations_to_converge": it,
+            "converged_value": value,
+            "final_value": float(curve[-1]),
+            "best_value": float(res.fun),
+            "nit": int(res.nit),
+            "nfev": int(res.nfev),
+            "task_wall": wall,
+        })
+    return rows
+
+
+# --------------------------------------------------------------------------------------------
+# The runner
+
+
+def summarise_runs(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per-cell statistics of a runs table (one row per run) in the order the cells appear.
+
+    Returns a DataFrame with columns ``clip, style, local_search, schedule, runs, iters_mean,
+    iters_std, value_mean, value_std, unconverged, best_mean, nfev_mean``; std with ddof=1;
+    runs that never converged (NaN iterations) are left out of the means and counted in
+    ``unconverged``.
+
+    Examples
+    --------
+    >>> runs = pd.DataFrame({'clip': ['a'] * 2, 'style': ['s'] * 2, 'local_search': [True] * 2,
+    ...     'schedule': ['cos'] * 2, 'iterations_to_converge': [100.0, 300.0],
+    ...     'converged_value': [1.0, 1.0], 'best_value': [0.9, 0.8], 'nfev': [10, 10]})
+    >>> summarise_runs(runs)[['iters_mean', 'iters_std', 'value_std']].iloc[0].tolist()
+    [200.0, 141.4213562373095, 0.0]
+    """
+    keys = ["clip", "style", "local_search", "schedule"]
+    grouped = runs.groupby(keys, sort=False)
+    table = grouped.agg(
+        runs=("iterations_to_converge", "size"),
+        iters_mean=("iterations_to_converge", "mean"),
+        iters_std=("iterations_to_converge", "std"),
+        value_mean=("converged_value", "mean"),
+        value_std=("converged_value", "std"),
+        unconverged=("iterations_to_converge", lambda s: int(s.isna().sum())),
+        best_mean=("best_value", "mean"),
+        nfev_mean=("nfev", "mean"),
+    )
+    return table.reset_index()
+
+
+def markdown_table(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
+    """A GitHub Markdown table of ``df`` (no extra dependency).
+
+    Examples
+    --------
+    >>> print(markdown_table(pd.DataFrame({'a': [1.23456], 'b': ['x']})))
+    | a | b |
+    |---|---|
+    | 1.235 | x |
+    """
+    def cell(v):
+        if isinstance(v, (bool, np.bool_)):
+            return "yes" if v else "no"
+        if isinstance(v, (float, np.floating)):
+            return "" if np.isnan(v) else format(float(v), floatfmt)
+        return str(v)
+
+    lines = ["| " + " | ".join(str(c) for c in df.columns) + " |",
+             "|" + "|".join("---" for _ in df.columns) + "|"]
+    for row in df.itertuples(index=False):
+        lines.append("| " + " | ".join(cell(v) for v in row) + " |")
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True, eq=False)
+class Table2Result:
+    """What :func:`run_table2` measured.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per cell (see :func:`summarise_runs`).
+    runs : pandas.DataFrame
+        One row per run: ``clip, style, local_search, schedule, run, seed,
+        iterations_to_converge, converged_value, final_value, best_value, nit, nfev, task_wall``.
+    settings : dict
+        ``seed, iterations, runs, schedules, local_search, t0, c, window, tol, rtol, clips``.
+    wall : float
+        Wall time of the whole grid in seconds.
+    references : list
+        The reference walks (for :meth:`rerun_cell`).
+    """
+
+    table: pd.DataFrame
+    runs: pd.DataFrame
+    settings: dict
+    wall: float
+    references: list = field(default_factory=list, repr=False)
+
+    def to_csv(self, path) -> None:
+        """Write the per-cell table as CSV."""
+        self.table.to_csv(path, index=False)
+
+    def to_markdown(self, floatfmt: str = ".4g") -> str:
+        """The per-cell table as Markdown."""
+        return markdown_table(self.table, floatfmt)
+
+    def rerun_cell(self, clip, local_search, schedule, objective_factory=None) -> pd.DataFrame:
+        """Run one cell again from its recorded seeds; returns its run rows (wall column dropped)."""
+        ref = {r.name: r for r in self.references}.get(clip)
+        if ref is None:
+            raise ValueError(f"clip must be one of {sorted(r.name for r in self.references)}, got {clip!r}")
+        mask = ((self.runs["clip"] == clip) & (self.runs["local_search"] == bool(local_search))
+                & (self.runs["schedule"] == schedule))
+        cell = self.runs[mask]
+        if cell.empty:
+            raise ValueError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
+        s = self.settings
+        options = {k: s[k] for k in ("t0", "c") if s.get(k) is not None}
+        task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
+                         tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
+                         s["iterations"], options, s["window"], s["tol"], s["rtol"],
+                         objective_factory)
+        return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
+
+
+def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
+               local_search=(True, False), t0=None, c=None, seed=0, window=200, tol=None,
+               rtol=None, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
+               objective_factory=None) -> Table2Result:
+    """Run the Table 2 grid: clips x local search x schedules x runs.
+
+    Parameters
+    ----------
+    clips : sequence or None
+        See :func:`resolve_references` (default: the four CMU styles).
+    runs : int, default 10
+        Runs per cell.
+    iterations : int, default 1000
+        Iterations of each run (local search included, as in the paper).
+    schedules : sequence of str, default ('cos', 'power', 'linear')
+        Cooling schedules, from :data:`SCHEDULES`.
+    local_search : sequence of bool, default (True, False)
+        Hill climbing before annealing or not.
+    t0, c : float or None
+        Start temperature and acceptance constant C; None leaves :func:`walkfit.fitting.anneal`'s
+        defaults.
+    seed : int, default 0
+        Master seed (see :func:`derive_seed`).
+    window : int, default 200
+        Convergence window (iterations).
+    tol, rtol : float or None
+        Absolute or relative convergence tolerance (at most one); neither uses
+        :func:`walkfit.fitting.convergence`'s default (relative 0.2 %).
+    jobs : int or None, default 1
+        Worker processes (see :func:`walkfit.experiments.distributed.run_tasks`).
+    scheduler : str or distributed.Client or None
+        Run on this Dask cluster instead.
+    progress : callable or None
+        ``progress(done, total)`` after each task (a task is a cell, or part of one).
+    chains_per_task : int or None
+        Split each cell into tasks of at most this many batched chains (default: the whole cell
+        in one task). The results do not depend on it.
+    clip_dir : str or Path or None
+        Folder for clip names.
+    objective_factory : callable or None
+        ``factory(reference) -> objective`` (default :class:`walkfit.fitting.WalkObjective`);
+        must be picklable for ``jobs > 1`` or Dask.
+
+    Returns
+    -------
+    Table2Result
+    """
+    runs = _check_count("runs", runs)
+    iterations = _check_count("iterations", iterations, minimum=2)
+    window = _check_count("window", window)
+    schedules = tuple(schedules)
+    if not schedules:
+        raise ValueError("schedules must name at least one schedule")
+    for s in schedules:
+        if s not in SCHEDULES:
+            raise ValueError(f"schedules must be drawn from {SCHEDULES}, got {s!r}")
+    local_search = tuple(bool(v) for v in local_search)
+    if not local_search:
+        raise ValueError("local_search must hold at least one of True, False")
+    if tol is not None and rtol is not None:
+        raise ValueError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
+    for name, value in (("t0", t0), ("c", c), ("tol", tol), ("rtol", rtol)):
+        if value is not None and not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive finite number or None, got {value!r}")
+    if chains_per_task is not None:
+        chains_per_task = _check_count("chains_per_task", chains_per_task)
+    _check_count("seed", seed, minimum=0)
+    references = resolve_references(clips, clip_dir)
+    options = {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
+    step = chains_per_task or runs
+    tasks = []
+    for ref in references:
+        style = DEFAULT_STYLES.get(ref.name, ref.name)
+        for ls in local_search:
+            for sched in schedules:
+                seeds = cell_seeds(seed, ref.name, ls, sched, runs)
+                for lo in range(0, runs, step):
+                    idx = tuple(range(lo, min(lo + step, runs)))
+                    tasks.append(_CellTask(ref, style, ls, sched, idx, seeds[lo:lo + len(idx)],
+                                           iterations, options, window, tol, rtol,
+                                           objective_factory))
+    start = time.perf_counter()
+    chunks = run_tasks(_run_cell, tasks, jobs=jobs, scheduler=scheduler, progress=progress)
+    wall = time.perf_counter() - start
+    run_table = pd.DataFrame([row for chunk in chunks for row in chunk])
+    settings = {"seed": int(seed), "iterations": iterations, "runs": runs,
+                "schedules": schedules, "local_search": local_search, "t0": t0, "c": c,
+                "window": window, "tol": tol, "rtol": rtol, "clips": [r.name for r in references]}
+    return Table2Result(summarise_runs(run_table), run_table, settings, wall, references)

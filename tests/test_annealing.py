@@ -1,0 +1,160 @@
+"""Simulated annealing (Fig. 3) on toy objectives: acceptance rule, budget, seeds, chains."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from walkfit.fitting import SCHEDULES, anneal, anneal_chains
+
+
+class Counted:
+    """A toy objective (B, D) -> (B,) that counts the rows it evaluates."""
+
+    def __init__(self, func):
+        self.func = func
+        self.nfev = 0
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        single = x.ndim == 1
+        xb = np.atleast_2d(x)
+        self.nfev += xb.shape[0]
+        out = self.func(xb)
+        return float(out[0]) if single else out
+
+
+def bumpy(X):
+    """A multimodal toy landscape with its global minimum near the origin."""
+    return np.sum(X ** 2 + 0.3 * (1 - np.cos(6 * X)), axis=1)
+
+
+def test_uphill_acceptance_matches_exp_rule():
+    # f(x) = x: dE is the step itself, uniform in [-1, 1]; T falls linearly from 1 to 0.
+    f = Counted(lambda X: X[:, 0].copy())
+    c = 1.5
+    runs = anneal_chains(f, [0.0], seeds=range(8), schedule="linear", t0=1.0, c=c,
+                         iterations=2500, local_search=False, steps=[1.0])
+    tr = np.concatenate([r.trace[["delta", "temperature", "accepted"]].to_numpy(float)
+                         for r in runs])
+    de, temp, acc = tr[:, 0], tr[:, 1], tr[:, 2].astype(bool)
+    assert acc[de < 0].all()  # downhill: always
+    assert not acc[(temp == 0) & (de >= 0)].any()  # T = 0: only downhill
+    up = (de > 0) & (temp > 0)
+    p = np.exp(-c * de[up] / temp[up])
+    a = acc[up]
+    assert up.sum() > 8000
+    # overall and per probability band: |accepted - expected| within 4 standard deviations
+    for lo, hi in [(0, 1.01), (0, 0.2), (0.2, 0.4), (0.4, 0.6), (0.6, 0.8), (0.8, 1.01)]:
+        band = (p >= lo) & (p < hi)
+        expected, sd = p[band].sum(), np.sqrt(np.sum(p[band] * (1 - p[band])))
+        assert band.sum() > 500
+        assert abs(a[band].sum() - expected) <= 4 * sd + 1, (lo, hi)
+
+
+@pytest.mark.parametrize("local_search", [True, False])
+def test_budget_trace_and_nfev(local_search):
+    f = Counted(bumpy)
+    r = anneal(f, [2.0, -1.5, 1.0], t0=1.0, c=5.0, iterations=400, local_search=local_search,
+               steps=[0.2, 0.2, 0.2], seed=3)
+    assert r.nit == 400 == len(r.trace) == r.x_history.shape[0]
+    assert r.nfev == f.nfev == 1 + 2 * r.n_local + (400 - r.n_local)
+    assert (r.n_local > 0) == local_search and r.n_local <= 200
+    assert list(r.trace["phase"]) == ["local"] * r.n_local + ["sa"] * (400 - r.n_local)
+    sa = r.trace[r.trace["phase"] == "sa"]
+    assert sa["temperature"].iloc[0] == 1.0 and sa["temperature"].iloc[-1] == 0.0
+    assert np.all(np.diff(r.trace["best"]) <= 0)
+    assert r.fun == r.trace["best"].min() == pytest.approx(bumpy(r.x[None])[0])
+    np.testing.assert_allclose(bumpy(r.x_history), r.trace["current"], rtol=1e-12)
+    assert r.fun < r.fun0 and r.success and "temperature reached 0" in r.message
+
+
+def test_local_search_then_anneal_reaches_the_global_basin():
+    f = Counted(bumpy)
+    r = anneal(f, [2.0, -1.5, 1.0], t0=1.0, c=5.0, iterations=2000, steps=[0.2, 0.2, 0.2],
+               seed=0)
+    assert np.all(np.abs(r.x) < 0.15)
+
+
+def test_same_seed_identical_different_seeds_differ():
+    f = Counted(bumpy)
+    kw = dict(t0=1.0, c=5.0, iterations=300, steps=[0.2, 0.2])
+    a = anneal(f, [1.0, 1.0], seed=42, **kw)
+    b = anneal(f, [1.0, 1.0], seed=42, **kw)
+    c = anneal(f, [1.0, 1.0], seed=43, **kw)
+    np.testing.assert_array_equal(a.x_history, b.x_history)
+    assert a.trace.equals(b.trace) and a.fun == b.fun
+    assert not np.array_equal(a.x_history, c.x_history)
+    g = np.random.default_rng(42)  # a Generator is accepted as the seed
+    np.testing.assert_array_equal(anneal(f, [1.0, 1.0], seed=g, **kw).x_history, a.x_history)
+
+
+@pytest.mark.parametrize("schedule", SCHEDULES)
+def test_chains_equal_single_runs_exactly(schedule):
+    f = Counted(bumpy)
+    kw = dict(schedule=schedule, t0=1.0, c=5.0, iterations=250, steps=[0.2, 0.3])
+    starts = np.array([[1.0, 1.0], [2.0, -1.0], [0.1, 0.0]])  # different local-search lengths
+    seeds = [7, 8, 9]
+    chains = anneal_chains(f, starts, seeds=seeds, **kw)
+    for k, r in enumerate(chains):
+        s = anneal(f, starts[k], seed=seeds[k], **kw)
+        np.testing.assert_array_equal(r.x_history, s.x_history)
+        assert r.trace.equals(s.trace)
+        assert (r.x == s.x).all() and r.fun == s.fun and r.nfev == s.nfev and r.nit == s.nit
+    assert len({r.n_local for r in chains}) > 1
+
+
+def test_chains_count_every_evaluation():
+    f = Counted(bumpy)
+    runs = anneal_chains(f, [1.0, 1.0], seeds=[1, 2, 3, 4], t0=1.0, c=5.0, iterations=200,
+                         steps=[0.2, 0.2])
+    assert sum(r.nfev for r in runs) == f.nfev
+
+
+def test_callback_stops_and_sees_every_iteration():
+    f = Counted(bumpy)
+    seen = []
+
+    def cb(info):
+        seen.append((info.iteration, info.phase, info.fun))
+        return info.iteration == 150
+
+    r = anneal(f, [1.0, 1.0], t0=1.0, c=5.0, iterations=300, steps=[0.2, 0.2], seed=0,
+               callback=cb)
+    assert r.nit == 151 and "callback" in r.message and "150" in r.message
+    assert [s[0] for s in seen] == list(range(151))
+    np.testing.assert_array_equal([s[2] for s in seen], r.trace["current"])
+    assert r.nfev == f.nfev
+
+
+def test_penalised_candidates_never_win():
+    # out of the box [-1, 1]^2 the toy objective returns a penalty that grows with distance,
+    # and the unconstrained minimum (2, 2) lies outside: the best must stay inside.
+    big = 1e6
+
+    def boxed(X):
+        out = np.maximum(np.abs(X) - 1.0, 0.0).sum(axis=1)
+        return np.where(out > 0, big * (1 + out), np.sum((X - 2.0) ** 2, axis=1))
+
+    f = Counted(boxed)
+    f.penalty = big
+    runs = anneal_chains(f, [0.0, 0.0], seeds=range(4), t0=1.0, c=5.0, iterations=500,
+                         steps=[0.5, 0.5])
+    for r in runs:
+        assert np.all(np.abs(r.x) <= 1.0) and r.fun < big and r.success
+        assert np.all(np.abs(r.x_history) <= 1.0)
+
+
+@pytest.mark.parametrize("kwargs,word", [
+    ({"schedule": "exp"}, "schedule"), ({"t0": -1.0}, "t0"), ({"c": 0.0}, "c"),
+    ({"iterations": 0}, "iterations"), ({"local_search_max_iterations": 100}, "local_search"),
+    ({"local_search": "yes"}, "local_search"), ({"callback": 3}, "callback"),
+    ({"steps": [0.1]}, "steps"),
+])
+def test_bad_arguments(kwargs, word):
+    args = {"iterations": 100, "steps": [0.1, 0.1]} | kwargs
+    with pytest.raises(ValueError, match=word):
+        anneal(bumpy, [0.0, 0.0], **args)
+    with pytest.raises(ValueError, match="seeds"):
+        anneal_chains(bumpy, [0.0, 0.0], seeds=3, steps=[0.1, 0.1])
+    with pytest.raises(ValueError, match="x0"):
+        anneal_chains(bumpy, np.zeros((3, 2)), seeds=[1, 2], steps=[0.1, 0.1])

@@ -1,0 +1,76 @@
+"""Hill climbing (Fig. 2) on toy objectives."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from walkfit.fitting import hill_climb
+
+
+class Counted:
+    """A toy objective (B, D) -> (B,) that counts the rows it evaluates."""
+
+    def __init__(self, func):
+        self.func = func
+        self.nfev = 0
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        single = x.ndim == 1
+        xb = np.atleast_2d(x)
+        self.nfev += xb.shape[0]
+        out = self.func(xb)
+        return float(out[0]) if single else out
+
+
+def test_separable_quadratic_reaches_the_grid_optimum():
+    target = np.array([0.73, -1.21, 2.05])
+    steps = np.array([0.1, 0.2, 0.05])
+    f = Counted(lambda X: np.sum(((X - target) / [1.0, 2.0, 0.5]) ** 2, axis=1))
+    r = hill_climb(f, np.zeros(3), steps=steps, max_steps_per_attribute=100)
+    assert np.all(np.abs(r.x - target) <= steps / 2 + 1e-12)
+    assert r.nfev == f.nfev == 1 + 2 * r.nit
+    assert r.fun == pytest.approx(f(r.x))
+    assert r.nit == len(r.trace) == r.x_history.shape[0] == r.n_local
+    assert np.all(np.diff(r.trace["current"]) <= 0)  # never worse
+    assert set(r.trace["phase"]) == {"local"}
+    np.testing.assert_array_equal(r.x_history[-1], r.x)
+
+
+def test_plateau_is_capped():
+    # attribute 1 does not matter: every test ties, so it moves until the cap
+    f = Counted(lambda X: (X[:, 0] - 1.0) ** 2)
+    r = hill_climb(f, [0.0, 0.0], steps=[0.5, 0.5], max_steps_per_attribute=7)
+    on_dim1 = r.trace[r.trace["dimension"] == 1]
+    assert len(on_dim1) == 7 and on_dim1["accepted"].all()
+    assert r.x[0] == 1.0
+    assert abs(r.x[1]) == pytest.approx(3.5)
+
+
+def test_budget_and_callback_stop():
+    f = Counted(lambda X: np.sum(X ** 2, axis=1))
+    r = hill_climb(f, [5.0, 5.0], steps=[0.1, 0.1], max_iterations=13)
+    assert r.nit == 13 and "budget" in r.message
+    seen = []
+    r = hill_climb(f, [5.0, 5.0], steps=[0.1, 0.1],
+                   callback=lambda info: seen.append(info.iteration) or info.iteration == 4)
+    assert r.nit == 5 and seen == [0, 1, 2, 3, 4] and "callback" in r.message
+
+
+def test_deterministic():
+    f = Counted(lambda X: np.sum(np.cos(3 * X) + X ** 2, axis=1))
+    a = hill_climb(f, [1.3, -0.7], steps=[0.05, 0.05])
+    b = hill_climb(f, [1.3, -0.7], steps=[0.05, 0.05])
+    np.testing.assert_array_equal(a.x_history, b.x_history)
+
+
+@pytest.mark.parametrize("kwargs,word", [
+    ({"x0": [np.nan, 0.0]}, "x0"), ({"x0": [[0.0]]}, "x0"),
+    ({"steps": [0.1]}, "steps"), ({"steps": [0.1, -1.0]}, "steps"),
+    ({"max_steps_per_attribute": 0}, "max_steps_per_attribute"),
+    ({"max_iterations": -1}, "max_iterations"),
+])
+def test_bad_arguments(kwargs, word):
+    args = {"x0": [0.0, 0.0], "steps": [0.1, 0.1]} | kwargs
+    with pytest.raises(ValueError, match=word):
+        hill_climb(lambda X: np.sum(X, axis=1), args.pop("x0"), **args)

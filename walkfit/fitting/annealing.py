@@ -1,0 +1,282 @@
+"""Simulated annealing (the paper's Fig. 3), one chain or several as one array computation.
+
+The loop, for iterations ``t = 0 .. m-1`` with temperatures ``T_t`` from
+:func:`walkfit.fitting.temperature_schedule` (``T_0 = T0``, ``T_{m-1} = 0``):
+
+1. a random neighbour of the current vector: one dimension ``d`` chosen uniformly, plus a step
+   uniform in ``[-r_d, +r_d]`` (Table 1's neighbour range), not clipped to the box (candidates
+   outside it get the objective's penalty);
+2. ``dE = f(candidate) - f(current)``; accept if ``dE < 0``, else with probability
+   ``exp(-C dE / T_t)`` (so ``dE = 0`` is accepted while ``T > 0``); at ``T = 0`` (the last
+   iteration) only downhill moves are accepted, and the run stops after it.
+
+With ``local_search=True``, :func:`walkfit.fitting.hill_climb` runs first from ``x0`` and the
+budget of ``iterations`` covers both (Fig. 10): local search takes ``h`` iterations (at most
+``local_search_max_iterations``, default half the budget) and SA the remaining ``m = iterations -
+h``, with its schedule stretched over those ``m``. The result's ``x`` and ``fun`` are the best
+vector seen (the trace keeps the current one too).
+
+:func:`anneal_chains` runs K independent chains in lock step: one objective call on a ``(K, 14)``
+batch per iteration. Chain k draws all its random numbers from its own generator
+``default_rng(seeds[k])`` in the same order as :func:`anneal` does, so chain k's result equals
+``anneal(..., seed=seeds[k])`` exactly (given an objective whose rows do not depend on each other,
+as :class:`WalkObjective`'s do not).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from walkfit.fitting.hill_climbing import (DEFAULT_MAX_STEPS_PER_ATTRIBUTE, check_count,
+                                           check_start, climb, evaluate)
+from walkfit.fitting.neighbours import draw_moves, resolve_steps
+from walkfit.fitting.result import FitResult, IterationInfo, make_trace
+from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
+
+#: The paper's defaults.
+DEFAULT_T0: float = 400.0
+DEFAULT_C: float = 2000.0
+DEFAULT_ITERATIONS: int = 1000
+DEFAULT_SCHEDULE: str = "power"
+
+
+def _check_positive(name, value):
+    if isinstance(value, bool) or not np.isscalar(value) or not np.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
+                  t0: float = DEFAULT_T0, c: float = DEFAULT_C,
+                  iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
+                  steps=None, local_search_max_iterations: int | None = None,
+                  max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE,
+                  callback=None) -> list[FitResult]:
+    """Run K independent simulated-annealing chains as one batched computation.
+
+    Parameters
+    ----------
+    objective : callable
+        Maps ``(B, D)`` to ``(B,)`` (e.g. :class:`WalkObjective`; D = 14).
+    x0 : array_like, shape (D,) or (K, D)
+        Start vector shared by all chains, or one per chain.
+    seeds : sequence of length K
+        One seed per chain (int, ``numpy.random.Generator`` or None), each normalised with
+        ``numpy.random.default_rng``.
+    schedule : {'linear', 'cos', 'power', 'tanh'}, default 'power'
+        Cooling schedule (eq. 3-5, and walkfit's tanh).
+    t0 : float, default 400
+        Start temperature, > 0.
+    c : float, default 2000
+        Probability-suppress constant C, > 0 (see :func:`calibrate_c` for our units).
+    iterations : int, default 1000
+        Total budget of iterations per chain (local search included), >= 1.
+    local_search : bool, default True
+        Run hill climbing first, inside the budget.
+    steps : array_like, shape (D,), optional
+        Neighbour ranges; default Table 1's.
+    local_search_max_iterations : int, optional
+        Cap on hill-climbing iterations, in ``[0, iterations - 1]``; default ``iterations // 2``.
+    max_steps_per_attribute : int, default 20
+        Hill climbing's cap per attribute.
+    callback : callable, optional
+        ``callback(info)`` after every iteration of every chain, ``info`` an
+        :class:`IterationInfo` (``info.chain`` says which); returning True stops that chain.
+
+    Returns
+    -------
+    list of FitResult
+        One per chain, in the order of ``seeds``.
+
+    Examples
+    --------
+    >>> f = lambda X: np.sum(X ** 2, axis=1)
+    >>> rs = anneal_chains(f, [1.0, -1.0], seeds=[1, 2], t0=1.0, c=10.0, iterations=300,
+    ...                    steps=[0.2, 0.2])
+    >>> [r.nit for r in rs], all(r.fun < 0.01 for r in rs)
+    ([300, 300], True)
+    """
+    if schedule not in SCHEDULES:
+        raise ValueError(f"schedule must be one of {SCHEDULES}, got {schedule!r}")
+    t0 = _check_positive("t0", t0)
+    c = _check_positive("c", c)
+    iterations = check_count("iterations", iterations, 1)
+    max_steps = check_count("max_steps_per_attribute", max_steps_per_attribute, 1)
+    if local_search_max_iterations is None:
+        hc_cap = iterations // 2
+    else:
+        hc_cap = check_count("local_search_max_iterations", local_search_max_iterations, 0)
+        if hc_cap > iterations - 1:
+            raise ValueError(f"local_search_max_iterations must be in [0, {iterations - 1}] "
+                             f"(iterations - 1), got {hc_cap}")
+    if not isinstance(local_search, (bool, np.bool_)):
+        raise ValueError(f"local_search must be True or False, got {local_search!r}")
+    if callback is not None and not callable(callback):
+        raise ValueError(f"callback must be callable or None, got {callback!r}")
+    if isinstance(seeds, (int, np.integer, np.random.Generator)) or seeds is None:
+        raise ValueError(f"seeds must be a sequence with one seed per chain, got {seeds!r}")
+    seeds = list(seeds)
+    n_chains = len(seeds)
+    if n_chains == 0:
+        raise ValueError("seeds must hold at least one seed (one per chain), got none")
+    x0 = np.array(x0, dtype=float)
+    if x0.ndim == 1:
+        starts = np.repeat(check_start(x0)[None, :], n_chains, axis=0)
+    elif x0.ndim == 2 and x0.shape[0] == n_chains and x0.shape[1] > 0:
+        starts = np.array([check_start(row) for row in x0])
+    else:
+        raise ValueError(f"x0 must have shape (D,) or ({n_chains}, D) for {n_chains} chains, "
+                         f"got {x0.shape}")
+    dim = starts.shape[1]
+    steps = resolve_steps(steps, dim)
+    rngs = [np.random.default_rng(s) for s in seeds]
+
+    # Start values: one evaluation per chain, each as its own B=1 batch (as a single run does).
+    f0 = np.array([evaluate(objective, starts[k:k + 1])[0] for k in range(n_chains)])
+    cur_x = starts.copy()
+    cur_f = f0.copy()
+    nfev = np.ones(n_chains, dtype=np.int64)
+    stopped = np.zeros(n_chains, dtype=bool)
+    reasons = [""] * n_chains
+
+    # Local search, chain by chain (deterministic: chains sharing x0 climb identically).
+    local = [None] * n_chains
+    n_local = np.zeros(n_chains, dtype=np.int64)
+    if local_search and hc_cap > 0:
+        for k in range(n_chains):
+            rec = climb(objective, cur_x[k], cur_f[k], steps, max_steps, hc_cap, 1, callback, k)
+            local[k] = rec
+            n_local[k] = len(rec["current"])
+            cur_x[k] = rec["x"]
+            cur_f[k] = rec["fun"]
+            nfev[k] += rec["nfev"]
+            stopped[k] = rec["stopped"]
+            if rec["stopped"]:
+                reasons[k] = rec["reason"]
+    best_x = cur_x.copy()
+    best_f = cur_f.copy()
+
+    # SA: schedules and random moves per chain, drawn up front from the chain's own generator.
+    n_sa = np.where(stopped, 0, iterations - n_local)
+    m_max = int(n_sa.max())
+    temps = np.zeros((n_chains, m_max))
+    dims = np.zeros((n_chains, m_max), dtype=np.int64)
+    deltas = np.zeros((n_chains, m_max))
+    uniforms = np.ones((n_chains, m_max))
+    for k in range(n_chains):
+        m = int(n_sa[k])
+        if m > 0:
+            temps[k, :m] = temperature_schedule(schedule, t0, m)
+            dims[k, :m], deltas[k, :m], uniforms[k, :m] = draw_moves(rngs[k], m, steps)
+    rec_cur = np.full((n_chains, m_max), np.nan)
+    rec_best = np.full((n_chains, m_max), np.nan)
+    rec_delta = np.full((n_chains, m_max), np.nan)
+    rec_acc = np.zeros((n_chains, m_max), dtype=bool)
+    rec_x = np.zeros((n_chains, m_max, dim))
+    done = np.zeros(n_chains, dtype=np.int64)  # SA iterations run per chain
+
+    active = np.flatnonzero(n_sa > 0)
+    for t in range(m_max):
+        if active.size == 0:
+            break
+        cand = cur_x[active].copy()
+        d_t = dims[active, t]
+        cand[np.arange(active.size), d_t] += deltas[active, t]
+        fc = evaluate(objective, cand)
+        temp = temps[active, t]
+        de = fc - cur_f[active]
+        hot = temp > 0.0
+        prob = np.exp(-c * np.maximum(de, 0.0) / np.where(hot, temp, 1.0))
+        acc = (de < 0.0) | (hot & (uniforms[active, t] < prob))
+        upd = active[acc]
+        cur_x[upd] = cand[acc]
+        cur_f[upd] = fc[acc]
+        better = cur_f[active] < best_f[active]
+        bi = active[better]
+        best_x[bi] = cur_x[bi]
+        best_f[bi] = cur_f[bi]
+        rec_cur[active, t] = cur_f[active]
+        rec_best[active, t] = best_f[active]
+        rec_delta[active, t] = de
+        rec_acc[active, t] = acc
+        rec_x[active, t] = cur_x[active]
+        nfev[active] += 1
+        done[active] += 1
+        finished = (t + 1) >= n_sa[active]
+        if callback is not None:
+            for j, k in enumerate(active):
+                info = IterationInfo(
+                    iteration=int(n_local[k] + t), phase="sa", chain=int(k),
+                    x=cur_x[k].copy(), fun=float(cur_f[k]), best_x=best_x[k].copy(),
+                    best_fun=float(best_f[k]), temperature=float(temp[j]), delta=float(de[j]),
+                    accepted=bool(acc[j]), dimension=int(d_t[j]))
+                if callback(info):
+                    stopped[k] = True
+                    finished[j] = True
+                    reasons[k] = f"stopped by the callback at iteration {n_local[k] + t}"
+        if finished.any():
+            active = active[~finished]
+
+    penalty = float(getattr(objective, "penalty", np.inf))
+    results = []
+    for k in range(n_chains):
+        m = int(done[k])
+        rec = local[k]
+        h = int(n_local[k])
+        if rec is not None:
+            cur = np.concatenate([rec["current"], rec_cur[k, :m]])
+            # best over the run: hill climbing never goes up, so its best is its current
+            best = np.concatenate([rec["current"], rec_best[k, :m]])
+            dl = np.concatenate([rec["delta"], rec_delta[k, :m]])
+            ac = np.concatenate([rec["accepted"], rec_acc[k, :m]])
+            dm = np.concatenate([rec["dimension"], dims[k, :m]])
+            xh = np.concatenate([rec["x_history"], rec_x[k, :m]])
+        else:
+            cur, best, dl = rec_cur[k, :m], rec_best[k, :m], rec_delta[k, :m]
+            ac, dm, xh = rec_acc[k, :m], dims[k, :m], rec_x[k, :m]
+        tt = np.concatenate([np.full(h, np.nan), temps[k, :m]])
+        trace = make_trace(["local"] * h + ["sa"] * m, cur, best, tt, dl, ac, dm)
+        if not reasons[k]:
+            reasons[k] = (f"completed {h + m} iterations ({h} local search, {m} simulated "
+                          f"annealing); the temperature reached 0")
+        results.append(FitResult(
+            x=best_x[k].copy(), fun=float(best_f[k]), nit=h + m, nfev=int(nfev[k]),
+            message=reasons[k], success=bool(best_f[k] < penalty), trace=trace,
+            x_history=xh.copy(), x0=starts[k].copy(), fun0=float(f0[k]), n_local=h,
+            settings={"method": "anneal", "schedule": schedule, "t0": t0, "c": c,
+                      "iterations": iterations, "local_search": bool(local_search),
+                      "local_search_max_iterations": hc_cap,
+                      "max_steps_per_attribute": max_steps, "steps": steps.tolist(),
+                      "seed": seeds[k] if isinstance(seeds[k], (int, np.integer)) else None},
+        ))
+    return results
+
+
+def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAULT_T0,
+           c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
+           seed=None, callback=None, steps=None, local_search_max_iterations: int | None = None,
+           max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE) -> FitResult:
+    """Simulated annealing (Fig. 3), optionally after hill climbing, within ``iterations``.
+
+    A random neighbour is one dimension chosen uniformly, moved by a step uniform in
+    ``[-r_d, +r_d]`` (Table 1's neighbour range ``r_d``), not clipped: out-of-box candidates get
+    the objective's penalty. Accept if ``dE < 0``, else with probability ``exp(-C dE / T)``; the
+    last iteration has ``T = 0`` and accepts only downhill moves. See the module docstring for
+    the budget with local search, and :func:`anneal_chains` for the parameters (``seed`` here is
+    one seed: int, Generator or None). This is ``anneal_chains(..., seeds=[seed])[0]``.
+
+    Returns
+    -------
+    FitResult
+        ``x``, ``fun``: best seen; ``trace``: per iteration; ``x_history``: current vectors.
+
+    Examples
+    --------
+    >>> f = lambda X: np.sum((X - 0.5) ** 2, axis=1)
+    >>> r = anneal(f, [0.0], t0=1.0, c=10.0, iterations=200, steps=[0.1], seed=0)
+    >>> r.nit, r.nfev == 1 + 2 * r.n_local + (r.nit - r.n_local), round(float(r.x[0]), 1)
+    (200, True, 0.5)
+    """
+    return anneal_chains(objective, x0, seeds=[seed], schedule=schedule, t0=t0, c=c,
+                         iterations=iterations, local_search=local_search, steps=steps,
+                         local_search_max_iterations=local_search_max_iterations,
+                         max_steps_per_attribute=max_steps_per_attribute, callback=callback)[0]

@@ -27,7 +27,8 @@ Peers (names in :data:`PEERS`):
 ``differential_evolution``
     :func:`scipy.optimize.differential_evolution` with ``vectorized=True`` (the population arrives
     as a ``(14, S)`` array and is transposed for the objective), ``popsize=5`` (70 members),
-    ``maxiter`` from the budget, ``polish=False``.
+    ``maxiter = ceil(budget / 70)`` (the wrapper cuts the last generation at the budget),
+    ``polish=False``.
 ``cma_es``
     CMA-ES from the optional :mod:`cma` package (``maxfevals=budget``, sigma0 = 0.25 of the box);
     left out with a note when :mod:`cma` is not installed.
@@ -363,7 +364,7 @@ def run_peer(name, objective, x0, lower, upper, *, budget, seed=None) -> PeerRes
             message, reported = str(res.message), int(res.nfev)
         elif name == "differential_evolution":
             members = DE_POPSIZE * len(x0)
-            maxiter = max(budget // members - 1, 1)
+            maxiter = max(-(-budget // members), 1)  # one generation more than fits: the wrapper cuts it
             res = optimize.differential_evolution(
                 lambda u: f(np.asarray(u).T), unit, maxiter=maxiter, popsize=DE_POPSIZE,
                 vectorized=True, updating="deferred", polish=False, x0=u0, tol=0.0,

@@ -32,12 +32,12 @@ def test_schedules_figure_refuses_bad_input(bad):
 @given(de=st.floats(-5, 5), c=st.floats(0, 1e4), t=st.floats(0, 1e3))
 def test_acceptance_probability_matches_the_metropolis_rule(de, c, t):
     p = float(pf.acceptance_probability(de, c, t))
-    if de <= 0:
+    if de < 0:
         expected = 1.0
     elif t <= 0:
         expected = 0.0
     else:
-        expected = math.exp(-c * de / t)
+        expected = math.exp(-c * de / t)  # de == 0 gives 1: an equal neighbour is taken while warm
     assert p == pytest.approx(expected, rel=1e-12, abs=1e-300)
     assert 0.0 <= p <= 1.0
 

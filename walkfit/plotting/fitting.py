@@ -86,8 +86,10 @@ def schedules_figure(temperatures, *, title="Cooling schedules", uirevision="sch
 def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
     """The probability that simulated annealing moves to a neighbour that is ``delta_e`` worse.
 
-    ``p = 1`` when ``delta_e <= 0`` (better or equal neighbours are always taken, as in the paper's
-    Fig. 3), else ``p = exp(-c * delta_e / T)``, and ``p = 0`` when ``T <= 0`` (the search has frozen).
+    The rule of :func:`walkfit.fitting.anneal` (the paper's Fig. 3): ``p = 1`` when
+    ``delta_e < 0`` (a better neighbour is always taken); while ``T > 0``,
+    ``p = exp(-c * max(delta_e, 0) / T)`` (so an equal neighbour is taken too); and ``p = 0`` for
+    ``delta_e >= 0`` once ``T <= 0`` (the search has frozen: only downhill moves).
 
     Parameters
     ----------
@@ -107,8 +109,8 @@ def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
     --------
     >>> acceptance_probability(0.01, 100.0, [1.0, 0.5, 0.0]).round(4)
     array([0.3679, 0.1353, 0.    ])
-    >>> float(acceptance_probability(-1.0, 100.0, 0.0))
-    1.0
+    >>> acceptance_probability([-1.0, 0.0], 100.0, 0.0).tolist()
+    [1.0, 0.0]
     """
     c = float(c)
     if not np.isfinite(c) or c < 0:
@@ -117,10 +119,9 @@ def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
     temps = np.asarray(temperature, dtype=float)
     de, temps = np.broadcast_arrays(de, temps)
     out = np.zeros(de.shape)
-    better = de <= 0
-    out[better] = 1.0
-    warm = ~better & (temps > 0)
-    out[warm] = np.exp(-c * de[warm] / temps[warm])
+    warm = temps > 0
+    out[warm] = np.exp(-c * np.maximum(de[warm], 0.0) / temps[warm])
+    out[de < 0] = 1.0
     return out
 
 

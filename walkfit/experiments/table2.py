@@ -42,6 +42,8 @@ __all__ = [
     "make_objective",
     "start_vector",
     "attribute_box",
+    "calibrated_c",
+    "convergence_point",
     "run_table2",
     "summarise_runs",
     "markdown_table",
@@ -255,6 +257,17 @@ def attribute_box(reference) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
 
 
+def calibrated_c(reference, t0=None, target_acceptance=0.5, objective_factory=None) -> float:
+    """C for a clip from :func:`walkfit.fitting.calibrate_c` at :func:`start_vector` (deterministic)."""
+    from walkfit.fitting import calibrate_c
+    from walkfit.fitting.annealing import DEFAULT_T0
+
+    objective = make_objective(reference, objective_factory)
+    return float(calibrate_c(objective, start_vector(reference),
+                             t0=DEFAULT_T0 if t0 is None else float(t0),
+                             target_acceptance=target_acceptance))
+
+
 # --------------------------------------------------------------------------------------------
 # One task = some runs of one cell
 
@@ -304,6 +317,7 @@ def convergence_point(values, window=200, tol=None, rtol=None):
 
 def _run_cell(task: _CellTask) -> list[dict]:
     from walkfit.fitting import anneal_chains
+    from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0
 
     start = time.perf_counter()
     objective = make_objective(task.reference, task.objective_factory)
@@ -324,6 +338,8 @@ def _run_cell(task: _CellTask) -> list[dict]:
             "schedule": task.schedule,
             "run": run,
             "seed": seed,
+            "t0": task.options.get("t0", DEFAULT_T0),
+            "c": task.options.get("c", DEFAULT_C),
             "iterations_to_converge": it,
             "converged_value": value,
             "final_value": float(curve[-1]),
@@ -403,10 +419,11 @@ class Table2Result:
     table : pandas.DataFrame
         One row per cell (see :func:`summarise_runs`).
     runs : pandas.DataFrame
-        One row per run: ``clip, style, local_search, schedule, run, seed,
+        One row per run: ``clip, style, local_search, schedule, run, seed, t0, c,
         iterations_to_converge, converged_value, final_value, best_value, nit, nfev, task_wall``.
     settings : dict
-        ``seed, iterations, runs, schedules, local_search, t0, c, window, tol, rtol, clips``.
+        ``seed, iterations, runs, schedules, local_search, t0, c, c_by_clip, target_acceptance,
+        window, tol, rtol, clips``.
     wall : float
         Wall time of the whole grid in seconds.
     references : list
@@ -438,7 +455,9 @@ class Table2Result:
         if cell.empty:
             raise ValueError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
         s = self.settings
-        options = {k: s[k] for k in ("t0", "c") if s.get(k) is not None}
+        options = {"t0": float(s["t0"])} if s.get("t0") is not None else {}
+        if s["c_by_clip"].get(clip) is not None:
+            options["c"] = s["c_by_clip"][clip]
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
                          s["iterations"], options, s["window"], s["tol"], s["rtol"],
@@ -448,7 +467,7 @@ class Table2Result:
 
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                local_search=(True, False), t0=None, c=None, seed=0, window=200, tol=None,
-               rtol=None, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
+               rtol=None, target_acceptance=0.5, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
                objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
 
@@ -464,9 +483,14 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         Cooling schedules, from :data:`SCHEDULES`.
     local_search : sequence of bool, default (True, False)
         Hill climbing before annealing or not.
-    t0, c : float or None
-        Start temperature and acceptance constant C; None leaves :func:`walkfit.fitting.anneal`'s
-        defaults.
+    t0 : float or None
+        Start temperature; None leaves :func:`walkfit.fitting.anneal`'s default.
+    c : float, 'auto' or None
+        Acceptance constant C; ``'auto'`` calibrates it per clip with
+        :func:`walkfit.fitting.calibrate_c` at the start vector (deterministic) so that a median
+        uphill move is accepted with ``target_acceptance`` at T0; None: ``anneal``'s default.
+    target_acceptance : float, default 0.5
+        For ``c='auto'``.
     seed : int, default 0
         Master seed (see :func:`derive_seed`).
     window : int, default 200
@@ -507,18 +531,29 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         raise ValueError("local_search must hold at least one of True, False")
     if tol is not None and rtol is not None:
         raise ValueError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
-    for name, value in (("t0", t0), ("c", c), ("tol", tol), ("rtol", rtol)):
+    auto_c = isinstance(c, str)
+    if auto_c and c != "auto":
+        raise ValueError(f"c must be a positive number, 'auto' or None, got {c!r}")
+    if not (0 < target_acceptance < 1):
+        raise ValueError(f"target_acceptance must be in (0, 1), got {target_acceptance!r}")
+    for name, value in (("t0", t0), ("c", None if auto_c else c), ("tol", tol), ("rtol", rtol)):
         if value is not None and not (np.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a positive finite number or None, got {value!r}")
     if chains_per_task is not None:
         chains_per_task = _check_count("chains_per_task", chains_per_task)
     _check_count("seed", seed, minimum=0)
     references = resolve_references(clips, clip_dir)
-    options = {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
     step = chains_per_task or runs
     tasks = []
+    c_by_clip = {}
     for ref in references:
         style = DEFAULT_STYLES.get(ref.name, ref.name)
+        options = {"t0": float(t0)} if t0 is not None else {}
+        if auto_c:
+            options["c"] = calibrated_c(ref, t0, target_acceptance, objective_factory)
+        elif c is not None:
+            options["c"] = float(c)
+        c_by_clip[ref.name] = options.get("c")
         for ls in local_search:
             for sched in schedules:
                 seeds = cell_seeds(seed, ref.name, ls, sched, runs)
@@ -533,5 +568,6 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     run_table = pd.DataFrame([row for chunk in chunks for row in chunk])
     settings = {"seed": int(seed), "iterations": iterations, "runs": runs,
                 "schedules": schedules, "local_search": local_search, "t0": t0, "c": c,
+                "c_by_clip": c_by_clip, "target_acceptance": target_acceptance,
                 "window": window, "tol": tol, "rtol": rtol, "clips": [r.name for r in references]}
     return Table2Result(summarise_runs(run_table), run_table, settings, wall, references)

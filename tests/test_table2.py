@@ -1,0 +1,188 @@
+"""Table 2 runner: right cells, exact reruns, identical serial and process-parallel runs."""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from walkfit.experiments import table2
+from walkfit.experiments.table2 import cell_seeds, run_table2
+from walkfit.fitting import anneal
+
+ITER = 200
+RUNS = 3
+WINDOW = 50
+SETTINGS = dict(runs=RUNS, iterations=ITER, schedules=("power", "linear"), local_search=(True,),
+                window=WINDOW)
+
+
+class ToyObjective:
+    """Stand-in for WalkObjective until it lands: a scaled quadratic around a clip-specific target
+    inside the attribute box, a penalty outside, (14,) or (B, 14), an nfev counter."""
+
+    def __init__(self, reference):
+        self.lower, self.upper = table2.attribute_box(reference)
+        self.scale = self.upper - self.lower
+        x0 = table2.start_vector(reference)
+        offset = np.linspace(-0.03, 0.03, 14) * (1 + len(reference.name) % 3)
+        self.target = np.clip(x0 + offset * self.scale, self.lower, self.upper)
+        self.nfev = 0
+
+    def __call__(self, x):
+        X = np.asarray(x, dtype=float)
+        B = np.atleast_2d(X)
+        self.nfev += len(B)
+        u = (B - self.target) / self.scale
+        out = np.maximum(self.lower - B, 0) + np.maximum(B - self.upper, 0)
+        v = 0.01 + np.sum(u ** 2, axis=1) + 1e3 * np.sum(out, axis=1)
+        return float(v[0]) if X.ndim == 1 else v
+
+
+def toy_reference(name):
+    from walkfit.attributes import DEFAULT_PHASE_FRAMES
+    from walkfit.reference import ReferenceWalk
+    from walkfit.skeleton import default_skeleton
+
+    sk = default_skeleton()
+    return ReferenceWalk(name=name, positions=np.zeros((2 * sum(DEFAULT_PHASE_FRAMES), 21, 3)),
+                         skeleton=sk, phase_frames=DEFAULT_PHASE_FRAMES, frame_rate=120.0,
+                         source="synthetic")
+
+
+def grid_clips():
+    return [toy_reference("toy_a"), toy_reference("toy_bb")]
+
+
+def objective_factory():
+    return ToyObjective
+
+
+def drop_wall(df):
+    return df.drop(columns=[c for c in df.columns if c.endswith("wall")])
+
+
+@pytest.fixture(scope="module")
+def clips():
+    return grid_clips()
+
+
+@pytest.fixture(scope="module")
+def serial(clips):
+    return run_table2(clips, seed=7, objective_factory=objective_factory(), **SETTINGS)
+
+
+def test_small_grid_has_the_right_cells(serial, clips):
+    names = [c if isinstance(c, str) else c.name for c in clips]
+    t = serial.table
+    assert len(t) == 2 * 2
+    assert list(zip(t["clip"], t["local_search"], t["schedule"])) == [
+        (n, True, s) for n in names for s in ("power", "linear")]
+    assert (t["runs"] == RUNS).all()
+    r = serial.runs
+    assert len(r) == 2 * 2 * RUNS
+    # seeds are the documented ones, keyed by cell
+    for (clip, ls, sched), part in r.groupby(["clip", "local_search", "schedule"], sort=False):
+        assert tuple(part["seed"]) == cell_seeds(7, clip, ls, sched, RUNS)
+        assert list(part["run"]) == list(range(RUNS))
+    # each run used the whole iteration budget, and its convergence point lies inside it
+    assert (r["nit"] == ITER).all()
+    conv = r["iterations_to_converge"].dropna()
+    assert ((conv >= 0) & (conv <= ITER - WINDOW)).all()
+    assert r["converged_value"].notna().sum() == len(conv)
+    # per-cell statistics are those of the runs
+    for row in t.itertuples():
+        part = r[(r["clip"] == row.clip) & (r["schedule"] == row.schedule)]
+        assert row.iters_mean == pytest.approx(part["iterations_to_converge"].mean(), nan_ok=True)
+        assert row.value_std == pytest.approx(part["converged_value"].std(ddof=1), nan_ok=True)
+        assert row.unconverged == int(part["iterations_to_converge"].isna().sum())
+        assert row.best_mean == pytest.approx(part["best_value"].mean())
+
+
+def test_rerun_gives_an_identical_table(serial, clips):
+    again = run_table2(clips, seed=7, objective_factory=objective_factory(), **SETTINGS)
+    pd.testing.assert_frame_equal(serial.table, again.table)
+    pd.testing.assert_frame_equal(drop_wall(serial.runs), drop_wall(again.runs))
+
+
+def test_process_parallel_equals_serial(serial, clips):
+    progress = []
+    parallel = run_table2(clips, seed=7, objective_factory=objective_factory(), jobs=2,
+                          chains_per_task=2, progress=lambda d, n: progress.append((d, n)),
+                          **SETTINGS)
+    pd.testing.assert_frame_equal(serial.table, parallel.table)
+    pd.testing.assert_frame_equal(drop_wall(serial.runs), drop_wall(parallel.runs))
+    # 4 cells split into tasks of <= 2 chains: 8 tasks, reported 0..8
+    assert progress[0] == (0, 8) and progress[-1] == (8, 8) and len(progress) == 9
+
+
+def test_a_run_reruns_exactly_from_its_recorded_seed(serial):
+    row = serial.runs.iloc[4]
+    ref = {r.name: r for r in serial.references}[row["clip"]]
+    f = objective_factory()(ref)
+    res = anneal(f, table2.start_vector(ref), schedule=row["schedule"], t0=row["t0"], c=row["c"],
+                 iterations=ITER, local_search=bool(row["local_search"]), seed=int(row["seed"]))
+    assert res.fun == row["best_value"]
+    assert res.trace["current"].iloc[-1] == row["final_value"]
+
+
+def test_rerun_cell_reproduces_the_cell(serial, clips):
+    name = serial.runs["clip"].iloc[0]
+    rows = serial.rerun_cell(name, True, "linear", objective_factory=objective_factory())
+    expected = serial.runs[(serial.runs["clip"] == name) & (serial.runs["schedule"] == "linear")]
+    pd.testing.assert_frame_equal(rows.reset_index(drop=True),
+                                  drop_wall(expected).reset_index(drop=True))
+
+
+def test_cells_do_not_depend_on_the_rest_of_the_grid(serial, clips):
+    one = run_table2(clips[1:], seed=7, objective_factory=objective_factory(), runs=RUNS,
+                     iterations=ITER, schedules=("linear",), local_search=(True,))
+    expected = serial.table[(serial.table["clip"] == one.table["clip"].iloc[0])
+                            & (serial.table["schedule"] == "linear")]
+    pd.testing.assert_frame_equal(one.table.reset_index(drop=True),
+                                  expected.reset_index(drop=True))
+
+
+def test_csv_and_markdown_outputs(serial, tmp_path):
+    path = tmp_path / "t2.csv"
+    serial.to_csv(path)
+    back = pd.read_csv(path)
+    assert list(back.columns) == list(serial.table.columns)
+    np.testing.assert_allclose(back["best_mean"], serial.table["best_mean"])
+    md = serial.to_markdown().splitlines()
+    assert len(md) == 2 + len(serial.table)
+    assert md[0].startswith("| clip |")
+
+
+def test_different_master_seeds_give_different_runs(serial, clips):
+    other = run_table2(clips, seed=8, objective_factory=objective_factory(), **SETTINGS)
+    assert not np.array_equal(other.runs["seed"], serial.runs["seed"])
+    assert not np.array_equal(other.runs["best_value"], serial.runs["best_value"])
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"runs": 0}, "runs"),
+    ({"iterations": 1}, "iterations"),
+    ({"schedules": ("fast",)}, "schedules"),
+    ({"schedules": ()}, "schedules"),
+    ({"t0": -1.0}, "t0"),
+    ({"c": "often"}, "c must be"),
+    ({"jobs": 0}, "jobs"),
+    ({"tol": 0.1, "rtol": 0.1}, "at most one"),
+    ({"seed": -2}, "seed"),
+])
+def test_bad_arguments_are_rejected(clips, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        run_table2(clips, objective_factory=objective_factory(), **kwargs)
+
+
+def test_unknown_clip_names_the_folder(tmp_path):
+    with pytest.raises(ValueError, match="no_such_clip"):
+        table2.resolve_references(["no_such_clip"], clip_dir=tmp_path)
+
+
+def test_derived_seeds_are_keyed_by_cell_not_order():
+    a = cell_seeds(0, "07_01", True, "cos", 4)
+    assert a[:2] == cell_seeds(0, "07_01", True, "cos", 2)
+    assert a != cell_seeds(0, "07_01", False, "cos", 4)
+    assert a != cell_seeds(0, "07_05", True, "cos", 4)
+    assert a != cell_seeds(1, "07_01", True, "cos", 4)

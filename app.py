@@ -1,7 +1,30 @@
-"""walkfit's Streamlit app: ``streamlit run app.py``."""
+"""walkfit's Streamlit app: ``streamlit run app.py``.
+
+Seven pages, one per part of the paper (Liang & Li, "Enhancing Procedural Animation with Motion
+Capture Data"). Each page is a short script in ``pages/`` that calls into :mod:`walkfit`; the
+pieces they share (the reference-walk picker, cached loaders, link settings) are in :mod:`ui`.
+"""
 import streamlit as st
 
-st.set_page_config(page_title="walkfit", layout="wide")
-st.title("walkfit")
-st.write("Fit a procedural walk to motion capture by hill climbing and simulated annealing "
-         "(Liang & Li). The pages are being built.")
+from ui import reference
+
+st.set_page_config(page_title="walkfit", page_icon=":material/directions_walk:", layout="wide")
+
+PAGES = [
+    st.Page("pages/home.py", title="Home", icon=":material/home:", default=True),
+    st.Page("pages/attributes.py", title="Walk attributes", icon=":material/tune:", url_path="attributes"),
+    st.Page("pages/ankle_path.py", title="Ankle path", icon=":material/gesture:", url_path="ankle-path"),
+    st.Page("pages/mocap.py", title="Mocap and key frames", icon=":material/accessibility_new:",
+            url_path="mocap"),
+    st.Page("pages/schedules.py", title="Cooling schedules", icon=":material/thermostat:",
+            url_path="schedules"),
+    st.Page("pages/fit.py", title="Fit", icon=":material/model_training:", url_path="fit"),
+    st.Page("pages/experiments.py", title="Experiments", icon=":material/science:", url_path="experiments"),
+]
+
+page = st.navigation(PAGES)
+sidebar = st.sidebar.empty()  # filled after the page, so it shows a reference chosen on this run
+page.run()
+with sidebar.container():
+    reference.render_sidebar()
+reference.share_in_url()

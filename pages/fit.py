@@ -1,0 +1,117 @@
+"""Fit: run hill climbing + simulated annealing on the reference walk, then look at the result."""
+import json
+import time
+
+import numpy as np
+import streamlit as st
+
+from ui import fit_views, params, reference
+from walkfit.attributes import VECTOR_NAMES
+from walkfit.fitting import SCHEDULES, anneal, calibrate_c
+from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
+from walkfit.fitting.objective import WalkObjective
+from walkfit.plotting import fitting as fitplots
+
+RESULT_KEY = "_wf_fit_result"
+
+st.title("Fit the procedural walk to the reference")
+ref = reference.current_reference()
+st.markdown("Reference walk: " + reference.summary(ref))
+st.markdown(
+    "The search starts from the default attributes. With **local search**, hill climbing first "
+    "improves one attribute at a time; its iterations count inside the budget. Then simulated "
+    "annealing tries random neighbours while the temperature falls from **T0** to 0 along the "
+    "**schedule**; **C** sets how readily it accepts a worse walk (see *Cooling schedules*)."
+)
+params.share_caption()
+
+with st.form("fit_settings", border=True):
+    col1, col2, col3 = st.columns(3)
+    schedule = col1.selectbox("Cooling schedule", SCHEDULES, index=SCHEDULES.index(DEFAULT_SCHEDULE),
+                              key="schedule", **params.BOUND)
+    t0 = col1.number_input("Start temperature T0", min_value=0.01, max_value=1e6, value=DEFAULT_T0,
+                           step=50.0, key="fit_t0", **params.BOUND)
+    iterations = col2.slider("Iterations (local search included)", min_value=10, max_value=3000,
+                             value=DEFAULT_ITERATIONS, step=10, key="iterations", **params.BOUND)
+    local_search = col2.checkbox("Local search (hill climbing) first", value=True, key="local",
+                                 **params.BOUND)
+    calibrate = col3.checkbox("Calibrate C", value=False, key="calibrate", **params.BOUND,
+                              help="Choose C so that a typical worse neighbour of the start is "
+                                   "accepted with the probability below at T = T0.")
+    target = col3.slider("…accepted at the start with probability", min_value=0.05, max_value=0.95,
+                         value=0.5, step=0.05, key="p_start", **params.BOUND)
+    c_value = col3.number_input("C (when not calibrated)", min_value=0.01, max_value=1e9, value=DEFAULT_C,
+                                step=100.0, key="fit_c", **params.BOUND)
+    seed = params.seed_input("seed")
+    run_clicked = st.form_submit_button("Run the fit", type="primary")
+
+if run_clicked:
+    objective = WalkObjective(ref)
+    x0 = objective.default_vector()
+    c = calibrate_c(objective, x0, t0=t0, target_acceptance=target) if calibrate else c_value
+    bar = st.progress(0.0, text="Starting…")
+    every = max(1, iterations // 100)
+
+    def report(info):
+        if info.iteration % every == 0 or info.iteration == iterations - 1:
+            bar.progress(min((info.iteration + 1) / iterations, 1.0),
+                         text=f"Iteration {info.iteration + 1} of {iterations} ({info.phase}): "
+                              f"best f = {info.best_fun:.5g}")
+
+    start = time.perf_counter()
+    result = anneal(objective, x0, schedule=schedule, t0=t0, c=c, iterations=iterations,
+                    local_search=local_search, seed=seed, callback=report)
+    seconds = time.perf_counter() - start
+    bar.empty()
+    st.session_state[RESULT_KEY] = fit_views.FitRecord(result, id(ref), ref.name, float(c), seconds)
+
+record = st.session_state.get(RESULT_KEY)
+if record is None or record.reference_id != id(ref):
+    st.info("Press **Run the fit** to start. A short run (100 iterations) takes a second or two.")
+else:
+    result = record.result
+    objective = WalkObjective(ref)
+    default_x = objective.default_vector()
+    st.success(f"{result.message}: f fell from {result.fun0:.5g} to {result.fun:.5g} in {result.nit} "
+               f"iterations ({result.n_local} local search), {result.nfev} evaluations, "
+               f"{record.seconds:.1f} s ({result.nit / max(record.seconds, 1e-9):.0f} iterations/s), "
+               f"C = {record.c:.4g}.")
+    rms = objective.rms_cm(result.x)
+    cols = st.columns(4)
+    cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}", delta_color="inverse")
+    cols[1].metric("RMS error, all joints", f"{rms['all']:.1f} cm")
+    cols[2].metric("RMS error, wrists", f"{rms['wrists']:.1f} cm")
+    cols[3].metric("RMS error, ankles", f"{rms['ankles']:.1f} cm")
+
+    trace = result.trace
+    k = st.slider("Replay the search: the walk at iteration", min_value=-1, max_value=result.nit - 1,
+                  value=result.nit - 1, key="replay",
+                  help="-1 is the start (the default attributes).")
+    st.plotly_chart(fitplots.objective_figure(trace["current"].to_numpy(), trace["best"].to_numpy(),
+                                              np.nan_to_num(trace["temperature"].to_numpy(), nan=0.0),
+                                              iteration=max(k, 0), local_search_end=result.n_local),
+                    key="fit_objective_chart", width="stretch")
+    x_k = result.x_at(k)
+    st.plotly_chart(fit_views.side_by_side_figure(x_k, ref, title=f"Red: procedural walk at iteration {k}; "
+                                                                  "blue: reference"),
+                    key="fit_skeletons_chart", width="stretch")
+
+    col_err, col_attr = st.columns(2)
+    with col_err:
+        st.plotly_chart(fitplots.joint_group_error_figure(
+            objective.rms_cm(x_k).drop("all").to_dict(), compare=objective.rms_cm(default_x).drop("all").to_dict(),
+            labels=(f"iteration {k}", "default attributes"), unit="RMS error (cm)"),
+            key="fit_error_chart", width="stretch")
+    with col_attr:
+        st.plotly_chart(fitplots.attribute_comparison_figure(
+            VECTOR_NAMES, x_k, default_x, objective.lower, objective.upper, hidden=ref.hidden_vector,
+            units=fit_views.vector_units()), key="fit_attributes_chart", width="stretch")
+
+    col_bvh, col_json = st.columns(2)
+    col_bvh.download_button("Download the fitted walk (BVH)", fit_views.fitted_bvh(result.x, ref),
+                            file_name=f"walkfit_{ref.name}.bvh", mime="text/plain", key="download_bvh",
+                            on_click="ignore")
+    col_json.download_button("Download the result (JSON)",
+                             json.dumps(fit_views.result_dict(result, ref, record), indent=1),
+                             file_name=f"walkfit_{ref.name}_fit.json", mime="application/json",
+                             key="download_json", on_click="ignore")

@@ -1,0 +1,61 @@
+"""Home: what the paper does, the pipeline as a picture, and the reference-walk picker."""
+import streamlit as st
+
+from ui import reference
+
+st.title("walkfit: fitting a procedural walk to motion capture")
+st.markdown(
+    "A **procedural walk** is a small program that makes a walking animation from a handful of "
+    "numbers: how long a step is, how high the foot lifts, how far the arms swing, and so on "
+    "(13 *walk attributes*). Choosing those numbers by hand so that the walk looks real is hard. "
+    "Liang & Li's paper, *Enhancing Procedural Animation with Motion Capture Data*, lets the "
+    "computer choose them: it searches for the attributes whose animation comes closest to a "
+    "real walk recorded by **motion capture** (mocap)."
+)
+st.markdown(
+    "The search has two stages. **Hill climbing** changes one attribute at a time while that makes "
+    "the walk closer. **Simulated annealing** then tries random small changes and sometimes accepts "
+    "a worse walk, less and less often as the *temperature* cools, so that it can climb out of a "
+    "poor local answer. When no attributes fit, the walk model is missing something: the lesson "
+    "of the paper's fourth walking style."
+)
+
+st.graphviz_chart(
+    """
+    digraph pipeline {
+      rankdir=LR; bgcolor="transparent";
+      node [shape=box, style="rounded,filled", fillcolor="#eef3fb", fontname="Helvetica", fontsize=11];
+      edge [fontname="Helvetica", fontsize=9];
+      clip [label="mocap clip\\n(BVH or ASF + AMC)"];
+      retarget [label="retarget to the\\nLOA1 skeleton"];
+      keys [label="key frames K1 K2 K3\\n→ phase frames n1 n2 n3"];
+      ref [label="reference walk\\n(one gait cycle)", fillcolor="#d6e4f5"];
+      attrs [label="13 walk attributes\\n(14 numbers)"];
+      gen [label="procedural walk\\ngenerator", fillcolor="#f9dcdc"];
+      obj [label="objective f:\\nweighted joint distances"];
+      hc [label="hill climbing\\n(one attribute at a time)"];
+      sa [label="simulated annealing\\n(cooling schedule, T0, C)"];
+      fit [label="fitted walk", fillcolor="#f9dcdc"];
+      clip -> retarget -> keys -> ref;
+      attrs -> gen -> obj; ref -> obj;
+      obj -> hc -> sa -> fit;
+      sa -> attrs [label="try a neighbour", style=dashed];
+    }
+    """,
+    width="stretch",
+)
+
+reference.render_picker()
+
+st.subheader("The pages")
+st.page_link("pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",
+             icon=":material/tune:")
+st.page_link("pages/ankle_path.py", label="Ankle path: the two Bézier curves of a step",
+             icon=":material/gesture:")
+st.page_link("pages/mocap.py", label="Mocap and key frames: from a clip to a reference walk",
+             icon=":material/accessibility_new:")
+st.page_link("pages/schedules.py", label="Cooling schedules: how annealing decides",
+             icon=":material/thermostat:")
+st.page_link("pages/fit.py", label="Fit: run the search and watch it", icon=":material/model_training:")
+st.page_link("pages/experiments.py", label="Experiments: the paper's Table 2 and more",
+             icon=":material/science:")

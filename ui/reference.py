@@ -1,0 +1,365 @@
+"""The reference walk of this browser session, the picker that chooses it, and uploads.
+
+Every page fits or compares against one :class:`walkfit.reference.ReferenceWalk`, kept in
+``st.session_state`` (so each browser session has its own). It is chosen by a *choice* string,
+which also goes into the page's link as ``?ref=...`` so a shared link opens the same walk:
+
+* ``synthetic`` or ``synthetic:<seed>``: walkfit's synthetic target (the offline default);
+* ``cmu:<trial>``: a CMU trial such as ``cmu:07_01``, looked up in the local clip folder, then
+  in the download cache, and downloaded from CMU's site when it is in neither;
+* ``file:<path>``: a BVH file, or an AMC file with its ASF beside it.
+
+An upload (BVH, or ASF + AMC) goes through :func:`accept_upload`, the same code path the page's
+``st.file_uploader`` uses and tests can call with bytes. A bad file (wrong format, corrupt, too
+large) leaves the previous reference walk in place and stores the reader's message, which
+:func:`show_error` displays.
+"""
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import streamlit as st
+
+from ui import loaders
+from walkfit.errors import MocapFormatError, WalkfitError
+from walkfit.mocap import cmu
+from walkfit.reference import ReferenceWalk
+
+#: session_state keys (all prefixed, so they cannot clash with a page's widget keys).
+REFERENCE_KEY = "_wf_reference"
+CHOICE_KEY = "_wf_reference_choice"
+ERROR_KEY = "_wf_reference_error"
+UPLOAD_DONE_KEY = "_wf_upload_done"
+
+#: The query parameter that carries the choice in a shared link.
+QUERY_KEY = "ref"
+
+#: Largest accepted upload, megabytes (also the file uploader's limit).
+MAX_UPLOAD_MB = 20
+
+#: Upload file types.
+UPLOAD_TYPES = ("bvh", "asf", "amc")
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def default_mocap_folder() -> Path | None:
+    """The local clip folder: ``$WALKFIT_MOCAP_DIR``, else ``../shared/mocap/cmu`` beside the repo.
+
+    Returns None when neither is a folder.
+    """
+    env = cmu.mocap_dir()
+    if env is not None and env.is_dir():
+        return env
+    beside = REPO_ROOT.parent / "shared" / "mocap" / "cmu"
+    return beside if beside.is_dir() else None
+
+
+def load_choice(choice: str, progress: Callable[[int, int | None], None] | None = None) -> ReferenceWalk:
+    """The reference walk a choice string names (see the module docstring).
+
+    Parameters
+    ----------
+    choice : str
+        ``'synthetic'``, ``'synthetic:<seed>'``, ``'cmu:<trial>'`` or ``'file:<path>'``.
+    progress : callable, optional
+        ``progress(bytes_done, bytes_total_or_None)`` while a CMU trial downloads.
+
+    Returns
+    -------
+    ReferenceWalk
+
+    Raises
+    ------
+    ValueError
+        For a choice string of no known kind, a bad seed or trial id.
+    walkfit.errors.WalkfitError
+        When the clip cannot be read or downloaded.
+    """
+    kind, _, arg = str(choice).partition(":")
+    if kind == "synthetic":
+        try:
+            seed = int(arg) if arg else 0
+        except ValueError:
+            raise ValueError(f"ref={choice!r}: the synthetic seed must be an integer") from None
+        if seed < 0:
+            raise ValueError(f"ref={choice!r}: the synthetic seed must be >= 0")
+        return loaders.synthetic(seed)
+    if kind == "cmu":
+        return _load_trial(arg, progress)
+    if kind == "file":
+        return _load_file(Path(arg))
+    raise ValueError(f"ref={choice!r}: expected 'synthetic', 'synthetic:<seed>', 'cmu:<trial>' "
+                     "or 'file:<path>'")
+
+
+def _load_file(path: Path, asf: Path | None = None) -> ReferenceWalk:
+    if not path.is_file():
+        raise MocapFormatError(path, None, "no such file")
+    if path.suffix.lower() == ".amc" and asf is None:
+        candidates = [c for c in cmu.list_local_clips(path.parent) if c.path == path]
+        if not candidates or candidates[0].asf is None:
+            raise MocapFormatError(path, None, "an AMC file needs its ASF skeleton beside it")
+        asf = candidates[0].asf
+    return loaders.clip_from_file(str(path), None if asf is None else str(asf), path.stat().st_mtime)
+
+
+def _load_trial(trial: str, progress) -> ReferenceWalk:
+    tid = cmu.parse_trial_id(trial)
+    folder = default_mocap_folder()
+    if folder is not None:
+        for clip in cmu.list_local_clips(folder):
+            if clip.name == tid.name:
+                return _load_file(clip.path, clip.asf)
+    files = cmu.cached_trial(tid.name) or cmu.download_trial(tid.name, progress=progress)
+    return loaders.clip_from_file(str(files.amc), str(files.asf), files.amc.stat().st_mtime)
+
+
+def current_reference() -> ReferenceWalk:
+    """This session's reference walk; on a session's first run, the link's ``?ref=`` or the default.
+
+    Returns
+    -------
+    ReferenceWalk
+    """
+    state = st.session_state
+    if REFERENCE_KEY not in state:
+        choice = st.query_params.get(QUERY_KEY)
+        ref = None
+        if choice:
+            try:
+                ref = load_choice(choice)
+            except (WalkfitError, ValueError) as err:
+                state[ERROR_KEY] = f"The link's reference walk could not be opened ({err}); using the synthetic target."
+        if ref is None:
+            choice = "synthetic"
+            ref = load_choice(choice)
+        state[REFERENCE_KEY] = ref
+        state[CHOICE_KEY] = choice
+    return state[REFERENCE_KEY]
+
+
+def current_choice() -> str | None:
+    """The choice string of the current walk (None for an upload, which a link cannot carry)."""
+    current_reference()
+    return st.session_state.get(CHOICE_KEY)
+
+
+def set_reference(ref: ReferenceWalk, choice: str | None) -> None:
+    """Make ``ref`` this session's reference walk and clear any earlier error."""
+    st.session_state[REFERENCE_KEY] = ref
+    st.session_state[CHOICE_KEY] = choice
+    st.session_state.pop(ERROR_KEY, None)
+
+
+def choose(choice: str, progress=None) -> bool:
+    """Load ``choice`` and make it the reference walk; on failure keep the old one and store why.
+
+    Returns
+    -------
+    bool
+        Whether the reference walk changed.
+    """
+    previous = current_reference()
+    try:
+        ref = load_choice(choice, progress=progress)
+    except (WalkfitError, ValueError) as err:
+        st.session_state[ERROR_KEY] = f"{err} — the reference walk stays {previous.name!r}."
+        return False
+    set_reference(ref, choice)
+    return True
+
+
+def classify_upload(files: Sequence[tuple[str, bytes]]):
+    """Check an upload and sort it into (name, data, asf_name, asf_data).
+
+    Parameters
+    ----------
+    files : sequence of (str, bytes)
+        File name and content of each uploaded file: one ``.bvh``, or one ``.amc`` and one ``.asf``.
+
+    Returns
+    -------
+    tuple
+        ``(name, data, asf_name, asf_data)``; the ASF entries are None for a BVH.
+
+    Raises
+    ------
+    walkfit.errors.MocapFormatError
+        Naming the file: too large, an unknown extension, or a combination that is not one clip.
+    """
+    if not files:
+        raise MocapFormatError("<upload>", None, "no file was uploaded")
+    by_kind: dict[str, list[tuple[str, bytes]]] = {"bvh": [], "asf": [], "amc": []}
+    for name, data in files:
+        size_mb = len(data) / 1e6
+        if size_mb > MAX_UPLOAD_MB:
+            raise MocapFormatError(name, None, f"the file is {size_mb:.1f} MB; uploads are limited to "
+                                               f"{MAX_UPLOAD_MB} MB")
+        kind = Path(name).suffix.lower().lstrip(".")
+        if kind not in by_kind:
+            raise MocapFormatError(name, None, f"wrong format: expected a .bvh file, or an .asf and "
+                                               f"an .amc file; got .{kind or '(no extension)'}")
+        by_kind[kind].append((name, bytes(data)))
+    counts = {k: len(v) for k, v in by_kind.items()}
+    if counts == {"bvh": 1, "asf": 0, "amc": 0}:
+        (name, data), = by_kind["bvh"]
+        return name, data, None, None
+    if counts == {"bvh": 0, "asf": 1, "amc": 1}:
+        (name, data), = by_kind["amc"]
+        (asf_name, asf_data), = by_kind["asf"]
+        return name, data, asf_name, asf_data
+    names = ", ".join(name for name, _ in files)
+    if counts["amc"] == 1 and counts["asf"] == 0 and counts["bvh"] == 0:
+        raise MocapFormatError(names, None, "an AMC file needs its ASF skeleton: upload both together")
+    raise MocapFormatError(names, None, "upload one clip: a single .bvh file, or one .asf with one .amc")
+
+
+def accept_upload(files: Sequence[tuple[str, bytes]]) -> bool:
+    """Read an upload and make it the reference walk; a bad file keeps the previous one.
+
+    This is what the Home page's uploader calls; tests call it with bytes directly.
+
+    Parameters
+    ----------
+    files : sequence of (str, bytes)
+        File name and content of each uploaded file.
+
+    Returns
+    -------
+    bool
+        Whether the reference walk changed. When False, the reason is in the session (see
+        :func:`show_error`) and the previous reference walk is untouched.
+    """
+    previous = current_reference()
+    try:
+        ref = loaders.clip_from_upload(*classify_upload(files))
+    except (WalkfitError, ValueError) as err:
+        st.session_state[ERROR_KEY] = (f"Upload refused: {err}. The reference walk stays "
+                                       f"{previous.name!r}.")
+        return False
+    set_reference(ref, None)
+    return True
+
+
+def handle_uploader(uploaded) -> None:
+    """Pass newly uploaded files (``st.file_uploader`` with several files) to :func:`accept_upload` once."""
+    if not uploaded:
+        st.session_state.pop(UPLOAD_DONE_KEY, None)
+        return
+    ids = tuple(f.file_id for f in uploaded)
+    if st.session_state.get(UPLOAD_DONE_KEY) == ids:
+        return
+    st.session_state[UPLOAD_DONE_KEY] = ids
+    accept_upload([(f.name, f.getvalue()) for f in uploaded])
+
+
+def show_error() -> None:
+    """Show the last refusal (bad upload, failed download), if any, as ``st.error``."""
+    message = st.session_state.get(ERROR_KEY)
+    if message:
+        st.error(message, icon=":material/error:")
+
+
+def share_in_url() -> None:
+    """Put the current choice into the page's link (``?ref=...``); uploads are not shareable."""
+    choice = current_choice()
+    if choice is None:
+        if QUERY_KEY in st.query_params:
+            del st.query_params[QUERY_KEY]
+    elif st.query_params.get(QUERY_KEY) != choice:
+        st.query_params[QUERY_KEY] = choice
+
+
+def summary(ref: ReferenceWalk) -> str:
+    """One line describing a reference walk, for captions."""
+    n1, n2, n3 = ref.phase_frames
+    return (f"**{ref.name}** ({ref.source}): one gait cycle of {ref.n_frames} frames at "
+            f"{ref.frame_rate:g} fps ({ref.duration:.2f} s), phase frames n1 = {n1}, n2 = {n2}, n3 = {n3}")
+
+
+def render_sidebar() -> None:
+    """The current reference walk (for the sidebar), with a link to the picker on Home."""
+    ref = current_reference()
+    with st.container():
+        st.markdown("**Reference walk**")
+        st.caption(summary(ref))
+        st.page_link("pages/home.py", label="Change the reference walk", icon=":material/swap_horiz:")
+
+
+def render_picker() -> None:
+    """The full reference-walk picker (Home page): synthetic, CMU trial, local folder, upload."""
+    st.subheader("Reference walk")
+    st.markdown("Every page compares against this walk: " + summary(current_reference()))
+    slot = st.empty()
+    tab_syn, tab_cmu, tab_local, tab_upload = st.tabs(
+        ["Synthetic target", "CMU trial", "Local folder", "Upload"])
+    with tab_syn:
+        st.markdown("A walk made by walkfit's own generator from **hidden** attributes, with no "
+                    "mocap file needed. A fit should find the hidden attributes again: a check "
+                    "that the search works.")
+        seed = st.number_input("Seed of the hidden attributes", min_value=0, max_value=10**6,
+                               value=0, step=1, key="picker_synthetic_seed")
+        if st.button("Use the synthetic target", key="picker_use_synthetic"):
+            choose(f"synthetic:{int(seed)}" if seed else "synthetic")
+    with tab_cmu:
+        _render_cmu_tab()
+    with tab_local:
+        _render_local_tab()
+    with tab_upload:
+        uploaded = st.file_uploader(
+            "A BVH file, or an ASF skeleton together with its AMC motion", type=list(UPLOAD_TYPES),
+            accept_multiple_files=True, max_upload_size=MAX_UPLOAD_MB, key="picker_upload")
+        handle_uploader(uploaded)
+    with slot.container():
+        show_error()
+        st.caption("Now: " + summary(current_reference()))
+
+
+def _render_cmu_tab() -> None:
+    st.markdown("The four walking styles walkfit fits, one click each. A trial is taken from the "
+                "local clip folder when it is there, else from the download cache, else "
+                "downloaded from mocap.cs.cmu.edu.")
+    cols = st.columns(len(cmu.DEFAULT_STYLES))
+    for col, (style, trial) in zip(cols, cmu.DEFAULT_STYLES.items()):
+        if col.button(f"{trial} · {style}", key=f"picker_style_{trial}", width="stretch"):
+            _choose_with_progress(f"cmu:{trial}")
+    with st.form("picker_cmu_form", border=False):
+        trial = st.text_input("Any CMU trial id (subject_take)", value="", placeholder="e.g. 35_01",
+                              key="picker_trial")
+        submitted = st.form_submit_button("Load trial")
+    if submitted and trial.strip():
+        _choose_with_progress(f"cmu:{trial.strip()}")
+
+
+def _choose_with_progress(choice: str) -> None:
+    bar = st.progress(0.0, text=f"Loading {choice}…")
+
+    def progress(done, total):
+        frac = 0.0 if not total else min(done / total, 1.0)
+        bar.progress(frac, text=f"Downloading {choice}: {done / 1e3:.0f} kB")
+
+    choose(choice, progress=progress)
+    bar.empty()
+
+
+def _render_local_tab() -> None:
+    default = default_mocap_folder()
+    folder = st.text_input("Folder of BVH or ASF + AMC files", value="" if default is None else str(default),
+                           key="picker_folder")
+    if not folder.strip():
+        st.info("Set a folder (or the environment variable WALKFIT_MOCAP_DIR).")
+        return
+    try:
+        clips = cmu.list_local_clips(folder.strip())
+    except (ValueError, WalkfitError) as err:
+        st.warning(str(err))
+        return
+    if not clips:
+        st.info(f"No BVH or AMC + ASF clips in {folder}.")
+        return
+    pick = st.selectbox("Clip", range(len(clips)), format_func=lambda i: clips[i].label, key="picker_clip")
+    if st.button("Use this clip", key="picker_use_local"):
+        choose(f"file:{clips[pick].path}")

@@ -141,7 +141,7 @@ def _run_dask(func, tasks, scheduler, progress):
         ]
         results = [None] * len(tasks)
         done = 0
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             index, result = future.result()
             results[index] = result
             done += 1

@@ -429,7 +429,8 @@ def _run_peer_task(task: _PeerTask) -> dict:
 
 
 def compare_peers(clips=None, *, budget=2000, seeds=5, optimisers=None, seed=0, jobs=1,
-                  scheduler=None, progress=None, objective_factory=None) -> pd.DataFrame:
+                  scheduler=None, progress=None, objective_factory=None,
+                  clip_dir=None) -> pd.DataFrame:
     """Run every peer on every clip with the same budget; one row per run.
 
     Parameters
@@ -448,6 +449,8 @@ def compare_peers(clips=None, *, budget=2000, seeds=5, optimisers=None, seed=0, 
         As for :func:`walkfit.experiments.distributed.run_tasks`.
     objective_factory : callable or None
         ``factory(reference) -> objective``; default :class:`walkfit.fitting.WalkObjective`.
+    clip_dir : str or Path or None
+        Folder for clip names.
 
     Returns
     -------
@@ -467,7 +470,7 @@ def compare_peers(clips=None, *, budget=2000, seeds=5, optimisers=None, seed=0, 
     missing = [n for n in names if n not in available_peers()]
     if missing:
         raise ValueError(f"optimisers {missing} are not available here (optional dependency)")
-    references = resolve_references(clips)
+    references = resolve_references(clips, clip_dir)
     tasks = [
         _PeerTask(ref, name, k, derive_seed(seed, "peers", ref.name, name, k), budget,
                   objective_factory)

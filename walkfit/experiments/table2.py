@@ -20,7 +20,6 @@ objects, or ``'synthetic'`` / ``'synthetic:K'`` (a synthetic target made with se
 """
 from __future__ import annotations
 
-import dataclasses
 import os
 import time
 import zlib
@@ -60,11 +59,11 @@ DEFAULT_STYLES: dict[str, str] = {
     "08_07": "exaggerated stride",
 }
 #: Environment variable naming the folder of CMU clips.
-CLIP_DIR_ENV = "WALKFIT_CMU_DIR"
+CLIP_DIR_ENV = "WALKFIT_MOCAP_DIR"
 
 
 def default_clip_dir() -> Path:
-    """Folder of the CMU clips: ``$WALKFIT_CMU_DIR``, else ``../shared/mocap/cmu`` beside the repo.
+    """Folder of the CMU clips: ``$WALKFIT_MOCAP_DIR``, else ``../shared/mocap/cmu`` beside the repo.
 
     Examples
     --------
@@ -160,8 +159,7 @@ def _synthetic(name: str):
             f"clips: a synthetic target is 'synthetic' or 'synthetic:K' with an integer K, "
             f"got {name!r}"
         ) from None
-    ref = synthetic_reference(seed=seed)
-    return dataclasses.replace(ref, name=name)
+    return synthetic_reference(seed=seed, name=name)
 
 
 def resolve_references(clips=None, clip_dir=None) -> list:

@@ -1,0 +1,182 @@
+"""``python -m walkfit table2`` and ``python -m walkfit compare``: the paper's experiments.
+
+``table2`` runs the Table 2 grid (clips x local search x schedule x runs) and prints the per-cell
+table as Markdown; ``--csv``/``--markdown`` write it, ``--runs-csv`` writes the per-run table with
+the seed of every run. ``--jobs N`` uses N processes, ``--scheduler ADDRESS`` a Dask cluster.
+
+``compare`` runs the peers (scipy's optimisers, CMA-ES when installed, walkfit's SA) on the same
+objective with the same evaluation budget and prints their table.
+
+Clips are names in ``--clip-dir`` (default ``$WALKFIT_MOCAP_DIR`` or ``../shared/mocap/cmu``),
+paths to ``.bvh``/``.amc`` files, folders, or ``synthetic`` / ``synthetic:K``.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+__all__ = ["register", "run_table2_command", "run_compare_command"]
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
+    return value
+
+
+def _c_value(text):
+    if text == "auto":
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0 or 'auto', got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0 or 'auto', got {value}")
+    return value
+
+
+class _Progress:
+    """A one-line text progress bar on stderr."""
+
+    def __init__(self, label, stream=None, enabled=True):
+        self.label = label
+        self.stream = stream if stream is not None else sys.stderr
+        self.enabled = enabled
+        self.start = time.perf_counter()
+
+    def __call__(self, done, total):
+        if not self.enabled:
+            return
+        width = 30
+        filled = width if total == 0 else int(width * done / total)
+        elapsed = time.perf_counter() - self.start
+        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] "
+                          f"{done}/{total} tasks, {elapsed:.1f} s")
+        if done == total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _add_common(p):
+    p.add_argument("--clips", nargs="+", metavar="CLIP",
+                   help="clip names, files, folders or synthetic[:K] "
+                        "(default: 07_01 07_05 07_12 08_07)")
+    p.add_argument("--clip-dir", metavar="DIR", help="folder for clip names")
+    p.add_argument("--seed", type=int, default=0, help="master seed (default 0)")
+    p.add_argument("--jobs", type=_positive_int, default=1, help="worker processes (default 1)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on this Dask scheduler (e.g. tcp://127.0.0.1:8786)")
+    p.add_argument("--csv", metavar="PATH", help="write the table as CSV")
+    p.add_argument("--markdown", metavar="PATH", help="write the table as Markdown")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def register(subparsers) -> None:
+    """Add the ``table2`` and ``compare`` subcommands."""
+    from walkfit.experiments.peers import PEERS
+    from walkfit.experiments.table2 import SCHEDULES
+
+    p = subparsers.add_parser(
+        "table2", help="reproduce the paper's Table 2",
+        description="Run the Table 2 grid: clips x local search x cooling schedule x runs.")
+    _add_common(p)
+    p.add_argument("--runs", type=_positive_int, default=10, help="runs per cell (default 10)")
+    p.add_argument("--iterations", type=_positive_int, default=1000,
+                   help="iterations per run, local search included (default 1000)")
+    p.add_argument("--schedules", nargs="+", choices=SCHEDULES, default=list(SCHEDULES[:3]),
+                   help="cooling schedules (default: cos power linear)")
+    p.add_argument("--local-search", choices=("both", "yes", "no"), default="both",
+                   help="with local search, without, or both (default)")
+    p.add_argument("--t0", type=float, help="start temperature (default: anneal's, 400)")
+    p.add_argument("--c", type=_c_value,
+                   help="acceptance constant C, or 'auto' to calibrate per clip (default: anneal's, 2000)")
+    p.add_argument("--window", type=_positive_int, default=200,
+                   help="convergence window in iterations (default 200)")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--tol", type=float, help="absolute convergence tolerance")
+    group.add_argument("--rtol", type=float,
+                       help="relative convergence tolerance (default: convergence()'s, 0.002)")
+    p.add_argument("--runs-csv", metavar="PATH", help="write the per-run table (with seeds) as CSV")
+    p.set_defaults(func=run_table2_command)
+
+    q = subparsers.add_parser(
+        "compare", help="compare with other optimisers on the same budget",
+        description="Run scipy's optimisers, CMA-ES (when installed) and walkfit's SA on the same "
+                    "objective with the same evaluation budget.")
+    _add_common(q)
+    q.add_argument("--budget", type=_positive_int, default=2000,
+                   help="objective evaluations per run (default 2000)")
+    q.add_argument("--seeds", type=_positive_int, default=5, help="runs per optimiser (default 5)")
+    q.add_argument("--optimisers", nargs="+", choices=PEERS, metavar="NAME",
+                   help=f"peers to run (default: all available of {', '.join(PEERS)})")
+    q.add_argument("--runs-csv", metavar="PATH", help="write the per-run table as CSV")
+    q.set_defaults(func=run_compare_command)
+
+
+def _write(args, table, markdown_text, runs):
+    if args.csv:
+        table.to_csv(args.csv, index=False)
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as fh:
+            fh.write(markdown_text + "\n")
+    if getattr(args, "runs_csv", None):
+        runs.to_csv(args.runs_csv, index=False)
+
+
+def run_table2_command(args) -> int:
+    """``python -m walkfit table2``."""
+    from walkfit.experiments.table2 import run_table2
+
+    local_search = {"both": (True, False), "yes": (True,), "no": (False,)}[args.local_search]
+    try:
+        result = run_table2(
+            args.clips, runs=args.runs, iterations=args.iterations,
+            schedules=tuple(args.schedules), local_search=local_search, t0=args.t0, c=args.c,
+            seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol, jobs=args.jobs,
+            scheduler=args.scheduler, clip_dir=args.clip_dir,
+            progress=_Progress("table2", enabled=not args.quiet),
+        )
+    except ValueError as exc:
+        print(f"walkfit table2: error: {exc}", file=sys.stderr)
+        return 2
+    text = result.to_markdown()
+    _write(args, result.table, text, result.runs)
+    print(text)
+    n_runs = len(result.runs)
+    print(f"\n{n_runs} runs x {args.iterations} iterations in {result.wall:.1f} s wall "
+          f"(jobs={args.jobs}{', scheduler=' + args.scheduler if args.scheduler else ''}, "
+          f"seed={args.seed})")
+    return 0
+
+
+def run_compare_command(args) -> int:
+    """``python -m walkfit compare``."""
+    from walkfit.experiments.peers import compare_peers, summarise_peers
+    from walkfit.experiments.table2 import markdown_table
+
+    start = time.perf_counter()
+    try:
+        runs = compare_peers(args.clips, budget=args.budget, seeds=args.seeds,
+                             optimisers=args.optimisers, seed=args.seed, jobs=args.jobs,
+                             scheduler=args.scheduler,
+                             progress=_Progress("compare", enabled=not args.quiet),
+                             clip_dir=args.clip_dir)
+    except ValueError as exc:
+        print(f"walkfit compare: error: {exc}", file=sys.stderr)
+        return 2
+    table = summarise_peers(runs)
+    text = markdown_table(table)
+    _write(args, table, text, runs)
+    print(text)
+    from walkfit.experiments.peers import available_peers
+
+    if "cma_es" not in available_peers():
+        print("\nnote: cma_es left out: the optional package 'cma' is not installed")
+    print(f"\n{len(runs)} runs of {args.budget} evaluations in {time.perf_counter() - start:.1f} s wall")
+    return 0

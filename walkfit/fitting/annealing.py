@@ -8,7 +8,9 @@ The loop, for iterations ``t = 0 .. m-1`` with temperatures ``T_t`` from
    outside it get the objective's penalty);
 2. ``dE = f(candidate) - f(current)``; accept if ``dE < 0``, else with probability
    ``exp(-C dE / T_t)`` (so ``dE = 0`` is accepted while ``T > 0``); at ``T = 0`` (the last
-   iteration) only downhill moves are accepted, and the run stops after it.
+   iteration) only downhill moves are accepted, and the run stops after it. Implemented as
+   ``dE < -T ln(u) / C`` with ``u`` uniform in [0, 1) drawn for every iteration: the same event
+   as ``u < exp(-C dE / T)``, without evaluating the exponential.
 
 With ``local_search=True``, :func:`walkfit.fitting.hill_climb` runs first from ``x0`` and the
 budget of ``iterations`` covers both (Fig. 10): local search takes ``h`` iterations (at most
@@ -152,69 +154,86 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
             stopped[k] = rec["stopped"]
             if rec["stopped"]:
                 reasons[k] = rec["reason"]
-    best_x = cur_x.copy()
-    best_f = cur_f.copy()
+    sa_start_x = cur_x.copy()
+    sa_start_f = cur_f.copy()
 
     # SA: schedules and random moves per chain, drawn up front from the chain's own generator.
+    # Arrays are time-major, (m_max, K), so that one iteration reads and writes whole rows.
     n_sa = np.where(stopped, 0, iterations - n_local)
     m_max = int(n_sa.max())
-    temps = np.zeros((n_chains, m_max))
-    dims = np.zeros((n_chains, m_max), dtype=np.int64)
-    deltas = np.zeros((n_chains, m_max))
-    uniforms = np.ones((n_chains, m_max))
+    temps = np.zeros((m_max, n_chains))
+    dims = np.zeros((m_max, n_chains), dtype=np.int64)
+    deltas = np.zeros((m_max, n_chains))
+    # Acceptance threshold: accept iff dE < thr, thr = -ln(u) T / C >= 0 (u uniform in [0, 1)).
+    # For T > 0 this is u < exp(-C dE / T) (always true for dE <= 0); for T = 0, thr = 0: only
+    # dE < 0. Iterations past a chain's end get thr = -inf (never accept; not evaluated).
+    thr = np.full((m_max, n_chains), -np.inf)
     for k in range(n_chains):
         m = int(n_sa[k])
         if m > 0:
-            temps[k, :m] = temperature_schedule(schedule, t0, m)
-            dims[k, :m], deltas[k, :m], uniforms[k, :m] = draw_moves(rngs[k], m, steps)
-    rec_cur = np.full((n_chains, m_max), np.nan)
-    rec_best = np.full((n_chains, m_max), np.nan)
-    rec_delta = np.full((n_chains, m_max), np.nan)
-    rec_acc = np.zeros((n_chains, m_max), dtype=bool)
-    rec_x = np.zeros((n_chains, m_max, dim))
-    done = np.zeros(n_chains, dtype=np.int64)  # SA iterations run per chain
-
+            temps[:m, k] = temperature_schedule(schedule, t0, m)
+            dims[:m, k], deltas[:m, k], u = draw_moves(rngs[k], m, steps)
+            with np.errstate(divide="ignore"):
+                nlog = -np.log(u)
+            hot = temps[:m, k] > 0.0
+            thr[:m, k] = np.where(hot, nlog * np.where(hot, temps[:m, k], 1.0) / c, 0.0)
+    rec_cur = np.full((m_max, n_chains), np.nan)
+    rec_delta = np.full((m_max, n_chains), np.nan)
+    rec_acc = np.zeros((m_max, n_chains), dtype=bool)
+    rec_x = np.zeros((m_max, n_chains, dim))
+    done = n_sa.copy()  # SA iterations run per chain (lowered if the callback stops a chain)
+    rows = np.arange(n_chains)
+    finish_at = {}  # iteration t -> chains whose last SA iteration it is
+    for k in range(n_chains):
+        if n_sa[k] > 0:
+            finish_at.setdefault(int(n_sa[k]) - 1, []).append(k)
     active = np.flatnonzero(n_sa > 0)
+    all_active = active.size == n_chains
+    if callback is not None:
+        best_x, best_f = cur_x.copy(), cur_f.copy()
+    block = 512  # moves are expanded to (block, K, D) arrays a block at a time
     for t in range(m_max):
         if active.size == 0:
             break
-        cand = cur_x[active].copy()
-        d_t = dims[active, t]
-        cand[np.arange(active.size), d_t] += deltas[active, t]
-        fc = evaluate(objective, cand)
-        temp = temps[active, t]
-        de = fc - cur_f[active]
-        hot = temp > 0.0
-        prob = np.exp(-c * np.maximum(de, 0.0) / np.where(hot, temp, 1.0))
-        acc = (de < 0.0) | (hot & (uniforms[active, t] < prob))
-        upd = active[acc]
-        cur_x[upd] = cand[acc]
-        cur_f[upd] = fc[acc]
-        better = cur_f[active] < best_f[active]
-        bi = active[better]
-        best_x[bi] = cur_x[bi]
-        best_f[bi] = cur_f[bi]
-        rec_cur[active, t] = cur_f[active]
-        rec_best[active, t] = best_f[active]
-        rec_delta[active, t] = de
-        rec_acc[active, t] = acc
-        rec_x[active, t] = cur_x[active]
-        nfev[active] += 1
-        done[active] += 1
-        finished = (t + 1) >= n_sa[active]
+        if t % block == 0:
+            stop = min(t + block, m_max)
+            moves = np.zeros((stop - t, n_chains, dim))
+            tt = np.arange(stop - t)[:, None]
+            moves[tt, rows[None, :], dims[t:stop]] = deltas[t:stop]
+        cand = cur_x + moves[t % block]
+        if all_active:
+            fc = evaluate(objective, cand)
+        else:
+            fc = cur_f.copy()
+            fc[active] = evaluate(objective, cand[active])
+        de = fc - cur_f
+        acc = de < thr[t]
+        np.copyto(cur_x, cand, where=acc[:, None])
+        np.copyto(cur_f, fc, where=acc)
+        rec_cur[t] = cur_f
+        rec_delta[t] = de
+        rec_acc[t] = acc
+        rec_x[t] = cur_x
+        ended = finish_at.get(t, [])
         if callback is not None:
-            for j, k in enumerate(active):
+            better = cur_f < best_f
+            np.copyto(best_x, cur_x, where=better[:, None])
+            np.copyto(best_f, cur_f, where=better)
+            for k in active:
                 info = IterationInfo(
                     iteration=int(n_local[k] + t), phase="sa", chain=int(k),
                     x=cur_x[k].copy(), fun=float(cur_f[k]), best_x=best_x[k].copy(),
-                    best_fun=float(best_f[k]), temperature=float(temp[j]), delta=float(de[j]),
-                    accepted=bool(acc[j]), dimension=int(d_t[j]))
+                    best_fun=float(best_f[k]), temperature=float(temps[t, k]),
+                    delta=float(de[k]), accepted=bool(acc[k]), dimension=int(dims[t, k]))
                 if callback(info):
                     stopped[k] = True
-                    finished[j] = True
+                    done[k] = t + 1
+                    thr[t + 1:, k] = -np.inf
+                    ended = ended + [k]
                     reasons[k] = f"stopped by the callback at iteration {n_local[k] + t}"
-        if finished.any():
-            active = active[~finished]
+        if ended:
+            active = np.setdiff1d(active, ended)
+            all_active = False
 
     penalty = float(getattr(objective, "penalty", np.inf))
     results = []
@@ -222,25 +241,33 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         m = int(done[k])
         rec = local[k]
         h = int(n_local[k])
+        nfev[k] += m
+        sa_cur = rec_cur[:m, k]
+        # best over the run: the first occurrence of the minimum (the best only changes on a
+        # strict improvement); hill climbing never goes up, so the SA start is its best
+        run = np.concatenate([[sa_start_f[k]], sa_cur])
+        sa_best = np.minimum.accumulate(run)[1:]
+        i_best = int(np.argmin(run))
+        bx = sa_start_x[k] if i_best == 0 else rec_x[i_best - 1, k]
+        bf = float(run[i_best])
         if rec is not None:
-            cur = np.concatenate([rec["current"], rec_cur[k, :m]])
-            # best over the run: hill climbing never goes up, so its best is its current
-            best = np.concatenate([rec["current"], rec_best[k, :m]])
-            dl = np.concatenate([rec["delta"], rec_delta[k, :m]])
-            ac = np.concatenate([rec["accepted"], rec_acc[k, :m]])
-            dm = np.concatenate([rec["dimension"], dims[k, :m]])
-            xh = np.concatenate([rec["x_history"], rec_x[k, :m]])
+            cur = np.concatenate([rec["current"], sa_cur])
+            best = np.concatenate([rec["current"], sa_best])
+            dl = np.concatenate([rec["delta"], rec_delta[:m, k]])
+            ac = np.concatenate([rec["accepted"], rec_acc[:m, k]])
+            dm = np.concatenate([rec["dimension"], dims[:m, k]])
+            xh = np.concatenate([rec["x_history"], rec_x[:m, k]])
         else:
-            cur, best, dl = rec_cur[k, :m], rec_best[k, :m], rec_delta[k, :m]
-            ac, dm, xh = rec_acc[k, :m], dims[k, :m], rec_x[k, :m]
-        tt = np.concatenate([np.full(h, np.nan), temps[k, :m]])
+            cur, best, dl = sa_cur, sa_best, rec_delta[:m, k]
+            ac, dm, xh = rec_acc[:m, k], dims[:m, k], rec_x[:m, k]
+        tt = np.concatenate([np.full(h, np.nan), temps[:m, k]])
         trace = make_trace(["local"] * h + ["sa"] * m, cur, best, tt, dl, ac, dm)
         if not reasons[k]:
             reasons[k] = (f"completed {h + m} iterations ({h} local search, {m} simulated "
                           f"annealing); the temperature reached 0")
         results.append(FitResult(
-            x=best_x[k].copy(), fun=float(best_f[k]), nit=h + m, nfev=int(nfev[k]),
-            message=reasons[k], success=bool(best_f[k] < penalty), trace=trace,
+            x=np.array(bx, dtype=float), fun=bf, nit=h + m, nfev=int(nfev[k]),
+            message=reasons[k], success=bool(bf < penalty), trace=trace,
             x_history=xh.copy(), x0=starts[k].copy(), fun0=float(f0[k]), n_local=h,
             settings={"method": "anneal", "schedule": schedule, "t0": t0, "c": c,
                       "iterations": iterations, "local_search": bool(local_search),

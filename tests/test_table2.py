@@ -86,9 +86,10 @@ def test_small_grid_has_the_right_cells(serial, clips):
         assert list(part["run"]) == list(range(RUNS))
     # each run used the whole iteration budget, and its convergence point lies inside it
     assert (r["nit"] == ITER).all()
-    conv = r["iterations_to_converge"].dropna()
-    assert ((conv >= 0) & (conv <= ITER - WINDOW)).all()
-    assert r["converged_value"].notna().sum() == len(conv)
+    # the paper's reading (window may run past the end): every run converges inside the run
+    conv = r["iterations_to_converge"]
+    assert conv.notna().all() and ((conv >= 0) & (conv <= ITER - 1)).all()
+    assert r["converged_value"].notna().all()
     # per-cell statistics are those of the runs
     for row in t.itertuples():
         part = r[(r["clip"] == row.clip) & (r["schedule"] == row.schedule)]
@@ -104,6 +105,7 @@ def test_rerun_gives_an_identical_table(serial, clips):
     pd.testing.assert_frame_equal(drop_wall(serial.runs), drop_wall(again.runs))
 
 
+@pytest.mark.slow  # starting two worker processes takes a few seconds
 def test_process_parallel_equals_serial(serial, clips):
     progress = []
     parallel = run_table2(clips, seed=7, objective_factory=objective_factory(), jobs=2,
@@ -186,3 +188,37 @@ def test_derived_seeds_are_keyed_by_cell_not_order():
     assert a != cell_seeds(0, "07_01", False, "cos", 4)
     assert a != cell_seeds(0, "07_05", True, "cos", 4)
     assert a != cell_seeds(1, "07_01", True, "cos", 4)
+
+
+def brute_force_convergence(v, window, rtol, truncate):
+    for i in range(len(v)):
+        seg = v[i:i + window]
+        if not truncate and len(seg) < window:
+            break
+        if np.all(np.abs(seg - v[i]) <= rtol * abs(v[i])):
+            return i, v[i]
+    return None
+
+
+@pytest.mark.parametrize("truncate", [True, False])
+def test_convergence_point_matches_the_definition(truncate):
+    rng = np.random.default_rng(5)
+    for _ in range(30):
+        n = int(rng.integers(5, 60))
+        # a decaying noisy curve that flattens at a random point
+        v = 1.0 + np.exp(-np.arange(n) / rng.uniform(1, 20)) + rng.normal(0, 1e-3, n)
+        v[int(rng.integers(0, n)):] = v[-1]
+        expected = brute_force_convergence(v, 10, 0.002, truncate)
+        got = table2.convergence_point(v, window=10, rtol=0.002, truncate=truncate)
+        if expected is None:
+            assert np.isnan(got[0]) and np.isnan(got[1])
+        else:
+            assert got == (expected[0], expected[1])
+
+
+def test_whole_window_mode_cannot_converge_after_iterations_minus_window(clips):
+    res = run_table2(clips[:1], seed=7, objective_factory=objective_factory(),
+                     truncate_window=False, **SETTINGS)
+    conv = res.runs["iterations_to_converge"].dropna()
+    assert (conv <= ITER - WINDOW).all()
+    assert res.settings["truncate_window"] is False

@@ -4,7 +4,8 @@ For every *cell* (a clip, local search yes/no, a schedule) :func:`run_table2` ru
 independent annealing fits of ``iterations`` iterations each as batched chains
 (:func:`walkfit.fitting.anneal_chains`), finds each run's convergence point on its objective curve
 (:func:`walkfit.fitting.convergence`: the first iteration from which the next ``window`` values
-stay within ``tol`` of it) and reports, per cell, the mean and standard deviation (ddof=1) of the
+stay within the tolerance of it; by default the window may run past the end of the run, as the
+paper's numbers imply, see :func:`convergence_point`) and reports, per cell, the mean and standard deviation (ddof=1) of the
 iterations to converge and of the converged value.
 
 Seeds: one master ``seed`` is turned into one seed per run by :func:`derive_seed`, a
@@ -283,6 +284,7 @@ class _CellTask:
     window: int
     tol: float | None
     rtol: float | None
+    truncate: bool
     objective_factory: object
 
 
@@ -292,11 +294,18 @@ def _trace_values(trace, name):
     return np.asarray(trace[name], dtype=float)
 
 
-def convergence_point(values, window=200, tol=None, rtol=None):
+def convergence_point(values, window=200, tol=None, rtol=None, truncate=False):
     """Iterations to converge and converged value of one objective curve.
 
     Wraps :func:`walkfit.fitting.convergence` (``tol`` absolute or ``rtol`` relative; neither:
     its default) and returns ``(iteration, value)``, both NaN when the curve never settles.
+
+    With ``truncate=True`` the window may run past the end of the curve: iteration ``i`` has
+    converged when the values from ``i`` to ``min(i + window, n) - 1`` stay within the tolerance.
+    This is the paper's reading (its Table 2 reports up to 957 of 1000 iterations with a
+    200-iteration window); it is computed by padding the curve with ``window - 1`` copies of its
+    last value, which leaves every window's spread unchanged. Every curve then converges, at the
+    latest at its last iteration.
 
     Examples
     --------
@@ -304,10 +313,15 @@ def convergence_point(values, window=200, tol=None, rtol=None):
     (2, 1.0)
     >>> convergence_point([5.0, 2.0, 1.0], window=3, tol=0.01)
     (nan, nan)
+    >>> convergence_point([5.0, 2.0, 1.0], window=3, tol=0.01, truncate=True)
+    (2, 1.0)
     """
     from walkfit.fitting import convergence
 
-    out = convergence(values, window=window, tol=tol, rtol=rtol)
+    v = np.asarray(values, dtype=float)
+    if truncate and v.size:
+        v = np.concatenate([v, np.full(window - 1, v[-1])])
+    out = convergence(v, window=window, tol=tol, rtol=rtol)
     if not out.converged:
         return float("nan"), float("nan")
     return int(out.iteration), float(out.value)
@@ -328,7 +342,7 @@ def _run_cell(task: _CellTask) -> list[dict]:
     rows = []
     for run, seed, res in zip(task.runs, task.seeds, results):
         curve = _trace_values(res.trace, "current")
-        it, value = convergence_point(curve, task.window, task.tol, task.rtol)
+        it, value = convergence_point(curve, task.window, task.tol, task.rtol, task.truncate)
         rows.append({
             "clip": task.reference.name,
             "style": task.style,
@@ -421,7 +435,7 @@ class Table2Result:
         iterations_to_converge, converged_value, final_value, best_value, nit, nfev, task_wall``.
     settings : dict
         ``seed, iterations, runs, schedules, local_search, t0, c, c_by_clip, target_acceptance,
-        window, tol, rtol, clips``.
+        window, tol, rtol, truncate_window, clips``.
     wall : float
         Wall time of the whole grid in seconds.
     references : list
@@ -459,13 +473,13 @@ class Table2Result:
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
                          s["iterations"], options, s["window"], s["tol"], s["rtol"],
-                         objective_factory)
+                         s["truncate_window"], objective_factory)
         return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
 
 
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                local_search=(True, False), t0=None, c=None, seed=0, window=200, tol=None,
-               rtol=None, target_acceptance=0.5, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
+               rtol=None, truncate_window=True, target_acceptance=0.5, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
                objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
 
@@ -496,6 +510,10 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     tol, rtol : float or None
         Absolute or relative convergence tolerance (at most one); neither uses
         :func:`walkfit.fitting.convergence`'s default (relative 0.2 %).
+    truncate_window : bool, default True
+        The paper's reading of convergence, where the window may run past the last iteration
+        (see :func:`convergence_point`); False requires a whole window inside the run, so no run
+        of ``iterations`` can converge after ``iterations - window``.
     jobs : int or None, default 1
         Worker processes (see :func:`walkfit.experiments.distributed.run_tasks`).
     scheduler : str or distributed.Client or None
@@ -559,7 +577,7 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                     idx = tuple(range(lo, min(lo + step, runs)))
                     tasks.append(_CellTask(ref, style, ls, sched, idx, seeds[lo:lo + len(idx)],
                                            iterations, options, window, tol, rtol,
-                                           objective_factory))
+                                           bool(truncate_window), objective_factory))
     start = time.perf_counter()
     chunks = run_tasks(_run_cell, tasks, jobs=jobs, scheduler=scheduler, progress=progress)
     wall = time.perf_counter() - start
@@ -567,5 +585,6 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     settings = {"seed": int(seed), "iterations": iterations, "runs": runs,
                 "schedules": schedules, "local_search": local_search, "t0": t0, "c": c,
                 "c_by_clip": c_by_clip, "target_acceptance": target_acceptance,
-                "window": window, "tol": tol, "rtol": rtol, "clips": [r.name for r in references]}
+                "window": window, "tol": tol, "rtol": rtol,
+                "truncate_window": bool(truncate_window), "clips": [r.name for r in references]}
     return Table2Result(summarise_runs(run_table), run_table, settings, wall, references)

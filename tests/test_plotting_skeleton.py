@@ -1,0 +1,355 @@
+"""Plotly figures of skeletons and walks: shapes, frame counts, ranges, bones, colours, errors."""
+from __future__ import annotations
+
+import json
+import re
+
+import numpy as np
+import plotly.graph_objects as go
+import pytest
+from scipy.spatial.transform import Rotation
+
+from walkfit.plotting import (MOCAP_COLOUR, PROCEDURAL_COLOUR, add_angle, add_measure,
+                              ankle_path_figure, foot_events_figure, side_by_side_offsets,
+                              side_view, skeleton_animation, skeleton_pose)
+from walkfit.plotting.skeleton3d import sample_frames, to_plot_axes
+from walkfit.plotting.walk2d import angle_between
+from walkfit.skeleton import LOA1_PARENTS, default_skeleton, forward_kinematics
+
+HAND_PARENTS = np.array([-1, 0, 1, 2, 0, 4, 0, 6])          # root, two legs, a spine
+
+
+def loa1_walk(n_frames=240, frame_rate=120.0, seed=0):
+    """A moving LOA1 skeleton (F, 21, 3): the root walks along +Z at 1.3 m/s, joints wobble."""
+    rng = np.random.default_rng(seed)
+    sk = default_skeleton()
+    t = np.arange(n_frames) / frame_rate
+    amp = rng.uniform(0.05, 0.4, size=(sk.n_joints, 3))
+    phase = rng.uniform(0, 2 * np.pi, size=(sk.n_joints, 3))
+    angles = amp * np.sin(2 * np.pi * t[:, None, None] + phase)        # (F, J, 3) radians
+    rot = Rotation.from_rotvec(angles.reshape(-1, 3)).as_matrix().reshape(n_frames, -1, 3, 3)
+    root = np.stack([0.02 * np.sin(t), 0.95 + 0.02 * np.cos(4 * t), 1.3 * t], axis=1)
+    positions, _ = forward_kinematics(sk, rot, root)
+    return positions, sk
+
+
+def bone_count(trace) -> int:
+    """Segments in a line trace: coordinates come in (a, b, None) triples."""
+    xs = list(trace.x)
+    assert len(xs) % 3 == 0 and all(v is None for v in xs[2::3])
+    assert not any(v is None for i, v in enumerate(xs) if i % 3 != 2)
+    return len(xs) // 3
+
+
+def all_frame_points(fig, trace_indices):
+    """Every (x, y, z) point of the given traces over all animation frames."""
+    points = []
+    for frame in fig.frames:
+        for data, index in zip(frame.data, frame.traces):
+            if index in trace_indices:
+                pts = np.array([[a, b, c] for a, b, c in zip(data.x, data.y, data.z)
+                                if a is not None], dtype=float)
+                points.append(pts)
+    return np.concatenate(points)
+
+
+# --- axes ------------------------------------------------------------------------------------
+
+def test_plot_axes_put_y_up_and_z_along_the_walk():
+    pts = np.array([[0.1, 1.7, 3.0]])                        # x left, y up, z forward
+    assert to_plot_axes(pts).tolist() == [[3.0, 0.1, 1.7]]
+    # a cyclic permutation keeps right-handedness: det = +1
+    perm = to_plot_axes(np.eye(3))
+    assert np.isclose(np.linalg.det(perm), 1.0)
+
+
+# --- skeleton_animation ----------------------------------------------------------------------
+
+def test_animation_of_loa1_walk_frames_ranges_bones():
+    positions, sk = loa1_walk(n_frames=240, frame_rate=120.0)
+    fig = skeleton_animation(positions, sk.parents, frame_rate=120.0, title="walk")
+    duration = (positions.shape[0] - 1) / 120.0
+    assert abs(len(fig.frames) - duration * 30) <= 1
+    # ground grid + bones + joints; bones = joints with a parent
+    assert len(fig.data) == 3
+    assert bone_count(fig.data[1]) == int(np.sum(np.asarray(sk.parents) >= 0)) == 20
+    assert len(fig.data[2].x) == sk.n_joints
+    for frame in fig.frames:
+        assert list(frame.traces) == [1, 2]
+        assert bone_count(frame.data[0]) == 20
+    # ranges contain every point of every (sampled) frame and of the full motion
+    scene = fig.layout.scene
+    ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
+    pts = np.concatenate([all_frame_points(fig, {1, 2}), to_plot_axes(positions).reshape(-1, 3)])
+    assert np.all(pts >= ranges[:, 0]) and np.all(pts <= ranges[:, 1])
+    assert ranges[2, 0] <= 0.0                               # the ground is inside
+    # Y up: the plot's vertical axis is walkfit's y, the camera's up is plot z
+    assert scene.camera.up.to_plotly_json() == {"x": 0, "y": 0, "z": 1}
+    assert np.allclose(ranges[2], [min(0, positions[..., 1].min()) - 0.1, positions[..., 1].max() + 0.1])
+    # the walk goes along the horizontal plot x axis
+    assert ranges[0, 1] - ranges[0, 0] > 1.3 * duration
+    # ground grid lies at walkfit y = 0
+    assert {v for v in fig.data[0].z if v is not None} == {0.0}
+    # fixed view
+    assert scene.uirevision and fig.layout.uirevision
+    assert scene.aspectmode == "manual"
+
+
+def test_animation_frames_follow_the_motion_at_sampled_times():
+    positions, sk = loa1_walk(n_frames=121, frame_rate=120.0, seed=3)
+    fig = skeleton_animation(positions, sk.parents, frame_rate=120.0, target_fps=30)
+    idx, fps = sample_frames(121, 120.0, 30)
+    assert fps == 30 and len(fig.frames) == len(idx) == 31
+    for frame, k in zip(fig.frames, idx):
+        joints = np.array([frame.data[1].x, frame.data[1].y, frame.data[1].z]).T
+        assert np.allclose(joints, to_plot_axes(positions[k]), atol=1e-4)
+    # slider labels are the frame times; Play advances at the sampled rate
+    labels = [float(step.label) for step in fig.layout.sliders[0].steps]
+    assert np.allclose(labels, np.round(idx / 120.0, 2))
+    play, pause = fig.layout.updatemenus[0].buttons
+    assert play.label.endswith("Play") and pause.label.endswith("Pause")
+    assert play.args[1]["frame"]["duration"] == pytest.approx(1000 / 30)
+
+
+@pytest.mark.parametrize("n_frames, frame_rate, target", [(317, 120.0, 30), (100, 50.0, 30),
+                                                          (64, 24.0, 30), (1, 120.0, 30)])
+def test_sample_frames_count_is_duration_times_fps(n_frames, frame_rate, target):
+    idx, fps = sample_frames(n_frames, frame_rate, target)
+    duration = (n_frames - 1) / frame_rate
+    assert fps == min(target, frame_rate)
+    assert len(idx) == int(np.floor(duration * fps + 1e-9)) + 1
+    assert idx[0] == 0 and idx.max() <= n_frames - 1 and np.all(np.diff(idx) > 0)
+    assert np.allclose(idx / frame_rate, np.arange(len(idx)) / fps, atol=0.5 / frame_rate)
+
+
+def test_side_by_side_and_overlaid_two_skeletons_with_colours():
+    positions, sk = loa1_walk(n_frames=120)
+    hand = positions[:, :8] * 0.9                            # a second skeleton with other parents
+    offsets = side_by_side_offsets(2, spacing=1.0)
+    fig = skeleton_animation([positions, hand], [sk.parents, HAND_PARENTS], frame_rate=120,
+                             names=["procedural", "mocap"],
+                             colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR], offsets=offsets)
+    assert [t.name for t in fig.data] == ["ground", "procedural", "procedural joints",
+                                          "mocap", "mocap joints"]
+    assert fig.data[1].line.color == fig.data[2].marker.color == PROCEDURAL_COLOUR
+    assert fig.data[3].line.color == fig.data[4].marker.color == MOCAP_COLOUR
+    assert bone_count(fig.data[1]) == 20 and bone_count(fig.data[3]) == 7
+    assert list(fig.frames[0].traces) == [1, 2, 3, 4]
+    # side by side: walkfit x (plot y) shifted by the offsets
+    first = np.array([fig.data[2].x, fig.data[2].y, fig.data[2].z]).T
+    assert np.allclose(first, to_plot_axes(positions[0] + offsets[0]), atol=1e-4)
+    second = np.array([fig.data[4].x, fig.data[4].y, fig.data[4].z]).T
+    assert np.allclose(second, to_plot_axes(hand[0] + offsets[1]), atol=1e-4)
+    ranges = np.array([fig.layout.scene.yaxis.range])
+    assert ranges[0, 0] <= (hand[..., 0] + offsets[1, 0]).min()
+    assert ranges[0, 1] >= (positions[..., 0] + offsets[0, 0]).max()
+    # overlaid: same parents for both, no offsets, default colours red then blue
+    over = skeleton_animation([positions, positions + [0, 0, 0.05]], sk.parents, frame_rate=120)
+    assert over.data[1].line.color == PROCEDURAL_COLOUR and over.data[3].line.color == MOCAP_COLOUR
+    a = np.array([over.data[2].x, over.data[2].y, over.data[2].z]).T
+    b = np.array([over.data[4].x, over.data[4].y, over.data[4].z]).T
+    assert np.allclose(b - a, [0.05, 0, 0], atol=2e-4)
+
+
+def test_shorter_motion_holds_its_last_pose():
+    positions, sk = loa1_walk(n_frames=240)
+    fig = skeleton_animation([positions, positions[:60]], sk.parents, frame_rate=120)
+    assert abs(len(fig.frames) - 239 / 120 * 30) <= 1
+    last = fig.frames[-1].data[3]
+    joints = np.array([last.x, last.y, last.z]).T
+    assert np.allclose(joints, to_plot_axes(positions[59]), atol=1e-4)
+
+
+def test_animation_serialises_to_json_with_none_separators():
+    positions, sk = loa1_walk(n_frames=30)
+    fig = skeleton_animation(positions, sk.parents, frame_rate=120)
+    data = json.loads(fig.to_json())
+    xs = data["frames"][0]["data"][0]["x"]
+    assert xs[2] is None and len(xs) == 60
+
+
+def test_real_bvh_clip_animation(cmu_dir):
+    from walkfit.mocap.bvh import read_bvh
+
+    motion = read_bvh(cmu_dir / "07_01.bvh")
+    positions = motion.positions()
+    fig = skeleton_animation(positions, motion.skeleton.parents, frame_rate=motion.frame_rate,
+                             joint_names=motion.skeleton.names)
+    duration = (positions.shape[0] - 1) / motion.frame_rate
+    assert abs(len(fig.frames) - duration * 30) <= 1
+    assert bone_count(fig.data[1]) == positions.shape[1] - 1
+    scene = fig.layout.scene
+    ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
+    pts = to_plot_axes(positions).reshape(-1, 3)
+    assert np.all(pts >= ranges[:, 0]) and np.all(pts <= ranges[:, 1])
+    assert list(fig.data[2].text) == list(motion.skeleton.names)
+
+
+# --- skeleton_pose ---------------------------------------------------------------------------
+
+def test_pose_of_default_skeleton():
+    positions, sk = loa1_walk(n_frames=2)
+    fig = skeleton_pose(positions[0], LOA1_PARENTS, color="#123456", name="rest",
+                        joint_names=sk.names)
+    assert bone_count(fig.data[1]) == 20 and fig.data[1].line.color == "#123456"
+    scene = fig.layout.scene
+    ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
+    pts = to_plot_axes(positions[0])
+    assert np.all(pts >= ranges[:, 0]) and np.all(pts <= ranges[:, 1])
+    assert not fig.frames
+
+
+# --- bad input -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("call, name", [
+    (lambda p, s: skeleton_animation(p[..., :2], s.parents, frame_rate=120), "motions[0]"),
+    (lambda p, s: skeleton_animation(p[0], s.parents, frame_rate=120), "motions"),
+    (lambda p, s: skeleton_animation([p, p[:, :8]], s.parents, frame_rate=120), "parents"),
+    (lambda p, s: skeleton_animation(p, s.parents[:-1], frame_rate=120), "parents"),
+    (lambda p, s: skeleton_animation(p, np.r_[0, s.parents[1:]], frame_rate=120), "parents[0]"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=0), "frame_rate"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, target_fps=-1), "target_fps"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, colors=["red", "blue"]), "colors"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, names=["a", "b"]), "names"),
+    (lambda p, s: skeleton_animation([p, p], s.parents, frame_rate=120, offsets=np.zeros((3, 3))),
+     "offsets"),
+    (lambda p, s: skeleton_animation(np.where(p > 1, np.nan, p), s.parents, frame_rate=120), "NaN"),
+    (lambda p, s: skeleton_pose(p, s.parents), "positions"),
+    (lambda p, s: side_view(p[0], s.parents), "positions"),
+    (lambda p, s: side_view(p, s.parents, frames=[0, 99]), "frames"),
+    (lambda p, s: side_view(p, s.parents, markers={"m": [1, 2, 3]}), "markers"),
+])
+def test_bad_shapes_raise_value_error_naming_the_parameter(call, name):
+    positions, sk = loa1_walk(n_frames=20)
+    with pytest.raises(ValueError, match=re.escape(name)):
+        call(positions, sk)
+
+
+# --- side_view and its measures --------------------------------------------------------------
+
+def test_side_view_strobe_of_selected_frames():
+    positions, sk = loa1_walk(n_frames=120)
+    frames = [0, 30, 60, 90]
+    fig = side_view(positions, sk.parents, frames=frames, color="#aa0000",
+                    markers={"ankle": positions[frames, 4][:, [2, 1]]},
+                    annotations=[(0.5, 1.0, "note"), {"x": 0, "y": 0, "text": "origin"}])
+    strobe = [t for t in fig.data if t.name.startswith("walk frame")]
+    assert [t.name for t in strobe] == [f"walk frame {k}" for k in frames]
+    opacities = [t.opacity for t in strobe]
+    assert opacities == sorted(opacities) and opacities[-1] == 1.0
+    for t, k in zip(strobe, frames):
+        assert bone_count(t) == 20 and t.line.color == "#aa0000"
+        pts = np.array([(a, b) for a, b in zip(t.x, t.y) if a is not None])
+        expected = positions[k][:, [2, 1]]
+        # every drawn point is a joint's (z, y), and every joint is drawn
+        assert all(np.min(np.abs(expected - p).sum(axis=1)) < 1e-3 for p in pts)
+        assert all(np.min(np.abs(pts - q).sum(axis=1)) < 1e-3 for q in expected)
+    ankle = next(t for t in fig.data if t.name == "ankle")
+    assert np.allclose(ankle.x, positions[frames, 4, 2])
+    assert [a.text for a in fig.layout.annotations] == ["note", "origin"]
+    assert fig.layout.yaxis.scaleanchor == "x"                 # metres equal on both axes
+
+
+def test_side_view_default_frames_spread_over_clip():
+    positions, sk = loa1_walk(n_frames=50)
+    fig = side_view(positions, sk.parents)
+    names = [t.name for t in fig.data if t.name.startswith("walk frame")]
+    assert names[0] == "walk frame 0" and names[-1] == "walk frame 49" and len(names) == 8
+
+
+def test_measure_and_angle_annotations():
+    fig = go.Figure()
+    add_measure(fig, (0.1, 0.0), (0.8, 0.0), "S = 0.70 m", color="green", lift=0.05)
+    assert fig.data[0].x == (0.1, 0.8) and fig.data[0].y == (0.05, 0.05)
+    assert fig.layout.annotations[0].text == "S = 0.70 m"
+    hip, ankle = np.array([0.0, 0.9]), np.array([0.3, 0.1])
+    add_angle(fig, hip, ankle, label="a_F")
+    expected = np.degrees(np.arctan2(0.3, 0.8))
+    assert fig.layout.annotations[1].text == f"a_F = {expected:.1f}°"
+    arc = fig.data[-1]
+    radii = np.hypot(np.array(arc.x) - hip[0], np.array(arc.y) - hip[1])
+    assert np.allclose(radii, 0.15)
+    # arm swing range between two wrist extremes at the shoulder
+    assert angle_between((0, 1.4), (0.3, 0.9), (-0.2, 0.9)) == pytest.approx(
+        np.degrees(np.arctan2(0.3, 0.5) + np.arctan2(0.2, 0.5)))
+    with pytest.raises(ValueError, match="radius"):
+        add_angle(fig, hip, ankle, radius=0)
+    with pytest.raises(ValueError, match="start"):
+        add_measure(fig, (0, 0, 0), (1, 0), "x")
+
+
+# --- ankle path ------------------------------------------------------------------------------
+
+def cubic(control, n):
+    t = np.linspace(0, 1, n)[:, None]
+    p = np.asarray(control, dtype=float)
+    return (1 - t) ** 3 * p[0] + 3 * (1 - t) ** 2 * t * p[1] + 3 * (1 - t) * t ** 2 * p[2] + t ** 3 * p[3]
+
+
+def test_ankle_path_figure():
+    polys = np.array([[[0, 0.08], [0.05, 0.2], [0.3, 0.25], [0.4, 0.25]],
+                      [[0.4, 0.25], [0.5, 0.25], [0.75, 0.15], [0.8, 0.08]]])
+    c1, c2 = cubic(polys[0], 40), cubic(polys[1], 50)
+    samples = np.concatenate([cubic(polys[0], 12), cubic(polys[1], 10)])
+    reference = c2 + [0.0, 0.01]
+    fig = ankle_path_figure(c1, c2, polys, ankle_samples=samples, reference=reference)
+    names = [t.name for t in fig.data]
+    assert names == ["curve 1 (lift → peak)", "curve 2 (peak → land)", "control polygon 1",
+                     "control polygon 2", "ankle at each frame", "reference ankle"]
+    assert np.allclose(np.c_[fig.data[0].x, fig.data[0].y], c1)
+    assert np.allclose(np.c_[fig.data[3].x, fig.data[3].y], polys[1])
+    assert list(fig.data[2].text) == ["P0", "P1", "P2", "P3"]
+    assert len(fig.data[4].x) == len(samples)
+    assert np.allclose(fig.data[5].y, reference[:, 1])
+    with pytest.raises(ValueError, match="control_polygons"):
+        ankle_path_figure(c1, c2, polys[:, :3])
+    with pytest.raises(ValueError, match="curve2"):
+        ankle_path_figure(c1, c2[:, :1], polys)
+    with pytest.raises(ValueError, match="ankle_samples"):
+        ankle_path_figure(c1, c2, polys, ankle_samples=np.ones((3, 3)))
+
+
+# --- foot events -----------------------------------------------------------------------------
+
+def test_foot_events_figure_marks_each_key_frame_per_leg():
+    t = np.arange(240) / 120.0
+    lh, rh = 0.1 + 0.1 * np.sin(2 * np.pi * t), 0.1 + 0.1 * np.cos(2 * np.pi * t)
+    ls, rs = np.abs(np.cos(2 * np.pi * t)), np.abs(np.sin(2 * np.pi * t))
+    keys = {"K1_left": 0, "K2_left": [14, 134], "K3_left": 40,
+            "right": {"K1": [60], "K2": [74], "K3": [100, 220]}}
+    fig = foot_events_figure(t, lh, rh, ls, rs, keys)
+    assert [tr.name for tr in fig.data[:4]] == ["left height", "right height", "left speed",
+                                               "right speed"]
+    markers = {}
+    for tr in fig.data[4:]:
+        markers.setdefault(tr.name, []).append(tr)
+    assert set(markers) == {"left K1", "left K2", "left K3", "right K1", "right K2", "right K3"}
+    for name, (top, bottom) in markers.items():
+        leg, key = name.split()
+        frames = np.atleast_1d(keys[f"{key}_{leg}"] if f"{key}_{leg}" in keys else keys[leg][key])
+        assert np.allclose(top.x, t[frames]) and np.allclose(bottom.x, t[frames])
+        height, speed = (lh, ls) if leg == "left" else (rh, rs)
+        assert np.allclose(top.y, height[frames]) and np.allclose(bottom.y, speed[frames])
+        assert top.marker.color == ("#1f77b4" if leg == "left" else "#ff7f0e")
+        assert top.yaxis == "y" and bottom.yaxis == "y2"
+    n_events = 1 + 2 + 1 + 1 + 1 + 2
+    lines = [s for s in fig.layout.shapes if s.type == "line"]
+    assert len(lines) == 2 * n_events                      # one per event on each row
+    assert sorted({round(s.x0, 9) for s in lines}) == sorted(
+        round(float(t[f]), 9) for f in [0, 14, 134, 40, 60, 74, 100, 220])
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"left_height": np.zeros(9)}, "left_height"),
+    ({"time": np.zeros((10, 2))}, "time"),
+    ({"key_frames": {"K4_left": 1}}, "key_frames"),
+    ({"key_frames": {"K1_left": 10}}, "key_frames"),
+    ({"key_frames": {"K1_left": 1.5}}, "key_frames"),
+    ({"right_speed": [np.nan] * 10}, "right_speed"),
+])
+def test_foot_events_bad_input(kwargs, name):
+    args = dict(time=np.arange(10) / 120, left_height=np.zeros(10), right_height=np.zeros(10),
+                left_speed=np.zeros(10), right_speed=np.zeros(10), key_frames={"K1_left": 0})
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=name):
+        foot_events_figure(**args)

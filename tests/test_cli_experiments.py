@@ -1,0 +1,101 @@
+"""``python -m walkfit table2`` and ``compare`` on synthetic targets (the real objective)."""
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from walkfit.cli import experiments as cli_experiments
+from walkfit.experiments.table2 import cell_seeds, run_table2
+
+CLIPS = ["synthetic:1", "synthetic:2"]
+SMALL = ["--runs", "3", "--iterations", "200", "--schedules", "power", "linear",
+         "--local-search", "yes", "--window", "50", "--quiet"]
+
+
+def main(argv):
+    """Our subcommands on our own parser (what walkfit.cli.main does once registered)."""
+    parser = argparse.ArgumentParser(prog="walkfit")
+    sub = parser.add_subparsers(dest="command", required=True)
+    cli_experiments.register(sub)
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+@pytest.fixture(scope="module")
+def table2_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("table2")
+    argv = ["table2", "--clips", *CLIPS, *SMALL, "--seed", "5",
+            "--csv", str(out / "t.csv"), "--markdown", str(out / "t.md"),
+            "--runs-csv", str(out / "runs.csv")]
+    assert main(argv) == 0
+    return out
+
+
+def test_table2_cli_writes_the_right_cells(table2_run, capsys):
+    table = pd.read_csv(table2_run / "t.csv")
+    assert list(zip(table["clip"], table["local_search"], table["schedule"])) == [
+        (c, True, s) for c in CLIPS for s in ("power", "linear")]
+    assert (table["runs"] == 3).all()
+    runs = pd.read_csv(table2_run / "runs.csv")
+    assert len(runs) == 12
+    first = runs[(runs["clip"] == CLIPS[0]) & (runs["schedule"] == "power")]
+    assert tuple(first["seed"]) == cell_seeds(5, CLIPS[0], True, "power", 3)
+    md = (table2_run / "t.md").read_text().splitlines()
+    assert md[0].startswith("| clip |") and len(md) == 2 + 4
+
+
+def test_table2_cli_equals_the_api_and_reruns_identically(table2_run, tmp_path):
+    api = run_table2(CLIPS, runs=3, iterations=200, schedules=("power", "linear"),
+                     local_search=(True,), window=50, seed=5)
+    cli = pd.read_csv(table2_run / "t.csv")
+    for col in ("iters_mean", "value_mean", "best_mean", "nfev_mean"):
+        np.testing.assert_allclose(cli[col], api.table[col], rtol=1e-12)
+    again = tmp_path / "again.csv"
+    assert main(["table2", "--clips", *CLIPS, *SMALL, "--seed", "5", "--csv", str(again)]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(again), cli)
+
+
+@pytest.mark.slow  # two worker processes
+def test_table2_cli_jobs_2_equals_serial(table2_run, tmp_path):
+    par = tmp_path / "par.csv"
+    assert main(["table2", "--clips", *CLIPS, *SMALL, "--seed", "5", "--jobs", "2",
+                 "--csv", str(par)]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(par), pd.read_csv(table2_run / "t.csv"))
+
+
+def test_compare_cli_same_budget_for_every_peer(tmp_path, capsys):
+    runs_csv = tmp_path / "runs.csv"
+    assert main(["compare", "--clips", "synthetic:1", "--budget", "120", "--seeds", "2",
+                 "--optimisers", "walkfit_sa", "nelder_mead", "differential_evolution",
+                 "--quiet", "--runs-csv", str(runs_csv), "--csv", str(tmp_path / "t.csv")]) == 0
+    runs = pd.read_csv(runs_csv)
+    assert set(runs["optimiser"]) == {"walkfit_sa", "nelder_mead", "differential_evolution"}
+    assert (runs["budget"] == 120).all() and (runs["nfev"] <= 120).all()
+    table = pd.read_csv(tmp_path / "t.csv")
+    assert len(table) == 3 and (table["runs"] == 2).all()
+    assert "| clip | optimiser |" in capsys.readouterr().out
+
+
+def test_bad_clip_is_a_clean_error(capsys):
+    assert main(["table2", "--clips", "no_such_clip", "--quiet"]) == 2
+    assert "no_such_clip" in capsys.readouterr().err
+
+
+def test_bad_option_values_are_rejected():
+    with pytest.raises(SystemExit):
+        main(["table2", "--runs", "0"])
+    with pytest.raises(SystemExit):
+        main(["table2", "--c", "lots"])
+    with pytest.raises(SystemExit):
+        main(["table2", "--schedules", "fast"])
+
+
+def test_registered_in_the_dispatcher():
+    from walkfit.cli import COMMAND_MODULES, build_parser
+
+    assert "experiments" in COMMAND_MODULES
+    args = build_parser().parse_args(["compare", "--budget", "10"])
+    assert args.func is cli_experiments.run_compare_command and args.budget == 10

@@ -119,3 +119,18 @@ def test_attribute_comparison_refuses_bad_shapes_and_ranges():
         pf.attribute_comparison_figure(["a", "b"], [1.0], [0.0, 0.0], [0.0, 0.0], [1.0, 1.0])
     with pytest.raises(ValueError, match="upper must exceed lower"):
         pf.attribute_comparison_figure(["a"], [1.0], [0.0], [1.0], [1.0])
+
+
+def test_peers_figure_one_box_per_clip_with_its_runs():
+    import pandas as pd
+
+    rng = np.random.default_rng(5)
+    runs = pd.DataFrame({"clip": ["x"] * 4 + ["y"] * 2,
+                         "optimiser": ["powell", "powell", "nelder_mead", "walkfit_sa", "powell", "cma_es"],
+                         "fun": rng.uniform(0.1, 2.0, 6)})
+    fig = pf.peers_figure(runs)
+    assert [t.name for t in fig.data] == ["x", "y"]
+    np.testing.assert_allclose(fig.data[0].y, runs["fun"][:4])
+    assert list(fig.data[1].x) == ["powell", "cma_es"]
+    with pytest.raises(ValueError, match="column 'fun'"):
+        pf.peers_figure(runs.drop(columns="fun"))

@@ -353,3 +353,44 @@ def attribute_comparison_figure(names, fitted, default, lower, upper, *, hidden=
                       margin=dict(l=120, r=20, t=70, b=40))
     return fig
 
+
+
+def peers_figure(runs, value="fun", *, uirevision="peers") -> go.Figure:
+    """Box plots of the optimiser comparison: one box per optimiser, one colour per clip.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        One row per run with columns ``clip``, ``optimiser`` and ``value`` (e.g. the output of
+        :func:`walkfit.experiments.compare_peers`).
+    value : str, default 'fun'
+        Column to show: the final objective of each run.
+    uirevision : str
+        Kept in ``layout.uirevision``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One ``Box`` trace per clip, x = optimiser, y = ``value``.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> runs = pd.DataFrame({"clip": ["a", "a", "b"], "optimiser": ["powell", "cma_es", "powell"],
+    ...                      "fun": [1.0, 2.0, 3.0]})
+    >>> [(t.name, list(t.x)) for t in peers_figure(runs).data]
+    [('a', ['powell', 'cma_es']), ('b', ['powell'])]
+    """
+    for col in ("clip", "optimiser", value):
+        if col not in getattr(runs, "columns", ()):
+            raise ValueError(f"runs needs a column {col!r}, got {list(getattr(runs, 'columns', []))}")
+    fig = go.Figure()
+    for i, (clip, part) in enumerate(runs.groupby("clip", sort=False)):
+        fig.add_trace(go.Box(x=list(part["optimiser"]), y=part[value].to_numpy(dtype=float), name=str(clip),
+                             marker_color=_SCHEDULE_COLOURS[i % len(_SCHEDULE_COLOURS)],
+                             boxpoints="all", jitter=0.3, pointpos=0))
+    fig.update_layout(title=f"Optimisers on the same evaluation budget: {value} per run (lower is better)",
+                      boxmode="group", xaxis_title="optimiser", yaxis_title=value, yaxis_type="log",
+                      uirevision=uirevision, legend=dict(orientation="h", y=1.02, yanchor="bottom"),
+                      margin=dict(l=50, r=20, t=60, b=40))
+    return fig

@@ -1,0 +1,128 @@
+"""Experiments: the paper's Table 2, a T0 × C heat map, and walkfit's annealing against other optimisers."""
+import numpy as np
+import streamlit as st
+
+from ui import params, reference
+from walkfit.errors import WalkfitError
+from walkfit.experiments import SCHEDULES, available_peers, compare_peers, run_table2, summarise_peers
+from walkfit.experiments.figures import heatmap_t0_c, t0_c_grid, table2_boxes
+from walkfit.fitting.objective import WalkObjective
+from walkfit.mocap.cmu import DEFAULT_STYLES
+from walkfit.plotting import fitting as fitplots
+
+TABLE2_KEY, GRID_KEY, PEERS_KEY = "_wf_table2", "_wf_t0c", "_wf_peers"
+
+st.title("Experiments")
+st.markdown(
+    "The paper compares its settings by running each one many times and asking two questions: "
+    "**how many iterations until the objective curve settles** (it has *converged* at iteration i "
+    "when the next 200 values all stay within a small tolerance of the value at i) and **how "
+    "good the settled value is**. Runs take from seconds to minutes: start small."
+)
+params.share_caption()
+ref = reference.current_reference()
+CURRENT = f"current reference ({ref.name})"
+clip_options = [CURRENT] + [f"{trial} ({style})" for style, trial in DEFAULT_STYLES.items()]
+
+
+def progress_bar(label):
+    """An st.progress bar and the ``progress(done, total)`` callback that moves it."""
+    bar = st.progress(0.0, text=label)
+    return bar, lambda done, total: bar.progress(done / total, text=f"{label}: {done} of {total}")
+
+
+def chosen_references(labels):
+    """The reference walks of the chosen clip labels (the four styles through the picker's loader)."""
+    refs = []
+    for label in labels:
+        refs.append(ref if label == CURRENT else reference.load_choice(f"cmu:{label.split()[0]}"))
+    return refs
+
+
+st.header("Table 2: styles × local search × cooling schedule")
+with st.form("table2_form"):
+    clips = st.multiselect("Clips", clip_options, default=[CURRENT], key="t2_clips", **params.BOUND)
+    c1, c2, c3 = st.columns(3)
+    schedules = c1.multiselect("Schedules", SCHEDULES, default=["cos", "power", "linear"],
+                               key="t2_schedules", **params.BOUND)
+    runs = c2.slider("Runs per cell", 2, 10, 3, key="t2_runs", **params.BOUND)
+    iterations = c3.slider("Iterations per run", 50, 1500, 500, step=50, key="t2_iterations",
+                           **params.BOUND)
+    t2_seed = params.seed_input("t2_seed", "Master seed")
+    go_table2 = st.form_submit_button("Run Table 2", type="primary")
+if go_table2:
+    if not clips or not schedules:
+        st.warning("Choose at least one clip and one schedule.")
+    else:
+        try:
+            refs = chosen_references(clips)
+        except (WalkfitError, ValueError) as err:
+            st.error(f"A clip could not be loaded: {err}")
+        else:
+            bar, progress = progress_bar("Table 2 cells")
+            st.session_state[TABLE2_KEY] = run_table2(refs, runs=runs, iterations=iterations,
+                                                      schedules=schedules, c="auto", seed=t2_seed,
+                                                      progress=progress)
+            bar.empty()
+table2 = st.session_state.get(TABLE2_KEY)
+if table2 is not None:
+    st.caption(f"{len(table2.runs)} runs in {table2.wall:.1f} s; C calibrated per clip so that a "
+               "typical worse neighbour is accepted with probability 0.5 at the start.")
+    st.dataframe(table2.table, hide_index=True, width="stretch")
+    value = st.radio("Box plot of", ["iterations_to_converge", "converged_value", "best_value"],
+                     horizontal=True, key="t2_box")
+    st.plotly_chart(table2_boxes(table2.runs, value), key="table2_boxes", width="stretch")
+    st.download_button("Download the runs (CSV)", table2.runs.to_csv(index=False), "table2_runs.csv",
+                       mime="text/csv", key="t2_download", on_click="ignore")
+
+st.header("Start temperature × C")
+st.markdown("Fig. 11 of the paper: with a bad pair the search climbs and never comes down. Each cell "
+            "is the mean final objective of a few runs on the current reference walk.")
+with st.form("t0c_form"):
+    g1, g2, g3 = st.columns(3)
+    t0_text = g1.text_input("Start temperatures T0 (comma-separated)", "10, 100, 400, 1000", key="grid_t0",
+                            **params.BOUND)
+    c_text = g2.text_input("C values (comma-separated)", "20, 200, 2000, 20000", key="grid_c", **params.BOUND)
+    grid_iterations = g3.slider("Iterations per run", 50, 1500, 300, step=50, key="grid_iterations",
+                                **params.BOUND)
+    go_grid = st.form_submit_button("Run the grid", type="primary")
+if go_grid:
+    try:
+        t0s = [float(v) for v in t0_text.split(",") if v.strip()]
+        cs = [float(v) for v in c_text.split(",") if v.strip()]
+    except ValueError:
+        st.error(f"T0 and C must be comma-separated numbers, got {t0_text!r} and {c_text!r}")
+    else:
+        objective = WalkObjective(ref)
+        bar, progress = progress_bar("T0 × C pairs")
+        try:
+            st.session_state[GRID_KEY] = t0_c_grid(objective, objective.default_vector(), t0s, cs, runs=2,
+                                                   iterations=grid_iterations, progress=progress)
+        except ValueError as err:
+            st.error(str(err))
+        bar.empty()
+grid = st.session_state.get(GRID_KEY)
+if grid is not None:
+    st.plotly_chart(heatmap_t0_c(grid, "final_value"), key="t0c_heatmap", width="stretch")
+
+st.header("Other optimisers, same budget")
+st.markdown("The same objective and the same number of evaluations for walkfit's annealing and for "
+            "general-purpose optimisers (scipy's, and CMA-ES when installed).")
+with st.form("peers_form"):
+    p1, p2 = st.columns(2)
+    optimisers = p1.multiselect("Optimisers", available_peers(),
+                                default=[p for p in ("walkfit_sa_ls", "powell", "nelder_mead")
+                                         if p in available_peers()], key="peer_names", **params.BOUND)
+    budget = p2.slider("Evaluations per run", 200, 5000, 1000, step=100, key="peer_budget", **params.BOUND)
+    peer_seeds = p2.slider("Runs per optimiser", 1, 5, 2, key="peer_runs", **params.BOUND)
+    go_peers = st.form_submit_button("Compare", type="primary")
+if go_peers and optimisers:
+    bar, progress = progress_bar("Optimiser runs")
+    runs_df = compare_peers([ref], budget=budget, seeds=peer_seeds, optimisers=optimisers, progress=progress)
+    st.session_state[PEERS_KEY] = runs_df
+    bar.empty()
+peers = st.session_state.get(PEERS_KEY)
+if peers is not None:
+    st.dataframe(summarise_peers(peers), hide_index=True, width="stretch")
+    st.plotly_chart(fitplots.peers_figure(peers), key="peers_chart", width="stretch")
+    st.caption(f"Best run: {peers.iloc[int(np.argmin(peers['fun'].to_numpy()))]['optimiser']}.")

@@ -1,6 +1,7 @@
 """Fitting a procedural walk to a reference: objective, searches, schedules, convergence.
 
-Public API (see ``docs/FITTING.md``): :func:`temperature_schedule`, :func:`hill_climb`,
+Public API (see ``docs/FITTING.md``): :class:`WalkObjective`, :func:`synthetic_reference`,
+:func:`temperature_schedule`, :func:`hill_climb`,
 :func:`anneal`, :func:`anneal_chains`, :func:`calibrate_c`, :func:`convergence`,
 :class:`FitResult`, :class:`IterationInfo`, :class:`Convergence`.
 """
@@ -8,10 +9,13 @@ from walkfit.fitting.annealing import anneal, anneal_chains
 from walkfit.fitting.calibration import calibrate_c
 from walkfit.fitting.convergence import Convergence, convergence
 from walkfit.fitting.hill_climbing import hill_climb
+from walkfit.fitting.objective import DEFAULT_WEIGHTS, GROUPS, PENALTY, WalkObjective
 from walkfit.fitting.result import FitResult, IterationInfo
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
+from walkfit.fitting.synthetic import random_hidden_vector, synthetic_reference
 
 __all__ = [
-    "SCHEDULES", "Convergence", "FitResult", "IterationInfo", "anneal", "anneal_chains",
-    "calibrate_c", "convergence", "hill_climb", "temperature_schedule",
+    "DEFAULT_WEIGHTS", "GROUPS", "PENALTY", "SCHEDULES", "Convergence", "FitResult",
+    "IterationInfo", "WalkObjective", "anneal", "anneal_chains", "calibrate_c", "convergence",
+    "hill_climb", "random_hidden_vector", "synthetic_reference", "temperature_schedule",
 ]

@@ -32,10 +32,10 @@ class Rastrigin:
         return float(v) if x.ndim == 1 else v
 
 
-SCIPY_AND_CMA = [p for p in available_peers() if not p.startswith("walkfit_sa")]
+ALL_PEERS = list(available_peers())
 
 
-@pytest.mark.parametrize("name", SCIPY_AND_CMA)
+@pytest.mark.parametrize("name", ALL_PEERS)
 def test_every_peer_uses_exactly_the_budget_counted_by_the_objective(name):
     budget = 300
     f = Rastrigin()
@@ -53,7 +53,7 @@ def test_every_peer_uses_exactly_the_budget_counted_by_the_objective(name):
     assert np.all(r.x >= LOWER) and np.all(r.x <= UPPER)
 
 
-@pytest.mark.parametrize("name", SCIPY_AND_CMA)
+@pytest.mark.parametrize("name", ALL_PEERS)
 def test_peers_are_reproducible_from_their_seed(name):
     a = run_peer(name, Rastrigin(), X0, LOWER, UPPER, budget=150, seed=11)
     b = run_peer(name, Rastrigin(), X0, LOWER, UPPER, budget=150, seed=11)
@@ -100,6 +100,11 @@ def test_unknown_peer_and_bad_box_are_rejected():
         run_peer("bfgs", Rastrigin(), X0, LOWER, UPPER, budget=10)
     with pytest.raises(ValueError, match="inside"):
         run_peer("powell", Rastrigin(), np.full(D, 9.0), LOWER, UPPER, budget=10)
+
+
+def test_walkfit_and_scipy_peers_are_all_there():
+    assert {"walkfit_sa", "walkfit_sa_ls", "dual_annealing", "dual_annealing_nols", "nelder_mead",
+            "powell", "differential_evolution"} <= set(ALL_PEERS)
 
 
 def test_cma_is_optional():

@@ -110,8 +110,8 @@ def register(subparsers) -> None:
         description="Run scipy's optimisers, CMA-ES (when installed) and walkfit's SA on the same "
                     "objective with the same evaluation budget.")
     _add_common(q)
-    q.add_argument("--budget", type=_positive_int, default=2000,
-                   help="objective evaluations per run (default 2000)")
+    q.add_argument("--budget", type=_positive_int, default=1000,
+                   help="objective evaluations per run (default 1000, about what one Table 2 run uses)")
     q.add_argument("--seeds", type=_positive_int, default=5, help="runs per optimiser (default 5)")
     q.add_argument("--optimisers", nargs="+", choices=PEERS, metavar="NAME",
                    help=f"peers to run (default: all available of {', '.join(PEERS)})")

@@ -16,9 +16,9 @@ Peers (names in :data:`PEERS`):
     ``iterations = budget - 1`` (one evaluation per iteration plus the start). Needs
     :mod:`walkfit.fitting`.
 ``walkfit_sa_ls``
-    the same with local search first; hill climbing evaluates two neighbours per iteration, so
-    ``iterations = 2 (budget - 1) // 3`` with at most half of them local search keeps the run
-    inside the budget (``nfev <= 1 + iterations + local iterations``).
+    the same after local search: :func:`walkfit.fitting.hill_climb` (at most ``budget // 4``
+    iterations of two evaluations each, so at most half the budget), then annealing from its
+    result with exactly the evaluations that are left.
 ``dual_annealing`` / ``dual_annealing_nols``
     :func:`scipy.optimize.dual_annealing` with its local search (L-BFGS-B) and with
     ``no_local_search=True``; ``maxfun=budget``.
@@ -281,16 +281,22 @@ def _check_box(x0, lower, upper):
 
 
 def _run_walkfit_sa(f, x0, budget, seed, local_search):
-    from walkfit.fitting import anneal
+    from walkfit.fitting import anneal, hill_climb
 
+    if budget < 3:
+        raise ValueError(f"budget must be >= 3 for walkfit's SA, got {budget}")
+    start, messages, spent = np.asarray(x0, dtype=float), [], 0
     if local_search:
-        iterations = max(2 * (budget - 1) // 3, 2)
-        result = anneal(f, x0, schedule="power", iterations=iterations, local_search=True,
-                        local_search_max_iterations=iterations // 2, seed=seed)
-    else:
-        result = anneal(f, x0, schedule="power", iterations=max(budget - 1, 2),
+        hc = hill_climb(f, start, max_iterations=budget // 4)
+        start, spent = hc.x, int(hc.nfev)
+        messages.append(f"hill climbing: {hc.nit} iterations, {hc.nfev} evaluations")
+    sa_iterations = budget - spent - 1
+    if sa_iterations >= 2:
+        result = anneal(f, start, schedule="power", iterations=sa_iterations,
                         local_search=False, seed=seed)
-    return result.message, int(result.nfev)
+        spent += int(result.nfev)
+        messages.append(result.message)
+    return "; ".join(messages), spent
 
 
 def run_peer(name, objective, x0, lower, upper, *, budget, seed=None) -> PeerResult:
@@ -428,7 +434,7 @@ def _run_peer_task(task: _PeerTask) -> dict:
     }
 
 
-def compare_peers(clips=None, *, budget=2000, seeds=5, optimisers=None, seed=0, jobs=1,
+def compare_peers(clips=None, *, budget=1000, seeds=5, optimisers=None, seed=0, jobs=1,
                   scheduler=None, progress=None, objective_factory=None,
                   clip_dir=None) -> pd.DataFrame:
     """Run every peer on every clip with the same budget; one row per run.
@@ -437,7 +443,7 @@ def compare_peers(clips=None, *, budget=2000, seeds=5, optimisers=None, seed=0, 
     ----------
     clips : sequence of str or ReferenceWalk, or None
         As for :func:`walkfit.experiments.table2.run_table2` (default: the four CMU styles).
-    budget : int, default 2000
+    budget : int, default 1000
         Evaluations per run, the same for every peer.
     seeds : int, default 5
         Runs (seeds) per peer and clip.

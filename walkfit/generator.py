@@ -50,6 +50,17 @@ _ARM_JOINTS = slice(15, 21)    # l_shoulder .. r_wrist, as (2 arms, 3 joints)
 _ARM_SET = frozenset(range(15, 21))
 
 
+
+
+# Internal rows of the stacked z and y arrays built by _evaluate (the batch axis is last):
+#   z rows: 0 root; 1-2 knee (l, r); 3-4 ankle; 5-6 midtarsal; 7-8 toe; 9-10 elbow; 11-12 wrist
+#   y rows: 0 root; 1 hips; 2 vl5; 3 skullbase; 4 head top; 5 shoulders; 6-7 knee; 8-9 ankle;
+#           10-11 midtarsal; 12-13 toe; 14-15 elbow; 16-17 wrist
+_Z_ROW = np.array([0, 0, 0, 1, 3, 5, 7, 0, 2, 4, 6, 8, 0, 0, 0, 0, 9, 11, 0, 10, 12], dtype=np.intp)
+_Y_ROW = np.array([0, 0, 1, 6, 8, 10, 12, 1, 7, 9, 11, 13, 2, 3, 4, 5, 14, 16, 5, 15, 17],
+                  dtype=np.intp)
+
+
 @dataclass(frozen=True)
 class _Geometry:
     """Floats the generator needs from the limb lengths (see LimbLengths)."""
@@ -67,15 +78,13 @@ class _Geometry:
     beta0: float      # angle (from +z, in the (z, y) plane) of the flat ankle seen from the toe
     hf_y: float       # half-foot offset (ankle -> midtarsal -> toe), y and z
     hf_z: float
-    pd: float
-    torso_dy: np.ndarray   # (5,) heights above the root of root, sacroiliac, vl5, skullbase, head top
-    shoulder_dy: float
+    y_above_hip: np.ndarray   # (6, 1, 1) heights above the hips of y rows 0-5
     upper_arm: float
     forearm: float
     x: np.ndarray     # (21,) lateral offset of every joint
-    curve_w: np.ndarray   # (14, 16) linear map vector -> Horner coefficients of both swing curves
-    curve_lift: np.ndarray  # (2, 16) linear map lift point (z, y) -> coefficients
-    curve_c: np.ndarray   # (16,) constant part
+    curve_wt: np.ndarray    # (16, 14) linear map vector -> Horner coefficients of both swing curves
+    curve_lift_t: np.ndarray  # (16, 2) linear map lift point (z, y) -> coefficients
+    curve_c: np.ndarray     # (16, 1) constant part
 
 
 def _check_skeleton(skeleton) -> Skeleton:
@@ -91,17 +100,18 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
     L = limbs.leg_length
     ah, foot = limbs.ankle_height, limbs.foot
     rest = loa1_skeleton(limbs).rest_positions()
-    torso_dy = np.array([0.0, 0.0, limbs.spine, limbs.spine + limbs.neck,
-                         limbs.spine + limbs.neck + limbs.head])
+    pd, sp = limbs.pelvis_drop, limbs.spine
+    above = np.array([pd, 0.0, pd + sp, pd + sp + limbs.neck, pd + sp + limbs.neck + limbs.head,
+                      pd + sp - limbs.shoulder_drop])[:, None, None]
     w, lift_m, c = _curve_maps(ah)
     return _Geometry(
         limbs=limbs, thigh=limbs.thigh, shank=limbs.shank, L=L, r=KEY_REACH * L,
         dmin=abs(limbs.thigh - limbs.shank) + REACH_MARGIN * L,
         dmax=L - REACH_MARGIN * L, ah=ah, foot=foot, rho=float(np.hypot(ah, foot)),
-        beta0=float(np.arctan2(ah, -foot)), hf_y=-ah / 2, hf_z=foot / 2, pd=limbs.pelvis_drop,
-        torso_dy=torso_dy, shoulder_dy=limbs.spine - limbs.shoulder_drop,
+        beta0=float(np.arctan2(ah, -foot)), hf_y=-ah / 2, hf_z=foot / 2, y_above_hip=above,
         upper_arm=limbs.upper_arm, forearm=limbs.forearm, x=rest[:, 0].copy(),
-        curve_w=w, curve_lift=lift_m, curve_c=c,
+        curve_wt=np.ascontiguousarray(w.T), curve_lift_t=np.ascontiguousarray(lift_m.T),
+        curve_c=c[:, None].copy(),
     )
 
 
@@ -132,40 +142,42 @@ def _curve_maps(ah):
         cp = _control_points(v, lift, ah)                     # (B, 4, 2, 2)
         return np.einsum("kj,bjdc->bkdc", _POWER, cp).reshape(len(v), 16)
 
-    zero_v, zero_l = np.zeros((1, 14)), np.zeros((1, 2))
-    c = coefs(zero_v, zero_l)[0]
+    c = coefs(np.zeros((1, 14)), np.zeros((1, 2)))[0]
     w = coefs(np.eye(14), np.zeros((14, 2))) - c
     lift_m = coefs(np.zeros((2, 14)), np.eye(2)) - c
-    for arr in (w, lift_m, c):
-        arr.flags.writeable = False
     return w, lift_m, c
 
 
 @dataclass(frozen=True)
 class _FrameTable:
-    """Per-frame constants for a (phase frames, frames, joints) request; Kc = K + 3 key frames."""
+    """Per-frame constants for a (phase frames, frames, joints) request; Kc = K + 3 key frames.
+
+    Shapes: (Kc, 1) per frame, (2, Kc, 1) per leg/arm and frame, so that the batch axis is last.
+    """
 
     n_out: int
-    right: np.ndarray      # (K, 1) float 1.0 where the frame belongs to the right step
-    t: np.ndarray          # (Kc, 1) normalised time inside the frame's phase
-    t1: np.ndarray         # (Kc, 1) t in phase 1, else 0
+    right: np.ndarray      # (K, 1) 1.0 where the output frame belongs to the right step
+    t1: np.ndarray         # (Kc, 1) phase time t in phase 1, else 0
     t3: np.ndarray         # (Kc, 1) 1 - t in phase 3, else 0
     m3: np.ndarray         # (Kc, 1) 1.0 in phase 3
     in2: np.ndarray        # (Kc, 1) bool, phase 2
-    herm: np.ndarray       # (4, Kc, 1) cubic Hermite basis h00, h10, h01, h11 at t
-    tt: np.ndarray         # (Kc, 2) [t, arm time]
+    herm: np.ndarray       # (Kc, 4) cubic Hermite basis h00, h10, h01, h11 at t
+    tt: np.ndarray         # (2, Kc, 1) [phase time t, arm time]
     one_minus_tt: np.ndarray
     arm_sign: np.ndarray   # (Kc, 1) +1 while the left arm swings forward, -1 back
-    swing: np.ndarray      # (Kc, 2) 1.0 where [left, right] leg swings
-    roll: np.ndarray       # (Kc, 2) 1.0 where the leg rolls about its toe (right leg, phase 2)
-    plant: np.ndarray      # (Kc, 2) 1.0 where the leg's foot is flat on the ground
-    swing_r: np.ndarray    # (Kc, 2) swing mask of the right leg only (foot pitch in phase 3)
+    swing: np.ndarray      # (2, Kc, 1) 1.0 where the [left, right] leg swings
+    roll: np.ndarray       # (2, Kc, 1) 1.0 where the leg rolls about its toe (right leg, phase 2)
+    plant: np.ndarray      # (2, Kc, 1) 1.0 where the leg's foot is flat on the ground
+    swing_r: np.ndarray    # (2, Kc, 1) swing mask of the right leg only (foot pitch in phase 3)
     ratio1: float          # n2 / n1
     ratio3: float          # n2 / n3
-    kk: np.ndarray         # (K, 1) arange(K)
-    jj: np.ndarray         # (K, Jsel) source joint of each output joint (mirrored on the right step)
+    kk: np.ndarray         # (1, K) arange(K)
+    zrow: np.ndarray       # (Jsel, K) z row of each output joint and frame (mirrored on the right step)
+    yrow: np.ndarray       # (Jsel, K)
+    src: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
     joints: np.ndarray     # (Jsel,)
-    arms: bool             # any arm joint needed
+    x: np.ndarray | None = None
+    arms: bool = True      # any arm joint needed
 
 
 def _check_phase_frames(phase_frames) -> PhaseFrames:
@@ -210,23 +222,25 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     p3 = ~(p1 | p2)
     t = np.where(p1, g / n1, np.where(p2, (g - n1) / n2, (g - n1 - n2) / n3))
     ta = ((g - n1) % N) / N
-    h = np.stack([2 * t ** 3 - 3 * t ** 2 + 1, t ** 3 - 2 * t ** 2 + t, -2 * t ** 3 + 3 * t ** 2,
-                  t ** 3 - t ** 2])
+    herm = np.stack([2 * t ** 3 - 3 * t ** 2 + 1, t ** 3 - 2 * t ** 2 + t, -2 * t ** 3 + 3 * t ** 2,
+                     t ** 3 - t ** 2], -1)
     zeros = np.zeros_like(t)
-    swing = np.stack([p1, p3], -1).astype(float)
-    roll = np.stack([zeros, p2], -1).astype(float)
+    swing = np.stack([p1, p3]).astype(float)[:, :, None]
+    roll = np.stack([zeros, p2]).astype(float)[:, :, None]
     jsel = np.arange(_N_JOINTS) if joints is None else np.array(joints, dtype=np.intp)
-    jj = np.where(right[:, None] > 0, _MIRROR[jsel][None, :], jsel[None, :])
-    needed = set(jj.ravel().tolist())
+    src = np.where(right[:, None] > 0, _MIRROR[jsel][None, :], jsel[None, :])
+    needed = set(src.ravel().tolist())
     col = lambda a: np.ascontiguousarray(a, dtype=float)[:, None]  # noqa: E731
+    tt = np.stack([t, ta])[:, :, None]
     tab = _FrameTable(
-        n_out=K, right=col(right), t=col(t), t1=col(np.where(p1, t, 0.0)),
+        n_out=K, right=col(right), t1=col(np.where(p1, t, 0.0)),
         t3=col(np.where(p3, 1.0 - t, 0.0)), m3=col(p3), in2=p2[:, None].copy(),
-        herm=h[:, :, None].copy(), tt=np.stack([t, ta], -1),
-        one_minus_tt=1.0 - np.stack([t, ta], -1),
+        herm=herm, tt=tt, one_minus_tt=1.0 - tt,
         arm_sign=col(np.where(g >= n1, 1.0, -1.0)), swing=swing, roll=roll,
-        plant=1.0 - swing - roll, swing_r=swing * [0.0, 1.0], ratio1=n2 / n1, ratio3=n2 / n3,
-        kk=np.arange(K)[:, None], jj=jj, joints=jsel, arms=bool(needed & _ARM_SET),
+        plant=1.0 - swing - roll, swing_r=swing * np.array([0.0, 1.0])[:, None, None],
+        ratio1=n2 / n1, ratio3=n2 / n3, kk=np.arange(K)[None, :],
+        zrow=np.ascontiguousarray(_Z_ROW[src].T), yrow=np.ascontiguousarray(_Y_ROW[src].T),
+        src=src, joints=jsel, arms=bool(needed & _ARM_SET),
     )
     for value in vars(tab).values():
         if isinstance(value, np.ndarray):
@@ -235,127 +249,114 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
 
 
 def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
-    """Closed-form poses of the left-step-equivalent frames.
+    """Closed-form poses of the left-step-equivalent frames (plus the three key frames).
 
-    V (B, 14) -> Z, Y (B, Kc, 21) positions in the left step's coordinates, unreachable (B, Kc)
-    per frame, and (if asked) the global x-rotation angle of every joint (B, Kc, 21).
+    V (B, 14) -> Zs (13, Kc, B), Ys (18, Kc, B) stacked rows (see _Z_ROW, _Y_ROW) in the left
+    step's coordinates, unreachable (Kc, B) per frame, S (B,), and, if asked, a dict of limb angles.
     """
-    B = V.shape[0]
-    Kc = tab.t.shape[0]
-    c = V.T[:, :, None, None]                      # (14, B, 1, 1)
-    S, H = c[0], c[1]
-    A, aF, aB = c[2:5] * _DEG
-    e = np.clip(c[5], *EASE_LIMITS)
+    VT = np.ascontiguousarray(V.T)                # (14, B)
+    B = VT.shape[1]
+    Kc = tab.t1.shape[0]
+    S = VT[0]
+    ang = VT[2:5] * _DEG
+    A, aF, aB = ang
+    e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
     r = geo.r
+    ah = geo.ah
 
-    # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (B, Kc, 2)
+    # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (2, Kc, B)
     pt = tab.tt ** e
     uu = pt / (pt + tab.one_minus_tt ** e)
-    u = uu[..., :1]
-    u_arm = uu[..., 1:]
+    u = uu[0]                                      # (Kc, B)
 
     # root (hip) path: pendulum about the stance ankle in single support, Hermite in double support
-    sF, cF, sB, cB = np.sin(aF), np.cos(aF), np.sin(aB), np.cos(aB)
-    theta = aF * tab.t1 - aB * tab.t3
+    sFB = np.sin(ang[1:])
+    cFB = np.cos(ang[1:])
+    sF, sB = sFB
+    cF, cB = cFB
+    theta = aF * tab.t1 - aB * tab.t3               # (Kc, B)
     zp = tab.m3 * S + r * np.sin(theta)
     yp = r * np.cos(theta)
-    z2, z3, y2, y3 = r * sF, S - r * sB, r * cF, r * cB
-    mz0 = np.maximum(r * cF * aF * tab.ratio1, 0.0)
-    mz1 = np.maximum(r * cB * aB * tab.ratio3, 0.0)
-    my0 = -r * sF * aF * tab.ratio1
-    my1 = r * sB * aB * tab.ratio3
+    rs, rc = r * sFB, r * cFB
+    z2, z3, y2, y3 = rs[0], S - rs[1], rc[0], rc[1]
+    slope = ang[1:] * [[tab.ratio1], [tab.ratio3]]  # dtheta over phase 2, at K2 and K3
+    mz = np.maximum(rc * slope, 0.0)
+    my = rs * slope
     dz = z3 - z2
-    norm = np.sqrt(mz0 * mz0 + mz1 * mz1)
+    norm = np.sqrt(mz[0] * mz[0] + mz[1] * mz[1])
     scale = np.where(dz > 0, np.minimum(1.0, 3.0 * dz / np.maximum(norm, 1e-300)), 0.0)
-    h00, h10, h01, h11 = tab.herm
-    zh = h00 * z2 + h10 * (scale * mz0) + h01 * z3 + h11 * (scale * mz1)
-    yh = h00 * y2 + h10 * my0 + h01 * y3 + h11 * my1
-    root_z = np.where(tab.in2, zh, zp)             # (B, Kc, 1)
-    hip_y = np.where(tab.in2, yh, yp) + geo.ah     # (B, Kc, 1)
+    mz = mz * scale
+    zh = tab.herm @ np.stack([z2, mz[0], z3, mz[1]])
+    yh = tab.herm @ np.stack([y2, -my[0], y3, my[1]])
+    root_z = np.where(tab.in2, zh, zp)             # (Kc, B)
+    hip_y = np.where(tab.in2, yh, yp) + ah         # (Kc, B)
 
     # rear foot roll about its toe base (toe at (foot, 0)); evaluated at every frame and at K3
-    hz = np.concatenate([root_z, np.broadcast_to(z3, (B, 1, 1))], 1) - geo.foot
-    hy = np.concatenate([hip_y, np.broadcast_to(y3 + geo.ah, (B, 1, 1))], 1)
+    hz = np.concatenate([root_z, z3[None]]) - geo.foot
+    hy = np.concatenate([hip_y, y3[None] + ah])
     D = np.sqrt(hz * hz + hy * hy)
     cosd = (D * D + (geo.rho * geo.rho - r * r)) / (2.0 * geo.rho * np.maximum(D, 1e-12))
-    delta = np.arccos(np.clip(cosd, -1.0, 1.0))
+    delta = np.arccos(np.minimum(np.maximum(cosd, -1.0), 1.0))
     phi_all = np.maximum(geo.beta0 - np.arctan2(hy, hz) - delta, 0.0)
-    ang = geo.beta0 - phi_all
-    roll_z = geo.foot + geo.rho * np.cos(ang)
-    roll_y = geo.rho * np.sin(ang)
-    phi_roll, phi3 = phi_all[:, :Kc], phi_all[:, Kc:]
-    lift = np.concatenate([roll_z[:, Kc, :], roll_y[:, Kc, :]], -1)   # (B, 2)
+    beta = geo.beta0 - phi_all
+    roll_z = geo.foot + geo.rho * np.cos(beta)
+    roll_y = geo.rho * np.sin(beta)
+    lift = np.stack([roll_z[Kc], roll_y[Kc]])     # (2, B)
+    phi3 = phi_all[Kc]
 
-    # swing curves: Horner coefficients (B, 4, 2 (z, y), 2 curves [left leg, right leg])
-    coef = (V @ geo.curve_w + lift @ geo.curve_lift + geo.curve_c).reshape(B, 4, 2, 1, 2)
-    c0, c1, c2, c3 = coef[:, 0], coef[:, 1], coef[:, 2], coef[:, 3]      # (B, 2, 1, 2)
-    sw = c0 + u[:, None] * (c1 + u[:, None] * (c2 + u[:, None] * c3))   # (B, 2, Kc, 2)
-    swz, swy = sw[:, 0], sw[:, 1]
+    # swing curves by Horner's rule: coefficients (4, 2 (z, y), 2 curves [left, right leg], 1, B)
+    coef = (geo.curve_wt @ VT + geo.curve_lift_t @ lift + geo.curve_c).reshape(4, 2, 2, 1, B)
+    sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, Kc, B)
 
-    # ankle targets and foot pitch of both legs, (B, Kc, 2)
-    tz = tab.swing * swz + tab.roll * roll_z[:, :Kc] + tab.plant * (S * [1.0, 0.0])
-    ty = tab.swing * swy + tab.roll * roll_y[:, :Kc] + tab.plant * geo.ah
-    phi = tab.roll * phi_roll + tab.swing_r * (phi3 * (1.0 - u))
+    # ankle targets and foot pitch of both legs, (2, Kc, B)
+    tz = tab.swing * sw[0] + tab.roll * roll_z[:Kc] + tab.plant * (S * [[[1.0]], [[0.0]]])
+    ty = tab.swing * sw[1] + tab.roll * roll_y[:Kc] + tab.plant * ah
+    phi = tab.roll * phi_all[:Kc] + tab.swing_r * (phi3 * (1.0 - u))
 
     # analytic two-bone IK in the sagittal plane, knee forward of the hip-ankle line
     dzl = tz - root_z
     dyl = ty - hip_y
     Draw = np.sqrt(dzl * dzl + dyl * dyl)
     Dc = np.minimum(np.maximum(Draw, geo.dmin), geo.dmax)
-    unreachable = ((Draw > geo.dmax) | (Draw < geo.dmin)).any(-1)      # (B, Kc)
+    unreachable = ((Draw > geo.dmax) | (Draw < geo.dmin)).any(0)     # (Kc, B)
     psid = np.arctan2(dzl, -dyl)
-    t2, s2 = geo.thigh * geo.thigh, geo.shank * geo.shank
+    th, sh = geo.thigh, geo.shank
     D2 = Dc * Dc
-    alpha = np.arccos((D2 + (t2 - s2)) / (2.0 * geo.thigh * Dc))
-    beta = np.arccos((D2 + (s2 - t2)) / (2.0 * geo.shank * Dc))
-    psit = psid + alpha
-    psis = psid - beta
-    knee_z = root_z + geo.thigh * np.sin(psit)
-    knee_y = hip_y - geo.thigh * np.cos(psit)
-    ank_z = knee_z + geo.shank * np.sin(psis)
-    ank_y = knee_y - geo.shank * np.cos(psis)
+    psit = psid + np.arccos((D2 + (th * th - sh * sh)) / (2.0 * th * Dc))
+    psis = psid - np.arccos((D2 + (sh * sh - th * th)) / (2.0 * sh * Dc))
+    knee_z = root_z + th * np.sin(psit)
+    knee_y = hip_y - th * np.cos(psit)
+    ank_z = knee_z + sh * np.sin(psis)
+    ank_y = knee_y - sh * np.cos(psis)
     cphi, sphi = np.cos(phi), np.sin(phi)
     fdz = geo.hf_y * sphi + geo.hf_z * cphi
     fdy = geo.hf_y * cphi - geo.hf_z * sphi
-    mid_z, mid_y = ank_z + fdz, ank_y + fdy
-    hipz2 = np.broadcast_to(root_z, knee_z.shape)
-    hipy2 = np.broadcast_to(hip_y, knee_z.shape)
-
-    Z = np.empty((B, Kc, _N_JOINTS))
-    Y = np.empty((B, Kc, _N_JOINTS))
-    root_y = hip_y + geo.pd
-    Z[:, :, 0:2] = root_z
-    Z[:, :, 12:15] = root_z
-    Y[:, :, 0:2] = root_y
-    Y[:, :, 12:15] = root_y + geo.torso_dy[2:]
-    Z[:, :, _LEG_JOINTS] = np.stack([hipz2, knee_z, ank_z, mid_z, mid_z + fdz], -1).reshape(B, Kc, 10)
-    Y[:, :, _LEG_JOINTS] = np.stack([hipy2, knee_y, ank_y, mid_y, mid_y + fdy], -1).reshape(B, Kc, 10)
-
-    want_arms = tab.arms or want_angles
-    if want_arms:
-        psi_l = tab.arm_sign * A * (u_arm - 0.5)                  # (B, Kc, 1)
-        psi = psi_l * [1.0, -1.0]                                  # (B, Kc, 2)
-        psif = psi + (ELBOW_REST_DEG * _DEG + ELBOW_GAIN * (psi + 0.5 * A))
-        sh_y = root_y + geo.shoulder_dy
-        el_z = root_z + geo.upper_arm * np.sin(psi)
-        el_y = sh_y - geo.upper_arm * np.cos(psi)
-        wr_z = el_z + geo.forearm * np.sin(psif)
-        wr_y = el_y - geo.forearm * np.cos(psif)
-        Z[:, :, _ARM_JOINTS] = np.stack([np.broadcast_to(root_z, el_z.shape), el_z, wr_z],
-                                        -1).reshape(B, Kc, 6)
-        Y[:, :, _ARM_JOINTS] = np.stack([np.broadcast_to(sh_y, el_z.shape), el_y, wr_y],
-                                        -1).reshape(B, Kc, 6)
-    else:
-        Z[:, :, _ARM_JOINTS] = 0.0
-        Y[:, :, _ARM_JOINTS] = 0.0
+    mid_z = ank_z + fdz
+    mid_y = ank_y + fdy
+    z_rows = [root_z[None], knee_z, ank_z, mid_z, mid_z + fdz]
+    y_rows = [hip_y + geo.y_above_hip, knee_y, ank_y, mid_y, mid_y + fdy]
 
     angles = None
-    if want_angles:
-        angles = np.zeros((B, Kc, _N_JOINTS))
-        legs = np.stack([-psit, -psis, phi, phi, phi], -1).reshape(B, Kc, 10)
-        angles[:, :, _LEG_JOINTS] = legs
-        angles[:, :, _ARM_JOINTS] = np.stack([-psi, -psif, -psif], -1).reshape(B, Kc, 6)
-    return Z, Y, unreachable, angles, S
+    if tab.arms or want_angles:
+        psi = (tab.arm_sign * A) * (uu[1] - 0.5) * [[[1.0]], [[-1.0]]]   # (2, Kc, B), [left, right]
+        psif = psi + (ELBOW_REST_DEG * _DEG + ELBOW_GAIN * (psi + 0.5 * A))
+        el_z = root_z + geo.upper_arm * np.sin(psi)
+        el_y = y_rows[0][5] - geo.upper_arm * np.cos(psi)
+        z_rows += [el_z, el_z + geo.forearm * np.sin(psif)]
+        y_rows += [el_y, el_y - geo.forearm * np.cos(psif)]
+        if want_angles:
+            angles = dict(psit=psit, psis=psis, phi=phi, psi=psi, psif=psif)
+    return np.concatenate(z_rows), np.concatenate(y_rows), unreachable, angles, S
+
+
+def _assemble(Zs, Ys, S, geo, tab):
+    """Output frames and joints, mirroring the right step: a (B, K, Jsel, 3) view."""
+    B = Zs.shape[-1]
+    out = np.empty((len(tab.joints), 3, tab.n_out, B))
+    out[:, 0] = geo.x[tab.joints][:, None, None]
+    out[:, 1] = Ys[tab.yrow, tab.kk]
+    np.add(Zs[tab.zrow, tab.kk], tab.right * S, out=out[:, 2])
+    return out.transpose(3, 2, 0, 1)
 
 
 def _as_vectors(vectors):
@@ -436,23 +437,12 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     ftuple = _index_tuple("frames", frames, F)
     jtuple = _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS)
     tab = _frame_table(pf, ftuple, jtuple)
-    Z, Y, bad, _, S = _evaluate(V, geo, tab)
-    out = _assemble(Z, Y, S, geo, tab)
-    unreachable = bad.any(-1)
+    Zs, Ys, bad, _, S = _evaluate(V, geo, tab)
+    out = _assemble(Zs, Ys, S, geo, tab)
+    unreachable = bad.any(0)
     if single:
         return out[0], unreachable[0]
     return out, unreachable
-
-
-def _assemble(Z, Y, S, geo, tab):
-    """Pick the output frames and joints, mirroring the right step: (B, K, Jsel, 3)."""
-    K = tab.n_out
-    B = Z.shape[0]
-    out = np.empty((B, K, len(tab.joints), 3))
-    out[..., 0] = geo.x[tab.joints]
-    out[..., 1] = Y[:, tab.kk, tab.jj]
-    out[..., 2] = Z[:, tab.kk, tab.jj] + tab.right * S
-    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -551,12 +541,16 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     geo = _geometry_of(skeleton)
     V = attrs.to_vector()[None, :]
     tab = _frame_table(pf, None, None)
-    Z, Y, bad, angles, S = _evaluate(V, geo, tab, want_angles=True)
-    positions = _assemble(Z, Y, S, geo, tab)[0]
+    Zs, Ys, bad, ang, S = _evaluate(V, geo, tab, want_angles=True)
+    positions = np.ascontiguousarray(_assemble(Zs, Ys, S, geo, tab)[0])
     K = tab.n_out
-    right = tab.right[:, 0] > 0
-    glob = angles[0, :K]
-    glob = np.where(right[:, None], glob[:, _MIRROR], glob)
+    # global x-rotation angle of every joint in the left-step pose, then mirrored on the right step
+    glob = np.zeros((K, _N_JOINTS))
+    legs = np.stack([-ang["psit"], -ang["psis"], ang["phi"], ang["phi"], ang["phi"]], 1)  # (2, 5, Kc, 1)
+    glob[:, _LEG_JOINTS] = legs[:, :, :K, 0].reshape(10, K).T
+    arms = np.stack([-ang["psi"], -ang["psif"], -ang["psif"]], 1)
+    glob[:, _ARM_JOINTS] = arms[:, :, :K, 0].reshape(6, K).T
+    glob = np.take_along_axis(glob, tab.src, axis=1)
     local = glob.copy()
     local[:, 1:] = glob[:, 1:] - glob[:, _PARENTS[1:]]
     canonical = loa1_skeleton(geo.limbs)
@@ -565,6 +559,6 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     return WalkCycle(
         positions=positions, local_rotations=_rotations_x(local),
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,
-        unreachable=bad[0, :K].copy(), frame_rate=float(frame_rate), skeleton=skeleton,
+        unreachable=bad[:K, 0].copy(), frame_rate=float(frame_rate), skeleton=skeleton,
         phase_frames=pf, attributes=attrs,
     )

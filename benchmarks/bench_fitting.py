@@ -1,0 +1,76 @@
+"""Speed of the fitting code: objective evaluations, annealing iterations, batched chains.
+
+Prints numbers; never asserts. Usage::
+
+    python benchmarks/bench_fitting.py [--seconds 1] [--json]
+
+Measures, on a synthetic target (130-frame cycle, 11 sampled frames):
+objective evaluations/s for one vector and for batches of 16, 256 and 1024; the share of one
+evaluation spent in :func:`walkfit.generator.generate_positions`; SA iterations/s for one chain
+and for 20 chains in lock step; hill-climbing iterations/s.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from walkfit.attributes import NEIGHBOUR_STEPS  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb  # noqa: E402
+from walkfit.fitting import synthetic_reference  # noqa: E402
+from walkfit.generator import generate_positions  # noqa: E402
+
+
+def rate(fn, per_call, seconds):
+    fn()
+    n, t = 0, time.perf_counter()
+    while True:
+        fn()
+        n += 1
+        el = time.perf_counter() - t
+        if el >= seconds:
+            return n * per_call / el
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seconds", type=float, default=1.0)
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    s = args.seconds
+    ref = synthetic_reference(seed=0)
+    f = WalkObjective(ref)
+    x0 = f.default_vector()
+    rng = np.random.default_rng(0)
+    out = {}
+    for b in (1, 16, 256, 1024):
+        cands = x0 + rng.uniform(-1, 1, (b, 14)) * NEIGHBOUR_STEPS
+        out[f"evals_per_s_batch_{b}"] = rate(lambda c=cands: f(c), b, s)
+        out[f"generator_evals_per_s_batch_{b}"] = rate(
+            lambda c=cands: generate_positions(c, f.phase_frames, f.skeleton, frames=f.frames,
+                                               joints=f._joints), b, s)
+    out["evals_per_s_single_vector"] = rate(lambda: f(x0), 1, s)
+    out["sa_iterations_per_s_one_chain"] = rate(
+        lambda: anneal(f, x0, iterations=2000, local_search=False, seed=1), 2000, s)
+    out["sa_iterations_per_s_20_chains_total"] = rate(
+        lambda: anneal_chains(f, x0, seeds=range(20), iterations=500, local_search=False),
+        20 * 500, s)
+    hc = hill_climb(f, x0)
+    out["hill_climb_iterations_per_s"] = rate(lambda: hill_climb(f, x0), hc.nit, s)
+    out["sampled_frames"] = int(len(f.frames))
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        for k, v in out.items():
+            print(f"{k:40s} {v:>14,.0f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,103 @@
+"""``python -m walkfit fit`` and ``bench``."""
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import pytest
+
+from walkfit.attributes import VECTOR_NAMES
+from walkfit.cli import fit as fit_cli
+from walkfit.cli import main
+from walkfit.fitting import GROUPS, WalkObjective, anneal, synthetic_reference
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_fit_synthetic_json_matches_the_library(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic:2", "--iterations", "120", "--seed", "4",
+                       "--schedule", "cos", "--json")
+    assert code == 0
+    rep = json.loads(out)
+    ref = synthetic_reference(seed=2)
+    f = WalkObjective(ref)
+    x0 = f.default_vector()
+    r = anneal(f, x0, schedule="cos", iterations=120, seed=4)
+    assert rep["objective_before"] == f(x0)
+    assert rep["objective_after"] == r.fun
+    assert rep["nit"] == 120 and rep["local_search_iterations"] == r.n_local
+    assert [rep["attributes"][n]["fitted"] for n in VECTOR_NAMES] == r.x.tolist()
+    assert [rep["attributes"][n]["hidden"] for n in VECTOR_NAMES] == ref.hidden_vector.tolist()
+    assert set(rep["rms_cm"]["after"]) == set(GROUPS) | {"all"}
+    assert rep["rms_cm"]["after"]["ankles"] == pytest.approx(f.rms_cm(r.x)["ankles"])
+    assert rep["iterations_per_second"] > 0
+    assert rep["converged"] == (rep["iterations_to_converge"] is not None)
+
+
+def test_fit_text_report(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "60", "--no-local-search")
+    assert code == 0
+    for text in ("objective (m^2): before", "RMS error per joint group (cm)", "step_length",
+                 "peak2_y", "iterations/s", "local_search=False", "(0 local search)"):
+        assert text in out
+
+
+def test_fit_calibrate_changes_c(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "30", "--calibrate", "0.2",
+                       "--json")
+    rep = json.loads(out)
+    assert code == 0 and rep["calibrated"] and rep["c"] != 2000.0 and rep["c"] > 0
+
+
+def test_fit_bad_target_and_options(capsys):
+    code, _, err = run(capsys, "fit", "no_such_clip_99", "--iterations", "10")
+    assert code == 2 and "no_such_clip_99" in err
+    code, _, err = run(capsys, "fit", "synthetic:x")
+    assert code == 2 and "integer" in err
+    for argv in (["fit", "synthetic", "--schedule", "exp"], ["fit", "synthetic", "--t0", "-1"],
+                 ["fit", "synthetic", "--calibrate", "1.5"], ["fit", "synthetic", "--iterations", "0"]):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2
+
+
+def test_register_on_own_parser():
+    parser = argparse.ArgumentParser()
+    fit_cli.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["fit", "07_01", "--local-search", "--t0", "100"])
+    assert args.func is not None and args.t0 == 100.0 and args.local_search
+    assert parser.parse_args(["bench"]).func is not None
+
+
+def test_bench_json(capsys):
+    code, out, _ = run(capsys, "bench", "--json", "--seconds", "0.05", "--batch", "64")
+    assert code == 0
+    rep = json.loads(out)
+    for key in ("single_evals_per_s", "batched_evals_per_s", "sa_iterations_per_s"):
+        assert np.isfinite(rep[key]) and rep[key] > 0
+    assert rep["batch"] == 64
+
+
+def test_fit_real_clip(capsys, cmu_dir, monkeypatch):
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    code, out, _ = run(capsys, "fit", "07_01", "--iterations", "40", "--json")
+    assert code == 0
+    rep = json.loads(out)
+    assert rep["target"] == "07_01" and rep["objective_after"] <= rep["objective_before"]
+
+
+def test_save_bvh(capsys, tmp_path):
+    from walkfit import mocap
+
+    if not hasattr(mocap, "write_bvh"):
+        pytest.skip("walkfit.mocap.write_bvh has not landed yet")
+    path = tmp_path / "fit.bvh"
+    code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "20", "--save-bvh", str(path))
+    assert code == 0 and path.is_file() and str(path) in out
+    motion = mocap.read_bvh(path)
+    assert motion.root_positions.shape[0] == synthetic_reference(seed=0).n_frames

@@ -1,0 +1,304 @@
+"""``python -m walkfit fit`` and ``python -m walkfit bench``: fit a walk, measure the speed.
+
+``fit TARGET`` fits the procedural walk to ``TARGET``: ``synthetic`` / ``synthetic:K`` (a synthetic
+walk with seed K), a ``.bvh``/``.amc`` file, or a clip name such as ``07_01`` looked up in
+``$WALKFIT_MOCAP_DIR`` or ``../shared/mocap/cmu`` beside the repository. It prints the objective
+before and after, the RMS error per joint group in cm, the iterations to converge, the fitted
+attributes and the run's iterations per second (``--json`` for one JSON document instead).
+
+``bench`` prints objective evaluations per second (single vector, batch of 1024) and simulated
+annealing iterations per second (single chain) on a synthetic target.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from walkfit.errors import WalkfitError
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def clip_folders() -> list[Path]:
+    """Where clip names are looked up: ``$WALKFIT_MOCAP_DIR``, then ``../shared/mocap/cmu``."""
+    out = []
+    env = os.environ.get("WALKFIT_MOCAP_DIR")
+    if env:
+        out.append(Path(env))
+    out.append(REPO.parent / "shared" / "mocap" / "cmu")
+    return out
+
+
+def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0):
+    """The reference walk named by ``spec`` (see the module docstring).
+
+    Parameters
+    ----------
+    spec : str
+        ``'synthetic'``, ``'synthetic:K'``, a file path, or a clip name.
+    noise, sway : float
+        For synthetic targets: position noise (m) and torso sway (deg).
+
+    Returns
+    -------
+    ReferenceWalk
+    """
+    if spec == "synthetic" or spec.startswith("synthetic:"):
+        from walkfit.fitting import synthetic_reference
+
+        seed_text = spec.partition(":")[2] or "0"
+        try:
+            seed = int(seed_text)
+        except ValueError:
+            raise WalkfitError(f"target {spec!r}: the synthetic seed must be an integer, "
+                               f"as in 'synthetic:3'") from None
+        return synthetic_reference(seed=seed, noise=noise, sway=sway,
+                                   name=f"synthetic:{seed}")
+    path = Path(spec)
+    if not path.is_file():
+        for folder in clip_folders():
+            for ext in (".bvh", ".amc"):
+                cand = folder / f"{spec}{ext}"
+                if cand.is_file():
+                    path = cand
+                    break
+            if path.is_file():
+                break
+    if not path.is_file():
+        folders = ", ".join(str(f) for f in clip_folders())
+        raise WalkfitError(f"target {spec!r} is not 'synthetic[:K]', a file, or a clip name "
+                           f"found in {folders}")
+    from walkfit.mocap import load_reference
+
+    return load_reference(path)
+
+
+def _fit(args) -> int:
+    from walkfit.attributes import VECTOR_NAMES
+    from walkfit.fitting import WalkObjective, anneal, calibrate_c
+
+    ref = load_target(args.target, noise=args.noise, sway=args.sway)
+    objective = WalkObjective(ref, sampling_period=args.sampling_period)
+    x0 = objective.default_vector()
+    f_before = objective(x0)
+    c = args.c
+    if args.calibrate is not None:
+        c = calibrate_c(objective, x0, t0=args.t0, target_acceptance=args.calibrate)
+    objective.nfev = 0
+    start = time.perf_counter()
+    result = anneal(objective, x0, schedule=args.schedule, t0=args.t0, c=c,
+                    iterations=args.iterations, local_search=args.local_search, seed=args.seed)
+    wall = time.perf_counter() - start
+    conv = result.convergence()
+    rms = pd.DataFrame({"before": objective.rms_cm(x0), "after": objective.rms_cm(result.x)})
+    table = pd.DataFrame({"default": x0, "fitted": result.x}, index=pd.Index(VECTOR_NAMES,
+                                                                          name="attribute"))
+    if ref.hidden_vector is not None:
+        table["hidden"] = ref.hidden_vector
+    if args.save_bvh:
+        from walkfit.generator import generate_cycle
+        from walkfit.attributes import WalkAttributes
+        from walkfit.mocap import write_bvh
+
+        cycle = generate_cycle(WalkAttributes.from_vector(result.x), ref.phase_frames,
+                               ref.skeleton, frame_rate=ref.frame_rate)
+        write_bvh(cycle, args.save_bvh)
+    report = {
+        "target": ref.name, "source": ref.source, "frames": int(ref.n_frames),
+        "phase_frames": list(ref.phase_frames), "sampled_frames": int(len(objective.frames)),
+        "schedule": args.schedule, "t0": args.t0, "c": c, "calibrated": args.calibrate is not None,
+        "iterations": args.iterations, "local_search": args.local_search, "seed": args.seed,
+        "objective_before": f_before, "objective_after": result.fun,
+        "local_search_iterations": result.n_local, "nit": result.nit, "nfev": result.nfev,
+        "message": result.message,
+        "converged": conv.converged, "iterations_to_converge": conv.iteration,
+        "converged_value": conv.value,
+        "rms_cm": {k: {g: float(v) for g, v in rms[k].items()} for k in rms},
+        "attributes": {name: {col: float(table.loc[name, col]) for col in table}
+                       for name in VECTOR_NAMES},
+        "seconds": wall, "iterations_per_second": result.nit / wall,
+        "bvh": args.save_bvh,
+    }
+    if args.json:
+        json.dump(report, sys.stdout, indent=2)
+        print()
+        return 0
+    with pd.option_context("display.float_format", "{:.4f}".format, "display.width", 120):
+        print(f"target: {ref.name} ({ref.source}), {ref.n_frames} frames, phase frames "
+              f"{tuple(ref.phase_frames)}, {len(objective.frames)} sampled frames")
+        print(f"settings: schedule={args.schedule} t0={args.t0:g} C={c:.6g}"
+              f"{' (calibrated)' if args.calibrate is not None else ''} "
+              f"iterations={args.iterations} local_search={args.local_search} seed={args.seed}")
+        print(f"objective (m^2): before {f_before:.6g}  after {result.fun:.6g}  "
+              f"({100 * result.fun / f_before:.2f} % of before)")
+        print(f"run: {result.nit} iterations ({result.n_local} local search), "
+              f"{result.nfev} evaluations; {result.message}")
+        if conv.converged:
+            print(f"converged at iteration {conv.iteration} (value {conv.value:.6g}, "
+                  "window 200, relative tolerance 0.2 %)")
+        else:
+            print(conv.message)
+        print("\nRMS error per joint group (cm):")
+        print(rms.to_string())
+        print("\nattributes:")
+        print(table.to_string())
+        if args.save_bvh:
+            print(f"\nwrote {args.save_bvh}")
+        print(f"\nspeed: {result.nit / wall:,.0f} iterations/s ({wall:.3f} s)")
+    return 0
+
+
+def measure(seconds: float = 1.0, batch: int = 1024, seed: int = 0) -> dict:
+    """Evaluations per second (single, batched) and SA iterations per second (one chain).
+
+    Parameters
+    ----------
+    seconds : float
+        Rough time spent on each measurement.
+    batch : int
+        Batch size of the batched measurement.
+    seed : int
+        Seed of the synthetic target and of the moves.
+
+    Returns
+    -------
+    dict
+        ``single_evals_per_s``, ``batched_evals_per_s``, ``sa_iterations_per_s``, ``batch``,
+        ``sampled_frames``.
+    """
+    from walkfit.fitting import WalkObjective, anneal, synthetic_reference
+
+    ref = synthetic_reference(seed=seed)
+    f = WalkObjective(ref)
+    rng = np.random.default_rng(seed)
+    x0 = f.default_vector()
+    from walkfit.attributes import NEIGHBOUR_STEPS
+
+    cands = x0 + rng.uniform(-1, 1, (batch, x0.size)) * NEIGHBOUR_STEPS
+
+    def rate(fn, per_call):
+        fn()
+        n, t = 0, time.perf_counter()
+        while True:
+            fn()
+            n += 1
+            el = time.perf_counter() - t
+            if el >= seconds:
+                return n * per_call / el
+
+    single = rate(lambda: f(cands[0]), 1)
+    batched = rate(lambda: f(cands), batch)
+    iters = max(50, int(2000 * min(1.0, seconds)))
+    t = time.perf_counter()
+    runs = 0
+    while True:
+        anneal(f, x0, iterations=iters, local_search=False, seed=seed + runs)
+        runs += 1
+        el = time.perf_counter() - t
+        if el >= seconds:
+            break
+    return {"single_evals_per_s": single, "batched_evals_per_s": batched,
+            "sa_iterations_per_s": runs * iters / el, "batch": batch,
+            "sampled_frames": int(len(f.frames))}
+
+
+def _bench(args) -> int:
+    out = measure(seconds=args.seconds, batch=args.batch)
+    if args.json:
+        json.dump(out, sys.stdout, indent=2)
+        print()
+    else:
+        print(f"objective evaluations/s, single vector : {out['single_evals_per_s']:>12,.0f}")
+        print(f"objective evaluations/s, batch of {out['batch']:<5d}: "
+              f"{out['batched_evals_per_s']:>12,.0f}")
+        print(f"SA iterations/s, single chain          : {out['sa_iterations_per_s']:>12,.0f}")
+        print(f"({out['sampled_frames']} sampled frames per evaluation, synthetic target)")
+    return 0
+
+
+def _probability(text):
+    try:
+        p = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), got {text!r}") from None
+    if not 0 < p < 1:
+        raise argparse.ArgumentTypeError(f"must be in (0, 1), got {p}")
+    return p
+
+
+def _positive(kind):
+    def parse(text):
+        try:
+            v = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a {kind.__name__} > 0, got {text!r}") from None
+        if not v > 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+        return v
+    return parse
+
+
+def _non_negative(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number >= 0, got {text!r}") from None
+    if not v >= 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return v
+
+
+def register(subparsers) -> None:
+    """Add the ``fit`` and ``bench`` subcommands."""
+    from walkfit.fitting.annealing import (DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE,
+                                           DEFAULT_T0)
+    from walkfit.fitting.schedules import SCHEDULES
+
+    p = subparsers.add_parser(
+        "fit", help="fit the procedural walk to a clip or a synthetic walk",
+        description="Hill climbing then simulated annealing from the default attributes "
+                    "(Liang & Li, Fig. 2-3). TARGET: 'synthetic', 'synthetic:K', a .bvh/.amc "
+                    "file, or a clip name (e.g. 07_01) in $WALKFIT_MOCAP_DIR or "
+                    "../shared/mocap/cmu.")
+    p.add_argument("target", metavar="CLIP_OR_SYNTHETIC")
+    p.add_argument("--schedule", choices=SCHEDULES, default=DEFAULT_SCHEDULE,
+                   help=f"cooling schedule (default {DEFAULT_SCHEDULE})")
+    p.add_argument("--t0", type=_positive(float), default=DEFAULT_T0,
+                   help=f"start temperature (default {DEFAULT_T0:g})")
+    p.add_argument("--c", type=_positive(float), default=DEFAULT_C,
+                   help=f"probability-suppress constant C (default {DEFAULT_C:g})")
+    p.add_argument("--calibrate", type=_probability, nargs="?", const=0.5, default=None,
+                   metavar="P", help="calibrate C so that a median uphill move at the start is "
+                                     "accepted with probability P (default 0.5); overrides --c")
+    p.add_argument("--iterations", type=_positive(int), default=DEFAULT_ITERATIONS,
+                   help=f"total iterations, local search included (default {DEFAULT_ITERATIONS})")
+    p.add_argument("--local-search", action=argparse.BooleanOptionalAction, default=True,
+                   help="hill climbing before annealing (default on)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random moves (default 0)")
+    p.add_argument("--sampling-period", type=_positive(int), default=12,
+                   help="sampling period s of eq. (1), frames (default 12)")
+    p.add_argument("--noise", type=_non_negative, default=0.0,
+                   help="synthetic targets: position noise, m (default 0)")
+    p.add_argument("--sway", type=_non_negative, default=0.0,
+                   help="synthetic targets: torso sway amplitude, deg (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.add_argument("--save-bvh", metavar="PATH", default=None,
+                   help="write the fitted walk cycle as BVH")
+    p.set_defaults(func=_fit)
+
+    b = subparsers.add_parser("bench", help="measure objective and annealing speed",
+                              description="Objective evaluations per second (single, batched) "
+                                          "and SA iterations per second, on a synthetic walk.")
+    b.add_argument("--json", action="store_true", help="print one JSON document")
+    b.add_argument("--seconds", type=_positive(float), default=1.0,
+                   help="time per measurement, s (default 1)")
+    b.add_argument("--batch", type=_positive(int), default=1024,
+                   help="batch size of the batched measurement (default 1024)")
+    b.set_defaults(func=_bench)

@@ -58,14 +58,6 @@ def test_table2_cli_equals_the_api_and_reruns_identically(table2_run, tmp_path):
     pd.testing.assert_frame_equal(pd.read_csv(again), cli)
 
 
-@pytest.mark.slow  # two worker processes
-def test_table2_cli_jobs_2_equals_serial(table2_run, tmp_path):
-    par = tmp_path / "par.csv"
-    assert main(["table2", "--clips", *CLIPS, *SMALL, "--seed", "5", "--jobs", "2",
-                 "--csv", str(par)]) == 0
-    pd.testing.assert_frame_equal(pd.read_csv(par), pd.read_csv(table2_run / "t.csv"))
-
-
 def test_compare_cli_same_budget_for_every_peer(tmp_path, capsys):
     runs_csv = tmp_path / "runs.csv"
     assert main(["compare", "--clips", "synthetic:1", "--budget", "120", "--seeds", "2",

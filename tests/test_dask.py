@@ -36,7 +36,7 @@ def test_dask_table_equals_local_table(cluster):
     local = run_table2(clips, seed=3, objective_factory=objective_factory(), **SETTINGS)
     with distributed.Client(cluster, set_as_default=False) as client:
         remote = run_table2(clips, seed=3, objective_factory=objective_factory(),
-                            scheduler=client, chains_per_task=1, **SETTINGS)
+                            scheduler=client, **SETTINGS)
     by_address = run_table2(clips, seed=3, objective_factory=objective_factory(),
                             scheduler=cluster.scheduler_address, **SETTINGS)
     for other in (remote, by_address):

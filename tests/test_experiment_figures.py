@@ -8,16 +8,13 @@ import pytest
 
 from walkfit.experiments import figures
 
-from test_table2 import ToyObjective, toy_reference
+from walkfit.fitting import WalkObjective, synthetic_reference
 
 
 @pytest.fixture(scope="module")
 def setup():
-    ref = toy_reference("toy_fig")
-    f = ToyObjective(ref)
-    from walkfit.experiments.table2 import start_vector
-
-    return f, start_vector(ref)
+    f = WalkObjective(synthetic_reference(seed=3))
+    return f, f.default_vector()
 
 
 def test_fig8_runs_and_figure(setup):

@@ -7,7 +7,7 @@ import pytest
 
 from walkfit.experiments import table2
 from walkfit.experiments.table2 import cell_seeds, run_table2
-from walkfit.fitting import anneal
+from walkfit.fitting import WalkObjective, anneal
 
 ITER = 200
 RUNS = 3
@@ -16,49 +16,18 @@ SETTINGS = dict(runs=RUNS, iterations=ITER, schedules=("power", "linear"), local
                 window=WINDOW)
 
 
-class ToyObjective:
-    """Stand-in for WalkObjective until it lands: a scaled quadratic around a clip-specific target
-    inside the attribute box, a penalty outside, (14,) or (B, 14), an nfev counter."""
-
-    def __init__(self, reference):
-        self.lower, self.upper = table2.attribute_box(reference)
-        self.scale = self.upper - self.lower
-        x0 = table2.start_vector(reference)
-        offset = np.linspace(-0.03, 0.03, 14) * (1 + len(reference.name) % 3)
-        self.target = np.clip(x0 + offset * self.scale, self.lower, self.upper)
-        self.nfev = 0
-
-    def __call__(self, x):
-        X = np.asarray(x, dtype=float)
-        B = np.atleast_2d(X)
-        self.nfev += len(B)
-        u = (B - self.target) / self.scale
-        out = np.maximum(self.lower - B, 0) + np.maximum(B - self.upper, 0)
-        v = 0.01 + np.sum(u ** 2, axis=1) + 1e3 * np.sum(out, axis=1)
-        return float(v[0]) if X.ndim == 1 else v
-
-
-def toy_reference(name):
-    from walkfit.attributes import DEFAULT_PHASE_FRAMES
-    from walkfit.reference import ReferenceWalk
-    from walkfit.skeleton import default_skeleton
-
-    sk = default_skeleton()
-    return ReferenceWalk(name=name, positions=np.zeros((2 * sum(DEFAULT_PHASE_FRAMES), 21, 3)),
-                         skeleton=sk, phase_frames=DEFAULT_PHASE_FRAMES, frame_rate=120.0,
-                         source="synthetic")
+def drop_wall(df):
+    return df.drop(columns=[c for c in df.columns if c.endswith("wall")])
 
 
 def grid_clips():
-    return [toy_reference("toy_a"), toy_reference("toy_bb")]
+    """Two synthetic targets (the real objective, known answers)."""
+    return ["synthetic:1", "synthetic:2"]
 
 
 def objective_factory():
-    return ToyObjective
-
-
-def drop_wall(df):
-    return df.drop(columns=[c for c in df.columns if c.endswith("wall")])
+    """The default objective (WalkObjective); tests pass it explicitly to exercise the option."""
+    return WalkObjective
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +41,7 @@ def serial(clips):
 
 
 def test_small_grid_has_the_right_cells(serial, clips):
-    names = [c if isinstance(c, str) else c.name for c in clips]
+    names = list(clips)
     t = serial.table
     assert len(t) == 2 * 2
     assert list(zip(t["clip"], t["local_search"], t["schedule"])) == [
@@ -109,22 +78,34 @@ def test_rerun_gives_an_identical_table(serial, clips):
 def test_process_parallel_equals_serial(serial, clips):
     progress = []
     parallel = run_table2(clips, seed=7, objective_factory=objective_factory(), jobs=2,
-                          chains_per_task=2, progress=lambda d, n: progress.append((d, n)),
-                          **SETTINGS)
+                          progress=lambda d, n: progress.append((d, n)), **SETTINGS)
     pd.testing.assert_frame_equal(serial.table, parallel.table)
     pd.testing.assert_frame_equal(drop_wall(serial.runs), drop_wall(parallel.runs))
-    # 4 cells split into tasks of <= 2 chains: 8 tasks, reported 0..8
-    assert progress[0] == (0, 8) and progress[-1] == (8, 8) and len(progress) == 9
+    # 4 cells, one task each, reported 0..4
+    assert progress[0] == (0, 4) and progress[-1] == (4, 4) and len(progress) == 5
+
+
+def test_cells_split_into_smaller_batches_agree(serial, clips):
+    # WalkObjective's rows agree across batch sizes to rounding (not always bitwise), so a cell
+    # split into smaller batches gives the same runs up to floating-point rounding
+    split = run_table2(clips, seed=7, objective_factory=objective_factory(), chains_per_task=2,
+                       **SETTINGS)
+    a, b = drop_wall(serial.runs), drop_wall(split.runs)
+    pd.testing.assert_frame_equal(a[["clip", "schedule", "run", "seed", "nit", "nfev"]],
+                                  b[["clip", "schedule", "run", "seed", "nit", "nfev"]])
+    np.testing.assert_allclose(b["best_value"], a["best_value"], rtol=1e-9)
 
 
 def test_a_run_reruns_exactly_from_its_recorded_seed(serial):
     row = serial.runs.iloc[4]
     ref = {r.name: r for r in serial.references}[row["clip"]]
-    f = objective_factory()(ref)
+    f = WalkObjective(ref)
     res = anneal(f, table2.start_vector(ref), schedule=row["schedule"], t0=row["t0"], c=row["c"],
                  iterations=ITER, local_search=bool(row["local_search"]), seed=int(row["seed"]))
-    assert res.fun == row["best_value"]
-    assert res.trace["current"].iloc[-1] == row["final_value"]
+    # one chain alone evaluates (1, 14) batches, the cell (3, 14): equal up to rounding
+    assert res.fun == pytest.approx(row["best_value"], rel=1e-9)
+    assert res.trace["current"].iloc[-1] == pytest.approx(row["final_value"], rel=1e-9)
+    assert res.nfev == row["nfev"]
 
 
 def test_rerun_cell_reproduces_the_cell(serial, clips):

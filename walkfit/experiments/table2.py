@@ -522,7 +522,10 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         ``progress(done, total)`` after each task (a task is a cell, or part of one).
     chains_per_task : int or None
         Split each cell into tasks of at most this many batched chains (default: the whole cell
-        in one task). The results do not depend on it.
+        in one task, which makes serial, process and Dask runs bitwise identical). Splitting
+        changes the batch shapes the objective sees; :class:`WalkObjective`'s rows agree across
+        batch sizes to floating-point rounding (about 1e-17), not always bitwise, so split runs
+        agree with unsplit ones to rounding.
     clip_dir : str or Path or None
         Folder for clip names.
     objective_factory : callable or None

@@ -100,7 +100,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     -------
     Motion
         All the file's frames (for CMU's cgspeed files, frame 0 is the conversion's reference
-        pose; see :func:`has_reference_pose`). ``source`` is ``'file:<path>'`` or the upload name.
+        pose; see :func:`reference_frame_count`). ``source`` is ``'file:<path>'`` or the upload name.
 
     Raises
     ------
@@ -389,29 +389,33 @@ def _is_float(token):
     return True
 
 
-def has_reference_pose(motion: Motion, tolerance_deg: float = 1e-6) -> bool:
-    """Whether frame 0 is a conversion's reference pose rather than captured motion.
+def reference_frame_count(motion: Motion, max_frames: int = 10) -> int:
+    """How many leading frames are a conversion's reference or blank poses, not captured motion.
 
-    CMU's cgspeed BVH files start with a pose whose every rotation angle is a whole number of
-    degrees (all zero except a few legs/neck/arm angles) at the root position of the first
-    captured frame. Captured frames never have all-integer angles. This returns True when frame
-    0's Euler angles (ZYX, degrees) are all integers within ``tolerance_deg`` and frame 1's are not.
+    CMU's cgspeed BVH files start with a reference pose whose every rotation angle is a whole
+    number of degrees (all zero except a few leg, neck and arm angles); some (``07_12``) follow
+    it with an all-zero frame. Captured frames never have all-integer angles. This counts the
+    leading frames (at most ``max_frames``) whose Euler angles (ZYX, degrees) are all whole
+    numbers to 1e-4 degree; it is 0 when every frame is like that (a synthetic clip).
 
     Parameters
     ----------
     motion : Motion
-    tolerance_deg : float
+    max_frames : int
+        Look no further than this many frames.
 
     Returns
     -------
-    bool
+    int
     """
-    if motion.n_frames < 2:
-        return False
-
     def all_integer(frame):
         eul = Rotation.from_matrix(motion.local_rotations[frame].reshape(-1, 3, 3)).as_euler(
             "ZYX", degrees=True)
-        return bool(np.all(np.abs(eul - np.round(eul)) < max(tolerance_deg, 1e-4)))
+        return bool(np.all(np.abs(eul - np.round(eul)) < 1e-4))
 
-    return all_integer(0) and not all_integer(1)
+    count = 0
+    while count < min(max_frames, motion.n_frames) and all_integer(count):
+        count += 1
+    if count >= min(max_frames, motion.n_frames):
+        return 0  # no captured frame within reach: a synthetic or hand-made clip
+    return count

@@ -1,0 +1,339 @@
+"""Gait key frames: legs crossing (K1), heel strike (K2), toe off (K3), and one cut gait cycle.
+
+The method (``docs/KEY_FRAMES.md`` has it with the plots it was tuned on), on heading-normalised
+LOA1 positions (walking along +Z), from foot heights and velocities:
+
+* **walking speed** ``v``: the 75th percentile of the root's horizontal speed (robust to the
+  standing parts of start-walk-stop clips);
+* **swing**: a run of frames (at least :data:`MIN_SWING_S` long) in which the ankle's horizontal
+  speed exceeds ``v``;
+* **K1, legs cross** (leg ``s`` swinging): the frame nearest to where ``z(s ankle) - z(other
+  ankle)`` crosses zero upwards, going from below ``-CROSS_BAND`` to above ``+CROSS_BAND``;
+* **K2, heel strike** of a swing: the first local minimum of the ankle's speed after the swing's
+  speed peak at which that speed is below ``SLOW * v``, i.e. the moment the falling ankle (the
+  heel's proxy) has landed, before the foot slaps flat;
+* **K3, toe off** before a swing: the last frame before the swing at which the toe base's
+  horizontal speed is below ``TOE_SLOW * v``: from then on the toe moves forward for good.
+
+Speeds are central differences of the positions, smoothed over :data:`SMOOTH_S` seconds.
+
+A gait cycle runs from a K1 with the LEFT leg swinging to the next one. Inside it, the left step:
+``K1_left`` -> ``K2_left`` (left heel strikes) -> ``K3_left`` (RIGHT toe leaves, ending the
+double support) -> ``K1_right``; the right step mirrors it (``K3_right`` is the left toe off).
+``n1, n2, n3`` are the means of the two steps' phase lengths (rounded, at least 2).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+
+from walkfit.attributes import PhaseFrames
+from walkfit.errors import GaitDetectionError
+from walkfit.skeleton import LOA1_JOINTS
+
+#: A swing must last at least this long (s).
+MIN_SWING_S = 0.1
+#: Heel strike: the first local minimum of the ankle's speed below this fraction of the walking speed.
+SLOW = 0.75
+#: Toe off: the toe base's horizontal speed rises for good above this fraction of the walking speed.
+TOE_SLOW = 0.25
+#: Legs cross only when the ankles' z difference goes from below -CROSS_BAND to above +CROSS_BAND (m).
+CROSS_BAND = 0.05
+#: Speed smoothing window (s).
+SMOOTH_S = 0.025
+#: Key-frame names of a cycle in time order.
+CYCLE_KEYS = ("K1_left", "K2_left", "K3_left", "K1_right", "K2_right", "K3_right")
+_J = {name: k for k, name in enumerate(LOA1_JOINTS)}
+_OTHER = {"left": "right", "right": "left"}
+
+
+@dataclass(frozen=True)
+class GaitEvents:
+    """Gait events detected over a whole clip (frame indices of the clip).
+
+    Attributes
+    ----------
+    crossings : dict of str to ndarray of int
+        ``'left'``/``'right'``: K1 frames with that leg swinging (its ankle passing the other).
+    heel_strikes : dict of str to ndarray of int
+        K2 candidates: frames where that foot's heel strikes.
+    toe_offs : dict of str to ndarray of int
+        Frames where that foot's toe leaves the ground.
+    walking_speed : float
+        The speed ``v`` used for the thresholds (m/s).
+    frame_rate : float
+    n_frames : int
+    """
+
+    crossings: dict
+    heel_strikes: dict
+    toe_offs: dict
+    walking_speed: float
+    frame_rate: float
+    n_frames: int
+
+
+def _speeds(points: np.ndarray, frame_rate: float, window: int):
+    vel = np.gradient(points, axis=0) * frame_rate
+    if window > 1:
+        vel = uniform_filter1d(vel, window, axis=0, mode="nearest")
+    return np.linalg.norm(vel, axis=-1), np.hypot(vel[:, 0], vel[:, 2])
+
+
+def _runs(mask: np.ndarray):
+    """(start, stop) of each run of True in a boolean array."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)))
+
+
+def _interior_max(x: np.ndarray, lo: int, hi: int):
+    """argmax of x over [lo, hi), or None when it sits on the window's edge (no true extremum)."""
+    lo, hi = max(lo, 0), min(hi, len(x))
+    if hi - lo < 3:
+        return None
+    k = lo + int(np.argmax(x[lo:hi]))
+    return k if lo < k < hi - 1 else None
+
+
+def _interior_min(x: np.ndarray, lo: int, hi: int):
+    """argmin of x over [lo, hi), or None when it sits on the window's edge."""
+    return _interior_max(-x, lo, hi)
+
+
+def _upward_crossings(d: np.ndarray, band: float) -> np.ndarray:
+    """Frames nearest to where d crosses zero upwards, counted only when d goes from below
+    ``-band`` to above ``+band`` (hysteresis: jitter around zero is one crossing, or none at a
+    clip's ends)."""
+    out = []
+    state = 0  # -1 below -band, +1 above +band
+    last_zero = None
+    for k in range(len(d)):
+        if k > 0 and (d[k - 1] < 0) != (d[k] < 0):
+            last_zero = k - 1 if abs(d[k - 1]) <= abs(d[k]) else k
+        if d[k] < -band:
+            state = -1
+        elif d[k] > band:
+            if state == -1 and last_zero is not None:
+                out.append(last_zero)
+            state = 1
+    return np.array(out, dtype=int)
+
+
+def detect_gait_events(positions: np.ndarray, frame_rate: float) -> GaitEvents:
+    """Detect K1 (legs cross), heel strikes and toe offs of both legs over a clip.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (F, 21, 3)
+        Heading-normalised LOA1 positions (:func:`walkfit.mocap.retarget.loa1_positions` of a
+        :func:`walkfit.mocap.heading.normalise_heading` clip), walking along +Z.
+    frame_rate : float
+        Frames per second (> 0).
+
+    Returns
+    -------
+    GaitEvents
+
+    Raises
+    ------
+    ValueError
+        For a bad shape or frame rate.
+    GaitDetectionError
+        When the clip does not walk (no forward motion).
+    """
+    pos = np.asarray(positions, dtype=float)
+    if pos.ndim != 3 or pos.shape[1:] != (len(LOA1_JOINTS), 3):
+        raise ValueError(f"positions must have shape (F, {len(LOA1_JOINTS)}, 3), got {pos.shape}")
+    if not (np.isfinite(frame_rate) and frame_rate > 0):
+        raise ValueError(f"frame_rate must be a positive number, got {frame_rate!r}")
+    n = pos.shape[0]
+    if n < 3:
+        raise GaitDetectionError(f"a clip of {n} frames holds no gait cycle")
+    window = max(1, int(round(SMOOTH_S * frame_rate)) | 1)
+    _, root_h = _speeds(pos[:, _J["HumanoidRoot"]], frame_rate, window)
+    v = float(np.percentile(root_h, 75))
+    if v < 0.05:
+        raise GaitDetectionError(
+            f"the root hardly moves (walking speed {v:.3f} m/s): not a walking clip")
+    min_swing = max(2, int(round(MIN_SWING_S * frame_rate)))
+    root_z = pos[:, _J["HumanoidRoot"], 2]
+    crossings, strikes, toe_offs = {}, {}, {}
+    for side, s in (("left", "l"), ("right", "r")):
+        o = "r" if s == "l" else "l"
+        d = pos[:, _J[f"{s}_ankle"], 2] - pos[:, _J[f"{o}_ankle"], 2]
+        crossings[side] = _upward_crossings(d, CROSS_BAND)
+        _, ankle_h = _speeds(pos[:, _J[f"{s}_ankle"]], frame_rate, window)
+        ahead = pos[:, _J[f"{s}_ankle"], 2] - root_z   # ankle's lead over the root
+        toe_ahead = pos[:, _J[f"{s}_toe"], 2] - root_z
+        swings = [(a, b) for a, b in _runs(ankle_h > v) if b - a >= min_swing]
+        hs, to = [], []
+        for k, (a, b) in enumerate(swings):
+            peak = a + int(np.argmax(ankle_h[a:b]))
+            nxt = swings[k + 1][0] if k + 1 < len(swings) else n
+            # heel strike: the ankle's largest lead over the root after the swing's speed peak
+            # (where the ankle's forward speed falls below the root's)
+            end = min(nxt, b + (b - a))
+            if end - peak >= 2 and _interior_max(ahead, peak, end) is not None:
+                hs.append(_interior_max(ahead, peak, end))
+        for k, (a, b) in enumerate(swings):
+            peak = a + int(np.argmax(ankle_h[a:b]))
+            before = [h for h in hs if h < a]
+            lo = max(before[-1] if before else 0, swings[k - 1][1] if k else 0)
+            # toe off: the toe base's farthest lag behind the root before the swing
+            # (where its forward speed rises above the root's)
+            if peak - lo >= 2:
+                m = _interior_min(toe_ahead, lo, peak)
+                if m is not None:
+                    to.append(m)
+        strikes[side] = np.array(sorted(set(hs)), dtype=int)
+        toe_offs[side] = np.array(sorted(set(to)), dtype=int)
+    return GaitEvents(crossings, strikes, toe_offs, v, float(frame_rate), n)
+
+
+@dataclass(frozen=True)
+class GaitCycle:
+    """One gait cycle cut from a clip.
+
+    Attributes
+    ----------
+    start, stop : int
+        Clip frames: ``start`` is K1 with the left leg swinging, ``stop`` the next such K1
+        (exclusive), so the cycle has ``stop - start`` frames.
+    key_frames : dict of str to int
+        :data:`CYCLE_KEYS` as clip frames.
+    phase_frames : PhaseFrames
+        Means of the two steps' phase lengths, rounded, each at least 2.
+    steps : dict of str to tuple of int
+        ``'left'``/``'right'``: that step's own ``(n1, n2, n3)``.
+    frame_rate : float
+    overridden : tuple of str
+        Key frames set by hand rather than detected.
+    """
+
+    start: int
+    stop: int
+    key_frames: dict
+    phase_frames: PhaseFrames
+    steps: dict
+    frame_rate: float
+    overridden: tuple = field(default=())
+
+    @property
+    def n_frames(self) -> int:
+        """Frames in the cycle."""
+        return self.stop - self.start
+
+    @property
+    def duration(self) -> float:
+        """Length of the cycle in seconds."""
+        return self.n_frames / self.frame_rate
+
+    def relative_key_frames(self) -> dict:
+        """Key frames counted from the cycle's first frame (``K1_left`` = 0)."""
+        return {k: v - self.start for k, v in self.key_frames.items()}
+
+    @property
+    def double_support_fraction(self) -> float:
+        """Fraction of the cycle with both feet down (phase 2 of both steps)."""
+        return (self.steps["left"][1] + self.steps["right"][1]) / self.n_frames
+
+    @property
+    def step_frames(self) -> dict:
+        """Frames of each step (``K1_left -> K1_right`` and ``K1_right -> next K1_left``)."""
+        return {side: sum(n) for side, n in self.steps.items()}
+
+
+def _first_in(values, lo, hi):
+    inside = values[(values > lo) & (values < hi)]
+    return int(inside[0]) if len(inside) else None
+
+
+def cut_cycle(events: GaitEvents, overrides=None, cycle=None) -> GaitCycle:
+    """Cut one full gait cycle (K1 left to the next K1 left) from detected events.
+
+    Parameters
+    ----------
+    events : GaitEvents
+    overrides : dict of str to int or None
+        Key frames set by hand, as clip frames: any of :data:`CYCLE_KEYS` and ``'end'`` (the
+        next K1 left). ``'K1_left'`` picks the cycle starting there; the others replace the
+        detected frame. The result must stay in time order.
+    cycle : int or None
+        Which complete cycle to take (0 = the first). Default: the one nearest the clip's
+        middle (start-up and stopping steps are at the ends).
+
+    Returns
+    -------
+    GaitCycle
+
+    Raises
+    ------
+    GaitDetectionError
+        When the clip holds no complete cycle with all six key frames.
+    ValueError
+        For unknown override names, non-integer frames, frames outside the clip, or overrides
+        that put the key frames out of order.
+    """
+    overrides = dict(overrides or {})
+    known = set(CYCLE_KEYS) | {"end"}
+    for key, value in overrides.items():
+        if key not in known:
+            raise ValueError(f"overrides: unknown key frame {key!r}; allowed: {sorted(known)}")
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise ValueError(f"overrides[{key!r}] must be an integer frame, got {value!r}")
+        if not 0 <= value <= events.n_frames:
+            raise ValueError(
+                f"overrides[{key!r}] = {value} is outside the clip's frames [0, {events.n_frames}]")
+    starts = events.crossings["left"]
+    if "K1_left" in overrides:
+        starts = np.array([overrides["K1_left"]])
+    candidates = []
+    for k, k1l in enumerate(starts):
+        later = events.crossings["left"][events.crossings["left"] > k1l]
+        end = overrides.get("end", int(later[0]) if len(later) else None)
+        if end is None or end <= k1l:
+            continue
+        keys = {"K1_left": int(k1l)}
+        k1r = overrides.get("K1_right", _first_in(events.crossings["right"], k1l, end))
+        if k1r is None:
+            continue
+        keys["K1_right"] = k1r
+        keys["K2_left"] = overrides.get("K2_left", _first_in(events.heel_strikes["left"], k1l, k1r))
+        keys["K3_left"] = overrides.get(
+            "K3_left", _first_in(events.toe_offs["right"], keys["K2_left"] or k1l, k1r))
+        keys["K2_right"] = overrides.get("K2_right", _first_in(events.heel_strikes["right"], k1r, end))
+        keys["K3_right"] = overrides.get(
+            "K3_right", _first_in(events.toe_offs["left"], keys["K2_right"] or k1r, end))
+        if any(keys[c] is None for c in CYCLE_KEYS):
+            continue
+        candidates.append((keys, end))
+    if not candidates:
+        raise GaitDetectionError(
+            f"no complete gait cycle (K1 left, K2, K3, K1 right, K2, K3, next K1 left) found in "
+            f"{events.n_frames} frames: left crossings {events.crossings['left'].tolist()}, "
+            f"right crossings {events.crossings['right'].tolist()}")
+    if cycle is None:
+        middle = events.n_frames / 2
+        pick = min(range(len(candidates)),
+                   key=lambda i: abs((candidates[i][0]["K1_left"] + candidates[i][1]) / 2 - middle))
+    else:
+        if isinstance(cycle, bool) or not isinstance(cycle, (int, np.integer)) or not (
+                0 <= cycle < len(candidates)):
+            raise ValueError(f"cycle must be an integer in [0, {len(candidates) - 1}], got {cycle!r}")
+        pick = cycle
+    keys, end = candidates[pick]
+    order = [keys[c] for c in CYCLE_KEYS] + [end]
+    if any(b < a for a, b in zip(order, order[1:])) or end <= keys["K1_left"]:
+        raise ValueError(
+            "key frames out of order (K1_left <= K2_left <= K3_left <= K1_right <= K2_right <= "
+            f"K3_right <= end required): {dict(zip(CYCLE_KEYS + ('end',), order))}")
+    left = (keys["K2_left"] - keys["K1_left"], keys["K3_left"] - keys["K2_left"],
+            keys["K1_right"] - keys["K3_left"])
+    right = (keys["K2_right"] - keys["K1_right"], keys["K3_right"] - keys["K2_right"],
+             end - keys["K3_right"])
+    phase = PhaseFrames(*(max(2, int(np.floor((a + b) / 2 + 0.5))) for a, b in zip(left, right)))
+    return GaitCycle(int(keys["K1_left"]), int(end), {k: int(keys[k]) for k in CYCLE_KEYS}, phase,
+                     {"left": left, "right": right}, events.frame_rate,
+                     tuple(sorted(k for k in overrides)))

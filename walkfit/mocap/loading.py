@@ -1,0 +1,198 @@
+"""From a file to a :class:`~walkfit.reference.ReferenceWalk`: load, normalise, retarget, cut.
+
+:func:`load_motion` chooses the reader by extension; :func:`reference_from_motion` runs the
+pipeline (heading normalisation, LOA1 positions, key frames, one cycle from K1 with the left
+leg swinging); :func:`load_reference` does both.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from walkfit.errors import MocapFormatError, display_name
+from walkfit.mocap.asf_amc import CMU_FRAME_RATE, read_amc, read_asf
+from walkfit.mocap.bvh import read_bvh, reference_frame_count
+from walkfit.mocap.heading import normalise_heading
+from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
+from walkfit.mocap.motion import Motion
+from walkfit.mocap.retarget import loa1_positions, measure_limbs
+from walkfit.reference import ReferenceWalk
+from walkfit.skeleton import loa1_skeleton
+
+
+def find_asf(amc_path) -> Path | None:
+    """The ASF beside an AMC file: ``07_05.amc`` -> ``07.asf`` (or ``07_05.asf``), else None.
+
+    Examples
+    --------
+    >>> find_asf("/nowhere/07_05.amc") is None
+    True
+    """
+    path = Path(amc_path)
+    stem = path.stem
+    names = [f"{stem.split('_')[0]}.asf", f"{stem}.asf"]
+    for name in names:
+        for cand in (path.with_name(name), path.with_name(name.upper())):
+            if cand.is_file():
+                return cand
+    return None
+
+
+def load_motion(source, asf=None, name=None, drop_reference_frames=True,
+                frame_rate=CMU_FRAME_RATE) -> Motion:
+    """Read a BVH or AMC clip, choosing the reader by the file's extension.
+
+    Parameters
+    ----------
+    source : str, os.PathLike or bytes
+        A ``.bvh`` or ``.amc`` path, or content (then ``name`` gives the extension; content
+        starting with ``HIERARCHY`` is taken as BVH).
+    asf : path, bytes, AsfSkeleton or None
+        The skeleton of an AMC clip; default: the subject's ASF beside the AMC
+        (:func:`find_asf`).
+    name : str or None
+        Display name (and extension) of content given as bytes or text.
+    drop_reference_frames : bool
+        Drop a BVH's leading conversion poses (:func:`walkfit.mocap.bvh.reference_frame_count`),
+        so that frame 0 is the first captured frame (CMU's cgspeed BVH frame k+1 is AMC frame k).
+    frame_rate : float
+        Frame rate of an AMC clip (AMC stores none).
+
+    Returns
+    -------
+    Motion
+
+    Raises
+    ------
+    MocapFormatError
+        For an unreadable file, an unknown extension, or an AMC without an ASF.
+    """
+    is_path = not isinstance(source, (bytes, bytearray)) and not (
+        isinstance(source, str) and ("\n" in source or "\r" in source))
+    label = str(source) if is_path else (name or "")
+    suffix = Path(label).suffix.lower() if label else ""
+    if not suffix and not is_path:
+        head = source[:64].decode("utf-8", "replace") if isinstance(source, (bytes, bytearray)) else source[:64]
+        suffix = ".bvh" if head.lstrip().upper().startswith("HIERARCHY") else ".amc"
+    where = label if is_path else f"<upload {name}>" if name else "<text>"
+    if suffix == ".bvh":
+        motion = read_bvh(source, name=name)
+        if drop_reference_frames:
+            skip = reference_frame_count(motion)
+            if skip:
+                motion = motion.frames(skip)
+        return motion
+    if suffix == ".amc":
+        if asf is None:
+            asf = find_asf(source) if is_path else None
+            if asf is None:
+                raise MocapFormatError(
+                    where, None, "an AMC clip needs its ASF skeleton: none found beside it "
+                    "(looked for <subject>.asf, e.g. 07.asf for 07_05.amc); pass asf=")
+        skeleton = asf if not isinstance(asf, (str, Path, bytes, bytearray)) else read_asf(asf)
+        return read_amc(source, skeleton, name=name, frame_rate=frame_rate)
+    if suffix == ".asf":
+        raise MocapFormatError(where, None, "an ASF file holds a skeleton, not a motion: load its .amc")
+    raise MocapFormatError(where, None, f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
+
+
+def _yaw(direction: np.ndarray) -> np.ndarray:
+    angle = -np.arctan2(direction[0], direction[2])
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def reference_from_motion(motion: Motion, name: str, source=None, overrides=None,
+                          cycle=None) -> ReferenceWalk:
+    """The reference walk of a clip: one gait cycle of LOA1 positions from K1 (left swinging).
+
+    Steps: :func:`~walkfit.mocap.heading.normalise_heading` (floor at y = 0),
+    :func:`~walkfit.mocap.retarget.loa1_positions`, :func:`~walkfit.mocap.keyframes.detect_gait_events`,
+    :func:`~walkfit.mocap.keyframes.cut_cycle`; the cycle is then turned about +Y so that its own
+    root travel points along +Z and moved so that its first root position has x = z = 0.
+
+    Parameters
+    ----------
+    motion : Motion
+        A walking clip.
+    name : str
+        Short name (``'07_01'``).
+    source : str or None
+        ``'file:<path>'``, ``'cmu:<trial>'``, ``'upload:<name>'``; default ``motion.source``.
+        (A mapping passed here is taken as ``overrides``, for callers of the older
+        ``reference_from_motion(motion, name, overrides)`` form.)
+    overrides : dict of str to int or None
+        Key frames set by hand, as frames of ``motion`` (see :func:`~walkfit.mocap.keyframes.cut_cycle`).
+    cycle : int or None
+        Which complete cycle (default: the one nearest the clip's middle).
+
+    Returns
+    -------
+    ReferenceWalk
+        ``positions`` (F, 21, 3) with F = the cycle's frames; ``skeleton`` the symmetric LOA1
+        skeleton of the performer's measured limbs; ``key_frames`` inside the cycle;
+        ``motion`` the clip's cycle in the same frame of reference as ``positions``.
+
+    Raises
+    ------
+    GaitDetectionError
+        When no complete gait cycle is found.
+    MocapFormatError
+        When the skeleton lacks joints needed for LOA1.
+    """
+    if isinstance(source, Mapping) and overrides is None:
+        source, overrides = None, source
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"name must be a non-empty string, got {name!r}")
+    walked = normalise_heading(motion)
+    targets = loa1_positions(walked)
+    events = detect_gait_events(targets, walked.frame_rate)
+    cyc = cut_cycle(events, overrides, cycle)
+    limbs = measure_limbs(targets)
+    skeleton = loa1_skeleton(limbs)
+    part = walked.frames(cyc.start, cyc.stop)
+    travel = targets[cyc.stop - 1, 0] - targets[cyc.start, 0]
+    travel[1] = 0.0
+    yaw = _yaw(travel / np.linalg.norm(travel)) if np.linalg.norm(travel) > 1e-6 else np.eye(3)
+    origin = targets[cyc.start, 0].copy()
+    origin[1] = 0.0
+    positions = (targets[cyc.start:cyc.stop] - origin) @ yaw.T
+    rotations = part.local_rotations.copy()
+    rotations[:, 0] = yaw @ rotations[:, 0]
+    shown = Motion(part.skeleton, (part.root_positions - origin) @ yaw.T, rotations,
+                   part.frame_rate, part.source,
+                   None if part.translations is None else part.translations)
+    if source is None:
+        source = motion.source if motion.source.startswith(("file:", "cmu:", "upload:", "synthetic")) \
+            else f"upload:{motion.source.strip('<>').removeprefix('upload ')}"
+    return ReferenceWalk(
+        name=name, positions=positions, skeleton=skeleton, phase_frames=cyc.phase_frames,
+        frame_rate=walked.frame_rate, source=str(source), key_frames=cyc.relative_key_frames(),
+        motion=shown,
+    )
+
+
+def load_reference(path, asf=None, name=None, overrides=None, cycle=None) -> ReferenceWalk:
+    """:func:`load_motion` then :func:`reference_from_motion`, named after the file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A ``.bvh`` or ``.amc`` file.
+    asf : path or None
+        The ASF of an AMC (default: beside it).
+    name : str or None
+        Default: the file's stem (``'07_01'``).
+    overrides, cycle
+        As for :func:`reference_from_motion`.
+
+    Returns
+    -------
+    ReferenceWalk
+        ``source`` is ``'file:<path>'``.
+    """
+    motion = load_motion(path, asf=asf)
+    return reference_from_motion(motion, name or Path(display_name(path)).stem,
+                                 source=f"file:{path}", overrides=overrides, cycle=cycle)

@@ -52,6 +52,39 @@ _ARM_SET = frozenset(range(15, 21))
 
 
 
+def ease(t, exponent):
+    """The ease curve: progress ``u = t^e / (t^e + (1 - t)^e)`` through a phase at normalised time t.
+
+    ``e = 1`` is uniform (u = t); larger e is slower at the ends and faster in the middle. The
+    generator applies it to the swing ankle's Bézier parameter and to the arm swing.
+
+    Parameters
+    ----------
+    t : array_like
+        Normalised time(s) in [0, 1].
+    exponent : float or array_like
+        The ease exponent e (clipped to :data:`EASE_LIMITS`), broadcast against `t`.
+
+    Returns
+    -------
+    ndarray
+        Progress in [0, 1], the broadcast shape of `t` and `exponent`.
+
+    Examples
+    --------
+    >>> ease([0.0, 0.25, 0.5, 1.0], 1.0)
+    array([0.  , 0.25, 0.5 , 1.  ])
+    >>> bool(ease(0.25, 3.0) < 0.25)
+    True
+    """
+    t = np.asarray(t, dtype=float)
+    if np.any((t < 0) | (t > 1)) or not np.all(np.isfinite(t)):
+        raise ValueError(f"ease: t must lie in [0, 1], got values in [{np.min(t)}, {np.max(t)}]")
+    e = np.clip(np.asarray(exponent, dtype=float), *EASE_LIMITS)
+    pt = t ** e
+    return pt / (pt + (1.0 - t) ** e)
+
+
 # Internal rows of the stacked z and y arrays built by _evaluate (the batch axis is last):
 #   z rows: 0 root; 1-2 knee (l, r); 3-4 ankle; 5-6 midtarsal; 7-8 toe; 9-10 elbow; 11-12 wrist
 #   y rows: 0 root; 1 hips; 2 vl5; 3 skullbase; 4 head top; 5 shoulders; 6-7 knee; 8-9 ankle;

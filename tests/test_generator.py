@@ -1,0 +1,475 @@
+"""The procedural walk generator: geometry of the attributes, clamping, mirroring, sampling, batching.
+
+Tolerances: positions to 1e-9 m where a rule holds exactly by construction, 1 mm where an attribute
+is read back from the output, angles to 0.1 degree, sampled/batched vs full to 1e-12.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from walkfit.attributes import (DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds,
+                                default_attributes)
+from walkfit.bezier import ankle_path_control_points, cubic_bezier
+from walkfit.generator import KEY_REACH, WalkCycle, ease, generate_cycle, generate_positions
+from walkfit.skeleton import (LOA1_MIRROR, LimbLengths, default_skeleton, forward_kinematics,
+                              limb_lengths, loa1_skeleton)
+
+SK = default_skeleton()
+J = {name: i for i, name in enumerate(SK.names)}
+PF = PhaseFrames(20, 9, 23)            # deliberately unequal phases
+SMALL_LIMBS = LimbLengths(0.38, 0.36, 0.07, 0.12, 0.08, 0.06, 0.45, 0.11, 0.11, 0.17, 0.06, 0.27,
+                          0.23)
+SKELETONS = [SK, loa1_skeleton(SMALL_LIMBS)]
+
+
+def natural_vectors(skeleton, n, seed):
+    """Vectors spread over a natural region of the box (lengths scaled by L)."""
+    rng = np.random.default_rng(seed)
+    L = limb_lengths(skeleton).leg_length
+    lo = np.array([0.35 * L, 0.06 * L, 0, 5, 3, 1.0, -0.10 * L, 0.0, 0.0, 0.0, -0.15 * L, -0.03 * L,
+                   0.0, -0.03 * L])
+    hi = np.array([0.75 * L, 0.20 * L, 90, 28, 22, 2.0, 0.0, 0.08 * L, 0.08 * L, 0.06 * L, 0.0, 0.0,
+                   0.15 * L, 0.0])
+    return rng.uniform(lo, hi, size=(n, 14))
+
+
+def box_vectors(skeleton, n, seed):
+    rng = np.random.default_rng(seed)
+    lo, hi = bounds(limb_lengths(skeleton).leg_length)
+    return rng.uniform(lo, hi, size=(n, 14))
+
+
+def reachable_cycles(skeleton, pf=PF, n=40, seed=0):
+    """Cycles of natural and whole-box vectors that needed no clamp (at least 15 of them)."""
+    vecs = np.concatenate([natural_vectors(skeleton, n, seed), box_vectors(skeleton, 200, seed + 1)])
+    cycles = [generate_cycle(v, pf, skeleton) for v in vecs]
+    good = [c for c in cycles if not c.any_unreachable]
+    assert len(good) >= 15, f"only {len(good)} reachable vectors; the natural region should be"
+    return good
+
+
+@pytest.fixture(scope="module", params=range(len(SKELETONS)), ids=["default", "small"])
+def cycles(request):
+    return reachable_cycles(SKELETONS[request.param], seed=10 * request.param)
+
+
+def sagittal_angle(top, bottom):
+    """Angle (degrees) of the line top -> bottom with the downward vertical, positive forward."""
+    d = bottom - top
+    return np.degrees(np.arctan2(d[..., 2], -d[..., 1]))
+
+
+def steps(pf):
+    return pf.step_frames, pf.n1, pf.n1 + pf.n2
+
+
+# ---------------------------------------------------------------------------------------------
+# Geometry of every attribute
+# ---------------------------------------------------------------------------------------------
+
+def test_bone_lengths_are_constant_at_every_frame_even_when_clamped():
+    for sk in SKELETONS:
+        vecs = np.concatenate([natural_vectors(sk, 10, 1), box_vectors(sk, 20, 2)])
+        pos, _ = generate_positions(vecs, PF, sk)
+        bones = np.linalg.norm(pos[:, :, 1:] - pos[:, :, sk.parents[1:]], axis=-1)
+        np.testing.assert_allclose(bones, np.broadcast_to(sk.bone_lengths()[1:], bones.shape),
+                                   atol=1e-9)
+
+
+def test_stance_ankle_is_fixed_on_the_ground_from_heel_strike_to_heel_rise(cycles):
+    for c in cycles:
+        sk, pf = c.skeleton, c.phase_frames
+        N, k2, k3 = steps(pf)
+        ah = limb_lengths(sk).ankle_height
+        P = c.positions
+        # right foot: stance through phase 1 of the left step (K1_left .. K2_left)
+        r = P[: k2 + 1, J["r_ankle"]]
+        np.testing.assert_allclose(r - r[0], 0.0, atol=1e-9)
+        np.testing.assert_allclose(r[:, 1], ah, atol=1e-9)
+        # left foot: lands at K2_left and stays until K2_right (double support, phase 3, next phase 1)
+        left = P[k2: N + k2 + 1, J["l_ankle"]]
+        np.testing.assert_allclose(left - left[0], 0.0, atol=1e-9)
+        np.testing.assert_allclose(left[:, 1], ah, atol=1e-9)
+        np.testing.assert_allclose(P[k2: N + k2 + 1, J["l_toe"], 1], 0.0, atol=1e-9)
+        # during the rear foot's roll the toe base stays where it was
+        toe = P[k2: k3 + 1, J["r_toe"]]
+        np.testing.assert_allclose(toe - toe[0], 0.0, atol=1e-9)
+        np.testing.assert_allclose(toe[:, 1], 0.0, atol=1e-9)
+
+
+def test_landing_ankle_is_step_length_ahead_at_heel_strike(cycles):
+    for c in cycles:
+        N, k2, _ = steps(c.phase_frames)
+        S = c.attributes.step_length
+        P = c.positions
+        assert P[k2, J["l_ankle"], 2] - P[k2, J["r_ankle"], 2] == pytest.approx(S, abs=1e-3)
+        assert P[N + k2, J["r_ankle"], 2] - P[N + k2, J["l_ankle"], 2] == pytest.approx(S, abs=1e-3)
+        # the root advances S per step
+        assert P[N, 0, 2] - P[0, 0, 2] == pytest.approx(S, abs=1e-9)
+
+
+def test_forward_angle_is_the_rear_leg_angle_at_heel_strike(cycles):
+    for c in cycles:
+        N, k2, _ = steps(c.phase_frames)
+        P = c.positions
+        aF = c.attributes.forward_angle
+        rear = sagittal_angle(P[k2, J["r_hip"]], P[k2, J["r_ankle"]])
+        assert -rear == pytest.approx(aF, abs=0.1)
+        rear_r = sagittal_angle(P[N + k2, J["l_hip"]], P[N + k2, J["l_ankle"]])
+        assert -rear_r == pytest.approx(aF, abs=0.1)
+
+
+def test_backward_angle_is_the_front_leg_angle_at_toe_off(cycles):
+    for c in cycles:
+        N, _, k3 = steps(c.phase_frames)
+        P = c.positions
+        aB = c.attributes.backward_angle
+        assert sagittal_angle(P[k3, J["l_hip"]], P[k3, J["l_ankle"]]) == pytest.approx(aB, abs=0.1)
+        assert sagittal_angle(P[N + k3, J["r_hip"]], P[N + k3, J["r_ankle"]]) == pytest.approx(aB, abs=0.1)
+
+
+def test_stance_leg_is_vertical_at_k1(cycles):
+    for c in cycles:
+        N = c.phase_frames.step_frames
+        P = c.positions
+        assert sagittal_angle(P[0, J["r_hip"]], P[0, J["r_ankle"]]) == pytest.approx(0.0, abs=0.1)
+        assert sagittal_angle(P[N, J["l_hip"]], P[N, J["l_ankle"]]) == pytest.approx(0.0, abs=0.1)
+
+
+def test_peak_swing_height_is_step_height(cycles):
+    checked = 0
+    for c in cycles:
+        a = c.attributes
+        N, k2, k3 = steps(c.phase_frames)
+        ah = limb_lengths(c.skeleton).ankle_height
+        P = c.positions
+        peak_y = ah + a.step_height
+        lift_y = P[k3, J["r_ankle"], 1]
+        # the curves stay below the peak when every control point does (convex hull)
+        hull = [lift_y, lift_y + a.lift_cp[1], peak_y + a.peak1_cp[1], peak_y + a.peak2_cp[1],
+                ah + a.land_cp[1], ah]
+        assert P[0, J["l_ankle"], 1] == pytest.approx(peak_y, abs=1e-9)  # at K1, over the stance ankle
+        assert P[0, J["l_ankle"], 2] == pytest.approx(P[0, J["r_ankle"], 2], abs=1e-9)
+        if max(hull) <= peak_y:
+            checked += 1
+            assert P[:, J["l_ankle"], 1].max() - ah == pytest.approx(a.step_height, abs=1e-3)
+            assert P[:, J["r_ankle"], 1].max() - ah == pytest.approx(a.step_height, abs=1e-3)
+    assert checked >= 5
+
+
+def test_shoulder_swing_range_is_the_arm_waving_angle_opposite_to_the_legs(cycles):
+    for c in cycles:
+        N, k2, _ = steps(c.phase_frames)
+        P = c.positions
+        A = c.attributes.arm_angle
+        for side in "lr":
+            ang = sagittal_angle(P[:, J[f"{side}_shoulder"]], P[:, J[f"{side}_elbow"]])
+            assert ang.max() - ang.min() == pytest.approx(A, abs=0.1)
+        if A > 1.0:
+            left = sagittal_angle(P[:, J["l_shoulder"]], P[:, J["l_elbow"]])
+            assert left[N + k2] == pytest.approx(A / 2, abs=1e-6)   # most forward when the right foot lands
+            assert left[k2] == pytest.approx(-A / 2, abs=1e-6)      # most backward when the left foot lands
+
+
+def test_elbows_flex_forward_and_more_when_the_arm_is_forward():
+    c = generate_cycle(default_attributes(), PF)
+    P = c.positions
+    upper = sagittal_angle(P[:, J["l_shoulder"]], P[:, J["l_elbow"]])
+    fore = sagittal_angle(P[:, J["l_elbow"]], P[:, J["l_wrist"]])
+    flexion = fore - upper
+    assert (flexion > 0).all()
+    assert flexion[np.argmax(upper)] > flexion[np.argmin(upper)]
+
+
+def swing_curve_world(c):
+    """Control points of the left foot's phase-1 curve in world coordinates, from the attributes."""
+    a = c.attributes
+    ah = limb_lengths(c.skeleton).ankle_height
+    z0 = c.positions[0, J["r_ankle"], 2]
+    peak = np.array([z0, ah + a.step_height])
+    land = np.array([z0 + a.step_length, ah])
+    return ankle_path_control_points([0, 0], peak, land, a.lift_cp, a.peak1_cp, a.peak2_cp, a.land_cp)[1]
+
+
+def test_ease_exponent_one_is_uniform_progress_along_the_bezier_parameter():
+    v = default_attributes().to_vector()
+    v[5] = 1.0
+    c = generate_cycle(v, PF)
+    assert not c.any_unreachable
+    t = np.arange(PF.n1) / PF.n1
+    want = cubic_bezier(swing_curve_world(c), t)
+    got = c.positions[: PF.n1, J["l_ankle"]][:, [2, 1]]
+    np.testing.assert_allclose(got, want, atol=1e-9)
+
+
+def test_larger_ease_exponent_is_slower_at_the_ends_faster_in_the_middle():
+    v = default_attributes().to_vector()
+    v[5] = 1.8
+    c = generate_cycle(v, PF)
+    t = np.arange(PF.n1) / PF.n1
+    want = cubic_bezier(swing_curve_world(c), ease(t, 1.8))
+    ok = ~c.unreachable[: PF.n1]          # late swing may need a clamp at this exponent
+    assert ok.sum() >= PF.n1 - 6
+    np.testing.assert_allclose(c.positions[: PF.n1, J["l_ankle"]][ok][:, [2, 1]], want[ok], atol=1e-9)
+    np.testing.assert_allclose(ease(t, 1.0), t, atol=1e-15)
+    u = ease(t, 1.8)
+    assert (u[1:4] < t[1:4]).all() and (u[-4:] > t[-4:]).all()
+    assert np.diff(u).max() > np.diff(t).max()
+
+
+def test_the_swing_ends_where_it_started_the_next_step():
+    """Phase 3's curve ends at the peak of K1 and starts at the rear ankle's K3 position."""
+    for c in reachable_cycles(SK, n=10, seed=5)[:5]:
+        N, _, k3 = steps(c.phase_frames)
+        P = c.positions
+        a = c.attributes
+        ah = limb_lengths(c.skeleton).ankle_height
+        # at K1_right the right ankle is at the peak, over the left (stance) ankle
+        assert P[N, J["r_ankle"], 1] == pytest.approx(ah + a.step_height, abs=1e-9)
+        assert P[N, J["r_ankle"], 2] == pytest.approx(P[N, J["l_ankle"], 2], abs=1e-9)
+        # the last frame of phase 3 is close to the peak
+        assert np.linalg.norm(P[N - 1, J["r_ankle"]] - P[N, J["r_ankle"]]) < 0.05
+
+
+# ---------------------------------------------------------------------------------------------
+# Clamping: never NaN, always flagged
+# ---------------------------------------------------------------------------------------------
+
+def test_a_step_too_long_for_the_leg_is_clamped_and_flagged():
+    v = default_attributes().to_vector()
+    L = limb_lengths(SK).leg_length
+    v[0] = 1.9 * L         # step length near 2L
+    v[3] = 10.0            # with a small forward angle the front foot cannot reach the ground
+    c = generate_cycle(v, PF)
+    assert np.isfinite(c.positions).all() and np.isfinite(c.local_rotations).all()
+    assert c.unreachable[PF.n1]          # heel strike
+    bones = np.linalg.norm(c.positions[:, 1:] - c.positions[:, SK.parents[1:]], axis=-1)
+    np.testing.assert_allclose(bones, np.broadcast_to(SK.bone_lengths()[1:], bones.shape), atol=1e-9)
+    # the clamped leg is (almost) straight and points at its target
+    leg = np.linalg.norm(c.positions[PF.n1, J["l_ankle"]] - c.positions[PF.n1, J["l_hip"]])
+    assert leg == pytest.approx(L, abs=1e-4)
+    _, flag = generate_positions(v, PF, SK, frames=[3])     # flag seen even when K2 is not sampled
+    assert bool(flag)
+    _, ok = generate_positions(default_attributes().to_vector(), PF, SK, frames=[3])
+    assert not bool(ok)
+
+
+def test_flag_of_generate_positions_covers_the_cycle_flags():
+    vecs = np.concatenate([natural_vectors(SK, 20, 7), box_vectors(SK, 20, 8)])
+    _, flags = generate_positions(vecs, PF, SK)
+    per_cycle = np.array([generate_cycle(v, PF, SK).any_unreachable for v in vecs])
+    np.testing.assert_array_equal(flags, per_cycle)
+    assert flags.any() and not flags.all()
+
+
+_LO, _HI = bounds(limb_lengths(SK).leg_length)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.tuples(*[st.floats(float(lo), float(hi), allow_nan=False) for lo, hi in zip(_LO, _HI)]),
+       st.tuples(st.integers(2, 40), st.integers(2, 40), st.integers(2, 40)))
+def test_every_vector_in_the_box_gives_finite_output(vector, pf):
+    pf = PhaseFrames(*pf)
+    v = np.array(vector)
+    c = generate_cycle(v, pf, SK)
+    assert np.isfinite(c.positions).all()
+    assert np.isfinite(c.local_rotations).all()
+    assert c.unreachable.dtype == bool
+    bones = np.linalg.norm(c.positions[:, 1:] - c.positions[:, SK.parents[1:]], axis=-1)
+    np.testing.assert_allclose(bones, np.broadcast_to(SK.bone_lengths()[1:], bones.shape), atol=1e-9)
+    pos, _ = generate_positions(v, pf, SK, frames=[0, pf.cycle_frames - 1])
+    assert np.isfinite(pos).all()
+
+
+def test_out_of_range_but_finite_vectors_are_finite_and_non_finite_ones_raise():
+    v = default_attributes().to_vector()
+    v[5] = -3.0          # ease exponent outside [1, 10]
+    v[0] = 50.0          # absurd step
+    pos, flag = generate_positions(v, PF, SK)
+    assert np.isfinite(pos).all() and bool(flag)
+    v[1] = np.nan
+    with pytest.raises(ValueError, match="step_height"):
+        generate_positions(v, PF, SK)
+
+
+# ---------------------------------------------------------------------------------------------
+# Mirroring, sampling, batching, FK
+# ---------------------------------------------------------------------------------------------
+
+def test_right_step_is_the_left_step_mirrored_half_a_cycle_later(cycles):
+    mirror = list(LOA1_MIRROR)
+    for c in cycles[:5]:
+        N = c.phase_frames.step_frames
+        P = c.positions
+        left, right = P[:N], P[N:]
+        expected = left[:, mirror] * [-1, 1, 1] + [0, 0, c.attributes.step_length]
+        np.testing.assert_allclose(right, expected, atol=1e-12)
+        # and the mirrored rotations: same x-rotation with left and right swapped
+        R = c.local_rotations
+        np.testing.assert_allclose(R[N:], R[:N][:, mirror], atol=1e-12)
+
+
+def test_the_cycle_closes_smoothly():
+    c = generate_cycle(default_attributes(), PF)
+    P = c.positions
+    S = c.attributes.step_length
+    steps_inside = np.linalg.norm(np.diff(P, axis=0), axis=-1).max()
+    wrap = np.linalg.norm(P[0] + [0, 0, 2 * S] - P[-1], axis=-1).max()
+    half = np.linalg.norm(P[PF.step_frames] - P[PF.step_frames - 1], axis=-1).max()
+    assert wrap <= 1.5 * steps_inside and half <= 1.5 * steps_inside
+    assert steps_inside < 0.06       # 6 cm per frame at most (7 m/s at 120 fps)
+
+
+@pytest.mark.parametrize("sk", SKELETONS, ids=["default", "small"])
+def test_sampled_and_batched_evaluation_equal_full_generation(sk):
+    rng = np.random.default_rng(42)
+    vecs = np.concatenate([natural_vectors(sk, 5, 3), box_vectors(sk, 3, 4)])
+    F = PF.cycle_frames
+    frames = rng.integers(0, F, size=13)          # unsorted, with repeats likely
+    frames[0] = F - 1
+    joints = [14, 4, 9, 17, 20, 0, 6, 11, 16]
+    full = [generate_cycle(v, PF, sk) for v in vecs]
+    batch, flags = generate_positions(vecs, PF, sk, frames=frames, joints=joints)
+    assert batch.shape == (len(vecs), len(frames), len(joints), 3)
+    for b, c in enumerate(full):
+        np.testing.assert_allclose(batch[b], c.positions[frames][:, joints], rtol=0, atol=1e-12)
+        single, _ = generate_positions(vecs[b], PF, sk, frames=frames, joints=joints)
+        np.testing.assert_allclose(single, c.positions[frames][:, joints], rtol=0, atol=1e-12)
+        everything, flag = generate_positions(vecs[b], PF, sk)
+        np.testing.assert_allclose(everything, c.positions, rtol=0, atol=1e-12)
+        assert bool(flag) == c.any_unreachable
+        assert flags[b] or not c.unreachable[frames].any()
+    names, _ = generate_positions(vecs[0], PF, sk, frames=[5], joints=["head_top", "l_ankle"])
+    np.testing.assert_allclose(names[0], full[0].positions[5, [14, 4]], atol=1e-12)
+    # only arms, only legs: the same values as with everything
+    arms, _ = generate_positions(vecs, PF, sk, frames=frames, joints=[17, 20])
+    legs, _ = generate_positions(vecs, PF, sk, frames=frames, joints=[4])
+    np.testing.assert_allclose(arms, batch[:, :, [3, 4]], atol=1e-12)
+    np.testing.assert_allclose(legs, batch[:, :, [1]], atol=1e-12)
+
+
+@pytest.mark.parametrize("sk", SKELETONS, ids=["default", "small"])
+def test_positions_are_forward_kinematics_of_the_returned_rotations(sk):
+    for v in np.concatenate([natural_vectors(sk, 3, 9), box_vectors(sk, 3, 10)]):
+        c = generate_cycle(v, PF, sk)
+        R = c.local_rotations
+        np.testing.assert_allclose(R @ np.swapaxes(R, -1, -2), np.broadcast_to(np.eye(3), R.shape),
+                                   atol=1e-12)
+        np.testing.assert_allclose(np.linalg.det(R), 1.0, atol=1e-12)
+        pos, _ = forward_kinematics(c.skeleton, R, c.root_positions)
+        np.testing.assert_allclose(pos, c.positions, rtol=0, atol=1e-12)
+
+
+# ---------------------------------------------------------------------------------------------
+# It looks like a walk
+# ---------------------------------------------------------------------------------------------
+
+def knee_offsets(P, side):
+    """Signed distance of the knee ahead of the hip-ankle line (sagittal plane), metres."""
+    hip, knee, ank = P[:, J[f"{side}_hip"]], P[:, J[f"{side}_knee"]], P[:, J[f"{side}_ankle"]]
+    d = ank - hip
+    n = np.stack([-d[:, 1], d[:, 2]], -1) / np.linalg.norm(d[:, 1:], axis=-1)[:, None]  # forward normal
+    return ((knee - hip)[:, [2, 1]] * n).sum(-1)
+
+
+def test_default_walk_looks_like_a_walk():
+    c = generate_cycle(default_attributes(), DEFAULT_PHASE_FRAMES)
+    assert not c.any_unreachable
+    P = c.positions
+    limbs = limb_lengths(SK)
+    root_y = P[:, 0, 1]
+    # the root rises and falls by a few centimetres, a bit below its standing height
+    assert 0.02 <= root_y.max() - root_y.min() <= 0.08
+    assert root_y.max() < limbs.standing_root_height
+    # it moves forward all the time, at a walking speed
+    assert (np.diff(P[:, 0, 2]) > 0).all()
+    speed = 2 * c.attributes.step_length / c.duration
+    assert 0.8 <= speed <= 1.8
+    # knees never bend backwards; the swing knee bends a lot more than the stance knee
+    for side in "lr":
+        assert knee_offsets(P, side).min() >= -1e-9
+    hip, knee, ank = P[:, J["l_hip"]], P[:, J["l_knee"]], P[:, J["l_ankle"]]
+    flex = np.degrees(np.arccos(np.clip(((knee - hip) * (ank - knee)).sum(-1)
+                                        / limbs.thigh / limbs.shank, -1, 1)))
+    assert 35 <= flex.max() <= 75 and 0 <= flex.min() <= 25
+    # feet never go below the ground
+    for joint in ("l_ankle", "r_ankle"):
+        assert P[:, J[joint], 1].min() >= limbs.ankle_height - 1e-9
+    for joint in ("l_toe", "r_toe", "l_midtarsal", "r_midtarsal"):
+        assert P[:, J[joint], 1].min() >= -1e-9
+    # torso and head upright above the root; hands in antiphase with the feet
+    np.testing.assert_allclose(P[:, J["head_top"], [0, 2]], P[:, 0, [0, 2]], atol=1e-12)
+    lw = P[:, J["l_wrist"], 2] - P[:, 0, 2]
+    la = P[:, J["l_ankle"], 2] - P[:, 0, 2]
+    assert np.corrcoef(lw, la)[0, 1] < -0.5
+
+
+def test_knees_never_bend_backwards_anywhere_reachable(cycles):
+    for c in cycles:
+        for side in "lr":
+            assert knee_offsets(c.positions, side).min() >= -1e-9
+
+
+# ---------------------------------------------------------------------------------------------
+# The WalkCycle record and argument checking
+# ---------------------------------------------------------------------------------------------
+
+def test_walk_cycle_record():
+    a = default_attributes()
+    c = generate_cycle(a, PF, SK, frame_rate=100)
+    assert isinstance(c, WalkCycle)
+    F = PF.cycle_frames
+    assert c.positions.shape == (F, 21, 3) and c.local_rotations.shape == (F, 21, 3, 3)
+    assert c.root_positions.shape == (F, 3) and c.unreachable.shape == (F,)
+    assert c.key_frames == PF.key_frames and c.key_frames["K1_right"] == PF.step_frames
+    assert c.frame_rate == 100.0 and c.duration == pytest.approx(F / 100)
+    assert c.skeleton is SK and c.phase_frames == PF and c.attributes == a
+    assert generate_cycle(a.to_vector(), tuple(PF)).attributes == a
+
+
+def test_a_skeleton_is_posed_with_its_own_limb_lengths():
+    sk = loa1_skeleton(dataclasses.replace(SMALL_LIMBS))
+    c = generate_cycle(default_attributes(sk), PF, sk)
+    bones = np.linalg.norm(c.positions[:, 1:] - c.positions[:, sk.parents[1:]], axis=-1)
+    np.testing.assert_allclose(bones[0], sk.bone_lengths()[1:], atol=1e-9)
+    L = SMALL_LIMBS.leg_length
+    # at K1 the stance hip is KEY_REACH * L above the stance ankle
+    assert c.positions[0, J["r_hip"], 1] - c.positions[0, J["r_ankle"], 1] == pytest.approx(KEY_REACH * L)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(vectors=np.zeros(13)), r"shape \(14,\) or \(B, 14\)"),
+    (dict(frames=[0, 104]), r"frames: index 104 is outside \[0, 103\]"),
+    (dict(frames=[0.5]), "frames must be a 1-D sequence of integer"),
+    (dict(joints=["nose"]), "no joint named 'nose'"),
+    (dict(joints=[21]), r"joints: index 21 is outside \[0, 20\]"),
+    (dict(phase_frames=(20, 1, 23)), "n2 = 1"),
+    (dict(phase_frames=5), "phase_frames must be"),
+    (dict(skeleton="adult"), "skeleton must be an LOA1 Skeleton"),
+])
+def test_generate_positions_checks_its_arguments(kwargs, match):
+    args = dict(vectors=default_attributes().to_vector(), phase_frames=PF, skeleton=SK)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        generate_positions(**args)
+
+
+@pytest.mark.parametrize("rate", [0, -5, np.inf, "120", True])
+def test_generate_cycle_checks_the_frame_rate(rate):
+    with pytest.raises(ValueError, match="frame_rate"):
+        generate_cycle(default_attributes(), PF, frame_rate=rate)
+
+
+def test_generate_cycle_rejects_bad_attributes():
+    v = default_attributes().to_vector().tolist()
+    v[4] = float("inf")
+    with pytest.raises(ValueError, match="backward_angle"):
+        generate_cycle(v, PF)
+    with pytest.raises(ValueError, match=r"shape \(14,\)"):
+        generate_cycle(v[:5], PF)
+    assert isinstance(WalkAttributes.from_vector(default_attributes().to_vector()), WalkAttributes)

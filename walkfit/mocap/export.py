@@ -22,7 +22,7 @@ _ROT_CHANNELS = "Zrotation Xrotation Yrotation"
 
 
 def _fmt(values) -> str:
-    return " ".join(f"{v:.10g}" for v in values)
+    return " ".join(f"{v + 0.0:.10g}" for v in values)  # + 0.0: no "-0"
 
 
 def bvh_text(skeleton: Skeleton, local_rotations, root_positions, frame_rate: float,

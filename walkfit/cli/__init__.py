@@ -13,7 +13,7 @@ from walkfit import __version__
 from walkfit.errors import WalkfitError
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
-COMMAND_MODULES: tuple[str, ...] = ("fit", "experiments")
+COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "experiments")
 
 
 def build_parser() -> argparse.ArgumentParser:

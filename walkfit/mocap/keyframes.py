@@ -337,3 +337,38 @@ def cut_cycle(events: GaitEvents, overrides=None, cycle=None) -> GaitCycle:
     return GaitCycle(int(keys["K1_left"]), int(end), {k: int(keys[k]) for k in CYCLE_KEYS}, phase,
                      {"left": left, "right": right}, events.frame_rate,
                      tuple(sorted(k for k in overrides)))
+
+
+def measure_gait(positions: np.ndarray, cycle: GaitCycle) -> dict:
+    """Step length, step height and walking speed of a cut cycle, as the walk model defines them.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (F, 21, 3)
+        The clip's heading-normalised LOA1 positions (clip frames, as ``cycle`` counts them).
+    cycle : GaitCycle
+
+    Returns
+    -------
+    dict
+        ``step_length`` (m): at each heel strike (K2), how far the landing ankle is ahead of the
+        other in z, mean of the two steps; ``step_height`` (m): each ankle's highest point in the
+        cycle above its lowest (its standing height), mean of the two feet;
+        ``walking_speed`` (m/s): the root's horizontal travel over the cycle divided by its
+        duration; ``cycle_duration`` (s); ``double_support_fraction``.
+    """
+    pos = np.asarray(positions, dtype=float)
+    k = cycle.key_frames
+    lengths = [pos[k["K2_left"], _J["l_ankle"], 2] - pos[k["K2_left"], _J["r_ankle"], 2],
+               pos[k["K2_right"], _J["r_ankle"], 2] - pos[k["K2_right"], _J["l_ankle"], 2]]
+    part = pos[cycle.start:cycle.stop]
+    heights = [np.ptp(part[:, _J[f"{s}_ankle"], 1]) for s in "lr"]
+    travel = pos[cycle.stop - 1, _J["HumanoidRoot"]] - pos[cycle.start, _J["HumanoidRoot"]]
+    speed = float(np.hypot(travel[0], travel[2]) / ((cycle.n_frames - 1) / cycle.frame_rate))
+    return {
+        "step_length": float(np.mean(lengths)),
+        "step_height": float(np.mean(heights)),
+        "walking_speed": speed,
+        "cycle_duration": cycle.duration,
+        "double_support_fraction": cycle.double_support_fraction,
+    }

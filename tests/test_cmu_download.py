@@ -34,6 +34,8 @@ class Server:
         self.drop_always: set[str] = set()   # paths whose every response is cut after half
         self.stall: float = 0.0              # seconds to wait before answering
         self.honour_range = True
+        self.send_length = True              # False: no Content-Length, body ends at close
+        self.drip: float = 0.0               # seconds between single bytes of the body
         self.requests: list[tuple[str, str | None]] = []   # (path, Range header)
         self.release = threading.Event()
         server = self
@@ -62,7 +64,10 @@ class Server:
                 else:
                     self.send_response(200)
                 part = body[start:]
-                self.send_header("Content-Length", str(len(part)))
+                if server.send_length:
+                    self.send_header("Content-Length", str(len(part)))
+                else:
+                    self.close_connection = True
                 self.send_header("Content-Type", "application/octet-stream")
                 self.end_headers()
                 if self.path in server.drop_once or self.path in server.drop_always:
@@ -71,6 +76,13 @@ class Server:
                     self.wfile.flush()
                     self.close_connection = True
                     self.connection.shutdown(socket.SHUT_RDWR)
+                    return
+                if server.drip:
+                    for i in range(len(part)):
+                        if server.release.wait(server.drip):
+                            return
+                        self.wfile.write(part[i:i + 1])
+                        self.wfile.flush()
                     return
                 self.wfile.write(part)
 
@@ -264,6 +276,7 @@ def test_real_cmu_files_pass_the_known_hashes(server, tmp_path, cmu_dir):
     ({"timeout": 0}, "timeout"), ({"timeout": float("nan")}, "timeout"),
     ({"max_bytes": -1}, "max_bytes"), ({"retries": -1}, "retries"), ({"retries": 1.5}, "retries"),
     ({"backoff": -0.1}, "backoff"), ({"base_url": "ftp://x"}, "base_url"),
+    ({"max_seconds": 0}, "max_seconds"),
 ])
 def test_bad_parameters_name_themselves(tmp_path, kwargs, name):
     args = {"cache_dir": tmp_path, "base_url": "http://127.0.0.1:9/subjects", **kwargs}
@@ -274,3 +287,48 @@ def test_bad_parameters_name_themselves(tmp_path, kwargs, name):
 def test_bad_trial_id_raises_before_any_network(tmp_path):
     with pytest.raises(ValueError, match="trial='7-01'"):
         cmu.download_trial("7-01", cache_dir=tmp_path)
+
+
+def test_bad_parameters_are_checked_even_when_cached(server, tmp_path):
+    server.add_trial("07_01")
+    cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5)
+    with pytest.raises(ValueError, match="timeout"):
+        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=-1)
+
+
+def test_no_content_length_progress_total_unknown(server, tmp_path):
+    server.add_trial("07_01")
+    server.send_length = False
+    calls = []
+    files = cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
+                               progress=lambda d, t: calls.append((d, t)))
+    assert files.amc.read_bytes() == AMC
+    assert calls[-1] == (len(ASF) + len(AMC), None)
+
+
+def test_trickling_server_stopped_by_max_seconds(server, tmp_path):
+    """Each byte arrives within the timeout, but the whole file would take minutes."""
+    server.add_trial("07_01")
+    server.drip = 0.05
+    start = time.monotonic()
+    with pytest.raises(DownloadError, match="max_seconds=0.5") as info:
+        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=2,
+                           max_seconds=0.5)
+    assert time.monotonic() - start < 3.0
+    assert server.base_url + "/07/07.asf" in str(info.value)
+    assert leftovers(tmp_path) == []
+
+
+def test_download_index_into_cache(server, tmp_path):
+    text = "Subject #7 (walk)\r\n\r\n07_01\twalk\r\n07_12\tbrisk walk\r\n"
+    server.files["/index.txt"] = text.encode()
+    url = server.base_url.replace("/subjects", "/index.txt")
+    path = cmu.download_index(url, cache_dir=tmp_path, timeout=5)
+    assert path == tmp_path / "cmu" / cmu.INDEX_FILENAME
+    assert cmu.load_index(cache_dir=tmp_path).describe("07_12") == "brisk walk"
+    # a page that is not an index is refused and the good copy kept
+    server.files["/index.txt"] = b"Hello, this is no index\n"
+    with pytest.raises(DownloadError, match="not a CMU index"):
+        cmu.download_index(url, cache_dir=tmp_path, timeout=5)
+    assert cmu.load_index(cache_dir=tmp_path).describe("07_12") == "brisk walk"
+    assert leftovers(tmp_path) == [cmu.INDEX_FILENAME]

@@ -166,9 +166,9 @@ def trial_urls(trial, base_url: str = CMU_BASE_URL) -> tuple[str, str]:
     return f"{base}/{tid.subject}/{tid.subject}.asf", f"{base}/{tid.subject}/{tid.name}.amc"
 
 
-def _check_base_url(base_url) -> str:
+def _check_base_url(base_url, name="base_url") -> str:
     if not isinstance(base_url, str) or not re.match(r"https?://[^/]", base_url):
-        raise ValueError(f"base_url={base_url!r} must be an http:// or https:// URL")
+        raise ValueError(f"{name}={base_url!r} must be an http:// or https:// URL")
     return base_url.rstrip("/")
 
 
@@ -388,7 +388,7 @@ def cached_trial(trial, cache_dir=None) -> TrialFiles | None:
 
 def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout: float = 10.0,
                    max_bytes: int = DEFAULT_MAX_BYTES, retries: int = 2, backoff: float = 0.5,
-                   sha256: Mapping[str, str] | None = None,
+                   max_seconds: float | None = 600.0, sha256: Mapping[str, str] | None = None,
                    progress: ProgressCallback | None = None) -> TrialFiles:
     """Download a CMU trial's ASF and AMC into the cache (files already there are kept).
 
@@ -413,6 +413,8 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout:
         Further attempts after a dropped connection, a timeout or a server error, >= 0.
     backoff : float
         Seconds to wait before the k-th retry is ``k * backoff``, >= 0.
+    max_seconds : float or None
+        Longest time one file may take, all attempts together, > 0 (None: no limit).
     sha256 : mapping of str to str, optional
         File name -> expected hex sha256; default :data:`KNOWN_SHA256`.
     progress : callable, optional
@@ -433,6 +435,7 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout:
     """
     tid = parse_trial_id(trial)
     asf_url, amc_url = trial_urls(tid.name, base_url)
+    _check_options(timeout, max_bytes, retries, backoff, max_seconds)
     hashes = KNOWN_SHA256 if sha256 is None else sha256
     folder = cmu_cache_dir(cache_dir)
     jobs = [(asf_url, folder / f"{tid.subject}.asf", _looks_like_asf),
@@ -453,15 +456,59 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout:
                 progress(offset + done, None if total is None else offset + total)
 
         download_file(url, dest, timeout=timeout, max_bytes=max_bytes, sha256=expected,
-                      retries=retries, backoff=backoff, progress=file_progress, check=check)
+                      retries=retries, backoff=backoff, max_seconds=max_seconds,
+                      progress=file_progress, check=check)
         fetched.append(dest)
         done_before += dest.stat().st_size
     return TrialFiles(tid.name, jobs[0][1], jobs[1][1], tuple(fetched))
 
 
+def download_index(url: str, cache_dir=None, **options) -> Path:
+    """Download a CMU index file (format of ``cmu-mocap-index-text.txt``) into the cache.
+
+    It is saved as ``{cache}/cmu/cmu-mocap-index-text.txt``, where :func:`find_index` and
+    :func:`load_index` look for it, only if it parses as an index. walkfit knows no fixed address
+    for this file (CMU's site does not serve it), so `url` is required.
+
+    Parameters
+    ----------
+    url : str
+        Where the index is.
+    cache_dir : str or Path, optional
+        The cache folder (default :func:`default_cache_dir`).
+    **options
+        Passed to :func:`download_file` (``timeout``, ``max_bytes``, ``retries``, ...).
+
+    Returns
+    -------
+    Path
+        The saved index.
+
+    Raises
+    ------
+    DownloadError
+        When the download fails or the file is not a CMU index (nothing is saved then).
+    """
+    def check(head: bytes):
+        if _looks_like_html(head) or b"\0" in head:
+            return "the server sent something that is not a CMU index text file"
+        return None
+
+    dest = cmu_cache_dir(cache_dir) / INDEX_FILENAME
+    part = dest.with_name(f".{INDEX_FILENAME}.new")
+    download_file(url, part, check=check, **options)
+    try:
+        read_index(part)
+    except MocapFormatError as exc:
+        part.unlink(missing_ok=True)
+        raise DownloadError(f"download of {url} failed: not a CMU index ({exc.reason})") from exc
+    os.replace(part, dest)
+    return dest
+
+
 def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEFAULT_MAX_BYTES,
                   sha256: str | None = None, retries: int = 2, backoff: float = 0.5,
-                  progress: ProgressCallback | None = None,
+                  max_seconds: float | None = 600.0, progress: ProgressCallback | None = None,
                   check: Callable[[bytes], str | None] | None = None) -> Path:
     """Download one URL to `dest` atomically, resuming a dropped connection.
 
@@ -487,6 +534,9 @@ def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEF
         Further attempts after a transient failure (dropped connection, timeout, HTTP 5xx), >= 0.
     backoff : float
         Seconds before the k-th retry is ``k * backoff``, >= 0.
+    max_seconds : float or None
+        Give up when the whole download (all attempts) takes longer, > 0; None for no limit.
+        Guards against a server that sends a trickle of bytes, each within `timeout`.
     progress : callable, optional
         ``progress(bytes_done, bytes_total_or_None)`` after each chunk.
     check : callable, optional
@@ -503,13 +553,9 @@ def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEF
     DownloadError
         Naming `url` and what happened.
     """
-    _check_base_url(url)
-    timeout = _positive(timeout, "timeout")
-    max_bytes = int(_positive(max_bytes, "max_bytes"))
-    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
-        raise ValueError(f"retries={retries!r} must be an integer >= 0")
-    if isinstance(backoff, bool) or not isinstance(backoff, (int, float)) or not backoff >= 0:
-        raise ValueError(f"backoff={backoff!r} must be a number >= 0")
+    _check_base_url(url, "url")
+    _check_options(timeout, max_bytes, retries, backoff, max_seconds)
+    max_bytes = int(max_bytes)
     if sha256 is not None and not re.fullmatch(r"[0-9a-fA-F]{64}", str(sha256)):
         raise ValueError(f"sha256={sha256!r} must be 64 hex digits")
     dest = Path(dest)
@@ -521,7 +567,9 @@ def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEF
     tmp = Path(tmp_name)
     try:
         with os.fdopen(fd, "r+b") as out:
-            _fetch_with_retries(url, out, timeout, max_bytes, retries, backoff, progress)
+            deadline = None if max_seconds is None else time.monotonic() + max_seconds
+            limits = _Limits(timeout, max_bytes, deadline, max_seconds)
+            _fetch_with_retries(url, out, limits, retries, backoff, progress)
             out.flush()
             os.fsync(out.fileno())
             out.seek(0)
@@ -541,32 +589,58 @@ def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEF
     return dest
 
 
+def _check_options(timeout, max_bytes, retries, backoff, max_seconds):
+    """Validate the download options shared by :func:`download_file` and its callers."""
+    _positive(timeout, "timeout")
+    _positive(max_bytes, "max_bytes")
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise ValueError(f"retries={retries!r} must be an integer >= 0")
+    if isinstance(backoff, bool) or not isinstance(backoff, (int, float)) or not backoff >= 0:
+        raise ValueError(f"backoff={backoff!r} must be a number >= 0")
+    if max_seconds is not None:
+        _positive(max_seconds, "max_seconds")
+
+
 def _positive(value, name) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
         raise ValueError(f"{name}={value!r} must be a finite number > 0")
     return float(value)
 
 
+class _Limits(NamedTuple):
+    timeout: float
+    max_bytes: int
+    deadline: float | None      # time.monotonic() after which to give up
+    max_seconds: float | None
+
+    def check_time(self, url, done):
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            raise DownloadError(f"download of {url} failed: not finished within "
+                                f"max_seconds={self.max_seconds:g} ({done} bytes received)")
+
+
 class _Transient(Exception):
     """A failure worth retrying (internal; turned into DownloadError at the end)."""
 
 
-def _fetch_with_retries(url, out, timeout, max_bytes, retries, backoff, progress):
+def _fetch_with_retries(url, out, limits, retries, backoff, progress):
     """Fill `out` with the body of `url`, resuming with Range after transient failures."""
     last = None
     for attempt in range(retries + 1):
         if attempt:
             time.sleep(attempt * backoff)
+            limits.check_time(url, out.tell())
         try:
-            _fetch_once(url, out, timeout, max_bytes, progress)
+            _fetch_once(url, out, limits, progress)
             return
         except _Transient as exc:
             last = exc
     raise DownloadError(f"download of {url} failed after {retries + 1} attempt(s): {last}")
 
 
-def _fetch_once(url, out, timeout, max_bytes, progress):
+def _fetch_once(url, out, limits, progress):
     """One HTTP request appending to `out` from its current size (Range when > 0)."""
+    timeout, max_bytes = limits.timeout, limits.max_bytes
     out.seek(0, os.SEEK_END)
     have = out.tell()
     headers = {"User-Agent": "walkfit (teaching app; Python urllib)",
@@ -616,9 +690,10 @@ def _fetch_once(url, out, timeout, max_bytes, progress):
         done = have
         if progress is not None:
             progress(done, total)
+        read = getattr(response, "read1", response.read)    # read1: at most one socket read
         while True:
             try:
-                chunk = response.read(_CHUNK)
+                chunk = read(_CHUNK)
             except (TimeoutError, socket.timeout) as exc:
                 raise _Transient(f"timed out after {timeout:g} s with {done} of "
                                  f"{total if total is not None else '?'} bytes") from exc
@@ -627,6 +702,7 @@ def _fetch_once(url, out, timeout, max_bytes, progress):
             if not chunk:
                 break
             done += len(chunk)
+            limits.check_time(url, done)
             if done > max_bytes:
                 raise DownloadError(f"download of {url} failed: more than max_bytes={max_bytes} "
                                     "bytes received")

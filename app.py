@@ -1,8 +1,14 @@
 """walkfit's Streamlit app: ``streamlit run app.py``.
 
 Seven pages, one per part of the paper (Liang & Li, "Enhancing Procedural Animation with Motion
-Capture Data"). Each page is a short script in ``pages/`` that calls into :mod:`walkfit`; the
+Capture Data"). Each page is a short script in ``app_pages/`` that calls into :mod:`walkfit`; the
 pieces they share (the reference-walk picker, cached loaders, link settings) are in :mod:`ui`.
+
+The folder is deliberately not called ``pages/``: Streamlit (1.68) still switches to its old
+folder-based navigation when a ``pages/`` folder sits beside the main script, until the first run
+that calls ``st.navigation``. On a freshly started server, a first visit to a shared link such as
+``/fit`` would then run the page without this script (no sidebar, old navigation) and keep doing
+so; ``AppTest`` runs every rerun that way.
 """
 import streamlit as st
 
@@ -11,15 +17,15 @@ from ui import reference
 st.set_page_config(page_title="walkfit", page_icon=":material/directions_walk:", layout="wide")
 
 PAGES = [
-    st.Page("pages/home.py", title="Home", icon=":material/home:", default=True),
-    st.Page("pages/attributes.py", title="Walk attributes", icon=":material/tune:", url_path="attributes"),
-    st.Page("pages/ankle_path.py", title="Ankle path", icon=":material/gesture:", url_path="ankle-path"),
-    st.Page("pages/mocap.py", title="Mocap and key frames", icon=":material/accessibility_new:",
+    st.Page("app_pages/home.py", title="Home", icon=":material/home:", default=True),
+    st.Page("app_pages/attributes.py", title="Walk attributes", icon=":material/tune:", url_path="attributes"),
+    st.Page("app_pages/ankle_path.py", title="Ankle path", icon=":material/gesture:", url_path="ankle-path"),
+    st.Page("app_pages/mocap.py", title="Mocap and key frames", icon=":material/accessibility_new:",
             url_path="mocap"),
-    st.Page("pages/schedules.py", title="Cooling schedules", icon=":material/thermostat:",
+    st.Page("app_pages/schedules.py", title="Cooling schedules", icon=":material/thermostat:",
             url_path="schedules"),
-    st.Page("pages/fit.py", title="Fit", icon=":material/model_training:", url_path="fit"),
-    st.Page("pages/experiments.py", title="Experiments", icon=":material/science:", url_path="experiments"),
+    st.Page("app_pages/fit.py", title="Fit", icon=":material/model_training:", url_path="fit"),
+    st.Page("app_pages/experiments.py", title="Experiments", icon=":material/science:", url_path="experiments"),
 ]
 
 page = st.navigation(PAGES)

@@ -14,7 +14,6 @@ import numpy as np
 from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, WalkAttributes
 from walkfit.fitting.result import FitResult
 from walkfit.generator import generate_cycle, generate_positions
-from walkfit.mocap.export import write_bvh
 from walkfit.plotting import skeleton3d
 from walkfit.reference import ReferenceWalk
 
@@ -79,6 +78,7 @@ def fitted_bvh(x, ref: ReferenceWalk) -> str:
     """The procedural walk of ``x`` (one cycle, the reference's skeleton) as BVH text."""
     cycle = generate_cycle(WalkAttributes.from_vector(x), ref.phase_frames, ref.skeleton,
                            frame_rate=ref.frame_rate)
+    from walkfit.mocap.export import write_bvh  # TEMP until it lands
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "fitted.bvh"
         write_bvh(cycle, path)

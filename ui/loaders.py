@@ -15,7 +15,6 @@ import streamlit as st
 from walkfit.fitting.synthetic import synthetic_reference
 from walkfit.mocap.asf_amc import read_amc, read_asf
 from walkfit.mocap.bvh import read_bvh
-from walkfit.mocap.loading import load_motion, reference_from_motion
 from walkfit.reference import ReferenceWalk
 
 
@@ -58,6 +57,7 @@ def clip_from_file(path: str, asf: str | None, mtime: float) -> ReferenceWalk:
         When the file cannot be read or holds no full gait cycle.
     """
     del mtime  # cache key only
+    from walkfit.mocap.loading import load_motion, reference_from_motion  # TEMP until it lands
     motion = load_motion(path, asf=asf)
     return reference_from_motion(motion, Path(path).stem)
 
@@ -85,6 +85,7 @@ def clip_from_upload(name: str, data: bytes, asf_name: str | None = None,
     walkfit.errors.WalkfitError
         The reader's error (naming the upload and line) or a gait-detection error.
     """
+    from walkfit.mocap.loading import reference_from_motion  # TEMP until it lands
     suffix = Path(name).suffix.lower()
     if suffix == ".bvh":
         motion = read_bvh(data, name=name)

@@ -286,7 +286,7 @@ def render_sidebar() -> None:
     with st.container():
         st.markdown("**Reference walk**")
         st.caption(summary(ref))
-        st.page_link("pages/home.py", label="Change the reference walk", icon=":material/swap_horiz:")
+        st.page_link("app_pages/home.py", label="Change the reference walk", icon=":material/swap_horiz:")
 
 
 def render_picker() -> None:

@@ -108,10 +108,10 @@ else:
             units=fit_views.vector_units()), key="fit_attributes_chart", width="stretch")
 
     col_bvh, col_json = st.columns(2)
-    col_bvh.download_button("Download the fitted walk (BVH)", fit_views.fitted_bvh(result.x, ref),
+    col_bvh.download_button("Download the fitted walk (BVH)", lambda: fit_views.fitted_bvh(result.x, ref),
                             file_name=f"walkfit_{ref.name}.bvh", mime="text/plain", key="download_bvh",
                             on_click="ignore")
     col_json.download_button("Download the result (JSON)",
-                             json.dumps(fit_views.result_dict(result, ref, record), indent=1),
+                             lambda: json.dumps(fit_views.result_dict(result, ref, record), indent=1),
                              file_name=f"walkfit_{ref.name}_fit.json", mime="application/json",
                              key="download_json", on_click="ignore")

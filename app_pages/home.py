@@ -48,14 +48,14 @@ st.graphviz_chart(
 reference.render_picker()
 
 st.subheader("The pages")
-st.page_link("pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",
+st.page_link("app_pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",
              icon=":material/tune:")
-st.page_link("pages/ankle_path.py", label="Ankle path: the two Bézier curves of a step",
+st.page_link("app_pages/ankle_path.py", label="Ankle path: the two Bézier curves of a step",
              icon=":material/gesture:")
-st.page_link("pages/mocap.py", label="Mocap and key frames: from a clip to a reference walk",
+st.page_link("app_pages/mocap.py", label="Mocap and key frames: from a clip to a reference walk",
              icon=":material/accessibility_new:")
-st.page_link("pages/schedules.py", label="Cooling schedules: how annealing decides",
+st.page_link("app_pages/schedules.py", label="Cooling schedules: how annealing decides",
              icon=":material/thermostat:")
-st.page_link("pages/fit.py", label="Fit: run the search and watch it", icon=":material/model_training:")
-st.page_link("pages/experiments.py", label="Experiments: the paper's Table 2 and more",
+st.page_link("app_pages/fit.py", label="Fit: run the search and watch it", icon=":material/model_training:")
+st.page_link("app_pages/experiments.py", label="Experiments: the paper's Table 2 and more",
              icon=":material/science:")

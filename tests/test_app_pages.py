@@ -1,0 +1,309 @@
+"""Every page of the Streamlit app under ``streamlit.testing.v1.AppTest``.
+
+Each page is opened through ``app.py`` (its ``st.navigation``), must run without an exception,
+must show its main controls, and must change what it shows when a control changes. Figures are
+read back from the page (plotly JSON, with plotly's binary arrays decoded) and compared with
+what the walkfit functions give for the same settings.
+"""
+from __future__ import annotations
+
+import base64
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from streamlit.testing.v1 import AppTest
+
+from walkfit.attributes import DEFAULT_PHASE_FRAMES, VECTOR_NAMES, default_attributes
+from walkfit.fitting.schedules import temperature_schedule
+
+APP = Path(__file__).resolve().parents[1] / "app.py"
+TIMEOUT = 120
+
+
+def open_page(page: str | None = None, **query) -> AppTest:
+    """Run the app (Home), then switch to ``page`` (e.g. 'pages/fit.py') with link parameters."""
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.run()
+    assert not at.exception, [e.value for e in at.exception]
+    if page is not None:
+        at.query_params.update({k: str(v) for k, v in query.items()})
+        at.switch_page(page).run()
+        assert not at.exception, [e.value for e in at.exception]
+    return at
+
+
+def _decode(value):
+    """Plotly's JSON with ``{'dtype', 'bdata'[, 'shape']}`` arrays turned into numpy arrays."""
+    if isinstance(value, dict):
+        if "bdata" in value and "dtype" in value:
+            arr = np.frombuffer(base64.b64decode(value["bdata"]), dtype=np.dtype(value["dtype"]))
+            if "shape" in value:
+                shape = value["shape"]
+                shape = [int(s) for s in shape.split(",")] if isinstance(shape, str) else shape
+                arr = arr.reshape(shape)
+            return arr
+        return {k: _decode(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_decode(v) for v in value]
+    return value
+
+
+def figure(at: AppTest, key: str) -> dict:
+    """The plotly figure (as a dict) of the chart with widget key ``key``."""
+    charts = [c for c in at.get("plotly_chart") if c.proto.id.endswith(f"-{key}")]
+    assert charts, f"no plotly chart with key {key!r}; have {[c.proto.id for c in at.get('plotly_chart')]}"
+    return _decode(json.loads(charts[0].proto.spec))
+
+
+def trace(fig: dict, name: str) -> dict:
+    for tr in fig["data"]:
+        if tr.get("name") == name:
+            return tr
+    raise AssertionError(f"no trace {name!r} in {[t.get('name') for t in fig['data']]}")
+
+
+def text_of(at: AppTest) -> str:
+    return "\n".join(m.value for m in at.markdown) + "\n" + "\n".join(c.value for c in at.caption)
+
+
+# ---------------------------------------------------------------------------------------------
+# Home
+
+
+def test_home_shows_pipeline_picker_and_changes_reference():
+    at = open_page()
+    assert at.title[0].value.startswith("walkfit")
+    assert at.get("graphviz_chart"), "the pipeline picture is missing"
+    labels = [b.label for b in at.button]
+    for trial in ("07_01", "07_05", "07_12", "08_07"):
+        assert any(label.startswith(trial) for label in labels), f"no one-click button for {trial}"
+    assert at.file_uploader, "no upload control"
+    before = at.session_state["_wf_reference"]
+    assert before.source == "synthetic"
+    at.number_input(key="picker_synthetic_seed").set_value(5)
+    at.button(key="picker_use_synthetic").click().run()
+    assert not at.exception
+    after = at.session_state["_wf_reference"]
+    assert at.session_state["_wf_reference_choice"] == "synthetic:5"
+    assert not np.allclose(after.hidden_vector, before.hidden_vector)
+    assert at.query_params.get("ref") == "synthetic:5"
+
+
+def test_reference_choice_from_the_link_and_bad_link_falls_back():
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.query_params["ref"] = "synthetic:3"
+    at.run()
+    assert at.session_state["_wf_reference_choice"] == "synthetic:3"
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.query_params["ref"] = "nonsense:1"
+    at.run()
+    assert not at.exception
+    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert any("could not be opened" in e.value for e in at.error)
+
+
+def test_sessions_are_independent():
+    one, two = open_page(), open_page()
+    one.number_input(key="picker_synthetic_seed").set_value(9)
+    one.button(key="picker_use_synthetic").click().run()
+    two.run()
+    assert one.session_state["_wf_reference_choice"] == "synthetic:9"
+    assert two.session_state["_wf_reference_choice"] == "synthetic"
+
+
+# ---------------------------------------------------------------------------------------------
+# Walk attributes
+
+
+def test_attributes_page_has_a_control_per_attribute_and_redraws():
+    at = open_page("app_pages/attributes.py")
+    keys = {s.key for s in at.slider}
+    assert set(VECTOR_NAMES) | {"n1", "n2", "n3"} <= keys
+    fig3d = figure(at, "attributes_3d")
+    assert fig3d["frames"], "the 3-D chart is not an animation"
+    assert "uirevision" in fig3d["layout"]
+    side = figure(at, "attributes_side")
+    default_s = default_attributes().step_length
+    assert any(f"step length {default_s:.2f} m" in a.get("text", "") for a in side["layout"]["annotations"])
+
+    at.slider(key="step_length").set_value(0.8).run()
+    assert not at.exception
+    side2 = figure(at, "attributes_side")
+    assert any("step length 0.80 m" in a.get("text", "") for a in side2["layout"]["annotations"])
+    moved = figure(at, "attributes_3d")
+    assert not np.allclose(np.asarray(moved["frames"][5]["data"][0]["z"], dtype=float),
+                           np.asarray(fig3d["frames"][5]["data"][0]["z"], dtype=float))
+
+    at.slider(key="n1").set_value(30).run()
+    assert len(figure(at, "attributes_3d")["frames"]) != len(moved["frames"])
+
+    at.button(key="reset").click().run()
+    assert at.slider(key="step_length").value == pytest.approx(default_s)
+    assert at.slider(key="n1").value == DEFAULT_PHASE_FRAMES.n1
+
+
+def test_attributes_page_reads_its_settings_from_the_link():
+    at = open_page("app_pages/attributes.py", step_length="0.7", arm_angle="60")
+    assert at.slider(key="step_length").value == pytest.approx(0.7)
+    assert at.slider(key="arm_angle").value == pytest.approx(60.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# Ankle path
+
+
+def test_ankle_path_control_point_moves_its_polygon_point():
+    at = open_page("app_pages/ankle_path.py")
+    for comp in ("lift_z", "lift_y", "peak1_z", "peak1_y", "peak2_z", "peak2_y", "land_z", "land_y"):
+        assert at.slider(key=comp) is not None
+    poly = np.asarray(trace(figure(at, "ankle_path_chart"), "control polygon 1")["y"], dtype=float)
+    lift_y = at.slider(key="lift_y").value
+    at.slider(key="lift_y").set_value(round(lift_y + 0.1, 2)).run()
+    assert not at.exception
+    moved = np.asarray(trace(figure(at, "ankle_path_chart"), "control polygon 1")["y"], dtype=float)
+    # P1 = lift + Lift CP: only it moves, by the change of lift_y
+    assert moved[1] - poly[1] == pytest.approx(round(lift_y + 0.1, 2) - lift_y, abs=1e-4)
+    np.testing.assert_allclose(moved[[0, 2, 3]], poly[[0, 2, 3]], atol=1e-9)
+    names = [t["name"] for t in figure(at, "ankle_path_chart")["data"]]
+    assert "ankle at each frame" in names and "reference ankle" in names
+
+
+# ---------------------------------------------------------------------------------------------
+# Mocap and key frames
+
+
+def test_mocap_page_key_frames_give_phase_frames():
+    at = open_page("app_pages/mocap.py")
+    assert figure(at, "mocap_3d")["frames"]
+    figure(at, "mocap_events")
+    ref = at.session_state["_wf_reference"]
+    kf = ref.key_frames
+    assert str(tuple(ref.phase_frames)) in at.success[0].value
+    new_k2 = kf["K2_left"] + 4
+    at.number_input(key="kf_K2_left").set_value(new_k2).run()
+    n1 = round(((new_k2 - 0) + (kf["K2_right"] - kf["K1_right"])) / 2)
+    assert f"n1 = {n1}," in at.success[0].value
+    at.number_input(key="kf_K3_left").set_value(new_k2 - 1).run()
+    assert any("must increase" in e.value for e in at.error)
+
+
+# ---------------------------------------------------------------------------------------------
+# Cooling schedules
+
+
+def test_schedules_page_curves_follow_t0_and_n():
+    at = open_page("app_pages/schedules.py", t0="250", n="200")
+    fig = figure(at, "schedules_chart")
+    assert [t["name"] for t in fig["data"]] == ["linear", "cos", "power", "tanh"]
+    for tr in fig["data"]:
+        np.testing.assert_allclose(np.asarray(tr["y"], dtype=float), temperature_schedule(tr["name"], 250.0, 200))
+    at.slider(key="t0").set_value(600.0).run()
+    assert np.asarray(figure(at, "schedules_chart")["data"][0]["y"], dtype=float)[0] == pytest.approx(600.0)
+    acc = figure(at, "acceptance_chart")
+    c, de = at.number_input(key="c").value, at.number_input(key="delta_e").value
+    temps = temperature_schedule("linear", 600.0, 200)
+    expected = np.where(temps > 0, np.exp(-c * de / np.where(temps > 0, temps, 1.0)), 0.0)
+    np.testing.assert_allclose(np.asarray(acc["data"][0]["y"], dtype=float), expected)
+
+
+def test_schedules_page_step_mode_shows_each_decision():
+    at = open_page("app_pages/schedules.py", n="300")
+    table = at.dataframe[0].value
+    assert {"attribute", "ΔE", "T", "probability", "u", "accepted"} <= set(table.columns)
+    decision = lambda: next(m.value for m in at.markdown if m.value.startswith("**Iteration"))  # noqa: E731
+    first = decision()
+    assert first.startswith("**Iteration 0**")
+    at.slider(key="step").set_value(5).run()
+    fifth = decision()
+    assert fifth.startswith("**Iteration 5**") and fifth != first
+    row = at.dataframe[0].value.iloc[-1]
+    assert int(row["iteration"]) == 5
+    assert bool(row["accepted"]) == bool(row["ΔE"] < 0 or (row["T"] > 0 and row["u"] < row["probability"]))
+    word = "accepted" if row["accepted"] else "rejected"
+    assert f"**{word}**" in fifth
+
+
+# ---------------------------------------------------------------------------------------------
+# Fit
+
+
+def test_fit_page_completes_a_short_run_and_replays_it():
+    at = open_page("app_pages/fit.py")
+    assert at.selectbox(key="schedule").value == "power"
+    assert at.number_input(key="fit_t0").value == 400.0
+    assert at.checkbox(key="local").value and not at.checkbox(key="calibrate").value
+    assert at.number_input(key="fit_c").value == 2000.0
+    assert not at.get("plotly_chart"), "results shown before any run"
+    at.slider(key="iterations").set_value(60)
+    at.number_input(key="seed").set_value(3)
+    at.button[0].click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    result = at.session_state["_wf_fit_result"].result
+    assert result.nit == 60 and result.fun <= result.fun0
+    assert "60 iterations" in at.success[0].value
+    obj = figure(at, "fit_objective_chart")
+    np.testing.assert_allclose(np.asarray(trace(obj, "best")["y"], dtype=float), result.trace["best"])
+    skel = figure(at, "fit_skeletons_chart")
+    assert len(skel["frames"]) > 10
+    for key in ("fit_error_chart", "fit_attributes_chart"):
+        figure(at, key)
+    downloads = [d.proto.label for d in at.get("download_button")]
+    assert any("BVH" in label for label in downloads) and any("JSON" in label for label in downloads)
+    at.slider(key="replay").set_value(-1).run()
+    assert not at.exception
+    start = figure(at, "fit_attributes_chart")
+    x0 = np.asarray(trace(start, "fitted")["x"], dtype=float)
+    default = np.asarray(trace(start, "default")["x"], dtype=float)
+    np.testing.assert_allclose(x0, default)  # iteration -1 is the start: the default attributes
+
+
+def test_fit_page_same_seed_same_result():
+    results = []
+    for _ in range(2):
+        at = open_page("app_pages/fit.py", iterations="40", seed="11", local="false")
+        at.button[0].click().run()
+        results.append(at.session_state["_wf_fit_result"].result)
+    assert results[0].n_local == 0
+    np.testing.assert_array_equal(results[0].x, results[1].x)
+
+
+# ---------------------------------------------------------------------------------------------
+# Experiments
+
+
+@pytest.mark.slow
+def test_experiments_page_runs_a_small_table2_grid_and_peers():
+    at = open_page("app_pages/experiments.py")
+    assert at.multiselect(key="t2_clips").value == [next(o for o in at.multiselect(key="t2_clips").options
+                                                         if o.startswith("current"))]
+    at.multiselect(key="t2_schedules").set_value(["power"])
+    at.slider(key="t2_runs").set_value(2)
+    at.slider(key="t2_iterations").set_value(50)
+    next(b for b in at.button if b.label == "Run Table 2").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    table = at.dataframe[0].value
+    assert len(table) == 2 and set(table["local_search"]) == {True, False}
+    assert (table["runs"] == 2).all()
+    boxes = figure(at, "table2_boxes")
+    assert sorted(t["name"] for t in boxes["data"]) == ["LS no, power", "LS yes, power"]
+
+    at.multiselect(key="peer_names").set_value(["powell", "walkfit_sa"])
+    at.slider(key="peer_budget").set_value(200)
+    at.slider(key="peer_runs").set_value(1)
+    next(b for b in at.button if b.label == "Compare").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    summary = at.dataframe[1].value
+    assert set(summary["optimiser"]) == {"powell", "walkfit_sa"}
+    assert (summary["nfev_max"] <= 200).all()
+    figure(at, "peers_chart")
+
+
+def test_experiments_page_grid_refuses_bad_numbers():
+    at = open_page("app_pages/experiments.py")
+    at.text_input(key="grid_t0").set_value("10, lots")
+    next(b for b in at.button if b.label == "Run the grid").click().run()
+    assert not at.exception
+    assert any(re.search("comma-separated numbers", e.value) for e in at.error)

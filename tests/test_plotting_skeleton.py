@@ -353,3 +353,27 @@ def test_foot_events_bad_input(kwargs, name):
     args.update(kwargs)
     with pytest.raises(ValueError, match=name):
         foot_events_figure(**args)
+
+
+# --- with the procedural walk ----------------------------------------------------------------
+
+def test_figures_of_a_generated_cycle():
+    from walkfit.attributes import PhaseFrames, default_attributes
+    from walkfit.generator import generate_cycle
+
+    cycle = generate_cycle(default_attributes(), PhaseFrames(26, 13, 26), frame_rate=120.0)
+    pos, sk = cycle.positions, cycle.skeleton
+    fig = skeleton_animation(pos, sk.parents, frame_rate=cycle.frame_rate,
+                             colors=[PROCEDURAL_COLOUR], joint_names=sk.names)
+    assert abs(len(fig.frames) - (len(pos) - 1) / 120 * 30) <= 1
+    assert bone_count(fig.data[1]) == len(sk.names) - 1
+    t = np.arange(len(pos)) / cycle.frame_rate
+    la, ra = pos[:, sk.index("l_ankle")], pos[:, sk.index("r_ankle")]
+    speed = [np.linalg.norm(np.gradient(p, axis=0), axis=1) * 120 for p in (la, ra)]
+    events = foot_events_figure(t, la[:, 1], ra[:, 1], *speed, cycle.key_frames)
+    marked = {tr.name for tr in events.data[4:]}
+    assert marked == {f"{leg} {key}" for key in ("K1", "K2", "K3") for leg in ("left", "right")}
+    k2 = cycle.key_frames["K2_left"]
+    side = side_view(pos, sk.parents, frames=[k2])
+    strobe = side.data[1]
+    assert bone_count(strobe) == len(sk.names) - 1

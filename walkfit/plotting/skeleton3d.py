@@ -206,8 +206,7 @@ def scene_bounds(points_plot) -> np.ndarray:
 
 def ground_grid(bounds, step=_GROUND_STEP) -> go.Scatter3d:
     """Grey grid lines on the ground (plot z = 0) covering the horizontal `bounds` ``(3, 2)``."""
-    xs, ys = ([], [])
-    zs = []
+    xs, ys = [], []
     gx = np.arange(np.ceil(bounds[0, 0] / step), np.floor(bounds[0, 1] / step) + 1) * step
     gy = np.arange(np.ceil(bounds[1, 0] / step), np.floor(bounds[1, 1] / step) + 1) * step
     for x in gx:

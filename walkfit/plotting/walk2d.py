@@ -299,8 +299,8 @@ def ankle_path_figure(curve1, curve2, control_polygons, ankle_samples=None, refe
         raise ValueError(f"control_polygons: expected shape (2, 4, 2) (two curves x four (z, y) "
                          f"control points), got {shape}")
     fig = go.Figure()
-    for k, (curve, colour, label) in enumerate([(c1, PROCEDURAL_COLOUR, "curve 1 (lift → peak)"),
-                                                (c2, "#9467bd", "curve 2 (peak → land)")]):
+    for curve, colour, label in [(c1, PROCEDURAL_COLOUR, "curve 1 (lift → peak)"),
+                                 (c2, "#9467bd", "curve 2 (peak → land)")]:
         fig.add_trace(go.Scatter(x=curve[:, 0], y=curve[:, 1], mode="lines", name=label,
                                  line={"color": colour, "width": 3}))
     for k, colour in enumerate([PROCEDURAL_COLOUR, "#9467bd"]):

@@ -39,6 +39,8 @@ DEFAULT_T0: float = 400.0
 DEFAULT_C: float = 2000.0
 DEFAULT_ITERATIONS: int = 1000
 DEFAULT_SCHEDULE: str = "power"
+#: Cap on the local search's passes over the attributes (it stops after a pass that improves nothing).
+DEFAULT_LOCAL_SEARCH_SWEEPS: int = 100
 
 
 def _check_positive(name, value):
@@ -52,6 +54,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                   iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
                   steps=None, local_search_max_iterations: int | None = None,
                   max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE,
+                  local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
                   callback=None) -> list[FitResult]:
     """Run K independent simulated-annealing chains as one batched computation.
 
@@ -80,6 +83,9 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         Cap on hill-climbing iterations, in ``[0, iterations - 1]``; default ``iterations // 2``.
     max_steps_per_attribute : int, default 20
         Hill climbing's cap per attribute.
+    local_search_sweeps : int, default DEFAULT_LOCAL_SEARCH_SWEEPS
+        Hill climbing's passes over the attributes (it stops early after a pass that improves
+        nothing, or at its iteration cap).
     callback : callable, optional
         ``callback(info)`` after every iteration of every chain, ``info`` an
         :class:`IterationInfo` (``info.chain`` says which); returning True stops that chain.
@@ -103,6 +109,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     c = _check_positive("c", c)
     iterations = check_count("iterations", iterations, 1)
     max_steps = check_count("max_steps_per_attribute", max_steps_per_attribute, 1)
+    sweeps = check_count("local_search_sweeps", local_search_sweeps, 1)
     if local_search_max_iterations is None:
         hc_cap = iterations // 2
     else:
@@ -145,7 +152,8 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     n_local = np.zeros(n_chains, dtype=np.int64)
     if local_search and hc_cap > 0:
         for k in range(n_chains):
-            rec = climb(objective, cur_x[k], cur_f[k], steps, max_steps, hc_cap, 1, callback, k)
+            rec = climb(objective, cur_x[k], cur_f[k], steps, max_steps, hc_cap, sweeps,
+                        callback, k)
             local[k] = rec
             n_local[k] = len(rec["current"])
             cur_x[k] = rec["x"]
@@ -272,7 +280,8 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
             settings={"method": "anneal", "schedule": schedule, "t0": t0, "c": c,
                       "iterations": iterations, "local_search": bool(local_search),
                       "local_search_max_iterations": hc_cap,
-                      "max_steps_per_attribute": max_steps, "steps": steps.tolist(),
+                      "max_steps_per_attribute": max_steps, "local_search_sweeps": sweeps,
+                      "steps": steps.tolist(),
                       "seed": seeds[k] if isinstance(seeds[k], (int, np.integer)) else None},
         ))
     return results
@@ -281,7 +290,8 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
 def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAULT_T0,
            c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
            seed=None, callback=None, steps=None, local_search_max_iterations: int | None = None,
-           max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE) -> FitResult:
+           max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE,
+           local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> FitResult:
     """Simulated annealing (Fig. 3), optionally after hill climbing, within ``iterations``.
 
     A random neighbour is one dimension chosen uniformly, moved by a step uniform in
@@ -306,4 +316,5 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
     return anneal_chains(objective, x0, seeds=[seed], schedule=schedule, t0=t0, c=c,
                          iterations=iterations, local_search=local_search, steps=steps,
                          local_search_max_iterations=local_search_max_iterations,
-                         max_steps_per_attribute=max_steps_per_attribute, callback=callback)[0]
+                         max_steps_per_attribute=max_steps_per_attribute,
+                         local_search_sweeps=local_search_sweeps, callback=callback)[0]

@@ -203,3 +203,22 @@ def test_whole_window_mode_cannot_converge_after_iterations_minus_window(clips):
     conv = res.runs["iterations_to_converge"].dropna()
     assert (conv <= ITER - WINDOW).all()
     assert res.settings["truncate_window"] is False
+
+
+def test_c_auto_is_calibrated_per_clip_and_recorded(serial, clips):
+    from walkfit.fitting import calibrate_c
+    from walkfit.fitting.annealing import DEFAULT_T0
+
+    for ref in serial.references:
+        f = WalkObjective(ref)
+        expected = calibrate_c(f, f.default_vector(), t0=DEFAULT_T0, target_acceptance=0.5)
+        assert serial.settings["c_by_clip"][ref.name] == pytest.approx(expected)
+        assert (serial.runs.loc[serial.runs["clip"] == ref.name, "c"] == expected).all()
+
+
+def test_c_none_uses_anneals_default(clips):
+    from walkfit.fitting.annealing import DEFAULT_C
+
+    res = run_table2(clips[:1], c=None, runs=1, iterations=30, schedules=("cos",),
+                     local_search=(False,), window=10)
+    assert (res.runs["c"] == DEFAULT_C).all()

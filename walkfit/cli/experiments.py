@@ -94,8 +94,9 @@ def register(subparsers) -> None:
     p.add_argument("--local-search", choices=("both", "yes", "no"), default="both",
                    help="with local search, without, or both (default)")
     p.add_argument("--t0", type=float, help="start temperature (default: anneal's, 400)")
-    p.add_argument("--c", type=_c_value,
-                   help="acceptance constant C, or 'auto' to calibrate per clip (default: anneal's, 2000)")
+    p.add_argument("--c", type=_c_value, default="auto",
+                   help="acceptance constant C, or 'auto' (default) to calibrate it per clip so "
+                        "that a median uphill move is accepted with probability 0.5 at T0")
     p.add_argument("--window", type=_positive_int, default=200,
                    help="convergence window in iterations (default 200)")
     group = p.add_mutually_exclusive_group()

@@ -141,12 +141,9 @@ def cell_seeds(master, clip, local_search, schedule, runs) -> tuple[int, ...]:
 
 
 def _load_file(path: Path):
-    from walkfit import mocap
+    from walkfit.mocap import load_reference
 
-    if hasattr(mocap, "load_reference"):
-        return mocap.load_reference(path)
-    motion = mocap.load_motion(path)  # pragma: no cover - older mocap API
-    return mocap.reference_from_motion(motion, path.stem)  # pragma: no cover
+    return load_reference(path)
 
 
 def _synthetic(name: str):
@@ -478,7 +475,7 @@ class Table2Result:
 
 
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
-               local_search=(True, False), t0=None, c=None, seed=0, window=200, tol=None,
+               local_search=(True, False), t0=None, c="auto", seed=0, window=200, tol=None,
                rtol=None, truncate_window=True, target_acceptance=0.5, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
                objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
@@ -497,10 +494,12 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         Hill climbing before annealing or not.
     t0 : float or None
         Start temperature; None leaves :func:`walkfit.fitting.anneal`'s default.
-    c : float, 'auto' or None
+    c : float, 'auto' or None, default 'auto'
         Acceptance constant C; ``'auto'`` calibrates it per clip with
         :func:`walkfit.fitting.calibrate_c` at the start vector (deterministic) so that a median
-        uphill move is accepted with ``target_acceptance`` at T0; None: ``anneal``'s default.
+        uphill move is accepted with ``target_acceptance`` at T0 (the paper tuned its C = 2000 by
+        hand for its own objective's units, which walkfit's do not share); None: ``anneal``'s
+        default (the paper's 2000).
     target_acceptance : float, default 0.5
         For ``c='auto'``.
     seed : int, default 0

@@ -377,3 +377,44 @@ def test_figures_of_a_generated_cycle():
     side = side_view(pos, sk.parents, frames=[k2])
     strobe = side.data[1]
     assert bone_count(strobe) == len(sk.names) - 1
+
+
+# --- in a real browser -----------------------------------------------------------------------
+
+@pytest.mark.browser
+@pytest.mark.slow
+def test_animation_plays_in_chromium_with_camera_and_ranges_fixed(tmp_path):
+    """Play advances the slider through the frames; camera and axis ranges stay as set."""
+    from pathlib import Path
+
+    chromium = Path("/usr/bin/chromium")
+    if not chromium.is_file():
+        pytest.skip("needs Debian's Chromium at /usr/bin/chromium")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    positions, sk = loa1_walk(n_frames=240)
+    fig = skeleton_animation(positions, sk.parents, frame_rate=120)
+    page_file = tmp_path / "anim.html"
+    fig.write_html(page_file, include_plotlyjs=True, div_id="anim", auto_play=False)
+    state = """() => { const gd = document.getElementById('anim');
+        const s = gd._fullLayout.scene;
+        return {active: gd._fullLayout.sliders[0].active, eye: s.camera.eye, up: s.camera.up,
+                x: s.xaxis.range, z: s.zaxis.range}; }"""
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(chromium),
+                                    args=["--no-sandbox", "--use-gl=swiftshader",
+                                          "--enable-unsafe-swiftshader"])
+        try:
+            page = browser.new_page(viewport={"width": 900, "height": 600})
+            page.goto(page_file.as_uri())
+            page.wait_for_function("() => document.getElementById('anim')._fullLayout")
+            before = page.evaluate(state)
+            page.get_by_text("Play").click()
+            page.wait_for_function("() => document.getElementById('anim')._fullLayout"
+                                   ".sliders[0].active > 5", timeout=20000)
+            after = page.evaluate(state)
+        finally:
+            browser.close()
+    assert before["active"] == 0 and after["active"] > 5
+    assert after["eye"] == before["eye"] and after["up"] == {"x": 0, "y": 0, "z": 1}
+    assert after["x"] == before["x"] and after["z"] == before["z"]
+    assert np.allclose(before["x"], fig.layout.scene.xaxis.range)

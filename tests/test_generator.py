@@ -473,3 +473,14 @@ def test_generate_cycle_rejects_bad_attributes():
     with pytest.raises(ValueError, match=r"shape \(14,\)"):
         generate_cycle(v[:5], PF)
     assert isinstance(WalkAttributes.from_vector(default_attributes().to_vector()), WalkAttributes)
+
+
+def test_large_batches_are_evaluated_in_chunks_with_the_same_result():
+    vecs = np.concatenate([natural_vectors(SK, 150, 21), box_vectors(SK, 150, 22)])
+    frames = np.arange(0, PF.cycle_frames, 12)
+    big, flags = generate_positions(vecs, PF, SK, frames=frames)
+    assert big.shape == (300, len(frames), 21, 3) and flags.shape == (300,)
+    for b in range(0, 300, 7):
+        one, flag = generate_positions(vecs[b], PF, SK, frames=frames)
+        np.testing.assert_allclose(big[b], one, rtol=0, atol=1e-12)
+        assert flags[b] == flag

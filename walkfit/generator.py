@@ -19,6 +19,7 @@ returned rotations (the tests check this).
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +41,8 @@ ELBOW_GAIN = 0.5
 #: The ease exponent is clipped to this interval inside the generator (Table 1's range is [1, 10]),
 #: so that any finite vector gives finite output.
 EASE_LIMITS = (1e-3, 200.0)
+#: Batches are evaluated in chunks of this many vectors (the temporaries then stay in cache).
+BATCH_CHUNK = 128
 
 _DEG = np.pi / 180.0
 _N_JOINTS = len(LOA1_JOINTS)
@@ -85,35 +88,40 @@ def ease(t, exponent):
     return pt / (pt + (1.0 - t) ** e)
 
 
+# The limb chains, evaluated together as a (4 steps, 4 chains) grid of segments:
+#   chains: l_leg, r_leg, l_arm, r_arm; steps: thigh / upper arm, shank / forearm, half foot, half foot
+#   (arms have no third and fourth segment: zero length).
+# Each segment has an angle a (the joint's global rotation is Rx(-a)) and a rest vector (oz, oy);
+# its world (z, y) vector is (-oy sin a + oz cos a, oy cos a + oz sin a).
 # Internal rows of the stacked z and y arrays built by _evaluate (the batch axis is last):
-#   z rows: 0 root; 1-2 knee (l, r); 3-4 ankle; 5-6 midtarsal; 7-8 toe; 9-10 elbow; 11-12 wrist
-#   y rows: 0 root; 1 hips; 2 vl5; 3 skullbase; 4 head top; 5 shoulders; 6-7 knee; 8-9 ankle;
-#           10-11 midtarsal; 12-13 toe; 14-15 elbow; 16-17 wrist
-_Z_ROW = np.array([0, 0, 0, 1, 3, 5, 7, 0, 2, 4, 6, 8, 0, 0, 0, 0, 9, 11, 0, 10, 12], dtype=np.intp)
-_Y_ROW = np.array([0, 0, 1, 6, 8, 10, 12, 1, 7, 9, 11, 13, 2, 3, 4, 5, 14, 16, 5, 15, 17],
+#   z rows: 0 root (also sacroiliac, hips, torso, shoulders); 1 + 4 step + chain: segment ends
+#   y rows: 0 root, 1 hips, 2 vl5, 3 skullbase, 4 head top, 5 shoulders; 6 + 4 step + chain
+_Z_ROW = np.array([0, 0, 0, 1, 5, 9, 13, 0, 2, 6, 10, 14, 0, 0, 0, 0, 3, 7, 0, 4, 8], dtype=np.intp)
+_Y_ROW = np.array([0, 0, 1, 6, 10, 14, 18, 1, 7, 11, 15, 19, 2, 3, 4, 5, 8, 12, 5, 9, 13],
                   dtype=np.intp)
 
 
 @dataclass(frozen=True)
 class _Geometry:
-    """Floats the generator needs from the limb lengths (see LimbLengths)."""
+    """Numbers the generator needs from the limb lengths (see LimbLengths)."""
 
     limbs: LimbLengths
     thigh: float
     shank: float
-    L: float
-    r: float          # stance reach at the key frames
+    r: float          # stance reach at the key frames and through single support
     dmin: float
     dmax: float
     ah: float         # ankle height
     foot: float
     rho: float        # ankle - toe distance
     beta0: float      # angle (from +z, in the (z, y) plane) of the flat ankle seen from the toe
-    hf_y: float       # half-foot offset (ankle -> midtarsal -> toe), y and z
-    hf_z: float
+    roll_c: float     # rho^2 - r^2
+    ik_c1: np.ndarray     # (2, 1, 1, 1) law of cosines: cos = D c1 + c2 / D, for [hip, ankle] angle
+    ik_c2: np.ndarray
+    seg_a: np.ndarray     # (2, 4, 4, 1, 1): [oz, oy] and [-oy, oz] of every segment
+    seg_b: np.ndarray
+    chain_y: np.ndarray   # (4, 4, 1, 1) height of each chain's base above the hips
     y_above_hip: np.ndarray   # (6, 1, 1) heights above the hips of y rows 0-5
-    upper_arm: float
-    forearm: float
     x: np.ndarray     # (21,) lateral offset of every joint
     curve_wt: np.ndarray    # (16, 14) linear map vector -> Horner coefficients of both swing curves
     curve_lift_t: np.ndarray  # (16, 2) linear map lift point (z, y) -> coefficients
@@ -131,21 +139,36 @@ def _check_skeleton(skeleton) -> Skeleton:
 @functools.lru_cache(maxsize=64)
 def _geometry(limbs: LimbLengths) -> _Geometry:
     L = limbs.leg_length
+    th, sh = limbs.thigh, limbs.shank
     ah, foot = limbs.ankle_height, limbs.foot
     rest = loa1_skeleton(limbs).rest_positions()
     pd, sp = limbs.pelvis_drop, limbs.spine
+    shoulder = pd + sp - limbs.shoulder_drop
     above = np.array([pd, 0.0, pd + sp, pd + sp + limbs.neck, pd + sp + limbs.neck + limbs.head,
-                      pd + sp - limbs.shoulder_drop])[:, None, None]
+                      shoulder])[:, None, None]
+    oz = np.array([[0, 0, 0, 0], [0, 0, 0, 0], [foot / 2, foot / 2, 0, 0], [foot / 2, foot / 2, 0, 0]])
+    oy = -np.array([[th, th, limbs.upper_arm, limbs.upper_arm],
+                    [sh, sh, limbs.forearm, limbs.forearm],
+                    [ah / 2, ah / 2, 0, 0], [ah / 2, ah / 2, 0, 0]])
+    seg_a = np.stack([oz, oy])[..., None, None]
+    seg_b = np.stack([-oy, oz])[..., None, None]
+    chain_y = np.broadcast_to(np.array([0.0, 0.0, shoulder, shoulder]), (4, 4))[..., None, None].copy()
+    r = KEY_REACH * L
     w, lift_m, c = _curve_maps(ah)
-    return _Geometry(
-        limbs=limbs, thigh=limbs.thigh, shank=limbs.shank, L=L, r=KEY_REACH * L,
-        dmin=abs(limbs.thigh - limbs.shank) + REACH_MARGIN * L,
+    geo = _Geometry(
+        limbs=limbs, thigh=th, shank=sh, r=r, dmin=abs(th - sh) + REACH_MARGIN * L,
         dmax=L - REACH_MARGIN * L, ah=ah, foot=foot, rho=float(np.hypot(ah, foot)),
-        beta0=float(np.arctan2(ah, -foot)), hf_y=-ah / 2, hf_z=foot / 2, y_above_hip=above,
-        upper_arm=limbs.upper_arm, forearm=limbs.forearm, x=rest[:, 0].copy(),
+        beta0=float(np.arctan2(ah, -foot)), roll_c=float(ah * ah + foot * foot - r * r),
+        ik_c1=np.array([1 / (2 * th), 1 / (2 * sh)])[:, None, None, None],
+        ik_c2=np.array([(th * th - sh * sh) / (2 * th), (sh * sh - th * th) / (2 * sh)])[:, None, None, None],
+        seg_a=seg_a, seg_b=seg_b, chain_y=chain_y, y_above_hip=above, x=rest[:, 0].copy(),
         curve_wt=np.ascontiguousarray(w.T), curve_lift_t=np.ascontiguousarray(lift_m.T),
         curve_c=c[:, None].copy(),
     )
+    for value in vars(geo).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return geo
 
 
 def _control_points(v, lift, ah):
@@ -183,25 +206,24 @@ def _curve_maps(ah):
 
 @dataclass(frozen=True)
 class _FrameTable:
-    """Per-frame constants for a (phase frames, frames, joints) request; Kc = K + 3 key frames.
+    """Per-frame constants for a (phase frames, frames, joints) request.
 
-    Shapes: (Kc, 1) per frame, (2, Kc, 1) per leg/arm and frame, so that the batch axis is last.
+    Shapes: (K, 1) per frame, (2, K, 1) per leg/arm and frame, so that the batch axis is last.
     """
 
     n_out: int
     right: np.ndarray      # (K, 1) 1.0 where the output frame belongs to the right step
-    t1: np.ndarray         # (Kc, 1) phase time t in phase 1, else 0
-    t3: np.ndarray         # (Kc, 1) 1 - t in phase 3, else 0
-    m3: np.ndarray         # (Kc, 1) 1.0 in phase 3
-    in2: np.ndarray        # (Kc, 1) bool, phase 2
-    herm: np.ndarray       # (Kc, 4) cubic Hermite basis h00, h10, h01, h11 at t
-    tt: np.ndarray         # (2, Kc, 1) [phase time t, arm time]
+    theta_t: np.ndarray    # (K, 2): theta = theta_t @ [aF, aB] (pendulum angle in single support)
+    m3: np.ndarray         # (K, 1) 1.0 in phase 3
+    in2: np.ndarray        # (K, 1) bool, phase 2
+    has2: bool             # any frame in phase 2
+    herm: np.ndarray       # (K, 4) cubic Hermite basis h00, h10, h01, h11 at t
+    tt: np.ndarray         # (2, K, 1) [phase time t, arm time]
     one_minus_tt: np.ndarray
-    arm_sign: np.ndarray   # (Kc, 1) +1 while the left arm swings forward, -1 back
-    swing: np.ndarray      # (2, Kc, 1) 1.0 where the [left, right] leg swings
-    roll: np.ndarray       # (2, Kc, 1) 1.0 where the leg rolls about its toe (right leg, phase 2)
-    plant: np.ndarray      # (2, Kc, 1) 1.0 where the leg's foot is flat on the ground
-    swing_r: np.ndarray    # (2, Kc, 1) swing mask of the right leg only (foot pitch in phase 3)
+    arm_sign: np.ndarray   # (2, K, 1) [+1, -1] while the left arm swings forward, [-1, +1] back
+    swing: np.ndarray      # (2, K, 1) bool where the [left, right] leg swings
+    roll: np.ndarray       # (2, K, 1) bool where the leg rolls about its toe (right leg, phase 2)
+    pitch: np.ndarray      # (2, K, 1) 1.0 where the foot pitch follows the swing (right leg, phase 3)
     ratio1: float          # n2 / n1
     ratio3: float          # n2 / n3
     kk: np.ndarray         # (1, K) arange(K)
@@ -209,8 +231,7 @@ class _FrameTable:
     yrow: np.ndarray       # (Jsel, K)
     src: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
     joints: np.ndarray     # (Jsel,)
-    x: np.ndarray | None = None
-    arms: bool = True      # any arm joint needed
+    arms: bool             # any arm joint needed
 
 
 def _check_phase_frames(phase_frames) -> PhaseFrames:
@@ -250,27 +271,25 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     f_out = np.arange(F) if frames is None else np.array(frames, dtype=np.intp)
     K = len(f_out)
     right = (f_out >= N).astype(float)
-    g = np.concatenate([f_out % N, [0, n1, n1 + n2]])   # left-step frame; + the three key frames
+    g = f_out % N                                     # the frame in the left step
     p1, p2 = g < n1, (g >= n1) & (g < n1 + n2)
     p3 = ~(p1 | p2)
     t = np.where(p1, g / n1, np.where(p2, (g - n1) / n2, (g - n1 - n2) / n3))
     ta = ((g - n1) % N) / N
     herm = np.stack([2 * t ** 3 - 3 * t ** 2 + 1, t ** 3 - 2 * t ** 2 + t, -2 * t ** 3 + 3 * t ** 2,
                      t ** 3 - t ** 2], -1)
-    zeros = np.zeros_like(t)
-    swing = np.stack([p1, p3]).astype(float)[:, :, None]
-    roll = np.stack([zeros, p2]).astype(float)[:, :, None]
     jsel = np.arange(_N_JOINTS) if joints is None else np.array(joints, dtype=np.intp)
     src = np.where(right[:, None] > 0, _MIRROR[jsel][None, :], jsel[None, :])
     needed = set(src.ravel().tolist())
-    col = lambda a: np.ascontiguousarray(a, dtype=float)[:, None]  # noqa: E731
     tt = np.stack([t, ta])[:, :, None]
+    sign = np.where(g >= n1, 1.0, -1.0)
     tab = _FrameTable(
-        n_out=K, right=col(right), t1=col(np.where(p1, t, 0.0)),
-        t3=col(np.where(p3, 1.0 - t, 0.0)), m3=col(p3), in2=p2[:, None].copy(),
-        herm=herm, tt=tt, one_minus_tt=1.0 - tt,
-        arm_sign=col(np.where(g >= n1, 1.0, -1.0)), swing=swing, roll=roll,
-        plant=1.0 - swing - roll, swing_r=swing * np.array([0.0, 1.0])[:, None, None],
+        n_out=K, right=right[:, None], m3=p3.astype(float)[:, None],
+        theta_t=np.stack([np.where(p1, t, 0.0), -np.where(p3, 1.0 - t, 0.0)], -1),
+        in2=p2[:, None].copy(), has2=bool(p2.any()), herm=herm, tt=tt, one_minus_tt=1.0 - tt,
+        arm_sign=np.stack([sign, -sign])[:, :, None],
+        swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
+        pitch=np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
         ratio1=n2 / n1, ratio3=n2 / n3, kk=np.arange(K)[None, :],
         zrow=np.ascontiguousarray(_Z_ROW[src].T), yrow=np.ascontiguousarray(_Y_ROW[src].T),
         src=src, joints=jsel, arms=bool(needed & _ARM_SET),
@@ -281,105 +300,149 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     return tab
 
 
-def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
-    """Closed-form poses of the left-step-equivalent frames (plus the three key frames).
+class _ScalarMath:
+    """The few numpy functions the per-vector part uses, on Python floats (one vector is faster so)."""
 
-    V (B, 14) -> Zs (13, Kc, B), Ys (18, Kc, B) stacked rows (see _Z_ROW, _Y_ROW) in the left
-    step's coordinates, unreachable (Kc, B) per frame, S (B,), and, if asked, a dict of limb angles.
+    sin = staticmethod(math.sin)
+    cos = staticmethod(math.cos)
+    sqrt = staticmethod(math.sqrt)
+    arctan2 = staticmethod(math.atan2)
+    arccos = staticmethod(math.acos)
+    hypot = staticmethod(math.hypot)
+
+    @staticmethod
+    def maximum(a, b):
+        return a if a >= b else b
+
+    @staticmethod
+    def minimum(a, b):
+        return a if a <= b else b
+
+    @staticmethod
+    def where(cond, a, b):
+        return a if cond else b
+
+
+def _roll(hz, hy, geo, xp):
+    """Rear foot roll about its toe base: the hip at (hz, hy) from the toe -> (pitch, ankle z, y).
+
+    The foot stays flat while the flat-foot ankle is within KEY_REACH * L of the hip; beyond that it
+    rolls just enough to keep that distance (the ankle on the circle of radius rho about the toe);
+    beyond rho + r it points the ankle straight at the hip.
+    """
+    D = xp.hypot(hz, hy)
+    cosd = (D * D + geo.roll_c) / ((2.0 * geo.rho) * xp.maximum(D, 1e-12))
+    delta = xp.arccos(xp.minimum(xp.maximum(cosd, -1.0), 1.0))
+    phi = xp.maximum(geo.beta0 - xp.arctan2(hy, hz) - delta, 0.0)
+    beta = geo.beta0 - phi
+    return phi, geo.foot + geo.rho * xp.cos(beta), geo.rho * xp.sin(beta)
+
+
+def _per_vector(S, H, aF, aB, geo, tab, xp):
+    """Per-vector constants of the left step (floats with _ScalarMath, (B,) arrays with numpy)."""
+    r, ah = geo.r, geo.ah
+    sF, cF, sB, cB = xp.sin(aF), xp.cos(aF), xp.sin(aB), xp.cos(aB)
+    z2, z3, y2, y3 = r * sF, S - r * sB, r * cF, r * cB      # hip at K2 and K3, above ankle height
+    mz0 = xp.maximum(r * cF * aF * tab.ratio1, 0.0)           # hip velocity at K2, K3 (phase-2 time)
+    mz1 = xp.maximum(r * cB * aB * tab.ratio3, 0.0)
+    my0 = -r * sF * aF * tab.ratio1
+    my1 = r * sB * aB * tab.ratio3
+    dz = z3 - z2
+    norm = xp.sqrt(mz0 * mz0 + mz1 * mz1)                     # Fritsch-Carlson: monotone when dz > 0
+    scale = xp.where(dz > 0, xp.minimum(1.0, 3.0 * dz / xp.maximum(norm, 1e-300)), 0.0)
+    phi3, lift_z, lift_y = _roll(z3 - geo.foot, y3 + ah, geo, xp)   # rear foot at K3: lift-off
+    # reach at the key frames: K1 swing ankle at the peak; K2 front foot; K3 rear foot at lift-off
+    d1 = xp.maximum(r - H, H - r)
+    d2 = xp.hypot(S - z2, y2)
+    d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
+    key_bad = ((d1 < geo.dmin) | (d1 > geo.dmax) | (d2 > geo.dmax) | (d2 < geo.dmin)
+               | (d3 > geo.dmax) | (d3 < geo.dmin))
+    return (z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1), phi3, lift_z, lift_y, key_bad
+
+
+def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
+    """Closed-form poses of the requested frames, in the left step's coordinates.
+
+    V (B, 14) -> Zs (17, K, B), Ys (22, K, B) stacked rows (see _Z_ROW, _Y_ROW), unreachable
+    (K, B) per frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the
+    segment angles (4, 4, K, B).
     """
     VT = np.ascontiguousarray(V.T)                # (14, B)
     B = VT.shape[1]
-    Kc = tab.t1.shape[0]
+    aFB = VT[3:5] * _DEG                          # (2, B)
+    A = VT[2] * _DEG
     S = VT[0]
-    ang = VT[2:5] * _DEG
-    A, aF, aB = ang
     e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
+    if B == 1:
+        s, aF, aB = float(VT[0, 0]), float(aFB[0, 0]), float(aFB[1, 0])
+        herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(s, float(VT[1, 0]), aF, aB, geo, tab,
+                                                            _ScalarMath)
+        herm_p = np.array(herm_p).reshape(2, 4).T          # (4, 2): [z column, y column]
+        lift = np.array([[lift_z], [lift_y]])
+        key_bad = np.array([key_bad])
+    else:
+        herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(S, VT[1], aFB[0], aFB[1], geo, tab, np)
+        herm_p = np.stack(herm_p).reshape(2, 4, B).transpose(1, 0, 2).reshape(4, 2 * B)
+        lift = np.stack([lift_z, lift_y])
     r = geo.r
-    ah = geo.ah
 
-    # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (2, Kc, B)
+    # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (2, K, B)
     pt = tab.tt ** e
     uu = pt / (pt + tab.one_minus_tt ** e)
-    u = uu[0]                                      # (Kc, B)
+    u = uu[0]                                      # (K, B)
 
     # root (hip) path: pendulum about the stance ankle in single support, Hermite in double support
-    sFB = np.sin(ang[1:])
-    cFB = np.cos(ang[1:])
-    sF, sB = sFB
-    cF, cB = cFB
-    theta = aF * tab.t1 - aB * tab.t3               # (Kc, B)
+    theta = tab.theta_t @ aFB                      # (K, B)
     zp = tab.m3 * S + r * np.sin(theta)
-    yp = r * np.cos(theta)
-    rs, rc = r * sFB, r * cFB
-    z2, z3, y2, y3 = rs[0], S - rs[1], rc[0], rc[1]
-    slope = ang[1:] * [[tab.ratio1], [tab.ratio3]]  # dtheta over phase 2, at K2 and K3
-    mz = np.maximum(rc * slope, 0.0)
-    my = rs * slope
-    dz = z3 - z2
-    norm = np.sqrt(mz[0] * mz[0] + mz[1] * mz[1])
-    scale = np.where(dz > 0, np.minimum(1.0, 3.0 * dz / np.maximum(norm, 1e-300)), 0.0)
-    mz = mz * scale
-    zh = tab.herm @ np.stack([z2, mz[0], z3, mz[1]])
-    yh = tab.herm @ np.stack([y2, -my[0], y3, my[1]])
-    root_z = np.where(tab.in2, zh, zp)             # (Kc, B)
-    hip_y = np.where(tab.in2, yh, yp) + ah         # (Kc, B)
-
-    # rear foot roll about its toe base (toe at (foot, 0)); evaluated at every frame and at K3
-    hz = np.concatenate([root_z, z3[None]]) - geo.foot
-    hy = np.concatenate([hip_y, y3[None] + ah])
-    D = np.sqrt(hz * hz + hy * hy)
-    cosd = (D * D + (geo.rho * geo.rho - r * r)) / (2.0 * geo.rho * np.maximum(D, 1e-12))
-    delta = np.arccos(np.minimum(np.maximum(cosd, -1.0), 1.0))
-    phi_all = np.maximum(geo.beta0 - np.arctan2(hy, hz) - delta, 0.0)
-    beta = geo.beta0 - phi_all
-    roll_z = geo.foot + geo.rho * np.cos(beta)
-    roll_y = geo.rho * np.sin(beta)
-    lift = np.stack([roll_z[Kc], roll_y[Kc]])     # (2, B)
-    phi3 = phi_all[Kc]
+    yp = r * np.cos(theta) + geo.ah
+    zyh = tab.herm @ herm_p                        # (K, 2B)
+    root_z = np.where(tab.in2, zyh[:, :B], zp)     # (K, B)
+    hip_y = np.where(tab.in2, zyh[:, B:], yp)
 
     # swing curves by Horner's rule: coefficients (4, 2 (z, y), 2 curves [left, right leg], 1, B)
     coef = (geo.curve_wt @ VT + geo.curve_lift_t @ lift + geo.curve_c).reshape(4, 2, 2, 1, B)
-    sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, Kc, B)
+    sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, K, B)
 
-    # ankle targets and foot pitch of both legs, (2, Kc, B)
-    tz = tab.swing * sw[0] + tab.roll * roll_z[:Kc] + tab.plant * (S * [[[1.0]], [[0.0]]])
-    ty = tab.swing * sw[1] + tab.roll * roll_y[:Kc] + tab.plant * ah
-    phi = tab.roll * phi_all[:Kc] + tab.swing_r * (phi3 * (1.0 - u))
+    # ankle targets (2 legs, K, B): swing curve, planted (left at S, right at 0), or rolling
+    tz = np.where(tab.swing, sw[0], S * _PLANT_Z)
+    ty = np.where(tab.swing, sw[1], geo.ah)
+    pitch = tab.pitch * (phi3 * (1.0 - u))          # foot pitch easing back to flat in the swing
+    if tab.has2:
+        phi_r, roll_z, roll_y = _roll(root_z - geo.foot, hip_y, geo, np)
+        tz = np.where(tab.roll, roll_z, tz)
+        ty = np.where(tab.roll, roll_y, ty)
+        pitch = np.where(tab.roll, phi_r, pitch)
 
     # analytic two-bone IK in the sagittal plane, knee forward of the hip-ankle line
     dzl = tz - root_z
-    dyl = ty - hip_y
-    Draw = np.sqrt(dzl * dzl + dyl * dyl)
+    dyl = hip_y - ty
+    Draw = np.hypot(dzl, dyl)
     Dc = np.minimum(np.maximum(Draw, geo.dmin), geo.dmax)
-    unreachable = ((Draw > geo.dmax) | (Draw < geo.dmin)).any(0)     # (Kc, B)
-    psid = np.arctan2(dzl, -dyl)
-    th, sh = geo.thigh, geo.shank
-    D2 = Dc * Dc
-    psit = psid + np.arccos((D2 + (th * th - sh * sh)) / (2.0 * th * Dc))
-    psis = psid - np.arccos((D2 + (sh * sh - th * th)) / (2.0 * sh * Dc))
-    knee_z = root_z + th * np.sin(psit)
-    knee_y = hip_y - th * np.cos(psit)
-    ank_z = knee_z + sh * np.sin(psis)
-    ank_y = knee_y - sh * np.cos(psis)
-    cphi, sphi = np.cos(phi), np.sin(phi)
-    fdz = geo.hf_y * sphi + geo.hf_z * cphi
-    fdy = geo.hf_y * cphi - geo.hf_z * sphi
-    mid_z = ank_z + fdz
-    mid_y = ank_y + fdy
-    z_rows = [root_z[None], knee_z, ank_z, mid_z, mid_z + fdz]
-    y_rows = [hip_y + geo.y_above_hip, knee_y, ank_y, mid_y, mid_y + fdy]
+    unreachable = (Dc != Draw).any(0)                              # (K, B)
+    psid = np.arctan2(dzl, dyl)
+    ab = np.arccos(Dc * geo.ik_c1 + geo.ik_c2 / Dc)              # (2 [hip, ankle], 2, K, B)
+    psit = psid + ab[0]
+    psis = psid - ab[1]
 
-    angles = None
+    # arms: upper arm swings through A, opposite to the legs; elbow flexion rule
     if tab.arms or want_angles:
-        psi = (tab.arm_sign * A) * (uu[1] - 0.5) * [[[1.0]], [[-1.0]]]   # (2, Kc, B), [left, right]
-        psif = psi + (ELBOW_REST_DEG * _DEG + ELBOW_GAIN * (psi + 0.5 * A))
-        el_z = root_z + geo.upper_arm * np.sin(psi)
-        el_y = y_rows[0][5] - geo.upper_arm * np.cos(psi)
-        z_rows += [el_z, el_z + geo.forearm * np.sin(psif)]
-        y_rows += [el_y, el_y - geo.forearm * np.cos(psif)]
-        if want_angles:
-            angles = dict(psit=psit, psis=psis, phi=phi, psi=psi, psif=psif)
-    return np.concatenate(z_rows), np.concatenate(y_rows), unreachable, angles, S
+        psi = tab.arm_sign * (A * (uu[1] - 0.5))                   # (2 arms, K, B)
+        psif = (1.0 + ELBOW_GAIN) * psi + (ELBOW_REST_DEG * _DEG + 0.5 * ELBOW_GAIN * A)
+    else:
+        psi, psif = psit, psis                                      # not returned
+    npitch = -pitch
+
+    # planar forward kinematics of the 4 x 4 segment grid, chained by a cumulative sum
+    seg = np.concatenate([psit, psi, psis, psif, npitch, npitch, npitch, npitch]).reshape(4, 4, -1, B)
+    d = np.cos(seg) * geo.seg_a + np.sin(seg) * geo.seg_b          # (2 (z, y), 4, 4, K, B)
+    ends = np.cumsum(d, axis=1)
+    K = root_z.shape[0]
+    Zs = np.concatenate([root_z[None], (ends[0] + root_z).reshape(16, K, B)])
+    Ys = np.concatenate([hip_y + geo.y_above_hip, (ends[1] + geo.chain_y + hip_y).reshape(16, K, B)])
+    return Zs, Ys, unreachable, key_bad, S, (seg if want_angles else None)
+
+
+_PLANT_Z = np.array([1.0, 0.0])[:, None, None]
 
 
 def _assemble(Zs, Ys, S, geo, tab):
@@ -470,9 +533,19 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     ftuple = _index_tuple("frames", frames, F)
     jtuple = _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS)
     tab = _frame_table(pf, ftuple, jtuple)
-    Zs, Ys, bad, _, S = _evaluate(V, geo, tab)
-    out = _assemble(Zs, Ys, S, geo, tab)
-    unreachable = bad.any(0)
+    B = V.shape[0]
+    if B <= BATCH_CHUNK:
+        Zs, Ys, bad, key_bad, S, _ = _evaluate(V, geo, tab)
+        out = _assemble(Zs, Ys, S, geo, tab)
+        unreachable = bad.any(0) | key_bad
+    else:   # chunks keep the temporaries in cache: several times faster than one big batch
+        out = np.empty((B, tab.n_out, len(tab.joints), 3))
+        unreachable = np.empty(B, dtype=bool)
+        for b0 in range(0, B, BATCH_CHUNK):
+            b1 = min(b0 + BATCH_CHUNK, B)
+            Zs, Ys, bad, key_bad, S, _ = _evaluate(V[b0:b1], geo, tab)
+            out[b0:b1] = _assemble(Zs, Ys, S, geo, tab)
+            unreachable[b0:b1] = bad.any(0) | key_bad
     if single:
         return out[0], unreachable[0]
     return out, unreachable
@@ -574,15 +647,17 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     geo = _geometry_of(skeleton)
     V = attrs.to_vector()[None, :]
     tab = _frame_table(pf, None, None)
-    Zs, Ys, bad, ang, S = _evaluate(V, geo, tab, want_angles=True)
+    Zs, Ys, bad, _, S, seg = _evaluate(V, geo, tab, want_angles=True)
     positions = np.ascontiguousarray(_assemble(Zs, Ys, S, geo, tab)[0])
     K = tab.n_out
-    # global x-rotation angle of every joint in the left-step pose, then mirrored on the right step
+    # global x-rotation angle of every joint in the left-step pose (Rx(-segment angle)), mirrored
+    # on the right step
+    a = -seg[..., 0]                                   # (4 steps, 4 chains, K)
     glob = np.zeros((K, _N_JOINTS))
-    legs = np.stack([-ang["psit"], -ang["psis"], ang["phi"], ang["phi"], ang["phi"]], 1)  # (2, 5, Kc, 1)
-    glob[:, _LEG_JOINTS] = legs[:, :, :K, 0].reshape(10, K).T
-    arms = np.stack([-ang["psi"], -ang["psif"], -ang["psif"]], 1)
-    glob[:, _ARM_JOINTS] = arms[:, :, :K, 0].reshape(6, K).T
+    for chain, first in ((0, 2), (1, 7)):              # hip, knee, ankle, midtarsal, toe
+        glob[:, first: first + 5] = a[[0, 1, 2, 3, 3], chain].T
+    for chain, first in ((2, 15), (3, 18)):            # shoulder, elbow, wrist
+        glob[:, first: first + 3] = a[[0, 1, 1], chain].T
     glob = np.take_along_axis(glob, tab.src, axis=1)
     local = glob.copy()
     local[:, 1:] = glob[:, 1:] - glob[:, _PARENTS[1:]]
@@ -592,6 +667,6 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     return WalkCycle(
         positions=positions, local_rotations=_rotations_x(local),
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,
-        unreachable=bad[:K, 0].copy(), frame_rate=float(frame_rate), skeleton=skeleton,
+        unreachable=bad[:, 0].copy(), frame_rate=float(frame_rate), skeleton=skeleton,
         phase_frames=pf, attributes=attrs,
     )

@@ -76,7 +76,7 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     from walkfit.mocap.heading import normalise_heading
     from walkfit.mocap.keyframes import cut_cycle, detect_gait_events, measure_gait
     from walkfit.mocap.loading import load_motion
-    from walkfit.mocap.retarget import loa1_positions
+    from walkfit.mocap.retarget import loa1_positions, toe_tip_positions
 
     path = Path(clip)
     skipped = 0
@@ -87,8 +87,9 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     else:
         motion = load_motion(path, asf=asf)
     walked = normalise_heading(motion)
-    positions = loa1_positions(walked)
-    events = detect_gait_events(positions, walked.frame_rate)
+    every = walked.positions()
+    positions = loa1_positions(walked, every)
+    events = detect_gait_events(positions, walked.frame_rate, toe_tip_positions(walked, every))
     cyc = cut_cycle(events, overrides, cycle)
     gait = measure_gait(positions, cyc)
     return {

@@ -9,11 +9,14 @@ LOA1 positions (walking along +Z), from foot heights and velocities:
   speed exceeds ``v``;
 * **K1, legs cross** (leg ``s`` swinging): the frame nearest to where ``z(s ankle) - z(other
   ankle)`` crosses zero upwards, going from below ``-CROSS_BAND`` to above ``+CROSS_BAND``;
-* **K2, heel strike** of a swing: the first local minimum of the ankle's speed after the swing's
-  speed peak at which that speed is below ``SLOW * v``, i.e. the moment the falling ankle (the
-  heel's proxy) has landed, before the foot slaps flat;
-* **K3, toe off** before a swing: the last frame before the swing at which the toe base's
-  horizontal speed is below ``TOE_SLOW * v``: from then on the toe moves forward for good.
+* **K2, heel strike** of a swing: the frame, after the swing's speed peak, at which the ankle
+  leads the root by the most (``z(ankle) - z(root)`` at its maximum), i.e. where the landing
+  foot's forward speed falls below the body's (Zeni et al. 2008's kinematic rule; at that frame
+  the toe is at its highest, the foot dorsiflexed for heel contact);
+* **K3, toe off** before a swing: with the mocap's toe tips (``toe_tips``), the last frame before
+  the swing's speed peak at which the tip's forward speed is below ``TIP_SLOW * v`` (the tip is
+  still on the ground); without them, the frame at which the LOA1 toe base lags the root by the
+  most (Zeni's rule, a few frames later than the tip leaving).
 
 Speeds are central differences of the positions, smoothed over :data:`SMOOTH_S` seconds.
 
@@ -35,10 +38,8 @@ from walkfit.skeleton import LOA1_JOINTS
 
 #: A swing must last at least this long (s).
 MIN_SWING_S = 0.1
-#: Heel strike: the first local minimum of the ankle's speed below this fraction of the walking speed.
-SLOW = 0.75
-#: Toe off: the toe base's horizontal speed rises for good above this fraction of the walking speed.
-TOE_SLOW = 0.25
+#: Toe off from toe tips: the tip's forward speed rises for good above this fraction of the walking speed.
+TIP_SLOW = 0.25
 #: Legs cross only when the ankles' z difference goes from below -CROSS_BAND to above +CROSS_BAND (m).
 CROSS_BAND = 0.05
 #: Speed smoothing window (s).
@@ -121,7 +122,7 @@ def _upward_crossings(d: np.ndarray, band: float) -> np.ndarray:
     return np.array(out, dtype=int)
 
 
-def detect_gait_events(positions: np.ndarray, frame_rate: float) -> GaitEvents:
+def detect_gait_events(positions: np.ndarray, frame_rate: float, toe_tips=None) -> GaitEvents:
     """Detect K1 (legs cross), heel strikes and toe offs of both legs over a clip.
 
     Parameters
@@ -131,6 +132,10 @@ def detect_gait_events(positions: np.ndarray, frame_rate: float) -> GaitEvents:
         :func:`walkfit.mocap.heading.normalise_heading` clip), walking along +Z.
     frame_rate : float
         Frames per second (> 0).
+    toe_tips : ndarray of shape (F, 2, 3) or None
+        The mocap's toe tips (left, right), same frame of reference, when the skeleton has them
+        (:func:`walkfit.mocap.retarget.toe_tip_positions`): toe off is then read from the tip
+        leaving the ground, which is sharper than the toe base (the ball of the foot).
 
     Returns
     -------
@@ -144,6 +149,9 @@ def detect_gait_events(positions: np.ndarray, frame_rate: float) -> GaitEvents:
         When the clip does not walk (no forward motion).
     """
     pos = np.asarray(positions, dtype=float)
+    tips = None if toe_tips is None else np.asarray(toe_tips, dtype=float)
+    if tips is not None and tips.shape != (pos.shape[0], 2, 3):
+        raise ValueError(f"toe_tips must have shape ({pos.shape[0]}, 2, 3), got {tips.shape}")
     if pos.ndim != 3 or pos.shape[1:] != (len(LOA1_JOINTS), 3):
         raise ValueError(f"positions must have shape (F, {len(LOA1_JOINTS)}, 3), got {pos.shape}")
     if not (np.isfinite(frame_rate) and frame_rate > 0):
@@ -177,13 +185,27 @@ def detect_gait_events(positions: np.ndarray, frame_rate: float) -> GaitEvents:
             end = min(nxt, b + (b - a))
             if end - peak >= 2 and _interior_max(ahead, peak, end) is not None:
                 hs.append(_interior_max(ahead, peak, end))
+        if tips is not None:
+            tip_vz = np.gradient(tips[:, 0 if s == "l" else 1, 2]) * frame_rate
+            if window > 1:
+                tip_vz = uniform_filter1d(tip_vz, window, mode="nearest")
         for k, (a, b) in enumerate(swings):
             peak = a + int(np.argmax(ankle_h[a:b]))
             before = [h for h in hs if h < a]
             lo = max(before[-1] if before else 0, swings[k - 1][1] if k else 0)
-            # toe off: the toe base's farthest lag behind the root before the swing
-            # (where its forward speed rises above the root's)
-            if peak - lo >= 2:
+            if peak - lo < 2:
+                continue
+            if tips is not None:
+                # toe off: the last frame before the swing at which the toe tip is not yet
+                # moving forward (forward speed below TIP_SLOW * v)
+                j = peak
+                while j > lo and tip_vz[j] >= TIP_SLOW * v:
+                    j -= 1
+                if j > lo:
+                    to.append(int(j))
+            else:
+                # toe off: the toe base's farthest lag behind the root before the swing
+                # (where its forward speed rises above the root's)
                 m = _interior_min(toe_ahead, lo, peak)
                 if m is not None:
                     to.append(m)

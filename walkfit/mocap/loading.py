@@ -17,7 +17,7 @@ from walkfit.mocap.bvh import read_bvh, reference_frame_count
 from walkfit.mocap.heading import normalise_heading
 from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
-from walkfit.mocap.retarget import loa1_positions, measure_limbs
+from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import loa1_skeleton
 
@@ -147,8 +147,9 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     if not isinstance(name, str) or not name:
         raise ValueError(f"name must be a non-empty string, got {name!r}")
     walked = normalise_heading(motion)
-    targets = loa1_positions(walked)
-    events = detect_gait_events(targets, walked.frame_rate)
+    every = walked.positions()
+    targets = loa1_positions(walked, every)
+    events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
     cyc = cut_cycle(events, overrides, cycle)
     limbs = measure_limbs(targets)
     skeleton = loa1_skeleton(limbs)

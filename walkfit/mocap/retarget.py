@@ -51,6 +51,11 @@ CORRESPONDENCE: dict[str, tuple[str, ...]] = {
     "r_elbow": ("RightForeArm", "rradius", "RightElbow", "RightLowerArm", "r_elbow", "RElbow"),
     "r_wrist": ("RightHand", "rwrist", "RightWrist", "r_wrist", "RWrist"),
 }
+#: Candidate names of the toe TIPS (beyond LOA1's toe base), used to read toe off sharply.
+TOE_TIPS: dict[str, tuple[str, ...]] = {
+    "left": ("LeftToeBase_End", "ltoes_end", "LeftToe_End", "LeftToes_End", "l_toe_End"),
+    "right": ("RightToeBase_End", "rtoes_end", "RightToe_End", "RightToes_End", "r_toe_End"),
+}
 #: LOA1 joints on the limbs (hips, knees, ankles, toe bases, elbows, wrists), where the issue's
 #: 1 mm bar applies; shoulders are on the girdle, which LOA1 cannot bend.
 LIMB_JOINTS = ("l_hip", "l_knee", "l_ankle", "l_midtarsal", "l_toe",
@@ -102,6 +107,26 @@ def find_correspondence(skeleton: Skeleton, source: str = "") -> dict[str, int]:
             source or None, None,
             "skeleton lacks joints needed for LOA1: " + "; ".join(missing))
     return found
+
+
+def toe_tip_positions(motion: Motion, positions: np.ndarray | None = None) -> np.ndarray | None:
+    """The mocap's left and right toe tips, shape (F, 2, 3), or None when the skeleton has none.
+
+    Parameters
+    ----------
+    motion : Motion
+    positions : ndarray of shape (F, J, 3) or None
+        ``motion.positions()`` when already computed.
+    """
+    lookup = {_plain(n): k for k, n in enumerate(motion.skeleton.names)}
+    idx = []
+    for side in ("left", "right"):
+        found = [lookup[c.lower()] for c in TOE_TIPS[side] if c.lower() in lookup]
+        if not found:
+            return None
+        idx.append(found[0])
+    pos = motion.positions() if positions is None else np.asarray(positions, dtype=float)
+    return pos[:, idx]
 
 
 def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.ndarray:

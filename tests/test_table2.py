@@ -222,3 +222,15 @@ def test_c_none_uses_anneals_default(clips):
     res = run_table2(clips[:1], c=None, runs=1, iterations=30, schedules=("cos",),
                      local_search=(False,), window=10)
     assert (res.runs["c"] == DEFAULT_C).all()
+
+
+def test_beside_paper_matches_cells_by_clip_setting_and_schedule():
+    paper = table2.paper_table2()
+    assert len(paper) == 24 and set(paper["clip"]) == set(table2.DEFAULT_STYLES)
+    ours = paper.drop(columns=["style_no"]).copy()
+    ours["iters_mean"] = ours["iters_mean"] + 1.0
+    ours = ours[ours["schedule"] != "linear"].iloc[::-1]   # a subset, in another order
+    side = table2.beside_paper(ours)
+    assert len(side) == len(ours)
+    np.testing.assert_allclose(side["our_iters"] - side["paper_iters"], 1.0)
+    np.testing.assert_allclose(side["our_value"], side["paper_value"])

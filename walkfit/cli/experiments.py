@@ -104,6 +104,9 @@ def register(subparsers) -> None:
     group.add_argument("--rtol", type=float,
                        help="relative convergence tolerance (default: convergence()'s, 0.002)")
     p.add_argument("--runs-csv", metavar="PATH", help="write the per-run table (with seeds) as CSV")
+    p.add_argument("--beside-paper", metavar="PATH",
+                   help="also write our cells beside the paper's Table 2 as Markdown "
+                        "(cells of the four default styles only)")
     p.set_defaults(func=run_table2_command)
 
     q = subparsers.add_parser(
@@ -149,6 +152,13 @@ def run_table2_command(args) -> int:
     text = result.to_markdown()
     _write(args, result.table, text, result.runs)
     print(text)
+    if args.beside_paper:
+        from walkfit.experiments.table2 import beside_paper, markdown_table
+
+        side = markdown_table(beside_paper(result.table))
+        with open(args.beside_paper, "w", encoding="utf-8") as fh:
+            fh.write(side + "\n")
+        print("\nbeside the paper's Table 2:\n" + side)
     n_runs = len(result.runs)
     print(f"\n{n_runs} runs x {args.iterations} iterations in {result.wall:.1f} s wall "
           f"(jobs={args.jobs}{', scheduler=' + args.scheduler if args.scheduler else ''}, "

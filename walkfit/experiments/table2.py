@@ -48,6 +48,8 @@ __all__ = [
     "summarise_runs",
     "markdown_table",
     "Table2Result",
+    "paper_table2",
+    "beside_paper",
 ]
 
 #: Cooling schedules of Table 2, in the paper's order, plus ``tanh`` (walkfit's own definition).
@@ -59,6 +61,88 @@ DEFAULT_STYLES: dict[str, str] = {
     "07_12": "brisk",
     "08_07": "exaggerated stride",
 }
+#: The paper's Table 2: style (1-4) -> (local search, schedule) -> (iterations mean, std, value
+#: mean, std); its objective's units are not stated.
+_PAPER_ROWS = """
+1 yes cos 922.2 42.4 9.90 0.12
+1 yes power 549.6 149.1 9.82 0.07
+1 yes linear 957.1 23.4 9.95 0.09
+1 no cos 863.0 56.7 9.84 0.06
+1 no power 469.4 103.0 9.88 0.10
+1 no linear 940.6 37.0 9.90 0.08
+2 yes cos 909.7 56.4 15.13 0.07
+2 yes power 496.3 136.9 15.10 0.03
+2 yes linear 948.7 29.3 15.13 0.06
+2 no cos 891.8 65.5 15.29 0.12
+2 no power 500.0 134.2 15.23 0.04
+2 no linear 943.8 33.8 15.31 0.11
+3 yes cos 884.7 37.4 16.42 0.03
+3 yes power 598.3 128.8 16.38 0.02
+3 yes linear 955.6 23.2 16.49 0.09
+3 no cos 875.9 48.8 16.73 0.10
+3 no power 450.3 116.1 16.76 0.08
+3 no linear 946.9 33.7 16.69 0.06
+4 yes cos 914.2 34.4 18.32 0.05
+4 yes power 590.5 65.7 18.29 0.03
+4 yes linear 947.9 21.9 18.33 0.07
+4 no cos 912.3 47.1 18.64 0.17
+4 no power 840.3 117.2 18.62 0.09
+4 no linear 955.4 37.0 18.59 0.13
+"""
+
+
+def paper_table2() -> pd.DataFrame:
+    """The paper's Table 2 (Liang & Li, section 6), with walkfit's clip for each style.
+
+    Returns
+    -------
+    pandas.DataFrame
+        24 rows; columns ``style_no, clip, style, local_search, schedule, iters_mean, iters_std,
+        value_mean, value_std``. The paper's four clips are unnamed; ``clip`` is walkfit's stand-in
+        (:data:`DEFAULT_STYLES`, in order).
+
+    Examples
+    --------
+    >>> t = paper_table2()
+    >>> cell = (t['clip'] == '08_07') & t['local_search'] & (t['schedule'] == 'power')
+    >>> len(t), t.loc[cell, 'iters_mean'].item()
+    (24, 590.5)
+    """
+    clips = list(DEFAULT_STYLES)
+    rows = []
+    for line in _PAPER_ROWS.strip().splitlines():
+        no, ls, sched, im, isd, vm, vsd = line.split()
+        clip = clips[int(no) - 1]
+        rows.append({"style_no": int(no), "clip": clip, "style": DEFAULT_STYLES[clip],
+                     "local_search": ls == "yes", "schedule": sched, "iters_mean": float(im),
+                     "iters_std": float(isd), "value_mean": float(vm), "value_std": float(vsd)})
+    return pd.DataFrame(rows)
+
+
+def beside_paper(table: pd.DataFrame) -> pd.DataFrame:
+    """Our per-cell table beside the paper's, for the cells both have (matched by clip, LS, schedule).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``clip, style, local_search, schedule, paper_iters, paper_iters_std, our_iters,
+        our_iters_std, paper_value, paper_value_std, our_value, our_value_std``.
+    """
+    paper = paper_table2().rename(columns={
+        "iters_mean": "paper_iters", "iters_std": "paper_iters_std",
+        "value_mean": "paper_value", "value_std": "paper_value_std"})
+    ours = table.rename(columns={
+        "iters_mean": "our_iters", "iters_std": "our_iters_std",
+        "value_mean": "our_value", "value_std": "our_value_std"})
+    keys = ["clip", "local_search", "schedule"]
+    merged = ours[keys + ["our_iters", "our_iters_std", "our_value", "our_value_std"]].merge(
+        paper[keys + ["style", "paper_iters", "paper_iters_std", "paper_value", "paper_value_std"]],
+        on=keys, how="inner")
+    return merged[["clip", "style", "local_search", "schedule", "paper_iters", "paper_iters_std",
+                   "our_iters", "our_iters_std", "paper_value", "paper_value_std", "our_value",
+                   "our_value_std"]]
+
+
 #: Environment variable naming the folder of CMU clips.
 CLIP_DIR_ENV = "WALKFIT_MOCAP_DIR"
 

@@ -234,3 +234,15 @@ def test_beside_paper_matches_cells_by_clip_setting_and_schedule():
     assert len(side) == len(ours)
     np.testing.assert_allclose(side["our_iters"] - side["paper_iters"], 1.0)
     np.testing.assert_allclose(side["our_value"], side["paper_value"])
+
+
+def test_real_cmu_clips_by_name(cmu_dir):
+    res = run_table2(["07_01", "08_07"], clip_dir=cmu_dir, runs=2, iterations=120,
+                     schedules=("power",), local_search=(True,), window=30, seed=1)
+    assert list(res.table["clip"]) == ["07_01", "08_07"]
+    assert list(res.table["style"]) == ["normal", "exaggerated stride"]
+    # the fits improve on the start (the default attributes) for both clips
+    for ref in res.references:
+        f = WalkObjective(ref)
+        start = f(f.default_vector())
+        assert (res.runs.loc[res.runs["clip"] == ref.name, "best_value"] < start).all()

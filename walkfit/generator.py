@@ -300,6 +300,39 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     return tab
 
 
+_UNHASHABLE = object()
+
+
+def _request_key(values):
+    """A cheap hashable key for a frames/joints request (validated when the table is built)."""
+    if values is None:
+        return None
+    if isinstance(values, np.ndarray):
+        if values.ndim == 1 and values.dtype.kind in "iu":
+            return ("array", values.dtype.str, values.tobytes())
+        return _UNHASHABLE
+    try:
+        key = ("seq", tuple(values))
+        hash(key)
+    except TypeError:
+        return _UNHASHABLE
+    return key
+
+
+def _from_key(key):
+    if key is None:
+        return None
+    if key[0] == "array":
+        return np.frombuffer(key[2], dtype=key[1])
+    return list(key[1])
+
+
+@functools.lru_cache(maxsize=256)
+def _table_for_keys(pf: PhaseFrames, fkey, jkey) -> _FrameTable:
+    return _frame_table(pf, _index_tuple("frames", _from_key(fkey), pf.cycle_frames),
+                        _index_tuple("joints", _from_key(jkey), _N_JOINTS, LOA1_JOINTS))
+
+
 class _ScalarMath:
     """The few numpy functions the per-vector part uses, on Python floats (one vector is faster so)."""
 
@@ -530,9 +563,12 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     pf = _check_phase_frames(phase_frames)
     geo = _geometry_of(skeleton)
     F = pf.cycle_frames
-    ftuple = _index_tuple("frames", frames, F)
-    jtuple = _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS)
-    tab = _frame_table(pf, ftuple, jtuple)
+    fkey, jkey = _request_key(frames), _request_key(joints)
+    if fkey is not _UNHASHABLE and jkey is not _UNHASHABLE:
+        tab = _table_for_keys(pf, fkey, jkey)
+    else:
+        tab = _frame_table(pf, _index_tuple("frames", frames, F),
+                           _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS))
     B = V.shape[0]
     if B <= BATCH_CHUNK:
         Zs, Ys, bad, key_bad, S, _ = _evaluate(V, geo, tab)

@@ -1,0 +1,92 @@
+"""Generator throughput: evaluations per second for 11 sampled frames, single and batched.
+
+The fitting objective samples every 12th frame of a cycle (about 11 frames) and the joints it
+compares (head, elbows, wrists, ankles, feet, plus the root it subtracts). This script times
+exactly that call of :func:`walkfit.generator.generate_positions`, for one vector at a time (a
+single annealing chain) and for a batch (independent chains or candidate sets), and a full
+:func:`walkfit.generator.generate_cycle` for comparison.
+
+    python benchmarks/bench_generator.py [--batch 1024] [--repeat 7]
+
+Timings are the best of ``--repeat`` rounds (the machine may be shared); the median is printed too.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+import numpy as np
+
+from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes
+from walkfit.generator import generate_cycle, generate_positions
+from walkfit.skeleton import default_skeleton, limb_lengths
+
+OBJECTIVE_JOINTS = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist",
+                    "l_ankle", "r_ankle", "l_toe", "r_toe"]
+
+
+def rounds(fn, number, repeat):
+    """Seconds per call of `fn` in each of `repeat` rounds of `number` calls."""
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        out.append((time.perf_counter() - t0) / number)
+    return out
+
+
+def report(label, per_call, evaluations_per_call):
+    best, median = min(per_call), statistics.median(per_call)
+    print(f"{label:<44s} {evaluations_per_call / best:12,.0f} evals/s "
+          f"({best / evaluations_per_call * 1e6:8.2f} us/eval best, "
+          f"{median / evaluations_per_call * 1e6:8.2f} median)")
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--batch", type=int, default=1024, help="batch size (default 1024)")
+    parser.add_argument("--repeat", type=int, default=7, help="timing rounds (default 7)")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    if args.batch < 1 or args.repeat < 1:
+        parser.error("--batch and --repeat must be >= 1")
+
+    sk = default_skeleton()
+    pf = DEFAULT_PHASE_FRAMES
+    frames = np.arange(0, pf.cycle_frames, 12)
+    rng = np.random.default_rng(args.seed)
+    lo, hi = bounds(limb_lengths(sk).leg_length)
+    v = default_attributes(sk).to_vector()
+    steps = (hi - lo) * 0.01
+    V = np.clip(v + rng.normal(size=(args.batch, 14)) * steps, lo, hi)
+
+    try:
+        load = ", load average %.2f %.2f %.2f" % os.getloadavg()
+    except OSError:
+        load = ""
+    print(f"walkfit generator benchmark: {len(frames)} sampled frames of a {pf.cycle_frames}-frame "
+          f"cycle, {len(OBJECTIVE_JOINTS)} joints; {os.cpu_count()} CPUs{load}")
+
+    def single():
+        generate_positions(v, pf, sk, frames=frames, joints=OBJECTIVE_JOINTS)
+
+    def batched():
+        generate_positions(V, pf, sk, frames=frames, joints=OBJECTIVE_JOINTS)
+
+    def cycle():
+        generate_cycle(v, pf, sk)
+
+    single()
+    batched()
+    report("single vector, 11 frames", rounds(single, 500, args.repeat), 1)
+    n_batch = max(1, 20000 // args.batch)
+    report(f"batch of {args.batch}, 11 frames", rounds(batched, n_batch, args.repeat), args.batch)
+    report(f"full cycle with rotations ({pf.cycle_frames} frames)", rounds(cycle, 50, args.repeat), 1)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

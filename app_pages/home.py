@@ -2,6 +2,7 @@
 import streamlit as st
 
 from ui import reference
+from walkfit.plotting import skeleton3d
 
 st.title("walkfit: fitting a procedural walk to motion capture")
 st.markdown(
@@ -46,6 +47,13 @@ st.graphviz_chart(
 )
 
 reference.render_picker()
+ref = reference.current_reference()
+st.plotly_chart(skeleton3d.skeleton_animation(ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
+                                              names=[f"reference walk {ref.name}"],
+                                              colors=[skeleton3d.MOCAP_COLOUR], joint_names=ref.skeleton.names,
+                                              title="The reference walk: one gait cycle (press ▶ Play)",
+                                              uirevision="home-3d"),
+                key="home_3d", width="stretch")
 
 st.subheader("The pages")
 st.page_link("app_pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",

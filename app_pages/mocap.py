@@ -1,9 +1,11 @@
 """Mocap and key frames: from a recorded clip to the reference walk a fit runs against."""
+from dataclasses import replace
+
 import numpy as np
 import streamlit as st
 
 from ui import params, reference
-from walkfit.attributes import PhaseFrames
+from walkfit.mocap.keyframes import CYCLE_KEYS, GaitEvents, cut_cycle
 from walkfit.plotting import skeleton3d, walk2d
 
 st.title("Mocap and key frames")
@@ -25,45 +27,57 @@ F = ref.n_frames
 j = ref.skeleton.index
 parents = ref.skeleton.parents
 
-st.plotly_chart(skeleton3d.skeleton_animation(ref.positions, parents, frame_rate=ref.frame_rate,
-                                              names=[f"LOA1 reference {ref.name}"],
-                                              colors=[skeleton3d.MOCAP_COLOUR], joint_names=ref.skeleton.names,
-                                              uirevision="mocap-3d"),
-                key="mocap_3d", width="stretch")
-if ref.motion is None:
+if ref.motion is not None:
+    recorded = ref.motion.positions()
+    fig3d = skeleton3d.skeleton_animation(
+        [recorded, ref.positions], [ref.motion.skeleton.parents, parents], frame_rate=ref.frame_rate,
+        names=[f"recorded skeleton ({ref.motion.skeleton.n_joints} joints)", "retargeted LOA1 (21 joints)"],
+        colors=["#7f7f7f", skeleton3d.MOCAP_COLOUR], title="One gait cycle of the clip (as Fig. 7)",
+        uirevision="mocap-3d")
+    st.caption("Grey: the recorded skeleton as captured; blue: the LOA1 skeleton built from the "
+               "performer's limb lengths and posed to follow it. Where they part, the LOA1 skeleton "
+               "cannot follow (it has fewer joints: no separate clavicles, one spine bone).")
+else:
+    fig3d = skeleton3d.skeleton_animation(ref.positions, parents, frame_rate=ref.frame_rate,
+                                          names=[f"LOA1 reference {ref.name}"], colors=[skeleton3d.MOCAP_COLOUR],
+                                          joint_names=ref.skeleton.names, uirevision="mocap-3d")
     st.caption("The synthetic target has no recorded clip behind it: it is already an LOA1 walk. "
                "Pick a CMU clip on the Home page to see a recorded skeleton retargeted.")
+st.plotly_chart(fig3d, key="mocap_3d", width="stretch")
 
 st.subheader("Key frames from the feet")
-kf = dict(ref.key_frames)
-names = ["K2_left", "K3_left", "K1_right", "K2_right", "K3_right"]
-st.markdown("The cycle starts at K1 with the left leg swinging (frame 0). Move a key frame to see "
-            "how the phase-frame counts follow (each count is the mean of the two steps).")
-cols = st.columns(len(names))
-for col, name in zip(cols, names):
-    kf[name] = col.number_input(name.replace("_", " "), min_value=1, max_value=F - 1, value=int(kf[name]),
-                                step=1, key=f"kf_{name}", **params.BOUND)
-order = [0] + [kf[n] for n in names]
-if any(b <= a for a, b in zip(order, order[1:])):
-    st.error(f"Key frames must increase: K1 left (0) < {' < '.join(names)}; got {order[1:]}.")
+st.markdown("The cycle starts at K1 with the left leg swinging (frame 0) and ends where that "
+            f"happens again (frame {F}). Move a key frame to see how the phase-frame counts follow: "
+            "each count is the mean of the left and the right step.")
+kf = {"K1_left": 0}
+cols = st.columns(len(CYCLE_KEYS) - 1)
+for col, name in zip(cols, CYCLE_KEYS[1:]):
+    kf[name] = int(col.number_input(name.replace("_", " "), min_value=0, max_value=F, value=int(ref.key_frames[name]),
+                                    step=1, key=f"kf_{name}", **params.BOUND))
+# cut_cycle with every key frame given by hand: the library's own rule for the phase frames
+none = {"left": np.array([], dtype=int), "right": np.array([], dtype=int)}
+by_hand = GaitEvents({"left": np.array([0]), "right": none["right"]}, none, none, 0.0, ref.frame_rate, F)
+try:
+    cycle = cut_cycle(by_hand, overrides={**kf, "end": F})
+except ValueError as err:
+    st.error(f"These key frames do not make a cycle: {err}")
 else:
-    n1 = ((kf["K2_left"] - 0) + (kf["K2_right"] - kf["K1_right"])) / 2
-    n2 = ((kf["K3_left"] - kf["K2_left"]) + (kf["K3_right"] - kf["K2_right"])) / 2
-    n3 = ((kf["K1_right"] - kf["K3_left"]) + (F - kf["K3_right"])) / 2
-    try:
-        pf = PhaseFrames(int(round(n1)), int(round(n2)), int(round(n3)))
-    except ValueError as err:
-        st.error(str(err))
-    else:
-        st.success(f"Phase frames n1 = {pf.n1}, n2 = {pf.n2}, n3 = {pf.n3} (a procedural cycle of "
-                   f"{pf.cycle_frames} frames; the reference cycle has {F}). "
-                   f"The reference was built with {tuple(ref.phase_frames)}.")
+    pf = cycle.phase_frames
+    st.success(f"Phase frames n1 = {pf.n1}, n2 = {pf.n2}, n3 = {pf.n3} (left step {cycle.steps['left']}, "
+               f"right step {cycle.steps['right']}); the procedural cycle then has {pf.cycle_frames} "
+               f"frames, the reference {F}. The reference walk uses {tuple(ref.phase_frames)}.")
+    if pf != ref.phase_frames and st.button("Use these phase frames for the fit", key="kf_apply"):
+        reference.set_reference(replace(ref, phase_frames=pf, key_frames=dict(kf)), reference.current_choice())
+        st.rerun()
 
 toe_l, toe_r = ref.positions[:, j("l_toe")], ref.positions[:, j("r_toe")]
 ank_l, ank_r = ref.positions[:, j("l_ankle")], ref.positions[:, j("r_ankle")]
 dt = 1.0 / ref.frame_rate
 speed = lambda p: np.linalg.norm(np.gradient(p, dt, axis=0), axis=-1)  # noqa: E731
 fig = walk2d.foot_events_figure(np.arange(F) * dt, ank_l[:, 1], ank_r[:, 1], speed(toe_l), speed(toe_r),
-                                {k: [v] for k, v in kf.items() if k != "K1_left"} | {"K1_left": [0]},
-                                title="Ankle height and toe speed, key frames marked", uirevision="mocap-events")
+                                {k: [min(v, F - 1)] for k, v in kf.items()},
+                                title="Ankle height and toe speed of the cycle, key frames marked",
+                                uirevision="mocap-events")
 st.plotly_chart(fig, key="mocap_events", width="stretch")
+st.caption("K2 (heel strike): the ankle has come down and stops. K3 (toe off): the toe starts "
+           "moving forward for good. K1 (legs cross): the swinging ankle passes the standing one.")

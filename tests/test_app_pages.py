@@ -184,10 +184,13 @@ def test_mocap_page_key_frames_give_phase_frames():
     assert str(tuple(ref.phase_frames)) in at.success[0].value
     new_k2 = kf["K2_left"] + 4
     at.number_input(key="kf_K2_left").set_value(new_k2).run()
-    n1 = round(((new_k2 - 0) + (kf["K2_right"] - kf["K1_right"])) / 2)
+    n1 = int(np.floor(((new_k2 - 0) + (kf["K2_right"] - kf["K1_right"])) / 2 + 0.5))
     assert f"n1 = {n1}," in at.success[0].value
+    if n1 != ref.phase_frames.n1:
+        at.button(key="kf_apply").click().run()
+        assert at.session_state["_wf_reference"].phase_frames.n1 == n1
     at.number_input(key="kf_K3_left").set_value(new_k2 - 1).run()
-    assert any("must increase" in e.value for e in at.error)
+    assert any("do not make a cycle" in e.value for e in at.error)
 
 
 # ---------------------------------------------------------------------------------------------

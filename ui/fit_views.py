@@ -5,15 +5,14 @@ of a search is cached across sessions.
 """
 from __future__ import annotations
 
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, WalkAttributes
 from walkfit.fitting.result import FitResult
 from walkfit.generator import generate_cycle, generate_positions
+from walkfit.mocap import write_bvh
 from walkfit.plotting import skeleton3d
 from walkfit.reference import ReferenceWalk
 
@@ -78,11 +77,7 @@ def fitted_bvh(x, ref: ReferenceWalk) -> str:
     """The procedural walk of ``x`` (one cycle, the reference's skeleton) as BVH text."""
     cycle = generate_cycle(WalkAttributes.from_vector(x), ref.phase_frames, ref.skeleton,
                            frame_rate=ref.frame_rate)
-    from walkfit.mocap.export import write_bvh  # TEMP until it lands
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "fitted.bvh"
-        write_bvh(cycle, path)
-        return path.read_text()
+    return write_bvh(cycle)
 
 
 def result_dict(result: FitResult, ref: ReferenceWalk, record: FitRecord) -> dict:

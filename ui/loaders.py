@@ -13,8 +13,7 @@ from pathlib import Path
 import streamlit as st
 
 from walkfit.fitting.synthetic import synthetic_reference
-from walkfit.mocap.asf_amc import read_amc, read_asf
-from walkfit.mocap.bvh import read_bvh
+from walkfit.mocap import load_motion, read_asf, reference_from_motion
 from walkfit.reference import ReferenceWalk
 
 
@@ -35,7 +34,7 @@ def synthetic(seed: int) -> ReferenceWalk:
 
 
 @st.cache_data(max_entries=16, show_spinner="Reading the clip…")
-def clip_from_file(path: str, asf: str | None, mtime: float) -> ReferenceWalk:
+def clip_from_file(path: str, asf: str | None, mtime: float, source: str | None = None) -> ReferenceWalk:
     """The reference walk of a clip on disk (BVH, or AMC with its ASF).
 
     Parameters
@@ -46,6 +45,8 @@ def clip_from_file(path: str, asf: str | None, mtime: float) -> ReferenceWalk:
         The ASF skeleton of an AMC file.
     mtime : float
         The file's modification time: part of the cache key only, so an edited file is re-read.
+    source : str, optional
+        The walk's ``source`` (default ``'file:<path>'``; ``'cmu:<trial>'`` for a CMU trial).
 
     Returns
     -------
@@ -57,9 +58,8 @@ def clip_from_file(path: str, asf: str | None, mtime: float) -> ReferenceWalk:
         When the file cannot be read or holds no full gait cycle.
     """
     del mtime  # cache key only
-    from walkfit.mocap.loading import load_motion, reference_from_motion  # TEMP until it lands
     motion = load_motion(path, asf=asf)
-    return reference_from_motion(motion, Path(path).stem)
+    return reference_from_motion(motion, Path(path).stem, source=source or f"file:{path}")
 
 
 @st.cache_data(max_entries=8, show_spinner="Reading the upload…")
@@ -85,11 +85,6 @@ def clip_from_upload(name: str, data: bytes, asf_name: str | None = None,
     walkfit.errors.WalkfitError
         The reader's error (naming the upload and line) or a gait-detection error.
     """
-    from walkfit.mocap.loading import reference_from_motion  # TEMP until it lands
-    suffix = Path(name).suffix.lower()
-    if suffix == ".bvh":
-        motion = read_bvh(data, name=name)
-    else:
-        skeleton = read_asf(asf_data, name=asf_name)
-        motion = read_amc(data, skeleton, name=name)
-    return reference_from_motion(motion, Path(name).stem)
+    asf = None if asf_data is None else read_asf(asf_data, name=asf_name)  # its errors name the ASF
+    motion = load_motion(data, asf=asf, name=name)
+    return reference_from_motion(motion, Path(name).stem, source=f"upload:{name}")

@@ -95,7 +95,7 @@ def load_choice(choice: str, progress: Callable[[int, int | None], None] | None 
                      "or 'file:<path>'")
 
 
-def _load_file(path: Path, asf: Path | None = None) -> ReferenceWalk:
+def _load_file(path: Path, asf: Path | None = None, source: str | None = None) -> ReferenceWalk:
     if not path.is_file():
         raise MocapFormatError(path, None, "no such file")
     if path.suffix.lower() == ".amc" and asf is None:
@@ -103,7 +103,8 @@ def _load_file(path: Path, asf: Path | None = None) -> ReferenceWalk:
         if not candidates or candidates[0].asf is None:
             raise MocapFormatError(path, None, "an AMC file needs its ASF skeleton beside it")
         asf = candidates[0].asf
-    return loaders.clip_from_file(str(path), None if asf is None else str(asf), path.stat().st_mtime)
+    return loaders.clip_from_file(str(path), None if asf is None else str(asf), path.stat().st_mtime,
+                                  source)
 
 
 def _load_trial(trial: str, progress) -> ReferenceWalk:
@@ -112,9 +113,10 @@ def _load_trial(trial: str, progress) -> ReferenceWalk:
     if folder is not None:
         for clip in cmu.list_local_clips(folder):
             if clip.name == tid.name:
-                return _load_file(clip.path, clip.asf)
+                return _load_file(clip.path, clip.asf, f"cmu:{tid.name}")
     files = cmu.cached_trial(tid.name) or cmu.download_trial(tid.name, progress=progress)
-    return loaders.clip_from_file(str(files.amc), str(files.asf), files.amc.stat().st_mtime)
+    return loaders.clip_from_file(str(files.amc), str(files.asf), files.amc.stat().st_mtime,
+                                  f"cmu:{tid.name}")
 
 
 def current_reference() -> ReferenceWalk:

@@ -217,6 +217,7 @@ class _FrameTable:
     m3: np.ndarray         # (K, 1) 1.0 in phase 3
     in2: np.ndarray        # (K, 1) bool, phase 2
     has2: bool             # any frame in phase 2
+    idx2: np.ndarray       # indices of the phase-2 frames
     herm: np.ndarray       # (K, 4) cubic Hermite basis h00, h10, h01, h11 at t
     tt: np.ndarray         # (2, K, 1) [phase time t, arm time]
     one_minus_tt: np.ndarray
@@ -286,7 +287,7 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     tab = _FrameTable(
         n_out=K, right=right[:, None], m3=p3.astype(float)[:, None],
         theta_t=np.stack([np.where(p1, t, 0.0), -np.where(p3, 1.0 - t, 0.0)], -1),
-        in2=p2[:, None].copy(), has2=bool(p2.any()), herm=herm, tt=tt, one_minus_tt=1.0 - tt,
+        in2=p2[:, None].copy(), has2=bool(p2.any()), idx2=np.flatnonzero(p2), herm=herm, tt=tt, one_minus_tt=1.0 - tt,
         arm_sign=np.stack([sign, -sign])[:, :, None],
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
         pitch=np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
@@ -440,7 +441,14 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     tz = np.where(tab.swing, sw[0], S * _PLANT_Z)
     ty = np.where(tab.swing, sw[1], geo.ah)
     pitch = tab.pitch * (phi3 * (1.0 - u))          # foot pitch easing back to flat in the swing
-    if tab.has2:
+    if tab.has2 and B == 1:     # the few phase-2 frames of one vector: faster with floats
+        rolls = [_roll(z - geo.foot, y, geo, _ScalarMath)
+                 for z, y in zip(root_z[tab.idx2, 0].tolist(), hip_y[tab.idx2, 0].tolist())]
+        phi_r, roll_z, roll_y = zip(*rolls)
+        tz[1, tab.idx2, 0] = roll_z
+        ty[1, tab.idx2, 0] = roll_y
+        pitch[1, tab.idx2, 0] = phi_r
+    elif tab.has2:
         phi_r, roll_z, roll_y = _roll(root_z - geo.foot, hip_y, geo, np)
         tz = np.where(tab.roll, roll_z, tz)
         ty = np.where(tab.roll, roll_y, ty)

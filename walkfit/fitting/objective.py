@@ -182,7 +182,9 @@ class WalkObjective:
         Xg = np.repeat(X, 2, axis=0) if n == 1 else X
         pos, unreachable = generate_positions(Xg, self.phase_frames, self.skeleton,
                                               frames=self._frames_key, joints=self._joints_key)
-        pos = pos[:n]
+        # C order: reductions then run in the same order for a row whatever the batch size
+        # (the generator may return the batch axis last in memory)
+        pos = np.ascontiguousarray(pos[:n])
         rel = pos[:, :, 1:] - pos[:, :, :1]
         diff = rel - self._target
         return np.sum(diff * diff, axis=-1), np.asarray(unreachable, dtype=bool)[:n]

@@ -224,7 +224,7 @@ def _parse_hierarchy(lines, where):
     n_tok = len(tokens)
 
     def need(k, what):
-        if pos + k > n_tok:
+        if pos + k >= n_tok:
             line = tokens[-1][1] if tokens else last_line
             raise MocapFormatError(where, line, f"file ends inside the hierarchy: expected {what}")
 

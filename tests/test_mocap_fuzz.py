@@ -1,0 +1,105 @@
+"""Mutated real files: reading either succeeds or raises MocapFormatError, never anything else.
+
+Each example deletes, duplicates or swaps lines and corrupts tokens of a short real clip (the
+hierarchy and the first frames of 07_12.bvh; 08.asf with the first frames of 08_01.amc). A
+deadline per example catches hangs.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+
+from walkfit.errors import MocapFormatError
+from walkfit.mocap import read_amc, read_asf, read_bvh
+
+GARBAGE = ["nan", "inf", "-inf", "1e999", "x", "", "{", "}", "JOINT", "End", "Site", "OFFSET",
+           "CHANNELS", "3", "-1", "99999999999999999999", "0x1F", "1,5", "\x00", "\u00e9\u2603",
+           "Frames:", "MOTION", "root", "begin", "end", ":bonedata", "dof", "rx", "axis"]
+
+mutation = st.one_of(
+    st.tuples(st.just("delete"), st.integers(0, 10 ** 6)),
+    st.tuples(st.just("duplicate"), st.integers(0, 10 ** 6)),
+    st.tuples(st.just("swap"), st.integers(0, 10 ** 6), st.integers(0, 10 ** 6)),
+    st.tuples(st.just("token"), st.integers(0, 10 ** 6), st.integers(0, 50), st.sampled_from(GARBAGE)),
+    st.tuples(st.just("truncate"), st.integers(0, 10 ** 6)),
+)
+
+
+def mutate(lines, ops):
+    lines = list(lines)
+    for op in ops:
+        if not lines:
+            break
+        k = op[1] % len(lines)
+        if op[0] == "delete":
+            del lines[k]
+        elif op[0] == "duplicate":
+            lines.insert(k, lines[k])
+        elif op[0] == "swap":
+            j = op[2] % len(lines)
+            lines[k], lines[j] = lines[j], lines[k]
+        elif op[0] == "token":
+            parts = lines[k].split()
+            if parts:
+                parts[op[2] % len(parts)] = op[3]
+            else:
+                parts = [op[3]]
+            lines[k] = " ".join(parts)
+        else:  # truncate the file in the middle of line k
+            lines = lines[:k] + [lines[k][: len(lines[k]) // 2]]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.fixture(scope="module")
+def short_bvh(cmu_dir):
+    lines = (cmu_dir / "07_12.bvh").read_text().splitlines()
+    motion = next(i for i, s in enumerate(lines) if s.strip() == "MOTION")
+    head = lines[: motion + 3]
+    head[motion + 1] = "Frames: 6"
+    return head + lines[motion + 3: motion + 9]
+
+
+@pytest.fixture(scope="module")
+def short_amc(cmu_dir):
+    asf = (cmu_dir / "08.asf").read_text().splitlines()
+    amc = (cmu_dir / "08_01.amc").read_text().splitlines()
+    return asf, amc[: amc.index("5")]
+
+
+def check_motion(motion):
+    pos = motion.positions()
+    assert np.all(np.isfinite(pos)) and motion.n_frames >= 1
+
+
+FUZZ = settings(max_examples=40, deadline=2000, derandomize=True,
+                suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@FUZZ
+@given(ops=st.lists(mutation, min_size=1, max_size=3))
+@example(ops=[("truncate", 1)])  # "ROOT" cut before its name: once an IndexError
+def test_mutated_bvh(short_bvh, ops):
+    text = mutate(short_bvh, ops)
+    try:
+        motion = read_bvh(text, name="07_12.bvh")
+    except MocapFormatError as exc:
+        assert exc.path == "<upload 07_12.bvh>"
+        return
+    check_motion(motion)
+
+
+@FUZZ
+@given(ops=st.lists(mutation, min_size=1, max_size=3), target=st.sampled_from(["asf", "amc"]))
+def test_mutated_asf_amc(short_amc, ops, target):
+    asf, amc = short_amc
+    if target == "asf":
+        asf = mutate(asf, ops).splitlines()
+    else:
+        amc = mutate(amc, ops).splitlines()
+    try:
+        motion = read_amc("\n".join(amc) + "\n", read_asf("\n".join(asf) + "\n"))
+    except MocapFormatError:
+        return
+    check_motion(motion)

@@ -64,7 +64,8 @@ def test_default_skeleton_is_an_adult_standing_upright():
     for side in "lr":
         assert rest[sk.index(f"{side}_toe"), 1] == pytest.approx(0.0, abs=1e-12)
         assert rest[sk.index(f"{side}_ankle"), 1] == pytest.approx(limbs.ankle_height)
-        assert rest[sk.index(f"{side}_toe"), 2] - rest[sk.index(f"{side}_ankle"), 2] == pytest.approx(limbs.foot)
+        foot = rest[sk.index(f"{side}_toe"), 2] - rest[sk.index(f"{side}_ankle"), 2]
+        assert foot == pytest.approx(limbs.foot)
     # arms hang: wrists straight below shoulders
     for side in "lr":
         d = rest[sk.index(f"{side}_wrist")] - rest[sk.index(f"{side}_shoulder")]

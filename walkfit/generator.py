@@ -48,11 +48,7 @@ _DEG = np.pi / 180.0
 _N_JOINTS = len(LOA1_JOINTS)
 _MIRROR = np.array(LOA1_MIRROR, dtype=np.intp)
 _PARENTS = np.array(LOA1_PARENTS, dtype=np.intp)
-_LEG_JOINTS = slice(2, 12)     # l_hip .. r_toe, as (2 legs, 5 joints)
-_ARM_JOINTS = slice(15, 21)    # l_shoulder .. r_wrist, as (2 arms, 3 joints)
-_ARM_SET = frozenset(range(15, 21))
-
-
+_ARM_SET = frozenset(range(15, 21))   # l_shoulder .. r_wrist
 
 
 def ease(t, exponent):
@@ -287,7 +283,8 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     tab = _FrameTable(
         n_out=K, right=right[:, None], m3=p3.astype(float)[:, None],
         theta_t=np.stack([np.where(p1, t, 0.0), -np.where(p3, 1.0 - t, 0.0)], -1),
-        in2=p2[:, None].copy(), has2=bool(p2.any()), idx2=np.flatnonzero(p2), herm=herm, tt=tt, one_minus_tt=1.0 - tt,
+        in2=p2[:, None].copy(), has2=bool(p2.any()), idx2=np.flatnonzero(p2), herm=herm, tt=tt,
+        one_minus_tt=1.0 - tt,
         arm_sign=np.stack([sign, -sign])[:, :, None],
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
         pitch=np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
@@ -530,9 +527,11 @@ def _geometry_of(skeleton) -> _Geometry:
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
     """World joint positions of selected frames and joints, for one or a batch of vectors.
 
-    Only the requested frames are posed (plus the key frames K1, K2, K3 of the left step, for the
-    reach check) and only the requested joints are returned. This is the fitting objective's hot
-    path.
+    Only the requested frames are posed, and the arms only when an arm joint is requested; the
+    reaches at the key frames K1, K2, K3 are checked in closed form, so the flag does not depend on
+    which frames are sampled for the usual causes. This is the fitting objective's hot path: one
+    vector and 11 frames take of the order of 100 microseconds, a batch a few microseconds per
+    vector (``benchmarks/bench_generator.py``).
 
     Parameters
     ----------
@@ -551,8 +550,8 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     Returns
     -------
     positions : ndarray, shape (B, K, Jsel, 3), or (K, Jsel, 3) for a single vector
-        World positions in metres.
-    unreachable : ndarray of bool, shape (B,), or a bool scalar for a single vector
+        World positions in metres (a fresh array, possibly a non-contiguous view of one).
+    unreachable : ndarray of bool, shape (B,), or a numpy bool for a single vector
         True where a reach had to be clamped in a returned frame or at a key frame.
 
     Examples

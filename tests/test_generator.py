@@ -484,3 +484,20 @@ def test_large_batches_are_evaluated_in_chunks_with_the_same_result():
         one, flag = generate_positions(vecs[b], PF, SK, frames=frames)
         np.testing.assert_allclose(big[b], one, rtol=0, atol=1e-12)
         assert flags[b] == flag
+
+
+def test_edge_requests():
+    v = default_attributes().to_vector()
+    pos, flag = generate_positions(v, PF, SK, frames=[])
+    assert pos.shape == (0, 21, 3) and not flag
+    pos, _ = generate_positions(np.zeros((0, 14)), PF, SK)
+    assert pos.shape == (0, PF.cycle_frames, 21, 3)
+    full = generate_cycle(v, PF, SK).positions
+    pos, _ = generate_positions(v, PF, SK, frames=np.array([7, 3, 7], dtype=np.int32), joints=(4,))
+    np.testing.assert_allclose(pos, full[[7, 3, 7]][:, [4]], atol=1e-12)
+    pos, _ = generate_positions([v.tolist()], PF, SK, frames=range(0, PF.cycle_frames, 12))
+    np.testing.assert_allclose(pos[0], full[::12], atol=1e-12)
+    with pytest.raises(ValueError, match="frames must be a 1-D sequence"):
+        generate_positions(v, PF, SK, frames=[True, False])
+    with pytest.raises(ValueError, match="frames must be a 1-D sequence"):
+        generate_positions(v, PF, SK, frames=np.zeros((2, 2), dtype=int))

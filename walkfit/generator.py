@@ -471,10 +471,10 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     npitch = -pitch
 
     # planar forward kinematics of the 4 x 4 segment grid, chained by a cumulative sum
-    seg = np.concatenate([psit, psi, psis, psif, npitch, npitch, npitch, npitch]).reshape(4, 4, -1, B)
+    K = root_z.shape[0]
+    seg = np.concatenate([psit, psi, psis, psif, npitch, npitch, npitch, npitch]).reshape(4, 4, K, B)
     d = np.cos(seg) * geo.seg_a + np.sin(seg) * geo.seg_b          # (2 (z, y), 4, 4, K, B)
     ends = np.cumsum(d, axis=1)
-    K = root_z.shape[0]
     Zs = np.concatenate([root_z[None], (ends[0] + root_z).reshape(16, K, B)])
     Ys = np.concatenate([hip_y + geo.y_above_hip, (ends[1] + geo.chain_y + hip_y).reshape(16, K, B)])
     return Zs, Ys, unreachable, key_bad, S, (seg if want_angles else None)

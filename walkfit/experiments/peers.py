@@ -497,8 +497,9 @@ def summarise_peers(runs: pd.DataFrame) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``clip, optimiser, runs, fun_mean, fun_std, fun_best, nfev_mean, nfev_max,
-        budget, wall_mean`` (std with ddof=1), in the order the runs came.
+        Columns ``clip, optimiser, runs, fun_mean, fun_std, fun_median, fun_best, nfev_mean,
+        nfev_max, budget, wall_mean`` (std with ddof=1), in the order the runs came. The median
+        is there because one run stuck on a penalty value (about 1e6) dominates a mean.
 
     Examples
     --------
@@ -512,6 +513,7 @@ def summarise_peers(runs: pd.DataFrame) -> pd.DataFrame:
         runs=("fun", "size"),
         fun_mean=("fun", "mean"),
         fun_std=("fun", "std"),
+        fun_median=("fun", "median"),
         fun_best=("fun", "min"),
         nfev_mean=("nfev", "mean"),
         nfev_max=("nfev", "max"),

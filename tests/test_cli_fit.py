@@ -94,8 +94,6 @@ def test_fit_real_clip(capsys, cmu_dir, monkeypatch):
 def test_save_bvh(capsys, tmp_path):
     from walkfit import mocap
 
-    if not hasattr(mocap, "write_bvh"):
-        pytest.skip("walkfit.mocap.write_bvh has not landed yet")
     path = tmp_path / "fit.bvh"
     code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "20", "--save-bvh", str(path))
     assert code == 0 and path.is_file() and str(path) in out

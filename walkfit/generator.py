@@ -119,9 +119,7 @@ class _Geometry:
     chain_y: np.ndarray   # (4, 4, 1, 1) height of each chain's base above the hips
     y_above_hip: np.ndarray   # (6, 1, 1) heights above the hips of y rows 0-5
     x: np.ndarray     # (21,) lateral offset of every joint
-    curve_wt: np.ndarray    # (16, 14) linear map vector -> Horner coefficients of both swing curves
-    curve_lift_t: np.ndarray  # (16, 2) linear map lift point (z, y) -> coefficients
-    curve_c: np.ndarray     # (16, 1) constant part
+    curve_aug: np.ndarray   # (16, 17) affine map [vector, lift z, lift y, 1] -> Horner coefficients
 
 
 def _check_skeleton(skeleton) -> Skeleton:
@@ -158,8 +156,7 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
         ik_c1=np.array([1 / (2 * th), 1 / (2 * sh)])[:, None, None, None],
         ik_c2=np.array([(th * th - sh * sh) / (2 * th), (sh * sh - th * th) / (2 * sh)])[:, None, None, None],
         seg_a=seg_a, seg_b=seg_b, chain_y=chain_y, y_above_hip=above, x=rest[:, 0].copy(),
-        curve_wt=np.ascontiguousarray(w.T), curve_lift_t=np.ascontiguousarray(lift_m.T),
-        curve_c=c[:, None].copy(),
+        curve_aug=np.concatenate([w.T, lift_m.T, c[:, None]], axis=1),
     )
     for value in vars(geo).values():
         if isinstance(value, np.ndarray):
@@ -398,23 +395,26 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     (K, B) per frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the
     segment angles (4, 4, K, B).
     """
-    VT = np.ascontiguousarray(V.T)                # (14, B)
-    B = VT.shape[1]
-    aFB = VT[3:5] * _DEG                          # (2, B)
-    A = VT[2] * _DEG
-    S = VT[0]
-    e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
-    if B == 1:
-        s, aF, aB = float(VT[0, 0]), float(aFB[0, 0]), float(aFB[1, 0])
-        herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(s, float(VT[1, 0]), aF, aB, geo, tab,
-                                                            _ScalarMath)
-        herm_p = np.array(herm_p).reshape(2, 4).T          # (4, 2): [z column, y column]
-        lift = np.array([[lift_z], [lift_y]])
-        key_bad = np.array([key_bad])
+    B = V.shape[0]
+    if B == 1:    # per-vector constants with Python floats: much faster for one vector
+        vals = V[0].tolist()
+        S, H, A, aF, aB, e = vals[:6]
+        A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
+        e = min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])
+        (z2, mz0, z3, mz1, y2, my0, y3, my1), phi3, lift_z, lift_y, key_bad = _per_vector(
+            S, H, aF, aB, geo, tab, _ScalarMath)
+        aFB = np.array([[aF], [aB]])
+        herm_p = np.array([[z2, y2], [mz0, my0], [z3, y3], [mz1, my1]])
+        coef = geo.curve_aug @ np.array(vals + [lift_z, lift_y, 1.0])
     else:
+        VT = np.ascontiguousarray(V.T)            # (14, B)
+        aFB = VT[3:5] * _DEG                      # (2, B)
+        A = VT[2] * _DEG
+        S = VT[0]
+        e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
         herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(S, VT[1], aFB[0], aFB[1], geo, tab, np)
         herm_p = np.stack(herm_p).reshape(2, 4, B).transpose(1, 0, 2).reshape(4, 2 * B)
-        lift = np.stack([lift_z, lift_y])
+        coef = geo.curve_aug @ np.concatenate([VT, lift_z[None], lift_y[None], np.ones((1, B))])
     r = geo.r
 
     # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (2, K, B)
@@ -431,7 +431,7 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     hip_y = np.where(tab.in2, zyh[:, B:], yp)
 
     # swing curves by Horner's rule: coefficients (4, 2 (z, y), 2 curves [left, right leg], 1, B)
-    coef = (geo.curve_wt @ VT + geo.curve_lift_t @ lift + geo.curve_c).reshape(4, 2, 2, 1, B)
+    coef = coef.reshape(4, 2, 2, 1, B)
     sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, K, B)
 
     # ankle targets (2 legs, K, B): swing curve, planted (left at S, right at 0), or rolling

@@ -217,7 +217,7 @@ class _FrameTable:
     arm_sign: np.ndarray   # (2, K, 1) [+1, -1] while the left arm swings forward, [-1, +1] back
     swing: np.ndarray      # (2, K, 1) bool where the [left, right] leg swings
     roll: np.ndarray       # (2, K, 1) bool where the leg rolls about its toe (right leg, phase 2)
-    pitch: np.ndarray      # (2, K, 1) 1.0 where the foot pitch follows the swing (right leg, phase 3)
+    npitch: np.ndarray     # (2, K, 1) -1.0 where the foot pitch follows the swing (right leg, phase 3)
     ratio1: float          # n2 / n1
     ratio3: float          # n2 / n3
     kk: np.ndarray         # (1, K) arange(K)
@@ -284,7 +284,7 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
         one_minus_tt=1.0 - tt,
         arm_sign=np.stack([sign, -sign])[:, :, None],
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
-        pitch=np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
+        npitch=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
         ratio1=n2 / n1, ratio3=n2 / n3, kk=np.arange(K)[None, :],
         zrow=np.ascontiguousarray(_Z_ROW[src].T), yrow=np.ascontiguousarray(_Y_ROW[src].T),
         src=src, joints=jsel, arms=bool(needed & _ARM_SET),
@@ -437,19 +437,19 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     # ankle targets (2 legs, K, B): swing curve, planted (left at S, right at 0), or rolling
     tz = np.where(tab.swing, sw[0], S * _PLANT_Z)
     ty = np.where(tab.swing, sw[1], geo.ah)
-    pitch = tab.pitch * (phi3 * (1.0 - u))          # foot pitch easing back to flat in the swing
+    npitch = tab.npitch * (phi3 * (1.0 - u))        # minus the foot pitch, easing to flat in the swing
     if tab.has2 and B == 1:     # the few phase-2 frames of one vector: faster with floats
         rolls = [_roll(z - geo.foot, y, geo, _ScalarMath)
                  for z, y in zip(root_z[tab.idx2, 0].tolist(), hip_y[tab.idx2, 0].tolist())]
         phi_r, roll_z, roll_y = zip(*rolls)
         tz[1, tab.idx2, 0] = roll_z
         ty[1, tab.idx2, 0] = roll_y
-        pitch[1, tab.idx2, 0] = phi_r
+        npitch[1, tab.idx2, 0] = [-p for p in phi_r]
     elif tab.has2:
         phi_r, roll_z, roll_y = _roll(root_z - geo.foot, hip_y, geo, np)
         tz = np.where(tab.roll, roll_z, tz)
         ty = np.where(tab.roll, roll_y, ty)
-        pitch = np.where(tab.roll, phi_r, pitch)
+        npitch = np.where(tab.roll, -phi_r, npitch)
 
     # analytic two-bone IK in the sagittal plane, knee forward of the hip-ankle line
     dzl = tz - root_z
@@ -468,7 +468,6 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
         psif = (1.0 + ELBOW_GAIN) * psi + (ELBOW_REST_DEG * _DEG + 0.5 * ELBOW_GAIN * A)
     else:
         psi, psif = psit, psis                                      # not returned
-    npitch = -pitch
 
     # planar forward kinematics of the 4 x 4 segment grid, chained by a cumulative sum
     K = root_z.shape[0]

@@ -333,7 +333,17 @@ def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedul
 
 def c_runs(objective, x0, cs, *, iterations=1000, schedule="power", t0=None,
            local_search=False, seed=0) -> dict:
-    """Fig. 9's runs: one annealing run per value of C, as batched chains of one seed each.
+    """Fig. 9's runs: one annealing run per value of C.
+
+    Parameters
+    ----------
+    objective, x0, schedule, t0, local_search
+        As :func:`iteration_count_runs`.
+    cs : sequence of float
+        Values of C, each > 0.
+    iterations : int, default 1000
+    seed : int, default 0
+        Master seed.
 
     Returns
     -------
@@ -355,6 +365,15 @@ def c_runs(objective, x0, cs, *, iterations=1000, schedule="power", t0=None,
 def local_search_runs(objective, x0, *, iterations=1000, schedule="power", t0=None, c=None,
                       seed=0) -> dict:
     """Fig. 10's runs: the same seed with and without local search.
+
+    Parameters
+    ----------
+    objective, x0, schedule, t0, c
+        As :func:`iteration_count_runs`.
+    iterations : int, default 1000
+        The budget of both runs (local search included, as in the paper's Fig. 10).
+    seed : int, default 0
+        Master seed; both runs use ``derive_seed(seed, 'fig10')``.
 
     Returns
     -------

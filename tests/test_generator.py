@@ -501,3 +501,13 @@ def test_edge_requests():
         generate_positions(v, PF, SK, frames=[True, False])
     with pytest.raises(ValueError, match="frames must be a 1-D sequence"):
         generate_positions(v, PF, SK, frames=np.zeros((2, 2), dtype=int))
+
+
+@pytest.mark.parametrize("scale", [0.8, 1.0, 1.2])
+@pytest.mark.parametrize("pf", [(26, 13, 26), (20, 9, 23), (35, 15, 30), (15, 6, 14), (10, 20, 10)])
+def test_default_attributes_are_reachable_for_any_performer_and_timing(scale, pf):
+    base = LimbLengths.default()
+    limbs = LimbLengths(*[getattr(base, f.name) * scale for f in dataclasses.fields(LimbLengths)])
+    sk = loa1_skeleton(limbs)
+    c = generate_cycle(default_attributes(sk), PhaseFrames(*pf), sk)
+    assert not c.any_unreachable

@@ -90,3 +90,10 @@ def test_too_short_a_clip_has_no_cycle(cmu_dir):
     m = clip(str(cmu_dir), "08_01.amc").frames(0, 80)
     with pytest.raises(GaitDetectionError):
         reference_from_motion(m, "short")
+
+
+def test_a_raw_cgspeed_bvh_gives_the_same_reference(cmu_dir, ref_0701):
+    raw = clip(str(cmu_dir), "07_01.bvh", raw=True)  # with its reference pose in frame 0
+    ref = reference_from_motion(raw, "07_01")
+    assert ref.key_frames == ref_0701.key_frames
+    assert np.abs(ref.positions - ref_0701.positions).max() < 1e-12

@@ -125,6 +125,9 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
         ``reference_from_motion(motion, name, overrides)`` form.)
     overrides : dict of str to int or None
         Key frames set by hand, as frames of ``motion`` (see :func:`~walkfit.mocap.keyframes.cut_cycle`).
+        Leading conversion poses (:func:`~walkfit.mocap.bvh.reference_frame_count`, e.g. from a
+        cgspeed BVH read with :func:`~walkfit.mocap.bvh.read_bvh`) are dropped first; override
+        frames still count them.
     cycle : int or None
         Which complete cycle (default: the one nearest the clip's middle).
 
@@ -146,6 +149,10 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
         source, overrides = None, source
     if not isinstance(name, str) or not name:
         raise ValueError(f"name must be a non-empty string, got {name!r}")
+    skip = reference_frame_count(motion)  # a cgspeed BVH read with read_bvh still has its pose
+    if skip:
+        overrides = {k: v - skip for k, v in (overrides or {}).items()}
+        motion = motion.frames(skip)
     walked = normalise_heading(motion)
     every = walked.positions()
     targets = loa1_positions(walked, every)

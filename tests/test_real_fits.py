@@ -5,9 +5,10 @@ C = 2000, 1000 iterations, from the default attributes) by three seeds run as ba
 median run is compared with the best objective of the long multi-start search stored in
 ``data/best_known.json`` (``scripts/best_known.py``).
 
-Where the current walk model cannot meet a criterion at all (the long search's best misses it
-too: a floor of the model, see docs/FITTING.md), the case is marked ``xfail(strict=True)`` with the
-numbers, so it turns into a failure as soon as the model gets good enough to meet it.
+Where the current walk model cannot meet a criterion at all (the long search's best, read from
+``data/best_known.json``, misses it too: a floor of the model, see docs/FITTING.md), the case is
+marked ``xfail(strict=True)`` with the numbers, so a default fit that meets it anyway (the stored
+search is then stale or the model improved) turns into a failure.
 """
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from walkfit.fitting import WalkObjective, anneal_chains
 
 BEST_KNOWN = Path(__file__).resolve().parents[1] / "data" / "best_known.json"
 SEEDS = (0, 1, 2)
+CLIPS = ("07_01", "07_05", "07_12", "08_07")
+_STORED = json.loads(BEST_KNOWN.read_text()) if BEST_KNOWN.is_file() else None
 
 
 def _floor(reason):
@@ -57,7 +60,7 @@ def _median_run(runs):
 
 
 def test_best_known_file_is_complete(best_known):
-    assert set(best_known["clips"]) == {"07_01", "07_05", "07_12", "08_07"}
+    assert set(best_known["clips"]) == set(CLIPS)
     for key in ("command", "date", "settings"):
         assert best_known[key]
     s = best_known["settings"]
@@ -66,7 +69,7 @@ def test_best_known_file_is_complete(best_known):
 
 @pytest.mark.slow
 @pytest.mark.data
-@pytest.mark.parametrize("clip", ["07_01", "07_05", "07_12", "08_07"])
+@pytest.mark.parametrize("clip", CLIPS)
 def test_default_fit_within_five_percent_of_best_known(fitted, clip):
     f, runs, entry = fitted(clip)
     # the stored search was made with the present model and clip pipeline
@@ -79,14 +82,27 @@ def test_default_fit_within_five_percent_of_best_known(fitted, clip):
     assert med.fun <= 1.05 * best, (med.fun, best)
 
 
+def _params(criterion):
+    """The clips, marked xfail(strict) where the long search itself misses ``criterion``."""
+    out = []
+    for clip in CLIPS:
+        entry = _STORED["clips"].get(clip) if _STORED else None
+        reason = None
+        if entry is not None and criterion == "half":
+            if entry["best_objective"] > 0.5 * entry["default_objective"]:
+                reason = (f"model floor: best known {entry['best_objective']:.3f} > half the "
+                          f"default {entry['default_objective']:.3f}")
+        if entry is not None and criterion == "ankle":
+            if entry["best_rms_cm"]["ankles"] > 8.0:
+                reason = (f"model floor: best known ankle RMS {entry['best_rms_cm']['ankles']:.2f}"
+                          " cm > 8 cm")
+        out.append(pytest.param(clip, marks=_floor(reason)) if reason else clip)
+    return out
+
+
 @pytest.mark.slow
 @pytest.mark.data
-@pytest.mark.parametrize("clip", [
-    pytest.param("07_01", marks=_floor("model floor: best known 0.73 > half of 1.17 (default)")),
-    pytest.param("07_05", marks=_floor("model floor: best known 1.12 > half of 1.76 (default)")),
-    pytest.param("07_12", marks=_floor("model floor: best known 0.82 > half of 1.52 (default)")),
-    "08_07",
-])
+@pytest.mark.parametrize("clip", _params("half"))
 def test_default_fit_halves_the_default_objective(fitted, clip):
     f, runs, entry = fitted(clip)
     med = _median_run(runs)
@@ -95,12 +111,7 @@ def test_default_fit_halves_the_default_objective(fitted, clip):
 
 @pytest.mark.slow
 @pytest.mark.data
-@pytest.mark.parametrize("clip", [
-    "07_01",
-    "07_05",
-    pytest.param("07_12", marks=_floor("model floor: best known ankle RMS 8.07 cm > 8 cm")),
-    pytest.param("08_07", marks=_floor("model floor: best known ankle RMS 9.18 cm > 8 cm")),
-])
+@pytest.mark.parametrize("clip", _params("ankle"))
 def test_default_fit_ankle_rms_within_8_cm(fitted, clip):
     f, runs, entry = fitted(clip)
     assert f.rms_cm(_median_run(runs).x)["ankles"] <= 8.0

@@ -141,6 +141,8 @@ class WalkObjective:
         ref = reference.positions[self.frames][:, self._joints]
         self._target = ref[:, 1:] - ref[:, :1]  # (K, 9, 3) relative to the root
         self._w = np.array([self.weights[g] for g in self._group_of])  # (9,)
+        self._target_flat = self._target.reshape(-1).copy()  # (K * 27,)
+        self._w_flat = np.tile(np.repeat(self._w, 3), len(self.frames))  # (K * 27,)
         self.nfev = 0
 
     # -- evaluation ------------------------------------------------------------------------
@@ -171,23 +173,42 @@ class WalkObjective:
         return d[0] if single else d
 
     def _squared(self, X):
-        """Squared distances (B, K, 9) for rows of X (all in the box) and unreachable (B,).
+        """Squared distances (B, K, 9) for rows of X (all in the box), for the diagnostics."""
+        pos, unreachable = self._positions(X)
+        diff = pos[:, :, 1:] - pos[:, :, :1]  # relative to the root, (B, K, 9, 3)
+        diff -= self._target
+        return np.sum(diff * diff, axis=-1), unreachable
 
-        A single row is evaluated as a batch of two copies: BLAS computes a (1, n) matrix
-        product by a different kernel (gemv) than a (B, n) one (gemm), with different rounding,
-        and the generator uses matrix products; padding keeps every row's value independent
-        of the batch it is in, which :func:`anneal_chains` relies on.
+    def _positions(self, X):
+        """Generated positions (B, K, 10, 3), C-ordered, and unreachable (B,), rows of X in the box.
+
+        A single row is evaluated as a batch of two copies: the generator's one-vector path (and
+        BLAS's matrix-vector product) rounds differently in the last bit from its batch path;
+        padding keeps every row's value independent of the batch it is in, which
+        :func:`anneal_chains` relies on. C order makes the sums below run in the same order for
+        a row whatever the batch size.
         """
         n = X.shape[0]
         Xg = np.repeat(X, 2, axis=0) if n == 1 else X
         pos, unreachable = generate_positions(Xg, self.phase_frames, self.skeleton,
                                               frames=self._frames_key, joints=self._joints_key)
-        # C order: reductions then run in the same order for a row whatever the batch size
-        # (the generator may return the batch axis last in memory)
-        pos = np.ascontiguousarray(pos[:n])
-        rel = pos[:, :, 1:] - pos[:, :, :1]
-        diff = rel - self._target
-        return np.sum(diff * diff, axis=-1), np.asarray(unreachable, dtype=bool)[:n]
+        return np.ascontiguousarray(pos[:n]), np.asarray(unreachable, dtype=bool)[:n]
+
+    def _weighted_sums(self, X):
+        """Eq. (1) without penalties for rows of X in the box: (B,), and unreachable (B,).
+
+        Works on contiguous (B, K * 27) rows: root-relative coordinates minus the target,
+        squared, weighted, summed along each row.
+        """
+        pos, unreachable = self._positions(X)
+        n, k = pos.shape[:2]
+        flat = pos.reshape(n * k, 30)
+        diff = flat[:, 3:] - np.tile(flat[:, :3], 9)  # (n K, 27) relative to the root
+        diff = diff.reshape(n, k * 27)
+        diff -= self._target_flat
+        diff *= diff
+        diff *= self._w_flat
+        return diff.sum(axis=1), unreachable
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""
@@ -196,8 +217,7 @@ class WalkObjective:
         inside = dist == 0.0
         out[~inside] = self.penalty * (2.0 + np.minimum(dist[~inside], 1e12))
         if inside.any():
-            sq, unreachable = self._squared(X[inside])
-            f = np.sum(sq * self._w, axis=(1, 2))
+            f, unreachable = self._weighted_sums(X[inside])
             bad = unreachable | ~np.isfinite(f)
             f = np.where(bad, self.penalty + np.minimum(np.nan_to_num(f, nan=self.penalty,
                                                                       posinf=self.penalty),

@@ -63,6 +63,8 @@ LIMB_JOINTS = ("l_hip", "l_knee", "l_ankle", "l_midtarsal", "l_toe",
 _J = {name: k for k, name in enumerate(LOA1_JOINTS)}
 #: Rounds of fitting the upper-torso frame and re-averaging its offsets (a Procrustes mean).
 PROCRUSTES_ITERATIONS = 3
+#: Weight of the skullbase (the shoulders weigh 1) in the upper-torso Kabsch fit.
+SKULL_WEIGHT = 0.01
 #: Pull of skullbase towards the mocap's skullbase in the sphere fit of the head top's path (as a
 #: fraction of the number of frames; keeps a short, nearly straight path well-posed).
 NECK_PRIOR_WEIGHT = 0.05
@@ -407,7 +409,7 @@ def retarget_to_loa1(motion: Motion) -> Retargeted:
     pos = np.empty((n_frames, len(LOA1_JOINTS), 3))
     root = t[:, _J["HumanoidRoot"]]
     pos[:, 0] = root
-    # pelvis: Kabsch on the two hips; root: the pelvis frame swung to aim the spine at vl5
+    # pelvis: Kabsch on the two hips (rigid on the mocap's root)
     hips = np.stack([t[:, _J["l_hip"]] - root, t[:, _J["r_hip"]] - root], axis=1)
     g_pelvis = kabsch(off[[_J["l_hip"], _J["r_hip"]]], hips)
     # root frame: the pelvis frame swung to aim the spine at the mocap's neck base (vl5), whose
@@ -422,13 +424,18 @@ def retarget_to_loa1(motion: Motion) -> Retargeted:
     # at the point of the torso frame that the head top keeps the most constant distance from
     # (a sphere fit of the head top's path, pulled towards the mocap skullbase), so that the
     # head top, which the objective uses, lands closely and the skullbase takes the residual.
+    # (the skullbase joins the fit with a small weight, SKULL_WEIGHT, only so that the frame stays
+    # defined when a skeleton's shoulders are in line with its neck base)
     vl5_pos = pos[:, _J["vl5"]]
     shoulders = [_J["l_shoulder"], _J["r_shoulder"]]
-    seen = t[:, shoulders] - vl5_pos[:, None]
+    torso = shoulders + [_J["skullbase"]]
+    weights = np.array([1.0, 1.0, SKULL_WEIGHT])
+    off[_J["skullbase"]] = rest["skullbase"] - rest["vl5"]
+    seen = t[:, torso] - vl5_pos[:, None]
     for _ in range(PROCRUSTES_ITERATIONS):
-        g_torso = kabsch(off[shoulders], seen)
-        off[shoulders] = np.einsum("fji,fcj->ci", g_torso, seen) / n_frames
-    g_torso = kabsch(off[shoulders], seen)
+        g_torso = kabsch(off[torso], seen, weights)
+        off[torso] = np.einsum("fji,fcj->ci", g_torso, seen) / n_frames
+    g_torso = kabsch(off[torso], seen, weights)
     glob[:, _J["vl5"]] = g_torso
     head_seen = np.einsum("fji,fj->fi", g_torso, t[:, _J["head_top"]] - vl5_pos)
     skull_seen = np.einsum("fji,fj->fi", g_torso, t[:, _J["skullbase"]] - vl5_pos).mean(axis=0)

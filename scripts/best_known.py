@@ -82,13 +82,16 @@ def main(argv=None) -> int:
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True,
                                 text=True, check=True).stdout.strip()
+        dirty = bool(subprocess.run(["git", "status", "--porcelain", "--", "walkfit"], cwd=REPO,
+                                    capture_output=True, text=True, check=True).stdout.strip())
     except (OSError, subprocess.CalledProcessError):
-        commit = None
+        commit, dirty = None, None
     out = {
         "command": "python scripts/best_known.py " + " ".join(argv if argv is not None
                                                                else sys.argv[1:]),
         "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "git_commit": commit,
+        "walkfit_has_uncommitted_changes": dirty,
         "settings": {"starts": args.starts, "iterations": args.iterations, "schedule": "power",
                      "t0": 400.0, "c": 2000.0, "local_search": True, "sampling_period": 12,
                      "weights": "default", "start_spread_neighbour_ranges": 4.0,

@@ -374,8 +374,9 @@ def measure_gait(positions: np.ndarray, cycle: GaitCycle) -> dict:
     -------
     dict
         ``step_length`` (m): at each heel strike (K2), how far the landing ankle is ahead of the
-        other in z, mean of the two steps; ``step_height`` (m): each ankle's highest point in the
-        cycle above its lowest (its standing height), mean of the two feet;
+        other in z, mean of the two steps; ``step_height`` (m): each ankle's highest point in its swing
+        (toe off to heel strike) above its median height while it stands (its heel strike to
+        the other's), mean of the two feet;
         ``walking_speed`` (m/s): the root's horizontal travel over the cycle divided by its
         duration; ``cycle_duration`` (s); ``double_support_fraction``.
     """
@@ -383,8 +384,19 @@ def measure_gait(positions: np.ndarray, cycle: GaitCycle) -> dict:
     k = cycle.key_frames
     lengths = [pos[k["K2_left"], _J["l_ankle"], 2] - pos[k["K2_left"], _J["r_ankle"], 2],
                pos[k["K2_right"], _J["r_ankle"], 2] - pos[k["K2_right"], _J["l_ankle"], 2]]
-    part = pos[cycle.start:cycle.stop]
-    heights = [np.ptp(part[:, _J[f"{s}_ankle"], 1]) for s in "lr"]
+    n, span = pos.shape[0], cycle.n_frames
+    heights = []
+    # left: stands from K2_left to K2_right, swings from K3_right to the next K2_left;
+    # right: stands from K2_right to the next K2_left, swings from K3_left to K2_right
+    for ankle, stand, swing in (
+            ("l_ankle", (k["K2_left"], k["K2_right"]), (k["K3_right"], k["K2_left"] + span)),
+            ("r_ankle", (k["K2_right"], k["K2_left"] + span), (k["K3_left"], k["K2_right"]))):
+        y = pos[:, _J[ankle], 1]
+        a, b = stand[0], min(stand[1], n)
+        c, d = swing[0], min(swing[1], n)
+        standing = np.median(y[a:b]) if b > a else y[cycle.start:cycle.stop].min()
+        peak = y[c:d].max() if d > c else y[cycle.start:cycle.stop].max()
+        heights.append(peak - standing)
     travel = pos[cycle.stop - 1, _J["HumanoidRoot"]] - pos[cycle.start, _J["HumanoidRoot"]]
     speed = float(np.hypot(travel[0], travel[2]) / ((cycle.n_frames - 1) / cycle.frame_rate))
     return {

@@ -139,3 +139,13 @@ def test_kabsch_and_minimal_rotation_recover_rotations():
     assert np.allclose(got / np.linalg.norm(got, axis=1, keepdims=True),
                        b / np.linalg.norm(b, axis=1, keepdims=True))
     assert np.allclose(np.linalg.det(r), 1)
+
+
+def test_walking_on_the_spot_turns_by_the_facing_direction(cmu_dir):
+    m = turned(clip(str(cmu_dir), "35_01.amc"), 90.0, np.zeros(3))
+    root = m.root_positions.copy()
+    root[:, [0, 2]] = root[:1, [0, 2]]  # a treadmill: the root does not travel
+    still = Motion(m.skeleton, root, m.local_rotations, m.frame_rate)
+    out = normalise_heading(still)
+    facing = (out.local_rotations[:, 0] @ np.array([0.0, 0.0, 1.0])).mean(axis=0)
+    assert facing[2] > 0.9 and abs(facing[0]) < 0.1

@@ -36,67 +36,78 @@ st.button("Reset to the default walk", on_click=reset, icon=":material/restart_a
 st.caption(f"Lengths are in metres for an adult skeleton with leg length L = thigh + shank = {L:.3f} m; "
            "the ranges are Table 1's, many in terms of L.")
 
+GROUPS = {
+    "Step": ("step_length", "step_height"),
+    "Legs and arms": ("forward_angle", "backward_angle", "arm_angle"),
+    "Ankle curve": ("lift_cp", "peak1_cp", "peak2_cp", "land_cp"),
+    "Timing": ("ease_exponent", "n1", "n2", "n3"),
+}
+by_name = {attr.name: attr for attr in ATTRIBUTES}
+charts = st.container()
 values = {}
-with st.container(border=True):
-    cols = st.columns(3)
-    for i, attr in enumerate(ATTRIBUTES):
-        with cols[i % 3]:
-            st.markdown(f"**{attr.label}** ({attr.unit or 'no unit'}, range {attr.range_text})")
-            st.caption(attr.description)
-            if attr.kind == "integer":
-                values[attr.name] = st.slider(attr.label, min_value=2, max_value=80,
-                                              value=default_values[attr.name], step=1, key=attr.name,
-                                              label_visibility="collapsed", **params.BOUND)
-                continue
-            for comp in attr.components:
-                j = list(defaults.as_dict()).index(comp)
-                label = attr.label if len(attr.components) == 1 else f"{attr.label}: {comp[-1]}"
-                values[comp] = st.slider(label, min_value=float(lower[j]), max_value=float(upper[j]),
-                                         value=float(default_values[comp]), step=STEP[attr.unit],
-                                         key=comp, **params.BOUND)
+for tab, names in zip(st.tabs(list(GROUPS)), GROUPS.values()):
+    with tab:
+        cols = st.columns(len(names))
+        for col, name in zip(cols, names):
+            attr = by_name[name]
+            with col:
+                st.markdown(f"**{attr.label}** ({attr.unit or 'no unit'}, range {attr.range_text})")
+                st.caption(attr.description)
+                if attr.kind == "integer":
+                    values[name] = st.slider(attr.label, min_value=2, max_value=80, value=default_values[name],
+                                             step=1, key=name, label_visibility="collapsed", **params.BOUND)
+                    continue
+                for comp in attr.components:
+                    j = list(defaults.as_dict()).index(comp)
+                    label = attr.label if len(attr.components) == 1 else f"{attr.label}: {comp[-1]}"
+                    values[comp] = st.slider(label, min_value=float(lower[j]), max_value=float(upper[j]),
+                                             value=float(default_values[comp]), step=STEP[attr.unit],
+                                             key=comp, **params.BOUND)
 
 vector = np.array([values[name] for name in defaults.as_dict()])
 phase_frames = PhaseFrames(values["n1"], values["n2"], values["n3"])
 cycle = generate_cycle(WalkAttributes.from_vector(vector), phase_frames, skeleton)
 if np.any(cycle.unreachable):
-    st.warning(f"{int(np.sum(cycle.unreachable))} frames ask for a reach the legs cannot make with "
+    charts.warning(f"{int(np.sum(cycle.unreachable))} frames ask for a reach the legs cannot make with "
                "these attributes; the generator clamps them (a fit would be penalised there).")
 
-col_3d, col_side = st.columns([3, 2])
-with col_3d:
-    st.plotly_chart(skeleton3d.skeleton_animation(cycle.positions, skeleton.parents,
-                                                  frame_rate=cycle.frame_rate, names=["procedural walk"],
-                                                  colors=[skeleton3d.PROCEDURAL_COLOUR],
-                                                  joint_names=skeleton.names, uirevision="attributes-3d"),
-                    key="attributes_3d", width="stretch")
-with col_side:
-    pos = cycle.positions
-    kf = cycle.key_frames
-    k1, k2, k3 = kf["K1_left"], kf["K2_left"], kf["K3_left"]
-    sag = pos[..., [2, 1]]
-    j = skeleton.index
-    fig = walk2d.side_view(pos, skeleton.parents, frames=[k2, k3], color=skeleton3d.PROCEDURAL_COLOUR,
-                           name="K2, K3", title="Side view at K2 (heel strike) and K3 (toe off)",
-                           uirevision="attributes-side")
-    walk2d.add_measure(fig, sag[k2, j("r_ankle")], sag[k2, j("l_ankle")],
-                       f"step length {values['step_length']:.2f} m", lift=-0.06)
-    walk2d.add_angle(fig, sag[k2, j("r_hip")], sag[k2, j("r_ankle")], label="forward angle",
-                     color="#2ca02c")
-    walk2d.add_angle(fig, sag[k3, j("l_hip")], sag[k3, j("l_ankle")], label="backward angle",
-                     color="#9467bd")
-    wrist_z = sag[:, j("l_wrist"), 0] - sag[:, j("l_shoulder"), 0]
-    front, back = int(np.argmax(wrist_z)), int(np.argmin(wrist_z))
-    shoulder = sag[front, j("l_shoulder")]
-    walk2d.add_angle(fig, shoulder, sag[front, j("l_wrist")],
-                     sag[back, j("l_wrist")] - sag[back, j("l_shoulder")] + shoulder,
-                     label="arm swing", color="#ff7f0e")
-    st.plotly_chart(fig, key="attributes_side", width="stretch")
+pos = cycle.positions
+kf = cycle.key_frames
+k2, k3 = kf["K2_left"], kf["K3_left"]
+sag = pos[..., [2, 1]]
+j = skeleton.index
+side_k2 = walk2d.side_view(pos, skeleton.parents, frames=[k2], color=skeleton3d.PROCEDURAL_COLOUR, name="K2",
+                           fade=False, title="K2: the left heel strikes", uirevision="attributes-side-k2")
+walk2d.add_measure(side_k2, sag[k2, j("r_ankle")], sag[k2, j("l_ankle")],
+                   f"step length {values['step_length']:.2f} m", lift=-0.06)
+walk2d.add_angle(side_k2, sag[k2, j("r_hip")], sag[k2, j("r_ankle")], label="forward angle", color="#2ca02c")
+wrist_z = sag[:, j("l_wrist"), 0] - sag[:, j("l_shoulder"), 0]
+front, back = int(np.argmax(wrist_z)), int(np.argmin(wrist_z))
+shoulder = sag[k2, j("l_shoulder")]
+walk2d.add_angle(side_k2, shoulder, sag[front, j("l_wrist")] - sag[front, j("l_shoulder")] + shoulder,
+                 sag[back, j("l_wrist")] - sag[back, j("l_shoulder")] + shoulder, label="arm swing",
+                 color="#ff7f0e")
+side_k3 = walk2d.side_view(pos, skeleton.parents, frames=[k3], color=skeleton3d.PROCEDURAL_COLOUR, name="K3",
+                           fade=False, title="K3: the right toe leaves", uirevision="attributes-side-k3")
+walk2d.add_angle(side_k3, sag[k3, j("l_hip")], sag[k3, j("l_ankle")], label="backward angle", color="#9467bd")
 
-    e = values["ease_exponent"]
-    t = np.linspace(0.0, 1.0, 101)
-    u = t**e / (t**e + (1.0 - t) ** e)
-    st.line_chart({"time in the phase t": t, f"progress u (e = {e:.2f})": u, "uniform (e = 1)": t},
-                  x="time in the phase t", height=220)
-    st.caption("The ease exponent e maps time t in a phase to progress u = tᵉ / (tᵉ + (1 − t)ᵉ): "
-               "with e = 1 the swing ankle and the arms move at a constant pace; larger e starts "
-               "and stops them more slowly and rushes the middle.")
+with charts:
+    col_3d, col_k2, col_k3 = st.columns([2, 1, 1])
+    with col_3d:
+        st.plotly_chart(skeleton3d.skeleton_animation(cycle.positions, skeleton.parents,
+                                                      frame_rate=cycle.frame_rate, names=["procedural walk"],
+                                                      colors=[skeleton3d.PROCEDURAL_COLOUR],
+                                                      joint_names=skeleton.names, uirevision="attributes-3d"),
+                        key="attributes_3d", width="stretch")
+    with col_k2:
+        st.plotly_chart(side_k2, key="attributes_side", width="stretch")
+    with col_k3:
+        st.plotly_chart(side_k3, key="attributes_side_k3", width="stretch")
+        e = values["ease_exponent"]
+        t = np.linspace(0.0, 1.0, 101)
+        u = t**e / (t**e + (1.0 - t) ** e)
+        st.line_chart({"time in the phase t": t, f"progress u (e = {e:.2f})": u, "uniform (e = 1)": t},
+                      x="time in the phase t", height=200)
+        st.caption("The ease: time t in a phase becomes progress u = tᵉ / (tᵉ + (1 − t)ᵉ). With e = 1 "
+                   "the swing ankle and the arms move at a constant pace; a larger e starts and stops "
+                   "them more slowly and rushes the middle.")

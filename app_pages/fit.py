@@ -72,10 +72,9 @@ else:
     result = record.result
     objective = WalkObjective(ref)
     default_x = objective.default_vector()
-    st.success(f"{result.message}: f fell from {result.fun0:.5g} to {result.fun:.5g} in {result.nit} "
-               f"iterations ({result.n_local} local search), {result.nfev} evaluations, "
-               f"{record.seconds:.1f} s ({result.nit / max(record.seconds, 1e-9):.0f} iterations/s), "
-               f"C = {record.c:.4g}.")
+    st.success(f"{result.message[:1].upper()}{result.message[1:]}. The objective fell from {result.fun0:.5g} "
+               f"to {result.fun:.5g}; {result.nfev} evaluations in {record.seconds:.1f} s "
+               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); C = {record.c:.4g}.")
     rms = objective.rms_cm(result.x)
     cols = st.columns(4)
     cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}", delta_color="inverse")
@@ -88,7 +87,7 @@ else:
                   value=result.nit - 1, key="replay",
                   help="-1 is the start (the default attributes).")
     st.plotly_chart(fitplots.objective_figure(trace["current"].to_numpy(), trace["best"].to_numpy(),
-                                              np.nan_to_num(trace["temperature"].to_numpy(), nan=0.0),
+                                              trace["temperature"].to_numpy(),
                                               iteration=max(k, 0), local_search_end=result.n_local),
                     key="fit_objective_chart", width="stretch")
     x_k = result.x_at(k)

@@ -24,23 +24,27 @@ st.markdown(
 st.graphviz_chart(
     """
     digraph pipeline {
-      rankdir=LR; bgcolor="transparent";
-      node [shape=box, style="rounded,filled", fillcolor="#eef3fb", fontname="Helvetica", fontsize=11];
-      edge [fontname="Helvetica", fontsize=9];
-      clip [label="mocap clip\\n(BVH or ASF + AMC)"];
-      retarget [label="retarget to the\\nLOA1 skeleton"];
-      keys [label="key frames K1 K2 K3\\n→ phase frames n1 n2 n3"];
-      ref [label="reference walk\\n(one gait cycle)", fillcolor="#d6e4f5"];
-      attrs [label="13 walk attributes\\n(14 numbers)"];
-      gen [label="procedural walk\\ngenerator", fillcolor="#f9dcdc"];
-      obj [label="objective f:\\nweighted joint distances"];
-      hc [label="hill climbing\\n(one attribute at a time)"];
-      sa [label="simulated annealing\\n(cooling schedule, T0, C)"];
+      rankdir=LR; bgcolor="transparent"; nodesep=0.25; ranksep=0.35;
+      node [shape=box, style="rounded,filled", fillcolor="#eef3fb", fontname="Helvetica", fontsize=13];
+      edge [fontname="Helvetica", fontsize=11];
+      subgraph cluster_clip { label="1. from a clip to a reference walk"; fontname="Helvetica"; color="#bbbbbb";
+        clip [label="mocap clip\n(BVH or ASF + AMC)"];
+        retarget [label="retarget to\nthe LOA1 skeleton"];
+        keys [label="key frames K1 K2 K3\n→ phase frames"];
+        clip -> retarget -> keys; }
+      subgraph cluster_search { label="2. the search"; fontname="Helvetica"; color="#bbbbbb";
+        hc [label="hill climbing\n(one attribute at a time)"];
+        sa [label="simulated annealing\n(schedule, T0, C)"];
+        hc -> sa; }
+      ref [label="reference walk\n(one gait cycle)", fillcolor="#d6e4f5"];
+      attrs [label="13 walk attributes"];
+      gen [label="procedural walk", fillcolor="#f9dcdc"];
+      obj [label="objective f:\nhow far apart\nthe joints are"];
       fit [label="fitted walk", fillcolor="#f9dcdc"];
-      clip -> retarget -> keys -> ref;
-      attrs -> gen -> obj; ref -> obj;
-      obj -> hc -> sa -> fit;
-      sa -> attrs [label="try a neighbour", style=dashed];
+      keys -> ref -> obj;
+      attrs -> gen -> obj -> hc;
+      sa -> fit;
+      sa -> attrs [label="try a neighbour", style=dashed, constraint=false];
     }
     """,
     width="stretch",

@@ -293,8 +293,8 @@ def render_sidebar() -> None:
 
 def render_picker() -> None:
     """The full reference-walk picker (Home page): synthetic, CMU trial, local folder, upload."""
+    current_reference()  # a link's bad ?ref= is reported on the first run
     st.subheader("Reference walk")
-    st.markdown("Every page compares against this walk: " + summary(current_reference()))
     slot = st.empty()
     tab_syn, tab_cmu, tab_local, tab_upload = st.tabs(
         ["Synthetic target", "CMU trial", "Local folder", "Upload"])
@@ -317,7 +317,7 @@ def render_picker() -> None:
         handle_uploader(uploaded)
     with slot.container():
         show_error()
-        st.caption("Now: " + summary(current_reference()))
+        st.markdown("Every page compares against this walk: " + summary(current_reference()))
 
 
 def _render_cmu_tab() -> None:

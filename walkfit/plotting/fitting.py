@@ -178,7 +178,8 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
     best : array_like of shape (n,), optional
         Best objective so far; computed as the running minimum of ``current`` when omitted.
     temperature : array_like of shape (n,), optional
-        Temperature per iteration, drawn dashed on the right axis.
+        Temperature per iteration, drawn dashed on the right axis; NaN (e.g. during local
+        search, which has no temperature) leaves a gap.
     iteration : int, optional
         Marks one iteration with a vertical line (the replay slider's position).
     local_search_end : int, optional
@@ -215,8 +216,9 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
             raise ValueError(f"temperature must have the shape of current {cur.shape}, got {temps.shape}")
         fig.add_trace(go.Scatter(x=x, y=temps, mode="lines", name="temperature", yaxis="y2",
                                  line=dict(color="#7f7f7f", width=1, dash="dash")))
+        top = float(np.nanmax(temps)) if np.any(np.isfinite(temps)) else 1.0
         fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
-                                      showgrid=False, rangemode="tozero"))
+                                      showgrid=False, range=[0.0, 1.05 * max(top, 1e-12)]))
     if local_search_end is not None:
         end = int(local_search_end)
         if not 0 <= end <= cur.size:

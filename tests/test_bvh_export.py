@@ -46,6 +46,9 @@ def test_retargeted_clip_round_trip(cmu_dir, tmp_path):
     back = read_bvh(text, scale=1.0)
     idx = back.skeleton.indices(LOA1_JOINTS)
     assert np.abs(back.positions()[:, idx] - r.positions).max() < 1e-6
+    again = read_bvh(write_bvh(r.as_motion()), scale=1.0)
+    assert np.abs(again.positions()[:, idx] - r.positions).max() < 1e-6
+    assert again.frame_rate == 120.0
 
 
 def test_gimbal_lock_and_position_channels_round_trip():

@@ -331,6 +331,10 @@ class Retargeted:
         ``|positions - targets|`` per frame and joint, metres.
     limbs : LimbLengths
         Left/right-averaged lengths (:func:`measure_limbs`) for a symmetric LOA1 skeleton.
+    frame_rate : float
+        The clip's frame rate.
+    source : str
+        The clip's source.
     """
 
     skeleton: Skeleton
@@ -340,6 +344,13 @@ class Retargeted:
     targets: np.ndarray
     residual: np.ndarray
     limbs: LimbLengths
+    frame_rate: float = 120.0
+    source: str = ""
+
+    def as_motion(self) -> Motion:
+        """The retargeted clip as a :class:`Motion` on its LOA1 skeleton (e.g. for BVH export)."""
+        return Motion(self.skeleton, self.root_positions, self.local_rotations, self.frame_rate,
+                      self.source)
 
     def max_residual(self) -> dict[str, float]:
         """Largest residual over frames per LOA1 joint name, metres."""
@@ -469,4 +480,5 @@ def retarget_to_loa1(motion: Motion) -> Retargeted:
         local[:, j] = glob[:, LOA1_PARENTS[j]].swapaxes(-1, -2) @ glob[:, j]
     fk, _ = forward_kinematics(skeleton, local, root)
     residual = np.linalg.norm(fk - targets, axis=-1)
-    return Retargeted(skeleton, local, root.copy(), fk, targets, residual, limbs)
+    return Retargeted(skeleton, local, root.copy(), fk, targets, residual, limbs,
+                      motion.frame_rate, motion.source)

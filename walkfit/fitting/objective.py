@@ -203,7 +203,9 @@ class WalkObjective:
         pos, unreachable = self._positions(X)
         n, k = pos.shape[:2]
         flat = pos.reshape(n * k, 30)
-        diff = flat[:, 3:] - np.tile(flat[:, :3], 9)  # (n K, 27) relative to the root
+        diff = np.empty((n * k, 27))
+        for c in range(3):  # relative to the root, one coordinate at a time
+            np.subtract(flat[:, 3 + c::3], flat[:, c:c + 1], out=diff[:, c::3])
         diff = diff.reshape(n, k * 27)
         diff -= self._target_flat
         diff *= diff
@@ -212,17 +214,22 @@ class WalkObjective:
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""
-        dist = self.box_distance(X)
-        out = np.empty(X.shape[0])
-        inside = dist == 0.0
-        out[~inside] = self.penalty * (2.0 + np.minimum(dist[~inside], 1e12))
-        if inside.any():
+        inside = np.all((X >= self.lower) & (X <= self.upper), axis=1)  # NaN: outside
+        if inside.all():
+            out, unreachable = self._weighted_sums(X)
+        else:
+            out = np.empty(X.shape[0])
+            dist = self.box_distance(X[~inside])
+            out[~inside] = self.penalty * (2.0 + np.minimum(dist, 1e12))
+            if not inside.any():
+                return out
             f, unreachable = self._weighted_sums(X[inside])
-            bad = unreachable | ~np.isfinite(f)
-            f = np.where(bad, self.penalty + np.minimum(np.nan_to_num(f, nan=self.penalty,
-                                                                      posinf=self.penalty),
-                                                        self.penalty), f)
             out[inside] = f
+            unreachable = np.isin(np.arange(X.shape[0]), np.flatnonzero(inside)[unreachable])
+        bad = unreachable | ~np.isfinite(out)
+        if bad.any():
+            f = np.nan_to_num(out[bad], nan=self.penalty, posinf=self.penalty)
+            out[bad] = self.penalty + np.minimum(f, self.penalty)
         return out
 
     def __call__(self, x):

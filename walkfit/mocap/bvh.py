@@ -7,6 +7,13 @@ values replace the joint's OFFSET, as Blender and MotionBuilder read them), LF o
 endings. Units are converted to metres (see :func:`guess_scale`); +Y is taken as up, as in
 every common BVH exporter.
 
+CMU's cgspeed BVH conversions: frame 0 is a reference pose (:func:`reference_frame_count`;
+:func:`walkfit.mocap.load_motion` drops it, so BVH frame k+1 = AMC frame k); and their ``Neck``,
+``LeftShoulder`` and ``RightShoulder`` joints have ``OFFSET 0 0 0``, i.e. the ASF's ``thorax``
+bone length (about 12 cm) is missing. Every joint turns exactly as in the AMC and legs and
+spine agree to microns, but everything above the thorax sits that much lower relative to the
+root than in the AMC of the same trial. Prefer the AMC when both exist.
+
 Every problem in a file raises :class:`walkfit.errors.MocapFormatError` with the file and line.
 Memory is bounded by the file's size: the ``Frames:`` header is checked against the data, never
 used to preallocate.

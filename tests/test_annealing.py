@@ -158,3 +158,31 @@ def test_bad_arguments(kwargs, word):
         anneal_chains(bumpy, [0.0, 0.0], seeds=3, steps=[0.1, 0.1])
     with pytest.raises(ValueError, match="x0"):
         anneal_chains(bumpy, np.zeros((3, 2)), seeds=[1, 2], steps=[0.1, 0.1])
+
+
+def test_replay_and_convergence_helpers():
+    f = Counted(bumpy)
+    r = anneal(f, [1.5, -1.0], t0=1.0, c=5.0, iterations=600, steps=[0.2, 0.2], seed=5)
+    np.testing.assert_array_equal(r.x_at(-1), [1.5, -1.0])
+    np.testing.assert_array_equal(r.x_at(r.nit - 1), r.x_history[-1])
+    with pytest.raises(ValueError, match="iteration"):
+        r.x_at(r.nit)
+    conv = r.convergence(window=100)
+    if conv.converged:
+        k = conv.iteration
+        cur = r.trace["current"].to_numpy()
+        assert np.all(np.abs(cur[k:k + 100] - cur[k]) <= 0.002 * abs(cur[k]))
+
+
+def test_local_search_cap_and_sweeps():
+    f = Counted(lambda X: np.sum((X - 3.0) ** 2, axis=1))
+    r = anneal(f, [0.0, 0.0], t0=1.0, c=5.0, iterations=100, steps=[0.1, 0.1], seed=0,
+               local_search_max_iterations=30)
+    assert r.n_local == 30 and r.nit == 100
+    one = anneal(f, [0.0, 0.0], t0=1.0, c=5.0, iterations=400, steps=[0.5, 0.5], seed=0,
+                 local_search_sweeps=1, max_steps_per_attribute=3)
+    many = anneal(f, [0.0, 0.0], t0=1.0, c=5.0, iterations=400, steps=[0.5, 0.5], seed=0,
+                  max_steps_per_attribute=3)
+    # one pass moves each attribute at most 3 steps; more passes go on while they improve
+    assert one.n_local == 6 and many.n_local > one.n_local
+    assert many.trace["current"].iloc[many.n_local - 1] < one.trace["current"].iloc[5]

@@ -263,6 +263,37 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     np.testing.assert_allclose(x0, default)  # iteration -1 is the start: the default attributes
 
 
+def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):
+    from ui import fit_views
+    from walkfit.mocap import read_bvh
+
+    at = open_page("app_pages/fit.py", iterations="30", seed="2")
+    at.button[0].click().run()
+    record = at.session_state["_wf_fit_result"]
+    ref = at.session_state["_wf_reference"]
+    motion = read_bvh(fit_views.fitted_bvh(record.result.x, ref), name="fitted.bvh")
+    assert motion.n_frames == ref.phase_frames.cycle_frames
+    assert motion.frame_rate == pytest.approx(ref.frame_rate, rel=1e-3)
+    data = json.loads(json.dumps(fit_views.result_dict(record.result, ref, record)))
+    assert data["nit"] == 30 and data["reference"]["name"] == ref.name
+    np.testing.assert_allclose([data["x"][n] for n in VECTOR_NAMES], record.result.x)
+    assert len(data["trace"]["current"]) == 30
+
+
+def test_fit_page_calibrates_c():
+    from walkfit.fitting import calibrate_c
+    from walkfit.fitting.objective import WalkObjective
+
+    at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.3", fit_t0="100")
+    at.button[0].click().run()
+    assert not at.exception
+    ref = at.session_state["_wf_reference"]
+    objective = WalkObjective(ref)
+    expected = calibrate_c(objective, objective.default_vector(), t0=100.0, target_acceptance=0.3)
+    assert at.session_state["_wf_fit_result"].c == pytest.approx(expected)
+    assert f"C = {expected:.4g}" in at.success[0].value
+
+
 def test_fit_page_same_seed_same_result():
     results = []
     for _ in range(2):

@@ -6,7 +6,8 @@ which also goes into the page's link as ``?ref=...`` so a shared link opens the 
 
 * ``synthetic`` or ``synthetic:<seed>``: walkfit's synthetic target (the offline default);
 * ``cmu:<trial>``: a CMU trial such as ``cmu:07_01``, looked up in the local clip folder, then
-  in the download cache, and downloaded from CMU's site when it is in neither;
+  in the download cache, and downloaded from CMU's site (or the mirror named by
+  ``$WALKFIT_CMU_URL``) when it is in neither;
 * ``file:<path>``: a BVH file, or an AMC file with its ASF beside it.
 
 An upload (BVH, or ASF + AMC) goes through :func:`accept_upload`, the same code path the page's
@@ -114,7 +115,8 @@ def _load_trial(trial: str, progress) -> ReferenceWalk:
         for clip in cmu.list_local_clips(folder):
             if clip.name == tid.name:
                 return _load_file(clip.path, clip.asf, f"cmu:{tid.name}")
-    files = cmu.cached_trial(tid.name) or cmu.download_trial(tid.name, progress=progress)
+    base_url = os.environ.get("WALKFIT_CMU_URL") or cmu.CMU_BASE_URL
+    files = cmu.cached_trial(tid.name) or cmu.download_trial(tid.name, base_url=base_url, progress=progress)
     return loaders.clip_from_file(str(files.amc), str(files.asf), files.amc.stat().st_mtime,
                                   f"cmu:{tid.name}")
 

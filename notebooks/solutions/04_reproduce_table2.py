@@ -59,7 +59,7 @@ tanh = run_table2(clips[:1], c="auto", schedules=("cos", "power", "linear", "tan
 print(tanh[SHOW].round(3).to_string(index=False))
 print("   mean iterations to converge:", tanh.groupby("schedule")["iters_mean"].mean().round(0).to_dict())
 print("   tanh is flat near T0 at the start, falls fastest mid-run and is flat near 0 at the end: it spends")
-print("   longer cold than cos and linear but far less than power (eq. 5 drops to a few degrees within the")
+print("   longer cold than cos and linear but far less than power (eq. 5 is below a tenth of T0 after the")
 print("   first third of the run), so it converges between them.")
 
 print("5. The paper's absolute tolerance 0.02 (one clip)")

@@ -246,3 +246,35 @@ def test_real_cmu_clips_by_name(cmu_dir):
         f = WalkObjective(ref)
         start = f(f.default_vector())
         assert (res.runs.loc[res.runs["clip"] == ref.name, "best_value"] < start).all()
+
+
+@pytest.mark.parametrize("name", ["synthetic:1", "07_01", "08_07"])
+def test_shared_local_search_equals_anneal_with_local_search(name, request):
+    if name != "synthetic:1":
+        cmu_dir = request.getfixturevalue("cmu_dir")
+        ref, = table2.resolve_references([name], clip_dir=cmu_dir)
+    else:
+        ref, = table2.resolve_references([name])
+    f = WalkObjective(ref)
+    x0 = f.default_vector()
+    seeds = [11, 12, 13]
+    shared = table2.shared_local_search_chains(f, x0, seeds=seeds, schedule="cos", iterations=150,
+                                               t0=400.0, c=3000.0)
+    for seed, got in zip(seeds, shared):
+        ref_run = anneal(f, x0, schedule="cos", iterations=150, local_search=True, seed=seed,
+                         t0=400.0, c=3000.0)
+        assert got["nit"] == ref_run.nit and got["nfev"] == ref_run.nfev
+        assert got["n_local"] == ref_run.n_local > 0
+        np.testing.assert_allclose(got["current"], ref_run.trace["current"].to_numpy(),
+                                   rtol=1e-12, atol=0)
+        assert got["fun"] == pytest.approx(ref_run.fun, rel=1e-12)
+
+
+def test_sharing_the_local_search_does_not_change_the_table(serial, clips):
+    own = run_table2(clips, seed=7, objective_factory=objective_factory(),
+                     share_local_search=False, **SETTINGS)
+    a, b = drop_wall(serial.runs), drop_wall(own.runs)
+    pd.testing.assert_frame_equal(a[["clip", "schedule", "run", "seed", "nit", "n_local", "nfev"]],
+                                  b[["clip", "schedule", "run", "seed", "nit", "n_local", "nfev"]])
+    for col in ("best_value", "final_value", "converged_value", "iterations_to_converge"):
+        np.testing.assert_allclose(a[col], b[col], rtol=1e-12)

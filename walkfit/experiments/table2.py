@@ -44,6 +44,7 @@ __all__ = [
     "attribute_box",
     "calibrated_c",
     "convergence_point",
+    "shared_local_search_chains",
     "run_table2",
     "summarise_runs",
     "markdown_table",
@@ -366,6 +367,7 @@ class _CellTask:
     tol: float | None
     rtol: float | None
     truncate: bool
+    share_local_search: bool
     objective_factory: object
 
 
@@ -408,6 +410,43 @@ def convergence_point(values, window=200, tol=None, rtol=None, truncate=False):
     return int(out.iteration), float(out.value)
 
 
+def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **options) -> list:
+    """Chains that all start at ``x0`` with local search, the local search done once.
+
+    :func:`walkfit.fitting.anneal_chains` with ``local_search=True`` climbs every chain from
+    ``x0`` separately, and hill climbing is deterministic, so chains that share ``x0`` climb
+    identically. This runs :func:`walkfit.fitting.hill_climb` once, with the settings that
+    ``anneal_chains`` uses inside (at most ``iterations // 2`` iterations, its default sweeps and
+    per-attribute cap), then anneals all chains from the climb's end, as one batch, over the
+    iterations that are left; chain k's draws come from ``default_rng(seeds[k])`` exactly as in
+    ``anneal_chains``, whose random numbers are all drawn for the annealing part. Each chain's
+    curve, best value, iterations and evaluations then equal
+    ``anneal(..., local_search=True, seed=seeds[k])`` (tested), at a fraction of the cost when
+    the local search is long (the exaggerated-stride clip climbs for about 300 iterations).
+
+    Returns
+    -------
+    list of dict
+        Per chain: ``current`` (ndarray (nit,)), ``fun``, ``nit``, ``nfev``, ``n_local``.
+    """
+    from walkfit.fitting import anneal_chains, hill_climb
+    from walkfit.fitting.annealing import DEFAULT_LOCAL_SEARCH_SWEEPS
+
+    hc = hill_climb(objective, x0, max_iterations=iterations // 2,
+                    sweeps=DEFAULT_LOCAL_SEARCH_SWEEPS)
+    local = _trace_values(hc.trace, "current")
+    out = []
+    if hc.nit >= iterations:  # pragma: no cover - the cap keeps at least half for annealing
+        raise RuntimeError("local search used the whole budget")
+    sa = anneal_chains(objective, hc.x, seeds=list(seeds), schedule=schedule,
+                       iterations=iterations - hc.nit, local_search=False, **options)
+    for r in sa:
+        out.append({"current": np.concatenate([local, _trace_values(r.trace, "current")]),
+                    "fun": float(min(hc.fun, r.fun)), "nit": hc.nit + int(r.nit),
+                    "nfev": int(hc.nfev) + int(r.nfev) - 1, "n_local": hc.nit})
+    return out
+
+
 def _run_cell(task: _CellTask) -> list[dict]:
     from walkfit.fitting import anneal_chains
     from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0
@@ -415,14 +454,22 @@ def _run_cell(task: _CellTask) -> list[dict]:
     start = time.perf_counter()
     objective = make_objective(task.reference, task.objective_factory)
     x0 = start_vector(task.reference)
-    results = anneal_chains(
-        objective, x0, seeds=list(task.seeds), schedule=task.schedule,
-        iterations=task.iterations, local_search=task.local_search, **task.options,
-    )
+    if task.local_search and task.share_local_search:
+        chains = shared_local_search_chains(objective, x0, seeds=list(task.seeds),
+                                            schedule=task.schedule, iterations=task.iterations,
+                                            **task.options)
+    else:
+        chains = [
+            {"current": _trace_values(r.trace, "current"), "fun": float(r.fun), "nit": int(r.nit),
+             "nfev": int(r.nfev), "n_local": int(r.n_local)}
+            for r in anneal_chains(objective, x0, seeds=list(task.seeds), schedule=task.schedule,
+                                   iterations=task.iterations, local_search=task.local_search,
+                                   **task.options)
+        ]
     wall = time.perf_counter() - start
     rows = []
-    for run, seed, res in zip(task.runs, task.seeds, results):
-        curve = _trace_values(res.trace, "current")
+    for run, seed, res in zip(task.runs, task.seeds, chains):
+        curve = res["current"]
         it, value = convergence_point(curve, task.window, task.tol, task.rtol, task.truncate)
         rows.append({
             "clip": task.reference.name,
@@ -436,9 +483,10 @@ def _run_cell(task: _CellTask) -> list[dict]:
             "iterations_to_converge": it,
             "converged_value": value,
             "final_value": float(curve[-1]),
-            "best_value": float(res.fun),
-            "nit": int(res.nit),
-            "nfev": int(res.nfev),
+            "best_value": res["fun"],
+            "nit": res["nit"],
+            "n_local": res["n_local"],
+            "nfev": res["nfev"],
             "task_wall": wall,
         })
     return rows
@@ -513,10 +561,11 @@ class Table2Result:
         One row per cell (see :func:`summarise_runs`).
     runs : pandas.DataFrame
         One row per run: ``clip, style, local_search, schedule, run, seed, t0, c,
-        iterations_to_converge, converged_value, final_value, best_value, nit, nfev, task_wall``.
+        iterations_to_converge, converged_value, final_value, best_value, nit, n_local, nfev,
+        task_wall``.
     settings : dict
         ``seed, iterations, runs, schedules, local_search, t0, c, c_by_clip, target_acceptance,
-        window, tol, rtol, truncate_window, clips``.
+        window, tol, rtol, truncate_window, share_local_search, clips``.
     wall : float
         Wall time of the whole grid in seconds.
     references : list
@@ -554,13 +603,14 @@ class Table2Result:
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
                          s["iterations"], options, s["window"], s["tol"], s["rtol"],
-                         s["truncate_window"], objective_factory)
+                         s["truncate_window"], s["share_local_search"], objective_factory)
         return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
 
 
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                local_search=(True, False), t0=None, c="auto", seed=0, window=200, tol=None,
-               rtol=None, truncate_window=True, target_acceptance=0.5, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
+               rtol=None, truncate_window=True, target_acceptance=0.5,
+               share_local_search=True, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
                objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
 
@@ -586,6 +636,9 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         default (the paper's 2000).
     target_acceptance : float, default 0.5
         For ``c='auto'``.
+    share_local_search : bool, default True
+        Climb once per cell instead of once per run (:func:`shared_local_search_chains`); the
+        runs are the same either way.
     seed : int, default 0
         Master seed (see :func:`derive_seed`).
     window : int, default 200
@@ -663,7 +716,8 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                     idx = tuple(range(lo, min(lo + step, runs)))
                     tasks.append(_CellTask(ref, style, ls, sched, idx, seeds[lo:lo + len(idx)],
                                            iterations, options, window, tol, rtol,
-                                           bool(truncate_window), objective_factory))
+                                           bool(truncate_window), bool(share_local_search),
+                                           objective_factory))
     start = time.perf_counter()
     chunks = run_tasks(_run_cell, tasks, jobs=jobs, scheduler=scheduler, progress=progress)
     wall = time.perf_counter() - start
@@ -672,5 +726,6 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                 "schedules": schedules, "local_search": local_search, "t0": t0, "c": c,
                 "c_by_clip": c_by_clip, "target_acceptance": target_acceptance,
                 "window": window, "tol": tol, "rtol": rtol,
-                "truncate_window": bool(truncate_window), "clips": [r.name for r in references]}
+                "truncate_window": bool(truncate_window),
+                "share_local_search": bool(share_local_search), "clips": [r.name for r in references]}
     return Table2Result(summarise_runs(run_table), run_table, settings, wall, references)

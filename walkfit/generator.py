@@ -84,17 +84,24 @@ def ease(t, exponent):
     return pt / (pt + (1.0 - t) ** e)
 
 
-# The limb chains, evaluated together as a (4 steps, 4 chains) grid of segments:
-#   chains: l_leg, r_leg, l_arm, r_arm; steps: thigh / upper arm, shank / forearm, half foot, half foot
-#   (arms have no third and fourth segment: zero length).
+# Planar forward kinematics of the 10 limb segments, rows
+#   0-1 thigh l, r; 2-3 shank l, r; 4-5 half foot l, r; 6-7 upper arm l, r; 8-9 forearm l, r.
 # Each segment has an angle a (the joint's global rotation is Rx(-a)) and a rest vector (oz, oy);
-# its world (z, y) vector is (-oy sin a + oz cos a, oy cos a + oz sin a).
-# Internal rows of the stacked z and y arrays built by _evaluate (the batch axis is last):
-#   z rows: 0 root (also sacroiliac, hips, torso, shoulders); 1 + 4 step + chain: segment ends
-#   y rows: 0 root, 1 hips, 2 vl5, 3 skullbase, 4 head top, 5 shoulders; 6 + 4 step + chain
-_Z_ROW = np.array([0, 0, 0, 1, 5, 9, 13, 0, 2, 6, 10, 14, 0, 0, 0, 0, 3, 7, 0, 4, 8], dtype=np.intp)
-_Y_ROW = np.array([0, 0, 1, 6, 10, 14, 18, 1, 7, 11, 15, 19, 2, 3, 4, 5, 8, 12, 5, 9, 13],
-                  dtype=np.intp)
+# its world (z, y) vector is (oz cos a - oy sin a, oy cos a + oz sin a). Every output row is a base
+# (root z; hip height) plus a constant height plus a sum of segment vectors (_FK_ROWS), 18 rows:
+#   0 root, 1 hips, 2 vl5, 3 skullbase, 4 head top, 5 shoulders, 6-7 knee l, r, 8-9 ankle,
+#   10-11 midtarsal, 12-13 toe, 14-15 elbow, 16-17 wrist.
+_ROW = np.array([0, 0, 1, 6, 8, 10, 12, 1, 7, 9, 11, 13, 2, 3, 4, 5, 14, 16, 5, 15, 17], dtype=np.intp)
+_FK_ROWS = np.zeros((18, 10))
+for _side in (0, 1):
+    _FK_ROWS[6 + _side, [0 + _side]] = 1                       # knee = thigh
+    _FK_ROWS[8 + _side, [0 + _side, 2 + _side]] = 1            # ankle = thigh + shank
+    _FK_ROWS[10 + _side, [0 + _side, 2 + _side, 4 + _side]] = 1
+    _FK_ROWS[12 + _side, [0 + _side, 2 + _side]] = 1
+    _FK_ROWS[12 + _side, 4 + _side] = 2                       # toe = two half feet
+    _FK_ROWS[14 + _side, 6 + _side] = 1                       # elbow = upper arm
+    _FK_ROWS[16 + _side, [6 + _side, 8 + _side]] = 1          # wrist = upper arm + forearm
+_FK_ROWS.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -114,10 +121,9 @@ class _Geometry:
     roll_c: float     # rho^2 - r^2
     ik_c1: np.ndarray     # (2, 1, 1, 1) law of cosines: cos = D c1 + c2 / D, for [hip, ankle] angle
     ik_c2: np.ndarray
-    seg_a: np.ndarray     # (2, 4, 4, 1, 1): [oz, oy] and [-oy, oz] of every segment
-    seg_b: np.ndarray
-    chain_y: np.ndarray   # (4, 4, 1, 1) height of each chain's base above the hips
-    y_above_hip: np.ndarray   # (6, 1, 1) heights above the hips of y rows 0-5
+    seg_a: np.ndarray     # (2, 10, 1, 1): cos coefficients of every segment's [y, z]
+    seg_b: np.ndarray     # (2, 10, 1, 1): sin coefficients
+    fk_const: np.ndarray  # (2, 18, 1) constant [height above the hips, 0] of every output row
     x: np.ndarray     # (21,) lateral offset of every joint
     curve_aug: np.ndarray   # (16, 17) affine map [vector, lift z, lift y, 1] -> Horner coefficients
 
@@ -140,13 +146,15 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
     shoulder = pd + sp - limbs.shoulder_drop
     above = np.array([pd, 0.0, pd + sp, pd + sp + limbs.neck, pd + sp + limbs.neck + limbs.head,
                       shoulder])[:, None, None]
-    oz = np.array([[0, 0, 0, 0], [0, 0, 0, 0], [foot / 2, foot / 2, 0, 0], [foot / 2, foot / 2, 0, 0]])
-    oy = -np.array([[th, th, limbs.upper_arm, limbs.upper_arm],
-                    [sh, sh, limbs.forearm, limbs.forearm],
-                    [ah / 2, ah / 2, 0, 0], [ah / 2, ah / 2, 0, 0]])
-    seg_a = np.stack([oz, oy])[..., None, None]
-    seg_b = np.stack([-oy, oz])[..., None, None]
-    chain_y = np.broadcast_to(np.array([0.0, 0.0, shoulder, shoulder]), (4, 4))[..., None, None].copy()
+    ua, fa = limbs.upper_arm, limbs.forearm
+    oz = np.array([0, 0, 0, 0, foot / 2, foot / 2, 0, 0, 0, 0])
+    oy = -np.array([th, th, sh, sh, ah / 2, ah / 2, ua, ua, fa, fa])
+    seg_a = np.stack([oy, oz])[..., None, None]
+    seg_b = np.stack([oz, -oy])[..., None, None]
+    const_y = np.zeros(18)
+    const_y[:6] = above[:, 0, 0]
+    const_y[14:] = shoulder
+    fk_const = np.stack([const_y, np.zeros(18)])[:, :, None]
     r = KEY_REACH * L
     w, lift_m, c = _curve_maps(ah)
     geo = _Geometry(
@@ -155,7 +163,7 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
         beta0=float(np.arctan2(ah, -foot)), roll_c=float(ah * ah + foot * foot - r * r),
         ik_c1=np.array([1 / (2 * th), 1 / (2 * sh)])[:, None, None, None],
         ik_c2=np.array([(th * th - sh * sh) / (2 * th), (sh * sh - th * th) / (2 * sh)])[:, None, None, None],
-        seg_a=seg_a, seg_b=seg_b, chain_y=chain_y, y_above_hip=above, x=rest[:, 0].copy(),
+        seg_a=seg_a, seg_b=seg_b, fk_const=fk_const, x=rest[:, 0].copy(),
         curve_aug=np.concatenate([w.T, lift_m.T, c[:, None]], axis=1),
     )
     for value in vars(geo).values():
@@ -220,9 +228,8 @@ class _FrameTable:
     npitch: np.ndarray     # (2, K, 1) -1.0 where the foot pitch follows the swing (right leg, phase 3)
     ratio1: float          # n2 / n1
     ratio3: float          # n2 / n3
-    kk: np.ndarray         # (1, K) arange(K)
-    zrow: np.ndarray       # (Jsel, K) z row of each output joint and frame (mirrored on the right step)
-    yrow: np.ndarray       # (Jsel, K)
+    flat: np.ndarray       # (K * Jsel,) flat (row, frame) index into the FK rows of each output
+                           # frame and joint, in (frame, joint) order (mirrored on the right step)
     src: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
     joints: np.ndarray     # (Jsel,)
     arms: bool             # any arm joint needed
@@ -285,8 +292,8 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
         arm_sign=np.stack([sign, -sign])[:, :, None],
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
         npitch=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
-        ratio1=n2 / n1, ratio3=n2 / n3, kk=np.arange(K)[None, :],
-        zrow=np.ascontiguousarray(_Z_ROW[src].T), yrow=np.ascontiguousarray(_Y_ROW[src].T),
+        ratio1=n2 / n1, ratio3=n2 / n3,
+        flat=(_ROW[src] * K + np.arange(K)[:, None]).ravel(),
         src=src, joints=jsel, arms=bool(needed & _ARM_SET),
     )
     for value in vars(tab).values():
@@ -391,9 +398,9 @@ def _per_vector(S, H, aF, aB, geo, tab, xp):
 def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
-    V (B, 14) -> Zs (17, K, B), Ys (22, K, B) stacked rows (see _Z_ROW, _Y_ROW), unreachable
-    (K, B) per frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the
-    segment angles (4, 4, K, B).
+    V (B, 14) -> yz (2 (y, z), 18 rows, K, B) (rows: see _FK_ROWS), unreachable (K, B) per
+    frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the segment
+    angles (10, K, B).
     """
     B = V.shape[0]
     if B == 1:    # per-vector constants with Python floats: much faster for one vector
@@ -431,8 +438,11 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     hip_y = np.where(tab.in2, zyh[:, B:], yp)
 
     # swing curves by Horner's rule: coefficients (4, 2 (z, y), 2 curves [left, right leg], 1, B)
-    coef = coef.reshape(4, 2, 2, 1, B)
-    sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, K, B)
+    if B == 1:    # one matrix product with the powers of u
+        sw = (coef.reshape(4, 4).T @ (u[:, 0] ** _POWERS)).reshape(2, 2, -1, 1)
+    else:
+        coef = coef.reshape(4, 2, 2, 1, B)
+        sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, K, B)
 
     # ankle targets (2 legs, K, B): swing curve, planted (left at S, right at 0), or rolling
     tz = np.where(tab.swing, sw[0], S * _PLANT_Z)
@@ -469,27 +479,30 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     else:
         psi, psif = psit, psis                                      # not returned
 
-    # planar forward kinematics of the 4 x 4 segment grid, chained by a cumulative sum
+    # planar forward kinematics of the 10 segments, one matrix product for every output row
     K = root_z.shape[0]
-    seg = np.concatenate([psit, psi, psis, psif, npitch, npitch, npitch, npitch]).reshape(4, 4, K, B)
-    d = np.cos(seg) * geo.seg_a + np.sin(seg) * geo.seg_b          # (2 (z, y), 4, 4, K, B)
-    ends = np.cumsum(d, axis=1)
-    Zs = np.concatenate([root_z[None], (ends[0] + root_z).reshape(16, K, B)])
-    Ys = np.concatenate([hip_y + geo.y_above_hip, (ends[1] + geo.chain_y + hip_y).reshape(16, K, B)])
-    return Zs, Ys, unreachable, key_bad, S, (seg if want_angles else None)
+    seg = np.concatenate([psit, psis, npitch, psi, psif])          # (10, K, B)
+    d = np.cos(seg) * geo.seg_a + np.sin(seg) * geo.seg_b          # (2 (y, z), 10, K, B)
+    base = np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
+    yz = (_FK_ROWS @ d.reshape(2, 10, K * B) + base + geo.fk_const).reshape(2, 18, K, B)
+    return yz, unreachable, key_bad, S, (seg if want_angles else None)
 
 
 _PLANT_Z = np.array([1.0, 0.0])[:, None, None]
+_POWERS = np.arange(4.0)[:, None]
 
 
-def _assemble(Zs, Ys, S, geo, tab):
-    """Output frames and joints, mirroring the right step: a (B, K, Jsel, 3) view."""
-    B = Zs.shape[-1]
-    out = np.empty((len(tab.joints), 3, tab.n_out, B))
-    out[:, 0] = geo.x[tab.joints][:, None, None]
-    out[:, 1] = Ys[tab.yrow, tab.kk]
-    np.add(Zs[tab.zrow, tab.kk], tab.right * S, out=out[:, 2])
-    return out.transpose(3, 2, 0, 1)
+def _assemble(yz, S, geo, tab, out=None):
+    """Output frames and joints, mirroring the right step: (B, K, Jsel, 3), written into `out`."""
+    B = yz.shape[-1]
+    K, J = tab.n_out, len(tab.joints)
+    picked = yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(tab.flat, axis=1)  # (2, K Jsel, B)
+    if out is None:
+        out = np.empty((B, K, J, 3))
+    out[..., 0] = geo.x[tab.joints]
+    out[..., 1:] = picked.transpose(2, 1, 0).reshape(B, K, J, 2)
+    out[..., 2] += tab.right * S if B == 1 else tab.right * S[:, None, None]
+    return out
 
 
 def _as_vectors(vectors):
@@ -499,7 +512,8 @@ def _as_vectors(vectors):
         V = V[None, :]
     if V.ndim != 2 or V.shape[1] != 14:
         raise ValueError(f"vectors must have shape (14,) or (B, 14), got {np.shape(vectors)}")
-    if not np.isfinite(V).all():
+    finite = all(map(math.isfinite, V[0].tolist())) if len(V) == 1 else np.isfinite(V).all()
+    if not finite:
         from walkfit.attributes import VECTOR_NAMES
         b, i = np.argwhere(~np.isfinite(V))[0]
         raise ValueError(f"vectors[{b}] has {VECTOR_NAMES[i]} = {V[b, i]!r}; every component "
@@ -549,7 +563,7 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     Returns
     -------
     positions : ndarray, shape (B, K, Jsel, 3), or (K, Jsel, 3) for a single vector
-        World positions in metres (a fresh array, possibly a non-contiguous view of one).
+        World positions in metres (a fresh array).
     unreachable : ndarray of bool, shape (B,), or a numpy bool for a single vector
         True where a reach had to be clamped in a returned frame or at a key frame.
 
@@ -577,16 +591,16 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
                            _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS))
     B = V.shape[0]
     if B <= BATCH_CHUNK:
-        Zs, Ys, bad, key_bad, S, _ = _evaluate(V, geo, tab)
-        out = _assemble(Zs, Ys, S, geo, tab)
+        yz, bad, key_bad, S, _ = _evaluate(V, geo, tab)
+        out = _assemble(yz, S, geo, tab)
         unreachable = bad.any(0) | key_bad
     else:   # chunks keep the temporaries in cache: several times faster than one big batch
         out = np.empty((B, tab.n_out, len(tab.joints), 3))
         unreachable = np.empty(B, dtype=bool)
         for b0 in range(0, B, BATCH_CHUNK):
             b1 = min(b0 + BATCH_CHUNK, B)
-            Zs, Ys, bad, key_bad, S, _ = _evaluate(V[b0:b1], geo, tab)
-            out[b0:b1] = _assemble(Zs, Ys, S, geo, tab)
+            yz, bad, key_bad, S, _ = _evaluate(V[b0:b1], geo, tab)
+            _assemble(yz, S, geo, tab, out[b0:b1])
             unreachable[b0:b1] = bad.any(0) | key_bad
     if single:
         return out[0], unreachable[0]
@@ -689,17 +703,17 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     geo = _geometry_of(skeleton)
     V = attrs.to_vector()[None, :]
     tab = _frame_table(pf, None, None)
-    Zs, Ys, bad, _, S, seg = _evaluate(V, geo, tab, want_angles=True)
-    positions = np.ascontiguousarray(_assemble(Zs, Ys, S, geo, tab)[0])
+    yz, bad, _, S, seg = _evaluate(V, geo, tab, want_angles=True)
+    positions = _assemble(yz, S, geo, tab)[0]
     K = tab.n_out
     # global x-rotation angle of every joint in the left-step pose (Rx(-segment angle)), mirrored
     # on the right step
-    a = -seg[..., 0]                                   # (4 steps, 4 chains, K)
+    a = -seg[..., 0]                                   # (10 segments, K)
     glob = np.zeros((K, _N_JOINTS))
-    for chain, first in ((0, 2), (1, 7)):              # hip, knee, ankle, midtarsal, toe
-        glob[:, first: first + 5] = a[[0, 1, 2, 3, 3], chain].T
-    for chain, first in ((2, 15), (3, 18)):            # shoulder, elbow, wrist
-        glob[:, first: first + 3] = a[[0, 1, 1], chain].T
+    for side, first in ((0, 2), (1, 7)):               # hip, knee, ankle, midtarsal, toe
+        glob[:, first: first + 5] = a[[side, 2 + side, 4 + side, 4 + side, 4 + side]].T
+    for side, first in ((0, 15), (1, 18)):             # shoulder, elbow, wrist
+        glob[:, first: first + 3] = a[[6 + side, 8 + side, 8 + side]].T
     glob = np.take_along_axis(glob, tab.src, axis=1)
     local = glob.copy()
     local[:, 1:] = glob[:, 1:] - glob[:, _PARENTS[1:]]

@@ -8,7 +8,9 @@ single annealing chain) and for a batch (independent chains or candidate sets), 
 
     python benchmarks/bench_generator.py [--batch 1024] [--repeat 7]
 
-Timings are the best of ``--repeat`` rounds (the machine may be shared); the median is printed too.
+Timings are the best of many short rounds (the machine may be shared: the best round is the one
+least disturbed by other processes); the median is printed too, with the load average and the
+cost of one small numpy call at the time, to compare machines.
 """
 from __future__ import annotations
 
@@ -79,12 +81,21 @@ def main(argv=None) -> int:
     def cycle():
         generate_cycle(v, pf, sk)
 
+    small = np.ones(11)
+
+    def numpy_call():
+        np.add(small, small)
+
     single()
     batched()
-    report("single vector, 11 frames", rounds(single, 500, args.repeat), 1)
-    n_batch = max(1, 20000 // args.batch)
-    report(f"batch of {args.batch}, 11 frames", rounds(batched, n_batch, args.repeat), args.batch)
-    report(f"full cycle with rotations ({pf.cycle_frames} frames)", rounds(cycle, 50, args.repeat), 1)
+    calib = rounds(numpy_call, 20000, args.repeat)
+    print(f"(machine speed now: one small numpy call costs {min(calib) * 1e6:.2f} us best, "
+          f"{statistics.median(calib) * 1e6:.2f} median)")
+    # many short rounds: on a shared machine the best round is the one nobody else interrupted
+    report("single vector, 11 frames", rounds(single, 50, 10 * args.repeat), 1)
+    n_batch = max(1, 4096 // args.batch)
+    report(f"batch of {args.batch}, 11 frames", rounds(batched, n_batch, 4 * args.repeat), args.batch)
+    report(f"full cycle with rotations ({pf.cycle_frames} frames)", rounds(cycle, 10, 4 * args.repeat), 1)
     return 0
 
 

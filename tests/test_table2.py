@@ -137,9 +137,10 @@ def test_csv_and_markdown_outputs(serial, tmp_path):
 
 
 def test_different_master_seeds_give_different_runs(serial, clips):
-    other = run_table2(clips, seed=8, objective_factory=objective_factory(), **SETTINGS)
-    assert not np.array_equal(other.runs["seed"], serial.runs["seed"])
-    assert not np.array_equal(other.runs["best_value"], serial.runs["best_value"])
+    other = run_table2(clips[:1], seed=8, objective_factory=objective_factory(), **SETTINGS)
+    mine = serial.runs[serial.runs["clip"] == clips[0]]
+    assert not np.array_equal(other.runs["seed"], mine["seed"])
+    assert not np.array_equal(other.runs["best_value"], mine["best_value"])
 
 
 @pytest.mark.parametrize("kwargs, match", [

@@ -121,8 +121,7 @@ class _Geometry:
     roll_c: float     # rho^2 - r^2
     ik_c1: np.ndarray     # (2, 1, 1, 1) law of cosines: cos = D c1 + c2 / D, for [hip, ankle] angle
     ik_c2: np.ndarray
-    seg_a: np.ndarray     # (2, 10, 1, 1): cos coefficients of every segment's [y, z]
-    seg_b: np.ndarray     # (2, 10, 1, 1): sin coefficients
+    seg_m: np.ndarray     # (10, 2 (y, z), 2 (cos, sin)) rest vector of every segment as a matrix
     fk_const: np.ndarray  # (2, 18, 1) constant [height above the hips, 0] of every output row
     x: np.ndarray     # (21,) lateral offset of every joint
     curve_aug: np.ndarray   # (16, 17) affine map [vector, lift z, lift y, 1] -> Horner coefficients
@@ -149,8 +148,7 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
     ua, fa = limbs.upper_arm, limbs.forearm
     oz = np.array([0, 0, 0, 0, foot / 2, foot / 2, 0, 0, 0, 0])
     oy = -np.array([th, th, sh, sh, ah / 2, ah / 2, ua, ua, fa, fa])
-    seg_a = np.stack([oy, oz])[..., None, None]
-    seg_b = np.stack([oz, -oy])[..., None, None]
+    seg_m = np.stack([np.stack([oy, oz], -1), np.stack([oz, -oy], -1)], 1)   # [y, z] x [cos, sin]
     const_y = np.zeros(18)
     const_y[:6] = above[:, 0, 0]
     const_y[14:] = shoulder
@@ -163,7 +161,7 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
         beta0=float(np.arctan2(ah, -foot)), roll_c=float(ah * ah + foot * foot - r * r),
         ik_c1=np.array([1 / (2 * th), 1 / (2 * sh)])[:, None, None, None],
         ik_c2=np.array([(th * th - sh * sh) / (2 * th), (sh * sh - th * th) / (2 * sh)])[:, None, None, None],
-        seg_a=seg_a, seg_b=seg_b, fk_const=fk_const, x=rest[:, 0].copy(),
+        seg_m=seg_m, fk_const=fk_const, x=rest[:, 0].copy(),
         curve_aug=np.concatenate([w.T, lift_m.T, c[:, None]], axis=1),
     )
     for value in vars(geo).values():
@@ -482,14 +480,18 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     # planar forward kinematics of the 10 segments, one matrix product for every output row
     K = root_z.shape[0]
     seg = np.concatenate([psit, psis, npitch, psi, psif])          # (10, K, B)
-    d = np.cos(seg) * geo.seg_a + np.sin(seg) * geo.seg_b          # (2 (y, z), 10, K, B)
-    base = np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
-    yz = (_FK_ROWS @ d.reshape(2, 10, K * B) + base + geo.fk_const).reshape(2, 18, K, B)
+    trig = np.sin(seg.reshape(10, 1, K * B) + _COS_SHIFT)           # (10, [cos, sin], K B)
+    d = (geo.seg_m @ trig).swapaxes(0, 1)                           # (2 (y, z), 10, K B)
+    yz = _FK_ROWS @ d
+    yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
+    yz += geo.fk_const
+    yz = yz.reshape(2, 18, K, B)
     return yz, unreachable, key_bad, S, (seg if want_angles else None)
 
 
 _PLANT_Z = np.array([1.0, 0.0])[:, None, None]
 _POWERS = np.arange(4.0)[:, None]
+_COS_SHIFT = np.array([[np.pi / 2], [0.0]])       # sin(a + pi/2) = cos(a)
 
 
 def _assemble(yz, S, geo, tab, out=None):

@@ -174,56 +174,58 @@ def _no_exception(tab, name):
     assert errors.count() == 0, f"{name}: {errors.first.inner_text()}"
 
 
-@pytest.mark.parametrize("path", list(PAGES))
-def test_page_renders(app_url, page, path):
-    title, _, shows = PAGES[path]
-    ARTIFACTS.mkdir(exist_ok=True)
-    name = path or "home"
-    page.goto(f"{app_url}/{path}")
-    page.get_by_text(title).first.wait_for(timeout=30000)
-    _wait_idle(page)
-    _no_exception(page, name)
+def _heading(tab, title):
+    """The page's own title (an h1 in the main block; the sidebar holds the same words)."""
+    return tab.locator('[data-testid="stMain"] h1', has_text=title).first
+
+
+def _open_from_sidebar(tab, path):
+    """Click the page's sidebar link, wait until it has run and drawn; returns the seconds taken."""
+    title, link, shows = PAGES[path]
+    start = time.monotonic()
+    tab.locator('[data-testid="stSidebarNav"]').get_by_text(link, exact=True).click()
+    _heading(tab, title).wait_for(timeout=30000)
     if shows is not None:
-        page.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=30000)
+        tab.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=30000)
     if shows == "3d":
-        _check_3d_chart(page, name)
-    _screenshot_whole_page(page, ARTIFACTS / f"page_{name}.png")
-    assert not page.js_errors, f"{name}: JavaScript errors {page.js_errors}"
+        tab.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=30000)
+    _wait_idle(tab)
+    return time.monotonic() - start - 0.5  # less _wait_idle's quiet period
 
 
-def test_pages_open_from_the_sidebar(app_url, page):
-    """Open every page from the sidebar, as a user does, and print how long each took."""
+def test_every_page_renders(app_url, page):
+    """Open Home from its link, then every page from the sidebar as a user does; check and shoot each."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    start = time.monotonic()
     page.goto(app_url)
-    page.get_by_text(PAGES[""][0]).first.wait_for(timeout=30000)
+    _heading(page, PAGES[""][0]).wait_for(timeout=60000)
+    page.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=60000)
     _wait_idle(page)
-    times = {}
-    for path, (title, link, shows) in list(PAGES.items())[1:] + [("", PAGES[""])]:
-        start = time.monotonic()
-        page.locator('[data-testid="stSidebarNav"]').get_by_text(link, exact=True).click()
-        page.get_by_text(title).first.wait_for(timeout=30000)
-        if shows is not None:
-            page.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=30000)
-        if shows == "3d":
-            page.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=30000)
-        _wait_idle(page)
-        times[path or "home"] = time.monotonic() - start - 0.5  # less _wait_idle's quiet period
-        _no_exception(page, path or "home")
-        assert urllib.parse.urlparse(page.url).path.strip("/") == path, f"{page.url} is not the {link} page"
-    print("page opened from the sidebar in (s): "
-          + ", ".join(f"{name} {secs:.2f}" for name, secs in times.items()))
+    times = {"home (first load)": time.monotonic() - start - 0.5}
+    for path in list(PAGES)[1:] + [""]:
+        name = path or "home"
+        times[name] = _open_from_sidebar(page, path)
+        assert urllib.parse.urlparse(page.url).path.strip("/") == path, f"{page.url} is not the {name} page"
+        _no_exception(page, name)
+        if PAGES[path][2] == "3d":
+            _check_3d_chart(page, name)
+        _screenshot_whole_page(page, ARTIFACTS / f"page_{name}.png")
+    print("seconds to open each page: " + ", ".join(f"{name} {secs:.2f}" for name, secs in times.items()))
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
 
 def test_fit_page_runs_a_short_fit(app_url, page):
     ARTIFACTS.mkdir(exist_ok=True)
     page.goto(f"{app_url}/fit?iterations=60&seed=3")
-    page.get_by_text("Fit the procedural walk").first.wait_for(timeout=30000)
+    _heading(page, PAGES["fit"][0]).wait_for(timeout=60000)
     _wait_idle(page)
     page.get_by_role("button", name="Run the fit").click()
     page.get_by_text("iterations/s").first.wait_for(timeout=60000)
     _wait_idle(page)
     _no_exception(page, "fit")
     assert "60 iterations" in page.locator('[data-testid="stAlert"]').first.inner_text()
+    query = urllib.parse.parse_qs(urllib.parse.urlparse(page.url).query)
+    assert query.get("iterations") == ["60"] and query.get("seed") == ["3"], page.url  # a shareable link
     _check_3d_chart(page, "fit")
     _screenshot_whole_page(page, ARTIFACTS / "page_fit_result.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"

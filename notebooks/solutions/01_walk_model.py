@@ -87,6 +87,6 @@ lengths = np.round(np.arange(0.05, 1.75, 0.05), 2)
 for angle in (10.0, 20.0, 30.0):
     batch = np.tile(with_value(v, "forward_angle", angle), (len(lengths), 1))
     batch[:, 0] = lengths
-    _, bad = generate_positions(batch, pf, skeleton, frames=[0])
+    _, bad = generate_positions(batch, pf, skeleton)          # every frame of the cycle
     ok = lengths[~bad]
     print(f"   forward angle {angle:4.1f} deg: longest reachable S = {ok.max() if ok.size else float('nan'):.2f} m")

@@ -4,7 +4,7 @@ import streamlit as st
 
 from ui import params
 from walkfit.attributes import ATTRIBUTES, DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds, default_attributes
-from walkfit.generator import generate_cycle
+from walkfit.generator import ease, generate_cycle
 from walkfit.plotting import skeleton3d, walk2d
 from walkfit.skeleton import default_skeleton, limb_lengths
 
@@ -103,9 +103,10 @@ with charts:
         st.plotly_chart(side_k2, key="attributes_side", width="stretch")
     with col_k3:
         st.plotly_chart(side_k3, key="attributes_side_k3", width="stretch")
+    with col_3d:
         e = values["ease_exponent"]
         t = np.linspace(0.0, 1.0, 101)
-        u = t**e / (t**e + (1.0 - t) ** e)
+        u = ease(t, e)
         st.line_chart({"time in the phase t": t, f"progress u (e = {e:.2f})": u, "uniform (e = 1)": t},
                       x="time in the phase t", height=200)
         st.caption("The ease: time t in a phase becomes progress u = tᵉ / (tᵉ + (1 − t)ᵉ). With e = 1 "

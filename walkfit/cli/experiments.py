@@ -160,7 +160,10 @@ def run_table2_command(args) -> int:
             fh.write(side + "\n")
         print("\nbeside the paper's Table 2:\n" + side)
     n_runs = len(result.runs)
-    print(f"\n{n_runs} runs x {args.iterations} iterations in {result.wall:.1f} s wall "
+    cs = result.runs.groupby("clip", sort=False)[["t0", "c"]].first()
+    print("\nT0 and C per clip: " + ", ".join(f"{clip} T0={row.t0:g} C={row.c:.4g}"
+                                            for clip, row in cs.iterrows()))
+    print(f"{n_runs} runs x {args.iterations} iterations in {result.wall:.1f} s wall "
           f"(jobs={args.jobs}{', scheduler=' + args.scheduler if args.scheduler else ''}, "
           f"seed={args.seed})")
     return 0

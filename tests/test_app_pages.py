@@ -341,3 +341,31 @@ def test_experiments_page_grid_refuses_bad_numbers():
     next(b for b in at.button if b.label == "Run the grid").click().run()
     assert not at.exception
     assert any(re.search("comma-separated numbers", e.value) for e in at.error)
+
+
+@pytest.mark.data
+def test_mocap_page_overlays_recorded_and_retargeted_skeletons(cmu_dir, monkeypatch):
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.query_params["ref"] = "cmu:07_01"
+    at.run()
+    at.switch_page("app_pages/mocap.py").run()
+    assert not at.exception, [e.value for e in at.exception]
+    ref = at.session_state["_wf_reference"]
+    names = [t.get("name") for t in figure(at, "mocap_3d")["data"]]
+    assert any(n and n.startswith("recorded skeleton") for n in names)
+    assert any(n and n.startswith("retargeted LOA1") for n in names)
+    assert f"n1 = {ref.phase_frames.n1}, n2 = {ref.phase_frames.n2}, n3 = {ref.phase_frames.n3}" in at.success[0].value
+
+
+def test_experiments_page_heat_map_over_t0_and_c():
+    at = open_page("app_pages/experiments.py")
+    at.text_input(key="grid_t0").set_value("10, 100")
+    at.text_input(key="grid_c").set_value("20, 2000")
+    at.slider(key="grid_iterations").set_value(50)
+    next(b for b in at.button if b.label == "Run the grid").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    heat = figure(at, "t0c_heatmap")
+    z = np.asarray(heat["data"][0]["z"], dtype=float)
+    assert z.shape == (2, 2)
+    assert list(heat["data"][0]["x"]) == ["20", "2000"] and list(heat["data"][0]["y"]) == ["10", "100"]

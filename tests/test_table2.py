@@ -153,6 +153,8 @@ def test_different_master_seeds_give_different_runs(serial, clips):
     ({"jobs": 0}, "jobs"),
     ({"tol": 0.1, "rtol": 0.1}, "at most one"),
     ({"seed": -2}, "seed"),
+    ({"local_search": ("yes",)}, "local_search"),
+    ({"local_search": ()}, "local_search"),
 ])
 def test_bad_arguments_are_rejected(clips, kwargs, match):
     with pytest.raises(ValueError, match=match):

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from walkfit.experiments.distributed import run_tasks
+from walkfit.experiments.distributed import run_tasks, validate_jobs
 
 __all__ = [
     "SCHEDULES",
@@ -610,8 +610,8 @@ class Table2Result:
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                local_search=(True, False), t0=None, c="auto", seed=0, window=200, tol=None,
                rtol=None, truncate_window=True, target_acceptance=0.5,
-               share_local_search=True, jobs=1, scheduler=None, progress=None, chains_per_task=None, clip_dir=None,
-               objective_factory=None) -> Table2Result:
+               share_local_search=True, jobs=1, scheduler=None, progress=None,
+               chains_per_task=None, clip_dir=None, objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
 
     Parameters
@@ -681,9 +681,13 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     for s in schedules:
         if s not in SCHEDULES:
             raise ValueError(f"schedules must be drawn from {SCHEDULES}, got {s!r}")
+    local_search = tuple(local_search)
+    if not local_search or not all(isinstance(v, (bool, np.bool_)) for v in local_search):
+        raise ValueError(f"local_search must hold True and/or False, got {local_search!r}")
     local_search = tuple(bool(v) for v in local_search)
-    if not local_search:
-        raise ValueError("local_search must hold at least one of True, False")
+    validate_jobs(jobs)
+    if progress is not None and not callable(progress):
+        raise ValueError(f"progress must be a callable (done, total) or None, got {progress!r}")
     if tol is not None and rtol is not None:
         raise ValueError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
     auto_c = isinstance(c, str)

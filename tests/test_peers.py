@@ -110,3 +110,14 @@ def test_walkfit_and_scipy_peers_are_all_there():
 def test_cma_is_optional():
     has_cma = peers._cma_module() is not None
     assert ("cma_es" in available_peers()) == has_cma
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"budget": 0}, "budget"), ({"seeds": 0}, "seeds"), ({"seed": -1}, "seed"),
+    ({"jobs": 0}, "jobs"), ({"optimisers": ["bfgs"]}, "optimisers"),
+])
+def test_compare_peers_rejects_bad_arguments_before_loading(kwargs, match):
+    from walkfit.experiments.peers import compare_peers
+
+    with pytest.raises(ValueError, match=match):
+        compare_peers(["no_such_clip"], **kwargs)

@@ -464,11 +464,13 @@ def compare_peers(clips=None, *, budget=1000, seeds=5, optimisers=None, seed=0, 
         Columns ``clip, optimiser, run, seed, budget, fun, nfev, reported_nfev, wall,
         stopped_by_budget, message``; ``nfev`` is the objective's own count.
     """
-    from walkfit.experiments.distributed import run_tasks
+    from walkfit.experiments.distributed import run_tasks, validate_jobs
     from walkfit.experiments.table2 import derive_seed, resolve_references, _check_count
 
     budget = _check_count("budget", budget)
     seeds = _check_count("seeds", seeds)
+    _check_count("seed", seed, minimum=0)
+    validate_jobs(jobs)
     names = available_peers() if optimisers is None else tuple(optimisers)
     for name in names:
         if name not in PEERS:

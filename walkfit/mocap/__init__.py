@@ -9,11 +9,12 @@ from walkfit.mocap.bvh import read_bvh, reference_frame_count
 from walkfit.mocap.export import bvh_text, write_bvh
 from walkfit.mocap.heading import normalise_heading, walking_direction
 from walkfit.mocap.keyframes import (CYCLE_KEYS, GaitCycle, GaitEvents, cut_cycle,
-                                     detect_gait_events)
+                                     detect_gait_events, measure_gait)
 from walkfit.mocap.loading import find_asf, load_motion, load_reference, reference_from_motion
 from walkfit.mocap.motion import Motion
 from walkfit.mocap.retarget import (CORRESPONDENCE, Retargeted, find_correspondence,
-                                    loa1_positions, measure_limbs, retarget_to_loa1)
+                                    loa1_positions, measure_limbs, retarget_to_loa1,
+                                    toe_tip_positions)
 from walkfit.mocap import cmu
 from walkfit.mocap.cmu import (CmuIndex, LocalClip, TrialFiles, TrialId, cached_trial,
                                default_cache_dir, download_trial, list_local_clips, load_index,
@@ -23,7 +24,7 @@ __all__ = [
     "Motion", "read_bvh", "reference_frame_count", "AsfSkeleton", "read_asf", "read_amc",
     "load_motion", "find_asf", "normalise_heading", "walking_direction",
     "CORRESPONDENCE", "find_correspondence", "loa1_positions", "measure_limbs",
-    "retarget_to_loa1", "Retargeted", "detect_gait_events", "cut_cycle", "GaitEvents",
+    "retarget_to_loa1", "Retargeted", "toe_tip_positions", "detect_gait_events", "measure_gait", "cut_cycle", "GaitEvents",
     "GaitCycle", "CYCLE_KEYS", "reference_from_motion", "load_reference", "write_bvh",
     "bvh_text", "cmu", "CmuIndex", "LocalClip", "TrialFiles", "TrialId", "cached_trial",
     "default_cache_dir", "download_trial", "list_local_clips", "load_index", "mocap_dir",

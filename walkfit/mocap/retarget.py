@@ -128,6 +128,9 @@ def toe_tip_positions(motion: Motion, positions: np.ndarray | None = None) -> np
             return None
         idx.append(found[0])
     pos = motion.positions() if positions is None else np.asarray(positions, dtype=float)
+    if pos.shape != (motion.n_frames, motion.skeleton.n_joints, 3):
+        raise ValueError(f"positions must have shape ({motion.n_frames}, "
+                         f"{motion.skeleton.n_joints}, 3), got {pos.shape}")
     return pos[:, idx]
 
 
@@ -149,6 +152,9 @@ def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.nd
     """
     idx = find_correspondence(motion.skeleton, motion.source)
     pos = motion.positions() if positions is None else np.asarray(positions, dtype=float)
+    if pos.shape != (motion.n_frames, motion.skeleton.n_joints, 3):
+        raise ValueError(f"positions must have shape ({motion.n_frames}, "
+                         f"{motion.skeleton.n_joints}, 3), got {pos.shape}")
     out = np.empty((pos.shape[0], len(LOA1_JOINTS), 3))
     for loa, j in idx.items():
         out[:, _J[loa]] = pos[:, j]
@@ -182,6 +188,8 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
         distances (root -> hips, vl5 -> shoulders).
     """
     t = np.asarray(targets, dtype=float)
+    if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3) or t.shape[0] < 1:
+        raise ValueError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3), got {t.shape}")
 
     def seg(a, b):
         return float(np.mean([np.linalg.norm(t[:, _J[f"{s}_{b}"]] - t[:, _J[f"{s}_{a}"]], axis=-1).mean()
@@ -282,6 +290,9 @@ def kabsch(rest: np.ndarray, target: np.ndarray, weights=None) -> np.ndarray:
     """
     rest = np.asarray(rest, dtype=float)
     target = np.asarray(target, dtype=float)
+    if rest.ndim != 2 or rest.shape[1] != 3 or target.shape[-2:] != rest.shape:
+        raise ValueError(f"rest must have shape (C, 3) and target (..., C, 3); got {rest.shape} "
+                         f"and {target.shape}")
     w = np.ones(rest.shape[0]) if weights is None else np.asarray(weights, dtype=float)
     h = np.einsum("c,ci,...cj->...ij", w, rest, target)
     u, _, vt = np.linalg.svd(h)

@@ -325,3 +325,45 @@ def test_asf_errors(cmu_dir):
         read_asf(text.replace(":root", ":rot"))
     with pytest.raises(MocapFormatError, match="not a number"):
         read_asf(text.replace("length 6.92462", "length six"))
+
+
+ASF_TEMPLATE = """:units
+  length 1
+  angle {angle}
+:root
+  order TX TY TZ RZ RX RY
+  axis XYZ
+  position 0 0 0
+  orientation 0 0 0
+:bonedata
+  begin
+    name shin
+    direction 0 -1 0
+    length 0.45
+    axis 0 0 {axis} ZYX
+    dof rz rx
+  end
+:hierarchy
+  begin
+    root shin
+  end
+"""
+
+
+@pytest.mark.parametrize("angle,unit", [("deg", 1.0), ("rad", np.pi / 180)])
+def test_acclaim_axis_dof_order_and_angle_units(angle, unit):
+    asf = read_asf(ASF_TEMPLATE.format(angle=angle, axis=90 * unit), scale=1.0)
+    amc = f""":FULLY-SPECIFIED
+:{'DEGREES' if angle == 'deg' else 'RADIANS'}
+1
+root 0.1 0.9 0 {30 * unit} 0 0
+shin {20 * unit} {-50 * unit}
+"""
+    m = read_amc(amc, asf)
+    c = Rotation.from_euler("zyx", [90, 0, 0], degrees=True).as_matrix()
+    dof = Rotation.from_euler("zx", [20, -50], degrees=True).as_matrix()  # rz first, then rx
+    local = c @ dof @ c.T
+    root = Rotation.from_euler("z", 30, degrees=True).as_matrix()
+    assert np.allclose(m.local_rotations[0, 1], local)
+    assert np.allclose(m.positions()[0, 2], [0.1, 0.9, 0] + root @ local @ [0, -0.45, 0])
+    assert m.skeleton.names == ("root", "shin", "shin_end")

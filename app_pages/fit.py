@@ -2,7 +2,6 @@
 import json
 import time
 
-import numpy as np
 import streamlit as st
 
 from ui import fit_views, params, reference

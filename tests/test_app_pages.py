@@ -355,6 +355,12 @@ def test_mocap_page_overlays_recorded_and_retargeted_skeletons(cmu_dir, monkeypa
     names = [t.get("name") for t in figure(at, "mocap_3d")["data"]]
     assert any(n and n.startswith("recorded skeleton") for n in names)
     assert any(n and n.startswith("retargeted LOA1") for n in names)
+    overlaid = figure(at, "mocap_3d")
+    at.segmented_control(key="mocap_layout").set_value("side by side").run()
+    apart = figure(at, "mocap_3d")
+    # plot axes are (z, x, y) of walkfit: the LOA1 skeleton moves sideways (walkfit x = plot y)
+    shift = np.asarray(apart["data"][-1]["y"], dtype=float) - np.asarray(overlaid["data"][-1]["y"], dtype=float)
+    assert np.nanmax(np.abs(shift)) > 0.3
     assert f"n1 = {ref.phase_frames.n1}, n2 = {ref.phase_frames.n2}, n3 = {ref.phase_frames.n3}" in at.success[0].value
 
 

@@ -229,3 +229,34 @@ def test_fit_page_runs_a_short_fit(app_url, page):
     _check_3d_chart(page, "fit")
     _screenshot_whole_page(page, ARTIFACTS / "page_fit_result.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
+
+
+def test_bad_upload_then_a_cmu_clip(app_url, page):
+    """A corrupt upload shows the reader's message; a CMU style is one click; Fig. 7 on the Mocap page."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.goto(app_url)
+    _heading(page, PAGES[""][0]).wait_for(timeout=60000)
+    _wait_idle(page)
+    page.get_by_role("tab", name="Upload").click()
+    page.locator('[data-testid="stFileUploaderDropzoneInput"]').set_input_files(
+        files=[{"name": "broken.bvh", "mimeType": "application/octet-stream",
+                "buffer": b"HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n"}])
+    error = page.locator('[data-testid="stAlert"]', has_text="Upload refused")
+    error.wait_for(timeout=30000)
+    assert "broken.bvh" in error.inner_text() and "stays 'synthetic'" in error.inner_text()
+    _screenshot_whole_page(page, ARTIFACTS / "page_home_bad_upload.png")
+
+    sys.path.insert(0, str(REPO / "tests"))
+    from conftest import find_cmu_dir
+
+    if find_cmu_dir() is None or (REPO.parent / "shared" / "mocap" / "cmu") != find_cmu_dir():
+        return  # the app looks for clips beside the repository; nothing more to check without them
+    page.get_by_role("tab", name="CMU trial").click()
+    page.get_by_role("button", name="07_01 · normal").click()
+    page.locator('[data-testid="stSidebar"]', has_text="cmu:07_01").wait_for(timeout=60000)
+    _wait_idle(page)
+    _open_from_sidebar(page, "mocap")
+    _no_exception(page, "mocap 07_01")
+    _check_3d_chart(page, "mocap_07_01")
+    _screenshot_whole_page(page, ARTIFACTS / "page_mocap_07_01.png")
+    assert not page.js_errors, f"JavaScript errors {page.js_errors}"

@@ -12,10 +12,12 @@ The loop, for iterations ``t = 0 .. m-1`` with temperatures ``T_t`` from
    ``dE < -T ln(u) / C`` with ``u`` uniform in [0, 1) drawn for every iteration: the same event
    as ``u < exp(-C dE / T)``, without evaluating the exponential.
 
-With ``local_search=True``, :func:`walkfit.fitting.hill_climb` runs first from ``x0`` and the
-budget of ``iterations`` covers both (Fig. 10): local search takes ``h`` iterations (at most
-``local_search_max_iterations``, default half the budget) and SA the remaining ``m = iterations -
-h``, with its schedule stretched over those ``m``. The result's ``x`` and ``fun`` are the best
+With ``local_search=True``, hill climbing (:func:`walkfit.fitting.hill_climb`'s loop) runs first
+from ``x0`` and the budget of ``iterations`` covers both (Fig. 10): local search takes ``h``
+iterations (at most ``local_search_max_iterations``, default half the budget) and SA the remaining
+``m = iterations - h``, with its schedule stretched over those ``m``. The local search makes passes
+over the attributes, at most ``max_steps_per_attribute`` (default 2) iterations per attribute and
+pass, until a pass improves nothing (at most ``local_search_sweeps`` passes). The result's ``x`` and ``fun`` are the best
 vector seen (the trace keeps the current one too).
 
 :func:`anneal_chains` runs K independent chains in lock step: one objective call on a ``(K, 14)``
@@ -28,8 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from walkfit.fitting.hill_climbing import (DEFAULT_MAX_STEPS_PER_ATTRIBUTE, check_count,
-                                           check_start, climb, evaluate)
+from walkfit.fitting.hill_climbing import check_count, check_start, climb, evaluate
 from walkfit.fitting.neighbours import draw_moves, resolve_steps
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
@@ -41,6 +42,11 @@ DEFAULT_ITERATIONS: int = 1000
 DEFAULT_SCHEDULE: str = "power"
 #: Cap on the local search's passes over the attributes (it stops after a pass that improves nothing).
 DEFAULT_LOCAL_SEARCH_SWEEPS: int = 100
+#: The local search's cap of iterations per attribute and pass. Small caps with repeated passes
+#: interleave the attributes, which the reach limits (step length against the leg angles) need:
+#: on the four CMU test clips the median 1000-iteration fit ends 0.2-3.4 % above the best known
+#: with 2, 2-9 % with 20 (docs/FITTING.md).
+DEFAULT_LOCAL_SEARCH_MAX_STEPS: int = 2
 
 
 def _check_positive(name, value):
@@ -53,7 +59,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                   t0: float = DEFAULT_T0, c: float = DEFAULT_C,
                   iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
                   steps=None, local_search_max_iterations: int | None = None,
-                  max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE,
+                  max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
                   local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
                   callback=None) -> list[FitResult]:
     """Run K independent simulated-annealing chains as one batched computation.
@@ -81,8 +87,8 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         Neighbour ranges; default Table 1's.
     local_search_max_iterations : int, optional
         Cap on hill-climbing iterations, in ``[0, iterations - 1]``; default ``iterations // 2``.
-    max_steps_per_attribute : int, default 20
-        Hill climbing's cap per attribute.
+    max_steps_per_attribute : int, default 2
+        The local search's cap of iterations per attribute in one pass.
     local_search_sweeps : int, default DEFAULT_LOCAL_SEARCH_SWEEPS
         Hill climbing's passes over the attributes (it stops early after a pass that improves
         nothing, or at its iteration cap).
@@ -290,7 +296,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
 def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAULT_T0,
            c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
            seed=None, callback=None, steps=None, local_search_max_iterations: int | None = None,
-           max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE,
+           max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
            local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> FitResult:
     """Simulated annealing (Fig. 3), optionally after hill climbing, within ``iterations``.
 

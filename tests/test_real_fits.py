@@ -1,7 +1,7 @@
 """Fits of the real CMU test clips with the default settings, against data/best_known.json.
 
 Each clip is fitted with the default settings (hill climbing + SA, power schedule, T0 = 400,
-C = 2000, 1000 iterations, from the default attributes) by three seeds run as batched chains; the
+C = 2000, 1000 iterations, from the default attributes) by five seeds run as batched chains; the
 median run is compared with the best objective of the long multi-start search stored in
 ``data/best_known.json`` (``scripts/best_known.py``).
 
@@ -21,7 +21,7 @@ import pytest
 from walkfit.fitting import WalkObjective, anneal_chains
 
 BEST_KNOWN = Path(__file__).resolve().parents[1] / "data" / "best_known.json"
-SEEDS = (0, 1, 2)
+SEEDS = (0, 1, 2, 3, 4)
 CLIPS = ("07_01", "07_05", "07_12", "08_07")
 _STORED = json.loads(BEST_KNOWN.read_text()) if BEST_KNOWN.is_file() else None
 

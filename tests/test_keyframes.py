@@ -138,3 +138,21 @@ def test_measured_gait(cmu_dir):
     assert 0.8 < 2 * gait["step_length"] / travel < 1.2
     assert 0.05 < gait["step_height"] < 0.4
     assert isinstance(cyc.phase_frames, PhaseFrames)
+
+
+def test_procedural_walk_legs_cross_where_the_generator_says():
+    from walkfit.attributes import default_attributes
+    from walkfit.generator import generate_cycle
+
+    cycle = generate_cycle(default_attributes(), PhaseFrames(24, 10, 28))
+    pos = cycle.positions
+    stride = 2 * cycle.attributes.step_length  # the root advances one step length per step
+    walk = np.concatenate([pos + [0.0, 0.0, k * stride] for k in range(3)])
+    ev = detect_gait_events(walk, cycle.frame_rate)
+    n = pos.shape[0]
+    for side in ("left", "right"):
+        expect = cycle.key_frames[f"K1_{side}"]
+        got = ev.crossings[side]
+        assert len(got) >= 2 and np.all(np.abs((got - expect + n // 2) % n - n // 2) <= 1)
+    cut = cut_cycle(ev)
+    assert cut.n_frames == n and cut.start % n == cycle.key_frames["K1_left"]

@@ -73,9 +73,11 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         isinstance(source, str) and ("\n" in source or "\r" in source))
     label = str(source) if is_path else (name or "")
     suffix = Path(label).suffix.lower() if label else ""
+    guessed = False
     if not suffix and not is_path:
         head = source[:64].decode("utf-8", "replace") if isinstance(source, (bytes, bytearray)) else source[:64]
         suffix = ".bvh" if head.lstrip().upper().startswith("HIERARCHY") else ".amc"
+        guessed = True
     where = label if is_path else f"<upload {name}>" if name else "<text>"
     if suffix == ".bvh":
         motion = read_bvh(source, name=name)
@@ -88,6 +90,10 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         if asf is None:
             asf = find_asf(source) if is_path else None
             if asf is None:
+                if guessed:
+                    raise MocapFormatError(
+                        where, None, "not a BVH file (no HIERARCHY at the start); an AMC clip "
+                        "needs its ASF skeleton (asf=) and a name ending in .amc")
                 raise MocapFormatError(
                     where, None, "an AMC clip needs its ASF skeleton: none found beside it "
                     "(looked for <subject>.asf, e.g. 07.asf for 07_05.amc); pass asf=")

@@ -156,3 +156,14 @@ def test_procedural_walk_legs_cross_where_the_generator_says():
         assert len(got) >= 2 and np.all(np.abs((got - expect + n // 2) % n - n // 2) <= 1)
     cut = cut_cycle(ev)
     assert cut.n_frames == n and cut.start % n == cycle.key_frames["K1_left"]
+
+
+@pytest.mark.parametrize("name", WALKING_CLIPS)
+def test_without_toe_tips_the_toe_base_rule_is_a_little_later(cmu_dir, name):
+    t, ev = events_of(cmu_dir, name)
+    tips = cut_cycle(ev)
+    base = cut_cycle(detect_gait_events(t, 120.0))
+    assert 0.05 <= base.double_support_fraction <= 0.35
+    for key in CYCLE_KEYS:
+        delta = base.key_frames[key] - tips.key_frames[key]
+        assert (0 <= delta <= 8) if key.startswith("K3") else delta == 0, (key, delta)

@@ -13,9 +13,8 @@ if str(REPO) not in sys.path:
 import numpy as np
 import pandas as pd
 
-from walkfit.mocap.heading import normalise_heading
-from walkfit.mocap.loading import load_motion, reference_from_motion
-from walkfit.mocap.retarget import loa1_positions, retarget_to_loa1, toe_tip_positions
+from walkfit.mocap import (cut_cycle, detect_gait_events, load_motion, loa1_positions,
+                           normalise_heading, reference_from_motion, retarget_to_loa1, toe_tip_positions)
 
 CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
 if not (CLIP_DIR / "07_01.bvh").is_file():
@@ -61,8 +60,6 @@ print("   L scales Table 1's box (step length and height in [0, 2L], control poi
 print("   the default attributes, and it sets which step lengths the legs can reach.")
 
 print("5. K3_left one frame earlier")
-from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
-
 walk = normalise_heading(motion)
 gait = cut_cycle(detect_gait_events(loa1_positions(walk), walk.frame_rate, toe_tip_positions(walk)))
 moved = reference_from_motion(motion, "07_01", overrides={"K3_left": gait.key_frames["K3_left"] - 1})

@@ -20,7 +20,7 @@ from walkfit.fitting import SCHEDULES, WalkObjective, anneal, anneal_chains, cal
 
 CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
 if (CLIP_DIR / "07_01.bvh").is_file():
-    from walkfit.mocap.loading import load_reference
+    from walkfit.mocap import load_reference
     reference = load_reference(CLIP_DIR / "07_01.bvh")
 else:
     reference = synthetic_reference(seed=7, noise=0.005, name="synthetic (no CMU clips found)")

@@ -2,7 +2,7 @@
 import numpy as np
 import streamlit as st
 
-from ui import params
+from ui import charts, params
 from walkfit.attributes import ATTRIBUTES, DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds, default_attributes
 from walkfit.generator import ease, generate_cycle
 from walkfit.plotting import skeleton3d, walk2d
@@ -43,7 +43,7 @@ GROUPS = {
     "Timing": ("ease_exponent", "n1", "n2", "n3"),
 }
 by_name = {attr.name: attr for attr in ATTRIBUTES}
-charts = st.container()
+chart_area = st.container()
 values = {}
 for tab, names in zip(st.tabs(list(GROUPS)), GROUPS.values()):
     with tab:
@@ -68,7 +68,7 @@ vector = np.array([values[name] for name in defaults.as_dict()])
 phase_frames = PhaseFrames(values["n1"], values["n2"], values["n3"])
 cycle = generate_cycle(WalkAttributes.from_vector(vector), phase_frames, skeleton)
 if np.any(cycle.unreachable):
-    charts.warning(f"{int(np.sum(cycle.unreachable))} frames ask for a reach the legs cannot make with "
+    chart_area.warning(f"{int(np.sum(cycle.unreachable))} frames ask for a reach the legs cannot make with "
                "these attributes; the generator clamps them (a fit would be penalised there).")
 
 pos = cycle.positions
@@ -91,14 +91,14 @@ side_k3 = walk2d.side_view(pos, skeleton.parents, frames=[k3], color=skeleton3d.
                            fade=False, title="K3: the right toe leaves", uirevision="attributes-side-k3")
 walk2d.add_angle(side_k3, sag[k3, j("l_hip")], sag[k3, j("l_ankle")], label="backward angle", color="#9467bd")
 
-with charts:
+with chart_area:
     col_3d, col_k2, col_k3 = st.columns([2, 1, 1])
     with col_3d:
-        st.plotly_chart(skeleton3d.skeleton_animation(cycle.positions, skeleton.parents,
+        charts.skeleton_chart(skeleton3d.skeleton_animation(cycle.positions, skeleton.parents,
                                                       frame_rate=cycle.frame_rate, names=["procedural walk"],
                                                       colors=[skeleton3d.PROCEDURAL_COLOUR],
                                                       joint_names=skeleton.names, uirevision="attributes-3d"),
-                        key="attributes_3d", width="stretch")
+                        key="attributes_3d")
     with col_k2:
         st.plotly_chart(side_k2, key="attributes_side", width="stretch")
     with col_k3:

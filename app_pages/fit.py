@@ -4,7 +4,7 @@ import time
 
 import streamlit as st
 
-from ui import fit_views, params, reference
+from ui import charts, fit_views, params, reference
 from walkfit.attributes import VECTOR_NAMES
 from walkfit.fitting import SCHEDULES, anneal, calibrate_c
 from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
@@ -90,9 +90,9 @@ else:
                                               iteration=max(k, 0), local_search_end=result.n_local),
                     key="fit_objective_chart", width="stretch")
     x_k = result.x_at(k)
-    st.plotly_chart(fit_views.side_by_side_figure(x_k, ref, title=f"Red: procedural walk at iteration {k}; "
+    charts.skeleton_chart(fit_views.side_by_side_figure(x_k, ref, title=f"Red: procedural walk at iteration {k}; "
                                                                   "blue: reference"),
-                    key="fit_skeletons_chart", width="stretch")
+                          key="fit_skeletons_chart")
 
     col_err, col_attr = st.columns(2)
     with col_err:

@@ -1,7 +1,7 @@
 """Home: what the paper does, the pipeline as a picture, and the reference-walk picker."""
 import streamlit as st
 
-from ui import reference
+from ui import charts, reference
 from walkfit.plotting import skeleton3d
 
 st.title("walkfit: fitting a procedural walk to motion capture")
@@ -52,12 +52,12 @@ st.graphviz_chart(
 
 reference.render_picker()
 ref = reference.current_reference()
-st.plotly_chart(skeleton3d.skeleton_animation(ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
+charts.skeleton_chart(skeleton3d.skeleton_animation(ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
                                               names=[f"reference walk {ref.name}"],
                                               colors=[skeleton3d.MOCAP_COLOUR], joint_names=ref.skeleton.names,
                                               title="The reference walk: one gait cycle (press ▶ Play)",
                                               uirevision="home-3d"),
-                key="home_3d", width="stretch")
+                key="home_3d")
 
 st.subheader("The pages")
 st.page_link("app_pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",

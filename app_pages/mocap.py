@@ -4,7 +4,7 @@ from dataclasses import replace
 import numpy as np
 import streamlit as st
 
-from ui import params, reference
+from ui import charts, params, reference
 from walkfit.mocap.keyframes import CYCLE_KEYS, GaitEvents, cut_cycle
 from walkfit.plotting import skeleton3d, walk2d
 
@@ -46,7 +46,7 @@ else:
                                           joint_names=ref.skeleton.names, uirevision="mocap-3d")
     st.caption("The synthetic target has no recorded clip behind it: it is already an LOA1 walk. "
                "Pick a CMU clip on the Home page to see a recorded skeleton retargeted.")
-st.plotly_chart(fig3d, key="mocap_3d", width="stretch")
+charts.skeleton_chart(fig3d, key="mocap_3d")
 
 st.subheader("Key frames from the feet")
 st.markdown("The cycle starts at K1 with the left leg swinging (frame 0) and ends where that "

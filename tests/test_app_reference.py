@@ -186,3 +186,18 @@ def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkey
     finally:
         server.shutdown()
         server.server_close()
+
+
+def test_bad_upload_loses_nothing_else():
+    """A fit result and the page settings survive a refused upload."""
+    at = open_page("app_pages/fit.py", iterations="20", seed="4")
+    at.button[0].click().run()
+    record = at.session_state["_wf_fit_result"]
+    at.switch_page("app_pages/home.py").run()
+    upload(at, ("broken.bvh", b"HIERARCHY\nROOT Hips\n{\n"))
+    assert any("Upload refused" in e.value for e in at.error)
+    at.switch_page("app_pages/fit.py").run()
+    assert not at.exception
+    assert at.session_state["_wf_fit_result"] is record
+    assert at.get("plotly_chart"), "the fit result is no longer shown"
+    assert "20 iterations" in at.success[0].value

@@ -201,3 +201,16 @@ def test_bad_upload_loses_nothing_else():
     assert at.session_state["_wf_fit_result"] is record
     assert at.get("plotly_chart"), "the fit result is no longer shown"
     assert "20 iterations" in at.success[0].value
+
+
+def test_a_link_cannot_open_files_outside_the_clip_folders(tmp_path):
+    secret = tmp_path / "secret.bvh"
+    secret.write_text("HIERARCHY\nnot for you\n")
+    for ref in (f"file:{secret}", "file:/etc/passwd"):
+        at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+        at.query_params["ref"] = ref
+        at.run()
+        assert not at.exception
+        assert at.session_state[CHOICE] == "synthetic"
+        message = " ".join(e.value for e in at.error)
+        assert "could not be opened" in message and "not for you" not in message

@@ -8,7 +8,9 @@ which also goes into the page's link as ``?ref=...`` so a shared link opens the 
 * ``cmu:<trial>``: a CMU trial such as ``cmu:07_01``, looked up in the local clip folder, then
   in the download cache, and downloaded from CMU's site (or the mirror named by
   ``$WALKFIT_CMU_URL``) when it is in neither;
-* ``file:<path>``: a BVH file, or an AMC file with its ASF beside it.
+* ``file:<path>``: a BVH file, or an AMC file with its ASF beside it, inside the local clip
+  folder (:func:`default_mocap_folder`) or a folder chosen on the Home page in this session: a
+  link cannot make the server open any other file.
 
 An upload (BVH, or ASF + AMC) goes through :func:`accept_upload`, the same code path the page's
 ``st.file_uploader`` uses and tests can call with bytes. A bad file (wrong format, corrupt, too
@@ -33,6 +35,7 @@ REFERENCE_KEY = "_wf_reference"
 CHOICE_KEY = "_wf_reference_choice"
 ERROR_KEY = "_wf_reference_error"
 UPLOAD_DONE_KEY = "_wf_upload_done"
+FOLDERS_KEY = "_wf_clip_folders"
 
 #: The query parameter that carries the choice in a shared link.
 QUERY_KEY = "ref"
@@ -91,9 +94,21 @@ def load_choice(choice: str, progress: Callable[[int, int | None], None] | None 
     if kind == "cmu":
         return _load_trial(arg, progress)
     if kind == "file":
-        return _load_file(Path(arg))
+        return _load_file(_allowed_clip(Path(arg)))
     raise ValueError(f"ref={choice!r}: expected 'synthetic', 'synthetic:<seed>', 'cmu:<trial>' "
                      "or 'file:<path>'")
+
+
+def _allowed_clip(path: Path) -> Path:
+    """``path`` if it is a .bvh/.amc file in a folder this session may read clips from."""
+    if path.suffix.lower() not in (".bvh", ".amc"):
+        raise ValueError(f"ref=file:{path}: only .bvh and .amc clips can be opened")
+    folders = [default_mocap_folder(), *st.session_state.get(FOLDERS_KEY, ())]
+    resolved = path.resolve()
+    if not any(f is not None and resolved.is_relative_to(Path(f).resolve()) for f in folders):
+        raise ValueError(f"ref=file:{path}: clips can only be opened from the local clip folder "
+                         f"({default_mocap_folder()}) or a folder chosen on the Home page")
+    return path
 
 
 def _load_file(path: Path, asf: Path | None = None, source: str | None = None) -> ReferenceWalk:
@@ -366,4 +381,7 @@ def _render_local_tab() -> None:
         return
     pick = st.selectbox("Clip", range(len(clips)), format_func=lambda i: clips[i].label, key="picker_clip")
     if st.button("Use this clip", key="picker_use_local"):
+        folders = st.session_state.setdefault(FOLDERS_KEY, [])
+        if folder.strip() not in folders:
+            folders.append(folder.strip())
         choose(f"file:{clips[pick].path}")

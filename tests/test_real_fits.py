@@ -35,12 +35,11 @@ def best_known():
     return json.loads(BEST_KNOWN.read_text())
 
 
-_cache: dict = {}
-
-
-@pytest.fixture()
+@pytest.fixture(scope="module")
 def fitted(cmu_dir, best_known):
-    """(objective, runs, best-known entry) for a clip, computed once per clip."""
+    """(objective, runs, best-known entry) for a clip, computed once per clip and module."""
+    _cache = {}
+
     def get(clip):
         if clip not in _cache:
             from walkfit.mocap import load_reference

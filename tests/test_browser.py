@@ -17,6 +17,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from conftest import find_cmu_dir
 
 pytestmark = pytest.mark.browser
 
@@ -56,6 +57,9 @@ def app_url(tmp_path_factory):
     port = _free_port()
     log_path = tmp_path_factory.mktemp("streamlit") / "streamlit.log"
     env = dict(os.environ, PYTHONPATH=str(REPO))
+    clips = find_cmu_dir()
+    if clips is not None:
+        env["WALKFIT_MOCAP_DIR"] = str(clips)  # the CMU styles load from the test clips
     with open(log_path, "w") as log:
         proc = subprocess.Popen(
             [sys.executable, "-m", "streamlit", "run", "app.py", "--server.headless", "true",
@@ -231,8 +235,8 @@ def test_fit_page_runs_a_short_fit(app_url, page):
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
 
-def test_bad_upload_then_a_cmu_clip(app_url, page):
-    """A corrupt upload shows the reader's message; a CMU style is one click; Fig. 7 on the Mocap page."""
+def test_bad_upload_shows_the_reader_error(app_url, page):
+    """A corrupt upload shows the reader's message and keeps the synthetic target."""
     ARTIFACTS.mkdir(exist_ok=True)
     page.goto(app_url)
     _heading(page, PAGES[""][0]).wait_for(timeout=60000)
@@ -245,18 +249,22 @@ def test_bad_upload_then_a_cmu_clip(app_url, page):
     error.wait_for(timeout=30000)
     assert "broken.bvh" in error.inner_text() and "stays 'synthetic'" in error.inner_text()
     _screenshot_whole_page(page, ARTIFACTS / "page_home_bad_upload.png")
+    assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
-    sys.path.insert(0, str(REPO / "tests"))
-    from conftest import find_cmu_dir
 
-    if find_cmu_dir() is None or (REPO.parent / "shared" / "mocap" / "cmu") != find_cmu_dir():
-        return  # the app looks for clips beside the repository; nothing more to check without them
+def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
+    """A CMU style is one click away; the Mocap page then overlays the recorded and LOA1 skeletons."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.goto(app_url)
+    _heading(page, PAGES[""][0]).wait_for(timeout=60000)
+    _wait_idle(page)
     page.get_by_role("tab", name="CMU trial").click()
     page.get_by_role("button", name="07_01 · normal").click()
     page.locator('[data-testid="stSidebar"]', has_text="cmu:07_01").wait_for(timeout=60000)
     _wait_idle(page)
     _open_from_sidebar(page, "mocap")
     _no_exception(page, "mocap 07_01")
+    assert page.get_by_text("recorded skeleton").count() > 0
     _check_3d_chart(page, "mocap_07_01")
     _screenshot_whole_page(page, ARTIFACTS / "page_mocap_07_01.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"

@@ -98,7 +98,7 @@ with chart_area:
                                                       frame_rate=cycle.frame_rate, names=["procedural walk"],
                                                       colors=[skeleton3d.PROCEDURAL_COLOUR],
                                                       joint_names=skeleton.names, uirevision="attributes-3d"),
-                        key="attributes_3d")
+                        key="attributes_3d", distance=1.5)
     with col_k2:
         st.plotly_chart(side_k2, key="attributes_side", width="stretch")
     with col_k3:

@@ -125,6 +125,10 @@ def test_attributes_page_has_a_control_per_attribute_and_redraws():
     fig3d = figure(at, "attributes_3d")
     assert fig3d["frames"], "the 3-D chart is not an animation"
     assert "uirevision" in fig3d["layout"]
+    from walkfit.plotting.skeleton3d import DEFAULT_EYE
+
+    eye = fig3d["layout"]["scene"]["camera"]["eye"]
+    assert eye["y"] == pytest.approx(1.5 * DEFAULT_EYE["y"])  # moved back: the column is narrow
     side = figure(at, "attributes_side")
     default_s = default_attributes().step_length
     assert any(f"step length {default_s:.2f} m" in a.get("text", "") for a in side["layout"]["annotations"])

@@ -198,7 +198,8 @@ def _open_from_sidebar(tab, path):
 
 
 def test_every_page_renders(app_url, page):
-    """Open Home from its link, then every page from the sidebar as a user does; check and shoot each."""
+    """Open Home from its link, then every page from the sidebar as a user does; check and shoot each;
+    finally upload a corrupt file on Home."""
     ARTIFACTS.mkdir(exist_ok=True)
     start = time.monotonic()
     page.goto(app_url)
@@ -215,6 +216,18 @@ def test_every_page_renders(app_url, page):
             _check_3d_chart(page, name)
         _screenshot_whole_page(page, ARTIFACTS / f"page_{name}.png")
     print("seconds to open each page: " + ", ".join(f"{name} {secs:.2f}" for name, secs in times.items()))
+
+    # back on Home: a corrupt upload shows the reader's message and keeps the synthetic target
+    page.get_by_role("tab", name="Upload").click()
+    page.locator('[data-testid="stFileUploaderDropzoneInput"]').set_input_files(
+        files=[{"name": "broken.bvh", "mimeType": "application/octet-stream",
+                "buffer": b"HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n"}])
+    error = page.locator('[data-testid="stAlert"]', has_text="Upload refused")
+    error.wait_for(timeout=30000)
+    assert "broken.bvh" in error.inner_text() and "stays 'synthetic'" in error.inner_text()
+    _no_exception(page, "home after a bad upload")
+    page.locator(CHART_3D).first.wait_for(state="visible")  # the rest of the page is still there
+    _screenshot_whole_page(page, ARTIFACTS / "page_home_bad_upload.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
 
@@ -235,23 +248,6 @@ def test_fit_page_runs_a_short_fit(app_url, page):
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
 
-def test_bad_upload_shows_the_reader_error(app_url, page):
-    """A corrupt upload shows the reader's message and keeps the synthetic target."""
-    ARTIFACTS.mkdir(exist_ok=True)
-    page.goto(app_url)
-    _heading(page, PAGES[""][0]).wait_for(timeout=60000)
-    _wait_idle(page)
-    page.get_by_role("tab", name="Upload").click()
-    page.locator('[data-testid="stFileUploaderDropzoneInput"]').set_input_files(
-        files=[{"name": "broken.bvh", "mimeType": "application/octet-stream",
-                "buffer": b"HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n"}])
-    error = page.locator('[data-testid="stAlert"]', has_text="Upload refused")
-    error.wait_for(timeout=30000)
-    assert "broken.bvh" in error.inner_text() and "stays 'synthetic'" in error.inner_text()
-    _screenshot_whole_page(page, ARTIFACTS / "page_home_bad_upload.png")
-    assert not page.js_errors, f"JavaScript errors {page.js_errors}"
-
-
 def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
     """A CMU style is one click away; the Mocap page then overlays the recorded and LOA1 skeletons."""
     ARTIFACTS.mkdir(exist_ok=True)
@@ -268,3 +264,29 @@ def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
     _check_3d_chart(page, "mocap_07_01")
     _screenshot_whole_page(page, ARTIFACTS / "page_mocap_07_01.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
+
+
+def test_a_long_run_does_not_block_another_session(app_url, browser):
+    """While one session runs a Table 2 grid, another opens and draws a page before it ends."""
+    first = browser.new_context(viewport={"width": 1400, "height": 1000}).new_page()
+    second = browser.new_context(viewport={"width": 1400, "height": 1000}).new_page()
+    try:
+        first.goto(f"{app_url}/experiments?t2_runs=10&t2_iterations=1500&t2_schedules=cos"
+                   "&t2_schedules=power&t2_schedules=linear&t2_schedules=tanh")
+        _heading(first, PAGES["experiments"][0]).wait_for(timeout=60000)
+        _wait_idle(first)
+        second.goto(app_url)
+        _heading(second, PAGES[""][0]).wait_for(timeout=60000)
+        _wait_idle(second)
+        first.get_by_role("button", name="Run Table 2").click()
+        first.locator('[data-testid="stProgress"]').first.wait_for(timeout=30000)
+        _open_from_sidebar(second, "schedules")
+        assert first.locator('[data-testid="stProgress"]').count() > 0, \
+            "the other session's run ended before this page was drawn: the check proves nothing"
+        assert first.locator('[data-testid="stDataFrame"]').count() == 0
+        first.locator('[data-testid="stDataFrame"]').first.wait_for(timeout=180000)
+        _no_exception(first, "experiments")
+        _no_exception(second, "schedules")
+    finally:
+        first.context.close()
+        second.context.close()

@@ -163,6 +163,20 @@ def _check_3d_chart(tab, name, nth=0):
     assert skeleton > 100, f"{name}: no skeleton drawn in the 3-D chart ({skeleton} skeleton pixels)"
 
 
+def _check_animation_plays(tab, name):
+    """Press Play on the first 3-D chart: the skeleton moves and the camera stays where it was."""
+    chart = tab.locator(CHART_3D).first
+    chart.scroll_into_view_if_needed()
+    eye = "el => JSON.stringify(el._fullLayout.scene.camera.eye)"
+    before_eye, before = chart.evaluate(eye), chart.screenshot()
+    chart.get_by_text("Play").first.click()
+    tab.wait_for_timeout(700)
+    after_eye, after = chart.evaluate(eye), chart.screenshot(path=str(ARTIFACTS / f"chart3d_{name}_playing.png"))
+    assert after != before, f"{name}: nothing moved after Play"
+    assert after_eye == before_eye, f"{name}: the camera moved while playing ({before_eye} -> {after_eye})"
+    chart.get_by_text("Pause").first.click()
+
+
 def _screenshot_whole_page(tab, path):
     """Streamlit scrolls inside its main block: grow the viewport to the content, then shoot."""
     height = tab.evaluate("() => document.querySelector('[data-testid=\"stMain\"]').scrollHeight")
@@ -214,6 +228,8 @@ def test_every_page_renders(app_url, page):
         _no_exception(page, name)
         if PAGES[path][2] == "3d":
             _check_3d_chart(page, name)
+        if path == "attributes":
+            _check_animation_plays(page, name)
         _screenshot_whole_page(page, ARTIFACTS / f"page_{name}.png")
     print("seconds to open each page: " + ", ".join(f"{name} {secs:.2f}" for name, secs in times.items()))
 

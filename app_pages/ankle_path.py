@@ -60,6 +60,8 @@ polys = ankle_path_control_points(lift, peak, land, attrs.lift_cp, attrs.peak1_c
 u = np.linspace(0.0, 1.0, 100)
 samples = sag[kf["K3_left"]:kf["K2_right"] + 1]
 
+with st.columns(3)[0]:
+    reference.quick_picker("ankle_reference")
 ref = reference.current_reference()
 rkf = ref.key_frames
 ref_path = None

@@ -14,8 +14,9 @@ from walkfit.plotting import fitting as fitplots
 RESULT_KEY = "_wf_fit_result"
 
 st.title("Fit the procedural walk to the reference")
+reference.quick_picker("fit_reference")
 ref = reference.current_reference()
-st.markdown("Reference walk: " + reference.summary(ref))
+st.caption(reference.summary(ref))
 st.markdown(
     "The search starts from the default attributes. With **local search**, hill climbing first "
     "improves one attribute at a time; its iterations count inside the budget. Then simulated "

@@ -21,8 +21,9 @@ st.markdown(
 )
 params.share_caption()
 
+reference.quick_picker("mocap_reference")
 ref = reference.current_reference()
-st.markdown("Reference walk: " + reference.summary(ref))
+st.caption(reference.summary(ref))
 F = ref.n_frames
 j = ref.skeleton.index
 parents = ref.skeleton.parents

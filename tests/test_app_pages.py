@@ -379,3 +379,18 @@ def test_experiments_page_heat_map_over_t0_and_c():
     z = np.asarray(heat["data"][0]["z"], dtype=float)
     assert z.shape == (2, 2)
     assert list(heat["data"][0]["x"]) == ["20", "2000"] and list(heat["data"][0]["y"]) == ["10", "100"]
+
+
+@pytest.mark.data
+def test_fit_page_chooses_its_clip(cmu_dir, monkeypatch):
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    at = open_page("app_pages/fit.py")
+    assert at.selectbox(key="fit_reference").value == "synthetic"
+    at.selectbox(key="fit_reference").set_value("cmu:07_12").run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert at.session_state["_wf_reference"].name == "07_12"
+    assert at.query_params.get("ref") == "cmu:07_12"
+    at.slider(key="iterations").set_value(20)
+    at.button[0].click().run()
+    assert at.session_state["_wf_fit_result"].reference_name == "07_12"
+    assert at.selectbox(key="fit_reference").value == "cmu:07_12"

@@ -308,6 +308,36 @@ def render_sidebar() -> None:
         st.page_link("app_pages/home.py", label="Change the reference walk", icon=":material/swap_horiz:")
 
 
+def _quick_label(choice) -> str:
+    if choice is None:
+        return f"{current_reference().name} (uploaded)"
+    if choice.startswith("synthetic"):
+        return "synthetic target" + ("" if choice == "synthetic" else f" (seed {choice.partition(':')[2]})")
+    trial = choice.partition(":")[2]
+    styles = {t: style for style, t in cmu.DEFAULT_STYLES.items()}
+    return f"{trial} ({styles[trial]})" if trial in styles else Path(trial).name
+
+
+def _on_quick(key):
+    choose(st.session_state[key])
+
+
+def quick_picker(key: str = "quick_reference") -> None:
+    """A one-line choice of the reference walk (synthetic target or a CMU style) for other pages.
+
+    The full picker (folders, any trial, uploads) stays on Home; this one offers the synthetic
+    target and the four styles, plus the current walk when it is something else.
+    """
+    current = current_choice()
+    options = ["synthetic"] + [f"cmu:{t}" for t in cmu.DEFAULT_STYLES.values()]
+    if current not in options:
+        options = [current] + options
+    st.session_state[key] = current
+    st.selectbox("Reference walk", options, format_func=_quick_label, key=key, on_change=_on_quick,
+                 args=(key,), help="The walk the search tries to reproduce; more choices on Home.")
+    show_error()
+
+
 def render_picker() -> None:
     """The full reference-walk picker (Home page): synthetic, CMU trial, local folder, upload."""
     current_reference()  # a link's bad ?ref= is reported on the first run

@@ -414,36 +414,44 @@ def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **
     """Chains that all start at ``x0`` with local search, the local search done once.
 
     :func:`walkfit.fitting.anneal_chains` with ``local_search=True`` climbs every chain from
-    ``x0`` separately, and hill climbing is deterministic, so chains that share ``x0`` climb
-    identically. This runs :func:`walkfit.fitting.hill_climb` once, with the settings that
-    ``anneal_chains`` uses inside (at most ``iterations // 2`` iterations, its default sweeps and
-    per-attribute cap), then anneals all chains from the climb's end, as one batch, over the
-    iterations that are left; chain k's draws come from ``default_rng(seeds[k])`` exactly as in
-    ``anneal_chains``, whose random numbers are all drawn for the annealing part. Each chain's
-    curve, best value, iterations and evaluations then equal
-    ``anneal(..., local_search=True, seed=seeds[k])`` (tested), at a fraction of the cost when
-    the local search is long (the exaggerated-stride clip climbs for about 300 iterations).
+    ``x0`` separately, and its hill climbing is deterministic, so chains that share ``x0`` climb
+    identically. Here chain 0 runs as ``anneal_chains(..., seeds=seeds[:1], local_search=True)``
+    and the other chains anneal, as one batch, from where chain 0's local search ended, over the
+    iterations it left (``local_search=False``), each with its own seed. Annealing draws all of a
+    chain's random numbers for the annealing part, so chain k's curve, best value, iterations and
+    evaluations equal ``anneal(..., local_search=True, seed=seeds[k])`` (tested), whatever the
+    local search does inside, at a fraction of the cost when the local search is long (the
+    exaggerated-stride clip climbs for about 300 iterations).
 
     Returns
     -------
     list of dict
         Per chain: ``current`` (ndarray (nit,)), ``fun``, ``nit``, ``nfev``, ``n_local``.
     """
-    from walkfit.fitting import anneal_chains, hill_climb
-    from walkfit.fitting.annealing import DEFAULT_LOCAL_SEARCH_SWEEPS
+    from walkfit.fitting import anneal_chains
 
-    hc = hill_climb(objective, x0, max_iterations=iterations // 2,
-                    sweeps=DEFAULT_LOCAL_SEARCH_SWEEPS)
-    local = _trace_values(hc.trace, "current")
-    out = []
-    if hc.nit >= iterations:  # pragma: no cover - the cap keeps at least half for annealing
-        raise RuntimeError("local search used the whole budget")
-    sa = anneal_chains(objective, hc.x, seeds=list(seeds), schedule=schedule,
-                       iterations=iterations - hc.nit, local_search=False, **options)
-    for r in sa:
+    seeds = list(seeds)
+    first = anneal_chains(objective, x0, seeds=seeds[:1], schedule=schedule,
+                          iterations=iterations, local_search=True, **options)[0]
+    h = int(first.n_local)
+    curve0 = _trace_values(first.trace, "current")
+    out = [{"current": curve0, "fun": float(first.fun), "nit": int(first.nit),
+            "nfev": int(first.nfev), "n_local": h}]
+    if len(seeds) == 1:
+        return out
+    if h >= first.nit:  # pragma: no cover - anneal keeps at least half the budget for SA
+        raise RuntimeError("local search used the whole budget; nothing to share")
+    x_local = first.x_at(h - 1) if h > 0 else np.asarray(x0, dtype=float)
+    local = curve0[:h]
+    # evaluations of chain 0's start and local search: one per SA iteration came after them
+    nfev_local = int(first.nfev) - (int(first.nit) - h)
+    rest = anneal_chains(objective, x_local, seeds=seeds[1:], schedule=schedule,
+                         iterations=iterations - h, local_search=False, **options)
+    best_local = float(np.min(local)) if h > 0 else np.inf
+    for r in rest:
         out.append({"current": np.concatenate([local, _trace_values(r.trace, "current")]),
-                    "fun": float(min(hc.fun, r.fun)), "nit": hc.nit + int(r.nit),
-                    "nfev": int(hc.nfev) + int(r.nfev) - 1, "n_local": hc.nit})
+                    "fun": float(min(best_local, r.fun)), "nit": h + int(r.nit),
+                    "nfev": nfev_local + int(r.nfev) - 1, "n_local": h})
     return out
 
 

@@ -21,7 +21,7 @@ st.markdown(
 )
 params.share_caption()
 ref = reference.current_reference()
-CURRENT = f"current reference ({ref.name})"
+CURRENT = "current reference walk"
 clip_options = [CURRENT] + [f"{trial} ({style})" for style, trial in DEFAULT_STYLES.items()]
 
 
@@ -41,7 +41,8 @@ def chosen_references(labels):
 
 st.header("Table 2: styles × local search × cooling schedule")
 with st.form("table2_form"):
-    clips = st.multiselect("Clips", clip_options, default=[CURRENT], key="t2_clips", **params.BOUND)
+    clips = st.multiselect("Clips", clip_options, default=[CURRENT], key="t2_clips", **params.BOUND,
+                           help=f"The current reference walk is {ref.name!r} ({ref.source}).")
     c1, c2, c3 = st.columns(3)
     schedules = c1.multiselect("Schedules", SCHEDULES, default=["cos", "power", "linear"],
                                key="t2_schedules", **params.BOUND)

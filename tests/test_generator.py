@@ -250,9 +250,10 @@ def test_a_step_too_long_for_the_leg_is_clamped_and_flagged():
     assert c.unreachable[PF.n1]          # heel strike
     bones = np.linalg.norm(c.positions[:, 1:] - c.positions[:, SK.parents[1:]], axis=-1)
     np.testing.assert_allclose(bones, np.broadcast_to(SK.bone_lengths()[1:], bones.shape), atol=1e-9)
-    # the clamped leg is (almost) straight and points at its target
-    leg = np.linalg.norm(c.positions[PF.n1, J["l_ankle"]] - c.positions[PF.n1, J["l_hip"]])
-    assert leg == pytest.approx(L, abs=1e-4)
+    # the clamped leg is (almost) straight in the sagittal plane and points at its target
+    hip_ankle = c.positions[PF.n1, J["l_ankle"]] - c.positions[PF.n1, J["l_hip"]]
+    assert np.hypot(hip_ankle[1], hip_ankle[2]) == pytest.approx(limb_lengths(SK).sagittal_leg_length,
+                                                                 abs=1e-4)
     _, flag = generate_positions(v, PF, SK, frames=[3])     # flag seen even when K2 is not sampled
     assert bool(flag)
     _, ok = generate_positions(default_attributes().to_vector(), PF, SK, frames=[3])
@@ -437,8 +438,8 @@ def test_a_skeleton_is_posed_with_its_own_limb_lengths():
     c = generate_cycle(default_attributes(sk), PF, sk)
     bones = np.linalg.norm(c.positions[:, 1:] - c.positions[:, sk.parents[1:]], axis=-1)
     np.testing.assert_allclose(bones[0], sk.bone_lengths()[1:], atol=1e-9)
-    L = SMALL_LIMBS.leg_length
-    # at K1 the stance hip is KEY_REACH * L above the stance ankle
+    L = SMALL_LIMBS.sagittal_leg_length
+    # at K1 the stance hip is KEY_REACH * (sagittal leg length) above the stance ankle
     assert c.positions[0, J["r_hip"], 1] - c.positions[0, J["r_ankle"], 1] == pytest.approx(KEY_REACH * L)
 
 
@@ -511,3 +512,38 @@ def test_default_attributes_are_reachable_for_any_performer_and_timing(scale, pf
     sk = loa1_skeleton(limbs)
     c = generate_cycle(default_attributes(sk), PhaseFrames(*pf), sk)
     assert not c.any_unreachable
+
+
+def test_lateral_limb_offsets_are_realised_at_every_frame_with_exact_bones():
+    limbs = dataclasses.replace(SMALL_LIMBS, knee_inset=0.04, ankle_inset=0.07, elbow_outset=0.05,
+                                wrist_outset=-0.02)
+    sk = loa1_skeleton(limbs)
+    vecs = natural_vectors(sk, 6, 3)
+    for v in vecs:
+        c = generate_cycle(v, PF, sk)
+        P = c.positions
+        for side, out in (("l", 1.0), ("r", -1.0)):
+            hip, knee, ankle = (P[:, J[f"{side}_{j}"], 0] for j in ("hip", "knee", "ankle"))
+            sh, el, wr = (P[:, J[f"{side}_{j}"], 0] for j in ("shoulder", "elbow", "wrist"))
+            np.testing.assert_allclose(out * (hip - knee), limbs.knee_inset, atol=1e-12)
+            np.testing.assert_allclose(out * (hip - ankle), limbs.ankle_inset, atol=1e-12)
+            np.testing.assert_allclose(out * (el - sh), limbs.elbow_outset, atol=1e-12)
+            np.testing.assert_allclose(out * (wr - el), limbs.wrist_outset, atol=1e-12)
+        bones = np.linalg.norm(P[:, 1:] - P[:, sk.parents[1:]], axis=-1)
+        np.testing.assert_allclose(bones, np.broadcast_to(sk.bone_lengths()[1:], bones.shape), atol=1e-9)
+        fk, _ = forward_kinematics(sk, c.local_rotations, c.root_positions)
+        np.testing.assert_allclose(fk, P, atol=1e-9)
+        if not c.any_unreachable:      # the attributes still read back on the sagittal projection
+            N, k2, k3 = steps(PF)
+            a = c.attributes
+            assert P[k2, J["l_ankle"], 2] - P[k2, J["r_ankle"], 2] == pytest.approx(a.step_length, abs=1e-3)
+            assert -sagittal_angle(P[k2, J["r_hip"]], P[k2, J["r_ankle"]]) == pytest.approx(
+                a.forward_angle, abs=0.1)
+            assert sagittal_angle(P[k3, J["l_hip"]], P[k3, J["l_ankle"]]) == pytest.approx(
+                a.backward_angle, abs=0.1)
+            arm = sagittal_angle(P[:, J["l_shoulder"]], P[:, J["l_elbow"]])
+            assert arm.max() - arm.min() == pytest.approx(a.arm_angle, abs=0.1)
+    # sampled positions agree with the cycle on this skeleton
+    pos, _ = generate_positions(vecs, PF, sk, frames=[0, 7, 30], joints=["l_ankle", "r_wrist"])
+    full = np.stack([generate_cycle(v, PF, sk).positions for v in vecs])
+    np.testing.assert_allclose(pos, full[:, [0, 7, 30]][:, :, [J["l_ankle"], J["r_wrist"]]], atol=1e-12)

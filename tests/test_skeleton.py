@@ -66,11 +66,18 @@ def test_default_skeleton_is_an_adult_standing_upright():
         assert rest[sk.index(f"{side}_ankle"), 1] == pytest.approx(limbs.ankle_height)
         foot = rest[sk.index(f"{side}_toe"), 2] - rest[sk.index(f"{side}_ankle"), 2]
         assert foot == pytest.approx(limbs.foot)
-    # arms hang: wrists straight below shoulders
-    for side in "lr":
+    # arms hang in the frontal plane, wrists below and slightly outside the shoulders
+    for side, out in (("l", 1.0), ("r", -1.0)):
         d = rest[sk.index(f"{side}_wrist")] - rest[sk.index(f"{side}_shoulder")]
-        assert d[0] == pytest.approx(0) and d[2] == pytest.approx(0)
-        assert -d[1] == pytest.approx(limbs.upper_arm + limbs.forearm)
+        assert out * d[0] == pytest.approx(limbs.elbow_outset + limbs.wrist_outset) and d[2] == pytest.approx(0)
+        assert out * d[0] > 0
+        assert -d[1] == pytest.approx(np.sqrt(limbs.upper_arm ** 2 - limbs.elbow_outset ** 2)
+                                      + np.sqrt(limbs.forearm ** 2 - limbs.wrist_outset ** 2))
+        # legs: feet nearer the midline than the hips
+        hip, knee, ankle = (rest[sk.index(f"{side}_{j}")] for j in ("hip", "knee", "ankle"))
+        assert out * (hip[0] - knee[0]) == pytest.approx(limbs.knee_inset)
+        assert out * (hip[0] - ankle[0]) == pytest.approx(limbs.ankle_inset)
+        assert 0 < out * ankle[0] < out * hip[0]
     # left is +x
     assert rest[sk.index("l_hip"), 0] > 0 > rest[sk.index("r_hip"), 0]
     assert limbs.leg_length == pytest.approx(limbs.thigh + limbs.shank)
@@ -81,6 +88,35 @@ def test_mirror_table_maps_the_rest_pose_onto_itself():
     mirrored = rest[list(LOA1_MIRROR)] * [-1, 1, 1]
     np.testing.assert_allclose(mirrored, rest, atol=1e-15)
     assert all(LOA1_MIRROR[LOA1_MIRROR[j]] == j for j in range(21))
+
+
+def test_lateral_offsets_keep_every_bone_length_and_invert():
+    base = LimbLengths.default()
+    limbs = dataclasses.replace(base, knee_inset=0.05, ankle_inset=-0.03, elbow_outset=-0.02,
+                                wrist_outset=0.07)
+    sk = loa1_skeleton(limbs)
+    lengths = sk.bone_lengths()
+    for side in "lr":
+        assert lengths[sk.index(f"{side}_knee")] == pytest.approx(limbs.thigh, abs=1e-15)
+        assert lengths[sk.index(f"{side}_ankle")] == pytest.approx(limbs.shank, abs=1e-15)
+        assert lengths[sk.index(f"{side}_elbow")] == pytest.approx(limbs.upper_arm, abs=1e-15)
+        assert lengths[sk.index(f"{side}_wrist")] == pytest.approx(limbs.forearm, abs=1e-15)
+    back = limb_lengths(sk)
+    for f in dataclasses.fields(LimbLengths):
+        assert getattr(back, f.name) == pytest.approx(getattr(limbs, f.name), abs=1e-12), f.name
+    assert back.knee_inset == pytest.approx(0.05) and back.wrist_outset == pytest.approx(0.07)
+    # zero offsets give the old straight limbs
+    straight = loa1_skeleton(dataclasses.replace(base, knee_inset=0.0, ankle_inset=0.0,
+                                                 elbow_outset=0.0, wrist_outset=0.0))
+    np.testing.assert_array_equal(straight.offsets[[3, 4, 16, 17], 0], 0.0)
+
+
+@pytest.mark.parametrize("name, value", [("knee_inset", 0.3), ("ankle_inset", -0.3),
+                                         ("elbow_outset", 0.2), ("wrist_outset", float("nan")),
+                                         ("knee_inset", True)])
+def test_lateral_offsets_out_of_range_are_rejected_by_name(name, value):
+    with pytest.raises(ValueError, match=name):
+        dataclasses.replace(LimbLengths.default(), **{name: value})
 
 
 def test_fk_of_identity_is_the_rest_pose_translated():

@@ -14,7 +14,12 @@ full cycle with joint rotations for display and export.
 
 All joint rotations are rotations about the x axis (every limb moves in its sagittal plane), so
 positions are computed directly from the limb angles; they equal forward kinematics of the
-returned rotations (the tests check this).
+returned rotations (the tests check this). The skeleton's lateral limb offsets (knees and ankles
+nearer the midline than the hips, elbows and wrists further out than the shoulders) are therefore
+constant: each joint keeps its rest x, and the sagittal two-bone IK, the stance reach and the arm
+swing work with the segments' sagittal projections. Leg angles (forward and backward angle) are
+those of the sagittal projection of hip -> ankle with the vertical; the arm angle is that of
+shoulder -> elbow.
 """
 from __future__ import annotations
 
@@ -28,11 +33,12 @@ from walkfit.attributes import PhaseFrames, WalkAttributes
 from walkfit.skeleton import (LOA1_JOINTS, LOA1_MIRROR, LOA1_PARENTS, LimbLengths, Skeleton,
                               default_skeleton, limb_lengths, loa1_skeleton)
 
-#: Hip-to-ankle distance of the stance leg at K1, K2, K3 and through single support, as a fraction
-#: of the leg length L (a nearly straight leg: about 23 degrees of knee flexion when thigh = shank).
+#: Sagittal hip-to-ankle distance of the stance leg at K1, K2, K3 and through single support, as a
+#: fraction of the sagittal leg length (:attr:`~walkfit.skeleton.LimbLengths.sagittal_leg_length`;
+#: a nearly straight leg: about 23 degrees of knee flexion when thigh = shank).
 KEY_REACH = 0.98
-#: The two-bone IK clamps the hip-ankle distance to [|thigh - shank| + eps, thigh + shank - eps],
-#: eps = REACH_MARGIN * L, and flags the frame as unreachable when it had to.
+#: The two-bone IK clamps the sagittal hip-ankle distance to [|t - s| + eps, t + s - eps] (t, s the
+#: sagittal thigh and shank, eps = REACH_MARGIN * (t + s)) and flags the frame when it had to.
 REACH_MARGIN = 1e-6
 #: Elbow flexion (degrees) with the upper arm at its rearmost ...
 ELBOW_REST_DEG = 15.0
@@ -137,15 +143,17 @@ def _check_skeleton(skeleton) -> Skeleton:
 
 @functools.lru_cache(maxsize=64)
 def _geometry(limbs: LimbLengths) -> _Geometry:
-    L = limbs.leg_length
-    th, sh = limbs.thigh, limbs.shank
+    # the limbs swing about x, so every segment's lateral component is constant: the sagittal
+    # (y, z) geometry uses the projected segment lengths (bone lengths stay exact)
+    L = limbs.sagittal_leg_length
+    th, sh = limbs.sagittal_thigh, limbs.sagittal_shank
     ah, foot = limbs.ankle_height, limbs.foot
     rest = loa1_skeleton(limbs).rest_positions()
     pd, sp = limbs.pelvis_drop, limbs.spine
     shoulder = pd + sp - limbs.shoulder_drop
     above = np.array([pd, 0.0, pd + sp, pd + sp + limbs.neck, pd + sp + limbs.neck + limbs.head,
                       shoulder])[:, None, None]
-    ua, fa = limbs.upper_arm, limbs.forearm
+    ua, fa = limbs.sagittal_upper_arm, limbs.sagittal_forearm
     oz = np.array([0, 0, 0, 0, foot / 2, foot / 2, 0, 0, 0, 0])
     oy = -np.array([th, th, sh, sh, ah / 2, ah / 2, ua, ua, fa, fa])
     seg_m = np.stack([np.stack([oy, oz], -1), np.stack([oz, -oy], -1)], 1)   # [y, z] x [cos, sin]
@@ -359,7 +367,8 @@ class _ScalarMath:
 def _roll(hz, hy, geo, xp):
     """Rear foot roll about its toe base: the hip at (hz, hy) from the toe -> (pitch, ankle z, y).
 
-    The foot stays flat while the flat-foot ankle is within KEY_REACH * L of the hip; beyond that it
+    The foot stays flat while the flat-foot ankle is within r = KEY_REACH * (sagittal leg length)
+    of the hip (sagittally); beyond that it
     rolls just enough to keep that distance (the ankle on the circle of radius rho about the toe);
     beyond rho + r it points the ankle straight at the hip.
     """

@@ -218,13 +218,29 @@ class LimbLengths:
     shoulder_drop : float
         vl5 to shoulder, vertically (downwards).
     upper_arm, forearm : float
-        Shoulder to elbow, elbow to wrist.
+        Shoulder to elbow, elbow to wrist (bone lengths).
+    knee_inset, ankle_inset : float
+        How much nearer the midline than the hip the knee and the ankle hang in the rest pose
+        (lateral, signed: negative is further out). ``|knee_inset|`` must be at most half the
+        thigh and ``|ankle_inset - knee_inset|`` at most half the shank.
+    elbow_outset, wrist_outset : float
+        How much further from the midline than the shoulder the elbow hangs, and than the elbow
+        the wrist (signed; each at most half its bone).
+
+    Notes
+    -----
+    The lateral offsets tilt the legs and arms in the rest pose without changing any bone length:
+    each bone's vertical (sagittal) component shrinks, e.g. the thigh's is
+    ``sqrt(thigh**2 - knee_inset**2)`` (:attr:`sagittal_thigh`). The walk generator swings the
+    limbs about the x axis, so these lateral components stay constant while walking.
 
     Examples
     --------
     >>> limbs = LimbLengths.default()
     >>> round(limbs.leg_length, 3)
     0.86
+    >>> round(limbs.sagittal_thigh, 4), round(limbs.sagittal_leg_length, 4)
+    (0.4295, 0.8591)
     """
 
     thigh: float
@@ -240,9 +256,18 @@ class LimbLengths:
     shoulder_drop: float
     upper_arm: float
     forearm: float
+    knee_inset: float = 0.02
+    ankle_inset: float = 0.04
+    elbow_outset: float = 0.03
+    wrist_outset: float = 0.01
 
     def __post_init__(self):
+        lateral = {"knee_inset": ("thigh", "knee_inset"), "ankle_inset": ("shank", "ankle_inset"),
+                   "elbow_outset": ("upper_arm", "elbow_outset"),
+                   "wrist_outset": ("forearm", "wrist_outset")}
         for f in fields(self):
+            if f.name in lateral:
+                continue
             value = getattr(self, f.name)
             if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
                 raise ValueError(f"LimbLengths: {f.name} must be a real number of metres, got {value!r}")
@@ -255,29 +280,79 @@ class LimbLengths:
                 allowed = "(0, 3] m" if positive else f"[{low:g}, 3] m"
                 raise ValueError(f"LimbLengths: {f.name} = {value!r} is outside {allowed}")
             object.__setattr__(self, f.name, value)
+        for name, (bone, _) in lateral.items():
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise ValueError(f"LimbLengths: {name} must be a real number of metres, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        for name, bone in (("knee_inset", "thigh"), ("elbow_outset", "upper_arm"),
+                           ("wrist_outset", "forearm")):
+            value, limit = getattr(self, name), 0.5 * getattr(self, bone)
+            if not np.isfinite(value) or abs(value) > limit:
+                raise ValueError(f"LimbLengths: {name} = {value!r} is outside [-{limit:g}, {limit:g}] m "
+                                 f"(half the {bone})")
+        limit = 0.5 * self.shank
+        shank_lateral = self.ankle_inset - self.knee_inset
+        if not np.isfinite(self.ankle_inset) or abs(shank_lateral) > limit:
+            raise ValueError(f"LimbLengths: ankle_inset = {self.ankle_inset!r} is outside "
+                             f"[{self.knee_inset - limit:g}, {self.knee_inset + limit:g}] m "
+                             "(knee_inset plus or minus half the shank)")
 
     @property
     def leg_length(self) -> float:
-        """The paper's L: thigh + shank."""
+        """The paper's L: thigh + shank (bone lengths)."""
         return self.thigh + self.shank
 
     @property
+    def sagittal_thigh(self) -> float:
+        """The thigh's projection on the sagittal (y, z) plane: ``sqrt(thigh^2 - knee_inset^2)``."""
+        return float(np.sqrt(self.thigh ** 2 - self.knee_inset ** 2))
+
+    @property
+    def sagittal_shank(self) -> float:
+        """The shank's sagittal projection: ``sqrt(shank^2 - (ankle_inset - knee_inset)^2)``."""
+        return float(np.sqrt(self.shank ** 2 - (self.ankle_inset - self.knee_inset) ** 2))
+
+    @property
+    def sagittal_upper_arm(self) -> float:
+        """The upper arm's sagittal projection: ``sqrt(upper_arm^2 - elbow_outset^2)``."""
+        return float(np.sqrt(self.upper_arm ** 2 - self.elbow_outset ** 2))
+
+    @property
+    def sagittal_forearm(self) -> float:
+        """The forearm's sagittal projection: ``sqrt(forearm^2 - wrist_outset^2)``."""
+        return float(np.sqrt(self.forearm ** 2 - self.wrist_outset ** 2))
+
+    @property
+    def sagittal_leg_length(self) -> float:
+        """Sagittal thigh + sagittal shank: the longest sagittal hip -> ankle reach."""
+        return self.sagittal_thigh + self.sagittal_shank
+
+    @property
     def standing_root_height(self) -> float:
-        """Height of the root in the rest pose: ankle height + shank + thigh + pelvis drop."""
-        return self.ankle_height + self.shank + self.thigh + self.pelvis_drop
+        """Height of the root in the rest pose: ankle height + sagittal shank and thigh + pelvis drop."""
+        return self.ankle_height + self.sagittal_shank + self.sagittal_thigh + self.pelvis_drop
 
     @classmethod
     def default(cls) -> "LimbLengths":
-        """An adult of about 1.75 m (root 1.01 m, shoulders 1.44 m, head top 1.75 m above the ground)."""
+        """An adult of about 1.75 m (root 1.01 m, shoulders 1.44 m, head top 1.75 m above the ground).
+
+        Feet 5 cm from the midline (ankles 4 cm inside the hips), elbows 3 cm outside the
+        shoulders and wrists 1 cm outside the elbows.
+        """
         return cls(thigh=0.43, shank=0.43, ankle_height=0.08, foot=0.14, hip_half_width=0.09,
                    pelvis_drop=0.07, spine=0.50, neck=0.12, head=0.12, shoulder_half_width=0.19,
-                   shoulder_drop=0.07, upper_arm=0.30, forearm=0.26)
+                   shoulder_drop=0.07, upper_arm=0.30, forearm=0.26, knee_inset=0.02,
+                   ankle_inset=0.04, elbow_outset=0.03, wrist_outset=0.01)
 
 
 def loa1_skeleton(limbs: LimbLengths) -> Skeleton:
     """The LOA1 skeleton with the given limb lengths, in its rest pose.
 
-    The sacroiliac sits at the root; the midtarsal joint half-way between ankle and toe base.
+    The sacroiliac sits at the root; the midtarsal joint half-way between ankle and toe base. The
+    knee and ankle hang ``knee_inset`` and ``ankle_inset`` nearer the midline than the hip, the
+    elbow ``elbow_outset`` further out than the shoulder and the wrist ``wrist_outset`` further out
+    than the elbow; every bone keeps its exact length (its vertical component shrinks).
 
     Parameters
     ----------
@@ -302,9 +377,9 @@ def loa1_skeleton(limbs: LimbLengths) -> Skeleton:
     off = np.zeros((21, 3))
     off[2] = [m.hip_half_width, -m.pelvis_drop, 0.0]
     off[7] = [-m.hip_half_width, -m.pelvis_drop, 0.0]
-    for hip in (2, 7):
-        off[hip + 1] = [0.0, -m.thigh, 0.0]
-        off[hip + 2] = [0.0, -m.shank, 0.0]
+    for hip, out in ((2, 1.0), (7, -1.0)):       # out: +x on the left, -x on the right
+        off[hip + 1] = [-out * m.knee_inset, -m.sagittal_thigh, 0.0]
+        off[hip + 2] = [-out * (m.ankle_inset - m.knee_inset), -m.sagittal_shank, 0.0]
         off[hip + 3] = half_foot
         off[hip + 4] = half_foot
     off[12] = [0.0, m.spine, 0.0]
@@ -312,9 +387,9 @@ def loa1_skeleton(limbs: LimbLengths) -> Skeleton:
     off[14] = [0.0, m.head, 0.0]
     off[15] = [m.shoulder_half_width, -m.shoulder_drop, 0.0]
     off[18] = [-m.shoulder_half_width, -m.shoulder_drop, 0.0]
-    for sh in (15, 18):
-        off[sh + 1] = [0.0, -m.upper_arm, 0.0]
-        off[sh + 2] = [0.0, -m.forearm, 0.0]
+    for sh, out in ((15, 1.0), (18, -1.0)):
+        off[sh + 1] = [out * m.elbow_outset, -m.sagittal_upper_arm, 0.0]
+        off[sh + 2] = [out * m.wrist_outset, -m.sagittal_forearm, 0.0]
     return Skeleton(LOA1_JOINTS, np.array(LOA1_PARENTS), off)
 
 
@@ -334,8 +409,9 @@ def limb_lengths(skeleton: Skeleton) -> LimbLengths:
     """The limb lengths of an LOA1 skeleton (the inverse of :func:`loa1_skeleton`).
 
     Lengths are read from the offsets; where :func:`loa1_skeleton` uses a single axis (e.g. the
-    pelvis drop) the corresponding component is used, otherwise the offset's norm. Left and right
-    are averaged.
+    pelvis drop) the corresponding component is used, otherwise the offset's norm; the lateral
+    offsets are the x components of the knee, ankle, elbow and wrist offsets (mirrored on the
+    right). Left and right are averaged and rounded to 1e-12 m.
 
     Parameters
     ----------
@@ -359,8 +435,8 @@ def limb_lengths(skeleton: Skeleton) -> LimbLengths:
     off = skeleton.offsets
     norm = np.linalg.norm
 
-    def pair(left, right):
-        return 0.5 * (left + right)
+    def pair(left, right):   # to the picometre, so that the round trip is exact despite sqrt
+        return round(float(0.5 * (left + right)), 12)
 
     sacro_y = off[1, 1]
     foot_l = off[5] + off[6]
@@ -379,4 +455,8 @@ def limb_lengths(skeleton: Skeleton) -> LimbLengths:
         shoulder_drop=pair(-off[15, 1], -off[18, 1]),
         upper_arm=pair(norm(off[16]), norm(off[19])),
         forearm=pair(norm(off[17]), norm(off[20])),
+        knee_inset=pair(-off[3, 0], off[8, 0]),
+        ankle_inset=pair(-(off[3, 0] + off[4, 0]), off[8, 0] + off[9, 0]),
+        elbow_outset=pair(off[16, 0], -off[19, 0]),
+        wrist_outset=pair(off[17, 0], -off[20, 0]),
     )

@@ -139,10 +139,12 @@ class WalkObjective:
         self._frames_key = tuple(int(i) for i in self.frames)
         self._joints_key = tuple(int(j) for j in self._joints)
         ref = reference.positions[self.frames][:, self._joints]
-        self._target = ref[:, 1:] - ref[:, :1]  # (K, 9, 3) relative to the root
+        self._target = np.ascontiguousarray(ref[:, 1:] - ref[:, :1])  # (K, 9, 3) root-relative
         self._w = np.array([self.weights[g] for g in self._group_of])  # (9,)
-        self._target_flat = self._target.reshape(-1).copy()  # (K * 27,)
-        self._w_flat = np.tile(np.repeat(self._w, 3), len(self.frames))  # (K * 27,)
+        # the weight of every coordinate, laid out like the target: (K, 9, 3)
+        self._w_coords = np.ascontiguousarray(
+            np.broadcast_to(self._w[None, :, None], self._target.shape))
+        self._width = self.upper - self.lower
         self.nfev = 0
 
     # -- evaluation ------------------------------------------------------------------------
@@ -167,8 +169,7 @@ class WalkObjective:
             Sum over components of the distance outside the range divided by its width.
         """
         X, single = self._as_batch(x)
-        width = self.upper - self.lower
-        out = (np.maximum(self.lower - X, 0.0) + np.maximum(X - self.upper, 0.0)) / width
+        out = (np.maximum(self.lower - X, 0.0) + np.maximum(X - self.upper, 0.0)) / self._width
         d = np.where(np.isfinite(X), out, np.inf).sum(axis=1)
         return d[0] if single else d
 
@@ -180,52 +181,53 @@ class WalkObjective:
         return np.sum(diff * diff, axis=-1), unreachable
 
     def _positions(self, X):
-        """Generated positions (B, K, 10, 3), C-ordered, and unreachable (B,), rows of X in the box.
+        """Generated positions (B, K, 10, 3) and unreachable (B,), for rows of X in the box.
 
-        A single row is evaluated as a batch of two copies: the generator's one-vector path (and
-        BLAS's matrix-vector product) rounds differently in the last bit from its batch path;
+        A single row is evaluated as a batch of two copies: the generator's one-vector path
+        rounds differently in the last bit from its batch rows (its Python-float per-vector
+        constants, foot roll and swing-curve product, and BLAS's matrix-vector product for a
+        ``(k, 1)`` right operand, which differs from the same column of a matrix product);
         padding keeps every row's value independent of the batch it is in, which
-        :func:`anneal_chains` relies on. C order makes the sums below run in the same order for
-        a row whatever the batch size.
+        :func:`anneal_chains` relies on. A ``(1, 14)`` batch is not enough (measured: most
+        rows differ in the last bit from the same vector in batches of 2, 7 or 1024).
         """
         n = X.shape[0]
-        Xg = np.repeat(X, 2, axis=0) if n == 1 else X
+        Xg = np.concatenate((X, X)) if n == 1 else X
         pos, unreachable = generate_positions(Xg, self.phase_frames, self.skeleton,
                                               frames=self._frames_key, joints=self._joints_key)
-        return np.ascontiguousarray(pos[:n]), np.asarray(unreachable, dtype=bool)[:n]
+        return pos[:n], np.asarray(unreachable, dtype=bool)[:n]
 
     def _weighted_sums(self, X):
         """Eq. (1) without penalties for rows of X in the box: (B,), and unreachable (B,).
 
-        Works on contiguous (B, K * 27) rows: root-relative coordinates minus the target,
-        squared, weighted, summed along each row.
+        Root-relative coordinates minus the target, squared and weighted, element by element
+        into a fresh C-ordered (B, K, 9, 3) array, then summed along each row of its (B, K * 27)
+        view: the same elements in the same memory order whatever B, so a row's sum does not
+        depend on the batch it is in.
         """
         pos, unreachable = self._positions(X)
-        n, k = pos.shape[:2]
-        flat = pos.reshape(n * k, 30)
-        diff = np.empty((n * k, 27))
-        for c in range(3):  # relative to the root, one coordinate at a time
-            np.subtract(flat[:, 3 + c::3], flat[:, c:c + 1], out=diff[:, c::3])
-        diff = diff.reshape(n, k * 27)
-        diff -= self._target_flat
+        diff = np.subtract(pos[:, :, 1:], pos[:, :, :1], order="C")  # (B, K, 9, 3)
+        diff -= self._target
         diff *= diff
-        diff *= self._w_flat
-        return diff.sum(axis=1), unreachable
+        diff *= self._w_coords
+        return diff.reshape(diff.shape[0], -1).sum(axis=1), unreachable
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""
-        inside = np.all((X >= self.lower) & (X <= self.upper), axis=1)  # NaN: outside
+        inside = ((X >= self.lower) & (X <= self.upper)).all(axis=1)  # NaN: outside
         if inside.all():
             out, unreachable = self._weighted_sums(X)
         else:
             out = np.empty(X.shape[0])
-            dist = self.box_distance(X[~inside])
-            out[~inside] = self.penalty * (2.0 + np.minimum(dist, 1e12))
+            outside = ~inside
+            dist = self.box_distance(X[outside])
+            out[outside] = self.penalty * (2.0 + np.minimum(dist, 1e12))
             if not inside.any():
                 return out
-            f, unreachable = self._weighted_sums(X[inside])
+            f, unreachable_inside = self._weighted_sums(X[inside])
             out[inside] = f
-            unreachable = np.isin(np.arange(X.shape[0]), np.flatnonzero(inside)[unreachable])
+            unreachable = np.zeros(X.shape[0], dtype=bool)
+            unreachable[inside] = unreachable_inside
         bad = unreachable | ~np.isfinite(out)
         if bad.any():
             f = np.nan_to_num(out[bad], nan=self.penalty, posinf=self.penalty)

@@ -126,6 +126,36 @@ def test_measured_limbs_match_the_skeleton(cmu_dir):
     assert 1.4 < limbs.standing_root_height + limbs.spine + limbs.neck + limbs.head < 2.1
 
 
+@pytest.mark.parametrize("name", ["07_01.bvh", "08_07.bvh"])
+def test_measured_lateral_offsets_are_the_clips_means(cmu_dir, name):
+    m = normalise_heading(clip(str(cmu_dir), name))
+    t = loa1_positions(m)
+    limbs = measure_limbs(t)
+    J = {n: i for i, n in enumerate(LOA1_JOINTS)}
+    # body frame written out here: root origin, x = the clip's mean right-hip -> left-hip direction
+    across = np.mean(t[:, J["l_hip"]] - t[:, J["r_hip"]], axis=0)
+    across[1] = 0.0
+    across /= np.linalg.norm(across)
+
+    def out(side, joint):       # outwards lateral coordinate per frame
+        sign = 1.0 if side == "l" else -1.0
+        return sign * ((t[:, J[f"{side}_{joint}"]] - t[:, J["HumanoidRoot"]]) @ across)
+
+    def mean_diff(a, b):
+        return np.mean([np.mean(out(s, b) - out(s, a)) for s in "lr"])
+
+    assert limbs.knee_inset == pytest.approx(-mean_diff("hip", "knee"), abs=1e-12)
+    assert limbs.ankle_inset == pytest.approx(-mean_diff("hip", "ankle"), abs=1e-12)
+    assert limbs.elbow_outset == pytest.approx(mean_diff("shoulder", "elbow"), abs=1e-12)
+    assert limbs.wrist_outset == pytest.approx(mean_diff("elbow", "wrist"), abs=1e-12)
+    # a real walker: feet nearer the midline than the hips, elbows further out than the shoulders
+    assert 0.01 < limbs.ankle_inset < 0.08 and 0.005 < limbs.elbow_outset < 0.06
+    # the measurement does not depend on where the clip was captured or which way it faces
+    again = measure_limbs(loa1_positions(turned(m, 70.0, [3.0, 0.0, -2.0])))
+    for f in ("knee_inset", "ankle_inset", "elbow_outset", "wrist_outset"):
+        assert getattr(again, f) == pytest.approx(getattr(limbs, f), abs=1e-9), f
+
+
 def test_kabsch_and_minimal_rotation_recover_rotations():
     rng = np.random.default_rng(3)
     rots = Rotation.random(20, random_state=rng).as_matrix()

@@ -240,7 +240,7 @@ class LimbLengths:
     >>> round(limbs.leg_length, 3)
     0.86
     >>> round(limbs.sagittal_thigh, 4), round(limbs.sagittal_leg_length, 4)
-    (0.4295, 0.8591)
+    (0.4295, 0.8585)
     """
 
     thigh: float
@@ -257,9 +257,9 @@ class LimbLengths:
     upper_arm: float
     forearm: float
     knee_inset: float = 0.02
-    ankle_inset: float = 0.04
+    ankle_inset: float = 0.05
     elbow_outset: float = 0.03
-    wrist_outset: float = 0.01
+    wrist_outset: float = 0.0
 
     def __post_init__(self):
         lateral = {"knee_inset": ("thigh", "knee_inset"), "ankle_inset": ("shank", "ankle_inset"),
@@ -337,13 +337,14 @@ class LimbLengths:
     def default(cls) -> "LimbLengths":
         """An adult of about 1.75 m (root 1.01 m, shoulders 1.44 m, head top 1.75 m above the ground).
 
-        Feet 5 cm from the midline (ankles 4 cm inside the hips), elbows 3 cm outside the
-        shoulders and wrists 1 cm outside the elbows.
+        Knees 2 cm and ankles 5 cm inside the hips (feet 4 cm from the midline), elbows and
+        wrists 3 cm outside the shoulders: about the means of the CMU walks 07_01, 07_05, 07_12
+        and 08_07 (:func:`walkfit.mocap.measure_limbs`).
         """
         return cls(thigh=0.43, shank=0.43, ankle_height=0.08, foot=0.14, hip_half_width=0.09,
                    pelvis_drop=0.07, spine=0.50, neck=0.12, head=0.12, shoulder_half_width=0.19,
                    shoulder_drop=0.07, upper_arm=0.30, forearm=0.26, knee_inset=0.02,
-                   ankle_inset=0.04, elbow_outset=0.03, wrist_outset=0.01)
+                   ankle_inset=0.05, elbow_outset=0.03, wrist_outset=0.0)
 
 
 def loa1_skeleton(limbs: LimbLengths) -> Skeleton:

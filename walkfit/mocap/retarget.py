@@ -185,7 +185,12 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
         stance frames (a side's 25 % lowest ankle heights) of the ankle's height above the floor
         and the horizontal ankle -> toe-base distance. The floor is the 5th percentile of the
         lowest toe base per frame. ``pelvis_drop`` and ``shoulder_drop`` are mean vertical
-        distances (root -> hips, vl5 -> shoulders).
+        distances (root -> hips, vl5 -> shoulders). The lateral offsets (``knee_inset``,
+        ``ankle_inset``, ``elbow_outset``, ``wrist_outset``) are means over the clip of the
+        lateral coordinates in the body frame (:func:`lateral_coordinates`): knee and ankle
+        relative to the hip (positive nearer the midline), elbow relative to the shoulder and
+        wrist relative to the elbow (positive further out), each limited to half its bone
+        (the range :class:`~walkfit.skeleton.LimbLengths` accepts).
     """
     t = np.asarray(targets, dtype=float)
     if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3) or t.shape[0] < 1:
@@ -208,8 +213,17 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
     def mean_norm(a, b):
         return float(np.linalg.norm(t[:, _J[b]] - t[:, _J[a]], axis=-1).mean())
 
+    out = lateral_coordinates(t)
+
+    def lateral(a, b):    # mean of out(b) - out(a), left/right averaged
+        return float(np.mean(out[:, [_J[f"l_{b}"], _J[f"r_{b}"]]] - out[:, [_J[f"l_{a}"], _J[f"r_{a}"]]]))
+
+    thigh, shank = seg("hip", "knee"), seg("knee", "ankle")
+    upper_arm, forearm = seg("shoulder", "elbow"), seg("elbow", "wrist")
+    knee_inset = float(np.clip(-lateral("hip", "knee"), -0.5 * thigh, 0.5 * thigh))
+    ankle_inset = float(np.clip(-lateral("hip", "ankle"), knee_inset - 0.5 * shank, knee_inset + 0.5 * shank))
     return LimbLengths(
-        thigh=seg("hip", "knee"), shank=seg("knee", "ankle"),
+        thigh=thigh, shank=shank,
         ankle_height=max(float(np.mean(ankle_h)), 0.0), foot=float(np.mean(foot)),
         hip_half_width=0.5 * mean_norm("l_hip", "r_hip"),
         pelvis_drop=float(np.mean(root[:, 1] - 0.5 * (t[:, _J["l_hip"], 1] + t[:, _J["r_hip"], 1]))),
@@ -217,8 +231,53 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
         head=mean_norm("skullbase", "head_top"),
         shoulder_half_width=0.5 * mean_norm("l_shoulder", "r_shoulder"),
         shoulder_drop=float(np.mean(vl5[:, 1] - 0.5 * (t[:, _J["l_shoulder"], 1] + t[:, _J["r_shoulder"], 1]))),
-        upper_arm=seg("shoulder", "elbow"), forearm=seg("elbow", "wrist"),
+        upper_arm=upper_arm, forearm=forearm, knee_inset=knee_inset, ankle_inset=ankle_inset,
+        elbow_outset=float(np.clip(lateral("shoulder", "elbow"), -0.5 * upper_arm, 0.5 * upper_arm)),
+        wrist_outset=float(np.clip(lateral("elbow", "wrist"), -0.5 * forearm, 0.5 * forearm)),
     )
+
+
+def lateral_coordinates(targets: np.ndarray) -> np.ndarray:
+    """How far out from the midline every joint is, per frame, in the body frame.
+
+    The body frame has its origin at the root (every frame), y up and x the horizontal direction
+    from the right hip to the left hip averaged over the clip (z = x cross y points forward): the
+    pelvis's mean facing, one rotation for the whole clip, because the walk model's pelvis does not
+    yaw and a per-frame hip axis would mix the feet's forward swing (with the pelvis's yaw swing,
+    both at the step frequency) into their lateral offsets by 2-4 cm. The clip should walk
+    straight (as heading-normalised walks do). The lateral coordinate is the x coordinate on the
+    left side and minus it on the right (outwards positive on both sides); centre joints get their
+    x coordinate.
+
+    Parameters
+    ----------
+    targets : ndarray, shape (F, 21, 3)
+        LOA1 positions (:func:`loa1_positions`), +Y up.
+
+    Returns
+    -------
+    ndarray, shape (F, 21)
+        Metres.
+
+    Examples
+    --------
+    >>> from walkfit.skeleton import default_skeleton
+    >>> rest = default_skeleton().rest_positions()[None]
+    >>> out = lateral_coordinates(rest)
+    >>> float(round(out[0, 2] - out[0, 4], 6)), float(round(out[0, 7] - out[0, 9], 6))   # ankle insets
+    (0.05, 0.05)
+    """
+    t = np.asarray(targets, dtype=float)
+    if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3):
+        raise ValueError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3), got {t.shape}")
+    across = (t[:, _J["l_hip"]] - t[:, _J["r_hip"]]).mean(axis=0)
+    across[1] = 0.0
+    norm = np.linalg.norm(across)
+    x_axis = across / norm if norm > 1e-12 else np.array([1.0, 0.0, 0.0])
+    x = (t - t[:, :1]) @ x_axis
+    sign = np.ones(len(LOA1_JOINTS))
+    sign[[_J[n] for n in LOA1_JOINTS if n.startswith("r_")]] = -1.0
+    return x * sign
 
 
 def minimal_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:

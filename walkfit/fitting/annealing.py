@@ -214,21 +214,19 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
             moves = np.zeros((stop - t, n_chains, dim))
             tt = np.arange(stop - t)[:, None]
             moves[tt, rows[None, :], dims[t:stop]] = deltas[t:stop]
-        cand = cur_x + moves[t % block]
+        cand = cur_x + moves[t % block]  # a fresh array: the objective may keep it
         if all_active:
             fc = evaluate(objective, cand)
         else:
             fc = cur_f.copy()
             fc[active] = evaluate(objective, cand[active])
-        de = fc - cur_f
-        acc = de < thr[t]
+        de = np.subtract(fc, cur_f, out=rec_delta[t])
+        acc = np.less(de, thr[t], out=rec_acc[t])
         np.copyto(cur_x, cand, where=acc[:, None])
         np.copyto(cur_f, fc, where=acc)
         rec_cur[t] = cur_f
-        rec_delta[t] = de
-        rec_acc[t] = acc
         rec_x[t] = cur_x
-        ended = finish_at.get(t, [])
+        ended = finish_at.get(t, ())
         if callback is not None:
             better = cur_f < best_f
             np.copyto(best_x, cur_x, where=better[:, None])
@@ -243,7 +241,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                     stopped[k] = True
                     done[k] = t + 1
                     thr[t + 1:, k] = -np.inf
-                    ended = ended + [k]
+                    ended = [*ended, k]
                     reasons[k] = f"stopped by the callback at iteration {n_local[k] + t}"
         if ended:
             active = np.setdiff1d(active, ended)

@@ -24,6 +24,7 @@ reachable one, while both still grow with how far they are from being valid.
 """
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -145,6 +146,7 @@ class WalkObjective:
         self._w_coords = np.ascontiguousarray(
             np.broadcast_to(self._w[None, :, None], self._target.shape))
         self._width = self.upper - self.lower
+        self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
         self.nfev = 0
 
     # -- evaluation ------------------------------------------------------------------------
@@ -214,6 +216,14 @@ class WalkObjective:
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""
+        if X.shape[0] == 1:  # one vector: the box test with Python floats is faster
+            in_box = all(lo <= v <= hi for v, lo, hi in zip(X[0].tolist(), self._lower_list,
+                                                              self._upper_list))  # NaN: outside
+            if in_box:
+                out, unreachable = self._weighted_sums(X)
+                if not unreachable[0] and math.isfinite(out[0]):
+                    return out
+                return self._penalised(out, unreachable)
         inside = ((X >= self.lower) & (X <= self.upper)).all(axis=1)  # NaN: outside
         if inside.all():
             out, unreachable = self._weighted_sums(X)
@@ -228,6 +238,10 @@ class WalkObjective:
             out[inside] = f
             unreachable = np.zeros(X.shape[0], dtype=bool)
             unreachable[inside] = unreachable_inside
+        return self._penalised(out, unreachable)
+
+    def _penalised(self, out, unreachable):
+        """``out`` with the unreachable or non-finite entries replaced by their penalty."""
         bad = unreachable | ~np.isfinite(out)
         if bad.any():
             f = np.nan_to_num(out[bad], nan=self.penalty, posinf=self.penalty)

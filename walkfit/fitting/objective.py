@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from walkfit.attributes import VECTOR_NAMES, bounds, default_attributes
-from walkfit.generator import generate_positions
+from walkfit.generator import BATCH_CHUNK, generate_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import limb_lengths
 
@@ -145,6 +145,15 @@ class WalkObjective:
         # the weight of every coordinate, laid out like the target: (K, 9, 3)
         self._w_coords = np.ascontiguousarray(
             np.broadcast_to(self._w[None, :, None], self._target.shape))
+        self._target_row = self._target.reshape(1, -1)  # (1, K * 27)
+        self._w_row = self._w_coords.reshape(1, -1)
+        # (30, 27): (root, 9 joints) x 3 coordinates -> the 9 joints' coordinates minus the root's
+        rel = np.zeros((10, 3, 9, 3))
+        for j in range(9):
+            for c in range(3):
+                rel[0, c, j, c] = -1.0
+                rel[1 + j, c, j, c] = 1.0
+        self._relative = rel.reshape(30, 27)
         self._width = self.upper - self.lower
         self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
         self.nfev = 0
@@ -202,17 +211,41 @@ class WalkObjective:
     def _weighted_sums(self, X):
         """Eq. (1) without penalties for rows of X in the box: (B,), and unreachable (B,).
 
+        Chunks of at most :data:`walkfit.generator.BATCH_CHUNK` rows, each generated and summed
+        while it is in cache. The generator splits larger batches itself, and a last piece of
+        one row would take its one-vector path (a batch of 129 gave row 128 a different last
+        bit); chunking here, with a one-row chunk padded (:meth:`_positions`), keeps every row
+        on the batch path.
+        """
+        n = X.shape[0]
+        if n <= BATCH_CHUNK:
+            return self._chunk_sums(X)
+        out = np.empty(n)
+        unreachable = np.empty(n, dtype=bool)
+        for b0 in range(0, n, BATCH_CHUNK):
+            b1 = min(b0 + BATCH_CHUNK, n)
+            out[b0:b1], unreachable[b0:b1] = self._chunk_sums(X[b0:b1])
+        return out, unreachable
+
+    def _chunk_sums(self, X):
+        """:meth:`_weighted_sums` for at most ``BATCH_CHUNK`` rows.
+
         Root-relative coordinates minus the target, squared and weighted, element by element
-        into a fresh C-ordered (B, K, 9, 3) array, then summed along each row of its (B, K * 27)
-        view: the same elements in the same memory order whatever B, so a row's sum does not
-        depend on the batch it is in.
+        in a fresh C-ordered (B, K * 27) array (frame, joint, coordinate), summed along each
+        row: the same elements in the same memory order whatever B, so a row's sum does not
+        depend on the batch it is in. The root-relative coordinates come from one matrix product
+        with a matrix of 0, +1 and -1 (:attr:`_relative`): its products are exact and each
+        output is an exact sum with two non-zero terms, so it rounds once, to exactly
+        ``joint - root`` (the same bits as the subtraction, about twice as fast for large
+        batches: the subtraction's innermost loop has only 3 elements).
         """
         pos, unreachable = self._positions(X)
-        diff = np.subtract(pos[:, :, 1:], pos[:, :, :1], order="C")  # (B, K, 9, 3)
-        diff -= self._target
+        n, k = pos.shape[:2]
+        diff = np.matmul(pos.reshape(n * k, 30), self._relative).reshape(n, k * 27)
+        diff -= self._target_row
         diff *= diff
-        diff *= self._w_coords
-        return diff.reshape(diff.shape[0], -1).sum(axis=1), unreachable
+        diff *= self._w_row
+        return diff.sum(axis=1), unreachable
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""

@@ -130,6 +130,7 @@ class _Geometry:
     seg_m: np.ndarray     # (10, 2 (y, z), 2 (cos, sin)) rest vector of every segment as a matrix
     fk_const: np.ndarray  # (2, 18, 1) constant [height above the hips, 0] of every output row
     x: np.ndarray     # (21,) lateral offset of every joint
+    fk_memo: dict     # rows.tobytes() -> _fk_rows of those rows (filled on use)
     curve_aug: np.ndarray   # (16, 17) affine map [vector, lift z, lift y, 1] -> Horner coefficients
 
 
@@ -169,7 +170,7 @@ def _geometry(limbs: LimbLengths) -> _Geometry:
         beta0=float(np.arctan2(ah, -foot)), roll_c=float(ah * ah + foot * foot - r * r),
         ik_c1=np.array([1 / (2 * th), 1 / (2 * sh)])[:, None, None, None],
         ik_c2=np.array([(th * th - sh * sh) / (2 * th), (sh * sh - th * th) / (2 * sh)])[:, None, None, None],
-        seg_m=seg_m, fk_const=fk_const, x=rest[:, 0].copy(),
+        seg_m=seg_m, fk_const=fk_const, fk_memo={}, x=rest[:, 0].copy(),
         curve_aug=np.concatenate([w.T, lift_m.T, c[:, None]], axis=1),
     )
     for value in vars(geo).values():
@@ -234,8 +235,9 @@ class _FrameTable:
     npitch: np.ndarray     # (2, K, 1) -1.0 where the foot pitch follows the swing (right leg, phase 3)
     ratio1: float          # n2 / n1
     ratio3: float          # n2 / n3
-    flat: np.ndarray       # (K * Jsel,) flat (row, frame) index into the FK rows of each output
-                           # frame and joint, in (frame, joint) order (mirrored on the right step)
+    rows: np.ndarray       # (R,) the FK rows the output joints need (see _FK_ROWS), sorted
+    flat: np.ndarray       # (K * Jsel,) flat (row in `rows`, frame) index of each output frame
+                           # and joint, in (frame, joint) order (mirrored on the right step)
     src: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
     joints: np.ndarray     # (Jsel,)
     arms: bool             # any arm joint needed
@@ -288,6 +290,9 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     jsel = np.arange(_N_JOINTS) if joints is None else np.array(joints, dtype=np.intp)
     src = np.where(right[:, None] > 0, _MIRROR[jsel][None, :], jsel[None, :])
     needed = set(src.ravel().tolist())
+    rows = np.unique(_ROW[src])
+    row_pos = np.zeros(len(_FK_ROWS), dtype=np.intp)
+    row_pos[rows] = np.arange(len(rows))
     tt = np.stack([t, ta])[:, :, None]
     sign = np.where(g >= n1, 1.0, -1.0)
     tab = _FrameTable(
@@ -299,7 +304,7 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
         npitch=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
         ratio1=n2 / n1, ratio3=n2 / n3,
-        flat=(_ROW[src] * K + np.arange(K)[:, None]).ravel(),
+        rows=rows, flat=(row_pos[_ROW[src]] * K + np.arange(K)[:, None]).ravel(),
         src=src, joints=jsel, arms=bool(needed & _ARM_SET),
     )
     for value in vars(tab).values():
@@ -405,7 +410,7 @@ def _per_vector(S, H, aF, aB, geo, tab, xp):
 def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
-    V (B, 14) -> yz (2 (y, z), 18 rows, K, B) (rows: see _FK_ROWS), unreachable (K, B) per
+    V (B, 14) -> yz (2 (y, z), R rows, K, B) (rows ``tab.rows`` of _FK_ROWS), unreachable (K, B) per
     frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the segment
     angles (10, K, B).
     """
@@ -462,42 +467,59 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
         tz[1, tab.idx2, 0] = roll_z
         ty[1, tab.idx2, 0] = roll_y
         npitch[1, tab.idx2, 0] = [-p for p in phi_r]
-    elif tab.has2:
-        phi_r, roll_z, roll_y = _roll(root_z - geo.foot, hip_y, geo, np)
-        tz = np.where(tab.roll, roll_z, tz)
-        ty = np.where(tab.roll, roll_y, ty)
-        npitch = np.where(tab.roll, -phi_r, npitch)
+    elif tab.has2:              # only the phase-2 frames roll (tz, ty, npitch are fresh arrays)
+        i2 = tab.idx2
+        phi_r, roll_z, roll_y = _roll(root_z[i2] - geo.foot, hip_y[i2], geo, np)
+        tz[1, i2] = roll_z
+        ty[1, i2] = roll_y
+        npitch[1, i2] = -phi_r
 
-    # analytic two-bone IK in the sagittal plane, knee forward of the hip-ankle line
+    # analytic two-bone IK in the sagittal plane, knee forward of the hip-ankle line, on the
+    # segments' sagittal lengths (thigh = direction + hip angle, shank = direction - ankle angle)
+    K = root_z.shape[0]
     dzl = tz - root_z
     dyl = hip_y - ty
     Draw = np.hypot(dzl, dyl)
     Dc = np.minimum(np.maximum(Draw, geo.dmin), geo.dmax)
     unreachable = (Dc != Draw).any(0)                              # (K, B)
+    ab = np.arccos(Dc * geo.ik_c1 + geo.ik_c2 / Dc)     # (2 [hip, ankle], 2, K, B)
     psid = np.arctan2(dzl, dyl)
-    ab = np.arccos(Dc * geo.ik_c1 + geo.ik_c2 / Dc)              # (2 [hip, ankle], 2, K, B)
-    psit = psid + ab[0]
-    psis = psid - ab[1]
 
     # arms: upper arm swings through A, opposite to the legs; elbow flexion rule
     if tab.arms or want_angles:
         psi = tab.arm_sign * (A * (uu[1] - 0.5))                   # (2 arms, K, B)
         psif = (1.0 + ELBOW_GAIN) * psi + (ELBOW_REST_DEG * _DEG + 0.5 * ELBOW_GAIN * A)
-    else:
-        psi, psif = psit, psis                                      # not returned
-
-    # planar forward kinematics of the 10 segments, one matrix product for every output row
-    K = root_z.shape[0]
-    seg = np.concatenate([psit, psis, npitch, psi, psif])          # (10, K, B)
-    trig = np.sin(seg.reshape(10, 1, K * B) + _COS_SHIFT)           # (10, [cos, sin], K B)
-    d = (geo.seg_m @ trig).swapaxes(0, 1)                           # (2 (y, z), 10, K B)
-    yz = _FK_ROWS @ d
+    else:    # the arm rows are not computed (see _fk_rows): any finite values do
+        psi = psif = npitch
+    # planar forward kinematics of the 10 segments, then only the output rows needed. The
+    # arithmetic must not depend on the batch size (a batch and single evaluations agree bit for
+    # bit): each segment's (y, z) vector is a 2-term product, each row a sum of segment vectors
+    # with coefficients 0, 1, 2 (folding the two products into one matrix lets BLAS reorder the
+    # sums by shape; a trigonometry-free batch path, cosines and sines from the law of cosines,
+    # was 4 % faster on batches, 25 % slower for one vector, and differed in the last bit)
+    seg = np.concatenate([psid + ab[0], psid - ab[1], npitch, psi, psif])      # (10, K, B)
+    trig = np.sin(seg.reshape(10, 1, K * B) + _COS_SHIFT)                      # (10, [cos, sin], K B)
+    d = (geo.seg_m @ trig).swapaxes(0, 1)                                       # (2 (y, z), 10, K B)
+    rows, const = _fk_rows(geo, tab.rows)
+    yz = rows @ d                                                               # (2, R, K B)
     yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
-    yz += geo.fk_const
-    yz = yz.reshape(2, 18, K, B)
+    yz += const
+    yz = yz.reshape(2, const.shape[1], K, B)
     return yz, unreachable, key_bad, S, (seg if want_angles else None)
 
 
+def _fk_rows(geo: _Geometry, rows: np.ndarray):
+    """The rows of _FK_ROWS and the constants of the given output rows, ((R, 10), (2, R, 1)),
+    memoised per geometry (a handful of row sets: one per joint request)."""
+    key = rows.tobytes()
+    hit = geo.fk_memo.get(key)
+    if hit is None:
+        m = np.ascontiguousarray(_FK_ROWS[rows])
+        const = np.ascontiguousarray(geo.fk_const[:, rows])
+        m.flags.writeable = False
+        const.flags.writeable = False
+        hit = geo.fk_memo.setdefault(key, (m, const))
+    return hit
 _PLANT_Z = np.array([1.0, 0.0])[:, None, None]
 _POWERS = np.arange(4.0)[:, None]
 _COS_SHIFT = np.array([[np.pi / 2], [0.0]])       # sin(a + pi/2) = cos(a)

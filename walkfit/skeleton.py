@@ -262,9 +262,7 @@ class LimbLengths:
     wrist_outset: float = 0.0
 
     def __post_init__(self):
-        lateral = {"knee_inset": ("thigh", "knee_inset"), "ankle_inset": ("shank", "ankle_inset"),
-                   "elbow_outset": ("upper_arm", "elbow_outset"),
-                   "wrist_outset": ("forearm", "wrist_outset")}
+        lateral = ("knee_inset", "ankle_inset", "elbow_outset", "wrist_outset")   # signed, checked below
         for f in fields(self):
             if f.name in lateral:
                 continue
@@ -280,7 +278,7 @@ class LimbLengths:
                 allowed = "(0, 3] m" if positive else f"[{low:g}, 3] m"
                 raise ValueError(f"LimbLengths: {f.name} = {value!r} is outside {allowed}")
             object.__setattr__(self, f.name, value)
-        for name, (bone, _) in lateral.items():
+        for name in lateral:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
                 raise ValueError(f"LimbLengths: {name} must be a real number of metres, got {value!r}")

@@ -145,15 +145,6 @@ class WalkObjective:
         # the weight of every coordinate, laid out like the target: (K, 9, 3)
         self._w_coords = np.ascontiguousarray(
             np.broadcast_to(self._w[None, :, None], self._target.shape))
-        self._target_row = self._target.reshape(1, -1)  # (1, K * 27)
-        self._w_row = self._w_coords.reshape(1, -1)
-        # (30, 27): (root, 9 joints) x 3 coordinates -> the 9 joints' coordinates minus the root's
-        rel = np.zeros((10, 3, 9, 3))
-        for j in range(9):
-            for c in range(3):
-                rel[0, c, j, c] = -1.0
-                rel[1 + j, c, j, c] = 1.0
-        self._relative = rel.reshape(30, 27)
         self._width = self.upper - self.lower
         self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
         self.nfev = 0
@@ -231,20 +222,20 @@ class WalkObjective:
         """:meth:`_weighted_sums` for at most ``BATCH_CHUNK`` rows.
 
         Root-relative coordinates minus the target, squared and weighted, element by element
-        in a fresh C-ordered (B, K * 27) array (frame, joint, coordinate), summed along each
-        row: the same elements in the same memory order whatever B, so a row's sum does not
-        depend on the batch it is in. The root-relative coordinates come from one matrix product
-        with a matrix of 0, +1 and -1 (:attr:`_relative`): its products are exact and each
-        output is an exact sum with two non-zero terms, so it rounds once, to exactly
-        ``joint - root`` (the same bits as the subtraction, about twice as fast for large
-        batches: the subtraction's innermost loop has only 3 elements).
+        in a fresh C-ordered (B, K, 9, 3) array, summed along each row of its (B, K * 27) view
+        (frame, joint, coordinate): the same elements in the same memory order whatever B, so a
+        row's sum does not depend on the batch it is in. (A copy then an in-place subtraction of
+        the root is faster than a broadcast subtraction into a new array, whose innermost loop
+        has only 3 elements; a product with a 0/+-1 matrix would give the same bits, but BLAS's
+        threads make it many times slower on a loaded machine.)
         """
         pos, unreachable = self._positions(X)
-        n, k = pos.shape[:2]
-        diff = np.matmul(pos.reshape(n * k, 30), self._relative).reshape(n, k * 27)
-        diff -= self._target_row
+        diff = pos[:, :, 1:].copy()  # (B, K, 9, 3), C-ordered
+        diff -= pos[:, :, :1]
+        diff -= self._target
         diff *= diff
-        diff *= self._w_row
+        diff *= self._w_coords
+        diff = diff.reshape(diff.shape[0], -1)
         return diff.sum(axis=1), unreachable
 
     def _values(self, X):

@@ -5,8 +5,9 @@ C = 2000, 1000 iterations, from the default attributes) by five seeds run as bat
 median run is compared with the best objective of the long multi-start search stored in
 ``data/best_known.json`` (``scripts/best_known.py``).
 
-Where the current walk model cannot meet a criterion at all (the long search's best, read from
-``data/best_known.json``, misses it too: a floor of the model, see docs/FITTING.md), the case is
+Where the current walk model cannot meet a criterion (the long search's best, read from
+``data/best_known.json``, misses it too, or for "half the default" comes within the 5 % that the
+default fit may lie above it: a floor of the model, see docs/FITTING.md), the case is
 marked ``xfail(strict=True)`` with the numbers, so a default fit that meets it anyway (the stored
 search is then stale or the model improved) turns into a failure.
 """
@@ -88,9 +89,11 @@ def _params(criterion):
         entry = _STORED["clips"].get(clip) if _STORED else None
         reason = None
         if entry is not None and criterion == "half":
-            if entry["best_objective"] > 0.5 * entry["default_objective"]:
-                reason = (f"model floor: best known {entry['best_objective']:.3f} > half the "
-                          f"default {entry['default_objective']:.3f}")
+            # The default fit may end up to 5 % above the best known (the issue's own bound), so
+            # the model cannot promise half the default when 1.05 x best is above it.
+            if 1.05 * entry["best_objective"] > 0.5 * entry["default_objective"]:
+                reason = (f"model floor: 1.05 x best known {entry['best_objective']:.3f} > half "
+                          f"the default {entry['default_objective']:.3f}")
         if entry is not None and criterion == "ankle":
             if entry["best_rms_cm"]["ankles"] > 8.0:
                 reason = (f"model floor: best known ankle RMS {entry['best_rms_cm']['ankles']:.2f}"

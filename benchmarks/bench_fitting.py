@@ -8,7 +8,7 @@ Measures, on a synthetic target (130-frame cycle, 11 sampled frames):
 objective evaluations/s for one vector and for batches of 16, 256 and 1024; the generator alone
 (:func:`walkfit.generator.generate_positions` with the objective's frames and joints) for the same
 batches, for one vector as a (1, 14) batch (its fast path) and as the objective evaluates it (a
-batch of two copies, see docs/FITTING.md); the objective's own share of one evaluation; SA
+batch of two copies, see docs/FITTING.md); the objective's own share of one evaluation (timed alternately with the generator); SA
 iterations/s for one chain and for 20 chains in lock step; hill-climbing iterations/s.
 Each rate is the best of three timing windows of ``--seconds`` (the machine is shared).
 """
@@ -46,6 +46,26 @@ def rate(fn, per_call, seconds, windows=3):
     return best
 
 
+def own_share(whole, part, seconds):
+    """Percent of ``whole()``'s time not spent in ``part()``, the two timed alternately.
+
+    Alternating keeps both under the same machine load, so the share is steadier than a ratio
+    of two rates measured one after the other.
+    """
+    clock = time.perf_counter
+    t_whole = t_part = 0.0
+    stop = clock() + seconds
+    while clock() < stop:
+        t0 = clock()
+        whole()
+        t1 = clock()
+        part()
+        t2 = clock()
+        t_whole += t1 - t0
+        t_part += t2 - t1
+    return 100.0 * (1.0 - t_part / t_whole)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=1.0)
@@ -67,8 +87,8 @@ def main(argv=None) -> int:
         out[f"generator_evals_per_s_batch_{b}"] = rate(lambda c=cands: gen(c), b, s)
     out["generator_evals_per_s_padded_single"] = rate(lambda: gen(np.stack([x0, x0])), 1, s)
     out["evals_per_s_single_vector"] = rate(lambda: f(x0), 1, s)
-    out["objective_share_of_single_eval_pct"] = 100.0 * (
-        1.0 - out["evals_per_s_single_vector"] / out["generator_evals_per_s_padded_single"])
+    out["objective_share_of_single_eval_pct"] = own_share(lambda: f(x0),
+                                                          lambda: gen(np.stack([x0, x0])), s)
     out["sa_iterations_per_s_one_chain"] = rate(
         lambda: anneal(f, x0, iterations=2000, local_search=False, seed=1), 2000, s)
     out["sa_iterations_per_s_20_chains_total"] = rate(

@@ -97,6 +97,7 @@ def _fit(args) -> int:
                     iterations=args.iterations, local_search=args.local_search, seed=args.seed)
     wall = time.perf_counter() - start
     conv = result.convergence()
+    paper_conv = result.convergence(truncate=True)
     rms = pd.DataFrame({"before": objective.rms_cm(x0), "after": objective.rms_cm(result.x)})
     table = pd.DataFrame({"default": x0, "fitted": result.x}, index=pd.Index(VECTOR_NAMES,
                                                                           name="attribute"))
@@ -120,6 +121,8 @@ def _fit(args) -> int:
         "message": result.message,
         "converged": conv.converged, "iterations_to_converge": conv.iteration,
         "converged_value": conv.value,
+        "paper_iterations_to_converge": paper_conv.iteration,
+        "paper_converged_value": paper_conv.value,
         "rms_cm": {k: {g: float(v) for g, v in rms[k].items()} for k in rms},
         "attributes": {name: {col: float(table.loc[name, col]) for col in table}
                        for name in VECTOR_NAMES},
@@ -144,7 +147,9 @@ def _fit(args) -> int:
             print(f"converged at iteration {conv.iteration} (value {conv.value:.6g}, "
                   "window 200, relative tolerance 0.2 %)")
         else:
-            print(conv.message)
+            print(f"{conv.message} (window 200, relative tolerance 0.2 %)")
+        print(f"paper's reading (the window may run past the end, as in Table 2): converged at "
+              f"iteration {paper_conv.iteration} (value {paper_conv.value:.6g})")
         print("\nRMS error per joint group (cm):")
         print(rms.to_string())
         print("\nattributes:")

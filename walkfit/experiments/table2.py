@@ -386,9 +386,7 @@ def convergence_point(values, window=200, tol=None, rtol=None, truncate=False):
     With ``truncate=True`` the window may run past the end of the curve: iteration ``i`` has
     converged when the values from ``i`` to ``min(i + window, n) - 1`` stay within the tolerance.
     This is the paper's reading (its Table 2 reports up to 957 of 1000 iterations with a
-    200-iteration window); it is computed by padding the curve with ``window - 1`` copies of its
-    last value, which leaves every window's spread unchanged. Every curve then converges, at the
-    latest at its last iteration.
+    200-iteration window). Every curve then converges, at the latest at its last iteration.
 
     Examples
     --------
@@ -401,10 +399,7 @@ def convergence_point(values, window=200, tol=None, rtol=None, truncate=False):
     """
     from walkfit.fitting import convergence
 
-    v = np.asarray(values, dtype=float)
-    if truncate and v.size:
-        v = np.concatenate([v, np.full(window - 1, v[-1])])
-    out = convergence(v, window=window, tol=tol, rtol=rtol)
+    out = convergence(values, window=window, tol=tol, rtol=rtol, truncate=truncate)
     if not out.converged:
         return float("nan"), float("nan")
     return int(out.iteration), float(out.value)

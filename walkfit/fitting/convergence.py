@@ -47,7 +47,7 @@ class Convergence:
 
 
 def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
-                rtol: float | None = None) -> Convergence:
+                rtol: float | None = None, truncate: bool = False) -> Convergence:
     """Iterations to converge and converged value of a curve (paper, section 6).
 
     Parameters
@@ -60,6 +60,11 @@ def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
         Absolute tolerance, >= 0. Give at most one of ``tol`` and ``rtol``.
     rtol : float, optional
         Relative tolerance, >= 0: ``tol_i = rtol * |v[i]|``. Default 0.002 when neither is given.
+    truncate : bool, default False
+        Let the window run past the end of the curve: ``i`` has converged when the values from
+        ``i`` to ``min(i + window, N) - 1`` stay within the tolerance. This is the paper's reading
+        (its Table 2 reports up to 957 of 1000 iterations with a 200-iteration window); every
+        non-empty curve then converges, at the latest at its last iteration.
 
     Returns
     -------
@@ -72,6 +77,8 @@ def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
     Convergence(converged=True, iteration=3, value=1.001, message='converged at iteration 3')
     >>> convergence(v, window=10).converged
     False
+    >>> convergence(v, window=10, tol=0.01, truncate=True).iteration
+    3
     """
     v = np.asarray(values, dtype=float)
     if v.ndim != 1:
@@ -84,6 +91,9 @@ def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
     for name, val in (("tol", tol), ("rtol", rtol)):
         if val is not None and not (np.isfinite(val) and val >= 0):
             raise ValueError(f"{name} must be a finite number >= 0, got {val!r}")
+    if truncate and v.size:
+        # Padding with copies of the last value leaves every window's spread unchanged.
+        v = np.concatenate([v, np.full(window - 1, v[-1])])
     if len(v) < window:
         return Convergence(False, None, None,
                            f"did not converge: {len(v)} values are fewer than the window {window}")

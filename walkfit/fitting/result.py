@@ -128,11 +128,12 @@ class FitResult:
         return self.x0.copy() if iteration == -1 else self.x_history[iteration].copy()
 
     def convergence(self, window: int = 200, tol: float | None = None,
-                    rtol: float | None = None):
+                    rtol: float | None = None, truncate: bool = False):
         """Convergence of the current-objective curve (see :func:`walkfit.fitting.convergence`)."""
         from walkfit.fitting.convergence import convergence
 
-        return convergence(self.trace["current"].to_numpy(), window=window, tol=tol, rtol=rtol)
+        return convergence(self.trace["current"].to_numpy(), window=window, tol=tol, rtol=rtol,
+                           truncate=truncate)
 
     def __repr__(self) -> str:
         return (f"FitResult(fun={self.fun:.6g}, nit={self.nit}, nfev={self.nfev}, "

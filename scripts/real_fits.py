@@ -1,0 +1,64 @@
+"""The default fit on each real test clip, beside the best known (the README's table).
+
+For each clip: the default settings (hill climbing + SA, power schedule, T0 = 400, C = 2000, 1000
+iterations, from the default attributes) with five seeds run as batched chains, as in
+``tests/test_real_fits.py``; prints the default-attribute objective, the median and range of the
+five fits, the best known from ``data/best_known.json`` and the median run's ankle RMS error.
+
+Usage::
+
+    python scripts/real_fits.py [--cmu-dir ../shared/mocap/cmu] [--seeds 5] [--markdown]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from walkfit.fitting import WalkObjective, anneal_chains  # noqa: E402
+from walkfit.experiments.table2 import markdown_table  # noqa: E402
+from walkfit.mocap import load_reference  # noqa: E402
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--seeds", type=int, default=5, help="number of seeds 0..N-1 (default 5)")
+    parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
+    args = parser.parse_args(argv)
+    if args.seeds < 1:
+        parser.error(f"--seeds must be >= 1, got {args.seeds}")
+    best_known = json.loads((REPO / "data" / "best_known.json").read_text())
+    rows = []
+    for clip, entry in best_known["clips"].items():
+        path = args.cmu_dir / entry["file"]
+        if not path.is_file():
+            parser.error(f"{path} not found (give --cmu-dir)")
+        f = WalkObjective(load_reference(path))
+        x0 = f.default_vector()
+        runs = anneal_chains(f, x0, seeds=range(args.seeds), iterations=1000)
+        funs = np.array([r.fun for r in runs])
+        median = runs[int(np.argsort(funs)[len(runs) // 2])]
+        f0, best = float(f(x0)), entry["best_objective"]
+        rows.append({
+            "clip": clip, "default objective (m²)": f0,
+            "fit, median (m²)": median.fun, "fit, min-max (m²)": f"{funs.min():.3f}-{funs.max():.3f}",
+            "fit / default": median.fun / f0, "best known (m²)": best,
+            "above best known": f"{100 * (median.fun / best - 1):+.1f} %",
+            "ankle RMS (cm)": f.rms_cm(median.x)["ankles"],
+        })
+    table = pd.DataFrame(rows).set_index("clip")
+    with pd.option_context("display.float_format", "{:.3f}".format, "display.width", 160):
+        print(markdown_table(table.reset_index(), ".3f") if args.markdown else table.to_string())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

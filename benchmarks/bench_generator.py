@@ -17,13 +17,17 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes
-from walkfit.generator import generate_cycle, generate_positions
-from walkfit.skeleton import default_skeleton, limb_lengths
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes  # noqa: E402
+from walkfit.generator import generate_cycle, generate_positions  # noqa: E402
+from walkfit.skeleton import default_skeleton, limb_lengths  # noqa: E402
 
 OBJECTIVE_JOINTS = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist",
                     "l_ankle", "r_ankle", "l_toe", "r_toe"]

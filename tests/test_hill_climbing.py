@@ -6,21 +6,7 @@ import pytest
 
 from walkfit.fitting import hill_climb
 
-
-class Counted:
-    """A toy objective (B, D) -> (B,) that counts the rows it evaluates."""
-
-    def __init__(self, func):
-        self.func = func
-        self.nfev = 0
-
-    def __call__(self, x):
-        x = np.asarray(x, dtype=float)
-        single = x.ndim == 1
-        xb = np.atleast_2d(x)
-        self.nfev += xb.shape[0]
-        out = self.func(xb)
-        return float(out[0]) if single else out
+from test_annealing import Counted  # the counting toy objective
 
 
 def test_separable_quadratic_reaches_the_grid_optimum():

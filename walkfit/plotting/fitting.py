@@ -120,7 +120,8 @@ def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
     de, temps = np.broadcast_arrays(de, temps)
     out = np.zeros(de.shape)
     warm = temps > 0
-    out[warm] = np.exp(-c * np.maximum(de[warm], 0.0) / temps[warm])
+    with np.errstate(over="ignore"):  # a tiny T overflows the exponent to -inf: exp gives 0
+        out[warm] = np.exp(-c * np.maximum(de[warm], 0.0) / temps[warm])
     out[de < 0] = 1.0
     return out
 

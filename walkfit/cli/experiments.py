@@ -12,33 +12,16 @@ paths to ``.bvh``/``.amc`` files, folders, or ``synthetic`` / ``synthetic:K``.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import time
+
+from walkfit.cli.arguments import number
 
 __all__ = ["register", "run_table2_command", "run_compare_command"]
 
 
-def _positive_int(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
-    return value
-
-
-def _c_value(text):
-    if text == "auto":
-        return text
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number > 0 or 'auto', got {text!r}") from None
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"expected a number > 0 or 'auto', got {value}")
-    return value
+_positive_int = number(int, at_least=1)
+_c_value = number(float, above=0, keywords=("auto",))
 
 
 class _Progress:

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from walkfit.cli.arguments import number
 from walkfit.errors import WalkfitError
 
 REPO = Path(__file__).resolve().parents[2]
@@ -228,36 +229,12 @@ def _bench(args) -> int:
     return 0
 
 
-def _probability(text):
-    try:
-        p = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number in (0, 1), got {text!r}") from None
-    if not 0 < p < 1:
-        raise argparse.ArgumentTypeError(f"must be in (0, 1), got {p}")
-    return p
+_probability = number(float, above=0, below=1)
+_non_negative = number(float, at_least=0)
 
 
 def _positive(kind):
-    def parse(text):
-        try:
-            v = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"must be a {kind.__name__} > 0, got {text!r}") from None
-        if not v > 0:
-            raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
-        return v
-    return parse
-
-
-def _non_negative(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number >= 0, got {text!r}") from None
-    if not v >= 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
-    return v
+    return number(kind, above=0)
 
 
 def register(subparsers) -> None:

@@ -24,6 +24,7 @@ from scipy.spatial.transform import Rotation
 
 from walkfit.errors import MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
+from walkfit.mocap.tokens import finite_number
 from walkfit.skeleton import Skeleton
 
 #: CMU's capture rate; AMC files store none.
@@ -338,16 +339,7 @@ def _float_token(parts, k, where, lineno, what):
 def _floats(tokens, count, where, lineno, what):
     if len(tokens) != count:
         raise MocapFormatError(where, lineno, f"{what} needs {count} numbers, got {len(tokens)}")
-    out = []
-    for t in tokens:
-        try:
-            v = float(t)
-        except ValueError:
-            raise MocapFormatError(where, lineno, f"{what}: {t!r} is not a number") from None
-        if not np.isfinite(v):
-            raise MocapFormatError(where, lineno, f"{what}: {t!r} is not finite")
-        out.append(v)
-    return out
+    return [finite_number(t, where, lineno, what) for t in tokens]
 
 
 def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:

@@ -25,6 +25,7 @@ from scipy.spatial.transform import Rotation
 
 from walkfit.errors import MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
+from walkfit.mocap.tokens import finite_number
 from walkfit.skeleton import Skeleton
 
 #: Metres per file unit for the units :func:`guess_scale` chooses between.
@@ -287,7 +288,7 @@ def _parse_hierarchy(lines, where):
             need(3, "three OFFSET numbers")
             vals = []
             for t, ln in tokens[pos + 1: pos + 4]:
-                vals.append(_number(t, where, ln, "OFFSET value"))
+                vals.append(finite_number(t, where, ln, "OFFSET value"))
             offsets[stack[-1]] = vals
             pos += 4
         elif key == "CHANNELS":
@@ -325,16 +326,6 @@ def _parse_hierarchy(lines, where):
     return names, parents, offsets, channels, motion_line
 
 
-def _number(token, where, line, what):
-    try:
-        value = float(token)
-    except ValueError:
-        raise MocapFormatError(where, line, f"{what} {token!r} is not a number") from None
-    if not np.isfinite(value):
-        raise MocapFormatError(where, line, f"{what} {token!r} is not finite")
-    return value
-
-
 def _parse_motion(lines, motion_line, n_channels, where):
     """Parse the MOTION section: (F, C) data array and the frame time."""
     i = motion_line + 1
@@ -356,7 +347,7 @@ def _parse_motion(lines, motion_line, n_channels, where):
     if n_frames < 1:
         raise MocapFormatError(where, frames_line, "Frames is 0: the file holds no motion")
     ft_tok, ft_line = header["frame time"]
-    frame_time = _number(ft_tok, where, ft_line, "Frame Time")
+    frame_time = finite_number(ft_tok, where, ft_line, "Frame Time")
     if frame_time <= 0:
         raise MocapFormatError(where, ft_line, f"Frame Time must be positive, got {ft_tok!r}")
     rows = []

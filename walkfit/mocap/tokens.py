@@ -1,0 +1,27 @@
+"""Reading numbers out of mocap text files, with errors that name the file and line."""
+from __future__ import annotations
+
+import math
+
+from walkfit.errors import MocapFormatError
+
+
+def finite_number(token, where, line, what) -> float:
+    """``float(token)``, or a :class:`MocapFormatError` naming ``where``, ``line`` and ``what``.
+
+    Examples
+    --------
+    >>> finite_number("1.5", "a.bvh", 3, "OFFSET value")
+    1.5
+    >>> finite_number("nan", "a.bvh", 3, "OFFSET value")
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.MocapFormatError: a.bvh, line 3: OFFSET value 'nan' is not finite
+    """
+    try:
+        value = float(token)
+    except ValueError:
+        raise MocapFormatError(where, line, f"{what} {token!r} is not a number") from None
+    if not math.isfinite(value):
+        raise MocapFormatError(where, line, f"{what} {token!r} is not finite")
+    return value

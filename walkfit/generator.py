@@ -40,6 +40,11 @@ KEY_REACH = 0.98
 #: The two-bone IK clamps the sagittal hip-ankle distance to [|t - s| + eps, t + s - eps] (t, s the
 #: sagittal thigh and shank, eps = REACH_MARGIN * (t + s)) and flags the frame when it had to.
 REACH_MARGIN = 1e-6
+#: Centre of the arm swing (degrees from the vertical, forward positive): each upper arm swings
+#: through A about this angle, so it goes further back than forward, as in real walks (the mean
+#: upper-arm angle of every CMU walking clip in ../shared is behind the vertical; measured by
+#: ``python scripts/arm_swing.py``).
+ARM_CENTRE_DEG = 0.0
 #: Elbow flexion (degrees) with the upper arm at its rearmost ...
 ELBOW_REST_DEG = 15.0
 #: ... plus this many degrees per degree the upper arm is ahead of its rearmost angle.
@@ -487,8 +492,9 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
 
     # arms: upper arm swings through A, opposite to the legs; elbow flexion rule
     if tab.arms or want_angles:
-        psi = tab.arm_sign * (A * (uu[1] - 0.5))                   # (2 arms, K, B)
-        psif = (1.0 + ELBOW_GAIN) * psi + (ELBOW_REST_DEG * _DEG + 0.5 * ELBOW_GAIN * A)
+        psi = tab.arm_sign * (A * (uu[1] - 0.5)) + ARM_CENTRE_DEG * _DEG  # (2 arms, K, B)
+        psif = (1.0 + ELBOW_GAIN) * psi + ((ELBOW_REST_DEG - ELBOW_GAIN * ARM_CENTRE_DEG) * _DEG
+                                           + 0.5 * ELBOW_GAIN * A)
     else:    # the arm rows are not computed (see _fk_rows): any finite values do
         psi = psif = npitch
     # planar forward kinematics of the 10 segments, then only the output rows needed. The

@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 from walkfit.attributes import (DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds,
                                 default_attributes)
 from walkfit.bezier import ankle_path_control_points, cubic_bezier
-from walkfit.generator import KEY_REACH, WalkCycle, ease, generate_cycle, generate_positions
+from walkfit.generator import (ARM_CENTRE_DEG, ELBOW_GAIN, ELBOW_REST_DEG, KEY_REACH, WalkCycle,
+                               ease, generate_cycle, generate_positions)
 from walkfit.skeleton import (LOA1_MIRROR, LimbLengths, default_skeleton, forward_kinematics,
                               limb_lengths, loa1_skeleton)
 
@@ -172,8 +173,11 @@ def test_shoulder_swing_range_is_the_arm_waving_angle_opposite_to_the_legs(cycle
             assert ang.max() - ang.min() == pytest.approx(A, abs=0.1)
         if A > 1.0:
             left = sagittal_angle(P[:, J["l_shoulder"]], P[:, J["l_elbow"]])
-            assert left[N + k2] == pytest.approx(A / 2, abs=1e-6)   # most forward when the right foot lands
-            assert left[k2] == pytest.approx(-A / 2, abs=1e-6)      # most backward when the left foot lands
+            centre = ARM_CENTRE_DEG                                  # the swing is centred behind the vertical
+            assert left[N + k2] == pytest.approx(centre + A / 2, abs=1e-6)   # most forward when the right foot lands
+            assert left[k2] == pytest.approx(centre - A / 2, abs=1e-6)       # most backward when the left foot lands
+            assert left.max() == pytest.approx(left[N + k2], abs=1e-9)
+            assert left.min() == pytest.approx(left[k2], abs=1e-9)
 
 
 def test_elbows_flex_forward_and_more_when_the_arm_is_forward():
@@ -184,6 +188,17 @@ def test_elbows_flex_forward_and_more_when_the_arm_is_forward():
     flexion = fore - upper
     assert (flexion > 0).all()
     assert flexion[np.argmax(upper)] > flexion[np.argmin(upper)]
+    # the documented rule: ELBOW_REST_DEG at the rearmost, plus ELBOW_GAIN per degree ahead of it
+    np.testing.assert_allclose(flexion, ELBOW_REST_DEG + ELBOW_GAIN * (upper - upper.min()), atol=1e-6)
+
+
+def test_the_arm_swing_is_centred_behind_the_vertical():
+    c = generate_cycle(default_attributes(), PF)
+    P = c.positions
+    for side in "lr":
+        upper = sagittal_angle(P[:, J[f"{side}_shoulder"]], P[:, J[f"{side}_elbow"]])
+        assert 0.5 * (upper.max() + upper.min()) == pytest.approx(ARM_CENTRE_DEG, abs=1e-6)
+    assert ARM_CENTRE_DEG < 0
 
 
 def swing_curve_world(c):

@@ -41,10 +41,10 @@ KEY_REACH = 0.98
 #: sagittal thigh and shank, eps = REACH_MARGIN * (t + s)) and flags the frame when it had to.
 REACH_MARGIN = 1e-6
 #: Centre of the arm swing (degrees from the vertical, forward positive): each upper arm swings
-#: through A about this angle, so it goes further back than forward, as in real walks (the mean
-#: upper-arm angle of every CMU walking clip in ../shared is behind the vertical; measured by
-#: ``python scripts/arm_swing.py``).
-ARM_CENTRE_DEG = 0.0
+#: through A about this angle, so it goes further back than forward, as in real walks. The mean
+#: upper-arm angle is behind the vertical in all 8 CMU walking trials of ../shared (-1.5 to -11.3
+#: degrees, median -5.9; ``python scripts/arm_swing.py``).
+ARM_CENTRE_DEG = -6.0
 #: Elbow flexion (degrees) with the upper arm at its rearmost ...
 ELBOW_REST_DEG = 15.0
 #: ... plus this many degrees per degree the upper arm is ahead of its rearmost angle.

@@ -3,9 +3,11 @@
 The loop, for iterations ``t = 0 .. m-1`` with temperatures ``T_t`` from
 :func:`walkfit.fitting.temperature_schedule` (``T_0 = T0``, ``T_{m-1} = 0``):
 
-1. a random neighbour of the current vector: one dimension ``d`` chosen uniformly, plus a step
-   uniform in ``[-r_d, +r_d]`` (Table 1's neighbour range), not clipped to the box (candidates
-   outside it get the objective's penalty);
+1. a random neighbour of the current vector (:mod:`walkfit.fitting.neighbours`; by default
+   ``'mixed'``: half the time one dimension ``d`` chosen uniformly plus a step uniform in
+   ``[-r_d, +r_d]``, Table 1's neighbour range, otherwise every dimension at once by a step
+   uniform in ``[-r_d sqrt(3/D), +r_d sqrt(3/D)]``; ``'one-attribute'``: always the first kind),
+   not clipped to the box (candidates outside it get the objective's penalty);
 2. ``dE = f(candidate) - f(current)``; accept if ``dE < 0``, else with probability
    ``exp(-C dE / T_t)`` (so ``dE = 0`` is accepted while ``T > 0``); at ``T = 0`` (the last
    iteration) only downhill moves are accepted, and the run stops after it. Implemented as
@@ -31,7 +33,8 @@ from __future__ import annotations
 import numpy as np
 
 from walkfit.fitting.hill_climbing import check_count, check_start, climb, evaluate
-from walkfit.fitting.neighbours import draw_moves, resolve_steps
+from walkfit.fitting.neighbours import (DEFAULT_NEIGHBOUR, check_neighbour, draw_moves,
+                                        resolve_steps)
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
 
@@ -61,7 +64,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                   steps=None, local_search_max_iterations: int | None = None,
                   max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
                   local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
-                  callback=None) -> list[FitResult]:
+                  neighbour: str = DEFAULT_NEIGHBOUR, callback=None) -> list[FitResult]:
     """Run K independent simulated-annealing chains as one batched computation.
 
     Parameters
@@ -92,6 +95,10 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     local_search_sweeps : int, default DEFAULT_LOCAL_SEARCH_SWEEPS
         Hill climbing's passes over the attributes (it stops early after a pass that improves
         nothing, or at its iteration cap).
+    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
+        SA's random neighbour (:mod:`walkfit.fitting.neighbours`): one attribute moved within its
+        neighbour range, or (``'mixed'``) that half the time and every attribute at once the other
+        half. The trace's ``dimension`` is -1 for an all-attribute move.
     callback : callable, optional
         ``callback(info)`` after every iteration of every chain, ``info`` an
         :class:`IterationInfo` (``info.chain`` says which); returning True stops that chain.
@@ -125,6 +132,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                              f"(iterations - 1), got {hc_cap}")
     if not isinstance(local_search, (bool, np.bool_)):
         raise ValueError(f"local_search must be True or False, got {local_search!r}")
+    neighbour = check_neighbour(neighbour)
     if callback is not None and not callable(callback):
         raise ValueError(f"callback must be callable or None, got {callback!r}")
     if isinstance(seeds, (int, np.integer, np.random.Generator)) or seeds is None:
@@ -177,7 +185,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     m_max = int(n_sa.max())
     temps = np.zeros((m_max, n_chains))
     dims = np.zeros((m_max, n_chains), dtype=np.int64)
-    deltas = np.zeros((m_max, n_chains))
+    chain_moves = [None] * n_chains  # (m_k, D) moves of chain k
     # Acceptance threshold: accept iff dE < thr, thr = -ln(u) T / C >= 0 (u uniform in [0, 1)).
     # For T > 0 this is u < exp(-C dE / T) (always true for dE <= 0); for T = 0, thr = 0: only
     # dE < 0. Iterations past a chain's end get thr = -inf (never accept; not evaluated).
@@ -186,7 +194,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         m = int(n_sa[k])
         if m > 0:
             temps[:m, k] = temperature_schedule(schedule, t0, m)
-            dims[:m, k], deltas[:m, k], u = draw_moves(rngs[k], m, steps)
+            dims[:m, k], chain_moves[k], u = draw_moves(rngs[k], m, steps, neighbour)
             with np.errstate(divide="ignore"):
                 nlog = -np.log(u)
             hot = temps[:m, k] > 0.0
@@ -196,7 +204,6 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     rec_acc = np.zeros((m_max, n_chains), dtype=bool)
     rec_x = np.zeros((m_max, n_chains, dim))
     done = n_sa.copy()  # SA iterations run per chain (lowered if the callback stops a chain)
-    rows = np.arange(n_chains)
     finish_at = {}  # iteration t -> chains whose last SA iteration it is
     for k in range(n_chains):
         if n_sa[k] > 0:
@@ -212,8 +219,10 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         if t % block == 0:
             stop = min(t + block, m_max)
             moves = np.zeros((stop - t, n_chains, dim))
-            tt = np.arange(stop - t)[:, None]
-            moves[tt, rows[None, :], dims[t:stop]] = deltas[t:stop]
+            for k in range(n_chains):
+                if chain_moves[k] is not None:
+                    piece = chain_moves[k][t:stop]
+                    moves[:piece.shape[0], k] = piece
         cand = cur_x + moves[t % block]  # a fresh array: the objective may keep it
         if all_active:
             fc = evaluate(objective, cand)
@@ -282,6 +291,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
             message=reasons[k], success=bool(bf < penalty), trace=trace,
             x_history=xh.copy(), x0=starts[k].copy(), fun0=float(f0[k]), n_local=h,
             settings={"method": "anneal", "schedule": schedule, "t0": t0, "c": c,
+                      "neighbour": neighbour,
                       "iterations": iterations, "local_search": bool(local_search),
                       "local_search_max_iterations": hc_cap,
                       "max_steps_per_attribute": max_steps, "local_search_sweeps": sweeps,
@@ -295,11 +305,14 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
            c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
            seed=None, callback=None, steps=None, local_search_max_iterations: int | None = None,
            max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
-           local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> FitResult:
+           local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
+           neighbour: str = DEFAULT_NEIGHBOUR) -> FitResult:
     """Simulated annealing (Fig. 3), optionally after hill climbing, within ``iterations``.
 
-    A random neighbour is one dimension chosen uniformly, moved by a step uniform in
-    ``[-r_d, +r_d]`` (Table 1's neighbour range ``r_d``), not clipped: out-of-box candidates get
+    A random neighbour (default ``neighbour='mixed'``) is, half the time, one dimension chosen
+    uniformly, moved by a step uniform in ``[-r_d, +r_d]`` (Table 1's neighbour range ``r_d``),
+    and otherwise every dimension moved by a step uniform in ``[-r_d sqrt(3/D), +r_d sqrt(3/D)]``
+    (``neighbour='one-attribute'``: always the first kind); not clipped: out-of-box candidates get
     the objective's penalty. Accept if ``dE < 0``, else with probability ``exp(-C dE / T)``; the
     last iteration has ``T = 0`` and accepts only downhill moves. See the module docstring for
     the budget with local search, and :func:`anneal_chains` for the parameters (``seed`` here is
@@ -321,4 +334,5 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
                          iterations=iterations, local_search=local_search, steps=steps,
                          local_search_max_iterations=local_search_max_iterations,
                          max_steps_per_attribute=max_steps_per_attribute,
-                         local_search_sweeps=local_search_sweeps, callback=callback)[0]
+                         local_search_sweeps=local_search_sweeps, neighbour=neighbour,
+                         callback=callback)[0]

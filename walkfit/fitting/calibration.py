@@ -18,11 +18,12 @@ from __future__ import annotations
 import numpy as np
 
 from walkfit.fitting.hill_climbing import check_count, check_start, evaluate
-from walkfit.fitting.neighbours import draw_moves, resolve_steps
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, draw_moves, resolve_steps
 
 
 def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = 0.5,
-                n_samples: int = 256, steps=None, seed=0) -> float:
+                n_samples: int = 256, steps=None, seed=0,
+                neighbour: str = DEFAULT_NEIGHBOUR) -> float:
     """C such that a median uphill neighbour move of ``x0`` is accepted with ``target_acceptance`` at T0.
 
     Parameters
@@ -41,6 +42,8 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = 0.5,
         Neighbour ranges; default Table 1's.
     seed : int, Generator or None, default 0
         Seed of the sampled moves (fixed by default: deterministic).
+    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
+        The SA neighbour definition whose moves are sampled (use the one the search will use).
 
     Returns
     -------
@@ -63,9 +66,8 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = 0.5,
     n_samples = check_count("n_samples", n_samples, 8)
     steps = resolve_steps(steps, x.shape[0])
     rng = np.random.default_rng(seed)
-    dims, deltas, _ = draw_moves(rng, n_samples, steps)
-    cand = np.repeat(x[None, :], n_samples + 1, axis=0)
-    cand[np.arange(1, n_samples + 1), dims] += deltas
+    _, moves, _ = draw_moves(rng, n_samples, steps, neighbour)
+    cand = np.concatenate([x[None, :], x[None, :] + moves])
     values = evaluate(objective, cand)
     f0, fc = values[0], values[1:]
     penalty = float(getattr(objective, "penalty", np.inf))

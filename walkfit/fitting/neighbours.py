@@ -6,18 +6,43 @@ Two definitions, one per search (the paper names them but does not define them):
   ``x - r_d e_d`` and ``x + r_d e_d``, where ``r_d`` is attribute d's neighbour range
   (``walkfit.attributes.NEIGHBOUR_STEPS``: 5 cm for lengths and points, 3 degrees for angles,
   0.05 for the ease exponent) and ``e_d`` the unit vector of dimension d.
-* **Simulated annealing** ("a randomly selected neighbour"): pick one dimension ``d`` uniformly
-  among the D = 14, and add a step drawn uniformly from ``[-r_d, +r_d]``. The candidate is *not*
-  clipped to Table 1's box: a candidate outside it gets the objective's penalty and is (in
-  practice) never accepted.
+* **Simulated annealing** ("a randomly selected neighbour"), two definitions
+  (:data:`NEIGHBOURS`):
+
+  - ``'one-attribute'``: pick one dimension ``d`` uniformly among the D = 14, and add a step
+    drawn uniformly from ``[-r_d, +r_d]``.
+  - ``'mixed'`` (the default): with probability :data:`ALL_ATTRIBUTE_SHARE` = 1/2 the
+    one-attribute move above; otherwise every attribute moves at once, attribute d by a step
+    uniform in ``[-a r_d, +a r_d]`` with ``a = sqrt(3 / D)`` (0.46 for D = 14; 1 when D < 3), a
+    move in a random direction whose expected squared length, counted in neighbour ranges, is 1
+    (for D >= 3). Either way no attribute moves by more than its neighbour range.
+
+  The all-attribute moves let a chain follow the walk model's diagonal valleys (step length,
+  forward and backward angles and the swing control points trade off against one another), which
+  one-attribute moves can only zig-zag along. On the four CMU test clips, 1000-iteration fits with
+  the paper's T0 and C end closer to the best known with ``'mixed'``: docs/FITTING.md has the
+  measurement (``python scripts/neighbour_study.py``).
+
+  The candidate is *not* clipped to Table 1's box: a candidate outside it gets the objective's
+  penalty and is (in practice) never accepted.
 
 For a search, all random moves of a chain are drawn up front from the chain's generator (first
-the D-way choices, then the uniform steps, then the acceptance uniforms), which makes a run a pure
-function of its seed.
+the D-way choices, then the one-attribute steps, then, for ``'mixed'``, the all-attribute draws
+and the all-attribute steps, then the acceptance uniforms), which makes a run a pure function of
+its seed; with ``'one-attribute'`` the draws are the ones walkfit made before ``'mixed'`` existed.
 """
 from __future__ import annotations
 
 import numpy as np
+
+#: Neighbour definitions of simulated annealing (see the module docstring).
+NEIGHBOURS: tuple[str, ...] = ("mixed", "one-attribute")
+#: The default neighbour definition.
+DEFAULT_NEIGHBOUR: str = "mixed"
+#: Probability that a ``'mixed'`` neighbour moves every attribute at once.
+ALL_ATTRIBUTE_SHARE: float = 0.5
+#: ``dims`` value of a move that changes every attribute.
+ALL_ATTRIBUTES: int = -1
 
 
 def default_steps() -> np.ndarray:
@@ -49,8 +74,16 @@ def resolve_steps(steps, dim: int) -> np.ndarray:
     return s
 
 
-def draw_moves(rng: np.random.Generator, n: int, steps: np.ndarray):
-    """Draw ``n`` random neighbour moves (the SA definition) and ``n`` acceptance uniforms.
+def check_neighbour(neighbour) -> str:
+    """``neighbour`` if it is one of :data:`NEIGHBOURS`, else a ValueError naming it."""
+    if not isinstance(neighbour, str) or neighbour not in NEIGHBOURS:
+        raise ValueError(f"neighbour must be one of {NEIGHBOURS}, got {neighbour!r}")
+    return neighbour
+
+
+def draw_moves(rng: np.random.Generator, n: int, steps: np.ndarray,
+               neighbour: str = DEFAULT_NEIGHBOUR):
+    """Draw ``n`` random neighbour moves (the SA definitions) and ``n`` acceptance uniforms.
 
     Parameters
     ----------
@@ -59,26 +92,42 @@ def draw_moves(rng: np.random.Generator, n: int, steps: np.ndarray):
         Number of moves.
     steps : ndarray, shape (D,)
         Neighbour ranges.
+    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
+        The neighbour definition (module docstring).
 
     Returns
     -------
     dims : ndarray of int, shape (n,)
-        Dimension changed by each move, uniform over ``range(D)``.
-    deltas : ndarray, shape (n,)
-        Step added to that dimension, uniform in ``[-steps[d], +steps[d]]``.
+        Dimension changed by each move, or :data:`ALL_ATTRIBUTES` (-1) for a move of every
+        attribute.
+    moves : ndarray, shape (n, D)
+        The move added to the current vector; ``|moves[i, d]| <= steps[d]``.
     uniforms : ndarray, shape (n,)
         Uniforms in [0, 1) for the acceptance test.
 
     Examples
     --------
-    >>> dims, deltas, u = draw_moves(np.random.default_rng(0), 4, np.array([1.0, 0.1]))
-    >>> dims.shape, bool(np.all(np.abs(deltas) <= np.array([1.0, 0.1])[dims]))
-    ((4,), True)
+    >>> steps = np.array([1.0, 0.1])
+    >>> dims, moves, u = draw_moves(np.random.default_rng(0), 6, steps)
+    >>> moves.shape, bool(np.all(np.abs(moves) <= steps))
+    ((6, 2), True)
+    >>> one = dims >= 0   # one-attribute moves change only their dimension
+    >>> bool(np.all(np.count_nonzero(moves[one], axis=1) == 1))
+    True
     """
-    dims = rng.integers(0, steps.shape[0], size=n)
+    neighbour = check_neighbour(neighbour)
+    dim = steps.shape[0]
+    dims = rng.integers(0, dim, size=n)
     deltas = rng.uniform(-1.0, 1.0, size=n) * steps[dims]
+    moves = np.zeros((n, dim))
+    moves[np.arange(n), dims] = deltas
+    if neighbour == "mixed":
+        every = rng.random(n) < ALL_ATTRIBUTE_SHARE
+        spread = rng.uniform(-1.0, 1.0, size=(n, dim)) * (steps * min(1.0, np.sqrt(3.0 / dim)))
+        moves[every] = spread[every]
+        dims[every] = ALL_ATTRIBUTES
     uniforms = rng.random(n)
-    return dims, deltas, uniforms
+    return dims, moves, uniforms
 
 
 def axis_neighbours(x: np.ndarray, d: int, steps: np.ndarray) -> np.ndarray:

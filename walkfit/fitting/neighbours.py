@@ -20,8 +20,9 @@ Two definitions, one per search (the paper names them but does not define them):
   The all-attribute moves let a chain follow the walk model's diagonal valleys (step length,
   forward and backward angles and the swing control points trade off against one another), which
   one-attribute moves can only zig-zag along. On the four CMU test clips, 1000-iteration fits with
-  the paper's T0 and C end closer to the best known with ``'mixed'``: docs/FITTING.md has the
-  measurement (``python scripts/neighbour_study.py``).
+  the paper's T0 and C end closer to the best known with ``'mixed'`` (59 of 60 runs within 5 %,
+  against 41 of 60 with ``'one-attribute'``): docs/FITTING.md has the measurement
+  (``python scripts/real_fits.py [--neighbour one-attribute]``).
 
   The candidate is *not* clipped to Table 1's box: a candidate outside it gets the objective's
   penalty and is (in practice) never accepted.

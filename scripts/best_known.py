@@ -2,8 +2,9 @@
 
 For each clip: 20 starts (the default attributes, then 19 random reachable vectors within 4
 neighbour ranges of them) x 10,000 iterations of hill climbing + simulated annealing (power
-schedule, T0 = 400, C = 2000), run as batched chains, then a final multi-sweep hill climb from the
-best vector. The result is written to ``data/best_known.json`` with the command, date, settings and
+schedule, T0 = 400, C = 2000), run as batched chains once with each SA neighbour definition
+('mixed' and 'one-attribute', so the yardstick does not depend on the default one), then a final
+multi-sweep hill climb from the best vector. The result is written to ``data/best_known.json`` with the command, date, settings and
 seeds, and is what ``tests/test_real_fits.py`` compares the default 1000-iteration fit against.
 
 Usage::
@@ -28,6 +29,7 @@ sys.path.insert(0, str(REPO))
 
 from walkfit.attributes import VECTOR_NAMES  # noqa: E402
 from walkfit.fitting import WalkObjective, anneal_chains, hill_climb  # noqa: E402
+from walkfit.fitting.neighbours import NEIGHBOURS  # noqa: E402
 from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
 
 CLIPS = ("07_01", "07_05", "07_12", "08_07")
@@ -52,7 +54,9 @@ def search(path: Path, starts: int, iterations: int, seed: int) -> dict:
                         for _ in range(starts - 1)]
     seeds = [seed * 1000 + k for k in range(starts)]
     t = time.perf_counter()
-    runs = anneal_chains(f, np.array(x0), seeds=seeds, iterations=iterations)
+    runs = [r for neighbour in NEIGHBOURS
+            for r in anneal_chains(f, np.array(x0), seeds=seeds, iterations=iterations,
+                                   neighbour=neighbour)]
     best = min(runs, key=lambda r: r.fun)
     polish = hill_climb(f, best.x, sweeps=10)
     wall = time.perf_counter() - t
@@ -64,8 +68,11 @@ def search(path: Path, starts: int, iterations: int, seed: int) -> dict:
         "best_objective": float(final.fun),
         "best_vector": dict(zip(VECTOR_NAMES, map(float, final.x))),
         "best_rms_cm": {k: float(v) for k, v in f.rms_cm(final.x).items()},
-        "best_chain": int(runs.index(best)), "polished_by_hill_climb": bool(polish.fun < best.fun),
-        "chain_objectives": [float(r.fun) for r in runs],
+        "best_chain": int(runs.index(best) % starts),
+        "best_neighbour": best.settings["neighbour"],
+        "polished_by_hill_climb": bool(polish.fun < best.fun),
+        "chain_objectives": {nb: [float(r.fun) for r in runs if r.settings["neighbour"] == nb]
+                             for nb in NEIGHBOURS},
         "seconds": wall,
     }
 
@@ -96,6 +103,8 @@ def main(argv=None) -> int:
                      "t0": 400.0, "c": 2000.0, "local_search": True, "sampling_period": 12,
                      "weights": "default", "start_spread_neighbour_ranges": 4.0,
                      "final_hill_climb_sweeps": 10, "seed": args.seed,
+                     "neighbours": list(NEIGHBOURS),
+                     "starts_per_neighbour": args.starts,
                      "chain_seeds": f"seed * 1000 + k, k = 0..{args.starts - 1}"},
         "clips": {},
     }

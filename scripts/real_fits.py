@@ -1,13 +1,17 @@
 """The default fit on each real test clip, beside the best known (the README's table).
 
 For each clip: the default settings (hill climbing + SA, power schedule, T0 = 400, C = 2000, 1000
-iterations, from the default attributes) with five seeds run as batched chains, as in
-``tests/test_real_fits.py``; prints the default-attribute objective, the median and range of the
-five fits, the best known from ``data/best_known.json`` and the median run's ankle RMS error.
+iterations, the 'mixed' SA neighbour, from the default attributes) with seeds 0..N-1 (default 15)
+run as batched chains, as in ``tests/test_real_fits.py``; prints the default-attribute objective,
+the median and range of the fits, the best known from ``data/best_known.json``, how far the median
+and the worst run end above it, the share of runs within 5 % of it, and the median run's ankle RMS
+error. ``--neighbour one-attribute`` runs the same fits with walkfit's earlier SA neighbour (one
+attribute per move), for comparison.
 
 Usage::
 
-    python scripts/real_fits.py [--cmu-dir ../shared/mocap/cmu] [--seeds 5] [--markdown]
+    python scripts/real_fits.py [--cmu-dir ../shared/mocap/cmu] [--seeds 15]
+        [--neighbour {mixed,one-attribute}] [--markdown]
 """
 from __future__ import annotations
 
@@ -23,6 +27,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from walkfit.fitting import WalkObjective, anneal_chains  # noqa: E402
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
 from walkfit.mocap import load_reference  # noqa: E402
 
@@ -30,7 +35,9 @@ from walkfit.mocap import load_reference  # noqa: E402
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
-    parser.add_argument("--seeds", type=int, default=5, help="number of seeds 0..N-1 (default 5)")
+    parser.add_argument("--seeds", type=int, default=15, help="number of seeds 0..N-1 (default 15)")
+    parser.add_argument("--neighbour", choices=NEIGHBOURS, default=DEFAULT_NEIGHBOUR,
+                        help=f"SA neighbour definition (default {DEFAULT_NEIGHBOUR})")
     parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = parser.parse_args(argv)
     if args.seeds < 1:
@@ -43,7 +50,8 @@ def main(argv=None) -> int:
             parser.error(f"{path} not found (give --cmu-dir)")
         f = WalkObjective(load_reference(path))
         x0 = f.default_vector()
-        runs = anneal_chains(f, x0, seeds=range(args.seeds), iterations=1000)
+        runs = anneal_chains(f, x0, seeds=range(args.seeds), iterations=1000,
+                             neighbour=args.neighbour)
         funs = np.array([r.fun for r in runs])
         median = runs[int(np.argsort(funs)[len(runs) // 2])]
         f0, best = float(f(x0)), entry["best_objective"]
@@ -52,6 +60,8 @@ def main(argv=None) -> int:
             "fit, median (m²)": median.fun, "fit, min-max (m²)": f"{funs.min():.3f}-{funs.max():.3f}",
             "fit / default": median.fun / f0, "best known (m²)": best,
             "above best known": f"{100 * (median.fun / best - 1):+.1f} %",
+            "worst run above": f"{100 * (funs.max() / best - 1):+.1f} %",
+            "runs within 5 %": f"{int(np.sum(funs <= 1.05 * best))}/{len(funs)}",
             "ankle RMS (cm)": f.rms_cm(median.x)["ankles"],
         })
     table = pd.DataFrame(rows).set_index("clip")

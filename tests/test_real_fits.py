@@ -1,9 +1,12 @@
 """Fits of the real CMU test clips with the default settings, against data/best_known.json.
 
 Each clip is fitted with the default settings (hill climbing + SA, power schedule, T0 = 400,
-C = 2000, 1000 iterations, from the default attributes) by five seeds run as batched chains; the
-median run is compared with the best objective of the long multi-start search stored in
-``data/best_known.json`` (``scripts/best_known.py``).
+C = 2000, 1000 iterations, the 'mixed' SA neighbour, from the default attributes) by fifteen seeds
+run as batched chains; the median run is compared with the best objective of the long multi-start
+search stored in ``data/best_known.json`` (``scripts/best_known.py``). Fifteen, not five: with
+walkfit's earlier one-attribute neighbour, seeds 0-4 happened to give 07_01 a median 4.3 % above
+the best known while fifteen seeds gave 9.1 % (``python scripts/real_fits.py --neighbour
+one-attribute``); a handful of seeds can hide a spread like that.
 
 Where the current walk model cannot meet a criterion (the long search's best, read from
 ``data/best_known.json``, misses it too, or for "half the default" comes within the 5 % that the
@@ -22,7 +25,7 @@ import pytest
 from walkfit.fitting import WalkObjective, anneal_chains
 
 BEST_KNOWN = Path(__file__).resolve().parents[1] / "data" / "best_known.json"
-SEEDS = (0, 1, 2, 3, 4)
+SEEDS = tuple(range(15))
 CLIPS = ("07_01", "07_05", "07_12", "08_07")
 _STORED = json.loads(BEST_KNOWN.read_text()) if BEST_KNOWN.is_file() else None
 

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from walkfit.attributes import NEIGHBOUR_STEPS, PhaseFrames
 from walkfit.fitting import (DEFAULT_WEIGHTS, GROUPS, PENALTY, WalkObjective, anneal,
                              anneal_chains, calibrate_c, synthetic_reference)
+from walkfit.fitting.neighbours import NEIGHBOURS, draw_moves
 from walkfit.generator import generate_positions
 
 JOINTS = {"head": ["head_top"], "elbows": ["l_elbow", "r_elbow"],
@@ -170,16 +171,15 @@ def test_walk_run_counts_match_and_stay_in_the_box(f):
     assert r.fun < r.fun0 and r.success
 
 
-def test_calibrate_c_hits_the_target_acceptance(f):
+@pytest.mark.parametrize("neighbour", NEIGHBOURS)
+def test_calibrate_c_hits_the_target_acceptance(f, neighbour):
     x0 = f.default_vector()
-    c = calibrate_c(f, x0, t0=400.0, target_acceptance=0.3)
-    assert c == calibrate_c(f, x0, t0=400.0, target_acceptance=0.3)  # deterministic
-    # at T0 the median uphill move of fresh random neighbours is accepted with about 0.3
-    rng = np.random.default_rng(99)
-    d = rng.integers(0, 14, 400)
-    cand = np.repeat(x0[None], 400, axis=0)
-    cand[np.arange(400), d] += rng.uniform(-1, 1, 400) * NEIGHBOUR_STEPS[d]
-    de = f(cand) - f(x0)
+    c = calibrate_c(f, x0, t0=400.0, target_acceptance=0.3, neighbour=neighbour)
+    assert c == calibrate_c(f, x0, t0=400.0, target_acceptance=0.3, neighbour=neighbour)
+    # at T0 the median uphill move of fresh random neighbours (of the same definition, drawn
+    # from another seed) is accepted with about 0.3
+    _, moves, _ = draw_moves(np.random.default_rng(99), 400, np.asarray(NEIGHBOUR_STEPS), neighbour)
+    de = f(x0 + moves) - f(x0)
     up = de[(de > 0) & (de < PENALTY)]
     p = np.exp(-c * up / 400.0)
     assert 0.2 < np.median(p) < 0.4

@@ -155,6 +155,7 @@ def test_different_master_seeds_give_different_runs(serial, clips):
     ({"seed": -2}, "seed"),
     ({"local_search": ("yes",)}, "local_search"),
     ({"local_search": ()}, "local_search"),
+    ({"neighbour": "diagonal"}, "neighbour"),
 ])
 def test_bad_arguments_are_rejected(clips, kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -281,3 +282,53 @@ def test_sharing_the_local_search_does_not_change_the_table(serial, clips):
                                   b[["clip", "schedule", "run", "seed", "nit", "n_local", "nfev"]])
     for col in ("best_value", "final_value", "converged_value", "iterations_to_converge"):
         np.testing.assert_allclose(a[col], b[col], rtol=1e-12)
+
+
+def test_neighbour_reaches_every_chain_and_the_calibration(clips, monkeypatch):
+    import walkfit.fitting as fitting
+
+    calls, calibrations = [], []
+    real_chains, real_calibrate = fitting.anneal_chains, fitting.calibrate_c
+
+    def spy_chains(*args, **kwargs):
+        calls.append((kwargs.get("neighbour"), len(kwargs["seeds"])))
+        return real_chains(*args, **kwargs)
+
+    def spy_calibrate(*args, **kwargs):
+        calibrations.append(kwargs.get("neighbour"))
+        return real_calibrate(*args, **kwargs)
+
+    monkeypatch.setattr(fitting, "anneal_chains", spy_chains)
+    monkeypatch.setattr(fitting, "calibrate_c", spy_calibrate)
+    res = run_table2(clips, seed=7, neighbour="one-attribute", runs=RUNS, iterations=ITER,
+                     schedules=("power",), local_search=(True, False), window=WINDOW)
+    assert calibrations == ["one-attribute"] * len(clips)
+    assert calls and {n for n, _ in calls} == {"one-attribute"}
+    # shared local search: one chain with it, then the others from its end, per LS cell
+    assert sum(k for _, k in calls) == len(res.runs)
+    assert (res.runs["neighbour"] == "one-attribute").all()
+    assert res.settings["neighbour"] == "one-attribute"
+
+
+def test_one_attribute_runs_rerun_from_their_seeds_and_differ_from_mixed(serial, clips):
+    from walkfit.fitting import calibrate_c
+
+    one = run_table2(clips[:1], seed=7, objective_factory=objective_factory(),
+                     neighbour="one-attribute", **SETTINGS)
+    assert (serial.runs["neighbour"] == "mixed").all() and serial.settings["neighbour"] == "mixed"
+    ref = one.references[0]
+    f = WalkObjective(ref)
+    x0 = table2.start_vector(ref)
+    c = calibrate_c(f, x0, t0=400.0, neighbour="one-attribute")
+    assert one.settings["c_by_clip"][ref.name] == pytest.approx(c)
+    row = one.runs.iloc[1]
+    res = anneal(f, x0, schedule=row["schedule"], t0=row["t0"], c=row["c"], iterations=ITER,
+                 local_search=True, seed=int(row["seed"]), neighbour="one-attribute")
+    assert res.fun == pytest.approx(row["best_value"], rel=1e-9)
+    mine = serial.runs[serial.runs["clip"] == clips[0]]
+    assert tuple(one.runs["seed"]) == tuple(mine["seed"])   # same seeds: a paired comparison
+    assert not np.allclose(one.runs["best_value"], mine["best_value"])
+    rows = one.rerun_cell(ref.name, True, "power", objective_factory=objective_factory())
+    expected = one.runs[one.runs["schedule"] == "power"]
+    pd.testing.assert_frame_equal(rows.reset_index(drop=True),
+                                  drop_wall(expected).reset_index(drop=True))

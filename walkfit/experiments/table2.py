@@ -338,15 +338,21 @@ def attribute_box(reference) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
 
 
-def calibrated_c(reference, t0=None, target_acceptance=0.5, objective_factory=None) -> float:
-    """C for a clip from :func:`walkfit.fitting.calibrate_c` at :func:`start_vector` (deterministic)."""
+def calibrated_c(reference, t0=None, target_acceptance=0.5, objective_factory=None,
+                 neighbour=None) -> float:
+    """C for a clip from :func:`walkfit.fitting.calibrate_c` at :func:`start_vector` (deterministic).
+
+    ``neighbour`` is the SA neighbour definition whose moves are sampled (None: ``calibrate_c``'s
+    default, ``'mixed'``); use the one the runs will use.
+    """
     from walkfit.fitting import calibrate_c
     from walkfit.fitting.annealing import DEFAULT_T0
 
     objective = make_objective(reference, objective_factory)
+    options = {} if neighbour is None else {"neighbour": neighbour}
     return float(calibrate_c(objective, start_vector(reference),
                              t0=DEFAULT_T0 if t0 is None else float(t0),
-                             target_acceptance=target_acceptance))
+                             target_acceptance=target_acceptance, **options))
 
 
 # --------------------------------------------------------------------------------------------
@@ -362,7 +368,7 @@ class _CellTask:
     runs: tuple[int, ...]   # run indices
     seeds: tuple[int, ...]  # one per run
     iterations: int
-    options: dict           # t0, c (only those set)
+    options: dict           # t0, c (only those set), neighbour
     window: int
     tol: float | None
     rtol: float | None
@@ -453,6 +459,7 @@ def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **
 def _run_cell(task: _CellTask) -> list[dict]:
     from walkfit.fitting import anneal_chains
     from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0
+    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR
 
     start = time.perf_counter()
     objective = make_objective(task.reference, task.objective_factory)
@@ -483,6 +490,7 @@ def _run_cell(task: _CellTask) -> list[dict]:
             "seed": seed,
             "t0": task.options.get("t0", DEFAULT_T0),
             "c": task.options.get("c", DEFAULT_C),
+            "neighbour": task.options.get("neighbour", DEFAULT_NEIGHBOUR),
             "iterations_to_converge": it,
             "converged_value": value,
             "final_value": float(curve[-1]),
@@ -563,12 +571,12 @@ class Table2Result:
     table : pandas.DataFrame
         One row per cell (see :func:`summarise_runs`).
     runs : pandas.DataFrame
-        One row per run: ``clip, style, local_search, schedule, run, seed, t0, c,
+        One row per run: ``clip, style, local_search, schedule, run, seed, t0, c, neighbour,
         iterations_to_converge, converged_value, final_value, best_value, nit, n_local, nfev,
         task_wall``.
     settings : dict
-        ``seed, iterations, runs, schedules, local_search, t0, c, c_by_clip, target_acceptance,
-        window, tol, rtol, truncate_window, share_local_search, clips``.
+        ``seed, iterations, runs, schedules, local_search, t0, c, c_by_clip, neighbour,
+        target_acceptance, window, tol, rtol, truncate_window, share_local_search, clips``.
     wall : float
         Wall time of the whole grid in seconds.
     references : list
@@ -603,6 +611,8 @@ class Table2Result:
         options = {"t0": float(s["t0"])} if s.get("t0") is not None else {}
         if s["c_by_clip"].get(clip) is not None:
             options["c"] = s["c_by_clip"][clip]
+        if s.get("neighbour") is not None:
+            options["neighbour"] = s["neighbour"]
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
                          s["iterations"], options, s["window"], s["tol"], s["rtol"],
@@ -612,7 +622,7 @@ class Table2Result:
 
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                local_search=(True, False), t0=None, c="auto", seed=0, window=200, tol=None,
-               rtol=None, truncate_window=True, target_acceptance=0.5,
+               rtol=None, truncate_window=True, target_acceptance=0.5, neighbour="mixed",
                share_local_search=True, jobs=1, scheduler=None, progress=None,
                chains_per_task=None, clip_dir=None, objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
@@ -639,6 +649,10 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         default (the paper's 2000).
     target_acceptance : float, default 0.5
         For ``c='auto'``.
+    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
+        Simulated annealing's random neighbour (:mod:`walkfit.fitting.neighbours`), used by every
+        run and by the C calibration. The run seeds do not depend on it, so two tables that differ
+        only in ``neighbour`` run the same seeds (a paired comparison).
     share_local_search : bool, default True
         Climb once per cell instead of once per run (:func:`shared_local_search_chains`); the
         runs are the same either way.
@@ -704,6 +718,9 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     if chains_per_task is not None:
         chains_per_task = _check_count("chains_per_task", chains_per_task)
     _check_count("seed", seed, minimum=0)
+    from walkfit.fitting.neighbours import check_neighbour
+
+    neighbour = check_neighbour(neighbour)
     references = resolve_references(clips, clip_dir)
     step = chains_per_task or runs
     tasks = []
@@ -712,10 +729,11 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         style = DEFAULT_STYLES.get(ref.name, ref.name)
         options = {"t0": float(t0)} if t0 is not None else {}
         if auto_c:
-            options["c"] = calibrated_c(ref, t0, target_acceptance, objective_factory)
+            options["c"] = calibrated_c(ref, t0, target_acceptance, objective_factory, neighbour)
         elif c is not None:
             options["c"] = float(c)
         c_by_clip[ref.name] = options.get("c")
+        options["neighbour"] = neighbour
         for ls in local_search:
             for sched in schedules:
                 seeds = cell_seeds(seed, ref.name, ls, sched, runs)
@@ -731,7 +749,8 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     run_table = pd.DataFrame([row for chunk in chunks for row in chunk])
     settings = {"seed": int(seed), "iterations": iterations, "runs": runs,
                 "schedules": schedules, "local_search": local_search, "t0": t0, "c": c,
-                "c_by_clip": c_by_clip, "target_acceptance": target_acceptance,
+                "c_by_clip": c_by_clip, "neighbour": neighbour,
+                "target_acceptance": target_acceptance,
                 "window": window, "tol": tol, "rtol": rtol,
                 "truncate_window": bool(truncate_window),
                 "share_local_search": bool(share_local_search), "clips": [r.name for r in references]}

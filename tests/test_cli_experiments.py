@@ -58,6 +58,30 @@ def test_table2_cli_equals_the_api_and_reruns_identically(table2_run, tmp_path):
     pd.testing.assert_frame_equal(pd.read_csv(again), cli)
 
 
+def test_table2_cli_neighbour_reaches_the_runs(tmp_path, capsys):
+    runs_csv = tmp_path / "runs.csv"
+    small = ["--runs", "2", "--iterations", "60", "--schedules", "power", "--local-search", "no",
+             "--window", "20", "--quiet", "--seed", "3"]
+    assert main(["table2", "--clips", CLIPS[0], *small, "--neighbour", "one-attribute",
+                 "--runs-csv", str(runs_csv)]) == 0
+    assert "neighbour one-attribute" in capsys.readouterr().out
+    cli = pd.read_csv(runs_csv)
+    api = run_table2(CLIPS[:1], runs=2, iterations=60, schedules=("power",), local_search=(False,),
+                     window=20, seed=3, neighbour="one-attribute")
+    assert (cli["neighbour"] == "one-attribute").all()
+    np.testing.assert_allclose(cli["best_value"], api.runs["best_value"], rtol=1e-12)
+    np.testing.assert_allclose(cli["c"], api.runs["c"], rtol=1e-12)
+    mixed = run_table2(CLIPS[:1], runs=2, iterations=60, schedules=("power",),
+                       local_search=(False,), window=20, seed=3)
+    assert not np.allclose(cli["best_value"], mixed.runs["best_value"])
+
+
+def test_table2_cli_rejects_an_unknown_neighbour(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["table2", "--neighbour", "diagonal"])
+    assert exc.value.code == 2 and "--neighbour" in capsys.readouterr().err
+
+
 def test_compare_cli_same_budget_for_every_peer(tmp_path, capsys):
     runs_csv = tmp_path / "runs.csv"
     assert main(["compare", "--clips", "synthetic:1", "--budget", "120", "--seeds", "2",

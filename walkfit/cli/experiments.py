@@ -64,6 +64,7 @@ def register(subparsers) -> None:
     """Add the ``table2`` and ``compare`` subcommands."""
     from walkfit.experiments.peers import PEERS
     from walkfit.experiments.table2 import SCHEDULES
+    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
 
     p = subparsers.add_parser(
         "table2", help="reproduce the paper's Table 2",
@@ -80,6 +81,10 @@ def register(subparsers) -> None:
     p.add_argument("--c", type=_c_value, default="auto",
                    help="acceptance constant C, or 'auto' (default) to calibrate it per clip so "
                         "that a median uphill move is accepted with probability 0.5 at T0")
+    p.add_argument("--neighbour", choices=NEIGHBOURS, default=DEFAULT_NEIGHBOUR,
+                   help="simulated annealing's random neighbour: 'mixed' (default: half the moves "
+                        "change one attribute, half change all at once) or 'one-attribute' "
+                        "(always one); also used to calibrate C")
     p.add_argument("--window", type=_positive_int, default=200,
                    help="convergence window in iterations (default 200)")
     group = p.add_mutually_exclusive_group()
@@ -125,7 +130,8 @@ def run_table2_command(args) -> int:
         result = run_table2(
             args.clips, runs=args.runs, iterations=args.iterations,
             schedules=tuple(args.schedules), local_search=local_search, t0=args.t0, c=args.c,
-            seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol, jobs=args.jobs,
+            seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol,
+            neighbour=args.neighbour, jobs=args.jobs,
             scheduler=args.scheduler, clip_dir=args.clip_dir,
             progress=_Progress("table2", enabled=not args.quiet),
         )
@@ -145,7 +151,8 @@ def run_table2_command(args) -> int:
     n_runs = len(result.runs)
     cs = result.runs.groupby("clip", sort=False)[["t0", "c"]].first()
     print("\nT0 and C per clip: " + ", ".join(f"{clip} T0={row.t0:g} C={row.c:.4g}"
-                                            for clip, row in cs.iterrows()))
+                                            for clip, row in cs.iterrows())
+          + f"; neighbour {result.settings['neighbour']}")
     print(f"{n_runs} runs x {args.iterations} iterations in {result.wall:.1f} s wall "
           f"(jobs={args.jobs}{', scheduler=' + args.scheduler if args.scheduler else ''}, "
           f"seed={args.seed})")

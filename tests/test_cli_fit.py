@@ -39,11 +39,43 @@ def test_fit_synthetic_json_matches_the_library(capsys):
     assert rep["converged"] == (rep["iterations_to_converge"] is not None)
 
 
+def test_fit_neighbour_one_attribute_reproduces_anneal(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic:1", "--iterations", "100", "--seed", "6",
+                       "--neighbour", "one-attribute", "--json")
+    assert code == 0
+    rep = json.loads(out)
+    assert rep["neighbour"] == "one-attribute"
+    f = WalkObjective(synthetic_reference(seed=1))
+    x0 = f.default_vector()
+    one = anneal(f, x0, iterations=100, seed=6, neighbour="one-attribute")
+    mixed = anneal(f, x0, iterations=100, seed=6)
+    assert [rep["attributes"][n]["fitted"] for n in VECTOR_NAMES] == one.x.tolist()
+    assert rep["objective_after"] == one.fun
+    assert one.x.tolist() != mixed.x.tolist()
+    code, out, _ = run(capsys, "fit", "synthetic:1", "--iterations", "100", "--seed", "6", "--json")
+    rep = json.loads(out)
+    assert rep["neighbour"] == "mixed"
+    assert [rep["attributes"][n]["fitted"] for n in VECTOR_NAMES] == mixed.x.tolist()
+
+
+def test_fit_calibrates_c_with_the_chosen_neighbour(capsys):
+    from walkfit.fitting import calibrate_c
+
+    f = WalkObjective(synthetic_reference(seed=0))
+    for neighbour in ("one-attribute", "mixed"):
+        code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "20", "--calibrate",
+                           "--neighbour", neighbour, "--json")
+        assert code == 0
+        expected = calibrate_c(f, f.default_vector(), t0=400.0, neighbour=neighbour)
+        assert json.loads(out)["c"] == expected
+
+
 def test_fit_text_report(capsys):
     code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "60", "--no-local-search")
     assert code == 0
     for text in ("objective (m^2): before", "RMS error per joint group (cm)", "step_length",
-                 "peak2_y", "iterations/s", "local_search=False", "(0 local search)"):
+                 "peak2_y", "iterations/s", "local_search=False", "(0 local search)",
+                 "neighbour=mixed"):
         assert text in out
 
 
@@ -60,7 +92,8 @@ def test_fit_bad_target_and_options(capsys):
     code, _, err = run(capsys, "fit", "synthetic:x")
     assert code == 2 and "integer" in err
     for argv in (["fit", "synthetic", "--schedule", "exp"], ["fit", "synthetic", "--t0", "-1"],
-                 ["fit", "synthetic", "--calibrate", "1.5"], ["fit", "synthetic", "--iterations", "0"]):
+                 ["fit", "synthetic", "--calibrate", "1.5"], ["fit", "synthetic", "--iterations", "0"],
+                 ["fit", "synthetic", "--neighbour", "diagonal"]):
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 2

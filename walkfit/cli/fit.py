@@ -91,11 +91,13 @@ def _fit(args) -> int:
     f_before = objective(x0)
     c = args.c
     if args.calibrate is not None:
-        c = calibrate_c(objective, x0, t0=args.t0, target_acceptance=args.calibrate)
+        c = calibrate_c(objective, x0, t0=args.t0, target_acceptance=args.calibrate,
+                        neighbour=args.neighbour)
     objective.nfev = 0
     start = time.perf_counter()
     result = anneal(objective, x0, schedule=args.schedule, t0=args.t0, c=c,
-                    iterations=args.iterations, local_search=args.local_search, seed=args.seed)
+                    iterations=args.iterations, local_search=args.local_search, seed=args.seed,
+                    neighbour=args.neighbour)
     wall = time.perf_counter() - start
     conv = result.convergence()
     paper_conv = result.convergence(truncate=True)
@@ -117,7 +119,7 @@ def _fit(args) -> int:
         "phase_frames": list(ref.phase_frames), "sampled_frames": int(len(objective.frames)),
         "schedule": args.schedule, "t0": args.t0, "c": c, "calibrated": args.calibrate is not None,
         "iterations": args.iterations, "local_search": args.local_search, "seed": args.seed,
-        "objective_before": f_before, "objective_after": result.fun,
+        "neighbour": args.neighbour, "objective_before": f_before, "objective_after": result.fun,
         "local_search_iterations": result.n_local, "nit": result.nit, "nfev": result.nfev,
         "message": result.message,
         "converged": conv.converged, "iterations_to_converge": conv.iteration,
@@ -139,7 +141,8 @@ def _fit(args) -> int:
               f"{tuple(ref.phase_frames)}, {len(objective.frames)} sampled frames")
         print(f"settings: schedule={args.schedule} t0={args.t0:g} C={c:.6g}"
               f"{' (calibrated)' if args.calibrate is not None else ''} "
-              f"iterations={args.iterations} local_search={args.local_search} seed={args.seed}")
+              f"iterations={args.iterations} local_search={args.local_search} seed={args.seed} "
+              f"neighbour={args.neighbour}")
         print(f"objective (m^2): before {f_before:.6g}  after {result.fun:.6g}  "
               f"({100 * result.fun / f_before:.2f} % of before)")
         print(f"run: {result.nit} iterations ({result.n_local} local search), "
@@ -241,6 +244,7 @@ def register(subparsers) -> None:
     """Add the ``fit`` and ``bench`` subcommands."""
     from walkfit.fitting.annealing import (DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE,
                                            DEFAULT_T0)
+    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
     from walkfit.fitting.schedules import SCHEDULES
 
     p = subparsers.add_parser(
@@ -263,6 +267,10 @@ def register(subparsers) -> None:
                    help=f"total iterations, local search included (default {DEFAULT_ITERATIONS})")
     p.add_argument("--local-search", action=argparse.BooleanOptionalAction, default=True,
                    help="hill climbing before annealing (default on)")
+    p.add_argument("--neighbour", choices=NEIGHBOURS, default=DEFAULT_NEIGHBOUR,
+                   help="simulated annealing's random neighbour: 'mixed' (default: half the moves "
+                        "change one attribute, half change all at once) or 'one-attribute' "
+                        "(always one); --calibrate samples the same kind")
     p.add_argument("--seed", type=int, default=0, help="seed of the random moves (default 0)")
     p.add_argument("--sampling-period", type=_positive(int), default=12,
                    help="sampling period s of eq. (1), frames (default 12)")

@@ -49,7 +49,11 @@ with st.form("table2_form"):
     runs = c2.slider("Runs per cell", 2, 10, 3, key="t2_runs", **params.BOUND)
     iterations = c3.slider("Iterations per run", 50, 1500, 500, step=50, key="t2_iterations",
                            **params.BOUND)
-    t2_seed = params.seed_input("t2_seed", "Master seed")
+    c4, c5 = st.columns(2)
+    with c4:
+        t2_neighbour = params.neighbour_select("t2_neighbour")
+    with c5:
+        t2_seed = params.seed_input("t2_seed", "Master seed")
     go_table2 = st.form_submit_button("Run Table 2", type="primary")
 if go_table2:
     if not clips or not schedules:
@@ -63,11 +67,12 @@ if go_table2:
             bar, progress = progress_bar("Table 2 cells")
             st.session_state[TABLE2_KEY] = run_table2(refs, runs=runs, iterations=iterations,
                                                       schedules=schedules, c="auto", seed=t2_seed,
-                                                      progress=progress)
+                                                      neighbour=t2_neighbour, progress=progress)
             bar.empty()
 table2 = st.session_state.get(TABLE2_KEY)
 if table2 is not None:
-    st.caption(f"{len(table2.runs)} runs in {table2.wall:.1f} s; C calibrated per clip so that a "
+    st.caption(f"{len(table2.runs)} runs in {table2.wall:.1f} s with the "
+               f"{table2.settings['neighbour']} neighbour; C calibrated per clip so that a "
                "typical worse neighbour is accepted with probability 0.5 at the start.")
     st.dataframe(table2.table, hide_index=True, width="stretch")
     value = st.radio("Box plot of", ["iterations_to_converge", "converged_value", "best_value"],

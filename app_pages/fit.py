@@ -35,6 +35,8 @@ with st.form("fit_settings", border=True):
                              value=DEFAULT_ITERATIONS, step=10, key="iterations", **params.BOUND)
     local_search = col2.checkbox("Local search (hill climbing) first", value=True, key="local",
                                  **params.BOUND)
+    with col2:
+        neighbour = params.neighbour_select("neighbour")
     calibrate = col3.checkbox("Calibrate C", value=False, key="calibrate", **params.BOUND,
                               help="Choose C so that a typical worse neighbour of the start is "
                                    "accepted with the probability below at T = T0.")
@@ -48,7 +50,8 @@ with st.form("fit_settings", border=True):
 if run_clicked:
     objective = WalkObjective(ref)
     x0 = objective.default_vector()
-    c = calibrate_c(objective, x0, t0=t0, target_acceptance=target) if calibrate else c_value
+    c = calibrate_c(objective, x0, t0=t0, target_acceptance=target,
+                    neighbour=neighbour) if calibrate else c_value
     bar = st.progress(0.0, text="Starting…")
     every = max(1, iterations // 100)
 
@@ -60,7 +63,7 @@ if run_clicked:
 
     start = time.perf_counter()
     result = anneal(objective, x0, schedule=schedule, t0=t0, c=c, iterations=iterations,
-                    local_search=local_search, seed=seed, callback=report)
+                    local_search=local_search, seed=seed, neighbour=neighbour, callback=report)
     seconds = time.perf_counter() - start
     bar.empty()
     st.session_state[RESULT_KEY] = fit_views.FitRecord(result, id(ref), ref.name, float(c), seconds)
@@ -74,7 +77,8 @@ else:
     default_x = objective.default_vector()
     st.success(f"{result.message[:1].upper()}{result.message[1:]}. The objective fell from {result.fun0:.5g} "
                f"to {result.fun:.5g}; {result.nfev} evaluations in {record.seconds:.1f} s "
-               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); C = {record.c:.4g}.")
+               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); C = {record.c:.4g}; "
+               f"neighbour {result.settings['neighbour']}.")
     rms = objective.rms_cm(result.x)
     cols = st.columns(4)
     cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}", delta_color="inverse")
@@ -86,6 +90,7 @@ else:
     k = st.slider("Replay the search: the walk at iteration", min_value=-1, max_value=result.nit - 1,
                   value=result.nit - 1, key="replay",
                   help="-1 is the start (the default attributes).")
+    st.caption(fit_views.iteration_caption(result, k))
     st.plotly_chart(fitplots.objective_figure(trace["current"].to_numpy(), trace["best"].to_numpy(),
                                               trace["temperature"].to_numpy(),
                                               iteration=max(k, 0), local_search_end=result.n_local),

@@ -57,31 +57,41 @@ st.subheader("Annealing, one decision at a time")
 st.markdown(
     "Here the search runs on the current reference walk, starting from the default attributes, "
     "with the schedule chosen below and the T0, n and C above. Each iteration makes one decision:\n\n"
-    "1. **A randomly selected neighbour**: pick one of the 14 attribute numbers at random (each "
-    "equally likely) and add a random step between −r and +r, where r is that attribute's "
-    "neighbour range from the paper's Table 1 (5 cm for lengths and control points, 3° for "
+    "1. **A randomly selected neighbour**, of one of two kinds. Every attribute has a "
+    "*neighbour range* r from the paper's Table 1 (5 cm for lengths and control points, 3° for "
     "angles, 0.05 for the ease exponent).\n"
+    "   * **One attribute**: pick one of the 14 attribute numbers at random (each equally likely) "
+    "and add a random step between −r and +r to it; the other 13 stay as they are.\n"
+    "   * **All attributes at once**: every one of the 14 numbers gets its own small random step, "
+    f"between −{params.ALL_ATTRIBUTE_SCALE:.2f}·r and +{params.ALL_ATTRIBUTE_SCALE:.2f}·r. "
+    "Some changes only help together (a longer step with wider leg angles, say); this kind of "
+    "neighbour can try them in one go.\n\n"
+    "   With the **mixed** neighbour (the default) a coin toss chooses the kind at each "
+    "iteration; with **one-attribute** every neighbour is of the first kind, as in walkfit's "
+    "earlier runs. Either way no attribute moves by more than its range.\n"
     "2. **ΔE** = f(neighbour) − f(current): how much worse (positive) or better (negative) it is.\n"
     "3. **The probability** of moving there: 1 if it is better, else exp(−C·ΔE / T).\n"
     "4. **The random draw**: a number u uniform between 0 and 1; the move is **accepted** when "
     "u is below the probability."
 )
-col_sched, col_seed = st.columns(2)
+col_sched, col_neighbour, col_seed = st.columns(3)
 with col_sched:
     step_schedule = st.selectbox("Schedule", SCHEDULES, index=SCHEDULES.index("power"),
                                  key="step_schedule", **params.BOUND)
+with col_neighbour:
+    step_neighbour = params.neighbour_select("step_neighbour")
 with col_seed:
     step_seed = params.seed_input("step_seed", "Seed of the random choices")
 ref = reference.current_reference()
-run = annealing_steps.first_decisions(ref, step_schedule, t0, n, c, step_seed)
+run = annealing_steps.first_decisions(ref, step_schedule, t0, n, c, step_seed, step_neighbour)
 k = st.slider("Decision", min_value=0, max_value=len(run.table) - 1, value=0, key="step", **params.BOUND)
 row = run.table.iloc[k]
 verdict = "**accepted**: the neighbour becomes the current walk" if row["accepted"] else \
     "**rejected**: the current walk stays"
 st.markdown(
     f"**Iteration {k}** (temperature T = {row['T']:.4g}). The current walk has f = {row['f current']:.6g}. "
-    f"The neighbour changes **{row['attribute']}** from {row['from']:.4g} to {row['to']:.4g} "
-    f"(a step of {row['step']:+.4g}) and has f = {row['f neighbour']:.6g}, so "
+    + annealing_steps.describe_move(run, k)
+    + f" and has f = {row['f neighbour']:.6g}, so "
     f"ΔE = {row['ΔE']:+.4g}. "
     + ("It is better, so the probability is 1. " if row["ΔE"] < 0 else
        f"The probability is exp(−{c:g} × {row['ΔE']:.4g} / {row['T']:.4g}) = {row['probability']:.4f}. ")

@@ -233,6 +233,76 @@ def test_schedules_page_step_mode_shows_each_decision():
     assert f"**{word}**" in fifth
 
 
+def test_schedules_page_step_table_follows_the_mixed_neighbours_draws():
+    from ui.annealing_steps import N_DECISIONS
+    from ui.fit_views import ALL_LABEL
+    from walkfit.fitting.neighbours import ALL_ATTRIBUTES, default_steps, draw_moves
+    from walkfit.fitting.objective import WalkObjective
+
+    at = open_page("app_pages/schedules.py", n="300", step_seed="0")
+    assert at.selectbox(key="step_neighbour").value == "mixed"
+    run = at.session_state["_wf_annealing_steps"][1]
+    assert run.consistent and run.neighbour == "mixed"
+    table = run.table
+    steps = default_steps()
+    dims, moves, u = draw_moves(np.random.default_rng(0), 300, steps, "mixed")
+    m = len(table)
+    assert m == N_DECISIONS
+    np.testing.assert_array_equal(run.moves, moves[:m])
+    np.testing.assert_array_equal(table["u"], u[:m])
+    every = np.flatnonzero(dims[:m] == ALL_ATTRIBUTES)
+    assert every.size, "no all-attribute move among the first decisions"
+    assert list(table["attribute"].iloc[every]) == [ALL_LABEL] * every.size
+    assert table[["from", "to", "step"]].iloc[every].isna().all().all()
+    np.testing.assert_allclose(table["step (ranges)"], np.linalg.norm(moves[:m] / steps, axis=1))
+    one = np.flatnonzero(dims[:m] != ALL_ATTRIBUTES)
+    assert [VECTOR_NAMES.index(a) for a in table["attribute"].iloc[one]] == list(dims[one])
+    np.testing.assert_allclose(table["step"].iloc[one], moves[one, dims[one]])
+    np.testing.assert_allclose(table["to"].iloc[one] - table["from"].iloc[one], moves[one, dims[one]])
+    # the first move starts at the default attributes: its neighbour's f is the objective there
+    ref = at.session_state["_wf_reference"]
+    f = WalkObjective(ref)
+    x0 = default_attributes(ref.skeleton).to_vector()
+    assert table["f neighbour"].iloc[0] == pytest.approx(f(x0 + moves[0]), rel=1e-9)
+    k = int(every[0])
+    at.slider(key="step").set_value(k).run()
+    assert not at.exception, [e.value for e in at.exception]
+    sentence = next(m.value for m in at.markdown if m.value.startswith("**Iteration"))
+    assert f"**{ALL_LABEL}** at once" in sentence and "nan" not in sentence
+    assert f"{table['step (ranges)'].iloc[k]:.2f} neighbour ranges" in sentence
+    explanation = next(m.value for m in at.markdown if "A randomly selected neighbour" in m.value)
+    assert "One attribute" in explanation and "All attributes at once" in explanation
+
+
+def test_schedules_page_one_attribute_neighbour_from_the_control_and_the_link():
+    from walkfit.fitting.neighbours import default_steps, draw_moves
+
+    at = open_page("app_pages/schedules.py", n="300")
+    at.selectbox(key="step_neighbour").set_value("one-attribute").run()
+    assert not at.exception, [e.value for e in at.exception]
+    run = at.session_state["_wf_annealing_steps"][1]
+    assert run.consistent and run.neighbour == "one-attribute"
+    dims, moves, _ = draw_moves(np.random.default_rng(0), 300, default_steps(), "one-attribute")
+    m = len(run.table)
+    assert list(run.table["attribute"]) == [VECTOR_NAMES[d] for d in dims[:m]]
+    assert run.table["step"].notna().all()
+    at.slider(key="step").set_value(3).run()
+    sentence = next(m.value for m in at.markdown if m.value.startswith("**Iteration"))
+    assert f"changes **{VECTOR_NAMES[dims[3]]}** from" in sentence
+    linked = open_page("app_pages/schedules.py", n="300", step_neighbour="one-attribute")
+    assert linked.selectbox(key="step_neighbour").value == "one-attribute"
+    assert linked.session_state["_wf_annealing_steps"][1].neighbour == "one-attribute"
+
+
+def test_first_decisions_rejects_an_unknown_neighbour():
+    from ui import annealing_steps
+    from walkfit.fitting import synthetic_reference
+
+    with pytest.raises(ValueError, match="neighbour"):
+        annealing_steps.first_decisions(synthetic_reference(seed=0), "power", 400.0, 100, 2000.0, 0,
+                                        neighbour="diagonal")
+
+
 # ---------------------------------------------------------------------------------------------
 # Fit
 
@@ -308,6 +378,66 @@ def test_fit_page_same_seed_same_result():
     np.testing.assert_array_equal(results[0].x, results[1].x)
 
 
+def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
+    from ui import fit_views
+    from walkfit.fitting import anneal
+    from walkfit.fitting.objective import WalkObjective
+
+    at = open_page("app_pages/fit.py", iterations="80", seed="4")
+    assert at.selectbox(key="neighbour").value == "mixed"
+    at.button[0].click().run()
+    mixed = at.session_state["_wf_fit_result"].result
+    assert mixed.settings["neighbour"] == "mixed" and "neighbour mixed" in at.success[0].value
+    dims = mixed.trace["dimension"].to_numpy()
+    every = np.flatnonzero(dims == -1)
+    assert every.size and (mixed.trace["phase"].iloc[every] == "sa").all()
+    record = at.session_state["_wf_fit_result"]
+    data = fit_views.result_dict(mixed, at.session_state["_wf_reference"], record)
+    assert data["settings"]["neighbour"] == "mixed"
+    assert [a == "all" for a in data["trace"]["attribute"]] == list(dims == -1)
+    assert data["trace"]["attribute"][int(np.flatnonzero(dims >= 0)[0])] in VECTOR_NAMES
+    at.slider(key="replay").set_value(int(every[0])).run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert any(f"Iteration {every[0]}: annealing tried a neighbour moving {fit_views.ALL_LABEL}" in c.value
+               for c in at.caption)
+
+    at.selectbox(key="neighbour").set_value("one-attribute")
+    at.button[0].click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    one = at.session_state["_wf_fit_result"].result
+    ref = at.session_state["_wf_reference"]
+    f = WalkObjective(ref)
+    expected = anneal(f, f.default_vector(), iterations=80, seed=4, neighbour="one-attribute")
+    np.testing.assert_array_equal(one.x, expected.x)
+    assert one.settings["neighbour"] == "one-attribute"
+    assert (one.trace["dimension"] >= 0).all()
+    assert not np.array_equal(one.x, mixed.x)
+
+
+def test_fit_page_calibrates_c_with_the_chosen_neighbour():
+    from walkfit.fitting import calibrate_c
+    from walkfit.fitting.objective import WalkObjective
+
+    at = open_page("app_pages/fit.py", iterations="20", calibrate="true", neighbour="one-attribute")
+    assert at.selectbox(key="neighbour").value == "one-attribute"
+    at.button[0].click().run()
+    assert not at.exception
+    f = WalkObjective(at.session_state["_wf_reference"])
+    one = calibrate_c(f, f.default_vector(), t0=400.0, neighbour="one-attribute")
+    assert at.session_state["_wf_fit_result"].c == pytest.approx(one)
+    assert one != pytest.approx(calibrate_c(f, f.default_vector(), t0=400.0, neighbour="mixed"))
+
+
+def test_attribute_names_name_all_attribute_moves_and_reject_others():
+    from ui.fit_views import ALL_LABEL, attribute_names
+
+    assert attribute_names([0, -1, 13]) == [VECTOR_NAMES[0], ALL_LABEL, VECTOR_NAMES[13]]
+    assert attribute_names([-1], all_label="all") == ["all"]
+    for bad in (14, -2):
+        with pytest.raises(ValueError, match="dimensions"):
+            attribute_names([bad])
+
+
 # ---------------------------------------------------------------------------------------------
 # Experiments
 
@@ -317,11 +447,17 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     at = open_page("app_pages/experiments.py")
     assert at.multiselect(key="t2_clips").value == [next(o for o in at.multiselect(key="t2_clips").options
                                                          if o.startswith("current"))]
+    assert at.selectbox(key="t2_neighbour").value == "mixed"
     at.multiselect(key="t2_schedules").set_value(["power"])
     at.slider(key="t2_runs").set_value(2)
     at.slider(key="t2_iterations").set_value(50)
+    at.selectbox(key="t2_neighbour").set_value("one-attribute")
     next(b for b in at.button if b.label == "Run Table 2").click().run()
     assert not at.exception, [e.value for e in at.exception]
+    result = at.session_state["_wf_table2"]
+    assert result.settings["neighbour"] == "one-attribute"
+    assert (result.runs["neighbour"] == "one-attribute").all()
+    assert any("one-attribute neighbour" in c.value for c in at.caption)
     table = at.dataframe[0].value
     assert len(table) == 2 and set(table["local_search"]) == {True, False}
     assert (table["runs"] == 2).all()

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, WalkAttributes
+from walkfit.fitting.neighbours import ALL_ATTRIBUTES
 from walkfit.fitting.result import FitResult
 from walkfit.generator import generate_cycle, generate_positions
 from walkfit.mocap import write_bvh
@@ -38,6 +39,66 @@ class FitRecord:
     reference_name: str
     c: float
     seconds: float
+
+
+#: How a move of every attribute at once (trace ``dimension`` -1) is named.
+ALL_LABEL = f"all {len(VECTOR_NAMES)} attributes"
+
+
+def attribute_names(dimensions, all_label: str = ALL_LABEL) -> list[str]:
+    """The attribute each move changed, by name: ``VECTOR_NAMES[d]``, or ``all_label`` for -1.
+
+    Parameters
+    ----------
+    dimensions : array_like of int
+        A trace's ``dimension`` column: an index into ``VECTOR_NAMES``, or
+        :data:`walkfit.fitting.neighbours.ALL_ATTRIBUTES` (-1) for an all-attribute move.
+    all_label : str
+        Name of an all-attribute move.
+
+    Returns
+    -------
+    list of str
+    """
+    out = []
+    for d in np.asarray(dimensions, dtype=int).ravel().tolist():
+        if d == ALL_ATTRIBUTES:
+            out.append(all_label)
+        elif 0 <= d < len(VECTOR_NAMES):
+            out.append(VECTOR_NAMES[d])
+        else:
+            raise ValueError(f"dimensions must be in [0, {len(VECTOR_NAMES) - 1}] or "
+                             f"{ALL_ATTRIBUTES} (all attributes), got {d}")
+    return out
+
+
+def iteration_caption(result: FitResult, iteration: int) -> str:
+    """What iteration ``iteration`` of a run tried, in words: its phase, the attribute, the verdict.
+
+    Parameters
+    ----------
+    result : FitResult
+        A run of :func:`walkfit.fitting.anneal`.
+    iteration : int
+        In ``[-1, result.nit)``; -1 is the start.
+
+    Returns
+    -------
+    str
+    """
+    if not -1 <= iteration < result.nit:
+        raise ValueError(f"iteration must be in [-1, {result.nit}), got {iteration}")
+    if iteration == -1:
+        return "Iteration -1: the start, the default attributes."
+    row = result.trace.iloc[iteration]
+    name = attribute_names([row["dimension"]])[0]
+    if row["phase"] == "local":
+        what = f"hill climbing tried the two neighbours along {name}"
+    else:
+        what = (f"annealing tried a neighbour moving {name}" if name == ALL_LABEL else
+                f"annealing tried a neighbour changing {name}")
+    verdict = "moved there" if row["accepted"] else "stayed"
+    return f"Iteration {iteration}: {what} (ΔE = {row['delta']:+.4g}) and {verdict}."
 
 
 def vector_units() -> list[str]:
@@ -93,7 +154,8 @@ def result_dict(result: FitResult, ref: ReferenceWalk, record: FitRecord) -> dic
         "fun": float(result.fun), "fun0": float(result.fun0), "nit": int(result.nit),
         "nfev": int(result.nfev), "n_local": int(result.n_local), "message": result.message,
         "success": bool(result.success), "seconds": record.seconds,
-        "trace": {col: [None if isinstance(v, float) and not np.isfinite(v) else v
-                        for v in trace[col].tolist()]
-                  for col in ("phase", "current", "best", "temperature", "accepted", "dimension")},
+        "trace": {**{col: [None if isinstance(v, float) and not np.isfinite(v) else v
+                           for v in trace[col].tolist()]
+                     for col in ("phase", "current", "best", "temperature", "accepted", "dimension")},
+                  "attribute": attribute_names(trace["dimension"], all_label="all")},
     }

@@ -7,7 +7,12 @@ the keys and the seed control the same on every page.
 """
 from __future__ import annotations
 
+import math
+
 import streamlit as st
+
+from walkfit.attributes import VECTOR_NAMES
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
 
 #: Pass as ``**BOUND`` together with ``key=...`` to a widget to keep it in the link.
 BOUND = {"bind": "query-params"}
@@ -37,6 +42,39 @@ def seed_input(key: str = "seed", label: str = "Seed", default: int = 0) -> int:
     return int(st.number_input(label, min_value=0, max_value=MAX_SEED, value=default, step=1, key=key,
                                help="Randomness comes only from this seed: the same seed and settings "
                                     "give the same result.", **BOUND))
+
+
+#: Largest all-attribute step of a ``'mixed'`` neighbour, as a share of the neighbour range.
+ALL_ATTRIBUTE_SCALE = min(1.0, math.sqrt(3.0 / len(VECTOR_NAMES)))
+
+#: What each simulated-annealing neighbour definition does, in plain words.
+NEIGHBOUR_HELP = (
+    "How simulated annealing picks a random neighbour of the current walk. "
+    "**mixed** (the default): half the time one attribute, chosen at random, moves by a random "
+    "step of at most its neighbour range; the other half every attribute moves a little at once "
+    f"(each by at most {ALL_ATTRIBUTE_SCALE:.2f} of its range), so attributes that only help "
+    "together can change together. "
+    "**one-attribute**: always the first kind (walkfit's earlier definition)."
+)
+
+
+def neighbour_select(key: str = "neighbour", label: str = "Random neighbour") -> str:
+    """A choice of SA's neighbour definition kept in the link (``?neighbour=one-attribute``).
+
+    Parameters
+    ----------
+    key : str
+        Widget key and query-parameter name.
+    label : str
+        Label shown.
+
+    Returns
+    -------
+    str
+        One of :data:`walkfit.fitting.neighbours.NEIGHBOURS` (default ``'mixed'``).
+    """
+    return st.selectbox(label, NEIGHBOURS, index=NEIGHBOURS.index(DEFAULT_NEIGHBOUR), key=key,
+                        help=NEIGHBOUR_HELP, **BOUND)
 
 
 def share_caption() -> None:

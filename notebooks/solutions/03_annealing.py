@@ -17,6 +17,7 @@ import pandas as pd
 from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES
 from walkfit.experiments.table2 import convergence_point
 from walkfit.fitting import SCHEDULES, WalkObjective, anneal, anneal_chains, calibrate_c, synthetic_reference
+from walkfit.fitting.neighbours import ALL_ATTRIBUTES
 
 CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
 if (CLIP_DIR / "07_01.bvh").is_file():
@@ -88,3 +89,41 @@ print("   fastest schedule under each tolerance:", table.idxmin().to_dict())
 print("   An absolute 0.02 m^2 is a few per cent of our converged values (the paper's 0.02 was 0.1-0.2 %")
 print("   of its values), so every curve counts as settled hundreds of iterations earlier. The looser")
 print("   the tolerance, the more the iterations to converge measure the tolerance rather than the search.")
+
+print("6. The two SA neighbour definitions (5 chains each, same seeds, power, 1000 iterations)")
+seeds = [21, 22, 23, 24, 25]
+by_neighbour = {}
+for neighbour in ("mixed", "one-attribute"):
+    c_n = calibrate_c(f, x0, t0=T0, neighbour=neighbour)
+    by_neighbour[neighbour] = anneal_chains(f, x0, seeds=seeds, schedule="power", t0=T0, c=c_n,
+                                            iterations=1000, neighbour=neighbour)
+    best = np.array([r.fun for r in by_neighbour[neighbour]])
+    print(f"   {neighbour:>13}: C = {c_n:.4g}, best {best.mean():.4f} +- {best.std(ddof=1):.4f} "
+          f"(min {best.min():.4f}, max {best.max():.4f})")
+wins = sum(m.fun < o.fun for m, o in zip(by_neighbour["mixed"], by_neighbour["one-attribute"]))
+print(f"   'mixed' ends lower in {wins} of the {len(seeds)} seed pairs")
+rows = []
+for r in by_neighbour["mixed"]:
+    sa = r.trace[r.trace["phase"] == "sa"]
+    late = np.arange(len(sa)) >= len(sa) // 2
+    every = (sa["dimension"] == ALL_ATTRIBUTES).to_numpy()
+    accepted, delta = sa["accepted"].to_numpy(), sa["delta"].to_numpy()
+    for half, mask in (("first half", ~late), ("second half", late)):
+        for kind, sel in (("all attributes", every), ("one attribute", ~every)):
+            part = mask & sel
+            rows.append({"half": half, "kind": kind, "proposed": int(part.sum()),
+                         "accepted": int((part & accepted).sum()),
+                         "descent": float(-delta[part & accepted & (delta < 0)].sum())})
+acc = pd.DataFrame(rows).groupby(["half", "kind"]).sum()
+acc["acceptance"] = acc["accepted"] / acc["proposed"]
+acc["descent per accepted move"] = acc["descent"] / acc["accepted"].clip(lower=1)
+print(acc.round(4).to_string())
+late_rates = acc.loc["second half", "acceptance"]
+print(f"   In the second half {late_rates['all attributes']:.1%} of the all-attribute moves and "
+      f"{late_rates['one attribute']:.1%} of the one-attribute moves are accepted.")
+print("   A move in a random direction of all 14 attributes is usually uphill near a good walk, so")
+print("   all-attribute moves are accepted less often than one-attribute ones. Acceptance is not what")
+print("   counts, though: compare the descent per accepted move (the objective gained by the accepted")
+print("   downhill moves) and where the chains end. An accepted all-attribute move can go down a valley")
+print("   along which several attributes must change together, which one-attribute moves can only")
+print("   zig-zag along.")

@@ -7,12 +7,10 @@ the keys and the seed control the same on every page.
 """
 from __future__ import annotations
 
-import math
-
 import streamlit as st
 
 from walkfit.attributes import VECTOR_NAMES
-from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS, all_attribute_scale
 
 #: Pass as ``**BOUND`` together with ``key=...`` to a widget to keep it in the link.
 BOUND = {"bind": "query-params"}
@@ -45,7 +43,7 @@ def seed_input(key: str = "seed", label: str = "Seed", default: int = 0) -> int:
 
 
 #: Largest all-attribute step of a ``'mixed'`` neighbour, as a share of the neighbour range.
-ALL_ATTRIBUTE_SCALE = min(1.0, math.sqrt(3.0 / len(VECTOR_NAMES)))
+ALL_ATTRIBUTE_SCALE = all_attribute_scale(len(VECTOR_NAMES))
 
 #: What each simulated-annealing neighbour definition does, in plain words.
 NEIGHBOUR_HELP = (

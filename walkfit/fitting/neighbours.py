@@ -75,6 +75,20 @@ def resolve_steps(steps, dim: int) -> np.ndarray:
     return s
 
 
+def all_attribute_scale(dim: int) -> float:
+    """Largest step of a ``'mixed'`` all-attribute move, as a share of each neighbour range.
+
+    ``min(1, sqrt(3 / dim))``: then the move's expected squared length, counted in neighbour
+    ranges, is 1 (for ``dim >= 3``) and no attribute moves by more than its range.
+
+    Examples
+    --------
+    >>> round(all_attribute_scale(14), 3), all_attribute_scale(2)
+    (0.463, 1.0)
+    """
+    return min(1.0, float(np.sqrt(3.0 / dim)))
+
+
 def check_neighbour(neighbour) -> str:
     """``neighbour`` if it is one of :data:`NEIGHBOURS`, else a ValueError naming it."""
     if not isinstance(neighbour, str) or neighbour not in NEIGHBOURS:
@@ -124,7 +138,7 @@ def draw_moves(rng: np.random.Generator, n: int, steps: np.ndarray,
     moves[np.arange(n), dims] = deltas
     if neighbour == "mixed":
         every = rng.random(n) < ALL_ATTRIBUTE_SHARE
-        spread = rng.uniform(-1.0, 1.0, size=(n, dim)) * (steps * min(1.0, np.sqrt(3.0 / dim)))
+        spread = rng.uniform(-1.0, 1.0, size=(n, dim)) * (steps * all_attribute_scale(dim))
         moves[every] = spread[every]
         dims[every] = ALL_ATTRIBUTES
     uniforms = rng.random(n)

@@ -12,8 +12,8 @@ optimiser stopped by the wrapper still reports what it found).
 Peers (names in :data:`PEERS`):
 
 ``walkfit_sa``
-    walkfit's own simulated annealing (power schedule, no local search) with
-    ``iterations = budget - 1`` (one evaluation per iteration plus the start). Needs
+    walkfit's own simulated annealing (power schedule, no local search, its default ``'mixed'``
+    neighbour) with ``iterations = budget - 1`` (one evaluation per iteration plus the start). Needs
     :mod:`walkfit.fitting`.
 ``walkfit_sa_ls``
     the same after local search: :func:`walkfit.fitting.hill_climb` (at most ``budget // 4``

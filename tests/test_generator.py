@@ -502,6 +502,26 @@ def test_large_batches_are_evaluated_in_chunks_with_the_same_result():
         assert flags[b] == flag
 
 
+@pytest.mark.parametrize("pf", [PF, DEFAULT_PHASE_FRAMES], ids=["unequal", "default"])
+def test_a_row_has_the_same_bits_whatever_the_batch_it_is_in(pf):
+    # one vector (its Python-float constants), small and odd batches, a batch past one chunk
+    lo, hi = bounds(limb_lengths(SK).leg_length)
+    rng = np.random.default_rng(31)
+    vecs = np.concatenate([natural_vectors(SK, 60, 30), rng.uniform(lo, hi, (120, 14)),
+                           rng.uniform(lo - 0.2 * (hi - lo), hi + 0.2 * (hi - lo), (80, 14))])
+    F = pf.cycle_frames
+    for frames, joints in ((None, None), (range(0, F, 12), [0, 14, 16, 19, 17, 20, 4, 9, 6, 11])):
+        whole, flags = generate_positions(vecs, pf, SK, frames=frames, joints=joints)
+        for size in (1, 2, 7, 128, 129):
+            for b0 in range(0, len(vecs), size if size > 7 else 13):
+                part, flag = generate_positions(vecs[b0] if size == 1 else vecs[b0:b0 + size],
+                                                pf, SK, frames=frames, joints=joints)
+                n = len(np.atleast_1d(flag))
+                np.testing.assert_array_equal(part.reshape(whole[b0:b0 + n].shape),
+                                              whole[b0:b0 + n])
+                np.testing.assert_array_equal(np.atleast_1d(flag), flags[b0:b0 + n])
+
+
 def test_edge_requests():
     v = default_attributes().to_vector()
     pos, flag = generate_positions(v, PF, SK, frames=[])

@@ -352,14 +352,30 @@ def _table_for_keys(pf: PhaseFrames, fkey, jkey) -> _FrameTable:
 
 
 class _ScalarMath:
-    """The few numpy functions the per-vector part uses, on Python floats (one vector is faster so)."""
+    """The few numpy functions the per-vector part uses, on Python floats (one vector is faster so).
+
+    Every result has the bits of the numpy function on an array element, so that one vector gives
+    the same bits as a row of a batch: ``math.sin``, ``cos`` and ``sqrt`` agree with numpy's float64
+    loops (the same C library, or correctly rounded), but numpy's ``arctan2``, ``arccos`` and
+    ``hypot`` are its own (SIMD) code and differ from ``math`` in the last bit, so they call numpy
+    (on one value its result equals that of any array element: tests/test_generator.py checks).
+    """
 
     sin = staticmethod(math.sin)
     cos = staticmethod(math.cos)
     sqrt = staticmethod(math.sqrt)
-    arctan2 = staticmethod(math.atan2)
-    arccos = staticmethod(math.acos)
-    hypot = staticmethod(math.hypot)
+
+    @staticmethod
+    def arctan2(y, x):
+        return float(np.arctan2(y, x))
+
+    @staticmethod
+    def arccos(x):
+        return float(np.arccos(x))
+
+    @staticmethod
+    def hypot(a, b):
+        return float(np.hypot(a, b))
 
     @staticmethod
     def maximum(a, b):
@@ -420,16 +436,23 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     angles (10, K, B).
     """
     B = V.shape[0]
-    if B == 1:    # per-vector constants with Python floats: much faster for one vector
+    # One vector takes the batch arithmetic with B = 1, except for the per-vector constants and
+    # the rear-foot roll, computed with Python floats (_ScalarMath) in the same order and with
+    # the same bits as the batch's arrays (much faster than numpy calls on one-element arrays).
+    # So a row's output does not depend on the batch it is in (tests/test_generator.py checks).
+    if B == 1:
         vals = V[0].tolist()
         S, H, A, aF, aB, e = vals[:6]
         A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
-        e = min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])
+        e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch
         (z2, mz0, z3, mz1, y2, my0, y3, my1), phi3, lift_z, lift_y, key_bad = _per_vector(
             S, H, aF, aB, geo, tab, _ScalarMath)
         aFB = np.array([[aF], [aB]])
         herm_p = np.array([[z2, y2], [mz0, my0], [z3, y3], [mz1, my1]])
-        coef = geo.curve_aug @ np.array(vals + [lift_z, lift_y, 1.0])
+        # two equal columns: BLAS's product with one column (dgemv) rounds differently from a
+        # column of a matrix product (dgemm), which the batch takes
+        col = vals + [lift_z, lift_y, 1.0]
+        coef = (geo.curve_aug @ np.array([col, col]).T)[:, :1]
     else:
         VT = np.ascontiguousarray(V.T)            # (14, B)
         aFB = VT[3:5] * _DEG                      # (2, B)
@@ -455,11 +478,8 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     hip_y = np.where(tab.in2, zyh[:, B:], yp)
 
     # swing curves by Horner's rule: coefficients (4, 2 (z, y), 2 curves [left, right leg], 1, B)
-    if B == 1:    # one matrix product with the powers of u
-        sw = (coef.reshape(4, 4).T @ (u[:, 0] ** _POWERS)).reshape(2, 2, -1, 1)
-    else:
-        coef = coef.reshape(4, 2, 2, 1, B)
-        sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, K, B)
+    coef = coef.reshape(4, 2, 2, 1, B)
+    sw = coef[0] + u * (coef[1] + u * (coef[2] + u * coef[3]))     # (2, 2, K, B)
 
     # ankle targets (2 legs, K, B): swing curve, planted (left at S, right at 0), or rolling
     tz = np.where(tab.swing, sw[0], S * _PLANT_Z)
@@ -527,7 +547,6 @@ def _fk_rows(geo: _Geometry, rows: np.ndarray):
         hit = geo.fk_memo.setdefault(key, (m, const))
     return hit
 _PLANT_Z = np.array([1.0, 0.0])[:, None, None]
-_POWERS = np.arange(4.0)[:, None]
 _COS_SHIFT = np.array([[np.pi / 2], [0.0]])       # sin(a + pi/2) = cos(a)
 
 

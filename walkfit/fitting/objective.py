@@ -185,28 +185,18 @@ class WalkObjective:
     def _positions(self, X):
         """Generated positions (B, K, 10, 3) and unreachable (B,), for rows of X in the box.
 
-        A single row is evaluated as a batch of two copies: the generator's one-vector path
-        rounds differently in the last bit from its batch rows (its Python-float per-vector
-        constants, foot roll and swing-curve product, and BLAS's matrix-vector product for a
-        ``(k, 1)`` right operand, which differs from the same column of a matrix product);
-        padding keeps every row's value independent of the batch it is in, which
-        :func:`anneal_chains` relies on. A ``(1, 14)`` batch is not enough (measured: most
-        rows differ in the last bit from the same vector in batches of 2, 7 or 1024).
+        Every row has the same bits whatever the batch it is in, a single row (B = 1) included
+        (the generator's one-vector path computes what a batch row does, in the same order);
+        :func:`anneal_chains` relies on it.
         """
-        n = X.shape[0]
-        Xg = np.concatenate((X, X)) if n == 1 else X
-        pos, unreachable = generate_positions(Xg, self.phase_frames, self.skeleton,
-                                              frames=self._frames_key, joints=self._joints_key)
-        return pos[:n], np.asarray(unreachable, dtype=bool)[:n]
+        return generate_positions(X, self.phase_frames, self.skeleton,
+                                  frames=self._frames_key, joints=self._joints_key)
 
     def _weighted_sums(self, X):
         """Eq. (1) without penalties for rows of X in the box: (B,), and unreachable (B,).
 
         Chunks of at most :data:`walkfit.generator.BATCH_CHUNK` rows, each generated and summed
-        while it is in cache. The generator splits larger batches itself, and a last piece of
-        one row would take its one-vector path (a batch of 129 gave row 128 a different last
-        bit); chunking here, with a one-row chunk padded (:meth:`_positions`), keeps every row
-        on the batch path.
+        while it is in cache.
         """
         n = X.shape[0]
         if n <= BATCH_CHUNK:

@@ -524,7 +524,7 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     # sums by shape; a trigonometry-free batch path, cosines and sines from the law of cosines,
     # was 4 % faster on batches, 25 % slower for one vector, and differed in the last bit)
     seg = np.concatenate([psid + ab[0], psid - ab[1], npitch, psi, psif])      # (10, K, B)
-    trig = np.sin(seg.reshape(10, 1, K * B) + _COS_SHIFT)                      # (10, [cos, sin], K B)
+    trig = _cos_sin(seg.reshape(10, K * B))                                    # (10, [cos, sin], K B)
     d = (geo.seg_m @ trig).swapaxes(0, 1)                                       # (2 (y, z), 10, K B)
     rows, const = _fk_rows(geo, tab.rows)
     yz = rows @ d                                                               # (2, R, K B)
@@ -547,7 +547,22 @@ def _fk_rows(geo: _Geometry, rows: np.ndarray):
         hit = geo.fk_memo.setdefault(key, (m, const))
     return hit
 _PLANT_Z = np.array([1.0, 0.0])[:, None, None]
-_COS_SHIFT = np.array([[np.pi / 2], [0.0]])       # sin(a + pi/2) = cos(a)
+
+
+def _cos_sin(a):
+    """Cosines and sines of angles a (n, m) in (-pi, pi) -> (n, 2 [cos, sin], m), by the tangent
+    of the half angle: numpy's tan is SIMD code, its sin and cos scalar C-library calls, several
+    times slower; the rational formulas are good to a few units in the last place."""
+    h = np.multiply(a, 0.5)
+    np.tan(h, out=h)
+    t2 = h * h
+    den = t2 + 1.0
+    out = np.empty((a.shape[0], 2, a.shape[1]))
+    np.subtract(1.0, t2, out=out[:, 0])
+    out[:, 0] /= den
+    np.add(h, h, out=out[:, 1])
+    out[:, 1] /= den
+    return out
 
 
 def _assemble(yz, S, geo, tab, out=None):

@@ -16,7 +16,7 @@ from walkfit.attributes import (DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttribute
                                 default_attributes)
 from walkfit.bezier import ankle_path_control_points, cubic_bezier
 from walkfit.generator import (ARM_CENTRE_DEG, ELBOW_GAIN, ELBOW_REST_DEG, KEY_REACH, WalkCycle,
-                               ease, generate_cycle, generate_positions)
+                               ease, generate_cycle, generate_positions, generate_root_relative)
 from walkfit.skeleton import (LOA1_MIRROR, LimbLengths, default_skeleton, forward_kinematics,
                               limb_lengths, loa1_skeleton)
 
@@ -520,6 +520,28 @@ def test_a_row_has_the_same_bits_whatever_the_batch_it_is_in(pf):
                 np.testing.assert_array_equal(part.reshape(whole[b0:b0 + n].shape),
                                               whole[b0:b0 + n])
                 np.testing.assert_array_equal(np.atleast_1d(flag), flags[b0:b0 + n])
+        rel, rel_flags = generate_root_relative(vecs, pf, SK, frames=frames, joints=joints)
+        for size in (1, 2, 7, 128, 129):
+            for b0 in range(0, len(vecs), size if size > 7 else 13):
+                part, flag = generate_root_relative(vecs[b0:b0 + size], pf, SK, frames=frames,
+                                                    joints=joints)
+                np.testing.assert_array_equal(part, rel[:, :, b0:b0 + size])
+                np.testing.assert_array_equal(flag, rel_flags[b0:b0 + size])
+
+
+@pytest.mark.parametrize("sk", SKELETONS, ids=["default", "small"])
+def test_root_relative_output_is_the_positions_relative_to_the_root(sk):
+    vecs = np.concatenate([natural_vectors(sk, 20, 40), box_vectors(sk, 150, 41)])  # 2 chunks
+    frames, joints = [0, 7, 30, PF.cycle_frames - 1, 7], [14, 4, 0, 9, 17, 20, 12]
+    pos, flags = generate_positions(vecs, PF, sk, frames=frames, joints=joints)
+    yz, rel_flags = generate_root_relative(vecs, PF, sk, frames=frames, joints=joints)
+    rel = pos - pos[:, :, [joints.index(0)]]
+    expected = rel[..., 1:].transpose(3, 1, 2, 0).reshape(2, len(frames) * len(joints), len(vecs))
+    np.testing.assert_allclose(yz, expected, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(rel_flags, flags)
+    assert generate_root_relative(vecs[:0], PF, sk, frames=frames)[0].shape == (2, 5 * 21, 0)
+    with pytest.raises(ValueError, match=r"shape \(B, 14\)"):
+        generate_root_relative(vecs[0], PF, sk)
 
 
 def test_edge_requests():

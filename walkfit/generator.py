@@ -428,12 +428,13 @@ def _per_vector(S, H, aF, aB, geo, tab, xp):
     return (z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1), phi3, lift_z, lift_y, key_bad
 
 
-def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
+def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False, relative=False):
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
     V (B, 14) -> yz (2 (y, z), R rows, K, B) (rows ``tab.rows`` of _FK_ROWS), unreachable (K, B) per
     frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the segment
-    angles (10, K, B).
+    angles (10, K, B). With ``relative``, yz is relative to the root (row 0) instead, which then
+    holds for the right step too (its forward shift S cancels).
     """
     B = V.shape[0]
     # One vector takes the batch arithmetic with B = 1, except for the per-vector constants and
@@ -526,22 +527,24 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False):
     seg = np.concatenate([psid + ab[0], psid - ab[1], npitch, psi, psif])      # (10, K, B)
     trig = _cos_sin(seg.reshape(10, K * B))                                    # (10, [cos, sin], K B)
     d = (geo.seg_m @ trig).swapaxes(0, 1)                                       # (2 (y, z), 10, K B)
-    rows, const = _fk_rows(geo, tab.rows)
+    rows, const = _fk_rows(geo, tab.rows, relative)
     yz = rows @ d                                                               # (2, R, K B)
-    yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
+    if not relative:     # relative to the root, the base (hip height, root z) cancels
+        yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
     yz = yz.reshape(2, const.shape[1], K, B)
     return yz, unreachable, key_bad, S, (seg if want_angles else None)
 
 
-def _fk_rows(geo: _Geometry, rows: np.ndarray):
+def _fk_rows(geo: _Geometry, rows: np.ndarray, relative=False):
     """The rows of _FK_ROWS and the constants of the given output rows, ((R, 10), (2, R, 1)),
-    memoised per geometry (a handful of row sets: one per joint request)."""
-    key = rows.tobytes()
+    the constants relative to the root row's if ``relative``; memoised per geometry (a handful
+    of row sets: one per joint request)."""
+    key = (rows.tobytes(), relative)
     hit = geo.fk_memo.get(key)
     if hit is None:
         m = np.ascontiguousarray(_FK_ROWS[rows])
-        const = np.ascontiguousarray(geo.fk_const[:, rows])
+        const = geo.fk_const[:, rows] - (geo.fk_const[:, :1] if relative else 0.0)
         m.flags.writeable = False
         const.flags.writeable = False
         hit = geo.fk_memo.setdefault(key, (m, const))
@@ -610,6 +613,71 @@ def _geometry_of(skeleton) -> _Geometry:
     return _geometry_of_skeleton(_check_skeleton(skeleton))
 
 
+def _request(vectors, phase_frames, skeleton, frames, joints):
+    """Checked vectors (B, 14), whether one was given, the geometry and the frame table."""
+    V, single = _as_vectors(vectors)
+    pf = _check_phase_frames(phase_frames)
+    geo = _geometry_of(skeleton)
+    fkey, jkey = _request_key(frames), _request_key(joints)
+    if fkey is not _UNHASHABLE and jkey is not _UNHASHABLE:
+        tab = _table_for_keys(pf, fkey, jkey)
+    else:
+        tab = _frame_table(pf, _index_tuple("frames", frames, pf.cycle_frames),
+                           _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS))
+    return V, single, geo, tab
+
+
+def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, joints=None):
+    """Sagittal (y, z) positions of selected joints relative to the root, batch axis last.
+
+    The fitting objective's form of :func:`generate_positions`: the same poses, without the
+    world placement and the x coordinates. Each joint keeps its rest x (every limb swings about
+    the x axis), so its x relative to the root is the same for every vector and frame (that of
+    :func:`generate_positions`). Rows of a batch have the same bits whatever the batch they
+    are in, as in :func:`generate_positions`; the values agree with its root-relative positions
+    to rounding (about 1e-15 m).
+
+    Parameters
+    ----------
+    vectors : array_like, shape (B, 14)
+    phase_frames, skeleton, frames, joints
+        As for :func:`generate_positions`.
+
+    Returns
+    -------
+    yz : ndarray, shape (2, K * Jsel, B)
+        ``yz[0]`` heights, ``yz[1]`` forward coordinates (m) relative to the root
+        (HumanoidRoot), in (frame, joint) order (a fresh array).
+    unreachable : ndarray of bool, shape (B,)
+        As for :func:`generate_positions`.
+
+    Examples
+    --------
+    >>> from walkfit.attributes import default_attributes, PhaseFrames
+    >>> v = default_attributes().to_vector()
+    >>> yz, bad = generate_root_relative(v[None], PhaseFrames(26, 13, 26), frames=[0, 12],
+    ...                                  joints=["HumanoidRoot", "l_ankle"])
+    >>> yz.shape, float(yz[0, 0, 0]), bool(bad[0])
+    ((2, 4, 1), 0.0, False)
+    """
+    V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
+    if single:
+        raise ValueError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
+    B = V.shape[0]
+    parts = []
+    unreachable = np.empty(B, dtype=bool)
+    for b0 in range(0, B, BATCH_CHUNK):
+        b1 = min(b0 + BATCH_CHUNK, B)
+        yz, bad, key_bad, _, _ = _evaluate(V[b0:b1], geo, tab, relative=True)
+        parts.append(yz.reshape(2, -1, b1 - b0).take(tab.flat, axis=1))
+        unreachable[b0:b1] = bad.any(0) | key_bad
+    if len(parts) == 1:
+        return parts[0], unreachable
+    if not parts:
+        return np.empty((2, tab.n_out * len(tab.joints), 0)), unreachable
+    return np.concatenate(parts, axis=2), unreachable
+
+
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
     """World joint positions of selected frames and joints, for one or a batch of vectors.
 
@@ -652,16 +720,7 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     >>> pos.shape, bad.shape
     ((2, 130, 21, 3), (2,))
     """
-    V, single = _as_vectors(vectors)
-    pf = _check_phase_frames(phase_frames)
-    geo = _geometry_of(skeleton)
-    F = pf.cycle_frames
-    fkey, jkey = _request_key(frames), _request_key(joints)
-    if fkey is not _UNHASHABLE and jkey is not _UNHASHABLE:
-        tab = _table_for_keys(pf, fkey, jkey)
-    else:
-        tab = _frame_table(pf, _index_tuple("frames", frames, F),
-                           _index_tuple("joints", joints, _N_JOINTS, LOA1_JOINTS))
+    V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
     B = V.shape[0]
     if B <= BATCH_CHUNK:
         yz, bad, key_bad, S, _ = _evaluate(V, geo, tab)

@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from walkfit.attributes import VECTOR_NAMES, bounds, default_attributes
-from walkfit.generator import BATCH_CHUNK, generate_positions
+from walkfit.generator import BATCH_CHUNK, generate_positions, generate_root_relative
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import limb_lengths
 
@@ -145,6 +145,19 @@ class WalkObjective:
         # the weight of every coordinate, laid out like the target: (K, 9, 3)
         self._w_coords = np.ascontiguousarray(
             np.broadcast_to(self._w[None, :, None], self._target.shape))
+        # the fast path (_chunk_sums): heights and forward coordinates from the generator,
+        # relative to the root, laid out (B, 2 (y, z), K * 9) with (frame, joint) order inside;
+        # the x coordinates relative to the root are the same for every vector (each joint keeps
+        # its rest x), so their weighted squares are one constant
+        K = len(self.frames)
+        self._rel_joints_key = self._joints_key[1:]
+        self._target_yz = np.ascontiguousarray(self._target[..., 1:].transpose(2, 0, 1)
+                                               .reshape(2, K * len(names)))
+        self._w_yz = np.ascontiguousarray(self._w_coords[..., 1:].transpose(2, 0, 1)
+                                          .reshape(2, K * len(names)))
+        pos, _ = self._positions(self.default_vector()[None])
+        dx = pos[0, :, 1:, 0] - pos[0, :, :1, 0] - self._target[..., 0]
+        self._x_term = float(np.sum(self._w_coords[..., 0] * dx * dx))
         self._width = self.upper - self.lower
         self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
         self.nfev = 0
@@ -211,22 +224,25 @@ class WalkObjective:
     def _chunk_sums(self, X):
         """:meth:`_weighted_sums` for at most ``BATCH_CHUNK`` rows.
 
-        Root-relative coordinates minus the target, squared and weighted, element by element
-        in a fresh C-ordered (B, K, 9, 3) array, summed along each row of its (B, K * 27) view
-        (frame, joint, coordinate): the same elements in the same memory order whatever B, so a
-        row's sum does not depend on the batch it is in. (A copy then an in-place subtraction of
-        the root is faster than a broadcast subtraction into a new array, whose innermost loop
-        has only 3 elements; a product with a 0/+-1 matrix would give the same bits, but BLAS's
-        threads make it many times slower on a loaded machine.)
+        The generator's root-relative heights and forward coordinates
+        (:func:`walkfit.generator.generate_root_relative`, batch axis last) minus the target,
+        written transposed into a fresh C-ordered (B, 2, K * 9) array, squared and weighted in
+        place and summed along each row of its (B, K * 18) view, plus the constant of the x
+        coordinates: the same elements in the same memory order whatever B, so a row's sum does
+        not depend on the batch it is in.
         """
-        pos, unreachable = self._positions(X)
-        diff = pos[:, :, 1:].copy()  # (B, K, 9, 3), C-ordered
-        diff -= pos[:, :, :1]
-        diff -= self._target
+        yz, unreachable = generate_root_relative(X, self.phase_frames, self.skeleton,
+                                                 frames=self._frames_key,
+                                                 joints=self._rel_joints_key)
+        # a C-ordered output given explicitly: numpy would lay it out like the transposed input,
+        # and the row sums would then run in another order (pairwise only along contiguous rows)
+        diff = np.empty((yz.shape[2], 2, yz.shape[1]))            # (B, 2, K * 9)
+        np.subtract(yz.transpose(2, 0, 1), self._target_yz, out=diff)
         diff *= diff
-        diff *= self._w_coords
-        diff = diff.reshape(diff.shape[0], -1)
-        return diff.sum(axis=1), unreachable
+        diff *= self._w_yz
+        sums = diff.reshape(diff.shape[0], -1).sum(axis=1)
+        sums += self._x_term
+        return sums, unreachable
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""

@@ -428,13 +428,14 @@ def _per_vector(S, H, aF, aB, geo, tab, xp):
     return (z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1), phi3, lift_z, lift_y, key_bad
 
 
-def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False, relative=False):
-    """Closed-form poses of the requested frames, in the left step's coordinates.
+def _vector_part(V, geo: _Geometry, tab: _FrameTable):
+    """The per-vector constants of a batch V (B, 14), computed once for all its chunks.
 
-    V (B, 14) -> yz (2 (y, z), R rows, K, B) (rows ``tab.rows`` of _FK_ROWS), unreachable (K, B) per
-    frame, key_bad (B,) reach failures at the key frames, S (B,), and, if asked, the segment
-    angles (10, K, B). With ``relative``, yz is relative to the root (row 0) instead, which then
-    holds for the right step too (its forward shift S cancels).
+    -> (S, A, aFB (2, B), e, herm_p, phi3, aug (17, B), key_bad): step length, arm angle (rad),
+    leg angles (rad), ease exponent, the Hermite end points and tangents of the double-support
+    root path (2 (z, y), 4, B; (4, 2) for B = 1), the rear-foot pitch at K3, the input of the
+    affine map to the swing curves' coefficients (applied per chunk), and the key-frame reach
+    failures. Python floats for B = 1.
     """
     B = V.shape[0]
     # One vector takes the batch arithmetic with B = 1, except for the per-vector constants and
@@ -450,19 +451,57 @@ def _evaluate(V, geo: _Geometry, tab: _FrameTable, want_angles=False, relative=F
             S, H, aF, aB, geo, tab, _ScalarMath)
         aFB = np.array([[aF], [aB]])
         herm_p = np.array([[z2, y2], [mz0, my0], [z3, y3], [mz1, my1]])
-        # two equal columns: BLAS's product with one column (dgemv) rounds differently from a
-        # column of a matrix product (dgemm), which the batch takes
-        col = vals + [lift_z, lift_y, 1.0]
-        coef = (geo.curve_aug @ np.array([col, col]).T)[:, :1]
+        aug = np.array(vals + [lift_z, lift_y, 1.0])[:, None]
+        return S, A, aFB, e, herm_p, phi3, aug, key_bad
+    VT = np.ascontiguousarray(V.T)            # (14, B)
+    aFB = VT[3:5] * _DEG                      # (2, B)
+    A = VT[2] * _DEG
+    S = VT[0]
+    e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
+    herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(S, VT[1], aFB[0], aFB[1], geo, tab, np)
+    herm_p = np.stack(herm_p).reshape(2, 4, B)
+    aug = np.concatenate([VT, lift_z[None], lift_y[None], np.ones((1, B))])
+    return S, A, aFB, e, herm_p, phi3, aug, key_bad
+
+
+def _chunk(part, b0, b1):
+    """Columns b0:b1 of a batch's _vector_part (B > 1)."""
+    S, A, aFB, e, herm_p, phi3, aug, key_bad = part
+    return (S[b0:b1], A[b0:b1], aFB[:, b0:b1], e[b0:b1], herm_p[:, :, b0:b1], phi3[b0:b1],
+            aug[:, b0:b1], key_bad[b0:b1])
+
+
+def _chunks(V, geo, tab, relative=False):
+    """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
+    cache: several times faster than one big batch), the per-vector constants once for all.
+
+    Yields (b0, b1, yz, unreachable (b1 - b0,), S) per chunk (see _evaluate).
+    """
+    part = _vector_part(V, geo, tab)
+    B = V.shape[0]
+    for b0 in range(0, max(B, 1), BATCH_CHUNK):
+        b1 = min(b0 + BATCH_CHUNK, B)
+        yz, bad, key_bad, S, _ = _evaluate(part if b1 - b0 == B else _chunk(part, b0, b1), geo,
+                                           tab, relative=relative)
+        yield b0, b1, yz, bad.any(0) | key_bad, S
+
+
+def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relative=False):
+    """Closed-form poses of the requested frames, in the left step's coordinates.
+
+    part (_vector_part of B vectors) -> yz (2 (y, z), R rows, K, B) (rows ``tab.rows`` of
+    _FK_ROWS), unreachable (K, B) per frame, key_bad (B,) reach failures at the key frames, S (B,),
+    and, if asked, the segment angles (10, K, B). With ``relative``, yz is relative to the root
+    (row 0) instead, which then holds for the right step too (its forward shift S cancels).
+    """
+    S, A, aFB, e, herm_p, phi3, aug, key_bad = part
+    B = aFB.shape[1]
+    if herm_p.ndim == 3:    # a batch: (2 (z, y), 4, B) -> (4, [z of B, y of B])
+        herm_p = herm_p.transpose(1, 0, 2).reshape(4, 2 * B)
+    if B == 1:   # two equal columns: BLAS's product with one column (dgemv) rounds differently
+        coef = (geo.curve_aug @ np.concatenate([aug, aug], axis=1))[:, :1]   # from dgemm's
     else:
-        VT = np.ascontiguousarray(V.T)            # (14, B)
-        aFB = VT[3:5] * _DEG                      # (2, B)
-        A = VT[2] * _DEG
-        S = VT[0]
-        e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
-        herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(S, VT[1], aFB[0], aFB[1], geo, tab, np)
-        herm_p = np.stack(herm_p).reshape(2, 4, B).transpose(1, 0, 2).reshape(4, 2 * B)
-        coef = geo.curve_aug @ np.concatenate([VT, lift_z[None], lift_y[None], np.ones((1, B))])
+        coef = geo.curve_aug @ np.ascontiguousarray(aug)
     r = geo.r
 
     # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (2, K, B)
@@ -660,22 +699,31 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
     >>> yz.shape, float(yz[0, 0, 0]), bool(bad[0])
     ((2, 4, 1), 0.0, False)
     """
+    parts = list(root_relative_chunks(vectors, phase_frames, skeleton, frames, joints))
+    if len(parts) == 1:
+        return parts[0][2], parts[0][3]
+    return (np.concatenate([p[2] for p in parts], axis=2),
+            np.concatenate([p[3] for p in parts]))
+
+
+def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, joints=None):
+    """:func:`generate_root_relative` of a batch, one chunk of at most :data:`BATCH_CHUNK`
+    vectors at a time, so that the caller can use each while it is in cache.
+
+    The per-vector constants are computed once for the whole batch (faster than batch by batch).
+
+    Yields
+    ------
+    b0, b1 : int
+        The chunk's rows ``b0:b1`` of `vectors`.
+    yz : ndarray, shape (2, K * Jsel, b1 - b0)
+    unreachable : ndarray of bool, shape (b1 - b0,)
+    """
     V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise ValueError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    B = V.shape[0]
-    parts = []
-    unreachable = np.empty(B, dtype=bool)
-    for b0 in range(0, B, BATCH_CHUNK):
-        b1 = min(b0 + BATCH_CHUNK, B)
-        yz, bad, key_bad, _, _ = _evaluate(V[b0:b1], geo, tab, relative=True)
-        parts.append(yz.reshape(2, -1, b1 - b0).take(tab.flat, axis=1))
-        unreachable[b0:b1] = bad.any(0) | key_bad
-    if len(parts) == 1:
-        return parts[0], unreachable
-    if not parts:
-        return np.empty((2, tab.n_out * len(tab.joints), 0)), unreachable
-    return np.concatenate(parts, axis=2), unreachable
+    for b0, b1, yz, bad, _ in _chunks(V, geo, tab, relative=True):
+        yield b0, b1, yz.reshape(2, yz.shape[1] * yz.shape[2], b1 - b0).take(tab.flat, axis=1), bad
 
 
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -722,18 +770,11 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     """
     V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
     B = V.shape[0]
-    if B <= BATCH_CHUNK:
-        yz, bad, key_bad, S, _ = _evaluate(V, geo, tab)
-        out = _assemble(yz, S, geo, tab)
-        unreachable = bad.any(0) | key_bad
-    else:   # chunks keep the temporaries in cache: several times faster than one big batch
-        out = np.empty((B, tab.n_out, len(tab.joints), 3))
-        unreachable = np.empty(B, dtype=bool)
-        for b0 in range(0, B, BATCH_CHUNK):
-            b1 = min(b0 + BATCH_CHUNK, B)
-            yz, bad, key_bad, S, _ = _evaluate(V[b0:b1], geo, tab)
-            _assemble(yz, S, geo, tab, out[b0:b1])
-            unreachable[b0:b1] = bad.any(0) | key_bad
+    out = np.empty((B, tab.n_out, len(tab.joints), 3))
+    unreachable = np.empty(B, dtype=bool)
+    for b0, b1, yz, bad, S in _chunks(V, geo, tab):
+        _assemble(yz, S, geo, tab, out[b0:b1])
+        unreachable[b0:b1] = bad
     if single:
         return out[0], unreachable[0]
     return out, unreachable
@@ -835,7 +876,7 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     geo = _geometry_of(skeleton)
     V = attrs.to_vector()[None, :]
     tab = _frame_table(pf, None, None)
-    yz, bad, _, S, seg = _evaluate(V, geo, tab, want_angles=True)
+    yz, bad, _, S, seg = _evaluate(_vector_part(V, geo, tab), geo, tab, want_angles=True)
     positions = _assemble(yz, S, geo, tab)[0]
     K = tab.n_out
     # global x-rotation angle of every joint in the left-step pose (Rx(-segment angle)), mirrored

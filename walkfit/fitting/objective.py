@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from walkfit.attributes import VECTOR_NAMES, bounds, default_attributes
-from walkfit.generator import BATCH_CHUNK, generate_positions, generate_root_relative
+from walkfit.generator import generate_positions, root_relative_chunks
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import limb_lengths
 
@@ -145,7 +145,7 @@ class WalkObjective:
         # the weight of every coordinate, laid out like the target: (K, 9, 3)
         self._w_coords = np.ascontiguousarray(
             np.broadcast_to(self._w[None, :, None], self._target.shape))
-        # the fast path (_chunk_sums): heights and forward coordinates from the generator,
+        # the fast path (_weighted_sums): heights and forward coordinates from the generator,
         # relative to the root, laid out (B, 2 (y, z), K * 9) with (frame, joint) order inside;
         # the x coordinates relative to the root are the same for every vector (each joint keeps
         # its rest x), so their weighted squares are one constant
@@ -208,41 +208,31 @@ class WalkObjective:
     def _weighted_sums(self, X):
         """Eq. (1) without penalties for rows of X in the box: (B,), and unreachable (B,).
 
-        Chunks of at most :data:`walkfit.generator.BATCH_CHUNK` rows, each generated and summed
-        while it is in cache.
+        The generator's root-relative heights and forward coordinates
+        (:func:`walkfit.generator.root_relative_chunks`: chunks of at most
+        :data:`walkfit.generator.BATCH_CHUNK` rows, batch axis last), each summed while it is in
+        cache: minus the target, written transposed into a fresh C-ordered (B, 2, K * 9) array,
+        squared and weighted in place and summed along each row of its (B, K * 18) view, plus
+        the constant of the x coordinates. The same elements in the same memory order whatever
+        B, so a row's sum does not depend on the batch it is in.
         """
         n = X.shape[0]
-        if n <= BATCH_CHUNK:
-            return self._chunk_sums(X)
         out = np.empty(n)
         unreachable = np.empty(n, dtype=bool)
-        for b0 in range(0, n, BATCH_CHUNK):
-            b1 = min(b0 + BATCH_CHUNK, n)
-            out[b0:b1], unreachable[b0:b1] = self._chunk_sums(X[b0:b1])
+        for b0, b1, yz, bad in root_relative_chunks(X, self.phase_frames, self.skeleton,
+                                                    frames=self._frames_key,
+                                                    joints=self._rel_joints_key):
+            unreachable[b0:b1] = bad
+            # a C-ordered output given explicitly: numpy would lay it out like the transposed
+            # input, and the row sums would then run in another order (pairwise only along
+            # contiguous rows)
+            diff = np.empty((b1 - b0, 2, yz.shape[1]))               # (B, 2, K * 9)
+            np.subtract(yz.transpose(2, 0, 1), self._target_yz, out=diff)
+            diff *= diff
+            diff *= self._w_yz
+            out[b0:b1] = diff.reshape(b1 - b0, -1).sum(axis=1)
+        out += self._x_term
         return out, unreachable
-
-    def _chunk_sums(self, X):
-        """:meth:`_weighted_sums` for at most ``BATCH_CHUNK`` rows.
-
-        The generator's root-relative heights and forward coordinates
-        (:func:`walkfit.generator.generate_root_relative`, batch axis last) minus the target,
-        written transposed into a fresh C-ordered (B, 2, K * 9) array, squared and weighted in
-        place and summed along each row of its (B, K * 18) view, plus the constant of the x
-        coordinates: the same elements in the same memory order whatever B, so a row's sum does
-        not depend on the batch it is in.
-        """
-        yz, unreachable = generate_root_relative(X, self.phase_frames, self.skeleton,
-                                                 frames=self._frames_key,
-                                                 joints=self._rel_joints_key)
-        # a C-ordered output given explicitly: numpy would lay it out like the transposed input,
-        # and the row sums would then run in another order (pairwise only along contiguous rows)
-        diff = np.empty((yz.shape[2], 2, yz.shape[1]))            # (B, 2, K * 9)
-        np.subtract(yz.transpose(2, 0, 1), self._target_yz, out=diff)
-        diff *= diff
-        diff *= self._w_yz
-        sums = diff.reshape(diff.shape[0], -1).sum(axis=1)
-        sums += self._x_term
-        return sums, unreachable
 
     def _values(self, X):
         """Objective with penalties for a batch (B, 14) -> (B,), without counting."""

@@ -246,6 +246,7 @@ class _FrameTable:
     src: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
     joints: np.ndarray     # (Jsel,)
     arms: bool             # any arm joint needed
+    knees: bool            # any knee row needed (else the legs need no angles, see _evaluate)
 
 
 def _check_phase_frames(phase_frames) -> PhaseFrames:
@@ -310,7 +311,7 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
         npitch=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
         ratio1=n2 / n1, ratio3=n2 / n3,
         rows=rows, flat=(row_pos[_ROW[src]] * K + np.arange(K)[:, None]).ravel(),
-        src=src, joints=jsel, arms=bool(needed & _ARM_SET),
+        src=src, joints=jsel, arms=bool(needed & _ARM_SET), knees=bool(np.isin(rows, (6, 7)).any()),
     )
     for value in vars(tab).values():
         if isinstance(value, np.ndarray):
@@ -547,8 +548,20 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     Draw = np.hypot(dzl, dyl)
     Dc = np.minimum(np.maximum(Draw, geo.dmin), geo.dmax)
     unreachable = (Dc != Draw).any(0)                              # (K, B)
-    ab = np.arccos(Dc * geo.ik_c1 + geo.ik_c2 / Dc)     # (2 [hip, ankle], 2, K, B)
-    psid = np.arctan2(dzl, dyl)
+    knees = tab.knees or want_angles
+    if knees:
+        ab = np.arccos(Dc * geo.ik_c1 + geo.ik_c2 / Dc)     # (2 [hip, ankle], 2, K, B)
+        psid = np.arctan2(dzl, dyl)
+    else:   # no knee wanted: the ankle is Dc along the hip-ankle line, no angle needed
+        zero = Draw == 0.0
+        if zero.any():      # straight down, as arctan2(0, 0) = 0 makes it
+            dyl = np.where(zero, 1.0, dyl)
+            Draw = np.where(zero, 1.0, Draw)
+        scale = Dc / Draw
+        leg = np.empty((2, 2, K * B))                  # (y, z) of hip -> ankle, (2, 2 legs, K B)
+        np.multiply(dyl.reshape(2, K * B), scale.reshape(2, K * B), out=leg[0])
+        np.negative(leg[0], out=leg[0])
+        np.multiply(dzl.reshape(2, K * B), scale.reshape(2, K * B), out=leg[1])
 
     # arms: upper arm swings through A, opposite to the legs; elbow flexion rule
     if tab.arms or want_angles:
@@ -557,16 +570,20 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
                                            + 0.5 * ELBOW_GAIN * A)
     else:    # the arm rows are not computed (see _fk_rows): any finite values do
         psi = psif = npitch
-    # planar forward kinematics of the 10 segments, then only the output rows needed. The
-    # arithmetic must not depend on the batch size (a batch and single evaluations agree bit for
-    # bit): each segment's (y, z) vector is a 2-term product, each row a sum of segment vectors
-    # with coefficients 0, 1, 2 (folding the two products into one matrix lets BLAS reorder the
-    # sums by shape; a trigonometry-free batch path, cosines and sines from the law of cosines,
-    # was 4 % faster on batches, 25 % slower for one vector, and differed in the last bit)
-    seg = np.concatenate([psid + ab[0], psid - ab[1], npitch, psi, psif])      # (10, K, B)
-    trig = _cos_sin(seg.reshape(10, K * B))                                    # (10, [cos, sin], K B)
-    d = (geo.seg_m @ trig).swapaxes(0, 1)                                       # (2 (y, z), 10, K B)
-    rows, const = _fk_rows(geo, tab.rows, relative)
+    # planar forward kinematics of the 10 segments (or of the 2 hip-ankle lines and the 6 feet
+    # and arm segments), then only the output rows needed. The arithmetic must not depend on
+    # the batch size (a batch and single evaluations agree bit for bit): each segment's (y, z)
+    # vector is a 2-term product, each row a sum of segment vectors with coefficients 0, 1, 2
+    # (folding the two products into one matrix lets BLAS reorder the sums by shape)
+    if knees:
+        seg = np.concatenate([psid + ab[0], psid - ab[1], npitch, psi, psif])  # (10, K, B)
+        trig = _cos_sin(seg.reshape(10, K * B))                                # (10, [cos, sin], K B)
+        d = (geo.seg_m @ trig).swapaxes(0, 1)                                   # (2 (y, z), 10, K B)
+    else:
+        seg = np.concatenate([npitch, psi, psif])                              # (6, K, B)
+        trig = _cos_sin(seg.reshape(6, K * B))
+        d = np.concatenate((leg, (geo.seg_m[4:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 8, K B)
+    rows, const = _fk_rows(geo, tab.rows, relative, knees)
     yz = rows @ d                                                               # (2, R, K B)
     if not relative:     # relative to the root, the base (hip height, root z) cancels
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
@@ -575,14 +592,20 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     return yz, unreachable, key_bad, S, (seg if want_angles else None)
 
 
-def _fk_rows(geo: _Geometry, rows: np.ndarray, relative=False):
+def _fk_rows(geo: _Geometry, rows: np.ndarray, relative=False, knees=True):
     """The rows of _FK_ROWS and the constants of the given output rows, ((R, 10), (2, R, 1)),
-    the constants relative to the root row's if ``relative``; memoised per geometry (a handful
-    of row sets: one per joint request)."""
-    key = (rows.tobytes(), relative)
+    the constants relative to the root row's if ``relative``; without ``knees``, the columns of
+    the hip-ankle lines (those of the thighs, which the shanks' equal in every row but the
+    knees') and of the 6 feet and arm segments, (R, 8). Memoised per geometry (a handful of
+    row sets: one per joint request)."""
+    key = (rows.tobytes(), relative, knees)
     hit = geo.fk_memo.get(key)
     if hit is None:
-        m = np.ascontiguousarray(_FK_ROWS[rows])
+        m = _FK_ROWS[rows]
+        if not knees:
+            assert np.array_equal(m[:, :2], m[:, 2:4]), "knee rows need the knee path"
+            m = m[:, [0, 1, 4, 5, 6, 7, 8, 9]]
+        m = np.ascontiguousarray(m)
         const = geo.fk_const[:, rows] - (geo.fk_const[:, :1] if relative else 0.0)
         m.flags.writeable = False
         const.flags.writeable = False

@@ -620,13 +620,12 @@ def _cos_sin(a):
     times slower; the rational formulas are good to a few units in the last place."""
     h = np.multiply(a, 0.5)
     np.tan(h, out=h)
-    t2 = h * h
-    den = t2 + 1.0
+    q = h * h
+    q += 1.0
     out = np.empty((a.shape[0], 2, a.shape[1]))
-    np.subtract(1.0, t2, out=out[:, 0])
-    out[:, 0] /= den
-    np.add(h, h, out=out[:, 1])
-    out[:, 1] /= den
+    np.divide(2.0, q, out=out[:, 1])                  # 2 / (1 + t^2)
+    np.subtract(out[:, 1], 1.0, out=out[:, 0])        # cos = 2 / (1 + t^2) - 1
+    out[:, 1] *= h                                    # sin = 2 t / (1 + t^2)
     return out
 
 

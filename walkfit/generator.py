@@ -579,10 +579,10 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
         seg = np.concatenate([psid + ab[0], psid - ab[1], npitch, psi, psif])  # (10, K, B)
         trig = _cos_sin(seg.reshape(10, K * B))                                # (10, [cos, sin], K B)
         d = (geo.seg_m @ trig).swapaxes(0, 1)                                   # (2 (y, z), 10, K B)
-    else:
-        seg = np.concatenate([npitch, psi, psif])                              # (6, K, B)
-        trig = _cos_sin(seg.reshape(6, K * B))
-        d = np.concatenate((leg, (geo.seg_m[4:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 8, K B)
+    else:   # and the left foot is flat in the left step (its row of npitch is 0): a constant
+        seg = np.concatenate([npitch[1:], psi, psif])                          # (5, K, B)
+        trig = _cos_sin(seg.reshape(5, K * B))
+        d = np.concatenate((leg, (geo.seg_m[5:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 7, K B)
     rows, const = _fk_rows(geo, tab.rows, relative, knees)
     yz = rows @ d                                                               # (2, R, K B)
     if not relative:     # relative to the root, the base (hip height, root z) cancels
@@ -596,17 +596,19 @@ def _fk_rows(geo: _Geometry, rows: np.ndarray, relative=False, knees=True):
     """The rows of _FK_ROWS and the constants of the given output rows, ((R, 10), (2, R, 1)),
     the constants relative to the root row's if ``relative``; without ``knees``, the columns of
     the hip-ankle lines (those of the thighs, which the shanks' equal in every row but the
-    knees') and of the 6 feet and arm segments, (R, 8). Memoised per geometry (a handful of
-    row sets: one per joint request)."""
+    knees'), of the right foot and of the 4 arm segments, (R, 7), the flat left foot's rest
+    vector in the constants. Memoised per geometry (a handful of row sets: one per joint
+    request)."""
     key = (rows.tobytes(), relative, knees)
     hit = geo.fk_memo.get(key)
     if hit is None:
         m = _FK_ROWS[rows]
+        const = geo.fk_const[:, rows] - (geo.fk_const[:, :1] if relative else 0.0)
         if not knees:
             assert np.array_equal(m[:, :2], m[:, 2:4]), "knee rows need the knee path"
-            m = m[:, [0, 1, 4, 5, 6, 7, 8, 9]]
+            const = const + m[:, 4][None, :, None] * geo.seg_m[4, :, 0][:, None, None]
+            m = m[:, [0, 1, 5, 6, 7, 8, 9]]
         m = np.ascontiguousarray(m)
-        const = geo.fk_const[:, rows] - (geo.fk_const[:, :1] if relative else 0.0)
         m.flags.writeable = False
         const.flags.writeable = False
         hit = geo.fk_memo.setdefault(key, (m, const))

@@ -526,14 +526,7 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     tz = np.where(tab.swing, sw[0], S * _PLANT_Z)
     ty = np.where(tab.swing, sw[1], geo.ah)
     npitch = tab.npitch * (phi3 * (1.0 - u))        # minus the foot pitch, easing to flat in the swing
-    if tab.has2 and B == 1:     # the few phase-2 frames of one vector: faster with floats
-        rolls = [_roll(z - geo.foot, y, geo, _ScalarMath)
-                 for z, y in zip(root_z[tab.idx2, 0].tolist(), hip_y[tab.idx2, 0].tolist())]
-        phi_r, roll_z, roll_y = zip(*rolls)
-        tz[1, tab.idx2, 0] = roll_z
-        ty[1, tab.idx2, 0] = roll_y
-        npitch[1, tab.idx2, 0] = [-p for p in phi_r]
-    elif tab.has2:              # only the phase-2 frames roll (tz, ty, npitch are fresh arrays)
+    if tab.has2:                # only the phase-2 frames roll (tz, ty, npitch are fresh arrays)
         i2 = tab.idx2
         phi_r, roll_z, roll_y = _roll(root_z[i2] - geo.foot, hip_y[i2], geo, np)
         tz[1, i2] = roll_z

@@ -5,11 +5,11 @@ Prints numbers; never asserts. Usage::
     python benchmarks/bench_fitting.py [--seconds 1] [--json]
 
 Measures, on a synthetic target (130-frame cycle, 11 sampled frames):
-objective evaluations/s for one vector and for batches of 16, 256 and 1024; the generator alone
-(:func:`walkfit.generator.generate_positions` with the objective's frames and joints) for the same
-batches, for one vector as a (1, 14) batch (its fast path) and as the objective evaluates it (a
-batch of two copies, see docs/FITTING.md); the objective's own share of one evaluation (timed alternately with the generator); SA
-iterations/s for one chain and for 20 chains in lock step; hill-climbing iterations/s.
+objective evaluations/s for one vector and for batches of 1, 16, 256 and 1024; the generator alone
+as the objective calls it (:func:`walkfit.generator.generate_root_relative` with the objective's
+frames and joints) for the same batches; the objective's own share of one evaluation and of a
+batch of 1024 (timed alternately with the generator); SA iterations/s for one chain and for 20
+chains in lock step; hill-climbing iterations/s.
 Each rate is the best of three timing windows of ``--seconds`` (the machine is shared).
 """
 from __future__ import annotations
@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from walkfit.attributes import NEIGHBOUR_STEPS  # noqa: E402
 from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb  # noqa: E402
 from walkfit.fitting import synthetic_reference  # noqa: E402
-from walkfit.generator import generate_positions  # noqa: E402
+from walkfit.generator import generate_root_relative  # noqa: E402
 
 
 def rate(fn, per_call, seconds, windows=3):
@@ -78,17 +78,17 @@ def main(argv=None) -> int:
     rng = np.random.default_rng(0)
     out = {}
     def gen(c):  # the generator as the objective calls it (hashable frame and joint keys)
-        return generate_positions(c, f.phase_frames, f.skeleton, frames=f._frames_key,
-                                  joints=f._joints_key)
+        return generate_root_relative(c, f.phase_frames, f.skeleton, frames=f._frames_key,
+                                      joints=f._rel_joints_key)
 
     for b in (1, 16, 256, 1024):
         cands = x0 + rng.uniform(-1, 1, (b, 14)) * NEIGHBOUR_STEPS
         out[f"evals_per_s_batch_{b}"] = rate(lambda c=cands: f(c), b, s)
         out[f"generator_evals_per_s_batch_{b}"] = rate(lambda c=cands: gen(c), b, s)
-    out["generator_evals_per_s_padded_single"] = rate(lambda: gen(np.stack([x0, x0])), 1, s)
     out["evals_per_s_single_vector"] = rate(lambda: f(x0), 1, s)
-    out["objective_share_of_single_eval_pct"] = own_share(lambda: f(x0),
-                                                          lambda: gen(np.stack([x0, x0])), s)
+    out["objective_share_of_single_eval_pct"] = own_share(lambda: f(x0), lambda: gen(x0[None]), s)
+    out["objective_share_of_batch_1024_pct"] = own_share(lambda c=cands: f(c),
+                                                         lambda c=cands: gen(c), s)
     out["sa_iterations_per_s_one_chain"] = rate(
         lambda: anneal(f, x0, iterations=2000, local_search=False, seed=1), 2000, s)
     out["sa_iterations_per_s_20_chains_total"] = rate(

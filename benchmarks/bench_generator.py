@@ -3,8 +3,10 @@
 The fitting objective samples every 12th frame of a cycle (about 11 frames) and the joints it
 compares (head, elbows, wrists, ankles, feet, plus the root it subtracts). This script times
 exactly that call of :func:`walkfit.generator.generate_positions`, for one vector at a time (a
-single annealing chain) and for a batch (independent chains or candidate sets), and a full
-:func:`walkfit.generator.generate_cycle` for comparison.
+single annealing chain) and for a batch (independent chains or candidate sets), the same two in
+the form the objective uses (:func:`walkfit.generator.generate_root_relative`: root-relative
+(y, z), batch axis last, no world placement), and a full :func:`walkfit.generator.generate_cycle`
+for comparison.
 
     python benchmarks/bench_generator.py [--batch 1024] [--repeat 7]
 
@@ -26,7 +28,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes  # noqa: E402
-from walkfit.generator import generate_cycle, generate_positions  # noqa: E402
+from walkfit.generator import generate_cycle, generate_positions, generate_root_relative  # noqa: E402
 from walkfit.skeleton import default_skeleton, limb_lengths  # noqa: E402
 
 OBJECTIVE_JOINTS = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist",
@@ -82,6 +84,12 @@ def main(argv=None) -> int:
     def batched():
         generate_positions(V, pf, sk, frames=frames, joints=OBJECTIVE_JOINTS)
 
+    def relative_single():
+        generate_root_relative(v[None], pf, sk, frames=frames, joints=OBJECTIVE_JOINTS[1:])
+
+    def relative_batched():
+        generate_root_relative(V, pf, sk, frames=frames, joints=OBJECTIVE_JOINTS[1:])
+
     def cycle():
         generate_cycle(v, pf, sk)
 
@@ -99,6 +107,9 @@ def main(argv=None) -> int:
     report("single vector, 11 frames", rounds(single, 50, 10 * args.repeat), 1)
     n_batch = max(1, 4096 // args.batch)
     report(f"batch of {args.batch}, 11 frames", rounds(batched, n_batch, 4 * args.repeat), args.batch)
+    report("root-relative, single vector", rounds(relative_single, 50, 10 * args.repeat), 1)
+    report(f"root-relative, batch of {args.batch}", rounds(relative_batched, n_batch, 4 * args.repeat),
+           args.batch)
     report(f"full cycle with rotations ({pf.cycle_frames} frames)", rounds(cycle, 10, 4 * args.repeat), 1)
     return 0
 

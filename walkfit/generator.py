@@ -233,7 +233,7 @@ class _FrameTable:
     idx2: np.ndarray       # indices of the phase-2 frames
     herm: np.ndarray       # (K, 4) cubic Hermite basis h00, h10, h01, h11 at t
     tt: np.ndarray         # (2, K, 1) [phase time t, arm time]
-    one_minus_tt: np.ndarray
+    odds_tt: np.ndarray    # (2, K, 1) (1 - t) / t (inf at t = 0), for the ease in one power
     arm_sign: np.ndarray   # (2, K, 1) [+1, -1] while the left arm swings forward, [-1, +1] back
     swing: np.ndarray      # (2, K, 1) bool where the [left, right] leg swings
     roll: np.ndarray       # (2, K, 1) bool where the leg rolls about its toe (right leg, phase 2)
@@ -305,7 +305,7 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
         n_out=K, right=right[:, None], m3=p3.astype(float)[:, None],
         theta_t=np.stack([np.where(p1, t, 0.0), -np.where(p3, 1.0 - t, 0.0)], -1),
         in2=p2[:, None].copy(), has2=bool(p2.any()), idx2=np.flatnonzero(p2), herm=herm, tt=tt,
-        one_minus_tt=1.0 - tt,
+        odds_tt=np.divide(1.0 - tt, tt, out=np.full_like(tt, np.inf), where=tt > 0),
         arm_sign=np.stack([sign, -sign])[:, :, None],
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
         npitch=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
@@ -506,8 +506,10 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     r = geo.r
 
     # ease: u = t^e / (t^e + (1-t)^e) for the phase time and the arm time, (2, K, B)
-    pt = tab.tt ** e
-    uu = pt / (pt + tab.one_minus_tt ** e)
+    # (as 1 / (1 + ((1 - t) / t)^e): one power instead of two; 1 at t = 1, 0 at t = 0)
+    uu = tab.odds_tt ** e
+    uu += 1.0
+    np.divide(1.0, uu, out=uu)
     u = uu[0]                                      # (K, B)
 
     # root (hip) path: pendulum about the stance ankle in single support, Hermite in double support

@@ -228,10 +228,10 @@ class _FrameTable:
     right: np.ndarray      # (K, 1) 1.0 where the output frame belongs to the right step
     theta_t: np.ndarray    # (K, 2): theta = theta_t @ [aF, aB] (pendulum angle in single support)
     m3: np.ndarray         # (K, 1) 1.0 in phase 3
-    in2: np.ndarray        # (K, 1) bool, phase 2
     has2: bool             # any frame in phase 2
     idx2: np.ndarray       # indices of the phase-2 frames
-    herm: np.ndarray       # (K, 4) cubic Hermite basis h00, h10, h01, h11 at t
+    herm2: np.ndarray      # (4, n2, 1) cubic Hermite basis h00, h10, h01, h11 at the phase-2 frames
+    herm2_rows: tuple      # the same as Python floats, (h00, h10, h01, h11) per phase-2 frame
     tt: np.ndarray         # (2, K, 1) [phase time t, arm time]
     odds_tt: np.ndarray    # (2, K, 1) (1 - t) / t (inf at t = 0), for the ease in one power
     arm_sign: np.ndarray   # (2, K, 1) [+1, -1] while the left arm swings forward, [-1, +1] back
@@ -304,7 +304,8 @@ def _frame_table(pf: PhaseFrames, frames: tuple | None, joints: tuple | None) ->
     tab = _FrameTable(
         n_out=K, right=right[:, None], m3=p3.astype(float)[:, None],
         theta_t=np.stack([np.where(p1, t, 0.0), -np.where(p3, 1.0 - t, 0.0)], -1),
-        in2=p2[:, None].copy(), has2=bool(p2.any()), idx2=np.flatnonzero(p2), herm=herm, tt=tt,
+        has2=bool(p2.any()), idx2=np.flatnonzero(p2),
+        herm2=herm[p2].T[:, :, None].copy(), herm2_rows=tuple(map(tuple, herm[p2].tolist())), tt=tt,
         odds_tt=np.divide(1.0 - tt, tt, out=np.full_like(tt, np.inf), where=tt > 0),
         arm_sign=np.stack([sign, -sign])[:, :, None],
         swing=np.stack([p1, p3])[:, :, None], roll=np.stack([np.zeros_like(p2), p2])[:, :, None],
@@ -432,11 +433,11 @@ def _per_vector(S, H, aF, aB, geo, tab, xp):
 def _vector_part(V, geo: _Geometry, tab: _FrameTable):
     """The per-vector constants of a batch V (B, 14), computed once for all its chunks.
 
-    -> (S, A, aFB (2, B), e, herm_p, phi3, aug (17, B), key_bad): step length, arm angle (rad),
-    leg angles (rad), ease exponent, the Hermite end points and tangents of the double-support
-    root path (2 (z, y), 4, B; (4, 2) for B = 1), the rear-foot pitch at K3, the input of the
-    affine map to the swing curves' coefficients (applied per chunk), and the key-frame reach
-    failures. Python floats for B = 1.
+    -> (S, A, aFB (2, B), e, dbl, phi3, aug (17, B), key_bad): step length, arm angle (rad),
+    leg angles (rad), ease exponent, the poses at the requested double-support frames
+    (:func:`_double_support`, or None), the rear-foot pitch at K3, the input of the affine map to
+    the swing curves' coefficients (applied per chunk), and the key-frame reach failures. Python
+    floats for B = 1.
     """
     B = V.shape[0]
     # One vector takes the batch arithmetic with B = 1, except for the per-vector constants and
@@ -451,25 +452,51 @@ def _vector_part(V, geo: _Geometry, tab: _FrameTable):
         (z2, mz0, z3, mz1, y2, my0, y3, my1), phi3, lift_z, lift_y, key_bad = _per_vector(
             S, H, aF, aB, geo, tab, _ScalarMath)
         aFB = np.array([[aF], [aB]])
-        herm_p = np.array([[z2, y2], [mz0, my0], [z3, y3], [mz1, my1]])
+        dbl = _double_support((z2, mz0, z3, mz1, y2, my0, y3, my1), geo, tab)
         aug = np.array(vals + [lift_z, lift_y, 1.0])[:, None]
-        return S, A, aFB, e, herm_p, phi3, aug, key_bad
+        return S, A, aFB, e, dbl, phi3, aug, key_bad
     VT = np.ascontiguousarray(V.T)            # (14, B)
     aFB = VT[3:5] * _DEG                      # (2, B)
     A = VT[2] * _DEG
     S = VT[0]
     e = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
     herm_p, phi3, lift_z, lift_y, key_bad = _per_vector(S, VT[1], aFB[0], aFB[1], geo, tab, np)
-    herm_p = np.stack(herm_p).reshape(2, 4, B)
+    dbl = _double_support(herm_p, geo, tab)
     aug = np.concatenate([VT, lift_z[None], lift_y[None], np.ones((1, B))])
-    return S, A, aFB, e, herm_p, phi3, aug, key_bad
+    return S, A, aFB, e, dbl, phi3, aug, key_bad
+
+
+def _double_support(herm_p, geo, tab):
+    """Root path and rear-foot roll at the requested double-support (phase-2) frames, per vector.
+
+    herm_p = (z2, mz0, z3, mz1, y2, my0, y3, my1), the Hermite end points and tangents of the
+    root path (floats for one vector, (B,) arrays for a batch) -> (5 [root z, hip y, rear ankle
+    z, rear ankle y, minus the rear-foot pitch], n2, B), or None without phase-2 frames. One
+    vector's Hermite sums are Python floats, in the batch's order (the same bits).
+    """
+    if not tab.has2:
+        return None
+    z2, mz0, z3, mz1, y2, my0, y3, my1 = herm_p
+    if isinstance(z2, float):
+        out = []
+        for h0, h1, h2, h3 in tab.herm2_rows:
+            root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1
+            hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
+            phi, roll_z, roll_y = _roll(root_z - geo.foot, hip_y, geo, _ScalarMath)
+            out.append((root_z, hip_y, roll_z, roll_y, -phi))
+        return np.array(out).T[:, :, None]
+    h0, h1, h2, h3 = tab.herm2
+    root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1          # (n2, B)
+    hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
+    phi, roll_z, roll_y = _roll(root_z - geo.foot, hip_y, geo, np)
+    return np.stack([root_z, hip_y, roll_z, roll_y, np.negative(phi, out=phi)])
 
 
 def _chunk(part, b0, b1):
     """Columns b0:b1 of a batch's _vector_part (B > 1)."""
-    S, A, aFB, e, herm_p, phi3, aug, key_bad = part
-    return (S[b0:b1], A[b0:b1], aFB[:, b0:b1], e[b0:b1], herm_p[:, :, b0:b1], phi3[b0:b1],
-            aug[:, b0:b1], key_bad[b0:b1])
+    S, A, aFB, e, dbl, phi3, aug, key_bad = part
+    return (S[b0:b1], A[b0:b1], aFB[:, b0:b1], e[b0:b1],
+            None if dbl is None else dbl[:, :, b0:b1], phi3[b0:b1], aug[:, b0:b1], key_bad[b0:b1])
 
 
 def _chunks(V, geo, tab, relative=False):
@@ -495,10 +522,8 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     and, if asked, the segment angles (10, K, B). With ``relative``, yz is relative to the root
     (row 0) instead, which then holds for the right step too (its forward shift S cancels).
     """
-    S, A, aFB, e, herm_p, phi3, aug, key_bad = part
+    S, A, aFB, e, dbl, phi3, aug, key_bad = part
     B = aFB.shape[1]
-    if herm_p.ndim == 3:    # a batch: (2 (z, y), 4, B) -> (4, [z of B, y of B])
-        herm_p = herm_p.transpose(1, 0, 2).reshape(4, 2 * B)
     if B == 1:   # two equal columns: BLAS's product with one column (dgemv) rounds differently
         coef = (geo.curve_aug @ np.concatenate([aug, aug], axis=1))[:, :1]   # from dgemm's
     else:
@@ -513,12 +538,13 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     u = uu[0]                                      # (K, B)
 
     # root (hip) path: pendulum about the stance ankle in single support, Hermite in double support
+    # (the double-support frames' come from _vector_part)
     theta = tab.theta_t @ aFB                      # (K, B)
-    zp = tab.m3 * S + r * np.sin(theta)
-    yp = r * np.cos(theta) + geo.ah
-    zyh = tab.herm @ herm_p                        # (K, 2B)
-    root_z = np.where(tab.in2, zyh[:, :B], zp)     # (K, B)
-    hip_y = np.where(tab.in2, zyh[:, B:], yp)
+    root_z = tab.m3 * S + r * np.sin(theta)
+    hip_y = r * np.cos(theta) + geo.ah
+    if tab.has2:
+        root_z[tab.idx2] = dbl[0]
+        hip_y[tab.idx2] = dbl[1]
 
     # swing curves by Horner's rule: coefficients (4, 2 (z, y), 2 curves [left, right leg], 1, B)
     coef = coef.reshape(4, 2, 2, 1, B)
@@ -529,11 +555,9 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
     ty = np.where(tab.swing, sw[1], geo.ah)
     npitch = tab.npitch * (phi3 * (1.0 - u))        # minus the foot pitch, easing to flat in the swing
     if tab.has2:                # only the phase-2 frames roll (tz, ty, npitch are fresh arrays)
-        i2 = tab.idx2
-        phi_r, roll_z, roll_y = _roll(root_z[i2] - geo.foot, hip_y[i2], geo, np)
-        tz[1, i2] = roll_z
-        ty[1, i2] = roll_y
-        npitch[1, i2] = -phi_r
+        tz[1, tab.idx2] = dbl[2]
+        ty[1, tab.idx2] = dbl[3]
+        npitch[1, tab.idx2] = dbl[4]
 
     # analytic two-bone IK in the sagittal plane, knee forward of the hip-ankle line, on the
     # segments' sagittal lengths (thigh = direction + hip angle, shank = direction - ankle angle)

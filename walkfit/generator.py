@@ -466,18 +466,22 @@ def _vector_part(V, geo: _Geometry, tab: _FrameTable):
     return S, A, aFB, e, dbl, phi3, aug, key_bad
 
 
+_FLOAT_ROLLS = 4   # one vector's phase-2 frames computed with floats, at most (see below)
+
+
 def _double_support(herm_p, geo, tab):
     """Root path and rear-foot roll at the requested double-support (phase-2) frames, per vector.
 
     herm_p = (z2, mz0, z3, mz1, y2, my0, y3, my1), the Hermite end points and tangents of the
     root path (floats for one vector, (B,) arrays for a batch) -> (5 [root z, hip y, rear ankle
     z, rear ankle y, minus the rear-foot pitch], n2, B), or None without phase-2 frames. One
-    vector's Hermite sums are Python floats, in the batch's order (the same bits).
+    vector's Hermite sums and rolls are Python floats, in the batch's order (the same bits), for
+    a few frames; for more (a full cycle has 2 n2), numpy calls on (n2, 1) arrays are faster.
     """
     if not tab.has2:
         return None
     z2, mz0, z3, mz1, y2, my0, y3, my1 = herm_p
-    if isinstance(z2, float):
+    if isinstance(z2, float) and len(tab.herm2_rows) <= _FLOAT_ROLLS:
         out = []
         for h0, h1, h2, h3 in tab.herm2_rows:
             root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1
@@ -589,8 +593,8 @@ def _evaluate(part, geo: _Geometry, tab: _FrameTable, want_angles=False, relativ
                                            + 0.5 * ELBOW_GAIN * A)
     else:    # the arm rows are not computed (see _fk_rows): any finite values do
         psi = psif = npitch
-    # planar forward kinematics of the 10 segments (or of the 2 hip-ankle lines and the 6 feet
-    # and arm segments), then only the output rows needed. The arithmetic must not depend on
+    # planar forward kinematics of the 10 segments (or of the 2 hip-ankle lines, the right foot
+    # and the 4 arm segments), then only the output rows needed. The arithmetic must not depend on
     # the batch size (a batch and single evaluations agree bit for bit): each segment's (y, z)
     # vector is a 2-term product, each row a sum of segment vectors with coefficients 0, 1, 2
     # (folding the two products into one matrix lets BLAS reorder the sums by shape)
@@ -636,9 +640,10 @@ _PLANT_Z = np.array([1.0, 0.0])[:, None, None]
 
 
 def _cos_sin(a):
-    """Cosines and sines of angles a (n, m) in (-pi, pi) -> (n, 2 [cos, sin], m), by the tangent
-    of the half angle: numpy's tan is SIMD code, its sin and cos scalar C-library calls, several
-    times slower; the rational formulas are good to a few units in the last place."""
+    """Cosines and sines of angles a (n, m) -> (n, 2 [cos, sin], m), by the tangent t of the half
+    angle: numpy's tan is SIMD code, its sin and cos scalar C-library calls, several times slower.
+    Good to a few units in the last place for the angles here (|a| < 2 pi; t is finite at every
+    float)."""
     h = np.multiply(a, 0.5)
     np.tan(h, out=h)
     q = h * h

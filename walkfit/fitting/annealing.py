@@ -6,7 +6,8 @@ The loop, for iterations ``t = 0 .. m-1`` with temperatures ``T_t`` from
 1. a random neighbour of the current vector (:mod:`walkfit.fitting.neighbours`; by default
    ``'mixed'``: half the time one dimension ``d`` chosen uniformly plus a step uniform in
    ``[-r_d, +r_d]``, Table 1's neighbour range, otherwise every dimension at once by a step
-   uniform in ``[-r_d sqrt(3/D), +r_d sqrt(3/D)]``; ``'one-attribute'``: always the first kind),
+   uniform in ``[-a r_d, +a r_d]``, ``a = min(1, sqrt(3/D))``; ``'one-attribute'``: always the
+   first kind),
    not clipped to the box (candidates outside it get the objective's penalty);
 2. ``dE = f(candidate) - f(current)``; accept if ``dE < 0``, else with probability
    ``exp(-C dE / T_t)`` (so ``dE = 0`` is accepted while ``T > 0``); at ``T = 0`` (the last
@@ -311,7 +312,8 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
 
     A random neighbour (default ``neighbour='mixed'``) is, half the time, one dimension chosen
     uniformly, moved by a step uniform in ``[-r_d, +r_d]`` (Table 1's neighbour range ``r_d``),
-    and otherwise every dimension moved by a step uniform in ``[-r_d sqrt(3/D), +r_d sqrt(3/D)]``
+    and otherwise every dimension moved by a step uniform in ``[-a r_d, +a r_d]``,
+    ``a = min(1, sqrt(3/D))``
     (``neighbour='one-attribute'``: always the first kind); not clipped: out-of-box candidates get
     the objective's penalty. Accept if ``dE < 0``, else with probability ``exp(-C dE / T)``; the
     last iteration has ``T = 0`` and accepts only downhill moves. See the module docstring for

@@ -342,17 +342,18 @@ def calibrated_c(reference, t0=None, target_acceptance=0.5, objective_factory=No
                  neighbour=None) -> float:
     """C for a clip from :func:`walkfit.fitting.calibrate_c` at :func:`start_vector` (deterministic).
 
-    ``neighbour`` is the SA neighbour definition whose moves are sampled (None: ``calibrate_c``'s
-    default, ``'mixed'``); use the one the runs will use.
+    ``neighbour`` is the SA neighbour definition whose moves are sampled (None: the default,
+    ``'mixed'``); use the one the runs will use.
     """
     from walkfit.fitting import calibrate_c
     from walkfit.fitting.annealing import DEFAULT_T0
+    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR
 
     objective = make_objective(reference, objective_factory)
-    options = {} if neighbour is None else {"neighbour": neighbour}
     return float(calibrate_c(objective, start_vector(reference),
                              t0=DEFAULT_T0 if t0 is None else float(t0),
-                             target_acceptance=target_acceptance, **options))
+                             target_acceptance=target_acceptance,
+                             neighbour=DEFAULT_NEIGHBOUR if neighbour is None else neighbour))
 
 
 # --------------------------------------------------------------------------------------------
@@ -622,7 +623,7 @@ class Table2Result:
 
 def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
                local_search=(True, False), t0=None, c="auto", seed=0, window=200, tol=None,
-               rtol=None, truncate_window=True, target_acceptance=0.5, neighbour="mixed",
+               rtol=None, truncate_window=True, target_acceptance=0.5, neighbour=None,
                share_local_search=True, jobs=1, scheduler=None, progress=None,
                chains_per_task=None, clip_dir=None, objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
@@ -649,9 +650,10 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         default (the paper's 2000).
     target_acceptance : float, default 0.5
         For ``c='auto'``.
-    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
+    neighbour : {'mixed', 'one-attribute'}, optional
         Simulated annealing's random neighbour (:mod:`walkfit.fitting.neighbours`), used by every
-        run and by the C calibration. The run seeds do not depend on it, so two tables that differ
+        run and by the C calibration; None (default): :func:`walkfit.fitting.anneal`'s default,
+        ``'mixed'``. The run seeds do not depend on it, so two tables that differ
         only in ``neighbour`` run the same seeds (a paired comparison).
     share_local_search : bool, default True
         Climb once per cell instead of once per run (:func:`shared_local_search_chains`); the
@@ -718,9 +720,9 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     if chains_per_task is not None:
         chains_per_task = _check_count("chains_per_task", chains_per_task)
     _check_count("seed", seed, minimum=0)
-    from walkfit.fitting.neighbours import check_neighbour
+    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour
 
-    neighbour = check_neighbour(neighbour)
+    neighbour = DEFAULT_NEIGHBOUR if neighbour is None else check_neighbour(neighbour)
     references = resolve_references(clips, clip_dir)
     step = chains_per_task or runs
     tasks = []

@@ -105,7 +105,9 @@ def page(browser):
     context = browser.new_context(viewport={"width": 1400, "height": 1000})
     tab = context.new_page()
     errors = []
-    tab.on("pageerror", lambda exc: errors.append(str(exc)))
+    # the message alone can be just 'undefined' (a rejected promise without a reason, seen once
+    # in a loaded CI run and not reproduced since): keep the error's name and stack too
+    tab.on("pageerror", lambda exc: errors.append(f"{exc} ({exc.name}) {exc.stack or ''}"[:2000]))
     tab.js_errors = errors
     yield tab
     context.close()

@@ -1,7 +1,17 @@
-"""Exceptions raised by walkfit.
+"""Exceptions raised by walkfit: one contract for every error a user can cause.
 
-Every error a user can cause by giving walkfit bad input is a :class:`WalkfitError`, so callers
-(the app, the CLI) can catch one type and show its message.
+The contract follows scikit-learn's (``sklearn.utils.check_scalar``):
+
+* a parameter of the wrong **type** raises :class:`InputTypeError`, which is a ``TypeError``;
+* a parameter of the right type but a wrong **value** (out of range, an unknown option, a bad
+  shape, a name that resolves to nothing) raises :class:`InputError`, which is a ``ValueError``;
+* a file that cannot be read raises :class:`MocapFormatError` (an :class:`InputError` with the
+  file and line), a clip without a full walking cycle :class:`GaitDetectionError`, a failed
+  download :class:`DownloadError`.
+
+All of them are :class:`WalkfitError`, so the app and the command line catch that one class and
+show its message; code that expects the standard library's types (``except ValueError``) keeps
+working. :mod:`walkfit.validation` holds the checks that raise the first two.
 """
 from __future__ import annotations
 
@@ -9,10 +19,18 @@ from pathlib import Path
 
 
 class WalkfitError(Exception):
-    """Base class of walkfit's own errors."""
+    """Base class of walkfit's own errors: what a user's input or environment can cause."""
 
 
-class MocapFormatError(WalkfitError, ValueError):
+class InputError(WalkfitError, ValueError):
+    """A parameter or a name has the right type but a wrong value (names it and what was expected)."""
+
+
+class InputTypeError(WalkfitError, TypeError):
+    """A parameter has the wrong type (names it, the type expected and the type given)."""
+
+
+class MocapFormatError(InputError):
     """A motion-capture file could not be read.
 
     Parameters
@@ -35,12 +53,12 @@ class MocapFormatError(WalkfitError, ValueError):
         super().__init__(f"{where}: {message}")
 
 
+class GaitDetectionError(InputError):
+    """Gait key frames could not be found in a clip (e.g. it holds no full walking cycle)."""
+
+
 class DownloadError(WalkfitError):
     """A download failed (offline, HTTP error, timeout, size or checksum mismatch)."""
-
-
-class GaitDetectionError(WalkfitError):
-    """Gait key frames could not be found in a clip (e.g. it holds no full walking cycle)."""
 
 
 def display_name(path) -> str:

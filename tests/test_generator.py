@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from walkfit.attributes import (DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds,
                                 default_attributes)
 from walkfit.bezier import ankle_path_control_points, cubic_bezier
+from walkfit.errors import WalkfitError
 from walkfit.generator import (ARM_CENTRE_DEG, ELBOW_GAIN, ELBOW_REST_DEG, KEY_REACH, WalkCycle,
                                ease, generate_cycle, generate_positions, generate_root_relative)
 from walkfit.skeleton import (LOA1_MIRROR, LimbLengths, default_skeleton, forward_kinematics,
@@ -458,26 +459,29 @@ def test_a_skeleton_is_posed_with_its_own_limb_lengths():
     assert c.positions[0, J["r_hip"], 1] - c.positions[0, J["r_ankle"], 1] == pytest.approx(KEY_REACH * L)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(vectors=np.zeros(13)), r"shape \(14,\) or \(B, 14\)"),
-    (dict(frames=[0, 104]), r"frames: index 104 is outside \[0, 103\]"),
-    (dict(frames=[0.5]), "frames must be a 1-D sequence of integer"),
-    (dict(joints=["nose"]), "no joint named 'nose'"),
-    (dict(joints=[21]), r"joints: index 21 is outside \[0, 20\]"),
-    (dict(phase_frames=(20, 1, 23)), "n2 = 1"),
-    (dict(phase_frames=5), "phase_frames must be"),
-    (dict(skeleton="adult"), "skeleton must be an LOA1 Skeleton"),
+@pytest.mark.parametrize("kwargs, error, match", [
+    (dict(vectors=np.zeros(13)), ValueError, r"shape \(14,\) or \(B, 14\)"),
+    (dict(vectors=["a"] * 14), TypeError, "vectors must be an array of numbers"),
+    (dict(frames=[0, 104]), ValueError, r"frames: index 104 is outside \[0, 103\]"),
+    (dict(frames=[0.5]), TypeError, "frames must be a 1-D sequence of integer"),
+    (dict(joints=["nose"]), ValueError, "no joint named 'nose'"),
+    (dict(joints=[21]), ValueError, r"joints: index 21 is outside \[0, 20\]"),
+    (dict(phase_frames=(20, 1, 23)), ValueError, "n2 = 1"),
+    (dict(phase_frames=5), TypeError, "phase_frames must be"),
+    (dict(skeleton="adult"), TypeError, "skeleton must be an LOA1 Skeleton"),
 ])
-def test_generate_positions_checks_its_arguments(kwargs, match):
+def test_generate_positions_checks_its_arguments(kwargs, error, match):
     args = dict(vectors=default_attributes().to_vector(), phase_frames=PF, skeleton=SK)
     args.update(kwargs)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(error, match=match) as info:
         generate_positions(**args)
+    assert isinstance(info.value, WalkfitError)
 
 
-@pytest.mark.parametrize("rate", [0, -5, np.inf, "120", True])
-def test_generate_cycle_checks_the_frame_rate(rate):
-    with pytest.raises(ValueError, match="frame_rate"):
+@pytest.mark.parametrize("rate, error", [(0, ValueError), (-5, ValueError), (np.inf, ValueError),
+                                         ("120", TypeError), (True, TypeError)])
+def test_generate_cycle_checks_the_frame_rate(rate, error):
+    with pytest.raises(error, match="frame_rate"):
         generate_cycle(default_attributes(), PF, frame_rate=rate)
 
 
@@ -555,7 +559,7 @@ def test_edge_requests():
     np.testing.assert_allclose(pos, full[[7, 3, 7]][:, [4]], atol=1e-12)
     pos, _ = generate_positions([v.tolist()], PF, SK, frames=range(0, PF.cycle_frames, 12))
     np.testing.assert_allclose(pos[0], full[::12], atol=1e-12)
-    with pytest.raises(ValueError, match="frames must be a 1-D sequence"):
+    with pytest.raises(TypeError, match="frames must be a 1-D sequence"):
         generate_positions(v, PF, SK, frames=[True, False])
     with pytest.raises(ValueError, match="frames must be a 1-D sequence"):
         generate_positions(v, PF, SK, frames=np.zeros((2, 2), dtype=int))

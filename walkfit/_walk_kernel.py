@@ -1,0 +1,800 @@
+"""The walk of :mod:`walkfit.walk_model`, computed fast: batched, closed form, few numpy calls.
+
+Private: :mod:`walkfit.generator` is the public interface. The rules and constants are
+:mod:`walkfit.walk_model`'s (``tests/test_walk_model.py`` checks that both give the same joints
+within 1e-9 m); what this module adds is how they are computed quickly. The notes in
+``docs/WALK_GENERATOR.md`` ("Implementation notes") explain each device:
+
+* every frame in closed form from its phase and normalised time, precomputed per
+  ``(phase frames, frames, joints)`` request (:class:`FrameTable`, cached);
+* the batch axis last in every temporary; per-vector constants (:class:`VectorConstants`)
+  computed once for a whole batch, then the batch evaluated in chunks of :data:`BATCH_CHUNK`;
+* **a row has the same bits whatever the batch it is in**, one vector included: one vector's
+  per-vector constants are Python floats (:class:`ScalarMath`) computed in the batch's order with
+  the batch's bits;
+* the swing curves' Horner coefficients as one affine map of the vector; cosines and sines from
+  the tangent of the half angle (:func:`cos_sin`); positions as one matrix product of a planar
+  forward kinematics (:data:`ROW_SEGMENTS`); no leg angles when no knee is asked for.
+
+Shapes: ``B`` vectors, ``K`` requested frames, ``R`` forward-kinematics rows, ``Jsel`` requested
+joints. Every pose is computed in the left step's coordinates; the right step's frames read the
+mirrored joints.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from walkfit.attributes import VECTOR_NAMES, PhaseFrames
+from walkfit.errors import InputError, InputTypeError
+from walkfit.skeleton import LOA1_JOINTS, LOA1_MIRROR, LimbLengths, loa1_skeleton
+from walkfit.walk_model import (
+    ARM_CENTRE_DEG,
+    EASE_LIMITS,
+    ELBOW_GAIN,
+    ELBOW_REST_DEG,
+    KEY_REACH,
+    REACH_MARGIN,
+)
+
+#: Batches are evaluated in chunks of this many vectors (the temporaries then stay in cache).
+BATCH_CHUNK = 128
+
+_DEG = np.pi / 180.0
+N_JOINTS = len(LOA1_JOINTS)
+_MIRROR = np.array(LOA1_MIRROR, dtype=np.intp)
+_ARM_JOINTS = frozenset(range(15, 21))   # l_shoulder .. r_wrist
+
+# ----------------------------------------------------------------------------------------------
+# Planar forward kinematics of the 10 limb segments
+# ----------------------------------------------------------------------------------------------
+# Segments: 0-1 thigh l, r; 2-3 shank l, r; 4-5 half foot l, r; 6-7 upper arm l, r; 8-9 forearm.
+# Each has an angle a (walk_model's segment angle; the joint's global rotation is Rx(-a)) and a
+# rest vector (oz, oy); its world (z, y) vector is (oz cos a - oy sin a, oy cos a + oz sin a).
+# Every output row is a base (root z; hip height) plus a constant height plus a sum of segment
+# vectors (ROW_SEGMENTS), 18 rows:
+#   0 root, 1 hips, 2 vl5, 3 skullbase, 4 head top, 5 shoulders, 6-7 knee l, r, 8-9 ankle,
+#   10-11 midtarsal, 12-13 toe, 14-15 elbow, 16-17 wrist.
+#: The forward-kinematics row of each LOA1 joint.
+JOINT_ROW = np.array([0, 0, 1, 6, 8, 10, 12, 1, 7, 9, 11, 13, 2, 3, 4, 5, 14, 16, 5, 15, 17],
+                     dtype=np.intp)
+#: (18 rows, 10 segments): how many times each segment's vector adds up to each row.
+ROW_SEGMENTS = np.zeros((18, 10))
+for _side in (0, 1):
+    ROW_SEGMENTS[6 + _side, [0 + _side]] = 1                       # knee = thigh
+    ROW_SEGMENTS[8 + _side, [0 + _side, 2 + _side]] = 1            # ankle = thigh + shank
+    ROW_SEGMENTS[10 + _side, [0 + _side, 2 + _side, 4 + _side]] = 1
+    ROW_SEGMENTS[12 + _side, [0 + _side, 2 + _side]] = 1
+    ROW_SEGMENTS[12 + _side, 4 + _side] = 2                       # toe = two half feet
+    ROW_SEGMENTS[14 + _side, 6 + _side] = 1                       # elbow = upper arm
+    ROW_SEGMENTS[16 + _side, [6 + _side, 8 + _side]] = 1          # wrist = upper arm + forearm
+ROW_SEGMENTS.flags.writeable = False
+_KNEE_ROWS = (6, 7)
+_PLANT_Z = np.array([1.0, 0.0])[:, None, None]    # planted ankles: the left at z = S, the right at 0
+
+
+def _read_only(record):
+    for value in vars(record).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return record
+
+
+# ----------------------------------------------------------------------------------------------
+# Per skeleton
+# ----------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SkeletonConstants:
+    """What the kernel needs from the limb lengths (sagittal projections: see LimbLengths)."""
+
+    limbs: LimbLengths
+    stance_reach: float         # r = KEY_REACH * sagittal leg length
+    reach_min: float            # the IK's clamp limits (walk_model.reach_limits)
+    reach_max: float
+    ankle_height: float
+    foot: float
+    toe_to_ankle: float         # rho: the ankle's distance from the toe base
+    flat_ankle_angle: float     # angle (from +z, in the (z, y) plane) of the flat ankle seen from the toe
+    roll_offset: float          # rho^2 - r^2, for the roll's law of cosines
+    ik_scale: np.ndarray        # (2, 1, 1, 1) law of cosines: cos = D scale + offset / D,
+    ik_offset: np.ndarray       # for the [hip, ankle] angle of the leg triangle
+    segment_rest: np.ndarray    # (10, 2 (y, z), 2 (cos, sin)) rest vector of every segment as a matrix
+    row_heights: np.ndarray     # (2, 18, 1) constant [height above the hips, 0] of every output row
+    rest_x: np.ndarray          # (21,) lateral offset of every joint
+    fk_memo: dict               # (rows, relative, knees) -> fk_rows_for's result (filled on use)
+    curve_map: np.ndarray       # (16, 17) affine map [vector, lift z, lift y, 1] -> Horner coefficients
+
+
+@functools.lru_cache(maxsize=64)
+def skeleton_constants(limbs: LimbLengths) -> SkeletonConstants:
+    """The :class:`SkeletonConstants` of some limb lengths (cached)."""
+    leg = limbs.sagittal_leg_length
+    thigh, shank = limbs.sagittal_thigh, limbs.sagittal_shank
+    ah, foot = limbs.ankle_height, limbs.foot
+    r = KEY_REACH * leg
+    return _read_only(SkeletonConstants(
+        limbs=limbs, stance_reach=r, reach_min=abs(thigh - shank) + REACH_MARGIN * leg,
+        reach_max=leg - REACH_MARGIN * leg, ankle_height=ah, foot=foot,
+        toe_to_ankle=float(np.hypot(ah, foot)), flat_ankle_angle=float(np.arctan2(ah, -foot)),
+        roll_offset=float(ah * ah + foot * foot - r * r),
+        ik_scale=np.array([1 / (2 * thigh), 1 / (2 * shank)])[:, None, None, None],
+        ik_offset=np.array([(thigh * thigh - shank * shank) / (2 * thigh),
+                            (shank * shank - thigh * thigh) / (2 * shank)])[:, None, None, None],
+        segment_rest=_segment_rest(limbs), row_heights=_row_heights(limbs), fk_memo={},
+        rest_x=loa1_skeleton(limbs).rest_positions()[:, 0].copy(), curve_map=_curve_map(ah),
+    ))
+
+
+def _segment_rest(limbs: LimbLengths) -> np.ndarray:
+    """(10, 2 (y, z), 2 (cos, sin)): each segment's world (y, z) = this @ (cos a, sin a)."""
+    half_foot, ah = limbs.foot / 2, limbs.ankle_height / 2
+    thigh, shank = limbs.sagittal_thigh, limbs.sagittal_shank
+    upper, fore = limbs.sagittal_upper_arm, limbs.sagittal_forearm
+    oz = np.array([0, 0, 0, 0, half_foot, half_foot, 0, 0, 0, 0])
+    oy = -np.array([thigh, thigh, shank, shank, ah, ah, upper, upper, fore, fore])
+    return np.stack([np.stack([oy, oz], -1), np.stack([oz, -oy], -1)], 1)
+
+
+def _row_heights(limbs: LimbLengths) -> np.ndarray:
+    """(2, 18, 1): each output row's constant height above the hips (and 0 in z)."""
+    pelvis, spine = limbs.pelvis_drop, limbs.spine
+    shoulder = pelvis + spine - limbs.shoulder_drop
+    heights = np.zeros(18)
+    heights[:6] = [pelvis, 0.0, pelvis + spine, pelvis + spine + limbs.neck,
+                   pelvis + spine + limbs.neck + limbs.head, shoulder]
+    heights[14:] = shoulder
+    return np.stack([heights, np.zeros(18)])[:, :, None]
+
+
+def swing_control_points(vectors, lift, ankle_height):
+    """Control points of [curve 2 (left leg, phase 1), curve 1 (right leg, phase 3)] of the left step.
+
+    vectors (B, 14), lift (B, 2) -> (B, 4 points, 2 (z, y), 2 curves): walk_model's
+    swing_control_points over the stance ankle at z = 0 (curve 2) and at z = S (curve 1).
+    """
+    step_length, step_height = vectors[:, 0], vectors[:, 1]
+    zero = np.zeros_like(step_length)
+    peak_back = np.stack([zero, ankle_height + step_height], -1)    # peak of curve 2
+    land = np.stack([step_length, zero + ankle_height], -1)
+    peak_front = np.stack([step_length, ankle_height + step_height], -1)   # peak of curve 1
+    land_cp, lift_cp, peak1_cp, peak2_cp = (vectors[:, 6:8], vectors[:, 8:10], vectors[:, 10:12],
+                                            vectors[:, 12:14])
+    curve2 = np.stack([peak_back, peak_back + peak2_cp, land + land_cp, land], 1)
+    curve1 = np.stack([lift, lift + lift_cp, peak_front + peak1_cp, peak_front], 1)
+    return np.stack([curve2, curve1], -1)
+
+
+# Bernstein -> power basis: coefficient k = sum_j _POWER[k, j] P_j
+_POWER = np.array([[1, 0, 0, 0], [-3, 3, 0, 0], [3, -6, 3, 0], [-1, 3, -3, 1]], dtype=float)
+
+
+def _curve_map(ankle_height):
+    """The swing curves' Horner coefficients are affine in (vector, lift point): the (16, 17) map."""
+    def coefficients(vectors, lift):
+        points = swing_control_points(vectors, lift, ankle_height)     # (B, 4, 2, 2)
+        return np.einsum("kj,bjdc->bkdc", _POWER, points).reshape(len(vectors), 16)
+
+    constant = coefficients(np.zeros((1, 14)), np.zeros((1, 2)))[0]
+    per_component = coefficients(np.eye(14), np.zeros((14, 2))) - constant
+    per_lift = coefficients(np.zeros((2, 14)), np.eye(2)) - constant
+    return np.concatenate([per_component.T, per_lift.T, constant[:, None]], axis=1)
+
+
+# ----------------------------------------------------------------------------------------------
+# Per request: the frame table
+# ----------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class FrameTable:
+    """Per-frame constants for a (phase frames, frames, joints) request.
+
+    Shapes: (K, 1) per frame, (2, K, 1) per leg/arm and frame, so that the batch axis is last.
+    """
+
+    n_frames: int                   # K
+    in_right_step: np.ndarray       # (K, 1) 1.0 where the output frame belongs to the right step
+    pendulum_weights: np.ndarray    # (K, 2): pendulum angle = this @ [aF, aB] in single support
+    in_phase3: np.ndarray           # (K, 1) 1.0 in phase 3
+    has_double_support: bool        # any frame in phase 2
+    double_support_index: np.ndarray  # indices of the phase-2 frames
+    hermite_basis: np.ndarray       # (4, n2, 1) h00, h10, h01, h11 at the phase-2 frames
+    hermite_rows: tuple             # the same as Python floats, (h00, h10, h01, h11) per phase-2 frame
+    ease_odds: np.ndarray           # (2, K, 1) (1 - t) / t (inf at t = 0) of [phase time, arm time]
+    arm_sign: np.ndarray            # (2, K, 1) [+1, -1] while the left arm swings forward, [-1, +1] back
+    leg_swings: np.ndarray          # (2, K, 1) bool where the [left, right] leg swings
+    swing_pitch_sign: np.ndarray    # (2, K, 1) -1.0 where the foot pitch follows the swing (right, phase 3)
+    phase2_per_phase1: float        # n2 / n1
+    phase2_per_phase3: float        # n2 / n3
+    rows: np.ndarray                # (R,) the ROW_SEGMENTS rows the output joints need, sorted
+    output_index: np.ndarray        # (K * Jsel,) flat (row in `rows`, frame) index of each output
+                                    # frame and joint, in (frame, joint) order (mirrored on the right step)
+    source_joint: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
+    joints: np.ndarray              # (Jsel,)
+    needs_arms: bool                # any arm joint requested
+    needs_knees: bool               # any knee row needed (else the legs need no angles, see leg_segments)
+
+
+@functools.lru_cache(maxsize=256)
+def frame_table(phase_frames: PhaseFrames, frames: tuple | None, joints: tuple | None) -> FrameTable:
+    """The :class:`FrameTable` of checked frame and joint indices (None: all), cached."""
+    n1, n2, n3 = phase_frames
+    N = phase_frames.step_frames
+    out_frames = (np.arange(phase_frames.cycle_frames) if frames is None
+                  else np.array(frames, dtype=np.intp))
+    K = len(out_frames)
+    g = out_frames % N                                     # the frame in the left step
+    p1, p2 = g < n1, (g >= n1) & (g < n1 + n2)
+    p3 = ~(p1 | p2)
+    t = np.where(p1, g / n1, np.where(p2, (g - n1) / n2, (g - n1 - n2) / n3))
+    times = np.stack([t, ((g - n1) % N) / N])[:, :, None]            # [phase time, arm time]
+    hermite = np.stack([2 * t ** 3 - 3 * t ** 2 + 1, t ** 3 - 2 * t ** 2 + t, -2 * t ** 3 + 3 * t ** 2,
+                        t ** 3 - t ** 2], -1)
+    sign = np.where(g >= n1, 1.0, -1.0)
+    right = (out_frames >= N).astype(float)
+    return _read_only(FrameTable(
+        n_frames=K, in_right_step=right[:, None], in_phase3=p3.astype(float)[:, None],
+        pendulum_weights=np.stack([np.where(p1, t, 0.0), -np.where(p3, 1.0 - t, 0.0)], -1),
+        has_double_support=bool(p2.any()), double_support_index=np.flatnonzero(p2),
+        hermite_basis=hermite[p2].T[:, :, None].copy(),
+        hermite_rows=tuple(map(tuple, hermite[p2].tolist())),
+        ease_odds=np.divide(1.0 - times, times, out=np.full_like(times, np.inf), where=times > 0),
+        arm_sign=np.stack([sign, -sign])[:, :, None], leg_swings=np.stack([p1, p3])[:, :, None],
+        swing_pitch_sign=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
+        phase2_per_phase1=n2 / n1, phase2_per_phase3=n2 / n3,
+        **_output_selection(right, K, joints),
+    ))
+
+
+def _output_selection(right, K, joints) -> dict:
+    """The FrameTable fields that pick the requested joints (mirrored on the right step)."""
+    selected = np.arange(N_JOINTS) if joints is None else np.array(joints, dtype=np.intp)
+    source = np.where(right[:, None] > 0, _MIRROR[selected][None, :], selected[None, :])
+    rows = np.unique(JOINT_ROW[source])
+    row_position = np.zeros(len(ROW_SEGMENTS), dtype=np.intp)
+    row_position[rows] = np.arange(len(rows))
+    return dict(rows=rows, output_index=(row_position[JOINT_ROW[source]] * K
+                                         + np.arange(K)[:, None]).ravel(),
+                source_joint=source, joints=selected,
+                needs_arms=bool(set(source.ravel().tolist()) & _ARM_JOINTS),
+                needs_knees=bool(np.isin(rows, _KNEE_ROWS).any()))
+
+
+def _index_tuple(name, values, size, names=None):
+    """Checked indices (joint names allowed when `names` is given) as a tuple, or None."""
+    if values is None:
+        return None
+    arr = np.asarray(values)
+    if names is not None and arr.dtype.kind in "US":
+        lookup = {n: i for i, n in enumerate(names)}
+        bad = [v for v in arr.ravel().tolist() if v not in lookup]
+        if bad:
+            raise InputError(f"{name}: no joint named {bad[0]!r}; joints are {names}")
+        arr = np.array([lookup[v] for v in arr.ravel().tolist()], dtype=np.intp)
+    expected = f"a 1-D sequence of integer indices in [0, {size - 1}]"
+    if arr.size and arr.dtype.kind not in "iu":
+        raise InputTypeError(f"{name} must be {expected}, got {values!r}")
+    if arr.ndim != 1:
+        raise InputError(f"{name} must be {expected}, got shape {arr.shape}")
+    if arr.size and (arr.min() < 0 or arr.max() >= size):
+        bad = arr[(arr < 0) | (arr >= size)][0]
+        raise InputError(f"{name}: index {int(bad)} is outside [0, {size - 1}]")
+    return tuple(arr.tolist())
+
+
+_UNHASHABLE = object()
+
+
+def _request_key(values):
+    """A cheap hashable key for a frames/joints request (validated when the table is built)."""
+    if values is None:
+        return None
+    if isinstance(values, np.ndarray):
+        if values.ndim == 1 and values.dtype.kind in "iu":
+            return ("array", values.dtype.str, values.tobytes())
+        return _UNHASHABLE
+    try:
+        key = ("seq", tuple(values))
+        hash(key)
+    except TypeError:
+        return _UNHASHABLE
+    return key
+
+
+def _from_key(key):
+    if key is None:
+        return None
+    if key[0] == "array":
+        return np.frombuffer(key[2], dtype=key[1])
+    return list(key[1])
+
+
+@functools.lru_cache(maxsize=256)
+def _table_for_keys(phase_frames: PhaseFrames, frames_key, joints_key) -> FrameTable:
+    return frame_table(phase_frames, _index_tuple("frames", _from_key(frames_key), phase_frames.cycle_frames),
+                       _index_tuple("joints", _from_key(joints_key), N_JOINTS, LOA1_JOINTS))
+
+
+def request_table(phase_frames: PhaseFrames, frames, joints) -> FrameTable:
+    """The frame table of a request of frames and joints (indices, or joint names), checked."""
+    frames_key, joints_key = _request_key(frames), _request_key(joints)
+    if frames_key is not _UNHASHABLE and joints_key is not _UNHASHABLE:
+        return _table_for_keys(phase_frames, frames_key, joints_key)
+    return frame_table(phase_frames, _index_tuple("frames", frames, phase_frames.cycle_frames),
+                       _index_tuple("joints", joints, N_JOINTS, LOA1_JOINTS))
+
+
+# ----------------------------------------------------------------------------------------------
+# Per vector: the key-frame constants, computed once for a whole batch
+# ----------------------------------------------------------------------------------------------
+
+class ScalarMath:
+    """The few numpy functions the per-vector part uses, on Python floats (one vector is faster so).
+
+    Every result has the bits of the numpy function on an array element, so that one vector gives
+    the same bits as a row of a batch: ``math.sin``, ``cos`` and ``sqrt`` agree with numpy's float64
+    loops (the same C library, or correctly rounded), but numpy's ``arctan2``, ``arccos`` and
+    ``hypot`` are its own (SIMD) code and differ from ``math`` in the last bit, so they call numpy
+    (on one value its result equals that of any array element: tests/test_generator.py checks).
+    """
+
+    sin = staticmethod(math.sin)
+    cos = staticmethod(math.cos)
+    sqrt = staticmethod(math.sqrt)
+
+    @staticmethod
+    def arctan2(y, x):
+        return float(np.arctan2(y, x))
+
+    @staticmethod
+    def arccos(x):
+        return float(np.arccos(x))
+
+    @staticmethod
+    def hypot(a, b):
+        return float(np.hypot(a, b))
+
+    @staticmethod
+    def maximum(a, b):
+        return a if a >= b else b
+
+    @staticmethod
+    def minimum(a, b):
+        return a if a <= b else b
+
+    @staticmethod
+    def where(cond, a, b):
+        return a if cond else b
+
+
+class RolledFoot(NamedTuple):
+    """walk_model.rear_foot_roll's result: pitch (heel up), ankle z and y (floats or arrays)."""
+
+    pitch: object
+    ankle_z: object
+    ankle_y: object
+
+
+def foot_roll(hip_z, hip_y, geo: SkeletonConstants, xp) -> RolledFoot:
+    """walk_model.rear_foot_roll for the right foot (toe base at z = f), the hip seen from the toe.
+
+    ``xp`` is numpy (arrays) or :class:`ScalarMath` (floats).
+    """
+    D = xp.hypot(hip_z, hip_y)
+    cos_at_toe = (D * D + geo.roll_offset) / ((2.0 * geo.toe_to_ankle) * xp.maximum(D, 1e-12))
+    at_toe = xp.arccos(xp.minimum(xp.maximum(cos_at_toe, -1.0), 1.0))
+    pitch = xp.maximum(geo.flat_ankle_angle - xp.arctan2(hip_y, hip_z) - at_toe, 0.0)
+    direction = geo.flat_ankle_angle - pitch
+    return RolledFoot(pitch, geo.foot + geo.toe_to_ankle * xp.cos(direction),
+                      geo.toe_to_ankle * xp.sin(direction))
+
+
+class HipCurve(NamedTuple):
+    """The double-support hip's Hermite curves: end points and tangents of z and height."""
+
+    z_k2: object
+    z_tangent_k2: object
+    z_k3: object
+    z_tangent_k3: object
+    y_k2: object
+    y_tangent_k2: object
+    y_k3: object
+    y_tangent_k3: object
+
+
+class KeyFrameConstants(NamedTuple):
+    """Per-vector constants from the key-frame poses."""
+
+    hip_curve: HipCurve
+    lift_off: RolledFoot          # the rear foot at K3
+    key_reach_fails: object       # a reach at K1, K2 or K3 is out of the IK's limits
+
+
+def key_frame_constants(S, H, aF, aB, geo: SkeletonConstants, tab: FrameTable, xp) -> KeyFrameConstants:
+    """Key-frame hips, Hermite tangents, lift-off and key-frame reaches of the left step.
+
+    S, H, aF, aB (m, rad): floats with :class:`ScalarMath`, (B,) arrays with numpy.
+    """
+    r, ah = geo.stance_reach, geo.ankle_height
+    sF, cF, sB, cB = xp.sin(aF), xp.cos(aF), xp.sin(aB), xp.cos(aB)
+    z2, z3, y2, y3 = r * sF, S - r * sB, r * cF, r * cB      # hip at K2 and K3, above ankle height
+    mz0 = xp.maximum(r * cF * aF * tab.phase2_per_phase1, 0.0)   # hip velocity at K2, K3 (phase-2 time)
+    mz1 = xp.maximum(r * cB * aB * tab.phase2_per_phase3, 0.0)
+    my0 = -r * sF * aF * tab.phase2_per_phase1
+    my1 = r * sB * aB * tab.phase2_per_phase3
+    dz = z3 - z2
+    norm = xp.sqrt(mz0 * mz0 + mz1 * mz1)                     # Fritsch-Carlson: monotone when dz > 0
+    scale = xp.where(dz > 0, xp.minimum(1.0, 3.0 * dz / xp.maximum(norm, 1e-300)), 0.0)
+    lift = foot_roll(z3 - geo.foot, y3 + ah, geo, xp)        # rear foot at K3: lift-off
+    # reach at the key frames: K1 swing ankle at the peak; K2 front foot; K3 rear foot at lift-off
+    d1 = xp.maximum(r - H, H - r)
+    d2 = xp.hypot(S - z2, y2)
+    d3 = xp.hypot(z3 - lift.ankle_z, y3 + ah - lift.ankle_y)
+    fails = ((d1 < geo.reach_min) | (d1 > geo.reach_max) | (d2 > geo.reach_max) | (d2 < geo.reach_min)
+             | (d3 > geo.reach_max) | (d3 < geo.reach_min))
+    curve = HipCurve(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1)
+    return KeyFrameConstants(curve, lift, fails)
+
+
+class DoubleSupport(NamedTuple):
+    """Root path and rear-foot roll at the requested phase-2 frames, each (n2, B)."""
+
+    root_z: np.ndarray
+    hip_y: np.ndarray
+    rear_ankle_z: np.ndarray
+    rear_ankle_y: np.ndarray
+    minus_pitch: np.ndarray       # minus the rear foot's pitch: its segment angle
+
+    def columns(self, b0, b1) -> DoubleSupport:
+        return DoubleSupport(*(row[:, b0:b1] for row in self))
+
+
+_FLOAT_ROLLS = 4   # one vector's phase-2 frames computed with floats, at most (see double_support)
+
+
+def double_support(curve: HipCurve, geo: SkeletonConstants, tab: FrameTable) -> DoubleSupport | None:
+    """The hip's Hermite path and the rear-foot roll at the requested phase-2 frames, per vector.
+
+    None without phase-2 frames. One vector's Hermite sums and rolls are Python floats, in the
+    batch's order (the same bits), for a few frames; for more (a full cycle has 2 n2), numpy calls
+    on (n2, 1) arrays are faster.
+    """
+    if not tab.has_double_support:
+        return None
+    z2, mz0, z3, mz1, y2, my0, y3, my1 = curve
+    if isinstance(z2, float) and len(tab.hermite_rows) <= _FLOAT_ROLLS:
+        rows = []
+        for h0, h1, h2, h3 in tab.hermite_rows:
+            root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1
+            hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
+            pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, ScalarMath)
+            rows.append((root_z, hip_y, ankle_z, ankle_y, -pitch))
+        return DoubleSupport(*np.array(rows).T[:, :, None])
+    h0, h1, h2, h3 = tab.hermite_basis
+    root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1          # (n2, B)
+    hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
+    pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, np)
+    return DoubleSupport(root_z, hip_y, ankle_z, ankle_y, np.negative(pitch, out=pitch))
+
+
+class VectorConstants(NamedTuple):
+    """The per-vector constants of a batch, computed once for all its chunks.
+
+    Python floats (and (1,)-shaped arrays) for one vector, (B,)-shaped arrays for a batch.
+    """
+
+    step_length: object           # S, m
+    arm_angle: object             # A, rad
+    leg_angles: np.ndarray        # (2, B) [forward, backward] angle, rad
+    ease_exponent: np.ndarray     # (B,) clipped to EASE_LIMITS
+    double_support: DoubleSupport | None
+    lift_pitch: object            # the rear foot's pitch at K3 (rad)
+    curve_input: np.ndarray       # (17, B) [vector, lift z, lift y, 1]: the input of curve_map
+    key_reach_fails: object       # (B,) bool
+
+    def columns(self, b0, b1) -> VectorConstants:
+        """Columns b0:b1 of a batch's constants (B > 1)."""
+        dbl = self.double_support
+        return VectorConstants(self.step_length[b0:b1], self.arm_angle[b0:b1],
+                               self.leg_angles[:, b0:b1], self.ease_exponent[b0:b1],
+                               None if dbl is None else dbl.columns(b0, b1), self.lift_pitch[b0:b1],
+                               self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1])
+
+
+def vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorConstants:
+    """The :class:`VectorConstants` of vectors V (B, 14)."""
+    if V.shape[0] == 1:
+        return _one_vector_constants(V, geo, tab)
+    VT = np.ascontiguousarray(V.T)            # (14, B)
+    leg_angles = VT[3:5] * _DEG               # (2, B)
+    ease_exponent = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
+    key = key_frame_constants(VT[0], VT[1], leg_angles[0], leg_angles[1], geo, tab, np)
+    curve_input = np.concatenate([VT, key.lift_off.ankle_z[None], key.lift_off.ankle_y[None],
+                                  np.ones((1, V.shape[0]))])
+    return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent,
+                           double_support(key.hip_curve, geo, tab), key.lift_off.pitch, curve_input,
+                           key.key_reach_fails)
+
+
+def _one_vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorConstants:
+    """One vector: the batch arithmetic with B = 1, its constants computed with Python floats.
+
+    In the same order and with the same bits as the batch's arrays (much faster than numpy calls
+    on one-element arrays), so a row's output does not depend on the batch it is in
+    (tests/test_generator.py checks).
+    """
+    values = V[0].tolist()
+    S, H, A, aF, aB, e = values[:6]
+    A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
+    e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch
+    key = key_frame_constants(S, H, aF, aB, geo, tab, ScalarMath)
+    curve_input = np.array(values + [key.lift_off.ankle_z, key.lift_off.ankle_y, 1.0])[:, None]
+    return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key.hip_curve, geo, tab),
+                           key.lift_off.pitch, curve_input, key.key_reach_fails)
+
+
+# ----------------------------------------------------------------------------------------------
+# Per frame: the poses of a chunk
+# ----------------------------------------------------------------------------------------------
+
+def swing_coefficients(constants: VectorConstants, geo: SkeletonConstants) -> np.ndarray:
+    """Horner coefficients of the swing curves, (4, 2 (z, y), 2 curves [left, right leg], 1, B)."""
+    curve_input = constants.curve_input
+    B = curve_input.shape[1]
+    if B == 1:   # two equal columns: BLAS's product with one column (dgemv) rounds differently
+        coefficients = (geo.curve_map @ np.concatenate([curve_input, curve_input], axis=1))[:, :1]
+    else:        # from a column of a matrix product (dgemm)
+        coefficients = geo.curve_map @ np.ascontiguousarray(curve_input)
+    return coefficients.reshape(4, 2, 2, 1, B)
+
+
+def eased_progress(tab: FrameTable, ease_exponent) -> np.ndarray:
+    """walk_model.ease of [phase time, arm time] at every frame, (2, K, B).
+
+    As ``1 / (1 + ((1 - t) / t)^e)``: one power instead of two; 1 at t = 1, 0 at t = 0.
+    """
+    progress = tab.ease_odds ** ease_exponent
+    progress += 1.0
+    np.divide(1.0, progress, out=progress)
+    return progress
+
+
+def root_path(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable):
+    """Root z and hip height (K, B): pendulum in single support, Hermite in double support."""
+    r = geo.stance_reach
+    angle = tab.pendulum_weights @ constants.leg_angles          # (K, B)
+    root_z = tab.in_phase3 * constants.step_length + r * np.sin(angle)
+    hip_y = r * np.cos(angle) + geo.ankle_height
+    if tab.has_double_support:
+        root_z[tab.double_support_index] = constants.double_support.root_z
+        hip_y[tab.double_support_index] = constants.double_support.hip_y
+    return root_z, hip_y
+
+
+class AnkleTargets(NamedTuple):
+    """Ankle targets and foot segment angles, each (2 legs [left, right], K, B)."""
+
+    z: np.ndarray
+    y: np.ndarray
+    foot_angle: np.ndarray        # minus the foot's pitch
+
+
+def ankle_targets(constants: VectorConstants, progress, geo: SkeletonConstants,
+                  tab: FrameTable) -> AnkleTargets:
+    """Swing curve (by Horner's rule), planted (left at S, right at 0) or rolling about the toe."""
+    c = swing_coefficients(constants, geo)
+    u = progress[0]                                               # (K, B)
+    swing = c[0] + u * (c[1] + u * (c[2] + u * c[3]))             # (2 (z, y), 2, K, B)
+    z = np.where(tab.leg_swings, swing[0], constants.step_length * _PLANT_Z)
+    y = np.where(tab.leg_swings, swing[1], geo.ankle_height)
+    foot_angle = tab.swing_pitch_sign * (constants.lift_pitch * (1.0 - u))   # eases to flat in the swing
+    if tab.has_double_support:       # only the phase-2 frames roll (z, y, foot_angle are fresh arrays)
+        dbl, index = constants.double_support, tab.double_support_index
+        z[1, index] = dbl.rear_ankle_z
+        y[1, index] = dbl.rear_ankle_y
+        foot_angle[1, index] = dbl.minus_pitch
+    return AnkleTargets(z, y, foot_angle)
+
+
+class Legs(NamedTuple):
+    """The legs of a chunk: segment angles or, without knees, the hip -> ankle lines."""
+
+    unreachable: np.ndarray       # (K, B) a reach was clamped
+    thigh: np.ndarray | None      # (2, K, B) segment angles, with knees
+    shank: np.ndarray | None
+    hip_to_ankle: np.ndarray | None   # (2 (y, z), 2 legs, K B), without knees
+
+
+def leg_segments(root_z, hip_y, targets: AnkleTargets, geo: SkeletonConstants, knees: bool) -> Legs:
+    """walk_model.leg_ik for both legs at every frame: the knee forward of the hip-ankle line.
+
+    Without ``knees`` the legs need no angles: the ankle is the clamped reach along the hip-ankle
+    line, ``hip + (clamped / D) (target - hip)``.
+    """
+    forward = targets.z - root_z
+    down = hip_y - targets.y
+    distance = np.hypot(forward, down)
+    reach = np.minimum(np.maximum(distance, geo.reach_min), geo.reach_max)
+    unreachable = (reach != distance).any(0)                       # (K, B)
+    if knees:
+        # law of cosines: [hip, ankle] angles of the triangle, (2, 2 legs, K, B)
+        triangle = np.arccos(reach * geo.ik_scale + geo.ik_offset / reach)
+        direction = np.arctan2(forward, down)
+        return Legs(unreachable, direction + triangle[0], direction - triangle[1], None)
+    zero = distance == 0.0
+    if zero.any():      # straight down, as arctan2(0, 0) = 0 makes it
+        down = np.where(zero, 1.0, down)
+        distance = np.where(zero, 1.0, distance)
+    scale = reach / distance
+    KB = forward.shape[1] * forward.shape[2]
+    line = np.empty((2, 2, KB))
+    np.multiply(down.reshape(2, KB), scale.reshape(2, KB), out=line[0])
+    np.negative(line[0], out=line[0])
+    np.multiply(forward.reshape(2, KB), scale.reshape(2, KB), out=line[1])
+    return Legs(unreachable, None, None, line)
+
+
+def arm_angles(constants: VectorConstants, progress, tab: FrameTable):
+    """walk_model.upper_arm_angles and forearm_angle: (upper arm, forearm), each (2 arms, K, B)."""
+    A = constants.arm_angle
+    upper = tab.arm_sign * (A * (progress[1] - 0.5)) + ARM_CENTRE_DEG * _DEG
+    forearm = (1.0 + ELBOW_GAIN) * upper + ((ELBOW_REST_DEG - ELBOW_GAIN * ARM_CENTRE_DEG) * _DEG
+                                            + 0.5 * ELBOW_GAIN * A)
+    return upper, forearm
+
+
+def cos_sin(angles):
+    """Cosines and sines of angles (n, m) -> (n, 2 [cos, sin], m), by the tangent t of the half
+    angle: numpy's tan is SIMD code, its sin and cos scalar C-library calls, several times slower.
+    Good to a few units in the last place for the angles here (|a| < 2 pi; t is finite at every
+    float)."""
+    h = np.multiply(angles, 0.5)
+    np.tan(h, out=h)
+    q = h * h
+    q += 1.0
+    out = np.empty((angles.shape[0], 2, angles.shape[1]))
+    np.divide(2.0, q, out=out[:, 1])                  # 2 / (1 + t^2)
+    np.subtract(out[:, 1], 1.0, out=out[:, 0])        # cos = 2 / (1 + t^2) - 1
+    out[:, 1] *= h                                    # sin = 2 t / (1 + t^2)
+    return out
+
+
+def fk_rows_for(geo: SkeletonConstants, rows: np.ndarray, relative=False, knees=True):
+    """The ROW_SEGMENTS rows and constants of the given output rows, ((R, 10), (2, R, 1)).
+
+    The constants are relative to the root row's if ``relative``. Without ``knees``, the columns
+    of the hip-ankle lines (those of the thighs, which the shanks' equal in every row but the
+    knees'), of the right foot and of the 4 arm segments, (R, 7), the flat left foot's rest vector
+    in the constants. Memoised per skeleton (a handful of row sets: one per joint request).
+    """
+    key = (rows.tobytes(), relative, knees)
+    hit = geo.fk_memo.get(key)
+    if hit is None:
+        segments = ROW_SEGMENTS[rows]
+        const = geo.row_heights[:, rows] - (geo.row_heights[:, :1] if relative else 0.0)
+        if not knees:
+            assert np.array_equal(segments[:, :2], segments[:, 2:4]), "knee rows need the knee path"
+            const = const + segments[:, 4][None, :, None] * geo.segment_rest[4, :, 0][:, None, None]
+            segments = segments[:, [0, 1, 5, 6, 7, 8, 9]]
+        segments = np.ascontiguousarray(segments)
+        segments.flags.writeable = False
+        const.flags.writeable = False
+        hit = geo.fk_memo.setdefault(key, (segments, const))
+    return hit
+
+
+class Poses(NamedTuple):
+    """The poses of a chunk, in the left step's coordinates."""
+
+    yz: np.ndarray                # (2 (y, z), R rows, K, B) of tab.rows
+    unreachable: np.ndarray       # (K, B) a reach was clamped at the frame
+    key_reach_fails: object       # (B,)
+    step_length: object           # (B,) or a float
+    segment_angles: np.ndarray | None   # (10, K, B) when asked for
+
+
+def evaluate(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable,
+             want_angles=False, relative=False) -> Poses:
+    """Closed-form poses of the requested frames, in the left step's coordinates.
+
+    With ``relative``, yz is relative to the root (row 0) instead, which then holds for the right
+    step too (its forward shift S cancels). The arithmetic does not depend on the batch size (a
+    batch and single evaluations agree bit for bit): each segment's (y, z) vector is a 2-term
+    product, each row a sum of segment vectors with coefficients 0, 1, 2 (folding the two products
+    into one matrix would let BLAS reorder the sums by shape).
+    """
+    progress = eased_progress(tab, constants.ease_exponent)
+    root_z, hip_y = root_path(constants, geo, tab)
+    targets = ankle_targets(constants, progress, geo, tab)
+    knees = tab.needs_knees or want_angles
+    legs = leg_segments(root_z, hip_y, targets, geo, knees)
+    if tab.needs_arms or want_angles:
+        upper, forearm = arm_angles(constants, progress, tab)
+    else:    # the arm rows are not computed (see fk_rows_for): any finite values do
+        upper = forearm = targets.foot_angle
+    K, B = root_z.shape
+    if knees:
+        angles = np.concatenate([legs.thigh, legs.shank, targets.foot_angle, upper, forearm])  # (10, K, B)
+        trig = cos_sin(angles.reshape(10, K * B))                             # (10, [cos, sin], K B)
+        segments = (geo.segment_rest @ trig).swapaxes(0, 1)                   # (2 (y, z), 10, K B)
+    else:   # and the left foot is flat in the left step (its foot angle is 0): a constant
+        angles = np.concatenate([targets.foot_angle[1:], upper, forearm])    # (5, K, B)
+        trig = cos_sin(angles.reshape(5, K * B))
+        segments = np.concatenate((legs.hip_to_ankle, (geo.segment_rest[5:] @ trig).swapaxes(0, 1)),
+                                  axis=1)                                     # (2, 7, K B)
+    rows, const = fk_rows_for(geo, tab.rows, relative, knees)
+    yz = rows @ segments                                                      # (2, R, K B)
+    if not relative:     # relative to the root, the base (hip height, root z) cancels
+        yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
+    yz += const
+    return Poses(yz.reshape(2, const.shape[1], K, B), legs.unreachable, constants.key_reach_fails,
+                 constants.step_length, angles if want_angles else None)
+
+
+class Chunk(NamedTuple):
+    """One chunk of a batch: its rows b0:b1 and their poses."""
+
+    b0: int
+    b1: int
+    yz: np.ndarray                # (2, R, K, b1 - b0)
+    unreachable: np.ndarray       # (b1 - b0,): clamped in a requested frame or at a key frame
+    step_length: object
+
+
+def evaluate_in_chunks(V, geo: SkeletonConstants, tab: FrameTable, relative=False):
+    """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
+    cache: several times faster than one big batch), the per-vector constants once for all.
+
+    Yields a :class:`Chunk` per chunk.
+    """
+    constants = vector_constants(V, geo, tab)
+    B = V.shape[0]
+    for b0 in range(0, max(B, 1), BATCH_CHUNK):
+        b1 = min(b0 + BATCH_CHUNK, B)
+        part = constants if b1 - b0 == B else constants.columns(b0, b1)
+        poses = evaluate(part, geo, tab, relative=relative)
+        yield Chunk(b0, b1, poses.yz, poses.unreachable.any(0) | poses.key_reach_fails, poses.step_length)
+
+
+def world_positions(yz, step_length, geo: SkeletonConstants, tab: FrameTable, out=None):
+    """Output frames and joints, mirroring the right step: (B, K, Jsel, 3), written into `out`."""
+    B = yz.shape[-1]
+    K, J = tab.n_frames, len(tab.joints)
+    picked = yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(tab.output_index, axis=1)  # (2, K Jsel, B)
+    if out is None:
+        out = np.empty((B, K, J, 3))
+    out[..., 0] = geo.rest_x[tab.joints]
+    out[..., 1:] = picked.transpose(2, 1, 0).reshape(B, K, J, 2)
+    shift = step_length if B == 1 else step_length[:, None, None]
+    out[..., 2] += tab.in_right_step * shift
+    return out
+
+
+def root_relative(yz, tab: FrameTable):
+    """A chunk's root-relative (y, z) of the output frames and joints, (2, K * Jsel, B)."""
+    B = yz.shape[-1]
+    return yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(tab.output_index, axis=1)
+
+
+def check_vectors(vectors):
+    """Vectors (B, 14) as floats and whether one (14,) vector was given; finite, checked."""
+    try:
+        V = np.asarray(vectors, dtype=float)
+    except (TypeError, ValueError):
+        raise InputTypeError("vectors must be an array of numbers of shape (14,) or (B, 14), got "
+                             f"{type(vectors).__name__}") from None
+    single = V.ndim == 1
+    if single:
+        V = V[None, :]
+    if V.ndim != 2 or V.shape[1] != 14:
+        raise InputError(f"vectors must have shape (14,) or (B, 14), got {np.shape(vectors)}")
+    finite = all(map(math.isfinite, V[0].tolist())) if len(V) == 1 else np.isfinite(V).all()
+    if not finite:
+        b, i = np.argwhere(~np.isfinite(V))[0]
+        raise InputError(f"vectors[{b}] has {VECTOR_NAMES[i]} = {V[b, i]!r}; every component "
+                         "must be finite")
+    return V, single

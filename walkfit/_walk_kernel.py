@@ -371,30 +371,27 @@ class ScalarMath:
         return a if cond else b
 
 
-class RolledFoot(NamedTuple):
-    """walk_model.rear_foot_roll's result: pitch (heel up), ankle z and y (floats or arrays)."""
-
-    pitch: object
-    ankle_z: object
-    ankle_y: object
-
-
-def foot_roll(hip_z, hip_y, geo: SkeletonConstants, xp) -> RolledFoot:
+def foot_roll(hip_z, hip_y, geo: SkeletonConstants, xp):
     """walk_model.rear_foot_roll for the right foot (toe base at z = f), the hip seen from the toe.
 
-    ``xp`` is numpy (arrays) or :class:`ScalarMath` (floats).
+    ``xp`` is numpy (arrays) or :class:`ScalarMath` (floats). Returns the foot's pitch (heel up)
+    and the ankle's z and y, as ``pitch, ankle_z, ankle_y = foot_roll(...)``.
     """
     D = xp.hypot(hip_z, hip_y)
     cos_at_toe = (D * D + geo.roll_offset) / ((2.0 * geo.toe_to_ankle) * xp.maximum(D, 1e-12))
     at_toe = xp.arccos(xp.minimum(xp.maximum(cos_at_toe, -1.0), 1.0))
     pitch = xp.maximum(geo.flat_ankle_angle - xp.arctan2(hip_y, hip_z) - at_toe, 0.0)
     direction = geo.flat_ankle_angle - pitch
-    return RolledFoot(pitch, geo.foot + geo.toe_to_ankle * xp.cos(direction),
-                      geo.toe_to_ankle * xp.sin(direction))
+    return pitch, geo.foot + geo.toe_to_ankle * xp.cos(direction), geo.toe_to_ankle * xp.sin(direction)
 
 
-class HipCurve(NamedTuple):
-    """The double-support hip's Hermite curves: end points and tangents of z and height."""
+class KeyFramePoses(NamedTuple):
+    """Per-vector constants from the key-frame poses of the left step (floats or (B,) arrays).
+
+    The double-support hip's Hermite curves (end points at K2 and K3 and tangents, of z and of
+    the height), the rear foot at lift-off (K3), and whether a reach at a key frame is out of the
+    IK's limits.
+    """
 
     z_k2: object
     z_tangent_k2: object
@@ -404,17 +401,13 @@ class HipCurve(NamedTuple):
     y_tangent_k2: object
     y_k3: object
     y_tangent_k3: object
+    lift_pitch: object
+    lift_z: object
+    lift_y: object
+    reach_fails: object
 
 
-class KeyFrameConstants(NamedTuple):
-    """Per-vector constants from the key-frame poses."""
-
-    hip_curve: HipCurve
-    lift_off: RolledFoot          # the rear foot at K3
-    key_reach_fails: object       # a reach at K1, K2 or K3 is out of the IK's limits
-
-
-def key_frame_constants(S, H, aF, aB, geo: SkeletonConstants, tab: FrameTable, xp) -> KeyFrameConstants:
+def key_frame_poses(S, H, aF, aB, geo: SkeletonConstants, tab: FrameTable, xp) -> KeyFramePoses:
     """Key-frame hips, Hermite tangents, lift-off and key-frame reaches of the left step.
 
     S, H, aF, aB (m, rad): floats with :class:`ScalarMath`, (B,) arrays with numpy.
@@ -429,15 +422,15 @@ def key_frame_constants(S, H, aF, aB, geo: SkeletonConstants, tab: FrameTable, x
     dz = z3 - z2
     norm = xp.sqrt(mz0 * mz0 + mz1 * mz1)                     # Fritsch-Carlson: monotone when dz > 0
     scale = xp.where(dz > 0, xp.minimum(1.0, 3.0 * dz / xp.maximum(norm, 1e-300)), 0.0)
-    lift = foot_roll(z3 - geo.foot, y3 + ah, geo, xp)        # rear foot at K3: lift-off
+    pitch, lift_z, lift_y = foot_roll(z3 - geo.foot, y3 + ah, geo, xp)   # rear foot at K3: lift-off
     # reach at the key frames: K1 swing ankle at the peak; K2 front foot; K3 rear foot at lift-off
     d1 = xp.maximum(r - H, H - r)
     d2 = xp.hypot(S - z2, y2)
-    d3 = xp.hypot(z3 - lift.ankle_z, y3 + ah - lift.ankle_y)
+    d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
     fails = ((d1 < geo.reach_min) | (d1 > geo.reach_max) | (d2 > geo.reach_max) | (d2 < geo.reach_min)
              | (d3 > geo.reach_max) | (d3 < geo.reach_min))
-    curve = HipCurve(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1)
-    return KeyFrameConstants(curve, lift, fails)
+    return KeyFramePoses(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1, pitch, lift_z,
+                         lift_y, fails)
 
 
 class DoubleSupport(NamedTuple):
@@ -456,7 +449,7 @@ class DoubleSupport(NamedTuple):
 _FLOAT_ROLLS = 4   # one vector's phase-2 frames computed with floats, at most (see double_support)
 
 
-def double_support(curve: HipCurve, geo: SkeletonConstants, tab: FrameTable) -> DoubleSupport | None:
+def double_support(key: KeyFramePoses, geo: SkeletonConstants, tab: FrameTable) -> DoubleSupport | None:
     """The hip's Hermite path and the rear-foot roll at the requested phase-2 frames, per vector.
 
     None without phase-2 frames. One vector's Hermite sums and rolls are Python floats, in the
@@ -465,7 +458,7 @@ def double_support(curve: HipCurve, geo: SkeletonConstants, tab: FrameTable) -> 
     """
     if not tab.has_double_support:
         return None
-    z2, mz0, z3, mz1, y2, my0, y3, my1 = curve
+    z2, mz0, z3, mz1, y2, my0, y3, my1 = key[:8]
     if isinstance(z2, float) and len(tab.hermite_rows) <= _FLOAT_ROLLS:
         rows = []
         for h0, h1, h2, h3 in tab.hermite_rows:
@@ -473,7 +466,8 @@ def double_support(curve: HipCurve, geo: SkeletonConstants, tab: FrameTable) -> 
             hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
             pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, ScalarMath)
             rows.append((root_z, hip_y, ankle_z, ankle_y, -pitch))
-        return DoubleSupport(*np.array(rows).T[:, :, None])
+        table = np.array(rows).T[:, :, None]                   # (5, n2, 1)
+        return DoubleSupport(table[0], table[1], table[2], table[3], table[4])
     h0, h1, h2, h3 = tab.hermite_basis
     root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1          # (n2, B)
     hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
@@ -512,12 +506,10 @@ def vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorConsta
     VT = np.ascontiguousarray(V.T)            # (14, B)
     leg_angles = VT[3:5] * _DEG               # (2, B)
     ease_exponent = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
-    key = key_frame_constants(VT[0], VT[1], leg_angles[0], leg_angles[1], geo, tab, np)
-    curve_input = np.concatenate([VT, key.lift_off.ankle_z[None], key.lift_off.ankle_y[None],
-                                  np.ones((1, V.shape[0]))])
-    return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent,
-                           double_support(key.hip_curve, geo, tab), key.lift_off.pitch, curve_input,
-                           key.key_reach_fails)
+    key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], geo, tab, np)
+    curve_input = np.concatenate([VT, key.lift_z[None], key.lift_y[None], np.ones((1, V.shape[0]))])
+    return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent, double_support(key, geo, tab),
+                           key.lift_pitch, curve_input, key.reach_fails)
 
 
 def _one_vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorConstants:
@@ -531,10 +523,10 @@ def _one_vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorC
     S, H, A, aF, aB, e = values[:6]
     A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
     e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch
-    key = key_frame_constants(S, H, aF, aB, geo, tab, ScalarMath)
-    curve_input = np.array(values + [key.lift_off.ankle_z, key.lift_off.ankle_y, 1.0])[:, None]
-    return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key.hip_curve, geo, tab),
-                           key.lift_off.pitch, curve_input, key.key_reach_fails)
+    key = key_frame_poses(S, H, aF, aB, geo, tab, ScalarMath)
+    curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0])[:, None]
+    return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, geo, tab),
+                           key.lift_pitch, curve_input, key.reach_fails)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -575,17 +567,11 @@ def root_path(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTabl
     return root_z, hip_y
 
 
-class AnkleTargets(NamedTuple):
-    """Ankle targets and foot segment angles, each (2 legs [left, right], K, B)."""
+def ankle_targets(constants: VectorConstants, progress, geo: SkeletonConstants, tab: FrameTable):
+    """Ankle targets z, y and foot segment angles (minus the pitch), each (2 legs, K, B).
 
-    z: np.ndarray
-    y: np.ndarray
-    foot_angle: np.ndarray        # minus the foot's pitch
-
-
-def ankle_targets(constants: VectorConstants, progress, geo: SkeletonConstants,
-                  tab: FrameTable) -> AnkleTargets:
-    """Swing curve (by Horner's rule), planted (left at S, right at 0) or rolling about the toe."""
+    Swing curve (by Horner's rule), planted (left at S, right at 0) or rolling about the toe.
+    """
     c = swing_coefficients(constants, geo)
     u = progress[0]                                               # (K, B)
     swing = c[0] + u * (c[1] + u * (c[2] + u * c[3]))             # (2 (z, y), 2, K, B)
@@ -597,36 +583,26 @@ def ankle_targets(constants: VectorConstants, progress, geo: SkeletonConstants,
         z[1, index] = dbl.rear_ankle_z
         y[1, index] = dbl.rear_ankle_y
         foot_angle[1, index] = dbl.minus_pitch
-    return AnkleTargets(z, y, foot_angle)
+    return z, y, foot_angle
 
 
-class Legs(NamedTuple):
-    """The legs of a chunk: segment angles or, without knees, the hip -> ankle lines."""
+def leg_angles(forward, down, reach, geo: SkeletonConstants):
+    """walk_model.leg_ik: thigh and shank segment angles (2 legs, K, B), the knee forward.
 
-    unreachable: np.ndarray       # (K, B) a reach was clamped
-    thigh: np.ndarray | None      # (2, K, B) segment angles, with knees
-    shank: np.ndarray | None
-    hip_to_ankle: np.ndarray | None   # (2 (y, z), 2 legs, K B), without knees
-
-
-def leg_segments(root_z, hip_y, targets: AnkleTargets, geo: SkeletonConstants, knees: bool) -> Legs:
-    """walk_model.leg_ik for both legs at every frame: the knee forward of the hip-ankle line.
-
-    Without ``knees`` the legs need no angles: the ankle is the clamped reach along the hip-ankle
-    line, ``hip + (clamped / D) (target - hip)``.
+    ``forward``, ``down``: hip -> ankle target; ``reach``: its clamped length.
     """
-    forward = targets.z - root_z
-    down = hip_y - targets.y
-    distance = np.hypot(forward, down)
-    reach = np.minimum(np.maximum(distance, geo.reach_min), geo.reach_max)
-    unreachable = (reach != distance).any(0)                       # (K, B)
-    if knees:
-        # law of cosines: [hip, ankle] angles of the triangle, (2, 2 legs, K, B)
-        triangle = np.arccos(reach * geo.ik_scale + geo.ik_offset / reach)
-        direction = np.arctan2(forward, down)
-        return Legs(unreachable, direction + triangle[0], direction - triangle[1], None)
-    zero = distance == 0.0
-    if zero.any():      # straight down, as arctan2(0, 0) = 0 makes it
+    triangle = np.arccos(reach * geo.ik_scale + geo.ik_offset / reach)   # [hip, ankle] angles
+    direction = np.arctan2(forward, down)
+    return direction + triangle[0], direction - triangle[1]
+
+
+def hip_ankle_lines(forward, down, distance, reach):
+    """Without knees the legs need no angles: the ankle is ``hip + (reach / D) (target - hip)``.
+
+    -> (2 (y, z), 2 legs, K B), the hip -> ankle vector of each leg.
+    """
+    if not distance.all():      # a target at the hip: straight down, as arctan2(0, 0) = 0 makes it
+        zero = distance == 0.0
         down = np.where(zero, 1.0, down)
         distance = np.where(zero, 1.0, distance)
     scale = reach / distance
@@ -635,7 +611,7 @@ def leg_segments(root_z, hip_y, targets: AnkleTargets, geo: SkeletonConstants, k
     np.multiply(down.reshape(2, KB), scale.reshape(2, KB), out=line[0])
     np.negative(line[0], out=line[0])
     np.multiply(forward.reshape(2, KB), scale.reshape(2, KB), out=line[1])
-    return Legs(unreachable, None, None, line)
+    return line
 
 
 def arm_angles(constants: VectorConstants, progress, tab: FrameTable):
@@ -691,7 +667,7 @@ class Poses(NamedTuple):
     """The poses of a chunk, in the left step's coordinates."""
 
     yz: np.ndarray                # (2 (y, z), R rows, K, B) of tab.rows
-    unreachable: np.ndarray       # (K, B) a reach was clamped at the frame
+    clamped: np.ndarray           # (2 legs, K, B) the leg's reach was clamped at the frame
     key_reach_fails: object       # (B,)
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
@@ -709,29 +685,35 @@ def evaluate(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable
     """
     progress = eased_progress(tab, constants.ease_exponent)
     root_z, hip_y = root_path(constants, geo, tab)
-    targets = ankle_targets(constants, progress, geo, tab)
-    knees = tab.needs_knees or want_angles
-    legs = leg_segments(root_z, hip_y, targets, geo, knees)
+    target_z, target_y, foot_angle = ankle_targets(constants, progress, geo, tab)
+    # two-bone IK: the hip -> ankle target, its length clamped to the reachable (flagged)
+    forward = target_z - root_z
+    down = hip_y - target_y
+    distance = np.hypot(forward, down)
+    reach = np.minimum(np.maximum(distance, geo.reach_min), geo.reach_max)
+    clamped = reach != distance                                    # (2, K, B)
     if tab.needs_arms or want_angles:
         upper, forearm = arm_angles(constants, progress, tab)
     else:    # the arm rows are not computed (see fk_rows_for): any finite values do
-        upper = forearm = targets.foot_angle
+        upper = forearm = foot_angle
     K, B = root_z.shape
+    knees = tab.needs_knees or want_angles
     if knees:
-        angles = np.concatenate([legs.thigh, legs.shank, targets.foot_angle, upper, forearm])  # (10, K, B)
+        thigh, shank = leg_angles(forward, down, reach, geo)
+        angles = np.concatenate([thigh, shank, foot_angle, upper, forearm])    # (10, K, B)
         trig = cos_sin(angles.reshape(10, K * B))                             # (10, [cos, sin], K B)
         segments = (geo.segment_rest @ trig).swapaxes(0, 1)                   # (2 (y, z), 10, K B)
     else:   # and the left foot is flat in the left step (its foot angle is 0): a constant
-        angles = np.concatenate([targets.foot_angle[1:], upper, forearm])    # (5, K, B)
+        angles = np.concatenate([foot_angle[1:], upper, forearm])             # (5, K, B)
         trig = cos_sin(angles.reshape(5, K * B))
-        segments = np.concatenate((legs.hip_to_ankle, (geo.segment_rest[5:] @ trig).swapaxes(0, 1)),
-                                  axis=1)                                     # (2, 7, K B)
+        segments = np.concatenate((hip_ankle_lines(forward, down, distance, reach),
+                                   (geo.segment_rest[5:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 7, K B)
     rows, const = fk_rows_for(geo, tab.rows, relative, knees)
     yz = rows @ segments                                                      # (2, R, K B)
     if not relative:     # relative to the root, the base (hip height, root z) cancels
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
-    return Poses(yz.reshape(2, const.shape[1], K, B), legs.unreachable, constants.key_reach_fails,
+    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, constants.key_reach_fails,
                  constants.step_length, angles if want_angles else None)
 
 
@@ -757,7 +739,8 @@ def evaluate_in_chunks(V, geo: SkeletonConstants, tab: FrameTable, relative=Fals
         b1 = min(b0 + BATCH_CHUNK, B)
         part = constants if b1 - b0 == B else constants.columns(b0, b1)
         poses = evaluate(part, geo, tab, relative=relative)
-        yield Chunk(b0, b1, poses.yz, poses.unreachable.any(0) | poses.key_reach_fails, poses.step_length)
+        clamped = np.logical_or.reduce(poses.clamped, axis=(0, 1))     # in any requested frame
+        yield Chunk(b0, b1, poses.yz, clamped | poses.key_reach_fails, poses.step_length)
 
 
 def world_positions(yz, step_length, geo: SkeletonConstants, tab: FrameTable, out=None):

@@ -129,11 +129,15 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
     >>> yz.shape, float(yz[0, 0, 0]), bool(bad[0])
     ((2, 4, 1), 0.0, False)
     """
-    parts = list(root_relative_chunks(vectors, phase_frames, skeleton, frames, joints))
-    if len(parts) == 1:
-        return parts[0][2], parts[0][3]
-    return (np.concatenate([p[2] for p in parts], axis=2),
-            np.concatenate([p[3] for p in parts]))
+    V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
+    if single:
+        raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
+    chunks = [(kernel.root_relative(chunk.yz, tab), chunk.unreachable)
+              for chunk in kernel.evaluate_in_chunks(V, geo, tab, relative=True)]
+    if len(chunks) == 1:
+        return chunks[0]
+    return (np.concatenate([yz for yz, _ in chunks], axis=2),
+            np.concatenate([unreachable for _, unreachable in chunks]))
 
 
 def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -332,6 +336,6 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     return WalkCycle(
         positions=positions, local_rotations=_local_rotations(poses.segment_angles, tab),
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,
-        unreachable=poses.unreachable[:, 0].copy(), frame_rate=frame_rate, skeleton=skeleton,
+        unreachable=poses.clamped.any(0)[:, 0], frame_rate=frame_rate, skeleton=skeleton,
         phase_frames=pf, attributes=attrs,
     )

@@ -1,0 +1,121 @@
+"""Compare the speed of two commits, alternated in one sitting on this machine.
+
+    python benchmarks/compare_commits.py OLD NEW [--rounds 3] [--seconds 2]
+
+Checks out both commits into temporary git worktrees and, round after round (old, new, old, new,
+...), runs in each ``python -m walkfit bench --seconds S --json`` (objective evaluations per
+second, single and batched, and one annealing chain's iterations per second) and
+``benchmarks/bench_generator.py`` (generator throughput; NEW's copy of the script in both trees,
+so that both are timed by the same code). Prints every round's figures, then per figure the
+median over the rounds of each commit and the ratio new / old of the medians (above 1: NEW is
+faster), with the smallest and largest ratio of a round's pair.
+
+On a shared machine the figures move by 10-30 % with the load: alternating keeps both commits
+under the same conditions, and the median of several rounds damps single disturbed runs. The
+load average is printed with every round.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+GENERATOR_SCRIPT = Path("benchmarks") / "bench_generator.py"
+# "single vector, 11 frames      9,774 evals/s (  102.31 us/eval best, ...)"
+_GENERATOR_LINE = re.compile(r"^(?P<label>\S.*?)\s{2,}(?P<rate>[\d,]+) evals/s")
+_BENCH_FIGURES = {"single_evals_per_s": "objective evaluations/s, single vector",
+                  "batched_evals_per_s": "objective evaluations/s, batch of 1024",
+                  "sa_iterations_per_s": "SA iterations/s, single chain"}
+
+
+def _git(*args, cwd=REPO) -> str:
+    return subprocess.run(["git", *args], cwd=cwd, check=True, capture_output=True,
+                          text=True).stdout.strip()
+
+
+def _run(args, cwd) -> str:
+    result = subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise SystemExit(f"{' '.join(args)} failed in {cwd}:\n{result.stderr}")
+    return result.stdout
+
+
+def measure(tree: Path, seconds: float) -> dict:
+    """One round of figures of the code in `tree`: {figure name: rate}."""
+    bench = json.loads(_run(["-m", "walkfit", "bench", "--seconds", str(seconds), "--json"], tree))
+    figures = {label: float(bench[key]) for key, label in _BENCH_FIGURES.items()}
+    for line in _run([str(GENERATOR_SCRIPT)], tree).splitlines():
+        match = _GENERATOR_LINE.match(line)
+        if match:
+            figures["generator: " + match["label"]] = float(match["rate"].replace(",", ""))
+    return figures
+
+
+def _load() -> str:
+    try:
+        return "load average %.2f %.2f %.2f" % os.getloadavg()
+    except OSError:
+        return "load average unknown"
+
+
+def compare(old: str, new: str, rounds: int, seconds: float) -> list:
+    """Alternate the two commits for `rounds` rounds; the rows of the summary table."""
+    results = {"old": [], "new": []}
+    with tempfile.TemporaryDirectory(prefix="walkfit-compare-") as tmp:
+        trees = {"old": Path(tmp) / "old", "new": Path(tmp) / "new"}
+        try:
+            for side, commit in (("old", old), ("new", new)):
+                _git("worktree", "add", "--detach", str(trees[side]), commit)
+            shutil.copy(trees["new"] / GENERATOR_SCRIPT, trees["old"] / GENERATOR_SCRIPT)
+            for round_ in range(1, rounds + 1):
+                for side in ("old", "new"):
+                    print(f"round {round_} {side} ({_load()})", flush=True)
+                    results[side].append(measure(trees[side], seconds))
+                    for name, value in results[side][-1].items():
+                        print(f"    {name:<58s} {value:14,.0f}")
+        finally:
+            for tree in trees.values():
+                if tree.exists():
+                    _git("worktree", "remove", "--force", str(tree))
+    rows = []
+    for name in results["new"][0]:
+        olds = [r[name] for r in results["old"] if name in r]
+        news = [r[name] for r in results["new"]]
+        if not olds:
+            continue
+        pairs = [n / o for o, n in zip(olds, news)]
+        rows.append((name, statistics.median(olds), statistics.median(news),
+                     statistics.median(news) / statistics.median(olds), min(pairs), max(pairs)))
+    return rows
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("old", help="the commit to compare against (e.g. main)")
+    parser.add_argument("new", help="the commit to measure (e.g. HEAD)")
+    parser.add_argument("--rounds", type=int, default=3, help="old/new pairs (default 3)")
+    parser.add_argument("--seconds", type=float, default=2.0,
+                        help="seconds per figure of 'python -m walkfit bench' (default 2)")
+    args = parser.parse_args(argv)
+    if args.rounds < 1 or not args.seconds > 0:
+        parser.error("--rounds must be >= 1 and --seconds > 0")
+    old, new = (_git("rev-parse", "--short", c) for c in (args.old, args.new))
+    print(f"comparing {old} (old) and {new} (new), {args.rounds} alternated rounds, {os.cpu_count()} CPUs")
+    rows = compare(old, new, args.rounds, args.seconds)
+    print(f"\n| figure (per second) | {old} median | {new} median | new / old | range of a round's ratio |")
+    print("|---|---|---|---|---|")
+    for name, old_median, new_median, ratio, low, high in rows:
+        print(f"| {name} | {old_median:,.0f} | {new_median:,.0f} | {ratio:.3f} | {low:.3f}-{high:.3f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

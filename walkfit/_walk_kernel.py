@@ -433,28 +433,20 @@ def key_frame_poses(S, H, aF, aB, geo: SkeletonConstants, tab: FrameTable, xp) -
                          lift_y, fails)
 
 
-class DoubleSupport(NamedTuple):
-    """Root path and rear-foot roll at the requested phase-2 frames, each (n2, B)."""
-
-    root_z: np.ndarray
-    hip_y: np.ndarray
-    rear_ankle_z: np.ndarray
-    rear_ankle_y: np.ndarray
-    minus_pitch: np.ndarray       # minus the rear foot's pitch: its segment angle
-
-    def columns(self, b0, b1) -> DoubleSupport:
-        return DoubleSupport(*(row[:, b0:b1] for row in self))
+#: Rows of the double-support array (5, n2, B) of :func:`double_support`: the root's z, the hip's
+#: height, the rear (right) ankle's z and height, and the rear foot's segment angle (minus its pitch).
+DS_ROOT_Z, DS_HIP_Y, DS_REAR_ANKLE_Z, DS_REAR_ANKLE_Y, DS_FOOT_ANGLE = range(5)
 
 
 _FLOAT_ROLLS = 4   # one vector's phase-2 frames computed with floats, at most (see double_support)
 
 
-def double_support(key: KeyFramePoses, geo: SkeletonConstants, tab: FrameTable) -> DoubleSupport | None:
+def double_support(key: KeyFramePoses, geo: SkeletonConstants, tab: FrameTable) -> np.ndarray | None:
     """The hip's Hermite path and the rear-foot roll at the requested phase-2 frames, per vector.
 
-    None without phase-2 frames. One vector's Hermite sums and rolls are Python floats, in the
-    batch's order (the same bits), for a few frames; for more (a full cycle has 2 n2), numpy calls
-    on (n2, 1) arrays are faster.
+    -> (5, n2, B), rows DS_ROOT_Z ... DS_FOOT_ANGLE; None without phase-2 frames. One vector's
+    Hermite sums and rolls are Python floats, in the batch's order (the same bits), for a few
+    frames; for more (a full cycle has 2 n2), numpy calls on (n2, 1) arrays are faster.
     """
     if not tab.has_double_support:
         return None
@@ -466,13 +458,12 @@ def double_support(key: KeyFramePoses, geo: SkeletonConstants, tab: FrameTable) 
             hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
             pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, ScalarMath)
             rows.append((root_z, hip_y, ankle_z, ankle_y, -pitch))
-        table = np.array(rows).T[:, :, None]                   # (5, n2, 1)
-        return DoubleSupport(table[0], table[1], table[2], table[3], table[4])
+        return np.array(rows).T[:, :, None]                    # (5, n2, 1)
     h0, h1, h2, h3 = tab.hermite_basis
     root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1          # (n2, B)
     hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
     pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, np)
-    return DoubleSupport(root_z, hip_y, ankle_z, ankle_y, np.negative(pitch, out=pitch))
+    return np.stack([root_z, hip_y, ankle_z, ankle_y, np.negative(pitch, out=pitch)])
 
 
 class VectorConstants(NamedTuple):
@@ -485,7 +476,7 @@ class VectorConstants(NamedTuple):
     arm_angle: object             # A, rad
     leg_angles: np.ndarray        # (2, B) [forward, backward] angle, rad
     ease_exponent: np.ndarray     # (B,) clipped to EASE_LIMITS
-    double_support: DoubleSupport | None
+    double_support: np.ndarray | None   # (5, n2, B): double_support's rows DS_ROOT_Z ...
     lift_pitch: object            # the rear foot's pitch at K3 (rad)
     curve_input: np.ndarray       # (17, B) [vector, lift z, lift y, 1]: the input of curve_map
     key_reach_fails: object       # (B,) bool
@@ -495,7 +486,7 @@ class VectorConstants(NamedTuple):
         dbl = self.double_support
         return VectorConstants(self.step_length[b0:b1], self.arm_angle[b0:b1],
                                self.leg_angles[:, b0:b1], self.ease_exponent[b0:b1],
-                               None if dbl is None else dbl.columns(b0, b1), self.lift_pitch[b0:b1],
+                               None if dbl is None else dbl[:, :, b0:b1], self.lift_pitch[b0:b1],
                                self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1])
 
 
@@ -562,8 +553,8 @@ def root_path(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTabl
     root_z = tab.in_phase3 * constants.step_length + r * np.sin(angle)
     hip_y = r * np.cos(angle) + geo.ankle_height
     if tab.has_double_support:
-        root_z[tab.double_support_index] = constants.double_support.root_z
-        hip_y[tab.double_support_index] = constants.double_support.hip_y
+        root_z[tab.double_support_index] = constants.double_support[DS_ROOT_Z]
+        hip_y[tab.double_support_index] = constants.double_support[DS_HIP_Y]
     return root_z, hip_y
 
 
@@ -580,9 +571,9 @@ def ankle_targets(constants: VectorConstants, progress, geo: SkeletonConstants, 
     foot_angle = tab.swing_pitch_sign * (constants.lift_pitch * (1.0 - u))   # eases to flat in the swing
     if tab.has_double_support:       # only the phase-2 frames roll (z, y, foot_angle are fresh arrays)
         dbl, index = constants.double_support, tab.double_support_index
-        z[1, index] = dbl.rear_ankle_z
-        y[1, index] = dbl.rear_ankle_y
-        foot_angle[1, index] = dbl.minus_pitch
+        z[1, index] = dbl[DS_REAR_ANKLE_Z]
+        y[1, index] = dbl[DS_REAR_ANKLE_Y]
+        foot_angle[1, index] = dbl[DS_FOOT_ANGLE]
     return z, y, foot_angle
 
 
@@ -668,7 +659,7 @@ class Poses(NamedTuple):
 
     yz: np.ndarray                # (2 (y, z), R rows, K, B) of tab.rows
     clamped: np.ndarray           # (2 legs, K, B) the leg's reach was clamped at the frame
-    key_reach_fails: object       # (B,)
+    unreachable: np.ndarray       # (B,) clamped in a requested frame, or a key-frame reach fails
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
 
@@ -713,34 +704,23 @@ def evaluate(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable
     if not relative:     # relative to the root, the base (hip height, root z) cancels
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
-    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, constants.key_reach_fails,
+    unreachable = np.logical_or.reduce(clamped, axis=(0, 1)) | constants.key_reach_fails
+    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable,
                  constants.step_length, angles if want_angles else None)
-
-
-class Chunk(NamedTuple):
-    """One chunk of a batch: its rows b0:b1 and their poses."""
-
-    b0: int
-    b1: int
-    yz: np.ndarray                # (2, R, K, b1 - b0)
-    unreachable: np.ndarray       # (b1 - b0,): clamped in a requested frame or at a key frame
-    step_length: object
 
 
 def evaluate_in_chunks(V, geo: SkeletonConstants, tab: FrameTable, relative=False):
     """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
     cache: several times faster than one big batch), the per-vector constants once for all.
 
-    Yields a :class:`Chunk` per chunk.
+    Yields ``b0, b1, poses``: the chunk's rows ``b0:b1`` of V and their :class:`Poses`.
     """
     constants = vector_constants(V, geo, tab)
     B = V.shape[0]
     for b0 in range(0, max(B, 1), BATCH_CHUNK):
         b1 = min(b0 + BATCH_CHUNK, B)
-        part = constants if b1 - b0 == B else constants.columns(b0, b1)
-        poses = evaluate(part, geo, tab, relative=relative)
-        clamped = np.logical_or.reduce(poses.clamped, axis=(0, 1))     # in any requested frame
-        yield Chunk(b0, b1, poses.yz, clamped | poses.key_reach_fails, poses.step_length)
+        yield b0, b1, evaluate(constants if b1 - b0 == B else constants.columns(b0, b1), geo, tab,
+                               relative=relative)
 
 
 def world_positions(yz, step_length, geo: SkeletonConstants, tab: FrameTable, out=None):

@@ -132,8 +132,8 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
     V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    chunks = [(kernel.root_relative(chunk.yz, tab), chunk.unreachable)
-              for chunk in kernel.evaluate_in_chunks(V, geo, tab, relative=True)]
+    chunks = [(kernel.root_relative(poses.yz, tab), poses.unreachable)
+              for _, _, poses in kernel.evaluate_in_chunks(V, geo, tab, relative=True)]
     if len(chunks) == 1:
         return chunks[0]
     return (np.concatenate([yz for yz, _ in chunks], axis=2),
@@ -156,8 +156,8 @@ def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, join
     V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    for chunk in kernel.evaluate_in_chunks(V, geo, tab, relative=True):
-        yield chunk.b0, chunk.b1, kernel.root_relative(chunk.yz, tab), chunk.unreachable
+    for b0, b1, poses in kernel.evaluate_in_chunks(V, geo, tab, relative=True):
+        yield b0, b1, kernel.root_relative(poses.yz, tab), poses.unreachable
 
 
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -207,9 +207,9 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     B = V.shape[0]
     out = np.empty((B, tab.n_frames, len(tab.joints), 3))
     unreachable = np.empty(B, dtype=bool)
-    for chunk in kernel.evaluate_in_chunks(V, geo, tab):
-        kernel.world_positions(chunk.yz, chunk.step_length, geo, tab, out[chunk.b0:chunk.b1])
-        unreachable[chunk.b0:chunk.b1] = chunk.unreachable
+    for b0, b1, poses in kernel.evaluate_in_chunks(V, geo, tab):
+        kernel.world_positions(poses.yz, poses.step_length, geo, tab, out[b0:b1])
+        unreachable[b0:b1] = poses.unreachable
     if single:
         return out[0], unreachable[0]
     return out, unreachable

@@ -4,9 +4,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import (ATTRIBUTES, DEFAULT_PHASE_FRAMES, NEIGHBOUR_STEPS, VECTOR_NAMES,
-                                PhaseFrames, WalkAttributes, bounds, default_attributes,
-                                validate_vector)
+from walkfit.attributes import (
+    ATTRIBUTES,
+    DEFAULT_PHASE_FRAMES,
+    NEIGHBOUR_STEPS,
+    VECTOR_NAMES,
+    PhaseFrames,
+    WalkAttributes,
+    bounds,
+    default_attributes,
+    validate_vector,
+)
+from walkfit.errors import WalkfitError
 from walkfit.skeleton import LimbLengths, default_skeleton, loa1_skeleton
 
 TABLE1_ORDER = ("step_length step_height arm_angle forward_angle backward_angle ease_exponent "
@@ -38,10 +47,12 @@ def test_bounds_are_table1_in_terms_of_leg_length(L):
     np.testing.assert_allclose(hi, expected_hi)
 
 
-@pytest.mark.parametrize("L", [0.0, -1.0, np.nan, "0.9", None])
-def test_bounds_reject_a_bad_leg_length(L):
-    with pytest.raises(ValueError, match="leg_length"):
+@pytest.mark.parametrize("L, error", [(0.0, ValueError), (-1.0, ValueError), (np.nan, ValueError),
+                                      ("0.9", TypeError), (None, TypeError)])
+def test_bounds_reject_a_bad_leg_length(L, error):
+    with pytest.raises(error, match="leg_length") as info:
         bounds(L)
+    assert isinstance(info.value, WalkfitError)
 
 
 def test_neighbour_steps_are_table1_and_read_only():
@@ -77,20 +88,22 @@ def test_default_attributes_are_in_range_and_scale_with_the_leg(limbs):
     assert default_attributes(default_skeleton()) == default_attributes()
 
 
-@pytest.mark.parametrize("index, value, pattern", [
-    (0, np.nan, r"step_length = nan is not finite; allowed range \[0, 2L\]"),
-    (5, 0.5, r"ease_exponent = 0.5 is outside its range \[1, 10\]"),
-    (2, 181.0, r"arm_angle = 181.0 is outside its range \[0, 180\] \(deg\)"),
-    (9, -2.0, r"lift_y = -2.0 is outside its range \[-2L, 2L\] = \[-1.72, 1.72\] for L = 0.86 m"),
-    (1, np.inf, r"step_height = inf is not finite"),
-    (4, "x", r"backward_angle must be a real number in \[0, 90\], got 'x'"),
-    (3, True, r"forward_angle must be a real number"),
+@pytest.mark.parametrize("index, value, error, pattern", [
+    (0, np.nan, ValueError, r"step_length = nan is not finite; allowed range \[0, 2L\]"),
+    (5, 0.5, ValueError, r"ease_exponent = 0.5 is outside its range \[1, 10\]"),
+    (2, 181.0, ValueError, r"arm_angle = 181.0 is outside its range \[0, 180\] \(deg\)"),
+    (9, -2.0, ValueError,
+     r"lift_y = -2.0 is outside its range \[-2L, 2L\] = \[-1.72, 1.72\] for L = 0.86 m"),
+    (1, np.inf, ValueError, r"step_height = inf is not finite"),
+    (4, "x", TypeError, r"backward_angle must be a real number in \[0, 90\], got 'x'"),
+    (3, True, TypeError, r"forward_angle must be a real number"),
 ])
-def test_validate_vector_names_attribute_value_and_range(index, value, pattern):
+def test_validate_vector_names_attribute_value_and_range(index, value, error, pattern):
     v = default_attributes().to_vector().astype(object)
     v[index] = value
-    with pytest.raises(ValueError, match=pattern):
+    with pytest.raises(error, match=pattern) as info:
         validate_vector(v, 0.86)
+    assert isinstance(info.value, WalkfitError)
 
 
 def test_validate_vector_checks_the_shape_and_returns_a_copy():
@@ -112,9 +125,12 @@ def test_walk_attributes_reject_non_finite_or_mistyped_values():
         WalkAttributes(good.step_length, float("nan"), *[getattr(good, n) for n in
                        ("arm_angle", "forward_angle", "backward_angle", "ease_exponent", "land_cp",
                         "lift_cp", "peak1_cp", "peak2_cp")])
-    with pytest.raises(ValueError, match="lift_cp must be a \\(z, y\\) pair"):
+    with pytest.raises(TypeError, match="lift_cp must be a \\(z, y\\) pair"):
         WalkAttributes(*good.to_vector()[:6], good.land_cp, 0.3, good.peak1_cp, good.peak2_cp)
-    with pytest.raises(ValueError, match="peak1_y"):
+    with pytest.raises(ValueError, match="lift_cp must be a \\(z, y\\) pair"):
+        WalkAttributes(*good.to_vector()[:6], good.land_cp, (0.1, 0.2, 0.3), good.peak1_cp,
+                       good.peak2_cp)
+    with pytest.raises(TypeError, match="peak1_y"):
         WalkAttributes(*good.to_vector()[:6], good.land_cp, good.lift_cp, (0.1, "up"), good.peak2_cp)
 
 
@@ -126,7 +142,10 @@ def test_phase_frames():
                              "K1_right": 60, "K2_right": 80, "K3_right": 90}
     assert hash(pf) == hash(PhaseFrames(20, 10, 30))
     assert DEFAULT_PHASE_FRAMES.cycle_frames == 2 * sum(DEFAULT_PHASE_FRAMES)
-    for bad, pattern in [((1, 10, 30), "n1 = 1"), ((20, 10.5, 30), "n2 must be an integer"),
-                         ((20, 10, "3"), "n3 must be an integer"), ((20, True, 3), "n2")]:
-        with pytest.raises(ValueError, match=pattern):
+    assert PhaseFrames(20.0, 10, 30) == (20, 10, 30)
+    for bad, error, pattern in [((1, 10, 30), ValueError, "n1 = 1"),
+                                ((20, 10.5, 30), TypeError, "n2 must be an integer"),
+                                ((20, 10, "3"), TypeError, "n3 must be an integer"),
+                                ((20, True, 3), TypeError, "n2")]:
+        with pytest.raises(error, match=pattern):
             PhaseFrames(*bad)

@@ -74,8 +74,12 @@ def test_bad_shapes_raise():
         cubic_bezier(np.zeros((3, 2)), 0.5)
     with pytest.raises(ValueError, match="u must be"):
         cubic_bezier(np.zeros((4, 2)), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="n must be an integer"):
+    with pytest.raises(ValueError, match=r"ankle_path: n = 1 is outside \[2, inf\)"):
         ankle_path([0, 0], [1, 1], [2, 0], [0, 0], [0, 0], [0, 0], [0, 0], n=1)
+    with pytest.raises(TypeError, match="ankle_path: n must be an integer"):
+        ankle_path([0, 0], [1, 1], [2, 0], [0, 0], [0, 0], [0, 0], [0, 0], n=5.0)
+    with pytest.raises(TypeError, match="control_points must be an array of numbers"):
+        cubic_bezier([["a", "b"]] * 4, 0.5)
     with pytest.raises(ValueError, match="shape"):
         ankle_path_control_points([0, 0, 0], [1, 1, 1], [2, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0],
                                   [0, 0, 0])

@@ -7,8 +7,16 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from walkfit.skeleton import (LOA1_JOINTS, LOA1_MIRROR, LimbLengths, Skeleton, default_skeleton,
-                              forward_kinematics, limb_lengths, loa1_skeleton)
+from walkfit.skeleton import (
+    LOA1_JOINTS,
+    LOA1_MIRROR,
+    LimbLengths,
+    Skeleton,
+    default_skeleton,
+    forward_kinematics,
+    limb_lengths,
+    loa1_skeleton,
+)
 
 ARCHITECTURE_ORDER = (
     "HumanoidRoot sacroiliac l_hip l_knee l_ankle l_midtarsal l_toe r_hip r_knee r_ankle "
@@ -69,7 +77,8 @@ def test_default_skeleton_is_an_adult_standing_upright():
     # arms hang in the frontal plane, wrists below and slightly outside the shoulders
     for side, out in (("l", 1.0), ("r", -1.0)):
         d = rest[sk.index(f"{side}_wrist")] - rest[sk.index(f"{side}_shoulder")]
-        assert out * d[0] == pytest.approx(limbs.elbow_outset + limbs.wrist_outset) and d[2] == pytest.approx(0)
+        assert out * d[0] == pytest.approx(limbs.elbow_outset + limbs.wrist_outset)
+        assert d[2] == pytest.approx(0)
         assert out * d[0] > 0
         assert -d[1] == pytest.approx(np.sqrt(limbs.upper_arm ** 2 - limbs.elbow_outset ** 2)
                                       + np.sqrt(limbs.forearm ** 2 - limbs.wrist_outset ** 2))
@@ -111,11 +120,11 @@ def test_lateral_offsets_keep_every_bone_length_and_invert():
     np.testing.assert_array_equal(straight.offsets[[3, 4, 16, 17], 0], 0.0)
 
 
-@pytest.mark.parametrize("name, value", [("knee_inset", 0.3), ("ankle_inset", -0.3),
-                                         ("elbow_outset", 0.2), ("wrist_outset", float("nan")),
-                                         ("knee_inset", True)])
-def test_lateral_offsets_out_of_range_are_rejected_by_name(name, value):
-    with pytest.raises(ValueError, match=name):
+@pytest.mark.parametrize("name, value, error", [
+    ("knee_inset", 0.3, ValueError), ("ankle_inset", -0.3, ValueError), ("elbow_outset", 0.2, ValueError),
+    ("wrist_outset", float("nan"), ValueError), ("knee_inset", True, TypeError)])
+def test_lateral_offsets_out_of_range_are_rejected_by_name(name, value, error):
+    with pytest.raises(error, match=name):
         dataclasses.replace(LimbLengths.default(), **{name: value})
 
 
@@ -174,16 +183,17 @@ def test_limb_lengths_rejects_a_non_loa1_skeleton():
         limb_lengths(sk)
 
 
-@pytest.mark.parametrize("names, parents, offsets, match", [
-    (("a", "b"), [0, 0], np.zeros((2, 3)), "parents\\[0\\]"),
-    (("a", "b", "c"), [-1, 2, 0], np.zeros((3, 3)), "parent before child"),
-    (("a", "b"), [-1, 0], np.zeros((3, 3)), "offsets must have shape"),
-    (("a", "a"), [-1, 0], np.zeros((2, 3)), "unique"),
-    (("a", "b"), [-1, 0], [[0, 0, 0], [0, np.nan, 0]], "NaN"),
-    (("a", "b"), [-1.0, 0.0], np.zeros((2, 3)), "integers"),
+@pytest.mark.parametrize("names, parents, offsets, error, match", [
+    (("a", "b"), [0, 0], np.zeros((2, 3)), ValueError, "parents\\[0\\]"),
+    (("a", "b", "c"), [-1, 2, 0], np.zeros((3, 3)), ValueError, "parent before child"),
+    (("a", "b"), [-1, 0], np.zeros((3, 3)), ValueError, "offsets must have shape"),
+    (("a", "a"), [-1, 0], np.zeros((2, 3)), ValueError, "unique"),
+    (("a", "b"), [-1, 0], [[0, 0, 0], [0, np.nan, 0]], ValueError, r"offsets holds nan at index \(1, 1\)"),
+    (("a", "b"), [-1.0, 0.0], np.zeros((2, 3)), TypeError, "integers"),
+    (("a", 2), [-1, 0], np.zeros((2, 3)), TypeError, "names must be strings"),
 ])
-def test_skeleton_validates_its_arrays(names, parents, offsets, match):
-    with pytest.raises(ValueError, match=match):
+def test_skeleton_validates_its_arrays(names, parents, offsets, error, match):
+    with pytest.raises(error, match=match):
         Skeleton(names, parents, offsets)
 
 
@@ -198,10 +208,11 @@ def test_skeleton_arrays_are_read_only_and_index_names_the_joints():
     assert sk.bone_lengths()[sk.index("l_knee")] == pytest.approx(LimbLengths.default().thigh)
 
 
-@pytest.mark.parametrize("field, value", [("thigh", 0.0), ("shank", -0.1), ("foot", np.nan),
-                                          ("neck", "long"), ("head", 7.0), ("spine", True)])
-def test_limb_lengths_validate(field, value):
+@pytest.mark.parametrize("field, value, error", [
+    ("thigh", 0.0, ValueError), ("shank", -0.1, ValueError), ("foot", np.nan, ValueError),
+    ("neck", "long", TypeError), ("head", 7.0, ValueError), ("spine", True, TypeError)])
+def test_limb_lengths_validate(field, value, error):
     kwargs = dataclasses.asdict(LimbLengths.default())
     kwargs[field] = value
-    with pytest.raises(ValueError, match=field):
+    with pytest.raises(error, match=field):
         LimbLengths(**kwargs)

@@ -20,6 +20,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from walkfit.errors import InputError, InputTypeError
+from walkfit.validation import check_integer, check_scalar
+
 #: The 14 components of the search vector, in order.
 VECTOR_NAMES: tuple[str, ...] = (
     "step_length", "step_height", "arm_angle", "forward_angle", "backward_angle", "ease_exponent",
@@ -127,12 +130,8 @@ NEIGHBOUR_STEPS.flags.writeable = False
 
 
 def _check_leg_length(leg_length) -> float:
-    if isinstance(leg_length, bool) or not isinstance(leg_length, numbers.Real):
-        raise ValueError(f"leg_length must be a positive real number of metres, got {leg_length!r}")
-    value = float(leg_length)
-    if not np.isfinite(value) or not 0.0 < value <= 5.0:
-        raise ValueError(f"leg_length = {value!r} is outside (0, 5] m")
-    return value
+    return check_scalar(leg_length, "leg_length", min_val=0.0, max_val=5.0,
+                        include_boundaries="right", unit="m")
 
 
 def bounds(leg_length) -> tuple[np.ndarray, np.ndarray]:
@@ -163,20 +162,23 @@ def _as_float(name: str, value) -> float:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         i = VECTOR_INDEX.get(name)
         allowed = _range_text(i) if i is not None else "a real number"
-        raise ValueError(f"{name} must be a real number in {allowed}, got {value!r}")
+        raise InputTypeError(f"{name} must be a real number in {allowed}, got {value!r}")
     value = float(value)
     if not np.isfinite(value):
         i = VECTOR_INDEX.get(name)
         allowed = _range_text(i) if i is not None else "a finite real number"
-        raise ValueError(f"{name} = {value!r} is not finite; allowed range {allowed}")
+        raise InputError(f"{name} = {value!r} is not finite; allowed range {allowed}")
     return value
 
 
 def _as_point(name: str, value) -> tuple[float, float]:
     try:
         z, y = value
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a (z, y) pair of metres in (-2L, -2L)..(2L, 2L), "
+    except TypeError:
+        raise InputTypeError(f"{name} must be a (z, y) pair of metres in (-2L, -2L)..(2L, 2L), "
+                             f"got {value!r}") from None
+    except ValueError:
+        raise InputError(f"{name} must be a (z, y) pair of metres in (-2L, -2L)..(2L, 2L), "
                          f"got {value!r}") from None
     return _as_float(f"{name[:-3]}_z", z), _as_float(f"{name[:-3]}_y", y)
 
@@ -185,8 +187,8 @@ def _as_point(name: str, value) -> tuple[float, float]:
 class WalkAttributes:
     """The ten searched walk attributes (Table 1 without the phase frames), with names.
 
-    Values are checked to be finite real numbers on construction (ValueError naming the
-    attribute); the ranges depend on the leg length and are checked by :meth:`validate` or
+    Values are checked to be finite real numbers on construction (InputTypeError or InputError
+    naming the attribute); the ranges depend on the leg length and are checked by :meth:`validate` or
     :func:`validate_vector`.
 
     Attributes
@@ -234,7 +236,7 @@ class WalkAttributes:
                          *self.peak1_cp, *self.peak2_cp], dtype=float)
 
     @classmethod
-    def from_vector(cls, v) -> "WalkAttributes":
+    def from_vector(cls, v) -> WalkAttributes:
         """Attributes from a 14-vector in :data:`VECTOR_NAMES` order (finiteness checked)."""
         vals = _vector_values(v)
         return cls(*vals[:6], tuple(vals[6:8]), tuple(vals[8:10]), tuple(vals[10:12]),
@@ -244,19 +246,19 @@ class WalkAttributes:
         """The 14 components by :data:`VECTOR_NAMES` name."""
         return dict(zip(VECTOR_NAMES, self.to_vector().tolist()))
 
-    def validate(self, leg_length) -> "WalkAttributes":
+    def validate(self, leg_length) -> WalkAttributes:
         """Check every attribute against its Table 1 range for leg length L; returns self."""
         validate_vector(self.to_vector(), leg_length)
         return self
 
 
 def _vector_values(v) -> list:
-    """The 14 components of `v` as Python floats; ValueError naming a bad one."""
+    """The 14 components of `v` as Python floats; InputError / InputTypeError naming a bad one."""
     if isinstance(v, WalkAttributes):
         return v.to_vector().tolist()
     arr = np.asarray(v, dtype=object) if not isinstance(v, np.ndarray) else v
     if arr.shape != (14,):
-        raise ValueError(f"an attribute vector must have shape (14,) ({', '.join(VECTOR_NAMES)}), "
+        raise InputError(f"an attribute vector must have shape (14,) ({', '.join(VECTOR_NAMES)}), "
                          f"got shape {np.shape(arr)}")
     out = []
     for name, value in zip(VECTOR_NAMES, arr.tolist()):
@@ -281,8 +283,10 @@ def validate_vector(v, leg_length) -> np.ndarray:
 
     Raises
     ------
-    ValueError
-        Naming the first bad attribute, its value and its allowed range.
+    InputError
+        Naming the first bad attribute, its value and its allowed range (a ValueError).
+    InputTypeError
+        A component that is not a real number (a TypeError).
 
     Examples
     --------
@@ -293,7 +297,7 @@ def validate_vector(v, leg_length) -> np.ndarray:
     >>> validate_vector(v, 0.86)
     Traceback (most recent call last):
     ...
-    ValueError: forward_angle = 95.0 is outside its range [0, 90] (deg)
+    walkfit.errors.InputError: forward_angle = 95.0 is outside its range [0, 90] (deg)
     """
     L = _check_leg_length(leg_length)
     vals = np.array(_vector_values(v))
@@ -305,7 +309,7 @@ def validate_vector(v, leg_length) -> np.ndarray:
             if _RANGES[i][2]:
                 rng = f"{rng} = [{lower[i]:.4g}, {upper[i]:.4g}] for L = {L:.4g} m"
             suffix = f" ({unit})" if unit else ""
-            raise ValueError(f"{name} = {float(vals[i])!r} is outside its range {rng}{suffix}")
+            raise InputError(f"{name} = {float(vals[i])!r} is outside its range {rng}{suffix}")
     return vals
 
 
@@ -370,7 +374,7 @@ class PhaseFrames(_PhaseFramesBase):
     >>> PhaseFrames(1, 13, 26)
     Traceback (most recent call last):
     ...
-    ValueError: PhaseFrames: n1 = 1 is outside [2, inf)
+    walkfit.errors.InputError: PhaseFrames: n1 = 1 is outside [2, inf)
     """
 
     __slots__ = ()
@@ -378,14 +382,10 @@ class PhaseFrames(_PhaseFramesBase):
     def __new__(cls, n1, n2, n3):
         vals = []
         for name, value in zip(("n1", "n2", "n3"), (n1, n2, n3)):
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
-                if isinstance(value, numbers.Real) and float(value).is_integer():
-                    value = int(value)
-                else:
-                    raise ValueError(f"PhaseFrames: {name} must be an integer >= 2, got {value!r}")
-            if value < 2:
-                raise ValueError(f"PhaseFrames: {name} = {value!r} is outside [2, inf)")
-            vals.append(int(value))
+            if (isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_, numbers.Integral))
+                    and float(value).is_integer()):
+                value = int(value)           # 20.0 is 20 frames
+            vals.append(check_integer(value, f"PhaseFrames: {name}", min_val=2))
         return super().__new__(cls, *vals)
 
     @property

@@ -14,6 +14,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from walkfit.errors import InputError
+from walkfit.validation import check_array, check_integer
+
 
 def cubic_bezier(control_points, u):
     """Points on a cubic Bézier curve (Bernstein form).
@@ -37,14 +40,14 @@ def cubic_bezier(control_points, u):
            [0.5 , 0.75],
            [1.  , 0.  ]])
     """
-    P = np.asarray(control_points, dtype=float)
+    P = check_array(control_points, "cubic_bezier: control_points", finite=False)
     if P.ndim < 2 or P.shape[-2] != 4:
-        raise ValueError(f"cubic_bezier: control_points must have shape (..., 4, D), got {P.shape}")
-    uu = np.asarray(u, dtype=float)
+        raise InputError(f"cubic_bezier: control_points must have shape (..., 4, D), got {P.shape}")
+    uu = check_array(u, "cubic_bezier: u", finite=False)
     scalar = uu.ndim == 0
     uu = np.atleast_1d(uu)
     if uu.ndim != 1:
-        raise ValueError(f"cubic_bezier: u must be a scalar or a 1-D array, got shape {uu.shape}")
+        raise InputError(f"cubic_bezier: u must be a scalar or a 1-D array, got shape {uu.shape}")
     w = 1.0 - uu
     basis = np.stack([w ** 3, 3 * w * w * uu, 3 * w * uu * uu, uu ** 3], axis=-1)  # (N, 4)
     out = np.einsum("nk,...kd->...nd", basis, P)
@@ -99,7 +102,7 @@ def ankle_path_control_points(lift, peak, land, lift_cp, peak1_cp, peak2_cp, lan
     lift, peak, land, lift_cp, peak1_cp, peak2_cp, land_cp = np.broadcast_arrays(
         *(np.asarray(p, dtype=float) for p in (lift, peak, land, lift_cp, peak1_cp, peak2_cp, land_cp)))
     if lift.shape[-1:] != (2,):
-        raise ValueError(f"ankle_path_control_points: points must have shape (..., 2), got {lift.shape}")
+        raise InputError(f"ankle_path_control_points: points must have shape (..., 2), got {lift.shape}")
     curve1 = np.stack([lift, lift + lift_cp, peak + peak1_cp, peak], axis=-2)
     curve2 = np.stack([peak, peak + peak2_cp, land + land_cp, land], axis=-2)
     return np.stack([curve1, curve2], axis=-3)
@@ -127,12 +130,11 @@ def ankle_path(lift, peak, land, lift_cp, peak1_cp, peak2_cp, land_cp, n=50):
     >>> path.shape, path[0].tolist(), path[-1].tolist()
     ((9, 2), [0.0, 0.1], [0.6, 0.08])
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise ValueError(f"ankle_path: n must be an integer >= 2, got {n!r}")
+    n = check_integer(n, "ankle_path: n", min_val=2)
     cps = ankle_path_control_points(lift, peak, land, lift_cp, peak1_cp, peak2_cp, land_cp)
     if cps.shape != (2, 4, 2):
-        raise ValueError(f"ankle_path: points must have shape (2,), got control points {cps.shape}")
-    u = np.linspace(0.0, 1.0, int(n))
+        raise InputError(f"ankle_path: points must have shape (2,), got control points {cps.shape}")
+    u = np.linspace(0.0, 1.0, n)
     first = cubic_bezier(cps[0], u)
     second = cubic_bezier(cps[1], u)
     return np.concatenate([first, second[1:]], axis=0)

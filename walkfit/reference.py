@@ -12,6 +12,7 @@ import numpy as np
 
 from walkfit.attributes import PhaseFrames
 from walkfit.skeleton import Skeleton
+from walkfit.validation import check_array
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,14 +53,8 @@ class ReferenceWalk:
     motion: object | None = None
 
     def __post_init__(self):
-        pos = np.asarray(self.positions, dtype=float)
-        if pos.ndim != 3 or pos.shape[1:] != (self.skeleton.n_joints, 3):
-            raise ValueError(
-                f"ReferenceWalk {self.name!r}: positions must have shape (frames, "
-                f"{self.skeleton.n_joints}, 3), got {pos.shape}"
-            )
-        if not np.all(np.isfinite(pos)):
-            raise ValueError(f"ReferenceWalk {self.name!r}: positions hold NaN or inf")
+        pos = check_array(self.positions, f"ReferenceWalk {self.name!r}: positions",
+                          shape=("frames", self.skeleton.n_joints, 3))
         object.__setattr__(self, "positions", pos)
 
     @property

@@ -15,6 +15,9 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from walkfit.errors import InputError, InputTypeError
+from walkfit.validation import check_array, check_instance, check_scalar
+
 #: LOA1 joint names in walkfit's fixed order (end sites included as joints).
 LOA1_JOINTS: tuple[str, ...] = (
     "HumanoidRoot", "sacroiliac",
@@ -76,29 +79,26 @@ class Skeleton:
     def __post_init__(self):
         names = tuple(self.names)
         if not all(isinstance(n, str) for n in names):
-            raise ValueError(f"Skeleton: names must be strings, got {names!r}")
+            raise InputTypeError(f"Skeleton: names must be strings, got {names!r}")
         if len(set(names)) != len(names):
-            raise ValueError(f"Skeleton: joint names must be unique, got {names!r}")
+            raise InputError(f"Skeleton: joint names must be unique, got {names!r}")
         n = len(names)
         if n == 0:
-            raise ValueError("Skeleton: names must hold at least one joint, got none")
+            raise InputError("Skeleton: names must hold at least one joint, got none")
         parents = np.asarray(self.parents)
-        if parents.shape != (n,) or not np.issubdtype(parents.dtype, np.integer):
-            raise ValueError(f"Skeleton: parents must be {n} integers, got {parents!r}")
+        if parents.size and not np.issubdtype(parents.dtype, np.integer):
+            raise InputTypeError(f"Skeleton: parents must be {n} integers, got {parents!r}")
+        if parents.shape != (n,):
+            raise InputError(f"Skeleton: parents must be {n} integers, got {parents!r}")
         if parents[0] != -1:
-            raise ValueError(f"Skeleton: parents[0] must be -1 (the root), got {parents[0]}")
+            raise InputError(f"Skeleton: parents[0] must be -1 (the root), got {parents[0]}")
         bad = [j for j in range(1, n) if not 0 <= parents[j] < j]
         if bad:
             j = bad[0]
-            raise ValueError(f"Skeleton: parents[{j}] ({names[j]!r}) must be in [0, {j - 1}] "
+            raise InputError(f"Skeleton: parents[{j}] ({names[j]!r}) must be in [0, {j - 1}] "
                              f"(parent before child), got {parents[j]}")
-        offsets = np.asarray(self.offsets, dtype=float)
-        if offsets.shape != (n, 3):
-            raise ValueError(f"Skeleton: offsets must have shape ({n}, 3), got {offsets.shape}")
-        if not np.all(np.isfinite(offsets)):
-            raise ValueError("Skeleton: offsets hold NaN or inf")
+        offsets = check_array(self.offsets, "Skeleton: offsets", shape=(n, 3))
         parents = parents.astype(np.intp).copy()
-        offsets = offsets.copy()
         parents.flags.writeable = False
         offsets.flags.writeable = False
         object.__setattr__(self, "names", names)
@@ -111,11 +111,11 @@ class Skeleton:
         return len(self.names)
 
     def index(self, name: str) -> int:
-        """Index of the joint called `name`; ValueError naming the known joints otherwise."""
+        """Index of the joint called `name`; InputError naming the known joints otherwise."""
         try:
             return self.names.index(name)
         except ValueError:
-            raise ValueError(f"Skeleton: no joint named {name!r}; joints are {self.names}") from None
+            raise InputError(f"Skeleton: no joint named {name!r}; joints are {self.names}") from None
 
     def indices(self, names) -> np.ndarray:
         """Indices of several joints, shape (len(names),), int."""
@@ -172,10 +172,10 @@ def forward_kinematics(skeleton: Skeleton, local_rotations, root_positions):
     root = np.asarray(root_positions, dtype=float)
     J = skeleton.n_joints
     if R.ndim < 3 or R.shape[-3:] != (J, 3, 3):
-        raise ValueError(f"forward_kinematics: local_rotations must have shape (..., {J}, 3, 3), "
+        raise InputError(f"forward_kinematics: local_rotations must have shape (..., {J}, 3, 3), "
                          f"got {R.shape}")
     if root.shape[-1:] != (3,):
-        raise ValueError(f"forward_kinematics: root_positions must have shape (..., 3), got {root.shape}")
+        raise InputError(f"forward_kinematics: root_positions must have shape (..., 3), got {root.shape}")
     lead = np.broadcast_shapes(R.shape[:-3], root.shape[:-1])
     R = np.broadcast_to(R, lead + (J, 3, 3))
     glob = np.empty(lead + (J, 3, 3))
@@ -189,6 +189,11 @@ def forward_kinematics(skeleton: Skeleton, local_rotations, root_positions):
         glob[..., j, :, :] = glob[..., p, :, :] @ R[..., j, :, :]
         pos[..., j, :] = pos[..., p, :] + glob[..., p, :, :] @ offsets[j]
     return pos, glob
+
+
+_LATERAL = ("knee_inset", "ankle_inset", "elbow_outset", "wrist_outset")
+_SIGNED = ("pelvis_drop", "shoulder_drop")
+_POSITIVE = ("thigh", "shank", "foot", "upper_arm", "forearm", "spine")
 
 
 @dataclass(frozen=True)
@@ -262,37 +267,26 @@ class LimbLengths:
     wrist_outset: float = 0.0
 
     def __post_init__(self):
-        lateral = ("knee_inset", "ankle_inset", "elbow_outset", "wrist_outset")   # signed, checked below
         for f in fields(self):
-            if f.name in lateral:
-                continue
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise ValueError(f"LimbLengths: {f.name} must be a real number of metres, got {value!r}")
-            value = float(value)
-            positive = f.name in ("thigh", "shank", "foot", "upper_arm", "forearm", "spine")
-            signed = f.name in ("pelvis_drop", "shoulder_drop")
-            low = -3.0 if signed else 0.0
-            if (not np.isfinite(value) or value < low or (positive and value == 0)
-                    or value > 3.0):
-                allowed = "(0, 3] m" if positive else f"[{low:g}, 3] m"
-                raise ValueError(f"LimbLengths: {f.name} = {value!r} is outside {allowed}")
+            if f.name in _LATERAL:       # signed, checked against their bones below
+                value = check_scalar(getattr(self, f.name), f"LimbLengths: {f.name}", unit="m")
+            elif f.name in _SIGNED:
+                value = check_scalar(getattr(self, f.name), f"LimbLengths: {f.name}", min_val=-3.0,
+                                     max_val=3.0, unit="m")
+            else:
+                value = check_scalar(getattr(self, f.name), f"LimbLengths: {f.name}",
+                                     min_val=0.0, max_val=3.0, unit="m",
+                                     include_boundaries="right" if f.name in _POSITIVE else "both")
             object.__setattr__(self, f.name, value)
-        for name in lateral:
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise ValueError(f"LimbLengths: {name} must be a real number of metres, got {value!r}")
-            object.__setattr__(self, name, float(value))
         for name, bone in (("knee_inset", "thigh"), ("elbow_outset", "upper_arm"),
                            ("wrist_outset", "forearm")):
             value, limit = getattr(self, name), 0.5 * getattr(self, bone)
-            if not np.isfinite(value) or abs(value) > limit:
-                raise ValueError(f"LimbLengths: {name} = {value!r} is outside [-{limit:g}, {limit:g}] m "
+            if abs(value) > limit:
+                raise InputError(f"LimbLengths: {name} = {value!r} is outside [-{limit:g}, {limit:g}] m "
                                  f"(half the {bone})")
         limit = 0.5 * self.shank
-        shank_lateral = self.ankle_inset - self.knee_inset
-        if not np.isfinite(self.ankle_inset) or abs(shank_lateral) > limit:
-            raise ValueError(f"LimbLengths: ankle_inset = {self.ankle_inset!r} is outside "
+        if abs(self.ankle_inset - self.knee_inset) > limit:
+            raise InputError(f"LimbLengths: ankle_inset = {self.ankle_inset!r} is outside "
                              f"[{self.knee_inset - limit:g}, {self.knee_inset + limit:g}] m "
                              "(knee_inset plus or minus half the shank)")
 
@@ -332,7 +326,7 @@ class LimbLengths:
         return self.ankle_height + self.sagittal_shank + self.sagittal_thigh + self.pelvis_drop
 
     @classmethod
-    def default(cls) -> "LimbLengths":
+    def default(cls) -> LimbLengths:
         """An adult of about 1.75 m (root 1.01 m, shoulders 1.44 m, head top 1.75 m above the ground).
 
         Knees 2 cm and ankles 5 cm inside the hips (feet 4 cm from the midline), elbows and
@@ -369,8 +363,7 @@ def loa1_skeleton(limbs: LimbLengths) -> Skeleton:
     >>> float(rest[sk.index("l_toe"), 1] + LimbLengths.default().standing_root_height)
     0.0
     """
-    if not isinstance(limbs, LimbLengths):
-        raise ValueError(f"loa1_skeleton: limbs must be a LimbLengths, got {type(limbs).__name__}")
+    check_instance(limbs, "loa1_skeleton: limbs", LimbLengths)
     m = limbs
     half_foot = np.array([0.0, -m.ankle_height / 2, m.foot / 2])
     off = np.zeros((21, 3))
@@ -426,10 +419,9 @@ def limb_lengths(skeleton: Skeleton) -> LimbLengths:
     >>> limb_lengths(default_skeleton()) == LimbLengths.default()
     True
     """
-    if not isinstance(skeleton, Skeleton):
-        raise ValueError(f"limb_lengths: skeleton must be a Skeleton, got {type(skeleton).__name__}")
+    check_instance(skeleton, "limb_lengths: skeleton", Skeleton)
     if skeleton.names != LOA1_JOINTS or tuple(int(p) for p in skeleton.parents) != LOA1_PARENTS:
-        raise ValueError("limb_lengths: skeleton must be an LOA1 skeleton with joints "
+        raise InputError("limb_lengths: skeleton must be an LOA1 skeleton with joints "
                          f"{LOA1_JOINTS} and parents {LOA1_PARENTS}; got joints {skeleton.names}")
     off = skeleton.offsets
     norm = np.linalg.norm

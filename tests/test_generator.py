@@ -1,25 +1,44 @@
 """The procedural walk generator: geometry of the attributes, clamping, mirroring, sampling, batching.
 
+The geometric tests that take the ``cycles`` fixture run on the generator's cycles and on the
+reference model's (``walkfit.walk_model``) alike.
+
 Tolerances: positions to 1e-9 m where a rule holds exactly by construction, 1 mm where an attribute
 is read back from the output, angles to 0.1 degree, sampled/batched vs full to 1e-12.
 """
 from __future__ import annotations
 
 import dataclasses
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from walkfit.attributes import (DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds,
-                                default_attributes)
+from walkfit import walk_model
+from walkfit.attributes import DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds, default_attributes
 from walkfit.bezier import ankle_path_control_points, cubic_bezier
 from walkfit.errors import WalkfitError
-from walkfit.generator import (ARM_CENTRE_DEG, ELBOW_GAIN, ELBOW_REST_DEG, KEY_REACH, WalkCycle,
-                               ease, generate_cycle, generate_positions, generate_root_relative)
-from walkfit.skeleton import (LOA1_MIRROR, LimbLengths, default_skeleton, forward_kinematics,
-                              limb_lengths, loa1_skeleton)
+from walkfit.generator import (
+    ARM_CENTRE_DEG,
+    ELBOW_GAIN,
+    ELBOW_REST_DEG,
+    KEY_REACH,
+    WalkCycle,
+    ease,
+    generate_cycle,
+    generate_positions,
+    generate_root_relative,
+)
+from walkfit.skeleton import (
+    LOA1_MIRROR,
+    LimbLengths,
+    default_skeleton,
+    forward_kinematics,
+    limb_lengths,
+    loa1_skeleton,
+)
 
 SK = default_skeleton()
 J = {name: i for i, name in enumerate(SK.names)}
@@ -55,9 +74,24 @@ def reachable_cycles(skeleton, pf=PF, n=40, seed=0):
     return good
 
 
-@pytest.fixture(scope="module", params=range(len(SKELETONS)), ids=["default", "small"])
+def model_cycle(cycle):
+    """The reference model's cycle of the same attributes, with the WalkCycle fields the tests read."""
+    limbs = limb_lengths(cycle.skeleton)
+    m = walk_model.walk_cycle(cycle.attributes, cycle.phase_frames, limbs)
+    return SimpleNamespace(positions=m.positions, local_rotations=m.local_rotations,
+                           unreachable=m.clamped, any_unreachable=bool(m.clamped.any()),
+                           skeleton=cycle.skeleton, phase_frames=cycle.phase_frames,
+                           attributes=cycle.attributes)
+
+
+@pytest.fixture(scope="module", params=[(k, source) for k in range(len(SKELETONS))
+                                        for source in ("kernel", "model")],
+                ids=["default-kernel", "default-model", "small-kernel", "small-model"])
 def cycles(request):
-    return reachable_cycles(SKELETONS[request.param], seed=10 * request.param)
+    """Reachable cycles from the generator (the kernel) or from the reference model."""
+    index, source = request.param
+    good = reachable_cycles(SKELETONS[index], seed=10 * index)
+    return good if source == "kernel" else [model_cycle(c) for c in good[:20]]
 
 
 def sagittal_angle(top, bottom):
@@ -174,9 +208,10 @@ def test_shoulder_swing_range_is_the_arm_waving_angle_opposite_to_the_legs(cycle
             assert ang.max() - ang.min() == pytest.approx(A, abs=0.1)
         if A > 1.0:
             left = sagittal_angle(P[:, J["l_shoulder"]], P[:, J["l_elbow"]])
-            centre = ARM_CENTRE_DEG                                  # the swing is centred behind the vertical
-            assert left[N + k2] == pytest.approx(centre + A / 2, abs=1e-6)   # most forward when the right foot lands
-            assert left[k2] == pytest.approx(centre - A / 2, abs=1e-6)       # most backward when the left foot lands
+            centre = ARM_CENTRE_DEG          # the swing is centred behind the vertical
+            # most forward when the right foot lands, most backward when the left foot lands
+            assert left[N + k2] == pytest.approx(centre + A / 2, abs=1e-6)
+            assert left[k2] == pytest.approx(centre - A / 2, abs=1e-6)
             assert left.max() == pytest.approx(left[N + k2], abs=1e-9)
             assert left.min() == pytest.approx(left[k2], abs=1e-9)
 

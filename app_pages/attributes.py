@@ -4,9 +4,10 @@ import streamlit as st
 
 from ui import charts, params
 from walkfit.attributes import ATTRIBUTES, DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds, default_attributes
-from walkfit.generator import ease, generate_cycle
+from walkfit.generator import generate_cycle
 from walkfit.plotting import skeleton3d, walk2d
 from walkfit.skeleton import default_skeleton, limb_lengths
+from walkfit.walk_model import ease
 
 st.title("Walk attributes")
 st.markdown(

@@ -770,11 +770,33 @@ def _rotation_x(angle: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-def joint_rotations(pose: Pose) -> np.ndarray:
-    """Each LOA1 joint's rotation relative to its parent, for the pose: shape (21, 3, 3).
+def global_rotations(pose: Pose) -> np.ndarray:
+    """Each LOA1 joint's rotation in the world for the pose: shape (21, 3, 3).
 
-    A joint's global rotation is ``Rx(-angle)`` of the segment it turns (:data:`SEGMENT_JOINTS`),
-    the identity for the torso; the local rotation is the parent's global inverse times it.
+    ``Rx(-angle)`` of the segment the joint turns (:data:`SEGMENT_JOINTS`); the identity for the
+    root, the torso and the head (upright, ``WALK_MODEL.md``).
+
+    Examples
+    --------
+    >>> from walkfit.attributes import default_attributes
+    >>> pf = PhaseFrames(26, 13, 26)
+    >>> pose = frame_pose(0, default_attributes(), pf, LimbLengths.default())
+    >>> bool(np.allclose(global_rotations(pose)[LOA1_JOINTS.index("vl5")], np.eye(3)))
+    True
+    """
+    rotations = np.broadcast_to(np.eye(3), (len(LOA1_JOINTS), 3, 3)).copy()
+    for segment, joints in SEGMENT_JOINTS.items():
+        for side, angle in zip("lr", getattr(pose, segment)):
+            for joint in joints:
+                rotations[LOA1_JOINTS.index(side + joint[1:])] = _rotation_x(-angle)
+    return rotations
+
+
+def joint_rotations(pose: Pose) -> np.ndarray:
+    """Each LOA1 joint's rotation relative to its parent for the pose: shape (21, 3, 3).
+
+    ``R_local[j] = R_global[parent]^T R_global[j]`` (:func:`global_rotations`), the inverse of
+    :func:`walkfit.skeleton.forward_kinematics`'s composition.
 
     Examples
     --------
@@ -784,14 +806,11 @@ def joint_rotations(pose: Pose) -> np.ndarray:
     >>> joint_rotations(pose).shape
     (21, 3, 3)
     """
-    angle = np.zeros(len(LOA1_JOINTS))           # global x-rotation of every joint: -segment angle
-    for segment, joints in SEGMENT_JOINTS.items():
-        for side, value in zip("lr", getattr(pose, segment)):
-            for joint in joints:
-                angle[LOA1_JOINTS.index(side + joint[1:])] = -value
-    local = angle.copy()
-    local[1:] -= angle[list(LOA1_PARENTS[1:])]
-    return np.stack([_rotation_x(a) for a in local])
+    rotations = global_rotations(pose)
+    local = rotations.copy()
+    for joint, parent in enumerate(LOA1_PARENTS[1:], start=1):
+        local[joint] = rotations[parent].T @ rotations[joint]
+    return local
 
 
 def pose_positions(pose: Pose, limbs: LimbLengths) -> np.ndarray:

@@ -292,7 +292,7 @@ def test_the_swing_ankle_follows_the_curves_from_lift_off_over_the_peak_to_landi
     assert model.swing_ankle(3, 1 - 1e-9, A, LIMBS) == pytest.approx((S, ah + H), abs=1e-6)
     assert model.swing_ankle(1, 1 - 1e-9, A, LIMBS) == pytest.approx((S, ah), abs=1e-6)
     uniform = dataclasses.replace(A, ease_exponent=1.0)
-    curve = model.swing_control_points(uniform, LIMBS, 0.0, (math.nan, math.nan))[1]
+    curve = model.swing_control_points(uniform, LIMBS, 0.0, (-0.3, 0.1))[1]      # curve 2: no lift point
     for t in (0.1, 0.4, 0.8):       # ease 1: the Bézier parameter is the normalised time
         assert model.swing_ankle(1, t, uniform, LIMBS) == pytest.approx(tuple(bezier.cubic_bezier(curve, t)))
     assert model.swing_foot_pitch(0.0, A, LIMBS) == lift.pitch

@@ -484,9 +484,10 @@ def swing_control_points(attributes: WalkAttributes, limbs: LimbLengths, stance_
 def swing_ankle(phase: int, time: float, attributes: WalkAttributes, limbs: LimbLengths) -> tuple:
     """The swing ankle (z, y) of the left step: along a Bézier curve at the eased progress.
 
-    Phase 1: the left ankle on curve 2 from the peak above the right ankle (z = 0) to its landing
-    point at z = S. Phase 3: the right ankle on curve 1 from its lift-off point
-    (:func:`lift_off`) to the peak above the left ankle (z = S). The curve parameter is
+    Phase 1: the left ankle on curve 2 of its swing (which began at the previous step's lift-off)
+    from the peak above the right ankle (z = 0) to its landing point at z = S. Phase 3: the right
+    ankle on curve 1 from its lift-off point (:func:`lift_off`) to the peak above the left ankle
+    (z = S). The curve parameter is
     ``ease(time, e)`` (:func:`ease`, :func:`walkfit.bezier.cubic_bezier`). ``WALK_MODEL.md``,
     "Control points" and "Ease Exponent".
 
@@ -498,11 +499,11 @@ def swing_ankle(phase: int, time: float, attributes: WalkAttributes, limbs: Limb
     True
     """
     progress = float(ease(time, attributes.ease_exponent))
-    if phase == 1:
-        curve = swing_control_points(attributes, limbs, 0.0, (math.nan, math.nan))[1]
+    lift_z, lift_y = lift_off(attributes, limbs).ankle
+    if phase == 1:     # the left foot lifted off in the step before, S further back
+        curve = swing_control_points(attributes, limbs, 0.0, (lift_z - attributes.step_length, lift_y))[1]
     elif phase == 3:
-        curve = swing_control_points(attributes, limbs, attributes.step_length,
-                                     lift_off(attributes, limbs).ankle)[0]
+        curve = swing_control_points(attributes, limbs, attributes.step_length, (lift_z, lift_y))[0]
     else:
         raise InputError(f"swing_ankle: phase must be 1 or 3, got {phase!r}")
     z, y = bezier.cubic_bezier(curve, progress).tolist()

@@ -8,11 +8,11 @@ second, single and batched, and one annealing chain's iterations per second) and
 ``benchmarks/bench_generator.py`` (generator throughput; NEW's copy of the script in both trees,
 so that both are timed by the same code). Prints every round's figures, then per figure the
 median over the rounds of each commit and the ratio new / old of the medians (above 1: NEW is
-faster), with the smallest and largest ratio of a round's pair.
+faster), the smallest and largest ratio of a round's pair, and the ratio of the best rounds.
 
 On a shared machine the figures move by 10-30 % with the load: alternating keeps both commits
-under the same conditions, and the median of several rounds damps single disturbed runs. The
-load average is printed with every round.
+under the same conditions, the median of several rounds damps single disturbed runs, and the
+best round of each is the one least disturbed. The load average is printed with every round.
 """
 from __future__ import annotations
 
@@ -61,7 +61,8 @@ def measure(tree: Path, seconds: float) -> dict:
 
 def _load() -> str:
     try:
-        return "load average %.2f %.2f %.2f" % os.getloadavg()
+        one, five, fifteen = os.getloadavg()
+        return f"load average {one:.2f} {five:.2f} {fifteen:.2f}"
     except OSError:
         return "load average unknown"
 
@@ -93,7 +94,8 @@ def compare(old: str, new: str, rounds: int, seconds: float) -> list:
             continue
         pairs = [n / o for o, n in zip(olds, news)]
         rows.append((name, statistics.median(olds), statistics.median(news),
-                     statistics.median(news) / statistics.median(olds), min(pairs), max(pairs)))
+                     statistics.median(news) / statistics.median(olds), min(pairs), max(pairs),
+                     max(news) / max(olds)))
     return rows
 
 
@@ -110,10 +112,12 @@ def main(argv=None) -> int:
     old, new = (_git("rev-parse", "--short", c) for c in (args.old, args.new))
     print(f"comparing {old} (old) and {new} (new), {args.rounds} alternated rounds, {os.cpu_count()} CPUs")
     rows = compare(old, new, args.rounds, args.seconds)
-    print(f"\n| figure (per second) | {old} median | {new} median | new / old | range of a round's ratio |")
-    print("|---|---|---|---|---|")
-    for name, old_median, new_median, ratio, low, high in rows:
-        print(f"| {name} | {old_median:,.0f} | {new_median:,.0f} | {ratio:.3f} | {low:.3f}-{high:.3f} |")
+    print(f"\n| figure (per second) | {old} median | {new} median | new / old (medians) "
+          "| a round's new / old | new / old (best rounds) |")
+    print("|---|---|---|---|---|---|")
+    for name, old_median, new_median, ratio, low, high, best in rows:
+        print(f"| {name} | {old_median:,.0f} | {new_median:,.0f} | {ratio:.3f} | {low:.3f}-{high:.3f} "
+              f"| {best:.3f} |")
     return 0
 
 

@@ -89,7 +89,7 @@ def _read_only(record):
 # ----------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class SkeletonConstants:
+class BodyGeometry:
     """What the kernel needs from the limb lengths (sagittal projections: see LimbLengths)."""
 
     limbs: LimbLengths
@@ -111,13 +111,13 @@ class SkeletonConstants:
 
 
 @functools.lru_cache(maxsize=64)
-def skeleton_constants(limbs: LimbLengths) -> SkeletonConstants:
-    """The :class:`SkeletonConstants` of some limb lengths (cached)."""
+def body_geometry(limbs: LimbLengths) -> BodyGeometry:
+    """The :class:`BodyGeometry` of some limb lengths (cached)."""
     leg = limbs.sagittal_leg_length
     thigh, shank = limbs.sagittal_thigh, limbs.sagittal_shank
     ah, foot = limbs.ankle_height, limbs.foot
     r = KEY_REACH * leg
-    return _read_only(SkeletonConstants(
+    return _read_only(BodyGeometry(
         limbs=limbs, stance_reach=r, reach_min=abs(thigh - shank) + REACH_MARGIN * leg,
         reach_max=leg - REACH_MARGIN * leg, ankle_height=ah, foot=foot,
         toe_to_ankle=float(np.hypot(ah, foot)), flat_ankle_angle=float(np.arctan2(ah, -foot)),
@@ -371,18 +371,18 @@ class ScalarMath:
         return a if cond else b
 
 
-def foot_roll(hip_z, hip_y, geo: SkeletonConstants, xp):
+def foot_roll(hip_z, hip_y, body: BodyGeometry, xp):
     """walk_model.rear_foot_roll for the right foot (toe base at z = f), the hip seen from the toe.
 
     ``xp`` is numpy (arrays) or :class:`ScalarMath` (floats). Returns the foot's pitch (heel up)
     and the ankle's z and y, as ``pitch, ankle_z, ankle_y = foot_roll(...)``.
     """
     D = xp.hypot(hip_z, hip_y)
-    cos_at_toe = (D * D + geo.roll_offset) / ((2.0 * geo.toe_to_ankle) * xp.maximum(D, 1e-12))
+    cos_at_toe = (D * D + body.roll_offset) / ((2.0 * body.toe_to_ankle) * xp.maximum(D, 1e-12))
     at_toe = xp.arccos(xp.minimum(xp.maximum(cos_at_toe, -1.0), 1.0))
-    pitch = xp.maximum(geo.flat_ankle_angle - xp.arctan2(hip_y, hip_z) - at_toe, 0.0)
-    direction = geo.flat_ankle_angle - pitch
-    return pitch, geo.foot + geo.toe_to_ankle * xp.cos(direction), geo.toe_to_ankle * xp.sin(direction)
+    pitch = xp.maximum(body.flat_ankle_angle - xp.arctan2(hip_y, hip_z) - at_toe, 0.0)
+    direction = body.flat_ankle_angle - pitch
+    return pitch, body.foot + body.toe_to_ankle * xp.cos(direction), body.toe_to_ankle * xp.sin(direction)
 
 
 class KeyFramePoses(NamedTuple):
@@ -407,28 +407,28 @@ class KeyFramePoses(NamedTuple):
     reach_fails: object
 
 
-def key_frame_poses(S, H, aF, aB, geo: SkeletonConstants, tab: FrameTable, xp) -> KeyFramePoses:
+def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp) -> KeyFramePoses:
     """Key-frame hips, Hermite tangents, lift-off and key-frame reaches of the left step.
 
     S, H, aF, aB (m, rad): floats with :class:`ScalarMath`, (B,) arrays with numpy.
     """
-    r, ah = geo.stance_reach, geo.ankle_height
+    r, ah = body.stance_reach, body.ankle_height
     sF, cF, sB, cB = xp.sin(aF), xp.cos(aF), xp.sin(aB), xp.cos(aB)
     z2, z3, y2, y3 = r * sF, S - r * sB, r * cF, r * cB      # hip at K2 and K3, above ankle height
-    mz0 = xp.maximum(r * cF * aF * tab.phase2_per_phase1, 0.0)   # hip velocity at K2, K3 (phase-2 time)
-    mz1 = xp.maximum(r * cB * aB * tab.phase2_per_phase3, 0.0)
-    my0 = -r * sF * aF * tab.phase2_per_phase1
-    my1 = r * sB * aB * tab.phase2_per_phase3
+    mz0 = xp.maximum(r * cF * aF * table.phase2_per_phase1, 0.0)   # hip velocity at K2, K3 (phase-2 time)
+    mz1 = xp.maximum(r * cB * aB * table.phase2_per_phase3, 0.0)
+    my0 = -r * sF * aF * table.phase2_per_phase1
+    my1 = r * sB * aB * table.phase2_per_phase3
     dz = z3 - z2
     norm = xp.sqrt(mz0 * mz0 + mz1 * mz1)                     # Fritsch-Carlson: monotone when dz > 0
     scale = xp.where(dz > 0, xp.minimum(1.0, 3.0 * dz / xp.maximum(norm, 1e-300)), 0.0)
-    pitch, lift_z, lift_y = foot_roll(z3 - geo.foot, y3 + ah, geo, xp)   # rear foot at K3: lift-off
+    pitch, lift_z, lift_y = foot_roll(z3 - body.foot, y3 + ah, body, xp)   # rear foot at K3: lift-off
     # reach at the key frames: K1 swing ankle at the peak; K2 front foot; K3 rear foot at lift-off
     d1 = xp.maximum(r - H, H - r)
     d2 = xp.hypot(S - z2, y2)
     d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
-    fails = ((d1 < geo.reach_min) | (d1 > geo.reach_max) | (d2 > geo.reach_max) | (d2 < geo.reach_min)
-             | (d3 > geo.reach_max) | (d3 < geo.reach_min))
+    fails = ((d1 < body.reach_min) | (d1 > body.reach_max) | (d2 > body.reach_max) | (d2 < body.reach_min)
+             | (d3 > body.reach_max) | (d3 < body.reach_min))
     return KeyFramePoses(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1, pitch, lift_z,
                          lift_y, fails)
 
@@ -441,28 +441,28 @@ DS_ROOT_Z, DS_HIP_Y, DS_REAR_ANKLE_Z, DS_REAR_ANKLE_Y, DS_FOOT_ANGLE = range(5)
 _FLOAT_ROLLS = 4   # one vector's phase-2 frames computed with floats, at most (see double_support)
 
 
-def double_support(key: KeyFramePoses, geo: SkeletonConstants, tab: FrameTable) -> np.ndarray | None:
+def double_support(key: KeyFramePoses, body: BodyGeometry, table: FrameTable) -> np.ndarray | None:
     """The hip's Hermite path and the rear-foot roll at the requested phase-2 frames, per vector.
 
     -> (5, n2, B), rows DS_ROOT_Z ... DS_FOOT_ANGLE; None without phase-2 frames. One vector's
     Hermite sums and rolls are Python floats, in the batch's order (the same bits), for a few
     frames; for more (a full cycle has 2 n2), numpy calls on (n2, 1) arrays are faster.
     """
-    if not tab.has_double_support:
+    if not table.has_double_support:
         return None
     z2, mz0, z3, mz1, y2, my0, y3, my1 = key[:8]
-    if isinstance(z2, float) and len(tab.hermite_rows) <= _FLOAT_ROLLS:
+    if isinstance(z2, float) and len(table.hermite_rows) <= _FLOAT_ROLLS:
         rows = []
-        for h0, h1, h2, h3 in tab.hermite_rows:
+        for h0, h1, h2, h3 in table.hermite_rows:
             root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1
             hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
-            pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, ScalarMath)
+            pitch, ankle_z, ankle_y = foot_roll(root_z - body.foot, hip_y, body, ScalarMath)
             rows.append((root_z, hip_y, ankle_z, ankle_y, -pitch))
         return np.array(rows).T[:, :, None]                    # (5, n2, 1)
-    h0, h1, h2, h3 = tab.hermite_basis
+    h0, h1, h2, h3 = table.hermite_basis
     root_z = h0 * z2 + h1 * mz0 + h2 * z3 + h3 * mz1          # (n2, B)
     hip_y = h0 * y2 + h1 * my0 + h2 * y3 + h3 * my1
-    pitch, ankle_z, ankle_y = foot_roll(root_z - geo.foot, hip_y, geo, np)
+    pitch, ankle_z, ankle_y = foot_roll(root_z - body.foot, hip_y, body, np)
     return np.stack([root_z, hip_y, ankle_z, ankle_y, np.negative(pitch, out=pitch)])
 
 
@@ -490,20 +490,20 @@ class VectorConstants(NamedTuple):
                                self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1])
 
 
-def vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorConstants:
+def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
     """The :class:`VectorConstants` of vectors V (B, 14)."""
     if V.shape[0] == 1:
-        return _one_vector_constants(V, geo, tab)
+        return _one_vector_constants(V, body, table)
     VT = np.ascontiguousarray(V.T)            # (14, B)
     leg_angles = VT[3:5] * _DEG               # (2, B)
     ease_exponent = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
-    key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], geo, tab, np)
+    key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], body, table, np)
     curve_input = np.concatenate([VT, key.lift_z[None], key.lift_y[None], np.ones((1, V.shape[0]))])
-    return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent, double_support(key, geo, tab),
+    return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent, double_support(key, body, table),
                            key.lift_pitch, curve_input, key.reach_fails)
 
 
-def _one_vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorConstants:
+def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
     """One vector: the batch arithmetic with B = 1, its constants computed with Python floats.
 
     In the same order and with the same bits as the batch's arrays (much faster than numpy calls
@@ -514,9 +514,9 @@ def _one_vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorC
     S, H, A, aF, aB, e = values[:6]
     A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
     e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch
-    key = key_frame_poses(S, H, aF, aB, geo, tab, ScalarMath)
+    key = key_frame_poses(S, H, aF, aB, body, table, ScalarMath)
     curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0])[:, None]
-    return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, geo, tab),
+    return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, body, table),
                            key.lift_pitch, curve_input, key.reach_fails)
 
 
@@ -524,65 +524,65 @@ def _one_vector_constants(V, geo: SkeletonConstants, tab: FrameTable) -> VectorC
 # Per frame: the poses of a chunk
 # ----------------------------------------------------------------------------------------------
 
-def swing_coefficients(constants: VectorConstants, geo: SkeletonConstants) -> np.ndarray:
+def swing_coefficients(constants: VectorConstants, body: BodyGeometry) -> np.ndarray:
     """Horner coefficients of the swing curves, (4, 2 (z, y), 2 curves [left, right leg], 1, B)."""
     curve_input = constants.curve_input
     B = curve_input.shape[1]
     if B == 1:   # two equal columns: BLAS's product with one column (dgemv) rounds differently
-        coefficients = (geo.curve_map @ np.concatenate([curve_input, curve_input], axis=1))[:, :1]
+        coefficients = (body.curve_map @ np.concatenate([curve_input, curve_input], axis=1))[:, :1]
     else:        # from a column of a matrix product (dgemm)
-        coefficients = geo.curve_map @ np.ascontiguousarray(curve_input)
+        coefficients = body.curve_map @ np.ascontiguousarray(curve_input)
     return coefficients.reshape(4, 2, 2, 1, B)
 
 
-def eased_progress(tab: FrameTable, ease_exponent) -> np.ndarray:
+def eased_progress(table: FrameTable, ease_exponent) -> np.ndarray:
     """walk_model.ease of [phase time, arm time] at every frame, (2, K, B).
 
     As ``1 / (1 + ((1 - t) / t)^e)``: one power instead of two; 1 at t = 1, 0 at t = 0.
     """
-    progress = tab.ease_odds ** ease_exponent
+    progress = table.ease_odds ** ease_exponent
     progress += 1.0
     np.divide(1.0, progress, out=progress)
     return progress
 
 
-def root_path(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable):
+def root_path(constants: VectorConstants, body: BodyGeometry, table: FrameTable):
     """Root z and hip height (K, B): pendulum in single support, Hermite in double support."""
-    r = geo.stance_reach
-    angle = tab.pendulum_weights @ constants.leg_angles          # (K, B)
-    root_z = tab.in_phase3 * constants.step_length + r * np.sin(angle)
-    hip_y = r * np.cos(angle) + geo.ankle_height
-    if tab.has_double_support:
-        root_z[tab.double_support_index] = constants.double_support[DS_ROOT_Z]
-        hip_y[tab.double_support_index] = constants.double_support[DS_HIP_Y]
+    r = body.stance_reach
+    angle = table.pendulum_weights @ constants.leg_angles          # (K, B)
+    root_z = table.in_phase3 * constants.step_length + r * np.sin(angle)
+    hip_y = r * np.cos(angle) + body.ankle_height
+    if table.has_double_support:
+        root_z[table.double_support_index] = constants.double_support[DS_ROOT_Z]
+        hip_y[table.double_support_index] = constants.double_support[DS_HIP_Y]
     return root_z, hip_y
 
 
-def ankle_targets(constants: VectorConstants, progress, geo: SkeletonConstants, tab: FrameTable):
+def ankle_targets(constants: VectorConstants, progress, body: BodyGeometry, table: FrameTable):
     """Ankle targets z, y and foot segment angles (minus the pitch), each (2 legs, K, B).
 
     Swing curve (by Horner's rule), planted (left at S, right at 0) or rolling about the toe.
     """
-    c = swing_coefficients(constants, geo)
+    c = swing_coefficients(constants, body)
     u = progress[0]                                               # (K, B)
     swing = c[0] + u * (c[1] + u * (c[2] + u * c[3]))             # (2 (z, y), 2, K, B)
-    z = np.where(tab.leg_swings, swing[0], constants.step_length * _PLANT_Z)
-    y = np.where(tab.leg_swings, swing[1], geo.ankle_height)
-    foot_angle = tab.swing_pitch_sign * (constants.lift_pitch * (1.0 - u))   # eases to flat in the swing
-    if tab.has_double_support:       # only the phase-2 frames roll (z, y, foot_angle are fresh arrays)
-        dbl, index = constants.double_support, tab.double_support_index
+    z = np.where(table.leg_swings, swing[0], constants.step_length * _PLANT_Z)
+    y = np.where(table.leg_swings, swing[1], body.ankle_height)
+    foot_angle = table.swing_pitch_sign * (constants.lift_pitch * (1.0 - u))   # eases to flat in the swing
+    if table.has_double_support:       # only the phase-2 frames roll (z, y, foot_angle are fresh arrays)
+        dbl, index = constants.double_support, table.double_support_index
         z[1, index] = dbl[DS_REAR_ANKLE_Z]
         y[1, index] = dbl[DS_REAR_ANKLE_Y]
         foot_angle[1, index] = dbl[DS_FOOT_ANGLE]
     return z, y, foot_angle
 
 
-def leg_angles(forward, down, reach, geo: SkeletonConstants):
+def leg_angles(forward, down, reach, body: BodyGeometry):
     """walk_model.leg_ik: thigh and shank segment angles (2 legs, K, B), the knee forward.
 
     ``forward``, ``down``: hip -> ankle target; ``reach``: its clamped length.
     """
-    triangle = np.arccos(reach * geo.ik_scale + geo.ik_offset / reach)   # [hip, ankle] angles
+    triangle = np.arccos(reach * body.ik_scale + body.ik_offset / reach)   # [hip, ankle] angles
     direction = np.arctan2(forward, down)
     return direction + triangle[0], direction - triangle[1]
 
@@ -605,10 +605,10 @@ def hip_ankle_lines(forward, down, distance, reach):
     return line
 
 
-def arm_angles(constants: VectorConstants, progress, tab: FrameTable):
+def arm_angles(constants: VectorConstants, progress, table: FrameTable):
     """walk_model.upper_arm_angles and forearm_angle: (upper arm, forearm), each (2 arms, K, B)."""
     A = constants.arm_angle
-    upper = tab.arm_sign * (A * (progress[1] - 0.5)) + ARM_CENTRE_DEG * _DEG
+    upper = table.arm_sign * (A * (progress[1] - 0.5)) + ARM_CENTRE_DEG * _DEG
     forearm = (1.0 + ELBOW_GAIN) * upper + ((ELBOW_REST_DEG - ELBOW_GAIN * ARM_CENTRE_DEG) * _DEG
                                             + 0.5 * ELBOW_GAIN * A)
     return upper, forearm
@@ -630,7 +630,7 @@ def cos_sin(angles):
     return out
 
 
-def fk_rows_for(geo: SkeletonConstants, rows: np.ndarray, relative=False, knees=True):
+def fk_rows_for(body: BodyGeometry, rows: np.ndarray, relative=False, knees=True):
     """The ROW_SEGMENTS rows and constants of the given output rows, ((R, 10), (2, R, 1)).
 
     The constants are relative to the root row's if ``relative``. Without ``knees``, the columns
@@ -639,32 +639,32 @@ def fk_rows_for(geo: SkeletonConstants, rows: np.ndarray, relative=False, knees=
     in the constants. Memoised per skeleton (a handful of row sets: one per joint request).
     """
     key = (rows.tobytes(), relative, knees)
-    hit = geo.fk_memo.get(key)
+    hit = body.fk_memo.get(key)
     if hit is None:
         segments = ROW_SEGMENTS[rows]
-        const = geo.row_heights[:, rows] - (geo.row_heights[:, :1] if relative else 0.0)
+        const = body.row_heights[:, rows] - (body.row_heights[:, :1] if relative else 0.0)
         if not knees:
             assert np.array_equal(segments[:, :2], segments[:, 2:4]), "knee rows need the knee path"
-            const = const + segments[:, 4][None, :, None] * geo.segment_rest[4, :, 0][:, None, None]
+            const = const + segments[:, 4][None, :, None] * body.segment_rest[4, :, 0][:, None, None]
             segments = segments[:, [0, 1, 5, 6, 7, 8, 9]]
         segments = np.ascontiguousarray(segments)
         segments.flags.writeable = False
         const.flags.writeable = False
-        hit = geo.fk_memo.setdefault(key, (segments, const))
+        hit = body.fk_memo.setdefault(key, (segments, const))
     return hit
 
 
 class Poses(NamedTuple):
     """The poses of a chunk, in the left step's coordinates."""
 
-    yz: np.ndarray                # (2 (y, z), R rows, K, B) of tab.rows
+    yz: np.ndarray                # (2 (y, z), R rows, K, B) of table.rows
     clamped: np.ndarray           # (2 legs, K, B) the leg's reach was clamped at the frame
     unreachable: np.ndarray       # (B,) clamped in a requested frame, or a key-frame reach fails
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
 
 
-def evaluate(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable,
+def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
              want_angles=False, relative=False) -> Poses:
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
@@ -674,32 +674,32 @@ def evaluate(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable
     product, each row a sum of segment vectors with coefficients 0, 1, 2 (folding the two products
     into one matrix would let BLAS reorder the sums by shape).
     """
-    progress = eased_progress(tab, constants.ease_exponent)
-    root_z, hip_y = root_path(constants, geo, tab)
-    target_z, target_y, foot_angle = ankle_targets(constants, progress, geo, tab)
+    progress = eased_progress(table, constants.ease_exponent)
+    root_z, hip_y = root_path(constants, body, table)
+    target_z, target_y, foot_angle = ankle_targets(constants, progress, body, table)
     # two-bone IK: the hip -> ankle target, its length clamped to the reachable (flagged)
     forward = target_z - root_z
     down = hip_y - target_y
     distance = np.hypot(forward, down)
-    reach = np.minimum(np.maximum(distance, geo.reach_min), geo.reach_max)
+    reach = np.minimum(np.maximum(distance, body.reach_min), body.reach_max)
     clamped = reach != distance                                    # (2, K, B)
-    if tab.needs_arms or want_angles:
-        upper, forearm = arm_angles(constants, progress, tab)
+    if table.needs_arms or want_angles:
+        upper, forearm = arm_angles(constants, progress, table)
     else:    # the arm rows are not computed (see fk_rows_for): any finite values do
         upper = forearm = foot_angle
     K, B = root_z.shape
-    knees = tab.needs_knees or want_angles
+    knees = table.needs_knees or want_angles
     if knees:
-        thigh, shank = leg_angles(forward, down, reach, geo)
+        thigh, shank = leg_angles(forward, down, reach, body)
         angles = np.concatenate([thigh, shank, foot_angle, upper, forearm])    # (10, K, B)
         trig = cos_sin(angles.reshape(10, K * B))                             # (10, [cos, sin], K B)
-        segments = (geo.segment_rest @ trig).swapaxes(0, 1)                   # (2 (y, z), 10, K B)
+        segments = (body.segment_rest @ trig).swapaxes(0, 1)                   # (2 (y, z), 10, K B)
     else:   # and the left foot is flat in the left step (its foot angle is 0): a constant
         angles = np.concatenate([foot_angle[1:], upper, forearm])             # (5, K, B)
         trig = cos_sin(angles.reshape(5, K * B))
         segments = np.concatenate((hip_ankle_lines(forward, down, distance, reach),
-                                   (geo.segment_rest[5:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 7, K B)
-    rows, const = fk_rows_for(geo, tab.rows, relative, knees)
+                                   (body.segment_rest[5:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 7, K B)
+    rows, const = fk_rows_for(body, table.rows, relative, knees)
     yz = rows @ segments                                                      # (2, R, K B)
     if not relative:     # relative to the root, the base (hip height, root z) cancels
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
@@ -709,38 +709,38 @@ def evaluate(constants: VectorConstants, geo: SkeletonConstants, tab: FrameTable
                  constants.step_length, angles if want_angles else None)
 
 
-def evaluate_in_chunks(V, geo: SkeletonConstants, tab: FrameTable, relative=False):
+def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False):
     """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
     cache: several times faster than one big batch), the per-vector constants once for all.
 
     Yields ``b0, b1, poses``: the chunk's rows ``b0:b1`` of V and their :class:`Poses`.
     """
-    constants = vector_constants(V, geo, tab)
+    constants = vector_constants(V, body, table)
     B = V.shape[0]
     for b0 in range(0, max(B, 1), BATCH_CHUNK):
         b1 = min(b0 + BATCH_CHUNK, B)
-        yield b0, b1, evaluate(constants if b1 - b0 == B else constants.columns(b0, b1), geo, tab,
+        yield b0, b1, evaluate(constants if b1 - b0 == B else constants.columns(b0, b1), body, table,
                                relative=relative)
 
 
-def world_positions(yz, step_length, geo: SkeletonConstants, tab: FrameTable, out=None):
+def world_positions(yz, step_length, body: BodyGeometry, table: FrameTable, out=None):
     """Output frames and joints, mirroring the right step: (B, K, Jsel, 3), written into `out`."""
     B = yz.shape[-1]
-    K, J = tab.n_frames, len(tab.joints)
-    picked = yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(tab.output_index, axis=1)  # (2, K Jsel, B)
+    K, J = table.n_frames, len(table.joints)
+    picked = yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(table.output_index, axis=1)  # (2, K Jsel, B)
     if out is None:
         out = np.empty((B, K, J, 3))
-    out[..., 0] = geo.rest_x[tab.joints]
+    out[..., 0] = body.rest_x[table.joints]
     out[..., 1:] = picked.transpose(2, 1, 0).reshape(B, K, J, 2)
     shift = step_length if B == 1 else step_length[:, None, None]
-    out[..., 2] += tab.in_right_step * shift
+    out[..., 2] += table.in_right_step * shift
     return out
 
 
-def root_relative(yz, tab: FrameTable):
+def root_relative(yz, table: FrameTable):
     """A chunk's root-relative (y, z) of the output frames and joints, (2, K * Jsel, B)."""
     B = yz.shape[-1]
-    return yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(tab.output_index, axis=1)
+    return yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(table.output_index, axis=1)
 
 
 def check_vectors(vectors):

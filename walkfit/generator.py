@@ -74,26 +74,26 @@ def _check_phase_frames(phase_frames) -> PhaseFrames:
 
 
 @functools.lru_cache(maxsize=64)
-def _constants_of_skeleton(skeleton: Skeleton) -> kernel.SkeletonConstants:
-    return kernel.skeleton_constants(limb_lengths(skeleton))
+def _geometry_of_skeleton(skeleton: Skeleton) -> kernel.BodyGeometry:
+    return kernel.body_geometry(limb_lengths(skeleton))
 
 
 @functools.lru_cache(maxsize=1)
-def _default_constants() -> kernel.SkeletonConstants:
-    return kernel.skeleton_constants(LimbLengths.default())
+def _default_geometry() -> kernel.BodyGeometry:
+    return kernel.body_geometry(LimbLengths.default())
 
 
-def _skeleton_constants(skeleton) -> kernel.SkeletonConstants:
+def _body_geometry(skeleton) -> kernel.BodyGeometry:
     if skeleton is None:
-        return _default_constants()
-    return _constants_of_skeleton(_check_skeleton(skeleton))
+        return _default_geometry()
+    return _geometry_of_skeleton(_check_skeleton(skeleton))
 
 
 def _request(vectors, phase_frames, skeleton, frames, joints):
     """Checked vectors (B, 14), whether one was given, the skeleton's constants and the frame table."""
     V, single = kernel.check_vectors(vectors)
     pf = _check_phase_frames(phase_frames)
-    return V, single, _skeleton_constants(skeleton), kernel.request_table(pf, frames, joints)
+    return V, single, _body_geometry(skeleton), kernel.request_table(pf, frames, joints)
 
 
 def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -129,11 +129,11 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
     >>> yz.shape, float(yz[0, 0, 0]), bool(bad[0])
     ((2, 4, 1), 0.0, False)
     """
-    V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
+    V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    chunks = [(kernel.root_relative(poses.yz, tab), poses.unreachable)
-              for _, _, poses in kernel.evaluate_in_chunks(V, geo, tab, relative=True)]
+    chunks = [(kernel.root_relative(poses.yz, table), poses.unreachable)
+              for _, _, poses in kernel.evaluate_in_chunks(V, body, table, relative=True)]
     if len(chunks) == 1:
         return chunks[0]
     return (np.concatenate([yz for yz, _ in chunks], axis=2),
@@ -153,11 +153,11 @@ def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, join
     yz : ndarray, shape (2, K * Jsel, b1 - b0)
     unreachable : ndarray of bool, shape (b1 - b0,)
     """
-    V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
+    V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    for b0, b1, poses in kernel.evaluate_in_chunks(V, geo, tab, relative=True):
-        yield b0, b1, kernel.root_relative(poses.yz, tab), poses.unreachable
+    for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True):
+        yield b0, b1, kernel.root_relative(poses.yz, table), poses.unreachable
 
 
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -203,12 +203,12 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     >>> pos.shape, bad.shape
     ((2, 130, 21, 3), (2,))
     """
-    V, single, geo, tab = _request(vectors, phase_frames, skeleton, frames, joints)
+    V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
     B = V.shape[0]
-    out = np.empty((B, tab.n_frames, len(tab.joints), 3))
+    out = np.empty((B, table.n_frames, len(table.joints), 3))
     unreachable = np.empty(B, dtype=bool)
-    for b0, b1, poses in kernel.evaluate_in_chunks(V, geo, tab):
-        kernel.world_positions(poses.yz, poses.step_length, geo, tab, out[b0:b1])
+    for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table):
+        kernel.world_positions(poses.yz, poses.step_length, body, table, out[b0:b1])
         unreachable[b0:b1] = poses.unreachable
     if single:
         return out[0], unreachable[0]
@@ -276,19 +276,19 @@ def _rotations_x(angles):
     return R
 
 
-def _local_rotations(segment_angles, tab) -> np.ndarray:
+def _local_rotations(segment_angles, table) -> np.ndarray:
     """Joint rotations relative to the parent (K, 21, 3, 3) from the segment angles (10, K, 1).
 
     A joint's global rotation is Rx(-angle) of the segment it turns
     (:data:`walkfit.walk_model.SEGMENT_JOINTS`), mirrored on the right step.
     """
     a = -segment_angles[..., 0]                        # (10 segments, K)
-    glob = np.zeros((tab.n_frames, kernel.N_JOINTS))
+    glob = np.zeros((table.n_frames, kernel.N_JOINTS))
     for side, first in ((0, 2), (1, 7)):               # hip, knee, ankle, midtarsal, toe
         glob[:, first: first + 5] = a[[side, 2 + side, 4 + side, 4 + side, 4 + side]].T
     for side, first in ((0, 15), (1, 18)):             # shoulder, elbow, wrist
         glob[:, first: first + 3] = a[[6 + side, 8 + side, 8 + side]].T
-    glob = np.take_along_axis(glob, tab.source_joint, axis=1)
+    glob = np.take_along_axis(glob, table.source_joint, axis=1)
     local = glob.copy()
     local[:, 1:] = glob[:, 1:] - glob[:, _PARENTS[1:]]
     return _rotations_x(local)
@@ -325,16 +325,16 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
                               include_boundaries="right", unit="frames per second")
     pf = _check_phase_frames(phase_frames)
     skeleton = _check_skeleton(skeleton)
-    geo = _skeleton_constants(skeleton)
-    tab = kernel.frame_table(pf, None, None)
-    poses = kernel.evaluate(kernel.vector_constants(attrs.to_vector()[None, :], geo, tab), geo, tab,
+    body = _body_geometry(skeleton)
+    table = kernel.frame_table(pf, None, None)
+    poses = kernel.evaluate(kernel.vector_constants(attrs.to_vector()[None, :], body, table), body, table,
                             want_angles=True)
-    positions = kernel.world_positions(poses.yz, poses.step_length, geo, tab)[0]
-    canonical = loa1_skeleton(geo.limbs)
+    positions = kernel.world_positions(poses.yz, poses.step_length, body, table)[0]
+    canonical = loa1_skeleton(body.limbs)
     if not np.allclose(canonical.offsets, skeleton.offsets, rtol=0, atol=1e-12):
         skeleton = canonical
     return WalkCycle(
-        positions=positions, local_rotations=_local_rotations(poses.segment_angles, tab),
+        positions=positions, local_rotations=_local_rotations(poses.segment_angles, table),
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,
         unreachable=poses.clamped.any(0)[:, 0], frame_rate=frame_rate, skeleton=skeleton,
         phase_frames=pf, attributes=attrs,

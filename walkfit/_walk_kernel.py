@@ -31,7 +31,7 @@ import numpy as np
 
 from walkfit.attributes import VECTOR_NAMES, PhaseFrames
 from walkfit.errors import InputError, InputTypeError
-from walkfit.skeleton import LOA1_JOINTS, LOA1_MIRROR, LimbLengths, loa1_skeleton
+from walkfit.skeleton import LOA1_JOINTS, LOA1_MIRROR, LimbLengths, Skeleton, loa1_skeleton
 from walkfit.walk_model import (
     ARM_CENTRE_DEG,
     EASE_LIMITS,
@@ -93,6 +93,7 @@ class BodyGeometry:
     """What the kernel needs from the limb lengths (sagittal projections: see LimbLengths)."""
 
     limbs: LimbLengths
+    skeleton: Skeleton          # loa1_skeleton(limbs), the skeleton the walk is posed on
     stance_reach: float         # r = KEY_REACH * sagittal leg length
     reach_min: float            # the IK's clamp limits (walk_model.reach_limits)
     reach_max: float
@@ -117,8 +118,9 @@ def body_geometry(limbs: LimbLengths) -> BodyGeometry:
     thigh, shank = limbs.sagittal_thigh, limbs.sagittal_shank
     ah, foot = limbs.ankle_height, limbs.foot
     r = KEY_REACH * leg
+    skeleton = loa1_skeleton(limbs)
     return _read_only(BodyGeometry(
-        limbs=limbs, stance_reach=r, reach_min=abs(thigh - shank) + REACH_MARGIN * leg,
+        limbs=limbs, skeleton=skeleton, stance_reach=r, reach_min=abs(thigh - shank) + REACH_MARGIN * leg,
         reach_max=leg - REACH_MARGIN * leg, ankle_height=ah, foot=foot,
         toe_to_ankle=float(np.hypot(ah, foot)), flat_ankle_angle=float(np.arctan2(ah, -foot)),
         roll_offset=float(ah * ah + foot * foot - r * r),
@@ -126,7 +128,7 @@ def body_geometry(limbs: LimbLengths) -> BodyGeometry:
         ik_offset=np.array([(thigh * thigh - shank * shank) / (2 * thigh),
                             (shank * shank - thigh * thigh) / (2 * shank)])[:, None, None, None],
         segment_rest=_segment_rest(limbs), row_heights=_row_heights(limbs), fk_memo={},
-        rest_x=loa1_skeleton(limbs).rest_positions()[:, 0].copy(), curve_map=_curve_map(ah),
+        rest_x=skeleton.rest_positions()[:, 0].copy(), curve_map=_curve_map(ah),
     ))
 
 

@@ -34,7 +34,6 @@ from walkfit.skeleton import (
     Skeleton,
     default_skeleton,
     limb_lengths,
-    loa1_skeleton,
 )
 from walkfit.validation import check_instance, check_scalar
 from walkfit.walk_model import (
@@ -330,9 +329,8 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     poses = kernel.evaluate(kernel.vector_constants(attrs.to_vector()[None, :], body, table), body, table,
                             want_angles=True)
     positions = kernel.world_positions(poses.yz, poses.step_length, body, table)[0]
-    canonical = loa1_skeleton(body.limbs)
-    if not np.allclose(canonical.offsets, skeleton.offsets, rtol=0, atol=1e-12):
-        skeleton = canonical
+    if np.abs(body.skeleton.offsets - skeleton.offsets).max() > 1e-12:   # not built by loa1_skeleton
+        skeleton = body.skeleton
     return WalkCycle(
         positions=positions, local_rotations=_local_rotations(poses.segment_angles, table),
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,

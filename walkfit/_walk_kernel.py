@@ -218,7 +218,7 @@ class FrameTable:
     source_joint: np.ndarray        # (K, Jsel) LOA1 joint whose left-step pose gives each output joint
     joints: np.ndarray              # (Jsel,)
     needs_arms: bool                # any arm joint requested
-    needs_knees: bool               # any knee row needed (else the legs need no angles, see leg_segments)
+    needs_knees: bool               # any knee row needed (else no leg angles: hip_ankle_lines)
 
 
 @functools.lru_cache(maxsize=256)

@@ -16,8 +16,8 @@ best round of each is the one least disturbed. The load average is printed with 
 
 ``--instructions`` adds a measure the load does not move: the instructions one call of the
 generator executes (single vector, batch of 1024, full cycle), counted by valgrind's callgrind
-(``apt-get install valgrind``) as the difference between a run of many calls and a run of a
-few, for each commit.
+(``apt-get install valgrind``) as the difference between a run of many calls and a run of one,
+for each commit, with a fixed hash seed and one BLAS thread (the same count every run).
 
     python benchmarks/compare_commits.py OLD NEW --rounds 5 [--instructions]
 """
@@ -89,8 +89,10 @@ call = {"single vector, 11 frames": lambda: generate_positions(v, pf, sk, frames
 for _ in range(int(sys.argv[2])):
     call()
 """
-_COUNTED_CALLS = {"single vector, 11 frames": 200, "root-relative, single vector": 200,
-                  "root-relative, batch of 1024": 8, "full cycle with rotations (130 frames)": 50}
+_COUNTED_CALLS = {"single vector, 11 frames": 1000, "root-relative, single vector": 1000,
+                  "root-relative, batch of 1024": 20, "full cycle with rotations (130 frames)": 200}
+# A fixed hash seed and one BLAS thread (idle BLAS threads spin) make a count the same every run.
+_DETERMINISTIC = {"PYTHONHASHSEED": "0", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 _COLLECTED = re.compile(r"Collected\s*:\s*(\d+)")
 
 
@@ -99,7 +101,8 @@ def instructions_per_call(tree: Path, workload: str) -> float:
     def count(calls):
         result = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
                                  sys.executable, "-c", _WORKLOAD, workload, str(calls)],
-                                cwd=tree, capture_output=True, text=True)
+                                cwd=tree, capture_output=True, text=True,
+                                env={**os.environ, **_DETERMINISTIC})
         match = _COLLECTED.search(result.stderr)
         if result.returncode != 0 or not match:
             raise SystemExit(f"valgrind failed in {tree}:\n{result.stderr[-2000:]}")

@@ -25,7 +25,6 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
@@ -75,6 +74,11 @@ for _side in (0, 1):
 ROW_SEGMENTS.flags.writeable = False
 _KNEE_ROWS = (6, 7)
 _PLANT_Z = np.array([1.0, 0.0])[:, None, None]    # planted ankles: the left at z = S, the right at 0
+
+
+# The records of one call (KeyFramePoses, VectorConstants, Poses) are slotted dataclasses, not
+# frozen ones or named tuples: several are made per call, and these are the quickest to make and
+# to read (they are not changed after they are made).
 
 
 def _read_only(record):
@@ -387,7 +391,8 @@ def foot_roll(hip_z, hip_y, body: BodyGeometry, xp):
     return pitch, body.foot + body.toe_to_ankle * xp.cos(direction), body.toe_to_ankle * xp.sin(direction)
 
 
-class KeyFramePoses(NamedTuple):
+@dataclass(slots=True)
+class KeyFramePoses:
     """Per-vector constants from the key-frame poses of the left step (floats or (B,) arrays).
 
     The double-support hip's Hermite curves (end points at K2 and K3 and tangents, of z and of
@@ -452,7 +457,8 @@ def double_support(key: KeyFramePoses, body: BodyGeometry, table: FrameTable) ->
     """
     if not table.has_double_support:
         return None
-    z2, mz0, z3, mz1, y2, my0, y3, my1 = key[:8]
+    z2, mz0, z3, mz1 = key.z_k2, key.z_tangent_k2, key.z_k3, key.z_tangent_k3
+    y2, my0, y3, my1 = key.y_k2, key.y_tangent_k2, key.y_k3, key.y_tangent_k3
     if isinstance(z2, float) and len(table.hermite_rows) <= _FLOAT_ROLLS:
         rows = []
         for h0, h1, h2, h3 in table.hermite_rows:
@@ -468,7 +474,8 @@ def double_support(key: KeyFramePoses, body: BodyGeometry, table: FrameTable) ->
     return np.stack([root_z, hip_y, ankle_z, ankle_y, np.negative(pitch, out=pitch)])
 
 
-class VectorConstants(NamedTuple):
+@dataclass(slots=True)
+class VectorConstants:
     """The per-vector constants of a batch, computed once for all its chunks.
 
     Python floats (and (1,)-shaped arrays) for one vector, (B,)-shaped arrays for a batch.
@@ -481,6 +488,7 @@ class VectorConstants(NamedTuple):
     double_support: np.ndarray | None   # (5, n2, B): double_support's rows DS_ROOT_Z ...
     lift_pitch: object            # the rear foot's pitch at K3 (rad)
     curve_input: np.ndarray       # (17, B) [vector, lift z, lift y, 1]: the input of curve_map
+                                  # (for one vector (17, 2), its column twice: swing_coefficients)
     key_reach_fails: object       # (B,) bool
 
     def columns(self, b0, b1) -> VectorConstants:
@@ -517,7 +525,8 @@ def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorCon
     A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
     e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch
     key = key_frame_poses(S, H, aF, aB, body, table, ScalarMath)
-    curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0])[:, None]
+    # the input column twice (see swing_coefficients), as np.concatenate([column, column], 1) lays it out
+    curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0]).repeat(2).reshape(17, 2)
     return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, body, table),
                            key.lift_pitch, curve_input, key.reach_fails)
 
@@ -529,9 +538,11 @@ def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorCon
 def swing_coefficients(constants: VectorConstants, body: BodyGeometry) -> np.ndarray:
     """Horner coefficients of the swing curves, (4, 2 (z, y), 2 curves [left, right leg], 1, B)."""
     curve_input = constants.curve_input
-    B = curve_input.shape[1]
+    B = constants.ease_exponent.shape[0]
     if B == 1:   # two equal columns: BLAS's product with one column (dgemv) rounds differently
-        coefficients = (body.curve_map @ np.concatenate([curve_input, curve_input], axis=1))[:, :1]
+        if curve_input.shape[1] == 1:        # a one-vector chunk of a batch
+            curve_input = np.concatenate([curve_input, curve_input], axis=1)
+        coefficients = (body.curve_map @ curve_input)[:, :1]
     else:        # from a column of a matrix product (dgemm)
         coefficients = body.curve_map @ np.ascontiguousarray(curve_input)
     return coefficients.reshape(4, 2, 2, 1, B)
@@ -656,7 +667,8 @@ def fk_rows_for(body: BodyGeometry, rows: np.ndarray, relative=False, knees=True
     return hit
 
 
-class Poses(NamedTuple):
+@dataclass(slots=True)
+class Poses:
     """The poses of a chunk, in the left step's coordinates."""
 
     yz: np.ndarray                # (2 (y, z), R rows, K, B) of table.rows

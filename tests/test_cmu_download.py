@@ -1,7 +1,9 @@
 """Downloads of CMU trials, against an HTTP server on 127.0.0.1 that each test starts.
 
 The server serves files the test writes (``files``: URL path -> bytes) and can misbehave on
-request: drop the connection mid-body, stall, ignore Range headers. No test touches the internet.
+request: drop the connection mid-body, stall, answer with a server error. No test touches the
+internet. pooch waits 1 s before its first retry (2 s before the second), so tests that fail on
+purpose ask for few retries.
 """
 from __future__ import annotations
 
@@ -32,11 +34,10 @@ class Server:
         self.files: dict[str, bytes] = {}
         self.drop_once: set[str] = set()     # paths whose next response is cut after half the body
         self.drop_always: set[str] = set()   # paths whose every response is cut after half
+        self.fail_once: dict[str, int] = {}  # path -> HTTP status of its next answer only
         self.stall: float = 0.0              # seconds to wait before answering
-        self.honour_range = True
         self.send_length = True              # False: no Content-Length, body ends at close
-        self.drip: float = 0.0               # seconds between single bytes of the body
-        self.requests: list[tuple[str, str | None]] = []   # (path, Range header)
+        self.requests: list[str] = []        # paths asked for, in order
         self.release = threading.Event()
         server = self
 
@@ -47,7 +48,7 @@ class Server:
                 pass
 
             def do_GET(self):
-                server.requests.append((self.path, self.headers.get("Range")))
+                server.requests.append(self.path)
                 if server.stall:
                     server.release.wait(server.stall)
                     return
@@ -55,15 +56,11 @@ class Server:
                 if body is None:
                     self.send_error(404, "Not Found")
                     return
-                start = 0
-                rng = self.headers.get("Range")
-                if rng and server.honour_range:
-                    start = int(rng.split("=")[1].split("-")[0])
-                    self.send_response(206)
-                    self.send_header("Content-Range", f"bytes {start}-{len(body) - 1}/{len(body)}")
-                else:
-                    self.send_response(200)
-                part = body[start:]
+                if self.path in server.fail_once:
+                    self.send_error(server.fail_once.pop(self.path))
+                    return
+                self.send_response(200)
+                part = body
                 if server.send_length:
                     self.send_header("Content-Length", str(len(part)))
                 else:
@@ -76,13 +73,6 @@ class Server:
                     self.wfile.flush()
                     self.close_connection = True
                     self.connection.shutdown(socket.SHUT_RDWR)
-                    return
-                if server.drip:
-                    for i in range(len(part)):
-                        if server.release.wait(server.drip):
-                            return
-                        self.wfile.write(part[i:i + 1])
-                        self.wfile.flush()
                     return
                 self.wfile.write(part)
 
@@ -145,25 +135,34 @@ def test_cached_files_are_not_downloaded_again(server, tmp_path):
     assert third.downloaded == (tmp_path / "cmu" / "07_05.amc",)
 
 
-def test_resume_after_dropped_connection_uses_range(server, tmp_path):
+def test_dropped_connection_is_retried_and_the_file_is_whole(server, tmp_path):
     server.add_trial("07_01")
     amc_path = "/subjects/07/07_01.amc"
     server.drop_once.add(amc_path)
-    files = cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url,
-                               timeout=5, backoff=0)
-    assert files.amc.read_bytes() == AMC
-    amc_requests = [rng for path, rng in server.requests if path == amc_path]
-    assert amc_requests == [None, f"bytes={len(AMC) // 2}-"]
+    files = cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
+                               retries=1)
+    assert files.amc.read_bytes() == AMC               # not half a file, nor half plus a whole
+    assert server.requests.count(amc_path) == 2
     assert leftovers(tmp_path) == ["07.asf", "07_01.amc"]
 
 
-def test_clean_retry_when_server_ignores_range(server, tmp_path):
+def test_server_error_is_retried(server, tmp_path):
     server.add_trial("07_01")
-    server.honour_range = False
-    server.drop_once.add("/subjects/07/07.asf")
-    files = cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url,
-                               timeout=5, backoff=0)
-    assert files.asf.read_bytes() == ASF               # not half a file followed by the whole
+    server.fail_once["/subjects/07/07.asf"] = 503
+    files = cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
+                               retries=1)
+    assert files.asf.read_bytes() == ASF
+    assert server.requests.count("/subjects/07/07.asf") == 2
+
+
+def test_server_error_every_time_names_the_status(server, tmp_path):
+    server.add_trial("07_01")
+    server.fail_once["/subjects/07/07.asf"] = 500
+    with pytest.raises(DownloadError, match="HTTP 500") as info:
+        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
+                           retries=0)
+    assert server.base_url + "/07/07.asf" in str(info.value) and "1 attempt" in str(info.value)
+    assert leftovers(tmp_path) == []
 
 
 def test_dropped_every_time_gives_up_with_url_and_no_file(server, tmp_path):
@@ -172,10 +171,11 @@ def test_dropped_every_time_gives_up_with_url_and_no_file(server, tmp_path):
     server.drop_always.add(amc_path)
     with pytest.raises(DownloadError) as info:
         cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url,
-                           timeout=5, retries=2, backoff=0)
+                           timeout=5, retries=1)
     message = str(info.value)
     assert server.base_url + "/07/07_01.amc" in message
-    assert "3 attempt" in message and "dropped" in message
+    assert "2 attempt" in message and "dropped" in message
+    assert server.requests.count(amc_path) == 2
     assert not (tmp_path / "cmu" / "07_01.amc").exists()
     assert leftovers(tmp_path) == ["07.asf"]
 
@@ -185,7 +185,7 @@ def test_checksum_mismatch_is_rejected_and_file_removed(server, tmp_path):
     wrong = hashlib.sha256(b"something else").hexdigest()
     with pytest.raises(DownloadError, match="checksum mismatch") as info:
         cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
-                           sha256={"07_01.amc": wrong})
+                           sha256={"07_01.amc": wrong}, retries=0)
     assert "07_01.amc" in str(info.value) and wrong in str(info.value)
     assert hashlib.sha256(AMC).hexdigest() in str(info.value)
     assert leftovers(tmp_path) == ["07.asf"]
@@ -208,10 +208,10 @@ def test_timeout_when_server_stalls(server, tmp_path):
     start = time.monotonic()
     with pytest.raises(DownloadError, match=r"timed out after 0\.5 s") as info:
         cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url,
-                           timeout=0.5, retries=1, backoff=0)
+                           timeout=0.5, retries=1)
     elapsed = time.monotonic() - start
     assert server.base_url + "/07/07.asf" in str(info.value)
-    assert 0.9 <= elapsed < 5.0            # two attempts of 0.5 s, not a hang
+    assert 0.9 <= elapsed < 6.0            # two attempts of 0.5 s and pooch's 1 s wait, not a hang
     assert leftovers(tmp_path) == []
 
 
@@ -219,11 +219,11 @@ def test_404_names_the_url_and_is_not_retried(server, tmp_path):
     server.add_trial("07_01")
     with pytest.raises(DownloadError) as info:
         cmu.download_trial("07_99", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
-                           retries=3, backoff=0)
+                           retries=3)
     message = str(info.value)
     assert "HTTP 404" in message and server.base_url + "/07/07_99.amc" in message
-    assert "trial id" in message
-    assert [p for p, _ in server.requests].count("/subjects/07/07_99.amc") == 1
+    assert "07_99 a CMU trial id" in message
+    assert server.requests.count("/subjects/07/07_99.amc") == 1
     assert isinstance(info.value, WalkfitError)
     assert not (tmp_path / "cmu" / "07_99.amc").exists()
 
@@ -234,9 +234,11 @@ def test_offline_connection_refused_says_so(tmp_path):
     port = sock.getsockname()[1]
     sock.close()                           # nothing listens on this port any more
     base = f"http://127.0.0.1:{port}/subjects"
+    start = time.monotonic()
     with pytest.raises(DownloadError, match="offline") as info:
-        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=base, timeout=2)
-    assert f"{base}/07/07.asf" in str(info.value)
+        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=base, timeout=2, retries=3)
+    assert time.monotonic() - start < 0.9            # no retry: pooch would wait 1 s first
+    assert f"{base}/07/07.asf" in str(info.value) and "connection refused" in str(info.value)
     assert "WALKFIT_MOCAP_DIR" in str(info.value)
 
 
@@ -244,15 +246,6 @@ def test_html_error_page_with_status_200_is_rejected(server, tmp_path):
     server.add_trial("07_01", amc=b"<!DOCTYPE html><html><body>Not here</body></html>\n")
     with pytest.raises(DownloadError, match="not an AMC"):
         cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5)
-    assert leftovers(tmp_path) == ["07.asf"]
-
-
-def test_size_limit(server, tmp_path):
-    server.add_trial("07_01")
-    with pytest.raises(DownloadError, match="max_bytes") as info:
-        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
-                           max_bytes=len(AMC) - 1)
-    assert str(len(AMC)) in str(info.value)
     assert leftovers(tmp_path) == ["07.asf"]
 
 
@@ -268,19 +261,28 @@ def test_real_cmu_files_pass_the_known_hashes(server, tmp_path, cmu_dir):
     server.add_trial("35_01", asf=(cmu_dir / "35.asf").read_bytes(), amc=bytes(bad))
     files.amc.unlink()
     with pytest.raises(DownloadError, match="checksum mismatch"):
-        cmu.download_trial("35_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5)
+        cmu.download_trial("35_01", cache_dir=tmp_path, base_url=server.base_url, timeout=5,
+                           retries=0)
     assert not files.amc.exists()
 
 
 @pytest.mark.parametrize("kwargs, name", [
     ({"timeout": 0}, "timeout"), ({"timeout": float("nan")}, "timeout"),
-    ({"max_bytes": -1}, "max_bytes"), ({"retries": -1}, "retries"), ({"retries": 1.5}, "retries"),
-    ({"backoff": -0.1}, "backoff"), ({"base_url": "ftp://x"}, "base_url"),
-    ({"max_seconds": 0}, "max_seconds"),
+    ({"retries": -1}, "retries"), ({"base_url": "ftp://x"}, "base_url"),
 ])
-def test_bad_parameters_name_themselves(tmp_path, kwargs, name):
+def test_bad_parameter_values_name_themselves(tmp_path, kwargs, name):
     args = {"cache_dir": tmp_path, "base_url": "http://127.0.0.1:9/subjects", **kwargs}
     with pytest.raises(ValueError, match=name):
+        cmu.download_trial("07_01", **args)
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"retries": 1.5}, "retries"), ({"timeout": "5"}, "timeout"), ({"progress": 3}, "progress"),
+    ({"sha256": "abc"}, "sha256"),
+])
+def test_bad_parameter_types_name_themselves(tmp_path, kwargs, name):
+    args = {"cache_dir": tmp_path, "base_url": "http://127.0.0.1:9/subjects", **kwargs}
+    with pytest.raises(TypeError, match=name):
         cmu.download_trial("07_01", **args)
 
 
@@ -304,19 +306,6 @@ def test_no_content_length_progress_total_unknown(server, tmp_path):
                                progress=lambda d, t: calls.append((d, t)))
     assert files.amc.read_bytes() == AMC
     assert calls[-1] == (len(ASF) + len(AMC), None)
-
-
-def test_trickling_server_stopped_by_max_seconds(server, tmp_path):
-    """Each byte arrives within the timeout, but the whole file would take minutes."""
-    server.add_trial("07_01")
-    server.drip = 0.05
-    start = time.monotonic()
-    with pytest.raises(DownloadError, match="max_seconds=0.5") as info:
-        cmu.download_trial("07_01", cache_dir=tmp_path, base_url=server.base_url, timeout=2,
-                           max_seconds=0.5)
-    assert time.monotonic() - start < 3.0
-    assert server.base_url + "/07/07.asf" in str(info.value)
-    assert leftovers(tmp_path) == []
 
 
 def test_download_index_into_cache(server, tmp_path):

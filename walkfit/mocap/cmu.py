@@ -6,30 +6,33 @@ Three sources of clips for walkfit:
   from an index file in the format of B. Hahne's ``cmu-mocap-index-text.txt`` when one is at hand
   (walkfit ships no copy of CMU's files);
 * **downloads**: :func:`download_trial` fetches a subject's ASF and a trial's AMC from
-  ``http://mocap.cs.cmu.edu/subjects/`` into a user cache folder (:func:`default_cache_dir`), with
-  timeouts, a size limit, sha256 checks where the hash is known, atomic writes and resume;
+  ``http://mocap.cs.cmu.edu/subjects/`` into a user cache folder (:func:`default_cache_dir`)
+  through pooch (:mod:`walkfit.downloads`: timeouts, retries, sha256 checks where the hash is
+  known, no partial files);
 * **a local folder** (``$WALKFIT_MOCAP_DIR`` or a folder the app passes from a setting):
   :func:`list_local_clips` finds BVH files and AMC files with their ASF beside.
-
-Only the standard library is used for the network (``urllib``).
 """
 from __future__ import annotations
 
-import errno
-import hashlib
-import http.client
 import os
 import re
-import socket
-import tempfile
-import time
-import urllib.error
-import urllib.request
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Mapping, NamedTuple
+from typing import NamedTuple
 
+from walkfit.downloads import (
+    DEFAULT_RETRIES,
+    DEFAULT_TIMEOUT,
+    check_download_options,
+    check_url,
+    default_cache_dir,
+    download_file,
+    fetch_file,
+)
 from walkfit.errors import DownloadError, MocapFormatError
+from walkfit.progress import ProgressCallback
+from walkfit.validation import check_instance
 
 #: CMU's folder of subjects; a trial's files are ``{base}/07/07.asf`` and ``{base}/07/07_01.amc``.
 CMU_BASE_URL = "http://mocap.cs.cmu.edu/subjects"
@@ -52,17 +55,10 @@ KNOWN_SHA256: Mapping[str, str] = {
     "35_01.amc": "0743f4ea48e7e199cd56b2810b5ce81f8ede08d32ff79aa4e363c44cc4fe33aa",
 }
 
-#: Largest file :func:`download_trial` accepts by default (CMU's largest AMC files are a few MB).
-DEFAULT_MAX_BYTES = 64 * 1024 * 1024
-
 _TRIAL_RE = re.compile(r"(\d{2,3})_(\d{2})")
 _SUBJECT_RE = re.compile(r"\d{1,3}")
 _SUBJECT_LINE_RE = re.compile(r"Subject\s*#\s*(\d{1,3})\s*(?:\((.*)\))?\s*$")
 _TRIAL_LINE_RE = re.compile(r"(\d{2,3}_\d{2})\t(.*)$")
-_CHUNK = 64 * 1024
-_OFFLINE_ERRNOS = {errno.ENETUNREACH, errno.EHOSTUNREACH, errno.ENETDOWN, errno.EHOSTDOWN}
-
-ProgressCallback = Callable[[int, "int | None"], None]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -162,14 +158,8 @@ def trial_urls(trial, base_url: str = CMU_BASE_URL) -> tuple[str, str]:
     ('http://mocap.cs.cmu.edu/subjects/07/07.asf', 'http://mocap.cs.cmu.edu/subjects/07/07_01.amc')
     """
     tid = parse_trial_id(trial)
-    base = _check_base_url(base_url)
+    base = check_url(base_url, "base_url")
     return f"{base}/{tid.subject}/{tid.subject}.asf", f"{base}/{tid.subject}/{tid.name}.amc"
-
-
-def _check_base_url(base_url, name="base_url") -> str:
-    if not isinstance(base_url, str) or not re.match(r"https?://[^/]", base_url):
-        raise ValueError(f"{name}={base_url!r} must be an http:// or https:// URL")
-    return base_url.rstrip("/")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -339,18 +329,6 @@ def load_index(index=None, folders=(), cache_dir=None) -> CmuIndex | None:
 # The cache folder and downloads
 
 
-def default_cache_dir() -> Path:
-    """walkfit's cache folder: ``$WALKFIT_CACHE_DIR``, else ``$XDG_CACHE_HOME/walkfit``, else
-    ``~/.cache/walkfit``. Not created here."""
-    env = os.environ.get("WALKFIT_CACHE_DIR")
-    if env:
-        return Path(env).expanduser()
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    if xdg:
-        return Path(xdg).expanduser() / "walkfit"
-    return Path.home() / ".cache" / "walkfit"
-
-
 def cmu_cache_dir(cache_dir=None) -> Path:
     """The ``cmu/`` sub-folder of `cache_dir` (default :func:`default_cache_dir`)."""
     return (default_cache_dir() if cache_dir is None else Path(cache_dir)) / "cmu"
@@ -386,16 +364,17 @@ def cached_trial(trial, cache_dir=None) -> TrialFiles | None:
     return TrialFiles(tid.name, asf, amc) if asf.is_file() and amc.is_file() else None
 
 
-def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout: float = 10.0,
-                   max_bytes: int = DEFAULT_MAX_BYTES, retries: int = 2, backoff: float = 0.5,
-                   max_seconds: float | None = 600.0, sha256: Mapping[str, str] | None = None,
+def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL,
+                   timeout: float = DEFAULT_TIMEOUT, retries: int = DEFAULT_RETRIES,
+                   sha256: Mapping[str, str] | None = None,
                    progress: ProgressCallback | None = None) -> TrialFiles:
     """Download a CMU trial's ASF and AMC into the cache (files already there are kept).
 
     The subject's ASF (``{base_url}/07/07.asf``) and the trial's AMC (``{base_url}/07/07_01.amc``)
-    are saved as ``{cache}/cmu/07.asf`` and ``{cache}/cmu/07_01.amc``, each by
-    :func:`download_file` (timeouts, size limit, sha256 where known, atomic write, resume).
-    A cached file whose known sha256 does not match is fetched again.
+    are saved as ``{cache}/cmu/07.asf`` and ``{cache}/cmu/07_01.amc`` by
+    :func:`walkfit.downloads.download_file` (pooch: temporary file, sha256 where known, retries).
+    A cached file whose known sha256 does not match is fetched again. A file that is not an
+    ASF or AMC file (such as an HTML error page sent with status 200) is refused.
 
     Parameters
     ----------
@@ -407,19 +386,15 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout:
         The server's folder of subjects (default CMU's; tests point it at a local server).
     timeout : float
         Seconds to wait for the connection and for each read, > 0.
-    max_bytes : int
-        Largest accepted file, > 0.
     retries : int
-        Further attempts after a dropped connection, a timeout or a server error, >= 0.
-    backoff : float
-        Seconds to wait before the k-th retry is ``k * backoff``, >= 0.
-    max_seconds : float or None
-        Longest time one file may take, all attempts together, > 0 (None: no limit).
+        Further attempts after a dropped connection, a timeout, a server error or a checksum
+        mismatch, >= 0.
     sha256 : mapping of str to str, optional
         File name -> expected hex sha256; default :data:`KNOWN_SHA256`.
     progress : callable, optional
         ``progress(bytes_done, bytes_total_or_None)``, counted over both files (the total grows
-        when the AMC's size becomes known).
+        when the AMC's size becomes known). The terminal's bar:
+        ``walkfit.progress.TerminalProgress('07_01', unit='B')``.
 
     Returns
     -------
@@ -427,48 +402,39 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL, timeout:
 
     Raises
     ------
-    ValueError
-        For a bad trial id or parameter.
+    InputError
+        For a bad trial id or parameter (before any network use).
     DownloadError
-        Naming the URL and what happened: offline, timeout, HTTP error (e.g. 404: no such trial),
-        too large, not an ASF/AMC file, or checksum mismatch. No partial file is left behind.
+        Naming the URL and what happened: offline, timeout, dropped connection, HTTP error (404:
+        no such trial), not an ASF/AMC file, or checksum mismatch. No partial file is left behind.
     """
     tid = parse_trial_id(trial)
     asf_url, amc_url = trial_urls(tid.name, base_url)
-    _check_options(timeout, max_bytes, retries, backoff, max_seconds)
-    hashes = KNOWN_SHA256 if sha256 is None else sha256
+    timeout, retries, progress = check_download_options(timeout, retries, progress)
+    hashes = KNOWN_SHA256 if sha256 is None else check_instance(sha256, "sha256", Mapping,
+                                                                "a mapping of file name to sha256")
     folder = cmu_cache_dir(cache_dir)
     jobs = [(asf_url, folder / f"{tid.subject}.asf", _looks_like_asf),
             (amc_url, folder / f"{tid.name}.amc", _looks_like_amc)]
     fetched = []
-    done_before = 0
+    offset = 0
     for url, dest, check in jobs:
-        expected = hashes.get(dest.name)
-        if dest.is_file():
-            if expected is None or _file_sha256(dest) == expected:
-                done_before += dest.stat().st_size
-                continue
-            dest.unlink()
-        offset = done_before
-
-        def file_progress(done, total, offset=offset):
-            if progress is not None:
-                progress(offset + done, None if total is None else offset + total)
-
-        download_file(url, dest, timeout=timeout, max_bytes=max_bytes, sha256=expected,
-                      retries=retries, backoff=backoff, max_seconds=max_seconds,
-                      progress=file_progress, check=check)
-        fetched.append(dest)
-        done_before += dest.stat().st_size
+        if fetch_file(url, dest, sha256=hashes.get(dest.name), timeout=timeout, retries=retries,
+                      progress=progress, check=check, offset=offset,
+                      missing=f"no such file on the server: is {tid.name} a CMU trial id?"):
+            fetched.append(dest)
+        offset += dest.stat().st_size
     return TrialFiles(tid.name, jobs[0][1], jobs[1][1], tuple(fetched))
 
 
-def download_index(url: str, cache_dir=None, **options) -> Path:
+def download_index(url: str, cache_dir=None, *, timeout: float = DEFAULT_TIMEOUT,
+                   retries: int = DEFAULT_RETRIES, progress: ProgressCallback | None = None) -> Path:
     """Download a CMU index file (format of ``cmu-mocap-index-text.txt``) into the cache.
 
     It is saved as ``{cache}/cmu/cmu-mocap-index-text.txt``, where :func:`find_index` and
-    :func:`load_index` look for it, only if it parses as an index. walkfit knows no fixed address
-    for this file (CMU's site does not serve it), so `url` is required.
+    :func:`load_index` look for it, only if it parses as an index; a copy already there is
+    replaced. walkfit knows no fixed address for this file (CMU's site does not serve it), so
+    `url` is required.
 
     Parameters
     ----------
@@ -476,8 +442,8 @@ def download_index(url: str, cache_dir=None, **options) -> Path:
         Where the index is.
     cache_dir : str or Path, optional
         The cache folder (default :func:`default_cache_dir`).
-    **options
-        Passed to :func:`download_file` (``timeout``, ``max_bytes``, ``retries``, ...).
+    timeout, retries, progress
+        As for :func:`download_trial`.
 
     Returns
     -------
@@ -496,7 +462,8 @@ def download_index(url: str, cache_dir=None, **options) -> Path:
 
     dest = cmu_cache_dir(cache_dir) / INDEX_FILENAME
     part = dest.with_name(f".{INDEX_FILENAME}.new")
-    download_file(url, part, check=check, **options)
+    part.unlink(missing_ok=True)
+    download_file(url, part, timeout=timeout, retries=retries, progress=progress, check=check)
     try:
         read_index(part)
     except MocapFormatError as exc:
@@ -504,247 +471,6 @@ def download_index(url: str, cache_dir=None, **options) -> Path:
         raise DownloadError(f"download of {url} failed: not a CMU index ({exc.reason})") from exc
     os.replace(part, dest)
     return dest
-
-
-def download_file(url: str, dest, *, timeout: float = 10.0, max_bytes: int = DEFAULT_MAX_BYTES,
-                  sha256: str | None = None, retries: int = 2, backoff: float = 0.5,
-                  max_seconds: float | None = 600.0, progress: ProgressCallback | None = None,
-                  check: Callable[[bytes], str | None] | None = None) -> Path:
-    """Download one URL to `dest` atomically, resuming a dropped connection.
-
-    Bytes go to a temporary file beside `dest`, which is renamed to `dest` (``os.replace``) only
-    when complete, within `max_bytes`, matching `sha256` and passing `check`; on any failure it is
-    removed, so `dest` never holds a partial file. After a dropped connection or timeout the next
-    attempt asks for the rest with an HTTP ``Range`` header; a server that answers with the whole
-    file instead is read again from the start (a clean retry).
-
-    Parameters
-    ----------
-    url : str
-        An http:// or https:// URL.
-    dest : str or Path
-        The final file; its folder is created when missing.
-    timeout : float
-        Seconds for the connection and for each read, > 0.
-    max_bytes : int
-        Largest accepted size, > 0 (checked against Content-Length and while reading).
-    sha256 : str, optional
-        Expected hex digest of the whole file.
-    retries : int
-        Further attempts after a transient failure (dropped connection, timeout, HTTP 5xx), >= 0.
-    backoff : float
-        Seconds before the k-th retry is ``k * backoff``, >= 0.
-    max_seconds : float or None
-        Give up when the whole download (all attempts) takes longer, > 0; None for no limit.
-        Guards against a server that sends a trickle of bytes, each within `timeout`.
-    progress : callable, optional
-        ``progress(bytes_done, bytes_total_or_None)`` after each chunk.
-    check : callable, optional
-        ``check(first_bytes) -> None or reason``: rejects content that is not what was asked for
-        (e.g. an HTML error page served with status 200).
-
-    Returns
-    -------
-    Path
-        `dest`.
-
-    Raises
-    ------
-    DownloadError
-        Naming `url` and what happened.
-    """
-    _check_base_url(url, "url")
-    _check_options(timeout, max_bytes, retries, backoff, max_seconds)
-    max_bytes = int(max_bytes)
-    if sha256 is not None and not re.fullmatch(r"[0-9a-fA-F]{64}", str(sha256)):
-        raise ValueError(f"sha256={sha256!r} must be 64 hex digits")
-    dest = Path(dest)
-    try:
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp_name = tempfile.mkstemp(dir=dest.parent, prefix=f".{dest.name}.", suffix=".part")
-    except OSError as exc:
-        raise DownloadError(f"cannot write {dest}: {exc.strerror or exc}") from exc
-    tmp = Path(tmp_name)
-    try:
-        with os.fdopen(fd, "r+b") as out:
-            deadline = None if max_seconds is None else time.monotonic() + max_seconds
-            limits = _Limits(timeout, max_bytes, deadline, max_seconds)
-            _fetch_with_retries(url, out, limits, retries, backoff, progress)
-            out.flush()
-            os.fsync(out.fileno())
-            out.seek(0)
-            head = out.read(4096)
-        if check is not None:
-            reason = check(head)
-            if reason is not None:
-                raise DownloadError(f"download of {url} failed: {reason}; the file was removed")
-        if sha256 is not None:
-            actual = _file_sha256(tmp)
-            if actual != sha256.lower():
-                raise DownloadError(f"download of {url} failed: checksum mismatch (sha256 "
-                                    f"{actual}, expected {sha256.lower()}); the file was removed")
-        os.replace(tmp, dest)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return dest
-
-
-def _check_options(timeout, max_bytes, retries, backoff, max_seconds):
-    """Validate the download options shared by :func:`download_file` and its callers."""
-    _positive(timeout, "timeout")
-    _positive(max_bytes, "max_bytes")
-    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
-        raise ValueError(f"retries={retries!r} must be an integer >= 0")
-    if isinstance(backoff, bool) or not isinstance(backoff, (int, float)) or not backoff >= 0:
-        raise ValueError(f"backoff={backoff!r} must be a number >= 0")
-    if max_seconds is not None:
-        _positive(max_seconds, "max_seconds")
-
-
-def _positive(value, name) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
-        raise ValueError(f"{name}={value!r} must be a finite number > 0")
-    return float(value)
-
-
-class _Limits(NamedTuple):
-    timeout: float
-    max_bytes: int
-    deadline: float | None      # time.monotonic() after which to give up
-    max_seconds: float | None
-
-    def check_time(self, url, done):
-        if self.deadline is not None and time.monotonic() > self.deadline:
-            raise DownloadError(f"download of {url} failed: not finished within "
-                                f"max_seconds={self.max_seconds:g} ({done} bytes received)")
-
-
-class _Transient(Exception):
-    """A failure worth retrying (internal; turned into DownloadError at the end)."""
-
-
-def _fetch_with_retries(url, out, limits, retries, backoff, progress):
-    """Fill `out` with the body of `url`, resuming with Range after transient failures."""
-    last = None
-    for attempt in range(retries + 1):
-        if attempt:
-            time.sleep(attempt * backoff)
-            limits.check_time(url, out.tell())
-        try:
-            _fetch_once(url, out, limits, progress)
-            return
-        except _Transient as exc:
-            last = exc
-    raise DownloadError(f"download of {url} failed after {retries + 1} attempt(s): {last}")
-
-
-def _fetch_once(url, out, limits, progress):
-    """One HTTP request appending to `out` from its current size (Range when > 0)."""
-    timeout, max_bytes = limits.timeout, limits.max_bytes
-    out.seek(0, os.SEEK_END)
-    have = out.tell()
-    headers = {"User-Agent": "walkfit (teaching app; Python urllib)",
-               "Accept-Encoding": "identity"}
-    if have:
-        headers["Range"] = f"bytes={have}-"
-    request = urllib.request.Request(url, headers=headers)
-    try:
-        response = urllib.request.urlopen(request, timeout=timeout)
-    except urllib.error.HTTPError as exc:
-        exc.close()
-        if exc.code == 416 and have:
-            out.seek(0)
-            out.truncate()
-            raise _Transient("server refused to resume (HTTP 416); starting again") from exc
-        message = f"HTTP {exc.code} {exc.reason}"
-        if exc.code == 404:
-            message += " (no such file on the server: check the trial id)"
-        if exc.code >= 500 or exc.code == 429:
-            raise _Transient(message) from exc
-        raise DownloadError(f"download of {url} failed: {message}") from exc
-    except urllib.error.URLError as exc:
-        raise _connection_error(url, exc.reason, timeout) from exc
-    except (TimeoutError, socket.timeout) as exc:
-        raise _Transient(f"timed out after {timeout:g} s waiting for the server") from exc
-    except (OSError, http.client.HTTPException) as exc:
-        raise _Transient(f"connection failed: {exc}") from exc
-    with response:
-        status = response.status
-        length = _content_length(response)
-        if have and status == 206:
-            start = _range_start(response.headers.get("Content-Range"))
-            if start != have:
-                out.seek(0)
-                out.truncate()
-                raise _Transient(f"server resumed at byte {start}, not {have}; starting again")
-            total = None if length is None else have + length
-        else:
-            if have:
-                out.seek(0)
-                out.truncate()
-                have = 0
-            total = length
-        if total is not None and total > max_bytes:
-            raise DownloadError(f"download of {url} failed: the file is {total} bytes, more "
-                                f"than max_bytes={max_bytes}")
-        done = have
-        if progress is not None:
-            progress(done, total)
-        read = getattr(response, "read1", response.read)    # read1: at most one socket read
-        while True:
-            try:
-                chunk = read(_CHUNK)
-            except (TimeoutError, socket.timeout) as exc:
-                raise _Transient(f"timed out after {timeout:g} s with {done} of "
-                                 f"{total if total is not None else '?'} bytes") from exc
-            except (OSError, http.client.HTTPException) as exc:
-                raise _Transient(f"connection dropped after {done} bytes: {exc!r}") from exc
-            if not chunk:
-                break
-            done += len(chunk)
-            limits.check_time(url, done)
-            if done > max_bytes:
-                raise DownloadError(f"download of {url} failed: more than max_bytes={max_bytes} "
-                                    "bytes received")
-            out.write(chunk)
-            if progress is not None:
-                progress(done, total)
-        if total is not None and done < total:
-            raise _Transient(f"connection dropped after {done} of {total} bytes")
-
-
-def _connection_error(url, reason, timeout):
-    """A URLError's reason as a retryable failure or, when the network is down, a DownloadError."""
-    if isinstance(reason, (TimeoutError, socket.timeout)):
-        return _Transient(f"timed out after {timeout:g} s waiting for the server")
-    offline = isinstance(reason, (ConnectionRefusedError, socket.gaierror)) or (
-        isinstance(reason, OSError) and reason.errno in _OFFLINE_ERRNOS)
-    if offline:
-        return DownloadError(f"cannot reach {url}: {reason}. Are you offline? Without a network, "
-                             "put clips in a local folder ($WALKFIT_MOCAP_DIR) instead")
-    return _Transient(f"cannot reach the server: {reason}")
-
-
-def _content_length(response) -> int | None:
-    value = response.headers.get("Content-Length")
-    try:
-        length = int(value) if value is not None else None
-    except ValueError:
-        return None
-    return length if length is not None and length >= 0 else None
-
-
-def _range_start(content_range) -> int | None:
-    match = re.match(r"\s*bytes\s+(\d+)-", content_range or "")
-    return int(match.group(1)) if match else None
-
-
-def _file_sha256(path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        for block in iter(lambda: handle.read(_CHUNK), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def _looks_like_html(head: bytes) -> bool:

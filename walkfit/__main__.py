@@ -1,4 +1,4 @@
-"""``python -m walkfit``: the command-line interface."""
+"""``python -m walkfit``: the command line, the same as the installed ``walkfit`` script."""
 import sys
 
 from walkfit.cli import main

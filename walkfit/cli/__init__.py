@@ -1,7 +1,9 @@
-"""The ``python -m walkfit`` dispatcher.
+"""The command line: ``walkfit COMMAND`` (the installed script) or ``python -m walkfit COMMAND``.
 
 Each subcommand group lives in its own module with a ``register(subparsers)`` function that adds
-its parser(s) and sets ``func``, a callable ``(args) -> int`` returning the exit code.
+its parser(s) and sets ``func``, a callable ``(args) -> int`` returning the exit code. Long
+commands show their progress with :class:`walkfit.progress.TerminalProgress` (off with
+``--quiet`` and when stderr is not a terminal).
 """
 from __future__ import annotations
 
@@ -13,13 +15,13 @@ from walkfit import __version__
 from walkfit.errors import WalkfitError
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
-COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "experiments")
+COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "experiments", "samples")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
     parser = argparse.ArgumentParser(
-        prog="python -m walkfit",
+        prog="walkfit",
         description="Fit a procedural walk to motion capture (Liang & Li), and inspect clips.",
     )
     parser.add_argument("--version", action="version", version=f"walkfit {__version__}")

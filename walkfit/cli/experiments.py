@@ -1,4 +1,4 @@
-"""``python -m walkfit table2`` and ``python -m walkfit compare``: the paper's experiments.
+"""``walkfit table2`` and ``walkfit compare``: the paper's experiments.
 
 ``table2`` runs the Table 2 grid (clips x local search x schedule x runs) and prints the per-cell
 table as Markdown; ``--csv``/``--markdown`` write it, ``--runs-csv`` writes the per-run table with
@@ -6,6 +6,9 @@ the seed of every run. ``--jobs N`` uses N processes, ``--scheduler ADDRESS`` a 
 
 ``compare`` runs the peers (scipy's optimisers, CMA-ES when installed, walkfit's SA) on the same
 objective with the same evaluation budget and prints their table.
+
+Both show a tqdm progress bar on stderr (:class:`walkfit.progress.TerminalProgress`), except with
+``--quiet`` or when stderr is not a terminal.
 
 Clips are names in ``--clip-dir`` (default ``$WALKFIT_MOCAP_DIR`` or ``../shared/mocap/cmu``),
 paths to ``.bvh``/``.amc`` files, folders, or ``synthetic`` / ``synthetic:K``.
@@ -16,34 +19,13 @@ import sys
 import time
 
 from walkfit.cli.arguments import number
+from walkfit.progress import TerminalProgress
 
 __all__ = ["register", "run_table2_command", "run_compare_command"]
 
 
 _positive_int = number(int, at_least=1)
 _c_value = number(float, above=0, keywords=("auto",))
-
-
-class _Progress:
-    """A one-line text progress bar on stderr."""
-
-    def __init__(self, label, stream=None, enabled=True):
-        self.label = label
-        self.stream = stream if stream is not None else sys.stderr
-        self.enabled = enabled
-        self.start = time.perf_counter()
-
-    def __call__(self, done, total):
-        if not self.enabled:
-            return
-        width = 30
-        filled = width if total == 0 else int(width * done / total)
-        elapsed = time.perf_counter() - self.start
-        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] "
-                          f"{done}/{total} tasks, {elapsed:.1f} s")
-        if done == total:
-            self.stream.write("\n")
-        self.stream.flush()
 
 
 def _add_common(p):
@@ -57,7 +39,8 @@ def _add_common(p):
                    help="run on this Dask scheduler (e.g. tcp://127.0.0.1:8786)")
     p.add_argument("--csv", metavar="PATH", help="write the table as CSV")
     p.add_argument("--markdown", metavar="PATH", help="write the table as Markdown")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (there is none either when stderr is not a terminal)")
 
 
 def register(subparsers) -> None:
@@ -122,19 +105,19 @@ def _write(args, table, markdown_text, runs):
 
 
 def run_table2_command(args) -> int:
-    """``python -m walkfit table2``."""
+    """``walkfit table2``."""
     from walkfit.experiments.table2 import run_table2
 
     local_search = {"both": (True, False), "yes": (True,), "no": (False,)}[args.local_search]
     try:
-        result = run_table2(
-            args.clips, runs=args.runs, iterations=args.iterations,
-            schedules=tuple(args.schedules), local_search=local_search, t0=args.t0, c=args.c,
-            seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol,
-            neighbour=args.neighbour, jobs=args.jobs,
-            scheduler=args.scheduler, clip_dir=args.clip_dir,
-            progress=_Progress("table2", enabled=not args.quiet),
-        )
+        with TerminalProgress("table2", quiet=args.quiet) as progress:
+            result = run_table2(
+                args.clips, runs=args.runs, iterations=args.iterations,
+                schedules=tuple(args.schedules), local_search=local_search, t0=args.t0, c=args.c,
+                seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol,
+                neighbour=args.neighbour, jobs=args.jobs,
+                scheduler=args.scheduler, clip_dir=args.clip_dir, progress=progress,
+            )
     except ValueError as exc:
         print(f"walkfit table2: error: {exc}", file=sys.stderr)
         return 2
@@ -160,17 +143,17 @@ def run_table2_command(args) -> int:
 
 
 def run_compare_command(args) -> int:
-    """``python -m walkfit compare``."""
+    """``walkfit compare``."""
     from walkfit.experiments.peers import compare_peers, summarise_peers
     from walkfit.experiments.table2 import markdown_table
 
     start = time.perf_counter()
     try:
-        runs = compare_peers(args.clips, budget=args.budget, seeds=args.seeds,
-                             optimisers=args.optimisers, seed=args.seed, jobs=args.jobs,
-                             scheduler=args.scheduler,
-                             progress=_Progress("compare", enabled=not args.quiet),
-                             clip_dir=args.clip_dir)
+        with TerminalProgress("compare", unit="run", quiet=args.quiet) as progress:
+            runs = compare_peers(args.clips, budget=args.budget, seeds=args.seeds,
+                                 optimisers=args.optimisers, seed=args.seed, jobs=args.jobs,
+                                 scheduler=args.scheduler, progress=progress,
+                                 clip_dir=args.clip_dir)
     except ValueError as exc:
         print(f"walkfit compare: error: {exc}", file=sys.stderr)
         return 2

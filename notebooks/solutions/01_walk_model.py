@@ -1,14 +1,8 @@
 """Solutions to the exercises of notebook 01_walk_model.
 
-Run from anywhere: ``python notebooks/solutions/01_walk_model.py``. Each exercise prints its answer.
+Run from anywhere once walkfit is installed: ``python notebooks/solutions/01_walk_model.py``. Each
+exercise prints its answer.
 """
-import sys
-from pathlib import Path
-
-REPO = Path(__file__).resolve().parents[2]
-if str(REPO) not in sys.path:
-    sys.path.insert(0, str(REPO))
-
 import numpy as np
 
 from walkfit.attributes import VECTOR_NAMES, PhaseFrames, WalkAttributes, default_attributes

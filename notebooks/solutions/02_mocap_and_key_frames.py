@@ -1,24 +1,33 @@
 """Solutions to the exercises of notebook 02_mocap_and_key_frames (they need the CMU clips).
 
-Run from anywhere: ``python notebooks/solutions/02_mocap_and_key_frames.py``.
+Run from anywhere once walkfit is installed: ``python notebooks/solutions/02_mocap_and_key_frames.py``.
+The clips: ``$WALKFIT_MOCAP_DIR``, ``../shared/mocap/cmu`` beside the repository, or the sample clips
+that ``walkfit samples`` downloads.
 """
 import os
 import sys
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
-if str(REPO) not in sys.path:
-    sys.path.insert(0, str(REPO))
-
 import numpy as np
 import pandas as pd
 
-from walkfit.mocap import (cut_cycle, detect_gait_events, load_motion, loa1_positions,
-                           normalise_heading, reference_from_motion, retarget_to_loa1, toe_tip_positions)
+from walkfit.mocap import (
+    cut_cycle,
+    detect_gait_events,
+    loa1_positions,
+    load_motion,
+    normalise_heading,
+    reference_from_motion,
+    retarget_to_loa1,
+    toe_tip_positions,
+)
+from walkfit.mocap.samples import sample_folder
 
-CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
-if not (CLIP_DIR / "07_01.bvh").is_file():
-    sys.exit(f"these solutions need the CMU clips (looked in {CLIP_DIR}); set WALKFIT_MOCAP_DIR")
+SHARED_CLIPS = Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu"
+CLIP_DIR = sample_folder(os.environ.get("WALKFIT_MOCAP_DIR"), SHARED_CLIPS)
+if CLIP_DIR is None:
+    sys.exit(f"these solutions need the CMU clips: set WALKFIT_MOCAP_DIR, put them in {SHARED_CLIPS}, "
+             "or download the sample clips with `walkfit samples`")
 
 print("1. Phase frames, durations and speeds of the four styles")
 rows = []

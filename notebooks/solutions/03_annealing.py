@@ -1,15 +1,11 @@
 """Solutions to the exercises of notebook 03_annealing.
 
-Run from anywhere: ``python notebooks/solutions/03_annealing.py`` (about half a minute). Uses the CMU
-clip 07_01 when present ($WALKFIT_MOCAP_DIR or ../shared/mocap/cmu), else a synthetic reference.
+Run from anywhere once walkfit is installed: ``python notebooks/solutions/03_annealing.py`` (about
+half a minute). Uses the CMU clip 07_01 when at hand ($WALKFIT_MOCAP_DIR, ../shared/mocap/cmu, or
+the sample clips of ``walkfit samples``), else a synthetic reference.
 """
 import os
-import sys
 from pathlib import Path
-
-REPO = Path(__file__).resolve().parents[2]
-if str(REPO) not in sys.path:
-    sys.path.insert(0, str(REPO))
 
 import numpy as np
 import pandas as pd
@@ -18,10 +14,12 @@ from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES
 from walkfit.experiments.table2 import convergence_point
 from walkfit.fitting import SCHEDULES, WalkObjective, anneal, anneal_chains, calibrate_c, synthetic_reference
 from walkfit.fitting.neighbours import ALL_ATTRIBUTES
+from walkfit.mocap import load_reference
+from walkfit.mocap.samples import sample_folder
 
-CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
-if (CLIP_DIR / "07_01.bvh").is_file():
-    from walkfit.mocap import load_reference
+CLIP_DIR = sample_folder(os.environ.get("WALKFIT_MOCAP_DIR"),
+                         Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu")
+if CLIP_DIR is not None:
     reference = load_reference(CLIP_DIR / "07_01.bvh")
 else:
     reference = synthetic_reference(seed=7, noise=0.005, name="synthetic (no CMU clips found)")

@@ -1,24 +1,21 @@
 """Solutions to the exercises of notebook 04_reproduce_table2.
 
-Run from anywhere: ``python notebooks/solutions/04_reproduce_table2.py`` (two to three minutes on two
-cores). Uses the four CMU styles when present ($WALKFIT_MOCAP_DIR or ../shared/mocap/cmu), else four
-synthetic targets.
+Run from anywhere once walkfit is installed: ``python notebooks/solutions/04_reproduce_table2.py``
+(two to three minutes on two cores). Uses the four CMU styles when at hand ($WALKFIT_MOCAP_DIR,
+../shared/mocap/cmu, or the sample clips of ``walkfit samples``), else four synthetic targets.
 """
 import os
-import sys
 from pathlib import Path
-
-REPO = Path(__file__).resolve().parents[2]
-if str(REPO) not in sys.path:
-    sys.path.insert(0, str(REPO))
 
 import pandas as pd
 
 from walkfit.experiments import DEFAULT_STYLES, compare_peers, run_table2, summarise_peers
+from walkfit.mocap.samples import sample_folder
 
 pd.set_option("display.width", 160)
-CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
-clips = list(DEFAULT_STYLES) if (CLIP_DIR / "07_01.bvh").is_file() else [f"synthetic:{k}" for k in range(1, 5)]
+CLIP_DIR = sample_folder(os.environ.get("WALKFIT_MOCAP_DIR"),
+                         Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu")
+clips = list(DEFAULT_STYLES) if CLIP_DIR is not None else [f"synthetic:{k}" for k in range(1, 5)]
 COMMON = dict(runs=3, iterations=1000, t0=400.0, jobs=2, clip_dir=CLIP_DIR)
 SHOW = ["clip", "local_search", "schedule", "iters_mean", "iters_std", "value_mean", "value_std"]
 

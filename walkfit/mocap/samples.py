@@ -140,6 +140,24 @@ def cached_samples(cache_dir=None) -> Path | None:
     return folder if all((folder / f.name).is_file() for f in SAMPLE_FILES) else None
 
 
+def sample_folder(*folders, cache_dir=None) -> Path | None:
+    """The first folder at hand with the sample clips: one of `folders`, else the cache's samples.
+
+    A folder of `folders` counts when it holds ``07_01.bvh`` (None and empty entries are passed
+    over, so ``os.environ.get('WALKFIT_MOCAP_DIR')`` can be given as it is); the cache's folder
+    when it holds every sample file (:func:`cached_samples`). Nothing is downloaded.
+
+    Returns
+    -------
+    Path or None
+        None when no folder has the clips: :func:`fetch_samples` (``walkfit samples``) gets them.
+    """
+    for folder in folders:
+        if folder and (Path(folder) / SAMPLE_FILES[0].name).is_file():
+            return Path(folder)
+    return cached_samples(cache_dir)
+
+
 def _select(names) -> tuple[SampleFile, ...]:
     if names is None:
         return SAMPLE_FILES

@@ -17,15 +17,16 @@ Errors in either file raise :class:`walkfit.errors.MocapFormatError` naming file
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from walkfit.errors import MocapFormatError
+from walkfit.errors import InputError, MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
 from walkfit.mocap.tokens import finite_number
 from walkfit.skeleton import Skeleton
+from walkfit.validation import check_positive
 
 #: CMU's capture rate; AMC files store none.
 CMU_FRAME_RATE = 120.0
@@ -113,6 +114,10 @@ def _axis_matrix(angles, order, degrees):
 def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
     """Read an Acclaim ASF skeleton.
 
+    The steps: read the sections line by line (:func:`_read_asf_sections`), check that the file
+    is complete, put the bones in ``:hierarchy`` order (:func:`_order_bones`), and turn directions,
+    lengths and axes into vectors in metres and rotation matrices (:func:`_bone_geometry`).
+
     Parameters
     ----------
     source : str, os.PathLike or bytes
@@ -131,6 +136,8 @@ def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
     ------
     MocapFormatError
         For a defect of the file (with its line).
+    InputError
+        For a bad ``scale``.
 
     Examples
     --------
@@ -159,175 +166,246 @@ def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
     >>> asf.bones, asf.dofs, round(float(asf.vectors[0, 1]), 3)
     (('shin',), (('rx',),), -0.254)
     """
+    fixed_scale = None if isinstance(scale, str) and scale == "auto" else _check_scale(scale)
     text, where = read_text_source(source, name)
     lines = text.splitlines()
-    length_unit, degrees = 1.0, True
-    asf_name = ""
-    root = {}
-    bones = {}  # name -> dict
-    bone_order = []
-    hierarchy = []  # (parent, child, line)
-    section = None
-    current = None
-    in_hier = False
-    seen = set()
-    i = 0
-    n = len(lines)
-    while i < n:
-        raw = lines[i]
-        lineno = i + 1
-        i += 1
+    asf = _read_asf_sections(lines, where)
+    _check_asf_complete(asf, len(lines))
+    ordered, parent_of = _order_bones(asf)
+    metres = 0.0254 / asf.length_unit if fixed_scale is None else fixed_scale
+    index = {b: k for k, b in enumerate(ordered)}
+    parents = np.array([-1 if parent_of[b] == "root" else index[parent_of[b]] for b in ordered], dtype=int)
+    vectors, axes = _bone_geometry(asf, ordered, metres)
+    root_axis = _axis_matrix(asf.root.get("orientation", [0, 0, 0]), asf.root.get("axis", "XYZ"),
+                             asf.degrees)
+    return AsfSkeleton(
+        name=asf.name, bones=tuple(ordered), parents=parents, vectors=vectors, axes=axes,
+        dofs=tuple(asf.bones[b]["dof"] for b in ordered), root_order=asf.root["order"],
+        root_axis=root_axis, root_position=np.asarray(asf.root.get("position", [0, 0, 0])) * metres,
+        degrees=asf.degrees, scale=metres, source=where,
+    )
+
+
+def _check_scale(scale) -> float:
+    """A fixed ``scale`` (metres per file unit): a finite number > 0."""
+    if isinstance(scale, str):
+        raise InputError(f"scale must be a positive number or 'auto', got {scale!r}")
+    return check_positive(scale, "scale")
+
+
+@dataclass
+class _AsfSections:
+    """What the lines of an ASF file say, gathered section by section (before any checks across
+    sections).
+
+    ``bones`` maps a bone's name to its fields as read (``line``, ``name``, ``direction``,
+    ``length``, ``axis``, ``dof``); ``hierarchy`` holds ``(parent, children, line)`` entries;
+    ``current`` is the bone between its ``begin`` and ``end``.
+    """
+
+    where: str
+    name: str = ""
+    length_unit: float = 1.0
+    degrees: bool = True
+    root: dict = field(default_factory=dict)
+    bones: dict = field(default_factory=dict)
+    bone_order: list = field(default_factory=list)
+    hierarchy: list = field(default_factory=list)
+    seen: set = field(default_factory=set)
+    section: str | None = None
+    current: dict | None = None
+    in_hierarchy: bool = False
+
+
+def _read_asf_sections(lines, where) -> _AsfSections:
+    """Read every line into an :class:`_AsfSections`, each section by its own reader."""
+    asf = _AsfSections(where)
+    for lineno, raw in enumerate(lines, start=1):
         stripped = raw.split("#", 1)[0].strip()
         if not stripped:
             continue
         parts = stripped.split()
         key = parts[0].lower()
         if key.startswith(":"):
-            if current is not None:
-                raise MocapFormatError(where, lineno, f"bone {current.get('name')!r} has no 'end'")
-            section = key
-            seen.add(section)
-            if section == ":name":
-                asf_name = " ".join(parts[1:])
-            elif section == ":units" and len(parts) > 1:
-                raise MocapFormatError(where, lineno, "':units' takes its entries on the lines below")
+            _start_section(asf, key, parts, lineno)
             continue
-        if section == ":units":
-            if key == "length":
-                length_unit = _float_token(parts, 1, where, lineno, "units length")
-                if length_unit <= 0:
-                    raise MocapFormatError(where, lineno, f"units length must be positive, got {parts[1]!r}")
-            elif key == "angle":
-                if len(parts) < 2 or parts[1].lower() not in ("deg", "rad"):
-                    raise MocapFormatError(where, lineno, "units angle must be 'deg' or 'rad'")
-                degrees = parts[1].lower() == "deg"
-        elif section == ":root":
-            if key in ("order",):
-                order = tuple(p.lower() for p in parts[1:])
-                bad = [p for p in order if p not in _ALL_DOFS[:6]]
-                if bad or len(set(order)) != len(order) or not order:
-                    raise MocapFormatError(
-                        where, lineno, f"root order must list distinct TX TY TZ RX RY RZ, got {parts[1:]}")
-                root["order"] = order
-            elif key == "axis":
-                if len(parts) != 2 or sorted(parts[1].upper()) != ["X", "Y", "Z"]:
-                    raise MocapFormatError(where, lineno, f"root axis must be an order like XYZ, got {parts[1:]}")
-                root["axis"] = parts[1].upper()
-            elif key in ("position", "orientation"):
-                root[key] = _floats(parts[1:], 3, where, lineno, f"root {key}")
-        elif section == ":bonedata":
-            if key == "begin":
-                if current is not None:
-                    raise MocapFormatError(where, lineno, "'begin' inside a bone (missing 'end')")
-                current = {"line": lineno, "dof": ()}
-            elif key == "end":
-                if current is None:
-                    raise MocapFormatError(where, lineno, "'end' without 'begin'")
-                for field in ("name", "direction", "length", "axis"):
-                    if field not in current:
-                        raise MocapFormatError(where, lineno, f"bone ending here has no {field!r}")
-                if current["name"] in bones:
-                    raise MocapFormatError(where, lineno, f"bone {current['name']!r} defined twice")
-                bones[current["name"]] = current
-                bone_order.append(current["name"])
-                current = None
-            elif current is None:
-                raise MocapFormatError(where, lineno, f"{parts[0]!r} outside a bone's begin/end")
-            elif key == "name":
-                if len(parts) != 2:
-                    raise MocapFormatError(where, lineno, "bone name must be one word")
-                if parts[1].lower() == "root":
-                    raise MocapFormatError(where, lineno, "a bone cannot be named 'root'")
-                current["name"] = parts[1]
-            elif key == "direction":
-                current["direction"] = _floats(parts[1:], 3, where, lineno, "direction")
-            elif key == "length":
-                current["length"] = _float_token(parts, 1, where, lineno, "length")
-                if len(parts) != 2 or current["length"] < 0:
-                    raise MocapFormatError(where, lineno, f"length must be one number >= 0, got {parts[1:]}")
-            elif key == "axis":
-                if len(parts) != 5 or sorted(parts[4].upper()) != ["X", "Y", "Z"]:
-                    raise MocapFormatError(where, lineno, f"axis must be three angles and an order like XYZ, got {parts[1:]}")
-                current["axis"] = (_floats(parts[1:4], 3, where, lineno, "axis"), parts[4].upper())
-            elif key == "dof":
-                dof = tuple(p.lower() for p in parts[1:])
-                bad = [p for p in dof if p not in _ALL_DOFS]
-                if bad or len(set(dof)) != len(dof):
-                    raise MocapFormatError(where, lineno, f"dof must list distinct rx ry rz tx ty tz l, got {parts[1:]}")
-                if any(d not in _ROT_DOFS for d in dof):
-                    raise MocapFormatError(
-                        where, lineno, f"bone {current.get('name')!r}: translation/length dofs "
-                        f"({' '.join(d for d in dof if d not in _ROT_DOFS)}) are not supported")
-                current["dof"] = dof
-            # id, limits, bodymass, cofmass and continuation lines of limits are ignored
-        elif section == ":hierarchy":
-            if key == "begin":
-                in_hier = True
-            elif key == "end":
-                in_hier = False
-            elif in_hier:
-                hierarchy.append((parts[0], parts[1:], lineno))
-            else:
-                raise MocapFormatError(where, lineno, f"{parts[0]!r} outside the hierarchy's begin/end")
-    if current is not None:
-        raise MocapFormatError(where, n, f"file ends inside bone {current.get('name')!r} (no 'end')")
+        reader = _SECTION_READERS.get(asf.section)
+        if reader is not None:    # lines of other sections (:version, :documentation) are skipped
+            reader(asf, key, parts, lineno)
+    return asf
+
+
+def _start_section(asf: _AsfSections, key, parts, lineno) -> None:
+    if asf.current is not None:
+        raise MocapFormatError(asf.where, lineno, f"bone {asf.current.get('name')!r} has no 'end'")
+    asf.section = key
+    asf.seen.add(key)
+    if key == ":name":
+        asf.name = " ".join(parts[1:])
+    elif key == ":units" and len(parts) > 1:
+        raise MocapFormatError(asf.where, lineno, "':units' takes its entries on the lines below")
+
+
+def _units_line(asf: _AsfSections, key, parts, lineno) -> None:
+    where = asf.where
+    if key == "length":
+        asf.length_unit = _float_token(parts, 1, where, lineno, "units length")
+        if asf.length_unit <= 0:
+            raise MocapFormatError(where, lineno, f"units length must be positive, got {parts[1]!r}")
+    elif key == "angle":
+        if len(parts) < 2 or parts[1].lower() not in ("deg", "rad"):
+            raise MocapFormatError(where, lineno, "units angle must be 'deg' or 'rad'")
+        asf.degrees = parts[1].lower() == "deg"
+
+
+def _root_line(asf: _AsfSections, key, parts, lineno) -> None:
+    where = asf.where
+    if key == "order":
+        order = tuple(p.lower() for p in parts[1:])
+        bad = [p for p in order if p not in _ALL_DOFS[:6]]
+        if bad or len(set(order)) != len(order) or not order:
+            raise MocapFormatError(
+                where, lineno, f"root order must list distinct TX TY TZ RX RY RZ, got {parts[1:]}")
+        asf.root["order"] = order
+    elif key == "axis":
+        if len(parts) != 2 or sorted(parts[1].upper()) != ["X", "Y", "Z"]:
+            raise MocapFormatError(where, lineno, f"root axis must be an order like XYZ, got {parts[1:]}")
+        asf.root["axis"] = parts[1].upper()
+    elif key in ("position", "orientation"):
+        asf.root[key] = _floats(parts[1:], 3, where, lineno, f"root {key}")
+
+
+def _bonedata_line(asf: _AsfSections, key, parts, lineno) -> None:
+    where = asf.where
+    if key == "begin":
+        if asf.current is not None:
+            raise MocapFormatError(where, lineno, "'begin' inside a bone (missing 'end')")
+        asf.current = {"line": lineno, "dof": ()}
+    elif key == "end":
+        bone = asf.current
+        if bone is None:
+            raise MocapFormatError(where, lineno, "'end' without 'begin'")
+        for entry in ("name", "direction", "length", "axis"):
+            if entry not in bone:
+                raise MocapFormatError(where, lineno, f"bone ending here has no {entry!r}")
+        if bone["name"] in asf.bones:
+            raise MocapFormatError(where, lineno, f"bone {bone['name']!r} defined twice")
+        asf.bones[bone["name"]] = bone
+        asf.bone_order.append(bone["name"])
+        asf.current = None
+    elif asf.current is None:
+        raise MocapFormatError(where, lineno, f"{parts[0]!r} outside a bone's begin/end")
+    else:
+        _bone_entry(asf.current, key, parts, where, lineno)
+
+
+def _bone_entry(bone: dict, key, parts, where, lineno) -> None:
+    """One line inside a bone's begin/end; id, limits, bodymass and cofmass are ignored."""
+    if key == "name":
+        if len(parts) != 2:
+            raise MocapFormatError(where, lineno, "bone name must be one word")
+        if parts[1].lower() == "root":
+            raise MocapFormatError(where, lineno, "a bone cannot be named 'root'")
+        bone["name"] = parts[1]
+    elif key == "direction":
+        bone["direction"] = _floats(parts[1:], 3, where, lineno, "direction")
+    elif key == "length":
+        bone["length"] = _float_token(parts, 1, where, lineno, "length")
+        if len(parts) != 2 or bone["length"] < 0:
+            raise MocapFormatError(where, lineno, f"length must be one number >= 0, got {parts[1:]}")
+    elif key == "axis":
+        if len(parts) != 5 or sorted(parts[4].upper()) != ["X", "Y", "Z"]:
+            raise MocapFormatError(
+                where, lineno, f"axis must be three angles and an order like XYZ, got {parts[1:]}")
+        bone["axis"] = (_floats(parts[1:4], 3, where, lineno, "axis"), parts[4].upper())
+    elif key == "dof":
+        dof = tuple(p.lower() for p in parts[1:])
+        bad = [p for p in dof if p not in _ALL_DOFS]
+        if bad or len(set(dof)) != len(dof):
+            raise MocapFormatError(
+                where, lineno, f"dof must list distinct rx ry rz tx ty tz l, got {parts[1:]}")
+        if any(d not in _ROT_DOFS for d in dof):
+            raise MocapFormatError(
+                where, lineno, f"bone {bone.get('name')!r}: translation/length dofs "
+                f"({' '.join(d for d in dof if d not in _ROT_DOFS)}) are not supported")
+        bone["dof"] = dof
+
+
+def _hierarchy_line(asf: _AsfSections, key, parts, lineno) -> None:
+    if key == "begin":
+        asf.in_hierarchy = True
+    elif key == "end":
+        asf.in_hierarchy = False
+    elif asf.in_hierarchy:
+        asf.hierarchy.append((parts[0], parts[1:], lineno))
+    else:
+        raise MocapFormatError(asf.where, lineno, f"{parts[0]!r} outside the hierarchy's begin/end")
+
+
+_SECTION_READERS = {":units": _units_line, ":root": _root_line, ":bonedata": _bonedata_line,
+                    ":hierarchy": _hierarchy_line}
+
+
+def _check_asf_complete(asf: _AsfSections, last_line: int) -> None:
+    """The file ended outside a bone and held the sections a skeleton needs."""
+    if asf.current is not None:
+        raise MocapFormatError(asf.where, last_line,
+                               f"file ends inside bone {asf.current.get('name')!r} (no 'end')")
     for needed in (":root", ":bonedata", ":hierarchy"):
-        if needed not in seen:
-            raise MocapFormatError(where, n, f"no {needed} section: not an ASF file?")
-    if "order" not in root:
-        raise MocapFormatError(where, n, "the :root section has no 'order'")
-    # hierarchy -> parent order
+        if needed not in asf.seen:
+            raise MocapFormatError(asf.where, last_line, f"no {needed} section: not an ASF file?")
+    if "order" not in asf.root:
+        raise MocapFormatError(asf.where, last_line, "the :root section has no 'order'")
+
+
+def _order_bones(asf: _AsfSections) -> tuple[list, dict]:
+    """Bones parents first (breadth first from the root, file order among siblings), and each
+    bone's parent (``'root'`` for bones on the root), from the ``:hierarchy`` entries."""
+    where = asf.where
     parent_of = {}
-    for parent, children, lineno in hierarchy:
-        if parent.lower() != "root" and parent not in bones:
+    for parent, children, lineno in asf.hierarchy:
+        if parent.lower() != "root" and parent not in asf.bones:
             raise MocapFormatError(where, lineno, f"unknown bone {parent!r} in the hierarchy")
         for child in children:
-            if child not in bones:
+            if child not in asf.bones:
                 raise MocapFormatError(where, lineno, f"unknown bone {child!r} in the hierarchy")
             if child in parent_of:
                 raise MocapFormatError(where, lineno, f"bone {child!r} has two parents")
             parent_of[child] = "root" if parent.lower() == "root" else parent
     ordered = []
-    index = {}
+    placed = set()
     frontier = ["root"]
     while frontier:
-        nxt = []
-        for p in frontier:
-            for b in bone_order:
-                if parent_of.get(b) == p and b not in index:
-                    index[b] = len(ordered)
-                    ordered.append(b)
-                    nxt.append(b)
-        frontier = nxt
-    missing = [b for b in bone_order if b not in index]
+        next_frontier = []
+        for parent in frontier:
+            for bone in asf.bone_order:
+                if parent_of.get(bone) == parent and bone not in placed:
+                    placed.add(bone)
+                    ordered.append(bone)
+                    next_frontier.append(bone)
+        frontier = next_frontier
+    missing = [b for b in asf.bone_order if b not in placed]
     if missing:
         raise MocapFormatError(
-            where, bones[missing[0]]["line"],
+            where, asf.bones[missing[0]]["line"],
             f"bone {missing[0]!r} is not connected to the root in :hierarchy")
-    if isinstance(scale, str) and scale == "auto":
-        metres = 0.0254 / length_unit
-    else:
-        metres = float(scale)
-        if not (np.isfinite(metres) and metres > 0):
-            raise ValueError(f"scale must be a positive number or 'auto', got {scale!r}")
-    parents = np.array([-1 if parent_of[b] == "root" else index[parent_of[b]] for b in ordered], dtype=int)
+    return ordered, parent_of
+
+
+def _bone_geometry(asf: _AsfSections, ordered, metres) -> tuple[np.ndarray, np.ndarray]:
+    """Each bone's ``direction * length`` in metres (B, 3) and its axis frame ``C`` (B, 3, 3)."""
     vectors = np.zeros((len(ordered), 3))
     axes = np.zeros((len(ordered), 3, 3))
-    for k, b in enumerate(ordered):
-        d = np.asarray(bones[b]["direction"])
-        norm = np.linalg.norm(d)
-        if bones[b]["length"] > 0 and norm == 0:
-            raise MocapFormatError(where, bones[b]["line"], f"bone {b!r} has a zero direction")
-        vectors[k] = (d / norm if norm > 0 else d) * bones[b]["length"] * metres
-        angles, order = bones[b]["axis"]
-        axes[k] = _axis_matrix(angles, order, degrees)
-    root_axis = _axis_matrix(root.get("orientation", [0, 0, 0]), root.get("axis", "XYZ"), degrees)
-    return AsfSkeleton(
-        name=asf_name, bones=tuple(ordered), parents=parents, vectors=vectors, axes=axes,
-        dofs=tuple(bones[b]["dof"] for b in ordered), root_order=root["order"],
-        root_axis=root_axis, root_position=np.asarray(root.get("position", [0, 0, 0])) * metres,
-        degrees=degrees, scale=metres, source=where,
-    )
+    for k, name in enumerate(ordered):
+        bone = asf.bones[name]
+        direction = np.asarray(bone["direction"])
+        norm = np.linalg.norm(direction)
+        if bone["length"] > 0 and norm == 0:
+            raise MocapFormatError(asf.where, bone["line"], f"bone {name!r} has a zero direction")
+        vectors[k] = (direction / norm if norm > 0 else direction) * bone["length"] * metres
+        angles, order = bone["axis"]
+        axes[k] = _axis_matrix(angles, order, asf.degrees)
+    return vectors, axes
 
 
 def _float_token(parts, k, where, lineno, what):

@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation
 
 from walkfit.errors import InputError, MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
-from walkfit.mocap.tokens import finite_number
+from walkfit.mocap.tokens import finite_number, is_count
 from walkfit.skeleton import Skeleton
 from walkfit.validation import check_positive
 
@@ -423,6 +423,10 @@ def _floats(tokens, count, where, lineno, what):
 def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
     """Read an Acclaim AMC motion against its ASF skeleton into a :class:`Motion`.
 
+    The steps: lay out the columns (the root's channels, then each bone's dofs:
+    :func:`_amc_layout`), read the frames line by line into one row each (:class:`_AmcFrames`),
+    and turn the rows into root positions and local rotations (:func:`_amc_motion`).
+
     Parameters
     ----------
     source : str, os.PathLike or bytes
@@ -444,86 +448,116 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
     MocapFormatError
         Unknown or missing bones, wrong value counts, non-numeric or non-finite values, frame
         numbers out of sequence, no frames; with file and line.
-    ValueError
+    InputError
         For a bad ``frame_rate``.
     """
-    if not (np.isfinite(frame_rate) and frame_rate > 0):
-        raise ValueError(f"frame_rate must be a positive number, got {frame_rate!r}")
+    frame_rate = check_positive(frame_rate, "frame_rate")
     if not isinstance(asf, AsfSkeleton):
         asf = read_asf(asf)
     text, where = read_text_source(source, name)
     lines = text.splitlines()
-    # column layout: root channels, then each bone's dofs
+    layout = _amc_layout(asf)
+    frames = _AmcFrames(asf, layout, where)
+    for lineno, raw in enumerate(lines, start=1):
+        frames.read_line(raw.strip(), lineno)
+    data = frames.finish(len(lines))
+    return _amc_motion(asf, layout, data, frames.degrees, frame_rate, where)
+
+
+def _amc_layout(asf: AsfSkeleton) -> dict:
+    """Where each line's values go in a frame's row: name -> (first column, count); ``'root'``
+    first, then every bone with dofs, in skeleton order."""
     layout = {"root": (0, len(asf.root_order))}
-    col = len(asf.root_order)
+    column = len(asf.root_order)
     for b, bone in enumerate(asf.bones):
         if asf.dofs[b]:
-            layout[bone] = (col, len(asf.dofs[b]))
-            col += len(asf.dofs[b])
-    n_cols = col
-    degrees = asf.degrees
-    rows = []
-    current = None
-    filled = set()
-    frame_no = None
-    frame_line = None
+            layout[bone] = (column, len(asf.dofs[b]))
+            column += len(asf.dofs[b])
+    return layout
 
-    def close_frame(lineno):
-        if current is None:
+
+class _AmcFrames:
+    """The frames of an AMC file, read line by line: a frame number, then one line per bone.
+
+    Each frame becomes one row of ``n_columns`` values (:func:`_amc_layout`); a frame is checked
+    to have every bone when the next frame number (or the end of the file) closes it.
+    """
+
+    def __init__(self, asf: AsfSkeleton, layout: dict, where: str):
+        self.asf, self.layout, self.where = asf, layout, where
+        self.n_columns = sum(count for _, count in layout.values())
+        self.degrees = asf.degrees
+        self.rows = []
+        self.current = None       # the row being filled
+        self.filled = set()       # the bones it has
+        self.frame_no = None
+        self.frame_line = None
+
+    def read_line(self, text: str, lineno: int) -> None:
+        """One stripped line: blank or comment, a ``:`` header, a frame number or a bone's values."""
+        if not text or text.startswith("#"):
             return
-        missing = [b for b in layout if b not in filled]
-        if missing:
-            raise MocapFormatError(
-                where, lineno, f"frame {frame_no} (line {frame_line}) has no line for bone(s) "
-                f"{', '.join(missing[:5])}{' ...' if len(missing) > 5 else ''}")
-        rows.append(current)
+        if text.startswith(":"):
+            self._header(text, lineno)
+            return
+        parts = text.split()
+        if len(parts) == 1 and is_count(parts[0]):
+            self._start_frame(int(parts[0]), lineno)
+        elif self.current is None:
+            raise MocapFormatError(self.where, lineno, f"expected a frame number, got {text[:30]!r}")
+        else:
+            self._bone_values(parts, lineno)
 
-    for k, raw in enumerate(lines):
-        lineno = k + 1
-        s = raw.strip()
-        if not s or s.startswith("#"):
-            continue
-        if s.startswith(":"):
-            if rows or current is not None:
-                raise MocapFormatError(where, lineno, f"header line {s[:30]!r} after the first frame")
-            if s.upper().startswith(":RADIANS"):
-                degrees = False
-            elif s.upper().startswith(":DEGREES"):
-                degrees = True
-            continue
-        parts = s.split()
-        if len(parts) == 1 and parts[0].isdigit():
-            close_frame(lineno)
-            number = int(parts[0])
-            if frame_no is not None and number != frame_no + 1:
-                raise MocapFormatError(
-                    where, lineno, f"frame number {number} does not follow frame {frame_no}")
-            frame_no, frame_line = number, lineno
-            current = np.full(n_cols, np.nan)
-            filled = set()
-            continue
-        if current is None:
-            raise MocapFormatError(where, lineno, f"expected a frame number, got {s[:30]!r}")
-        bone = parts[0]
-        if bone not in layout:
-            known = bone in asf.bones
+    def finish(self, last_line: int) -> np.ndarray:
+        """Close the last frame; the frames as an (F, n_columns) array."""
+        self._close_frame(last_line)
+        if not self.rows:
+            raise MocapFormatError(self.where, last_line, "no frames in the AMC file")
+        return np.vstack(self.rows)
+
+    def _header(self, text, lineno):
+        if self.rows or self.current is not None:
+            raise MocapFormatError(self.where, lineno, f"header line {text[:30]!r} after the first frame")
+        if text.upper().startswith(":RADIANS"):
+            self.degrees = False
+        elif text.upper().startswith(":DEGREES"):
+            self.degrees = True
+
+    def _start_frame(self, number, lineno):
+        self._close_frame(lineno)
+        if self.frame_no is not None and number != self.frame_no + 1:
             raise MocapFormatError(
-                where, lineno, f"bone {bone!r} " + ("has no dofs in the ASF" if known else
-                                                   f"is not in the skeleton {asf.source}"))
-        if bone in filled:
-            raise MocapFormatError(where, lineno, f"bone {bone!r} appears twice in frame {frame_no}")
-        start, count = layout[bone]
-        values = parts[1:]
+                self.where, lineno, f"frame number {number} does not follow frame {self.frame_no}")
+        self.frame_no, self.frame_line = number, lineno
+        self.current = np.full(self.n_columns, np.nan)
+        self.filled = set()
+
+    def _bone_values(self, parts, lineno):
+        bone, values = parts[0], parts[1:]
+        if bone not in self.layout:
+            known = bone in self.asf.bones
+            raise MocapFormatError(
+                self.where, lineno, f"bone {bone!r} " + ("has no dofs in the ASF" if known else
+                                                         f"is not in the skeleton {self.asf.source}"))
+        if bone in self.filled:
+            raise MocapFormatError(self.where, lineno,
+                                   f"bone {bone!r} appears twice in frame {self.frame_no}")
+        start, count = self.layout[bone]
         if len(values) != count:
             raise MocapFormatError(
-                where, lineno, f"bone {bone!r} needs {count} values, got {len(values)}")
-        current[start:start + count] = _floats(values, count, where, lineno, f"bone {bone!r}")
-        filled.add(bone)
-    close_frame(len(lines))
-    if not rows:
-        raise MocapFormatError(where, len(lines), "no frames in the AMC file")
-    data = np.vstack(rows)
-    return _amc_motion(asf, layout, data, degrees, frame_rate, where)
+                self.where, lineno, f"bone {bone!r} needs {count} values, got {len(values)}")
+        self.current[start:start + count] = _floats(values, count, self.where, lineno, f"bone {bone!r}")
+        self.filled.add(bone)
+
+    def _close_frame(self, lineno):
+        if self.current is None:
+            return
+        missing = [b for b in self.layout if b not in self.filled]
+        if missing:
+            raise MocapFormatError(
+                self.where, lineno, f"frame {self.frame_no} (line {self.frame_line}) has no line for "
+                f"bone(s) {', '.join(missing[:5])}{' ...' if len(missing) > 5 else ''}")
+        self.rows.append(self.current)
 
 
 def _dof_rotation(values, dofs, degrees):

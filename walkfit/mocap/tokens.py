@@ -25,3 +25,16 @@ def finite_number(token, where, line, what) -> float:
     if not math.isfinite(value):
         raise MocapFormatError(where, line, f"{what} {token!r} is not finite")
     return value
+
+
+def is_count(token: str) -> bool:
+    """Whether a token is a whole number written with the digits 0-9 (what ``int`` reads).
+
+    ``str.isdigit`` alone also accepts digits such as ``'²'``, which ``int`` refuses.
+
+    Examples
+    --------
+    >>> is_count("120"), is_count("²"), is_count("-1"), is_count("")
+    (True, False, False, False)
+    """
+    return token.isascii() and token.isdigit()

@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from walkfit.errors import InputError, MocapFormatError
+from walkfit.errors import MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
-from walkfit.mocap.tokens import finite_number, is_count
+from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
 from walkfit.validation import check_positive
 
@@ -166,7 +166,7 @@ def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
     >>> asf.bones, asf.dofs, round(float(asf.vectors[0, 1]), 3)
     (('shin',), (('rx',),), -0.254)
     """
-    fixed_scale = None if isinstance(scale, str) and scale == "auto" else _check_scale(scale)
+    fixed_scale = scale_option(scale)
     text, where = read_text_source(source, name)
     lines = text.splitlines()
     asf = _read_asf_sections(lines, where)
@@ -184,13 +184,6 @@ def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
         root_axis=root_axis, root_position=np.asarray(asf.root.get("position", [0, 0, 0])) * metres,
         degrees=asf.degrees, scale=metres, source=where,
     )
-
-
-def _check_scale(scale) -> float:
-    """A fixed ``scale`` (metres per file unit): a finite number > 0."""
-    if isinstance(scale, str):
-        raise InputError(f"scale must be a positive number or 'auto', got {scale!r}")
-    return check_positive(scale, "scale")
 
 
 @dataclass

@@ -25,7 +25,7 @@ from scipy.spatial.transform import Rotation
 
 from walkfit.errors import MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
-from walkfit.mocap.tokens import finite_number
+from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
 
 #: Metres per file unit for the units :func:`guess_scale` chooses between.
@@ -114,7 +114,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     ------
     MocapFormatError
         For any defect of the file, naming the file and line.
-    ValueError
+    InputError
         For a bad ``scale``.
 
     Examples
@@ -141,15 +141,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     >>> np.round(m.positions()[1, 1], 6).tolist()   # the 90 deg Z turn tips the end site to -x
     [-1.0, 1.0, 0.0]
     """
-    if not (isinstance(scale, str) and scale == "auto"):
-        try:
-            scale_value = float(scale)
-        except (TypeError, ValueError):
-            raise ValueError(f"scale must be a positive number or 'auto', got {scale!r}") from None
-        if not (np.isfinite(scale_value) and scale_value > 0):
-            raise ValueError(f"scale must be a positive number or 'auto', got {scale!r}")
-    else:
-        scale_value = None
+    scale_value = scale_option(scale)
     text, where = read_text_source(source, name)
     lines = text.splitlines()
     names, parents, offsets, channels, motion_line = _parse_hierarchy(lines, where)
@@ -160,8 +152,34 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     parents = np.asarray(parents, dtype=int)
     if scale_value is None:
         scale_value = guess_scale(offsets, parents)
-    n_frames = data.shape[0]
-    n_joints = len(names)
+    rotations, translations, moved = _apply_channels(data, channels, offsets)
+    translations *= scale_value
+    root_positions = translations[:, 0].copy()
+    skel_offsets = offsets * scale_value
+    skel_offsets[0] = 0.0
+    extra = None
+    if moved[1:].any():
+        extra = translations
+        extra[:, 0] = 0.0
+    skeleton = Skeleton(tuple(names), parents, skel_offsets)
+    src = f"file:{where}" if not where.startswith("<") else where
+    return Motion(skeleton, root_positions, rotations, frame_rate_from_time(frame_time), src, extra)
+
+
+
+def _apply_channels(data: np.ndarray, channels, offsets: np.ndarray):
+    """Each joint's rotation and translation per frame from its channels' columns of ``data``.
+
+    Returns
+    -------
+    rotations : ndarray, shape (F, J, 3, 3)
+        The rotation channels composed in their order (identity for joints without any).
+    translations : ndarray, shape (F, J, 3)
+        The OFFSET, with any position channel's value in place of its coordinate (file units).
+    moved : ndarray of bool, shape (J,)
+        Which joints have position channels.
+    """
+    n_frames, n_joints = data.shape[0], len(channels)
     rotations = np.tile(np.eye(3), (n_frames, n_joints, 1, 1))
     translations = np.tile(offsets, (n_frames, 1, 1))
     moved = np.zeros(n_joints, dtype=bool)
@@ -178,18 +196,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
             col += 1
         if rot_axes:
             rotations[:, j] = _rotation_matrices(data[:, rot_cols], rot_axes)
-    translations *= scale_value
-    root_positions = translations[:, 0].copy()
-    skel_offsets = offsets * scale_value
-    skel_offsets[0] = 0.0
-    extra = None
-    if moved[1:].any():
-        extra = translations
-        extra[:, 0] = 0.0
-    skeleton = Skeleton(tuple(names), parents, skel_offsets)
-    src = f"file:{where}" if not where.startswith("<") else where
-    return Motion(skeleton, root_positions, rotations, frame_rate_from_time(frame_time), src, extra)
-
+    return rotations, translations, moved
 
 def frame_rate_from_time(frame_time: float) -> float:
     """Frames per second from a BVH ``Frame Time``, snapped to a whole rate when within 0.01 %.
@@ -211,119 +218,156 @@ def frame_rate_from_time(frame_time: float) -> float:
 
 
 def _parse_hierarchy(lines, where):
-    """Parse HIERARCHY up to MOTION; returns names, parents, offsets, channels, motion line index."""
-    tokens = []  # (token, 1-based line)
-    motion_line = None
-    for i, line in enumerate(lines):
-        parts = line.split()
-        if parts and parts[0].upper() == "MOTION":
-            motion_line = i
-            break
-        tokens.extend((p, i + 1) for p in parts)
-    last_line = len(lines)
+    """Parse HIERARCHY up to MOTION; returns names, parents, offsets, channels, motion line index.
+
+    The text before ``MOTION`` is split into tokens with their lines (:func:`_hierarchy_tokens`)
+    and read by a :class:`_HierarchyParser`, one method per keyword.
+    """
+    tokens, motion_line = _hierarchy_tokens(lines)
     if not tokens or tokens[0][0].upper() != "HIERARCHY":
         line = tokens[0][1] if tokens else 1
         raise MocapFormatError(where, line, "expected 'HIERARCHY' at the start of a BVH file")
-    names, parents, offsets, channels = [], [], [], []
-    stack = []  # joint index per open brace
-    pending = None  # (name, parent, is_end) awaiting '{'
-    seen_root = False
-    pos = 1
-    n_tok = len(tokens)
-
-    def need(k, what):
-        if pos + k >= n_tok:
-            line = tokens[-1][1] if tokens else last_line
-            raise MocapFormatError(where, line, f"file ends inside the hierarchy: expected {what}")
-
-    while pos < n_tok:
-        tok, line = tokens[pos]
-        key = tok.upper()
-        if key in ("ROOT", "JOINT"):
-            if key == "ROOT" and (seen_root or stack):
-                raise MocapFormatError(where, line, "only one ROOT is supported")
-            if key == "JOINT" and not stack:
-                raise MocapFormatError(where, line, "JOINT outside of the ROOT's braces")
-            if pending is not None:
-                raise MocapFormatError(where, line, f"expected '{{' after {pending[0]!r}")
-            need(1, "a joint name")
-            jname = tokens[pos + 1][0]
-            if jname in names:
-                raise MocapFormatError(where, line, f"joint name {jname!r} appears twice")
-            pending = (jname, stack[-1] if stack else -1)
-            seen_root = True
-            pos += 2
-        elif key == "END":
-            if not stack:
-                raise MocapFormatError(where, line, "End Site outside of a joint")
-            need(1, "'Site'")
-            if tokens[pos + 1][0].upper() != "SITE":
-                raise MocapFormatError(where, line, f"expected 'End Site', got 'End {tokens[pos + 1][0]}'")
-            base = f"{names[stack[-1]]}_End"
-            jname, k = base, 2
-            while jname in names:
-                jname, k = f"{base}{k}", k + 1
-            pending = (jname, stack[-1])
-            pos += 2
-        elif tok == "{":
-            if pending is None:
-                raise MocapFormatError(where, line, "'{' without a ROOT, JOINT or End Site before it")
-            names.append(pending[0])
-            parents.append(pending[1])
-            offsets.append(None)
-            channels.append([])
-            stack.append(len(names) - 1)
-            pending = None
-            pos += 1
-        elif tok == "}":
-            if not stack:
-                raise MocapFormatError(where, line, "unbalanced '}'")
-            j = stack.pop()
-            if offsets[j] is None:
-                raise MocapFormatError(where, line, f"joint {names[j]!r} has no OFFSET")
-            pos += 1
-        elif key == "OFFSET":
-            if not stack or pending is not None:
-                raise MocapFormatError(where, line, "OFFSET outside of a joint's braces")
-            need(3, "three OFFSET numbers")
-            vals = []
-            for t, ln in tokens[pos + 1: pos + 4]:
-                vals.append(finite_number(t, where, ln, "OFFSET value"))
-            offsets[stack[-1]] = vals
-            pos += 4
-        elif key == "CHANNELS":
-            if not stack or pending is not None:
-                raise MocapFormatError(where, line, "CHANNELS outside of a joint's braces")
-            need(1, "the channel count")
-            count_tok = tokens[pos + 1][0]
-            if not count_tok.isdigit() or int(count_tok) > _MAX_CHANNELS_PER_JOINT:
-                raise MocapFormatError(
-                    where, line,
-                    f"channel count must be an integer 0..{_MAX_CHANNELS_PER_JOINT}, got {count_tok!r}")
-            count = int(count_tok)
-            need(1 + count, f"{count} channel names")
-            chans = []
-            for t, ln in tokens[pos + 2: pos + 2 + count]:
-                spec = _CHANNELS.get(t.lower())
-                if spec is None:
-                    raise MocapFormatError(
-                        where, ln, f"unknown channel {t!r} (expected e.g. Xposition or Zrotation); "
-                        f"is the CHANNELS count {count} right?")
-                if spec in chans:
-                    raise MocapFormatError(where, ln, f"channel {t!r} appears twice for one joint")
-                chans.append(spec)
-            channels[stack[-1]] = chans
-            pos += 2 + count
-        else:
-            raise MocapFormatError(where, line, f"unexpected token {tok!r} in the hierarchy")
-    if pending is not None or stack:
-        line = tokens[-1][1]
-        raise MocapFormatError(where, line, "file ends inside the hierarchy (missing '}')")
-    if not names:
-        raise MocapFormatError(where, tokens[0][1], "the hierarchy holds no ROOT")
+    parser = _HierarchyParser(tokens, where, len(lines))
+    parser.parse()
     if motion_line is None:
-        raise MocapFormatError(where, last_line, "no MOTION section")
-    return names, parents, offsets, channels, motion_line
+        raise MocapFormatError(where, len(lines), "no MOTION section")
+    return parser.names, parser.parents, parser.offsets, parser.channels, motion_line
+
+
+def _hierarchy_tokens(lines):
+    """The whitespace-separated tokens before the ``MOTION`` line, each with its 1-based line, and
+    the index of that line (None when there is none)."""
+    tokens = []
+    for i, line in enumerate(lines):
+        parts = line.split()
+        if parts and parts[0].upper() == "MOTION":
+            return tokens, i
+        tokens.extend((p, i + 1) for p in parts)
+    return tokens, None
+
+
+class _HierarchyParser:
+    """Reads the hierarchy's tokens (after ``HIERARCHY``) into joints, one method per keyword.
+
+    A ``ROOT``, ``JOINT`` or ``End Site`` is *pending* until its ``{`` makes it a joint; the
+    stack holds the joints whose braces are open. ``offsets`` and ``channels`` are filled per
+    joint by ``OFFSET`` and ``CHANNELS``.
+    """
+
+    def __init__(self, tokens, where, last_line):
+        self.tokens, self.where, self.last_line = tokens, where, last_line
+        self.names, self.parents, self.offsets, self.channels = [], [], [], []
+        self.stack = []
+        self.pending = None       # (name, parent) awaiting '{'
+        self.seen_root = False
+        self.pos = 1
+
+    def parse(self) -> None:
+        keywords = {"ROOT": self._joint, "JOINT": self._joint, "END": self._end_site,
+                    "OFFSET": self._offset, "CHANNELS": self._channels}
+        while self.pos < len(self.tokens):
+            tok, line = self.tokens[self.pos]
+            if tok == "{":
+                self._open(line)
+            elif tok == "}":
+                self._close(line)
+            elif tok.upper() in keywords:
+                keywords[tok.upper()](tok.upper(), line)
+            else:
+                raise MocapFormatError(self.where, line, f"unexpected token {tok!r} in the hierarchy")
+        if self.pending is not None or self.stack:
+            raise MocapFormatError(self.where, self.tokens[-1][1],
+                                   "file ends inside the hierarchy (missing '}')")
+        if not self.names:
+            raise MocapFormatError(self.where, self.tokens[0][1], "the hierarchy holds no ROOT")
+
+    def _need(self, count, what):
+        """At least ``count`` more tokens after the current one."""
+        if self.pos + count >= len(self.tokens):
+            line = self.tokens[-1][1] if self.tokens else self.last_line
+            raise MocapFormatError(self.where, line, f"file ends inside the hierarchy: expected {what}")
+
+    def _joint(self, key, line):
+        where = self.where
+        if key == "ROOT" and (self.seen_root or self.stack):
+            raise MocapFormatError(where, line, "only one ROOT is supported")
+        if key == "JOINT" and not self.stack:
+            raise MocapFormatError(where, line, "JOINT outside of the ROOT's braces")
+        if self.pending is not None:
+            raise MocapFormatError(where, line, f"expected '{{' after {self.pending[0]!r}")
+        self._need(1, "a joint name")
+        name = self.tokens[self.pos + 1][0]
+        if name in self.names:
+            raise MocapFormatError(where, line, f"joint name {name!r} appears twice")
+        self.pending = (name, self.stack[-1] if self.stack else -1)
+        self.seen_root = True
+        self.pos += 2
+
+    def _end_site(self, key, line):
+        if not self.stack:
+            raise MocapFormatError(self.where, line, "End Site outside of a joint")
+        self._need(1, "'Site'")
+        site = self.tokens[self.pos + 1][0]
+        if site.upper() != "SITE":
+            raise MocapFormatError(self.where, line, f"expected 'End Site', got 'End {site}'")
+        base = f"{self.names[self.stack[-1]]}_End"
+        name, k = base, 2
+        while name in self.names:
+            name, k = f"{base}{k}", k + 1
+        self.pending = (name, self.stack[-1])
+        self.pos += 2
+
+    def _open(self, line):
+        if self.pending is None:
+            raise MocapFormatError(self.where, line, "'{' without a ROOT, JOINT or End Site before it")
+        self.names.append(self.pending[0])
+        self.parents.append(self.pending[1])
+        self.offsets.append(None)
+        self.channels.append([])
+        self.stack.append(len(self.names) - 1)
+        self.pending = None
+        self.pos += 1
+
+    def _close(self, line):
+        if not self.stack:
+            raise MocapFormatError(self.where, line, "unbalanced '}'")
+        j = self.stack.pop()
+        if self.offsets[j] is None:
+            raise MocapFormatError(self.where, line, f"joint {self.names[j]!r} has no OFFSET")
+        self.pos += 1
+
+    def _offset(self, key, line):
+        if not self.stack or self.pending is not None:
+            raise MocapFormatError(self.where, line, "OFFSET outside of a joint's braces")
+        self._need(3, "three OFFSET numbers")
+        self.offsets[self.stack[-1]] = [finite_number(t, self.where, ln, "OFFSET value")
+                                        for t, ln in self.tokens[self.pos + 1: self.pos + 4]]
+        self.pos += 4
+
+    def _channels(self, key, line):
+        where = self.where
+        if not self.stack or self.pending is not None:
+            raise MocapFormatError(where, line, "CHANNELS outside of a joint's braces")
+        self._need(1, "the channel count")
+        count_tok = self.tokens[self.pos + 1][0]
+        if not is_count(count_tok) or int(count_tok) > _MAX_CHANNELS_PER_JOINT:
+            raise MocapFormatError(
+                where, line,
+                f"channel count must be an integer 0..{_MAX_CHANNELS_PER_JOINT}, got {count_tok!r}")
+        count = int(count_tok)
+        self._need(1 + count, f"{count} channel names")
+        chans = []
+        for t, ln in self.tokens[self.pos + 2: self.pos + 2 + count]:
+            spec = _CHANNELS.get(t.lower())
+            if spec is None:
+                raise MocapFormatError(
+                    where, ln, f"unknown channel {t!r} (expected e.g. Xposition or Zrotation); "
+                    f"is the CHANNELS count {count} right?")
+            if spec in chans:
+                raise MocapFormatError(where, ln, f"channel {t!r} appears twice for one joint")
+            chans.append(spec)
+        self.channels[self.stack[-1]] = chans
+        self.pos += 2 + count
 
 
 def _parse_motion(lines, motion_line, n_channels, where):
@@ -337,11 +381,12 @@ def _parse_motion(lines, motion_line, n_channels, where):
             raise MocapFormatError(where, len(lines), f"file ends before the '{key.title()}:' line")
         label, sep, value = lines[i].partition(":")
         if not sep or label.strip().lower() != key:
-            raise MocapFormatError(where, i + 1, f"expected '{key.title()}: ...', got {lines[i].strip()[:40]!r}")
+            raise MocapFormatError(where, i + 1,
+                                   f"expected '{key.title()}: ...', got {lines[i].strip()[:40]!r}")
         header[key] = (value.strip(), i + 1)
         i += 1
     frames_tok, frames_line = header["frames"]
-    if not frames_tok.isdigit():
+    if not is_count(frames_tok):
         raise MocapFormatError(where, frames_line, f"Frames must be a whole number, got {frames_tok!r}")
     n_frames = int(frames_tok)
     if n_frames < 1:

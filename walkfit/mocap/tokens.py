@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import math
 
-from walkfit.errors import MocapFormatError
+from walkfit.errors import InputError, MocapFormatError
+from walkfit.validation import check_positive
 
 
 def finite_number(token, where, line, what) -> float:
@@ -38,3 +39,23 @@ def is_count(token: str) -> bool:
     (True, False, False, False)
     """
     return token.isascii() and token.isdigit()
+
+
+def scale_option(scale) -> float | None:
+    """A reader's ``scale`` argument: None for ``'auto'``, else metres per file unit (a finite
+    number > 0).
+
+    Examples
+    --------
+    >>> scale_option("auto") is None, scale_option(0.01)
+    (True, 0.01)
+    >>> scale_option("cm")
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.InputError: scale must be a positive number or 'auto', got 'cm'
+    """
+    if isinstance(scale, str):
+        if scale == "auto":
+            return None
+        raise InputError(f"scale must be a positive number or 'auto', got {scale!r}")
+    return check_positive(scale, "scale")

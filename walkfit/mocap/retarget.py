@@ -210,9 +210,6 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
     root = t[:, _J["HumanoidRoot"]]
     vl5 = t[:, _J["vl5"]]
 
-    def mean_norm(a, b):
-        return float(np.linalg.norm(t[:, _J[b]] - t[:, _J[a]], axis=-1).mean())
-
     out = lateral_coordinates(t)
 
     def lateral(a, b):    # mean of out(b) - out(a), left/right averaged
@@ -225,12 +222,13 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
     return LimbLengths(
         thigh=thigh, shank=shank,
         ankle_height=max(float(np.mean(ankle_h)), 0.0), foot=float(np.mean(foot)),
-        hip_half_width=0.5 * mean_norm("l_hip", "r_hip"),
+        hip_half_width=0.5 * _mean_distance(t, "l_hip", "r_hip"),
         pelvis_drop=float(np.mean(root[:, 1] - 0.5 * (t[:, _J["l_hip"], 1] + t[:, _J["r_hip"], 1]))),
-        spine=mean_norm("HumanoidRoot", "vl5"), neck=mean_norm("vl5", "skullbase"),
-        head=mean_norm("skullbase", "head_top"),
-        shoulder_half_width=0.5 * mean_norm("l_shoulder", "r_shoulder"),
-        shoulder_drop=float(np.mean(vl5[:, 1] - 0.5 * (t[:, _J["l_shoulder"], 1] + t[:, _J["r_shoulder"], 1]))),
+        spine=_mean_distance(t, "HumanoidRoot", "vl5"), neck=_mean_distance(t, "vl5", "skullbase"),
+        head=_mean_distance(t, "skullbase", "head_top"),
+        shoulder_half_width=0.5 * _mean_distance(t, "l_shoulder", "r_shoulder"),
+        shoulder_drop=float(np.mean(vl5[:, 1] - 0.5 * (t[:, _J["l_shoulder"], 1]
+                                                       + t[:, _J["r_shoulder"], 1]))),
         upper_arm=upper_arm, forearm=forearm, knee_inset=knee_inset, ankle_inset=ankle_inset,
         elbow_outset=float(np.clip(lateral("shoulder", "elbow"), -0.5 * upper_arm, 0.5 * upper_arm)),
         wrist_outset=float(np.clip(lateral("elbow", "wrist"), -0.5 * forearm, 0.5 * forearm)),
@@ -441,6 +439,12 @@ def _rest_vectors(motion: Motion, idx: dict[str, int]):
 def retarget_to_loa1(motion: Motion) -> Retargeted:
     """Inverse kinematics of a clip onto an LOA1 skeleton with the performer's lengths.
 
+    The steps: the LOA1 targets and the limb offsets measured from them
+    (:func:`_limb_offsets`); the pelvis and the root frame (:func:`_fit_pelvis`); the upper
+    torso and the head (:func:`_fit_upper_torso`); every single-child bone aimed at its target
+    (:func:`_aim_single_child_bones`); local rotations from the global ones, and forward
+    kinematics for the positions and the residual.
+
     Parameters
     ----------
     motion : Motion
@@ -459,54 +463,103 @@ def retarget_to_loa1(motion: Motion) -> Retargeted:
     targets = loa1_positions(motion)
     limbs = measure_limbs(targets)
     rest = _rest_vectors(motion, idx)
+    offsets = _limb_offsets(targets, rest)
+    n_frames = targets.shape[0]
+    glob = np.empty((n_frames, len(LOA1_JOINTS), 3, 3))
+    pos = np.empty((n_frames, len(LOA1_JOINTS), 3))
+    _fit_pelvis(targets, offsets, glob, pos)
+    _fit_upper_torso(targets, offsets, rest, glob, pos)
+    _aim_single_child_bones(targets, offsets, glob, pos)
+    skeleton = Skeleton(LOA1_JOINTS, np.array(LOA1_PARENTS), offsets)
+    local = np.empty_like(glob)
+    local[:, 0] = glob[:, 0]
+    for j in range(1, len(LOA1_JOINTS)):
+        local[:, j] = glob[:, LOA1_PARENTS[j]].swapaxes(-1, -2) @ glob[:, j]
+    root = targets[:, _J["HumanoidRoot"]]
+    fk, _ = forward_kinematics(skeleton, local, root)
+    residual = np.linalg.norm(fk - targets, axis=-1)
+    return Retargeted(skeleton, local, root.copy(), fk, targets, residual, limbs,
+                      motion.frame_rate, motion.source)
+
+
+def _mean_distance(targets: np.ndarray, a: str, b: str) -> float:
+    """Mean over frames of the distance between LOA1 joints ``a`` and ``b``, metres."""
+    return float(np.linalg.norm(targets[:, _J[b]] - targets[:, _J[a]], axis=-1).mean())
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _limb_offsets(targets: np.ndarray, rest: dict) -> np.ndarray:
+    """LOA1 rest offsets (21, 3) of the hips, legs, feet, shoulders, arms and spine.
+
+    Hips and shoulders sit where the mocap's rest pose has them; legs and arms hang straight
+    down with their mean lengths; each foot points forward and down as it does in stance (the
+    medians over stance frames, :func:`_stance_mask`), its midtarsal half-way; the spine points
+    at the rest pose's neck base with its mean length. The upper torso and the head are filled
+    by :func:`_fit_upper_torso`.
+    """
     t = targets
-    n_frames = t.shape[0]
-
-    def mean_len(a, b):
-        return float(np.linalg.norm(t[:, _J[b]] - t[:, _J[a]], axis=-1).mean())
-
-    def unit(v):
-        return v / np.linalg.norm(v)
-
     off = np.zeros((len(LOA1_JOINTS), 3))
     for s in "lr":
         off[_J[f"{s}_hip"]] = rest[f"{s}_hip"]
-        off[_J[f"{s}_knee"]] = [0.0, -mean_len(f"{s}_hip", f"{s}_knee"), 0.0]
-        off[_J[f"{s}_ankle"]] = [0.0, -mean_len(f"{s}_knee", f"{s}_ankle"), 0.0]
+        off[_J[f"{s}_knee"]] = [0.0, -_mean_distance(t, f"{s}_hip", f"{s}_knee"), 0.0]
+        off[_J[f"{s}_ankle"]] = [0.0, -_mean_distance(t, f"{s}_knee", f"{s}_ankle"), 0.0]
         m = _stance_mask(t, s)
         d = t[m, _J[f"{s}_toe"]] - t[m, _J[f"{s}_ankle"]]
         drop = max(float(np.median(-d[:, 1])), 0.0)
         fwd = float(np.median(np.hypot(d[:, 0], d[:, 2])))
-        foot_dir = unit(np.array([0.0, -drop, max(fwd, 1e-6)]))
-        half = 0.5 * mean_len(f"{s}_ankle", f"{s}_toe")
+        foot_dir = _unit(np.array([0.0, -drop, max(fwd, 1e-6)]))
+        half = 0.5 * _mean_distance(t, f"{s}_ankle", f"{s}_toe")
         off[_J[f"{s}_midtarsal"]] = foot_dir * half
         off[_J[f"{s}_toe"]] = foot_dir * half
         off[_J[f"{s}_shoulder"]] = rest[f"{s}_shoulder"] - rest["vl5"]
-        off[_J[f"{s}_elbow"]] = [0.0, -mean_len(f"{s}_shoulder", f"{s}_elbow"), 0.0]
-        off[_J[f"{s}_wrist"]] = [0.0, -mean_len(f"{s}_elbow", f"{s}_wrist"), 0.0]
-    off[_J["vl5"]] = unit(rest["vl5"]) * mean_len("HumanoidRoot", "vl5")
+        off[_J[f"{s}_elbow"]] = [0.0, -_mean_distance(t, f"{s}_shoulder", f"{s}_elbow"), 0.0]
+        off[_J[f"{s}_wrist"]] = [0.0, -_mean_distance(t, f"{s}_elbow", f"{s}_wrist"), 0.0]
+    off[_J["vl5"]] = _unit(rest["vl5"]) * _mean_distance(t, "HumanoidRoot", "vl5")
+    return off
 
-    glob = np.empty((n_frames, len(LOA1_JOINTS), 3, 3))
-    pos = np.empty((n_frames, len(LOA1_JOINTS), 3))
+
+def _fit_pelvis(targets, off, glob, pos) -> None:
+    """The pelvis by Kabsch on the two hips (rigid on the mocap's root), and the root frame: the
+    pelvis frame swung to aim the spine at the mocap's neck base (vl5), whose distance from the
+    root stays constant to a fraction of a millimetre in CMU walks.
+
+    Fills ``glob`` and ``pos`` (shapes (F, 21, 3, 3) and (F, 21, 3)) for the root, the
+    sacroiliac, vl5's position and the hips' positions.
+    """
+    t = targets
     root = t[:, _J["HumanoidRoot"]]
     pos[:, 0] = root
-    # pelvis: Kabsch on the two hips (rigid on the mocap's root)
     hips = np.stack([t[:, _J["l_hip"]] - root, t[:, _J["r_hip"]] - root], axis=1)
     g_pelvis = kabsch(off[[_J["l_hip"], _J["r_hip"]]], hips)
-    # root frame: the pelvis frame swung to aim the spine at the mocap's neck base (vl5), whose
-    # distance from the root stays constant to a fraction of a millimetre in CMU walks
     aim = minimal_rotation(g_pelvis @ off[_J["vl5"]], t[:, _J["vl5"]] - root)
     glob[:, 0] = aim @ g_pelvis
     glob[:, 1] = g_pelvis
     pos[:, 1] = root
     pos[:, _J["vl5"]] = root + glob[:, 0] @ off[_J["vl5"]]
-    # upper torso: the shoulders hang rigidly from vl5 (Kabsch, offsets = their mean shape seen
-    # from vl5, a Procrustes mean). The head nods on the neck, which LOA1 lacks: skullbase is put
-    # at the point of the torso frame that the head top keeps the most constant distance from
-    # (a sphere fit of the head top's path, pulled towards the mocap skullbase), so that the
-    # head top, which the objective uses, lands closely and the skullbase takes the residual.
-    # (the skullbase joins the fit with a small weight, SKULL_WEIGHT, only so that the frame stays
-    # defined when a skeleton's shoulders are in line with its neck base)
+    for s in "lr":
+        pos[:, _J[f"{s}_hip"]] = root + g_pelvis @ off[_J[f"{s}_hip"]]
+
+
+def _fit_upper_torso(targets, off, rest, glob, pos) -> None:
+    """The upper torso's frame at vl5, the shoulders' and the head's offsets.
+
+    The shoulders hang rigidly from vl5 (Kabsch, offsets = their mean shape seen from vl5, a
+    Procrustes mean of :data:`PROCRUSTES_ITERATIONS` rounds). The head nods on the neck, which
+    LOA1 lacks: skullbase is put at the point of the torso frame that the head top keeps the most
+    constant distance from (a sphere fit of the head top's path, pulled towards the mocap
+    skullbase by :data:`NECK_PRIOR_WEIGHT`), so that the head top, which the objective uses,
+    lands closely and the skullbase takes the residual. The skullbase joins the Kabsch fit with a
+    small weight, :data:`SKULL_WEIGHT`, only so that the frame stays defined when a skeleton's
+    shoulders are in line with its neck base.
+
+    Fills ``off`` for the shoulders, skullbase and head top, ``glob`` for vl5 and ``pos`` for
+    the shoulders and skullbase.
+    """
+    t = targets
+    n_frames = t.shape[0]
     vl5_pos = pos[:, _J["vl5"]]
     shoulders = [_J["l_shoulder"], _J["r_shoulder"]]
     torso = shoulders + [_J["skullbase"]]
@@ -522,33 +575,33 @@ def retarget_to_loa1(motion: Motion) -> Retargeted:
     skull_seen = np.einsum("fji,fj->fi", g_torso, t[:, _J["skullbase"]] - vl5_pos).mean(axis=0)
     off[_J["skullbase"]] = _sphere_centre(head_seen, skull_seen, NECK_PRIOR_WEIGHT)
     head_len = float(np.linalg.norm(head_seen - off[_J["skullbase"]], axis=-1).mean())
-    off[_J["head_top"]] = unit(rest["head_top"] - rest["skullbase"]) * head_len
-    for k in shoulders + [_J["skullbase"]]:
+    off[_J["head_top"]] = _unit(rest["head_top"] - rest["skullbase"]) * head_len
+    for k in torso:
         pos[:, k] = vl5_pos + g_torso @ off[k]
-    for s in "lr":
-        pos[:, _J[f"{s}_hip"]] = root + g_pelvis @ off[_J[f"{s}_hip"]]
-    # single-child chains: aim each bone at its target, smallest rotation relative to the parent
-    chains = [("skullbase", "head_top")]
-    for s in "lr":
-        chains += [(f"{s}_hip", f"{s}_knee"), (f"{s}_knee", f"{s}_ankle"),
-                   (f"{s}_ankle", f"{s}_midtarsal"), (f"{s}_midtarsal", f"{s}_toe"),
-                   (f"{s}_shoulder", f"{s}_elbow"), (f"{s}_elbow", f"{s}_wrist")]
-    for joint, child in chains:
+
+
+#: Bones with a single child, parents before children: each is aimed at its child's target.
+SINGLE_CHILD_BONES = (("skullbase", "head_top"),) + tuple(
+    pair for s in "lr" for pair in (
+        (f"{s}_hip", f"{s}_knee"), (f"{s}_knee", f"{s}_ankle"), (f"{s}_ankle", f"{s}_midtarsal"),
+        (f"{s}_midtarsal", f"{s}_toe"), (f"{s}_shoulder", f"{s}_elbow"), (f"{s}_elbow", f"{s}_wrist")))
+#: LOA1 joints without children: their frames are their parents' (no rotation of their own).
+END_JOINTS = ("head_top", "l_wrist", "r_wrist", "l_toe", "r_toe")
+
+
+def _aim_single_child_bones(targets, off, glob, pos) -> None:
+    """Aim each of :data:`SINGLE_CHILD_BONES` at its child's target by the smallest rotation
+    relative to its parent (no twist added); end joints take their parent's frame.
+
+    Fills ``glob`` for those joints and ``pos`` for their children.
+    """
+    for joint, child in SINGLE_CHILD_BONES:
         j, c = _J[joint], _J[child]
         parent_glob = glob[:, LOA1_PARENTS[j]]
-        want = t[:, c] - pos[:, j]
+        want = targets[:, c] - pos[:, j]
         local_want = np.einsum("fji,fj->fi", parent_glob, want)
         glob[:, j] = parent_glob @ minimal_rotation(off[c], local_want)
         pos[:, c] = pos[:, j] + glob[:, j] @ off[c]
-    for end in ("head_top", "l_wrist", "r_wrist", "l_toe", "r_toe"):  # end sites: no rotation
+    for end in END_JOINTS:
         e = _J[end]
         glob[:, e] = glob[:, LOA1_PARENTS[e]]
-    skeleton = Skeleton(LOA1_JOINTS, np.array(LOA1_PARENTS), off)
-    local = np.empty_like(glob)
-    local[:, 0] = glob[:, 0]
-    for j in range(1, len(LOA1_JOINTS)):
-        local[:, j] = glob[:, LOA1_PARENTS[j]].swapaxes(-1, -2) @ glob[:, j]
-    fk, _ = forward_kinematics(skeleton, local, root)
-    residual = np.linalg.norm(fk - targets, axis=-1)
-    return Retargeted(skeleton, local, root.copy(), fk, targets, residual, limbs,
-                      motion.frame_rate, motion.source)

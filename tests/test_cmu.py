@@ -28,17 +28,26 @@ def test_parse_trial_id(trial, subject, take):
 
 
 @pytest.mark.parametrize("bad", ["7_1", "07-01", "07_1", "0701", "07_01.amc", "ab_cd", "",
-                                 "1234_01", "00_01", "07_00", 701, None])
+                                 "1234_01", "00_01", "07_00"])
 def test_bad_trial_ids_raise_value_error_naming_the_value(bad):
     with pytest.raises(ValueError, match=re.escape(f"trial={bad!r}")):
+        cmu.parse_trial_id(bad)
+
+
+@pytest.mark.parametrize("bad", [701, None])
+def test_trial_ids_that_are_not_strings_raise_type_error_naming_the_value(bad):
+    with pytest.raises(TypeError, match=re.escape(f"trial={bad!r}")):
         cmu.parse_trial_id(bad)
 
 
 def test_subject_id():
     assert cmu.subject_id(7) == cmu.subject_id("7") == cmu.subject_id("07") == "07"
     assert cmu.subject_id("131_01") == "131"
-    for bad in (0, 1000, "x", True, 7.0, "-3"):
+    for bad in (0, 1000, "x", "-3"):
         with pytest.raises(ValueError, match="subject="):
+            cmu.subject_id(bad)
+    for bad in (True, 7.0):
+        with pytest.raises(TypeError, match="subject="):
             cmu.subject_id(bad)
 
 

@@ -98,13 +98,13 @@ def test_overrides_replace_detected_frames(cmu_dir):
     assert short.n_frames == auto.n_frames - 1
 
 
-@pytest.mark.parametrize("overrides,words", [
-    ({"K2_left": 10_000}, "outside"), ({"K9": 3}, "unknown key frame"), ({"K2_left": 2.5}, "integer"),
-    ({"K2_left": 1}, "out of order"),
+@pytest.mark.parametrize("overrides,error,words", [
+    ({"K2_left": 10_000}, ValueError, "outside"), ({"K9": 3}, ValueError, "unknown key frame"),
+    ({"K2_left": 2.5}, TypeError, "integer"), ({"K2_left": 1}, ValueError, "out of order"),
 ])
-def test_bad_overrides(cmu_dir, overrides, words):
+def test_bad_overrides(cmu_dir, overrides, error, words):
     _, ev = events_of(cmu_dir, "07_01.bvh")
-    with pytest.raises(ValueError, match=words):
+    with pytest.raises(error, match=words):
         cut_cycle(ev, overrides=overrides)
 
 
@@ -167,3 +167,28 @@ def test_without_toe_tips_the_toe_base_rule_is_a_little_later(cmu_dir, name):
     for key in CYCLE_KEYS:
         delta = base.key_frames[key] - tips.key_frames[key]
         assert (0 <= delta <= 8) if key.startswith("K3") else delta == 0, (key, delta)
+
+
+@pytest.mark.parametrize("name", ["07_01.bvh", "08_07.bvh"])
+def test_key_frames_set_by_hand_give_the_detected_cycles_phase_frames(cmu_dir, name):
+    from walkfit.mocap.keyframes import cycle_from_key_frames
+
+    _, ev = events_of(cmu_dir, name)
+    detected = cut_cycle(ev)
+    by_hand = cycle_from_key_frames(detected.relative_key_frames(), detected.n_frames, ev.frame_rate)
+    assert by_hand.phase_frames == detected.phase_frames
+    assert by_hand.steps == detected.steps
+    assert by_hand.key_frames == detected.relative_key_frames()
+
+
+def test_key_frames_set_by_hand_must_be_complete_and_in_order():
+    from walkfit.mocap.keyframes import cycle_from_key_frames
+
+    keys = {"K1_left": 0, "K2_left": 26, "K3_left": 39, "K1_right": 65, "K2_right": 91,
+            "K3_right": 104}
+    with pytest.raises(ValueError, match="missing"):
+        cycle_from_key_frames({k: v for k, v in keys.items() if k != "K3_left"}, 130, 120.0)
+    with pytest.raises(ValueError, match="out of order"):
+        cycle_from_key_frames({**keys, "K2_left": 50}, 130, 120.0)
+    with pytest.raises(ValueError, match="outside"):
+        cycle_from_key_frames({**keys, "K3_right": 131}, 130, 120.0)

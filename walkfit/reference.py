@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from walkfit.attributes import PhaseFrames
+from walkfit.errors import InputError
 from walkfit.skeleton import Skeleton
 
 
@@ -54,12 +55,12 @@ class ReferenceWalk:
     def __post_init__(self):
         pos = np.asarray(self.positions, dtype=float)
         if pos.ndim != 3 or pos.shape[1:] != (self.skeleton.n_joints, 3):
-            raise ValueError(
+            raise InputError(
                 f"ReferenceWalk {self.name!r}: positions must have shape (frames, "
                 f"{self.skeleton.n_joints}, 3), got {pos.shape}"
             )
         if not np.all(np.isfinite(pos)):
-            raise ValueError(f"ReferenceWalk {self.name!r}: positions hold NaN or inf")
+            raise InputError(f"ReferenceWalk {self.name!r}: positions hold NaN or inf")
         object.__setattr__(self, "positions", pos)
 
     @property

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping, NamedTuple
 
-from walkfit.errors import DownloadError, MocapFormatError
+from walkfit.errors import DownloadError, InputError, InputTypeError, MocapFormatError
 
 #: CMU's folder of subjects; a trial's files are ``{base}/07/07.asf`` and ``{base}/07/07_01.amc``.
 CMU_BASE_URL = "http://mocap.cs.cmu.edu/subjects"
@@ -97,8 +97,10 @@ def parse_trial_id(trial) -> TrialId:
 
     Raises
     ------
-    ValueError
-        If `trial` is not of that form.
+    InputError
+        If `trial` is a string not of that form.
+    InputTypeError
+        If `trial` is not a string.
 
     Examples
     --------
@@ -109,13 +111,16 @@ def parse_trial_id(trial) -> TrialId:
     >>> parse_trial_id('7_1')
     Traceback (most recent call last):
     ...
-    ValueError: trial='7_1' is not a CMU trial id: expected SS_TT with a 2- or 3-digit subject and a 2-digit take, e.g. '07_01'
+    walkfit.errors.InputError: trial='7_1' is not a CMU trial id: expected SS_TT with a 2- or
+    3-digit subject and a 2-digit take, e.g. '07_01'
     """
-    text = trial.strip() if isinstance(trial, str) else None
-    match = _TRIAL_RE.fullmatch(text) if text is not None else None
+    message = (f"trial={trial!r} is not a CMU trial id: expected SS_TT with a 2- or 3-digit "
+               "subject and a 2-digit take, e.g. '07_01'")
+    if not isinstance(trial, str):
+        raise InputTypeError(message)
+    match = _TRIAL_RE.fullmatch(trial.strip())
     if match is None or int(match.group(1)) == 0 or int(match.group(2)) == 0:
-        raise ValueError(f"trial={trial!r} is not a CMU trial id: expected SS_TT with a 2- or "
-                         "3-digit subject and a 2-digit take, e.g. '07_01'")
+        raise InputError(message)
     return TrialId(match.group(1), match.group(2))
 
 
@@ -140,16 +145,17 @@ def subject_id(subject) -> str:
     """
     if isinstance(subject, str) and "_" in subject:
         return parse_trial_id(subject).subject
-    if isinstance(subject, bool):
-        raise ValueError(f"subject={subject!r} is not a CMU subject number (1-999)")
+    message = f"subject={subject!r} is not a CMU subject number (1-999)"
+    if isinstance(subject, bool) or not isinstance(subject, (int, str)):
+        raise InputTypeError(message)
     if isinstance(subject, int):
         number = subject
-    elif isinstance(subject, str) and _SUBJECT_RE.fullmatch(subject.strip()):
+    elif _SUBJECT_RE.fullmatch(subject.strip()):
         number = int(subject.strip())
     else:
-        raise ValueError(f"subject={subject!r} is not a CMU subject number (1-999)")
+        raise InputError(message)
     if not 1 <= number <= 999:
-        raise ValueError(f"subject={subject!r} is not a CMU subject number (1-999)")
+        raise InputError(message)
     return f"{number:02d}"
 
 
@@ -313,13 +319,13 @@ def find_index(index=None, folders=(), cache_dir=None) -> Path | None:
 
     Raises
     ------
-    ValueError
+    InputError
         If `index` is given but is not a file.
     """
     if index is not None:
         path = Path(index)
         if not path.is_file():
-            raise ValueError(f"index={str(index)!r} is not a file")
+            raise InputError(f"index={str(index)!r} is not a file")
         return path
     candidates = [Path(folder) / INDEX_FILENAME for folder in folders]
     env = os.environ.get("WALKFIT_MOCAP_DIR")
@@ -811,8 +817,7 @@ def mocap_dir() -> Path | None:
 def list_local_clips(folder=None, index=None) -> list[LocalClip]:
     """The clips in a local folder: BVH files, and AMC files with their ASF beside.
 
-    An AMC's ASF is the subject's (``07.asf`` for ``07_05.amc``), else one with the AMC's own name,
-    else the only ASF in the folder; an AMC with none of these is left out. Descriptions come from
+    An AMC's ASF is found by :func:`find_asf`; an AMC without one is left out. Descriptions come from
     a CMU index: `index` if given, else one found in the folder (:func:`find_index`).
 
     Parameters
@@ -830,7 +835,7 @@ def list_local_clips(folder=None, index=None) -> list[LocalClip]:
 
     Raises
     ------
-    ValueError
+    InputError
         If `folder` is given (or set in the environment) but is not a folder.
     """
     if folder is None:
@@ -839,20 +844,19 @@ def list_local_clips(folder=None, index=None) -> list[LocalClip]:
             return []
     folder = Path(folder)
     if not folder.is_dir():
-        raise ValueError(f"folder={str(folder)!r} is not a folder")
+        raise InputError(f"folder={str(folder)!r} is not a folder")
     if index is not None and not isinstance(index, CmuIndex):
         index = read_index(index)
     if index is None:
         path = folder / INDEX_FILENAME
         index = read_index(path) if path.is_file() else None
     files = sorted(p for p in folder.iterdir() if p.is_file())
-    asfs = {p.stem.lower(): p for p in files if p.suffix.lower() == ".asf"}
     clips = []
     for path in files:
         kind = path.suffix.lower().lstrip(".")
         if kind not in ("bvh", "amc"):
             continue
-        asf = _asf_for(path, asfs) if kind == "amc" else None
+        asf = find_asf(path) if kind == "amc" else None
         if kind == "amc" and asf is None:
             continue
         trial = path.stem if _TRIAL_RE.fullmatch(path.stem) else None
@@ -863,11 +867,27 @@ def list_local_clips(folder=None, index=None) -> list[LocalClip]:
     return sorted(clips, key=lambda clip: (clip.name, clip.format))
 
 
-def _asf_for(amc: Path, asfs: dict) -> Path | None:
-    stem = amc.stem.lower()
-    match = _TRIAL_RE.fullmatch(stem)
-    if match and match.group(1) in asfs:
-        return asfs[match.group(1)]
-    if stem in asfs:
-        return asfs[stem]
+
+def find_asf(amc_path) -> Path | None:
+    """The ASF skeleton of an AMC clip, from the files beside it, or None.
+
+    In this order (file names compared case-insensitively): the subject's (``07.asf`` for
+    ``07_05.amc``: the name up to the first ``_``), one with the AMC's own name
+    (``07_05.asf``), else the only ASF in the folder.
+
+    Examples
+    --------
+    >>> find_asf("/nowhere/07_05.amc") is None
+    True
+    """
+    path = Path(amc_path)
+    try:
+        asfs = {p.name.lower(): p for p in path.parent.iterdir()
+                if p.suffix.lower() == ".asf" and p.is_file()}
+    except OSError:
+        return None
+    stem = path.stem.lower()
+    for name in (f"{stem.split('_')[0]}.asf", f"{stem}.asf"):
+        if name in asfs:
+            return asfs[name]
     return next(iter(asfs.values())) if len(asfs) == 1 else None

@@ -15,7 +15,9 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from walkfit.errors import InputError, InputTypeError
 from walkfit.skeleton import Skeleton
+from walkfit.validation import check_array, check_positive
 
 _ORDER = "ZXY"
 _ROT_CHANNELS = "Zrotation Xrotation Yrotation"
@@ -46,8 +48,10 @@ def bvh_text(skeleton: Skeleton, local_rotations, root_positions, frame_rate: fl
 
     Raises
     ------
-    ValueError
+    InputError
         For shapes that do not match the skeleton, non-finite values or a bad frame rate.
+    InputTypeError
+        For arrays that are not numbers.
 
     Examples
     --------
@@ -57,24 +61,17 @@ def bvh_text(skeleton: Skeleton, local_rotations, root_positions, frame_rate: fl
     >>> print(text.splitlines()[1], text.splitlines()[-2:])
     ROOT root ['Frame Time: 0.01', '0 0 0 0 0 0']
     """
-    rot = np.asarray(local_rotations, dtype=float)
-    root = np.asarray(root_positions, dtype=float)
     n_joints = skeleton.n_joints
-    if rot.ndim != 4 or rot.shape[1:] != (n_joints, 3, 3):
-        raise ValueError(f"local_rotations must have shape (F, {n_joints}, 3, 3), got {rot.shape}")
-    if root.shape != (rot.shape[0], 3):
-        raise ValueError(f"root_positions must have shape ({rot.shape[0]}, 3), got {root.shape}")
+    rot = check_array(local_rotations, "local_rotations", shape=("F", n_joints, 3, 3), finite=False)
+    root = check_array(root_positions, "root_positions", shape=(rot.shape[0], 3), finite=False)
     if rot.shape[0] < 1:
-        raise ValueError("the motion has no frames")
-    if not (np.isfinite(frame_rate) and frame_rate > 0):
-        raise ValueError(f"frame_rate must be a positive number, got {frame_rate!r}")
+        raise InputError("the motion has no frames")
+    frame_rate = check_positive(frame_rate, "frame_rate")
     if not (np.all(np.isfinite(rot)) and np.all(np.isfinite(root))):
-        raise ValueError("the motion holds NaN or inf")
+        raise InputError("the motion holds NaN or inf")
     tr = None
     if translations is not None:
-        tr = np.asarray(translations, dtype=float)
-        if tr.shape != (rot.shape[0], n_joints, 3):
-            raise ValueError(f"translations must have shape ({rot.shape[0]}, {n_joints}, 3), got {tr.shape}")
+        tr = check_array(translations, "translations", shape=(rot.shape[0], n_joints, 3))
     parents = skeleton.parents
     children = [[] for _ in range(n_joints)]
     for j in range(1, n_joints):
@@ -148,9 +145,9 @@ def write_bvh(motion, path=None, *, skeleton=None, local_rotations=None, root_po
 
     Raises
     ------
-    TypeError
+    InputTypeError
         When ``motion`` lacks the needed attributes.
-    ValueError
+    InputError
         For inconsistent arrays.
     """
     translations = None
@@ -158,14 +155,14 @@ def write_bvh(motion, path=None, *, skeleton=None, local_rotations=None, root_po
         missing = [a for a in ("skeleton", "local_rotations", "root_positions", "frame_rate")
                    if not hasattr(motion, a)]
         if missing:
-            raise TypeError(
+            raise InputTypeError(
                 f"write_bvh: {type(motion).__name__} has no {', '.join(missing)}; pass a Motion "
                 "or WalkCycle, or the arrays by keyword (a ReferenceWalk's .motion is a Motion)")
         skeleton, local_rotations = motion.skeleton, motion.local_rotations
         root_positions, frame_rate = motion.root_positions, motion.frame_rate
         translations = getattr(motion, "translations", None)
     elif skeleton is None or local_rotations is None or root_positions is None or frame_rate is None:
-        raise TypeError("write_bvh: give a motion, or skeleton, local_rotations, root_positions "
+        raise InputTypeError("write_bvh: give a motion, or skeleton, local_rotations, root_positions "
                         "and frame_rate")
     text = bvh_text(skeleton, local_rotations, root_positions, frame_rate, translations)
     if path is None:

@@ -33,8 +33,9 @@ import numpy as np
 from scipy.ndimage import uniform_filter1d
 
 from walkfit.attributes import PhaseFrames
-from walkfit.errors import GaitDetectionError
+from walkfit.errors import GaitDetectionError, InputError, InputTypeError
 from walkfit.skeleton import LOA1_JOINTS
+from walkfit.validation import check_array, check_integer, check_positive
 
 #: A swing must last at least this long (s).
 MIN_SWING_S = 0.1
@@ -143,19 +144,14 @@ def detect_gait_events(positions: np.ndarray, frame_rate: float, toe_tips=None) 
 
     Raises
     ------
-    ValueError
+    InputError
         For a bad shape or frame rate.
     GaitDetectionError
         When the clip does not walk (no forward motion).
     """
-    pos = np.asarray(positions, dtype=float)
-    tips = None if toe_tips is None else np.asarray(toe_tips, dtype=float)
-    if tips is not None and tips.shape != (pos.shape[0], 2, 3):
-        raise ValueError(f"toe_tips must have shape ({pos.shape[0]}, 2, 3), got {tips.shape}")
-    if pos.ndim != 3 or pos.shape[1:] != (len(LOA1_JOINTS), 3):
-        raise ValueError(f"positions must have shape (F, {len(LOA1_JOINTS)}, 3), got {pos.shape}")
-    if not (np.isfinite(frame_rate) and frame_rate > 0):
-        raise ValueError(f"frame_rate must be a positive number, got {frame_rate!r}")
+    pos = check_array(positions, "positions", shape=("F", len(LOA1_JOINTS), 3))
+    tips = None if toe_tips is None else check_array(toe_tips, "toe_tips", shape=(pos.shape[0], 2, 3))
+    frame_rate = check_positive(frame_rate, "frame_rate")
     n = pos.shape[0]
     if n < 3:
         raise GaitDetectionError(f"a clip of {n} frames holds no gait cycle")
@@ -174,44 +170,66 @@ def detect_gait_events(positions: np.ndarray, frame_rate: float, toe_tips=None) 
         crossings[side] = _upward_crossings(d, CROSS_BAND)
         _, ankle_h = _speeds(pos[:, _J[f"{s}_ankle"]], frame_rate, window)
         ahead = pos[:, _J[f"{s}_ankle"], 2] - root_z   # ankle's lead over the root
-        toe_ahead = pos[:, _J[f"{s}_toe"], 2] - root_z
         swings = [(a, b) for a, b in _runs(ankle_h > v) if b - a >= min_swing]
-        hs, to = [], []
-        for k, (a, b) in enumerate(swings):
-            peak = a + int(np.argmax(ankle_h[a:b]))
-            nxt = swings[k + 1][0] if k + 1 < len(swings) else n
-            # heel strike: the ankle's largest lead over the root after the swing's speed peak
-            # (where the ankle's forward speed falls below the root's)
-            end = min(nxt, b + (b - a))
-            if end - peak >= 2 and _interior_max(ahead, peak, end) is not None:
-                hs.append(_interior_max(ahead, peak, end))
+        hs = _heel_strikes(swings, ankle_h, ahead, n)
         if tips is not None:
             tip_vz = np.gradient(tips[:, 0 if s == "l" else 1, 2]) * frame_rate
             if window > 1:
                 tip_vz = uniform_filter1d(tip_vz, window, mode="nearest")
-        for k, (a, b) in enumerate(swings):
-            peak = a + int(np.argmax(ankle_h[a:b]))
-            before = [h for h in hs if h < a]
-            lo = max(before[-1] if before else 0, swings[k - 1][1] if k else 0)
-            if peak - lo < 2:
-                continue
-            if tips is not None:
-                # toe off: the last frame before the swing at which the toe tip is not yet
-                # moving forward (forward speed below TIP_SLOW * v)
-                j = peak
-                while j > lo and tip_vz[j] >= TIP_SLOW * v:
-                    j -= 1
-                if j > lo:
-                    to.append(int(j))
-            else:
-                # toe off: the toe base's farthest lag behind the root before the swing
-                # (where its forward speed rises above the root's)
-                m = _interior_min(toe_ahead, lo, peak)
-                if m is not None:
-                    to.append(m)
+            to = _toe_offs_from_tips(swings, ankle_h, hs, tip_vz, TIP_SLOW * v)
+        else:
+            to = _toe_offs_from_toe_base(swings, ankle_h, hs, pos[:, _J[f"{s}_toe"], 2] - root_z)
         strikes[side] = np.array(sorted(set(hs)), dtype=int)
         toe_offs[side] = np.array(sorted(set(to)), dtype=int)
     return GaitEvents(crossings, strikes, toe_offs, v, float(frame_rate), n)
+
+
+def _heel_strikes(swings, ankle_speed, ahead, n_frames) -> list:
+    """Heel strike of each swing: the ankle's largest lead over the root (``ahead``) after the
+    swing's speed peak, where the ankle's forward speed falls below the root's."""
+    strikes = []
+    for k, (a, b) in enumerate(swings):
+        peak = a + int(np.argmax(ankle_speed[a:b]))
+        nxt = swings[k + 1][0] if k + 1 < len(swings) else n_frames
+        end = min(nxt, b + (b - a))
+        if end - peak >= 2 and _interior_max(ahead, peak, end) is not None:
+            strikes.append(_interior_max(ahead, peak, end))
+    return strikes
+
+
+def _toe_off_windows(swings, ankle_speed, strikes):
+    """For each swing, the frames where its toe off can be: from the last heel strike (or the
+    previous swing's end) before it to its speed peak; windows under 2 frames are left out."""
+    for k, (a, b) in enumerate(swings):
+        peak = a + int(np.argmax(ankle_speed[a:b]))
+        before = [h for h in strikes if h < a]
+        lo = max(before[-1] if before else 0, swings[k - 1][1] if k else 0)
+        if peak - lo >= 2:
+            yield lo, peak
+
+
+def _toe_offs_from_tips(swings, ankle_speed, strikes, tip_forward_speed, slow) -> list:
+    """Toe off before each swing: the last frame before the swing's speed peak at which the toe
+    tip is not yet moving forward (forward speed below ``slow``)."""
+    toe_offs = []
+    for lo, peak in _toe_off_windows(swings, ankle_speed, strikes):
+        j = peak
+        while j > lo and tip_forward_speed[j] >= slow:
+            j -= 1
+        if j > lo:
+            toe_offs.append(int(j))
+    return toe_offs
+
+
+def _toe_offs_from_toe_base(swings, ankle_speed, strikes, toe_ahead) -> list:
+    """Toe off before each swing: the toe base's farthest lag behind the root (``toe_ahead`` at
+    its minimum), where its forward speed rises above the root's."""
+    toe_offs = []
+    for lo, peak in _toe_off_windows(swings, ankle_speed, strikes):
+        m = _interior_min(toe_ahead, lo, peak)
+        if m is not None:
+            toe_offs.append(m)
+    return toe_offs
 
 
 @dataclass(frozen=True)
@@ -272,6 +290,21 @@ def _first_in(values, lo, hi):
     return int(inside[0]) if len(inside) else None
 
 
+def _checked_overrides(overrides, n_frames: int) -> dict:
+    """Key frames set by hand: known names, integer frames inside ``[0, n_frames]``."""
+    overrides = dict(overrides or {})
+    known = set(CYCLE_KEYS) | {"end"}
+    for key, value in overrides.items():
+        if key not in known:
+            raise InputError(f"overrides: unknown key frame {key!r}; allowed: {sorted(known)}")
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+            raise InputTypeError(f"overrides[{key!r}] must be an integer frame, got {value!r}")
+        if not 0 <= value <= n_frames:
+            raise InputError(
+                f"overrides[{key!r}] = {value} is outside the clip's frames [0, {n_frames}]")
+    return overrides
+
+
 def cut_cycle(events: GaitEvents, overrides=None, cycle=None) -> GaitCycle:
     """Cut one full gait cycle (K1 left to the next K1 left) from detected events.
 
@@ -294,25 +327,76 @@ def cut_cycle(events: GaitEvents, overrides=None, cycle=None) -> GaitCycle:
     ------
     GaitDetectionError
         When the clip holds no complete cycle with all six key frames.
-    ValueError
-        For unknown override names, non-integer frames, frames outside the clip, or overrides
-        that put the key frames out of order.
+    InputError
+        For unknown override names, frames outside the clip, a cycle that is not there, or
+        overrides that put the key frames out of order.
+    InputTypeError
+        For a frame or a cycle that is not an integer.
     """
-    overrides = dict(overrides or {})
-    known = set(CYCLE_KEYS) | {"end"}
-    for key, value in overrides.items():
-        if key not in known:
-            raise ValueError(f"overrides: unknown key frame {key!r}; allowed: {sorted(known)}")
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-            raise ValueError(f"overrides[{key!r}] must be an integer frame, got {value!r}")
-        if not 0 <= value <= events.n_frames:
-            raise ValueError(
-                f"overrides[{key!r}] = {value} is outside the clip's frames [0, {events.n_frames}]")
+    overrides = _checked_overrides(overrides, events.n_frames)
+    candidates = _candidate_cycles(events, overrides)
+    if not candidates:
+        raise GaitDetectionError(
+            f"no complete gait cycle (K1 left, K2, K3, K1 right, K2, K3, next K1 left) found in "
+            f"{events.n_frames} frames: left crossings {events.crossings['left'].tolist()}, "
+            f"right crossings {events.crossings['right'].tolist()}")
+    if cycle is None:
+        middle = events.n_frames / 2
+        pick = min(range(len(candidates)),
+                   key=lambda i: abs((candidates[i][0]["K1_left"] + candidates[i][1]) / 2 - middle))
+    else:
+        pick = check_integer(cycle, "cycle", min_val=0, max_val=len(candidates) - 1)
+    keys, end = candidates[pick]
+    return _cycle_from_keys(keys, end, events.frame_rate, tuple(sorted(k for k in overrides)))
+
+
+def cycle_from_key_frames(key_frames, n_frames: int, frame_rate: float) -> GaitCycle:
+    """The cycle of a clip whose six key frames are all set by hand (as on the app's Mocap page).
+
+    Parameters
+    ----------
+    key_frames : dict of str to int
+        Every one of :data:`CYCLE_KEYS`, as frames of the cycle (``K1_left`` usually 0).
+    n_frames : int
+        Frames of the cycle: the next ``K1_left`` is frame ``n_frames``.
+    frame_rate : float
+
+    Returns
+    -------
+    GaitCycle
+        With the phase frames of :func:`cut_cycle`'s rule (means of the two steps).
+
+    Raises
+    ------
+    InputError
+        For a missing or unknown key frame, a frame outside ``[0, n_frames]``, or key frames out
+        of order.
+
+    Examples
+    --------
+    >>> keys = {"K1_left": 0, "K2_left": 26, "K3_left": 39, "K1_right": 65, "K2_right": 91,
+    ...         "K3_right": 104}
+    >>> cycle_from_key_frames(keys, 130, 120.0).phase_frames
+    PhaseFrames(n1=26, n2=13, n3=26)
+    """
+    n_frames = check_integer(n_frames, "n_frames", min_val=1)
+    keys = _checked_overrides(key_frames, n_frames)
+    missing = [k for k in CYCLE_KEYS if k not in keys]
+    if missing or "end" in keys:
+        raise InputError(f"key_frames must give exactly {CYCLE_KEYS}; missing {missing}"
+                         if missing else "key_frames: the cycle's end is n_frames, not a key frame")
+    return _cycle_from_keys(keys, n_frames, check_positive(frame_rate, "frame_rate"),
+                            tuple(sorted(CYCLE_KEYS)))
+
+
+def _candidate_cycles(events: GaitEvents, overrides: dict) -> list:
+    """Every cycle with all six key frames: ``(keys, end)`` per left crossing (or the one set by
+    hand), each key the first detected event in its window unless set by hand."""
     starts = events.crossings["left"]
     if "K1_left" in overrides:
         starts = np.array([overrides["K1_left"]])
     candidates = []
-    for k, k1l in enumerate(starts):
+    for k1l in starts:
         later = events.crossings["left"][events.crossings["left"] > k1l]
         end = overrides.get("end", int(later[0]) if len(later) else None)
         if end is None or end <= k1l:
@@ -331,24 +415,15 @@ def cut_cycle(events: GaitEvents, overrides=None, cycle=None) -> GaitCycle:
         if any(keys[c] is None for c in CYCLE_KEYS):
             continue
         candidates.append((keys, end))
-    if not candidates:
-        raise GaitDetectionError(
-            f"no complete gait cycle (K1 left, K2, K3, K1 right, K2, K3, next K1 left) found in "
-            f"{events.n_frames} frames: left crossings {events.crossings['left'].tolist()}, "
-            f"right crossings {events.crossings['right'].tolist()}")
-    if cycle is None:
-        middle = events.n_frames / 2
-        pick = min(range(len(candidates)),
-                   key=lambda i: abs((candidates[i][0]["K1_left"] + candidates[i][1]) / 2 - middle))
-    else:
-        if isinstance(cycle, bool) or not isinstance(cycle, (int, np.integer)) or not (
-                0 <= cycle < len(candidates)):
-            raise ValueError(f"cycle must be an integer in [0, {len(candidates) - 1}], got {cycle!r}")
-        pick = cycle
-    keys, end = candidates[pick]
+    return candidates
+
+
+def _cycle_from_keys(keys: dict, end: int, frame_rate: float, overridden: tuple) -> GaitCycle:
+    """The :class:`GaitCycle` of six key frames and the next ``K1_left`` (``end``): each step's
+    phase lengths, and their means, rounded, at least 2, as the phase frames."""
     order = [keys[c] for c in CYCLE_KEYS] + [end]
     if any(b < a for a, b in zip(order, order[1:])) or end <= keys["K1_left"]:
-        raise ValueError(
+        raise InputError(
             "key frames out of order (K1_left <= K2_left <= K3_left <= K1_right <= K2_right <= "
             f"K3_right <= end required): {dict(zip(CYCLE_KEYS + ('end',), order))}")
     left = (keys["K2_left"] - keys["K1_left"], keys["K3_left"] - keys["K2_left"],
@@ -357,8 +432,7 @@ def cut_cycle(events: GaitEvents, overrides=None, cycle=None) -> GaitCycle:
              end - keys["K3_right"])
     phase = PhaseFrames(*(max(2, int(np.floor((a + b) / 2 + 0.5))) for a, b in zip(left, right)))
     return GaitCycle(int(keys["K1_left"]), int(end), {k: int(keys[k]) for k in CYCLE_KEYS}, phase,
-                     {"left": left, "right": right}, events.frame_rate,
-                     tuple(sorted(k for k in overrides)))
+                     {"left": left, "right": right}, frame_rate, overridden)
 
 
 def measure_gait(positions: np.ndarray, cycle: GaitCycle) -> dict:

@@ -11,33 +11,17 @@ from pathlib import Path
 
 import numpy as np
 
-from walkfit.errors import MocapFormatError, display_name
+from walkfit.errors import InputError, MocapFormatError, display_name
 from walkfit.mocap.asf_amc import CMU_FRAME_RATE, read_amc, read_asf
 from walkfit.mocap.bvh import read_bvh, reference_frame_count
+from walkfit.mocap.cmu import find_asf
 from walkfit.mocap.heading import normalise_heading
 from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
 from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import loa1_skeleton
-
-
-def find_asf(amc_path) -> Path | None:
-    """The ASF beside an AMC file: ``07_05.amc`` -> ``07.asf`` (or ``07_05.asf``), else None.
-
-    Examples
-    --------
-    >>> find_asf("/nowhere/07_05.amc") is None
-    True
-    """
-    path = Path(amc_path)
-    stem = path.stem
-    names = [f"{stem.split('_')[0]}.asf", f"{stem}.asf"]
-    for name in names:
-        for cand in (path.with_name(name), path.with_name(name.upper())):
-            if cand.is_file():
-                return cand
-    return None
+from walkfit.validation import check_instance
 
 
 def load_motion(source, asf=None, name=None, drop_reference_frames=True,
@@ -75,7 +59,9 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
     suffix = Path(label).suffix.lower() if label else ""
     guessed = False
     if not suffix and not is_path:
-        head = source[:64].decode("utf-8", "replace") if isinstance(source, (bytes, bytearray)) else source[:64]
+        head = source[:64]
+        if isinstance(head, (bytes, bytearray)):
+            head = head.decode("utf-8", "replace")
         suffix = ".bvh" if head.lstrip().upper().startswith("HIERARCHY") else ".amc"
         guessed = True
     where = label if is_path else f"<upload {name}>" if name else "<text>"
@@ -101,7 +87,8 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         return read_amc(source, skeleton, name=name, frame_rate=frame_rate)
     if suffix == ".asf":
         raise MocapFormatError(where, None, "an ASF file holds a skeleton, not a motion: load its .amc")
-    raise MocapFormatError(where, None, f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
+    raise MocapFormatError(where, None,
+                           f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
 
 
 def _yaw(direction: np.ndarray) -> np.ndarray:
@@ -153,8 +140,9 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     """
     if isinstance(source, Mapping) and overrides is None:
         source, overrides = None, source
-    if not isinstance(name, str) or not name:
-        raise ValueError(f"name must be a non-empty string, got {name!r}")
+    check_instance(name, "name", str, "a non-empty string")
+    if not name:
+        raise InputError("name must be a non-empty string, got ''")
     skip = reference_frame_count(motion)  # a cgspeed BVH read with read_bvh still has its pose
     if skip:
         overrides = {k: v - skip for k, v in (overrides or {}).items()}

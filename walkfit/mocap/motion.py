@@ -8,10 +8,13 @@ kinematics is :func:`walkfit.skeleton.forward_kinematics` (``R_g[j] = R_g[p] @ R
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from walkfit.errors import InputError, InputTypeError, MocapFormatError
 from walkfit.skeleton import Skeleton, forward_kinematics
+from walkfit.validation import check_positive
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,20 +61,18 @@ class Motion:
         rot = np.asarray(self.local_rotations, dtype=float)
         n_joints = self.skeleton.n_joints
         if root.ndim != 2 or root.shape[1] != 3:
-            raise ValueError(f"root_positions must have shape (F, 3), got {root.shape}")
+            raise InputError(f"root_positions must have shape (F, 3), got {root.shape}")
         if rot.shape != (root.shape[0], n_joints, 3, 3):
-            raise ValueError(
+            raise InputError(
                 f"local_rotations must have shape ({root.shape[0]}, {n_joints}, 3, 3), got {rot.shape}"
             )
-        if not (np.isfinite(self.frame_rate) and self.frame_rate > 0):
-            raise ValueError(f"frame_rate must be a positive finite number, got {self.frame_rate!r}")
         object.__setattr__(self, "root_positions", root)
         object.__setattr__(self, "local_rotations", rot)
-        object.__setattr__(self, "frame_rate", float(self.frame_rate))
+        object.__setattr__(self, "frame_rate", check_positive(self.frame_rate, "frame_rate"))
         if self.translations is not None:
             tr = np.asarray(self.translations, dtype=float)
             if tr.shape != (root.shape[0], n_joints, 3):
-                raise ValueError(
+                raise InputError(
                     f"translations must have shape ({root.shape[0]}, {n_joints}, 3), got {tr.shape}"
                 )
             object.__setattr__(self, "translations", tr)
@@ -106,12 +107,12 @@ class Motion:
             pos[:, j] = pos[:, p] + np.einsum("fij,fj->fi", glob[:, p], self.translations[:, j])
         return pos, glob
 
-    def frames(self, start: int, stop: int | None = None) -> "Motion":
+    def frames(self, start: int, stop: int | None = None) -> Motion:
         """The motion restricted to frames ``start:stop`` (Python slice semantics, non-empty)."""
         sl = slice(start, stop)
         root = self.root_positions[sl]
         if root.shape[0] == 0:
-            raise ValueError(
+            raise InputError(
                 f"frames({start}, {stop}) selects no frame of a motion with {self.n_frames} frames"
             )
         tr = None if self.translations is None else self.translations[sl]
@@ -142,16 +143,14 @@ def read_text_source(source, name=None) -> tuple[str, str]:
     ------
     MocapFormatError
         When the file cannot be read, is empty or holds binary data (NUL bytes).
+    InputTypeError
+        When ``source`` is neither a path, bytes nor text.
 
     Examples
     --------
     >>> read_text_source("a b\\n", name="x.bvh")
     ('a b\\n', '<upload x.bvh>')
     """
-    from pathlib import Path
-
-    from walkfit.errors import MocapFormatError
-
     if isinstance(source, (bytes, bytearray, memoryview)):
         data = bytes(source)
         where = f"<upload {name}>" if name else "<text>"
@@ -166,9 +165,7 @@ def read_text_source(source, name=None) -> tuple[str, str]:
         except OSError as exc:
             raise MocapFormatError(where, None, f"cannot read the file: {exc.strerror or exc}") from exc
     else:
-        raise TypeError(
-            f"source must be a path, bytes or text, got {type(source).__name__}"
-        )
+        raise InputTypeError(f"source must be a path, bytes or text, got {type(source).__name__}")
     if data is not None:
         if b"\x00" in data:
             raise MocapFormatError(where, None, "binary data (NUL bytes): not a text motion file")

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from walkfit.errors import MocapFormatError
+from walkfit.errors import InputError, MocapFormatError
 from walkfit.mocap.motion import Motion
 from walkfit.skeleton import LOA1_JOINTS, LOA1_PARENTS, LimbLengths, Skeleton, forward_kinematics
 
@@ -127,11 +127,18 @@ def toe_tip_positions(motion: Motion, positions: np.ndarray | None = None) -> np
         if not found:
             return None
         idx.append(found[0])
-    pos = motion.positions() if positions is None else np.asarray(positions, dtype=float)
+    return _clip_positions(motion, positions)[:, idx]
+
+
+def _clip_positions(motion: Motion, positions) -> np.ndarray:
+    """``motion.positions()``, or the given positions checked to be the motion's (F, J, 3)."""
+    if positions is None:
+        return motion.positions()
+    pos = np.asarray(positions, dtype=float)
     if pos.shape != (motion.n_frames, motion.skeleton.n_joints, 3):
-        raise ValueError(f"positions must have shape ({motion.n_frames}, "
+        raise InputError(f"positions must have shape ({motion.n_frames}, "
                          f"{motion.skeleton.n_joints}, 3), got {pos.shape}")
-    return pos[:, idx]
+    return pos
 
 
 def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.ndarray:
@@ -151,10 +158,7 @@ def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.nd
         midpoint of ankle and toe base.
     """
     idx = find_correspondence(motion.skeleton, motion.source)
-    pos = motion.positions() if positions is None else np.asarray(positions, dtype=float)
-    if pos.shape != (motion.n_frames, motion.skeleton.n_joints, 3):
-        raise ValueError(f"positions must have shape ({motion.n_frames}, "
-                         f"{motion.skeleton.n_joints}, 3), got {pos.shape}")
+    pos = _clip_positions(motion, positions)
     out = np.empty((pos.shape[0], len(LOA1_JOINTS), 3))
     for loa, j in idx.items():
         out[:, _J[loa]] = pos[:, j]
@@ -162,6 +166,14 @@ def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.nd
     for side in "lr":
         out[:, _J[f"{side}_midtarsal"]] = 0.5 * (out[:, _J[f"{side}_ankle"]] + out[:, _J[f"{side}_toe"]])
     return out
+
+
+def _loa1_targets(targets) -> np.ndarray:
+    """LOA1 positions as a float array, checked to have shape (F, 21, 3)."""
+    t = np.asarray(targets, dtype=float)
+    if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3):
+        raise InputError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3), got {t.shape}")
+    return t
 
 
 def _stance_mask(targets: np.ndarray, side: str) -> np.ndarray:
@@ -192,9 +204,9 @@ def measure_limbs(targets: np.ndarray) -> LimbLengths:
         wrist relative to the elbow (positive further out), each limited to half its bone
         (the range :class:`~walkfit.skeleton.LimbLengths` accepts).
     """
-    t = np.asarray(targets, dtype=float)
-    if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3) or t.shape[0] < 1:
-        raise ValueError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3), got {t.shape}")
+    t = _loa1_targets(targets)
+    if t.shape[0] < 1:
+        raise InputError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3) with F >= 1, got {t.shape}")
 
     def seg(a, b):
         return float(np.mean([np.linalg.norm(t[:, _J[f"{s}_{b}"]] - t[:, _J[f"{s}_{a}"]], axis=-1).mean()
@@ -265,9 +277,7 @@ def lateral_coordinates(targets: np.ndarray) -> np.ndarray:
     >>> float(round(out[0, 2] - out[0, 4], 6)), float(round(out[0, 7] - out[0, 9], 6))   # ankle insets
     (0.05, 0.05)
     """
-    t = np.asarray(targets, dtype=float)
-    if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3):
-        raise ValueError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3), got {t.shape}")
+    t = _loa1_targets(targets)
     across = (t[:, _J["l_hip"]] - t[:, _J["r_hip"]]).mean(axis=0)
     across[1] = 0.0
     norm = np.linalg.norm(across)
@@ -348,7 +358,7 @@ def kabsch(rest: np.ndarray, target: np.ndarray, weights=None) -> np.ndarray:
     rest = np.asarray(rest, dtype=float)
     target = np.asarray(target, dtype=float)
     if rest.ndim != 2 or rest.shape[1] != 3 or target.shape[-2:] != rest.shape:
-        raise ValueError(f"rest must have shape (C, 3) and target (..., C, 3); got {rest.shape} "
+        raise InputError(f"rest must have shape (C, 3) and target (..., C, 3); got {rest.shape} "
                          f"and {target.shape}")
     w = np.ones(rest.shape[0]) if weights is None else np.asarray(weights, dtype=float)
     h = np.einsum("c,ci,...cj->...ij", w, rest, target)

@@ -6,6 +6,8 @@ clip (:func:`walkfit.mocap.reference_from_motion`) or is synthetic
 """
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -62,6 +64,37 @@ class ReferenceWalk:
         if not np.all(np.isfinite(pos)):
             raise InputError(f"ReferenceWalk {self.name!r}: positions hold NaN or inf")
         object.__setattr__(self, "positions", pos)
+
+    @property
+    def fingerprint(self) -> str:
+        """A key that names the walk by its values: equal walks give equal keys.
+
+        The SHA-256 (hex) of the name, the source, the positions, the skeleton (joint names,
+        parents, offsets), the phase frames, the frame rate, the key frames and the hidden vector;
+        the display ``motion`` is left out. Pages use it as a cache key (``id()`` of an object is
+        not a value: a new walk can reuse a freed object's id, and a copy gets a new one).
+
+        Examples
+        --------
+        >>> from walkfit.fitting import synthetic_reference
+        >>> a, b = synthetic_reference(seed=1), synthetic_reference(seed=1)
+        >>> a is b, a.fingerprint == b.fingerprint, len(a.fingerprint)
+        (False, True, 64)
+        >>> a.fingerprint == synthetic_reference(seed=2).fingerprint
+        False
+        """
+        digest = hashlib.sha256()
+        header = {"name": self.name, "source": self.source, "phase_frames": list(self.phase_frames),
+                  "frame_rate": float(self.frame_rate), "joints": list(self.skeleton.names),
+                  "key_frames": {str(k): int(v) for k, v in self.key_frames.items()}}
+        digest.update(json.dumps(header, sort_keys=True).encode("utf-8"))
+        arrays = (self.positions, self.skeleton.parents, self.skeleton.offsets,
+                  np.array([]) if self.hidden_vector is None else self.hidden_vector)
+        for part in arrays:
+            values = np.ascontiguousarray(part, dtype=float) + 0.0   # -0.0 and 0.0 alike
+            digest.update(str(values.shape).encode("ascii"))
+            digest.update(values.tobytes())
+        return digest.hexdigest()
 
     @property
     def n_frames(self) -> int:

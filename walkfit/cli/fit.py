@@ -1,8 +1,10 @@
 """``python -m walkfit fit`` and ``python -m walkfit bench``: fit a walk, measure the speed.
 
-``fit TARGET`` fits the procedural walk to ``TARGET``: ``synthetic`` / ``synthetic:K`` (a synthetic
-walk with seed K), a ``.bvh``/``.amc`` file, or a clip name such as ``07_01`` looked up in
-``$WALKFIT_MOCAP_DIR`` or ``../shared/mocap/cmu`` beside the repository. It prints the objective
+``fit TARGET`` fits the procedural walk to ``TARGET``, a clip name of :mod:`walkfit.clips`:
+``synthetic`` / ``synthetic:K`` (a synthetic walk with seed K), ``cmu:07_01`` or ``07_01`` (a CMU
+trial from the clip folders, the download cache or CMU's site), a ``.bvh``/``.amc`` file, or a
+clip in the clip folders (``$WALKFIT_MOCAP_DIR``, else ``../shared/mocap/cmu`` beside the
+repository). It prints the objective
 before and after, the RMS error per joint group in cm, the iterations to converge, the fitted
 attributes and the run's iterations per second (``--json`` for one JSON document instead).
 
@@ -13,72 +15,51 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from walkfit.cli.arguments import number
-from walkfit.errors import WalkfitError
-
-REPO = Path(__file__).resolve().parents[2]
-
-
-def clip_folders() -> list[Path]:
-    """Where clip names are looked up: ``$WALKFIT_MOCAP_DIR``, then ``../shared/mocap/cmu``."""
-    out = []
-    env = os.environ.get("WALKFIT_MOCAP_DIR")
-    if env:
-        out.append(Path(env))
-    out.append(REPO.parent / "shared" / "mocap" / "cmu")
-    return out
 
 
 def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0):
-    """The reference walk named by ``spec`` (see the module docstring).
+    """The reference walk named by ``spec``: :func:`walkfit.clips.resolve_clip`, downloads allowed.
 
     Parameters
     ----------
     spec : str
-        ``'synthetic'``, ``'synthetic:K'``, a file path, or a clip name.
+        A clip name (:mod:`walkfit.clips`): ``'synthetic'``, ``'synthetic:K'``, ``'cmu:07_01'``, a
+        trial id, a file, or a clip in the clip folders.
     noise, sway : float
         For synthetic targets: position noise (m) and torso sway (deg).
 
     Returns
     -------
     ReferenceWalk
+
+    Raises
+    ------
+    walkfit.errors.WalkfitError
+        A name that names nothing, an unreadable clip, a failed download.
     """
-    if spec == "synthetic" or spec.startswith("synthetic:"):
-        from walkfit.fitting import synthetic_reference
+    from walkfit.clips import resolve_clip
 
-        seed_text = spec.partition(":")[2] or "0"
-        try:
-            seed = int(seed_text)
-        except ValueError:
-            raise WalkfitError(f"target {spec!r}: the synthetic seed must be an integer, "
-                               f"as in 'synthetic:3'") from None
-        return synthetic_reference(seed=seed, noise=noise, sway=sway,
-                                   name=f"synthetic:{seed}")
-    path = Path(spec)
-    if not path.is_file():
-        for folder in clip_folders():
-            for ext in (".bvh", ".amc"):
-                cand = folder / f"{spec}{ext}"
-                if cand.is_file():
-                    path = cand
-                    break
-            if path.is_file():
-                break
-    if not path.is_file():
-        folders = ", ".join(str(f) for f in clip_folders())
-        raise WalkfitError(f"target {spec!r} is not 'synthetic[:K]', a file, or a clip name "
-                           f"found in {folders}")
-    from walkfit.mocap import load_reference
+    return resolve_clip(spec, noise=noise, sway=sway, download=True,
+                        progress=_download_notice(spec))
 
-    return load_reference(path)
+
+def _download_notice(spec):
+    """A download progress callback that says once, on stderr, that ``spec`` is downloading."""
+    told = []
+
+    def progress(done, total):
+        if not told:
+            told.append(True)
+            print(f"walkfit: downloading {spec} ...", file=sys.stderr)
+
+    return progress
 
 
 def _fit(args) -> int:
@@ -242,17 +223,17 @@ def _positive(kind):
 
 def register(subparsers) -> None:
     """Add the ``fit`` and ``bench`` subcommands."""
-    from walkfit.fitting.annealing import (DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE,
-                                           DEFAULT_T0)
+    from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
     from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
     from walkfit.fitting.schedules import SCHEDULES
 
     p = subparsers.add_parser(
         "fit", help="fit the procedural walk to a clip or a synthetic walk",
         description="Hill climbing then simulated annealing from the default attributes "
-                    "(Liang & Li, Fig. 2-3). TARGET: 'synthetic', 'synthetic:K', a .bvh/.amc "
-                    "file, or a clip name (e.g. 07_01) in $WALKFIT_MOCAP_DIR or "
-                    "../shared/mocap/cmu.")
+                    "(Liang & Li, Fig. 2-3). TARGET: 'synthetic', 'synthetic:K', a CMU trial "
+                    "(07_01 or cmu:07_01: from $WALKFIT_MOCAP_DIR or ../shared/mocap/cmu, the "
+                    "download cache, else downloaded), a .bvh/.amc file, or a clip name in "
+                    "$WALKFIT_MOCAP_DIR.")
     p.add_argument("target", metavar="CLIP_OR_SYNTHETIC")
     p.add_argument("--schedule", choices=SCHEDULES, default=DEFAULT_SCHEDULE,
                    help=f"cooling schedule (default {DEFAULT_SCHEDULE})")

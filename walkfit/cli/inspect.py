@@ -3,16 +3,16 @@
 Prints frames, frame rate and duration; the gait events detected for each leg (legs crossing,
 heel strikes, toe offs); the cut gait cycle with its key frames; n1/n2/n3; and the measured step
 length, step height and walking speed. ``CLIP`` is a ``.bvh`` or ``.amc`` file (an AMC finds its
-subject's ASF beside it, ``07_05.amc`` -> ``07.asf``, or takes ``--asf``). ``--key K2_left=57``
+subject's ASF beside it, ``07_05.amc`` -> ``07.asf``, or takes ``--asf``), a CMU trial (``07_01``
+or ``cmu:07_01``) or a clip name, as for ``fit`` (see :mod:`walkfit.clips`). ``--key K2_left=57``
 (repeatable) sets a key frame by hand, as a frame of the clip.
 """
 from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
-from walkfit.errors import WalkfitError
+from walkfit.errors import InputError
 
 
 def register(subparsers) -> None:
@@ -21,7 +21,7 @@ def register(subparsers) -> None:
         "inspect", help="read a mocap clip and show its gait key frames and cycle",
         description=__doc__.split("\n\n", 1)[1] if __doc__ else None,
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("clip", metavar="CLIP", help="a .bvh or .amc file")
+    p.add_argument("clip", metavar="CLIP", help="a .bvh or .amc file, a CMU trial or a clip name")
     p.add_argument("--asf", help="the ASF skeleton of an .amc clip (default: beside it)")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--key", action="append", default=None, metavar="NAME=FRAME",
@@ -36,13 +36,10 @@ def _overrides(keys) -> dict:
     out = {}
     for item in keys or ():
         name, sep, value = item.partition("=")
-        try:
-            frame = int(value)
-        except ValueError:
-            frame = None
-        if not sep or frame is None:
-            raise WalkfitError(f"--key {item!r}: expected NAME=FRAME, e.g. K2_left=57")
-        out[name.strip()] = frame
+        value = value.strip()
+        if not sep or not (value.isascii() and value.lstrip("-").isdigit()):
+            raise InputError(f"--key {item!r}: expected NAME=FRAME, e.g. K2_left=57")
+        out[name.strip()] = int(value)
     return out
 
 
@@ -52,8 +49,11 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     Parameters
     ----------
     clip : str or os.PathLike
-        A ``.bvh`` or ``.amc`` file.
+        A clip name of :mod:`walkfit.clips` that names a motion-capture clip: a ``.bvh`` or
+        ``.amc`` file, a CMU trial (``07_01``, ``cmu:07_01``; downloaded when not at hand), or a
+        clip in the clip folders.
     asf : str or os.PathLike or None
+        The ASF of an ``.amc`` file (default: beside it).
     overrides : dict of str to int or None
         Key frames set by hand (clip frames).
     cycle : int or None
@@ -70,27 +70,26 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     Raises
     ------
     WalkfitError
-        A reader's or the gait detection's error.
+        A name that names no clip (or a synthetic walk), a reader's or the gait detection's error.
     """
+    from walkfit.clips import locate_clip
     from walkfit.mocap.bvh import read_bvh, reference_frame_count
-    from walkfit.mocap.heading import normalise_heading
-    from walkfit.mocap.keyframes import cut_cycle, detect_gait_events, measure_gait
-    from walkfit.mocap.loading import load_motion
-    from walkfit.mocap.retarget import loa1_positions, toe_tip_positions
+    from walkfit.mocap.keyframes import measure_gait
+    from walkfit.mocap.loading import clip_gait, load_motion
 
-    path = Path(clip)
+    location = locate_clip(clip, asf=asf, download=True)
+    if location.path is None:
+        raise InputError(f"clip {str(clip)!r}: inspect reads a motion-capture clip; a synthetic "
+                         "walk has none")
+    path = location.path
     skipped = 0
     if path.suffix.lower() == ".bvh":
         raw = read_bvh(path)
         skipped = reference_frame_count(raw)
         motion = raw.frames(skipped) if skipped else raw
     else:
-        motion = load_motion(path, asf=asf)
-    walked = normalise_heading(motion)
-    every = walked.positions()
-    positions = loa1_positions(walked, every)
-    events = detect_gait_events(positions, walked.frame_rate, toe_tip_positions(walked, every))
-    cyc = cut_cycle(events, overrides, cycle)
+        motion = load_motion(path, asf=location.asf)
+    _, positions, events, cyc = clip_gait(motion, overrides, cycle)
     gait = measure_gait(positions, cyc)
     return {
         "clip": str(path),
@@ -147,12 +146,8 @@ def format_report(rep: dict) -> str:
 
 
 def run(args) -> int:
-    """Run ``inspect``; returns the exit code."""
-    try:
-        rep = inspect_clip(args.clip, asf=args.asf, overrides=_overrides(args.key), cycle=args.cycle)
-    except ValueError as exc:  # bad --key / --cycle values
-        if isinstance(exc, WalkfitError):
-            raise
-        raise WalkfitError(str(exc)) from exc
+    """Run ``inspect``; returns the exit code (a :class:`~walkfit.errors.WalkfitError` goes to
+    :func:`walkfit.cli.main`, which prints it)."""
+    rep = inspect_clip(args.clip, asf=args.asf, overrides=_overrides(args.key), cycle=args.cycle)
     print(json.dumps(rep, indent=2) if args.json else format_report(rep))
     return 0

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,7 +17,7 @@ from walkfit.mocap.asf_amc import CMU_FRAME_RATE, read_amc, read_asf
 from walkfit.mocap.bvh import read_bvh, reference_frame_count
 from walkfit.mocap.cmu import find_asf
 from walkfit.mocap.heading import normalise_heading
-from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
+from walkfit.mocap.keyframes import GaitCycle, GaitEvents, cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
 from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions
 from walkfit.reference import ReferenceWalk
@@ -97,6 +98,48 @@ def _yaw(direction: np.ndarray) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
+class ClipGait(NamedTuple):
+    """A clip's gait: what :func:`clip_gait` finds.
+
+    Attributes
+    ----------
+    walked : Motion
+        The clip heading-normalised (:func:`~walkfit.mocap.heading.normalise_heading`).
+    targets : ndarray, shape (F, 21, 3)
+        Its LOA1 positions (:func:`~walkfit.mocap.retarget.loa1_positions`).
+    events : GaitEvents
+        The gait events of both legs (:func:`~walkfit.mocap.keyframes.detect_gait_events`).
+    cycle : GaitCycle
+        The cut cycle (:func:`~walkfit.mocap.keyframes.cut_cycle`).
+    """
+
+    walked: Motion
+    targets: np.ndarray
+    events: GaitEvents
+    cycle: GaitCycle
+
+
+def clip_gait(motion: Motion, overrides=None, cycle=None) -> ClipGait:
+    """Normalise a clip's heading, take its LOA1 positions, detect its gait events, cut a cycle.
+
+    Parameters
+    ----------
+    motion : Motion
+        A walking clip without leading conversion poses (as :func:`load_motion` returns it).
+    overrides, cycle
+        As for :func:`~walkfit.mocap.keyframes.cut_cycle` (frames of ``motion``).
+
+    Returns
+    -------
+    ClipGait
+    """
+    walked = normalise_heading(motion)
+    every = walked.positions()
+    targets = loa1_positions(walked, every)
+    events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
+    return ClipGait(walked, targets, events, cut_cycle(events, overrides, cycle))
+
+
 def reference_from_motion(motion: Motion, name: str, source=None, overrides=None,
                           cycle=None) -> ReferenceWalk:
     """The reference walk of a clip: one gait cycle of LOA1 positions from K1 (left swinging).
@@ -147,11 +190,7 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     if skip:
         overrides = {k: v - skip for k, v in (overrides or {}).items()}
         motion = motion.frames(skip)
-    walked = normalise_heading(motion)
-    every = walked.positions()
-    targets = loa1_positions(walked, every)
-    events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
-    cyc = cut_cycle(events, overrides, cycle)
+    walked, targets, _, cyc = clip_gait(motion, overrides, cycle)
     limbs = measure_limbs(targets)
     skeleton = loa1_skeleton(limbs)
     part = walked.frames(cyc.start, cyc.stop)
@@ -176,7 +215,8 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     )
 
 
-def load_reference(path, asf=None, name=None, overrides=None, cycle=None) -> ReferenceWalk:
+def load_reference(path, asf=None, name=None, overrides=None, cycle=None,
+                   source=None) -> ReferenceWalk:
     """:func:`load_motion` then :func:`reference_from_motion`, named after the file.
 
     Parameters
@@ -189,12 +229,13 @@ def load_reference(path, asf=None, name=None, overrides=None, cycle=None) -> Ref
         Default: the file's stem (``'07_01'``).
     overrides, cycle
         As for :func:`reference_from_motion`.
+    source : str or None
+        The walk's source; default ``'file:<path>'``.
 
     Returns
     -------
     ReferenceWalk
-        ``source`` is ``'file:<path>'``.
     """
     motion = load_motion(path, asf=asf)
     return reference_from_motion(motion, name or Path(display_name(path)).stem,
-                                 source=f"file:{path}", overrides=overrides, cycle=cycle)
+                                 source=source or f"file:{path}", overrides=overrides, cycle=cycle)

@@ -15,17 +15,16 @@ So a cell's runs are the same whichever other cells are in the grid, however the
 across processes or a Dask cluster, and any run can be repeated from the ``seed`` recorded in
 :attr:`Table2Result.runs` (see :meth:`Table2Result.rerun_cell`).
 
-Clips are given as names in a folder (``'07_01'`` finds ``07_01.bvh`` or ``07_01.amc``), paths
-to files, folders (every ``.bvh``/``.amc`` inside), ready :class:`~walkfit.reference.ReferenceWalk`
-objects, or ``'synthetic'`` / ``'synthetic:K'`` (a synthetic target made with seed ``K``).
+Clips are given as clip names of :mod:`walkfit.clips` (CMU trial ids such as ``'07_01'``, found
+as ``07_01.bvh`` or ``07_01.amc`` in the clip folder, paths to files, folders standing for every
+clip inside, ``'synthetic'`` / ``'synthetic:K'`` for a synthetic target made with seed ``K``) or as
+ready :class:`~walkfit.reference.ReferenceWalk` objects.
 """
 from __future__ import annotations
 
-import os
 import time
 import zlib
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -35,7 +34,6 @@ from walkfit.experiments.distributed import run_tasks, validate_jobs
 __all__ = [
     "SCHEDULES",
     "DEFAULT_STYLES",
-    "default_clip_dir",
     "derive_seed",
     "cell_seeds",
     "resolve_references",
@@ -144,24 +142,6 @@ def beside_paper(table: pd.DataFrame) -> pd.DataFrame:
                    "our_value_std"]]
 
 
-#: Environment variable naming the folder of CMU clips.
-CLIP_DIR_ENV = "WALKFIT_MOCAP_DIR"
-
-
-def default_clip_dir() -> Path:
-    """Folder of the CMU clips: ``$WALKFIT_MOCAP_DIR``, else ``../shared/mocap/cmu`` beside the repo.
-
-    Examples
-    --------
-    >>> default_clip_dir().name
-    'cmu'
-    """
-    env = os.environ.get(CLIP_DIR_ENV)
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu"
-
-
 def _check_count(name, value, minimum=1) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
         raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
@@ -225,92 +205,35 @@ def cell_seeds(master, clip, local_search, schedule, runs) -> tuple[int, ...]:
 # Clips, objectives, start vectors
 
 
-def _load_file(path: Path):
-    from walkfit.mocap import load_reference
-
-    return load_reference(path)
-
-
-def _synthetic(name: str):
-    from walkfit.fitting import synthetic_reference
-
-    _, _, suffix = name.partition(":")
-    try:
-        seed = int(suffix) if suffix else 0
-    except ValueError:
-        raise ValueError(
-            f"clips: a synthetic target is 'synthetic' or 'synthetic:K' with an integer K, "
-            f"got {name!r}"
-        ) from None
-    return synthetic_reference(seed=seed, name=name)
-
-
 def resolve_references(clips=None, clip_dir=None) -> list:
-    """Turn a clip list into reference walks.
+    """Turn a clip list into reference walks: :func:`walkfit.clips.resolve_clips`.
 
     Parameters
     ----------
     clips : sequence or None
-        Items are :class:`~walkfit.reference.ReferenceWalk` objects, ``'synthetic'`` or
-        ``'synthetic:K'``, paths to ``.bvh``/``.amc`` files, folders (every clip inside, sorted),
-        or names looked up in ``clip_dir`` (``NAME.bvh``, else ``NAME.amc``). Default: the four
+        Clip names of :mod:`walkfit.clips` (``'synthetic'``, ``'synthetic:K'``, CMU trial ids,
+        ``.bvh``/``.amc`` files, folders, which stand for every clip inside, or names in the clip
+        folders) and ready :class:`~walkfit.reference.ReferenceWalk` objects. Default: the four
         styles of :data:`DEFAULT_STYLES`.
     clip_dir : str or Path or None
-        Folder for names (default :func:`default_clip_dir`).
+        The folder names are looked up in (default :func:`walkfit.clips.default_clip_folders`).
 
     Returns
     -------
     list of ReferenceWalk
-        One per clip, in the given order.
+        One per clip (a folder's clips sorted by name), in the given order.
 
     Raises
     ------
-    ValueError
-        When a name matches no file or two clips have the same name.
+    walkfit.errors.InputError
+        When a name names nothing or two clips have the same name.
     walkfit.errors.WalkfitError
         When a file cannot be read.
     """
-    folder = Path(clip_dir) if clip_dir is not None else default_clip_dir()
-    if clips is None:
-        clips = list(DEFAULT_STYLES)
-    if isinstance(clips, (str, Path)):
-        clips = [clips]
-    references = []
-    for item in clips:
-        if not isinstance(item, (str, Path)):
-            if not hasattr(item, "positions") or not hasattr(item, "name"):
-                raise ValueError(f"clips: expected a name, a path or a ReferenceWalk, got {item!r}")
-            references.append(item)
-            continue
-        text = str(item)
-        if text == "synthetic" or text.startswith("synthetic:"):
-            references.append(_synthetic(text))
-            continue
-        path = Path(text)
-        if path.is_dir():
-            files = sorted(p for p in path.iterdir() if p.suffix.lower() in (".bvh", ".amc"))
-            if not files:
-                raise ValueError(f"clips: folder {path} holds no .bvh or .amc clip")
-            references.extend(_load_file(p) for p in files)
-            continue
-        if path.is_file():
-            references.append(_load_file(path))
-            continue
-        for ext in (".bvh", ".amc"):
-            candidate = folder / f"{text}{ext}"
-            if candidate.is_file():
-                references.append(_load_file(candidate))
-                break
-        else:
-            raise ValueError(
-                f"clips: {text!r} is not a file, a folder, 'synthetic[:K]' or a clip name in "
-                f"{folder} (looked for {text}.bvh and {text}.amc)"
-            )
-    names = [ref.name for ref in references]
-    duplicates = sorted({n for n in names if names.count(n) > 1})
-    if duplicates:
-        raise ValueError(f"clips: clip names must be unique, got {duplicates} more than once")
-    return references
+    from walkfit.clips import resolve_clips
+
+    return resolve_clips(list(DEFAULT_STYLES) if clips is None else clips,
+                         folders=None if clip_dir is None else [clip_dir])
 
 
 def make_objective(reference, factory=None):

@@ -27,7 +27,8 @@ st.graphviz_chart(
       rankdir=LR; bgcolor="transparent"; nodesep=0.25; ranksep=0.35;
       node [shape=box, style="rounded,filled", fillcolor="#eef3fb", fontname="Helvetica", fontsize=13];
       edge [fontname="Helvetica", fontsize=11];
-      subgraph cluster_clip { label="1. from a clip to a reference walk"; fontname="Helvetica"; color="#bbbbbb";
+      subgraph cluster_clip { label="1. from a clip to a reference walk"; fontname="Helvetica";
+        color="#bbbbbb";
         clip [label="mocap clip\n(BVH or ASF + AMC)"];
         retarget [label="retarget to\nthe LOA1 skeleton"];
         keys [label="key frames K1 K2 K3\n→ phase frames"];
@@ -52,12 +53,14 @@ st.graphviz_chart(
 
 reference.render_picker()
 ref = reference.current_reference()
-charts.skeleton_chart(skeleton3d.skeleton_animation(ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
-                                              names=[f"reference walk {ref.name}"],
-                                              colors=[skeleton3d.MOCAP_COLOUR], joint_names=ref.skeleton.names,
-                                              title="The reference walk: one gait cycle (press ▶ Play)",
-                                              uirevision="home-3d"),
-                key="home_3d")
+charts.skeleton_chart(skeleton3d.skeleton_animation(ref.positions, ref.skeleton.parents,
+                                                    frame_rate=ref.frame_rate,
+                                                    names=[f"reference walk {ref.name}"],
+                                                    colors=[skeleton3d.MOCAP_COLOUR],
+                                                    joint_names=ref.skeleton.names,
+                                                    title="The reference walk: one gait cycle (press ▶ Play)",
+                                                    uirevision="home-3d"),
+                      key="home_3d")
 
 st.subheader("The pages")
 st.page_link("app_pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",

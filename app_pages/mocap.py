@@ -1,11 +1,11 @@
 """Mocap and key frames: from a recorded clip to the reference walk a fit runs against."""
 from dataclasses import replace
 
-import numpy as np
 import streamlit as st
 
 from ui import charts, params, reference
-from walkfit.mocap.keyframes import CYCLE_KEYS, GaitEvents, cut_cycle
+from walkfit.errors import WalkfitError
+from walkfit.mocap.keyframes import CYCLE_KEYS, cycle_from_key_frames, foot_curves
 from walkfit.plotting import skeleton3d, walk2d
 
 st.title("Mocap and key frames")
@@ -25,7 +25,6 @@ reference.quick_picker("mocap_reference")
 ref = reference.current_reference()
 st.caption(reference.summary(ref))
 F = ref.n_frames
-j = ref.skeleton.index
 parents = ref.skeleton.parents
 
 if ref.motion is not None:
@@ -43,7 +42,8 @@ if ref.motion is not None:
                "cannot follow (it has fewer joints: no separate clavicles, one spine bone).")
 else:
     fig3d = skeleton3d.skeleton_animation(ref.positions, parents, frame_rate=ref.frame_rate,
-                                          names=[f"LOA1 reference {ref.name}"], colors=[skeleton3d.MOCAP_COLOUR],
+                                          names=[f"LOA1 reference {ref.name}"],
+                                          colors=[skeleton3d.MOCAP_COLOUR],
                                           joint_names=ref.skeleton.names, uirevision="mocap-3d")
     st.caption("The synthetic target has no recorded clip behind it: it is already an LOA1 walk. "
                "Pick a CMU clip on the Home page to see a recorded skeleton retargeted.")
@@ -56,14 +56,12 @@ st.markdown("The cycle starts at K1 with the left leg swinging (frame 0) and end
 kf = {"K1_left": 0}
 cols = st.columns(len(CYCLE_KEYS) - 1)
 for col, name in zip(cols, CYCLE_KEYS[1:]):
-    kf[name] = int(col.number_input(name.replace("_", " "), min_value=0, max_value=F, value=int(ref.key_frames[name]),
-                                    step=1, key=f"kf_{name}", **params.BOUND))
-# cut_cycle with every key frame given by hand: the library's own rule for the phase frames
-none = {"left": np.array([], dtype=int), "right": np.array([], dtype=int)}
-by_hand = GaitEvents({"left": np.array([0]), "right": none["right"]}, none, none, 0.0, ref.frame_rate, F)
-try:
-    cycle = cut_cycle(by_hand, overrides={**kf, "end": F})
-except ValueError as err:
+    kf[name] = int(col.number_input(name.replace("_", " "), min_value=0, max_value=F,
+                                    value=int(ref.key_frames[name]), step=1, key=f"kf_{name}",
+                                    **params.BOUND))
+try:  # the library's own rule for the phase frames, with every key frame set by hand
+    cycle = cycle_from_key_frames(kf, F, ref.frame_rate)
+except WalkfitError as err:
     st.error(f"These key frames do not make a cycle: {err}")
 else:
     pf = cycle.phase_frames
@@ -71,15 +69,14 @@ else:
                f"right step {cycle.steps['right']}); the procedural cycle then has {pf.cycle_frames} "
                f"frames, the reference {F}. The reference walk uses {tuple(ref.phase_frames)}.")
     if pf != ref.phase_frames and st.button("Use these phase frames for the fit", key="kf_apply"):
-        reference.set_reference(replace(ref, phase_frames=pf, key_frames=dict(kf)), reference.current_choice())
+        reference.set_reference(replace(ref, phase_frames=pf, key_frames=dict(kf)),
+                                reference.current_choice())
         st.rerun()
 
-toe_l, toe_r = ref.positions[:, j("l_toe")], ref.positions[:, j("r_toe")]
-ank_l, ank_r = ref.positions[:, j("l_ankle")], ref.positions[:, j("r_ankle")]
-dt = 1.0 / ref.frame_rate
-speed = lambda p: np.linalg.norm(np.gradient(p, dt, axis=0), axis=-1)  # noqa: E731
-fig = walk2d.foot_events_figure(np.arange(F) * dt, ank_l[:, 1], ank_r[:, 1], speed(toe_l), speed(toe_r),
-                                {k: [min(v, F - 1)] for k, v in kf.items()},
+curves = foot_curves(ref.positions, ref.frame_rate)
+height, speed = curves["ankle_height"], curves["toe_speed"]
+fig = walk2d.foot_events_figure(curves["time"], height["left"], height["right"], speed["left"],
+                                speed["right"], {k: [min(v, F - 1)] for k, v in kf.items()},
                                 title="Ankle height and toe speed of the cycle, key frames marked",
                                 uirevision="mocap-events")
 st.plotly_chart(fig, key="mocap_events", width="stretch")

@@ -1,8 +1,8 @@
 """The reference-walk picker: uploads (good and bad), the CMU one-click styles, the local folder.
 
 A bad upload must show the reader's message and keep the previous reference walk. Uploads go
-through ``st.file_uploader`` in AppTest and through :func:`ui.reference.classify_upload`, the
-same code path the page uses.
+through ``st.file_uploader`` in AppTest, the same code path the page uses
+(:func:`walkfit.uploads.classify_upload`, tested in ``test_clips.py``, sorts the files).
 """
 from __future__ import annotations
 
@@ -14,10 +14,10 @@ import threading
 import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
-
 from test_app_pages import APP, TIMEOUT, open_page
+
 from ui import reference
-from walkfit.errors import MocapFormatError
+from walkfit.uploads import MAX_UPLOAD_MB
 
 REF, CHOICE = reference.REFERENCE_KEY, reference.CHOICE_KEY
 
@@ -34,29 +34,6 @@ def local_clips(cmu_dir, monkeypatch):
     """Point the app's local clip folder at the CMU test clips."""
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
     return cmu_dir
-
-
-# ---------------------------------------------------------------------------------------------
-# classify_upload: what counts as one clip
-
-
-@pytest.mark.parametrize("files, match", [
-    ([], "no file"),
-    ([("walk.txt", b"hello")], "wrong format"),
-    ([("walk", b"hello")], "no extension"),
-    ([("07_05.amc", b"x")], "needs its ASF"),
-    ([("a.bvh", b"x"), ("b.bvh", b"y")], "upload one clip"),
-    ([("07.asf", b"x")], "upload one clip"),
-    ([("big.bvh", b"0" * (reference.MAX_UPLOAD_MB * 1_000_000 + 1))], "limited to"),
-])
-def test_classify_upload_refuses_what_is_not_one_clip(files, match):
-    with pytest.raises(MocapFormatError, match=match):
-        reference.classify_upload(files)
-
-
-def test_classify_upload_sorts_amc_and_asf():
-    name, data, asf_name, asf_data = reference.classify_upload([("07.ASF", b"s"), ("07_05.amc", b"m")])
-    assert (name, data, asf_name, asf_data) == ("07_05.amc", b"m", "07.ASF", b"s")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -82,7 +59,7 @@ def test_wrong_format_and_too_large_uploads_are_refused():
     # the uploader itself only takes .bvh/.asf/.amc names; a picture renamed .bvh reaches the reader
     upload(at, ("photo.bvh", b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 4))
     assert any("photo.bvh" in e.value and "stays 'synthetic'" in e.value for e in at.error)
-    upload(at, ("huge.bvh", b" " * (reference.MAX_UPLOAD_MB * 1_000_000 + 10)))
+    upload(at, ("huge.bvh", b" " * (MAX_UPLOAD_MB * 1_000_000 + 10)))
     assert any("limited to" in e.value for e in at.error)
     assert at.session_state[CHOICE] == "synthetic"
 

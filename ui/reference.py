@@ -2,31 +2,29 @@
 
 Every page fits or compares against one :class:`walkfit.reference.ReferenceWalk`, kept in
 ``st.session_state`` (so each browser session has its own). It is chosen by a *choice* string,
-which also goes into the page's link as ``?ref=...`` so a shared link opens the same walk:
-
-* ``synthetic`` or ``synthetic:<seed>``: walkfit's synthetic target (the offline default);
-* ``cmu:<trial>``: a CMU trial such as ``cmu:07_01``, looked up in the local clip folder, then
-  in the download cache, and downloaded from CMU's site (or the mirror named by
-  ``$WALKFIT_CMU_URL``) when it is in neither;
-* ``file:<path>``: a BVH file, or an AMC file with its ASF beside it, inside the local clip
-  folder (:func:`default_mocap_folder`) or a folder chosen on the Home page in this session: a
-  link cannot make the server open any other file.
+a clip name of :mod:`walkfit.clips` (the same names as ``python -m walkfit fit``), which also
+goes into the page's link as ``?ref=...`` so a shared link opens the same walk: ``synthetic`` or
+``synthetic:<seed>`` (the offline default), ``cmu:<trial>`` (from the local clip folder, the
+download cache, else downloaded from CMU's site or ``$WALKFIT_CMU_URL``), ``file:<path>``. Files
+and folders named by path can only be opened inside the clip folders
+(:func:`walkfit.clips.default_clip_folders`) or a folder chosen on the Home page in this session:
+a link cannot make the server open any other file.
 
 An upload (BVH, or ASF + AMC) goes through :func:`accept_upload`, the same code path the page's
-``st.file_uploader`` uses and tests can call with bytes. A bad file (wrong format, corrupt, too
-large) leaves the previous reference walk in place and stores the reader's message, which
-:func:`show_error` displays.
+``st.file_uploader`` uses and tests can call with bytes (:func:`walkfit.uploads.classify_upload`
+sorts the files). A bad file (wrong format, corrupt, too large) leaves the previous reference
+walk in place and stores the reader's message, which :func:`show_error` displays.
 """
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import streamlit as st
 
 from ui import loaders
-from walkfit.errors import MocapFormatError, WalkfitError
+from walkfit import clips, uploads
+from walkfit.errors import WalkfitError
 from walkfit.mocap import cmu
 from walkfit.reference import ReferenceWalk
 
@@ -40,34 +38,18 @@ FOLDERS_KEY = "_wf_clip_folders"
 #: The query parameter that carries the choice in a shared link.
 QUERY_KEY = "ref"
 
-#: Largest accepted upload, megabytes (also the file uploader's limit).
-MAX_UPLOAD_MB = 20
-
-#: Upload file types.
-UPLOAD_TYPES = ("bvh", "asf", "amc")
-
-REPO_ROOT = Path(__file__).resolve().parents[1]
-
-
-def default_mocap_folder() -> Path | None:
-    """The local clip folder: ``$WALKFIT_MOCAP_DIR``, else ``../shared/mocap/cmu`` beside the repo.
-
-    Returns None when neither is a folder.
-    """
-    env = cmu.mocap_dir()
-    if env is not None and env.is_dir():
-        return env
-    beside = REPO_ROOT.parent / "shared" / "mocap" / "cmu"
-    return beside if beside.is_dir() else None
+def clip_folders() -> list[Path]:
+    """The folders this session may open clips from: the clip folders and those chosen on Home."""
+    return [*clips.default_clip_folders(), *map(Path, st.session_state.get(FOLDERS_KEY, ()))]
 
 
 def load_choice(choice: str, progress: Callable[[int, int | None], None] | None = None) -> ReferenceWalk:
-    """The reference walk a choice string names (see the module docstring).
+    """The reference walk a choice string names (a clip name of :mod:`walkfit.clips`).
 
     Parameters
     ----------
     choice : str
-        ``'synthetic'``, ``'synthetic:<seed>'``, ``'cmu:<trial>'`` or ``'file:<path>'``.
+        E.g. ``'synthetic'``, ``'synthetic:<seed>'``, ``'cmu:<trial>'`` or ``'file:<path>'``.
     progress : callable, optional
         ``progress(bytes_done, bytes_total_or_None)`` while a CMU trial downloads.
 
@@ -77,63 +59,13 @@ def load_choice(choice: str, progress: Callable[[int, int | None], None] | None 
 
     Raises
     ------
-    ValueError
-        For a choice string of no known kind, a bad seed or trial id.
     walkfit.errors.WalkfitError
-        When the clip cannot be read or downloaded.
+        A name that names nothing (or a file outside :func:`clip_folders`), a clip that cannot
+        be read or downloaded.
     """
-    kind, _, arg = str(choice).partition(":")
-    if kind == "synthetic":
-        try:
-            seed = int(arg) if arg else 0
-        except ValueError:
-            raise ValueError(f"ref={choice!r}: the synthetic seed must be an integer") from None
-        if seed < 0:
-            raise ValueError(f"ref={choice!r}: the synthetic seed must be >= 0")
-        return loaders.synthetic(seed)
-    if kind == "cmu":
-        return _load_trial(arg, progress)
-    if kind == "file":
-        return _load_file(_allowed_clip(Path(arg)))
-    raise ValueError(f"ref={choice!r}: expected 'synthetic', 'synthetic:<seed>', 'cmu:<trial>' "
-                     "or 'file:<path>'")
-
-
-def _allowed_clip(path: Path) -> Path:
-    """``path`` if it is a .bvh/.amc file in a folder this session may read clips from."""
-    if path.suffix.lower() not in (".bvh", ".amc"):
-        raise ValueError(f"ref=file:{path}: only .bvh and .amc clips can be opened")
-    folders = [default_mocap_folder(), *st.session_state.get(FOLDERS_KEY, ())]
-    resolved = path.resolve()
-    if not any(f is not None and resolved.is_relative_to(Path(f).resolve()) for f in folders):
-        raise ValueError(f"ref=file:{path}: clips can only be opened from the local clip folder "
-                         f"({default_mocap_folder()}) or a folder chosen on the Home page")
-    return path
-
-
-def _load_file(path: Path, asf: Path | None = None, source: str | None = None) -> ReferenceWalk:
-    if not path.is_file():
-        raise MocapFormatError(path, None, "no such file")
-    if path.suffix.lower() == ".amc" and asf is None:
-        candidates = [c for c in cmu.list_local_clips(path.parent) if c.path == path]
-        if not candidates or candidates[0].asf is None:
-            raise MocapFormatError(path, None, "an AMC file needs its ASF skeleton beside it")
-        asf = candidates[0].asf
-    return loaders.clip_from_file(str(path), None if asf is None else str(asf), path.stat().st_mtime,
-                                  source)
-
-
-def _load_trial(trial: str, progress) -> ReferenceWalk:
-    tid = cmu.parse_trial_id(trial)
-    folder = default_mocap_folder()
-    if folder is not None:
-        for clip in cmu.list_local_clips(folder):
-            if clip.name == tid.name:
-                return _load_file(clip.path, clip.asf, f"cmu:{tid.name}")
-    base_url = os.environ.get("WALKFIT_CMU_URL") or cmu.CMU_BASE_URL
-    files = cmu.cached_trial(tid.name) or cmu.download_trial(tid.name, base_url=base_url, progress=progress)
-    return loaders.clip_from_file(str(files.amc), str(files.asf), files.amc.stat().st_mtime,
-                                  f"cmu:{tid.name}")
+    location = clips.locate_clip(choice, download=True, progress=progress,
+                                 confine_to=clip_folders())
+    return loaders.reference(location)
 
 
 def current_reference() -> ReferenceWalk:
@@ -150,8 +82,9 @@ def current_reference() -> ReferenceWalk:
         if choice:
             try:
                 ref = load_choice(choice)
-            except (WalkfitError, ValueError) as err:
-                state[ERROR_KEY] = f"The link's reference walk could not be opened ({err}); using the synthetic target."
+            except WalkfitError as err:
+                state[ERROR_KEY] = (f"The link's reference walk could not be opened ({err}); using "
+                                    "the synthetic target.")
         if ref is None:
             choice = "synthetic"
             ref = load_choice(choice)
@@ -184,56 +117,11 @@ def choose(choice: str, progress=None) -> bool:
     previous = current_reference()
     try:
         ref = load_choice(choice, progress=progress)
-    except (WalkfitError, ValueError) as err:
+    except WalkfitError as err:
         st.session_state[ERROR_KEY] = f"{err} — the reference walk stays {previous.name!r}."
         return False
     set_reference(ref, choice)
     return True
-
-
-def classify_upload(files: Sequence[tuple[str, bytes]]):
-    """Check an upload and sort it into (name, data, asf_name, asf_data).
-
-    Parameters
-    ----------
-    files : sequence of (str, bytes)
-        File name and content of each uploaded file: one ``.bvh``, or one ``.amc`` and one ``.asf``.
-
-    Returns
-    -------
-    tuple
-        ``(name, data, asf_name, asf_data)``; the ASF entries are None for a BVH.
-
-    Raises
-    ------
-    walkfit.errors.MocapFormatError
-        Naming the file: too large, an unknown extension, or a combination that is not one clip.
-    """
-    if not files:
-        raise MocapFormatError("<upload>", None, "no file was uploaded")
-    by_kind: dict[str, list[tuple[str, bytes]]] = {"bvh": [], "asf": [], "amc": []}
-    for name, data in files:
-        size_mb = len(data) / 1e6
-        if size_mb > MAX_UPLOAD_MB:
-            raise MocapFormatError(name, None, f"the file is {size_mb:.1f} MB; uploads are limited to "
-                                               f"{MAX_UPLOAD_MB} MB")
-        kind = Path(name).suffix.lower().lstrip(".")
-        if kind not in by_kind:
-            raise MocapFormatError(name, None, f"wrong format: expected a .bvh file, or an .asf and "
-                                               f"an .amc file; got .{kind or '(no extension)'}")
-        by_kind[kind].append((name, bytes(data)))
-    counts = {k: len(v) for k, v in by_kind.items()}
-    if counts == {"bvh": 1, "asf": 0, "amc": 0}:
-        (name, data), = by_kind["bvh"]
-        return name, data, None, None
-    if counts == {"bvh": 0, "asf": 1, "amc": 1}:
-        (name, data), = by_kind["amc"]
-        (asf_name, asf_data), = by_kind["asf"]
-        return name, data, asf_name, asf_data
-    names = ", ".join(name for name, _ in files)
-    if counts["amc"] == 1 and counts["asf"] == 0 and counts["bvh"] == 0:
-        raise MocapFormatError(names, None, "an AMC file needs its ASF skeleton: upload both together")
-    raise MocapFormatError(names, None, "upload one clip: a single .bvh file, or one .asf with one .amc")
 
 
 def accept_upload(files: Sequence[tuple[str, bytes]]) -> bool:
@@ -254,8 +142,8 @@ def accept_upload(files: Sequence[tuple[str, bytes]]) -> bool:
     """
     previous = current_reference()
     try:
-        ref = loaders.clip_from_upload(*classify_upload(files))
-    except (WalkfitError, ValueError) as err:
+        ref = loaders.clip_from_upload(*uploads.classify_upload(files))
+    except WalkfitError as err:
         st.session_state[ERROR_KEY] = (f"Upload refused: {err}. The reference walk stays "
                                        f"{previous.name!r}.")
         return False
@@ -359,8 +247,8 @@ def render_picker() -> None:
         _render_local_tab()
     with tab_upload:
         uploaded = st.file_uploader(
-            "A BVH file, or an ASF skeleton together with its AMC motion", type=list(UPLOAD_TYPES),
-            accept_multiple_files=True, max_upload_size=MAX_UPLOAD_MB, key="picker_upload")
+            "A BVH file, or an ASF skeleton together with its AMC motion", type=list(uploads.UPLOAD_TYPES),
+            accept_multiple_files=True, max_upload_size=uploads.MAX_UPLOAD_MB, key="picker_upload")
         handle_uploader(uploaded)
     with slot.container():
         show_error()
@@ -395,23 +283,23 @@ def _choose_with_progress(choice: str) -> None:
 
 
 def _render_local_tab() -> None:
-    default = default_mocap_folder()
+    default = next((f for f in clips.default_clip_folders() if f.is_dir()), None)
     folder = st.text_input("Folder of BVH or ASF + AMC files", value="" if default is None else str(default),
                            key="picker_folder")
     if not folder.strip():
         st.info("Set a folder (or the environment variable WALKFIT_MOCAP_DIR).")
         return
     try:
-        clips = cmu.list_local_clips(folder.strip())
-    except (ValueError, WalkfitError) as err:
+        found = cmu.list_local_clips(folder.strip())
+    except WalkfitError as err:
         st.warning(str(err))
         return
-    if not clips:
+    if not found:
         st.info(f"No BVH or AMC + ASF clips in {folder}.")
         return
-    pick = st.selectbox("Clip", range(len(clips)), format_func=lambda i: clips[i].label, key="picker_clip")
+    pick = st.selectbox("Clip", range(len(found)), format_func=lambda i: found[i].label, key="picker_clip")
     if st.button("Use this clip", key="picker_use_local"):
         folders = st.session_state.setdefault(FOLDERS_KEY, [])
         if folder.strip() not in folders:
             folders.append(folder.strip())
-        choose(f"file:{clips[pick].path}")
+        choose(f"file:{found[pick].path}")

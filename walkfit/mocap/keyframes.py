@@ -435,6 +435,41 @@ def _cycle_from_keys(keys: dict, end: int, frame_rate: float, overridden: tuple)
                      {"left": left, "right": right}, frame_rate, overridden)
 
 
+def foot_curves(positions: np.ndarray, frame_rate: float) -> dict:
+    """What the key frames are read from, frame by frame: each ankle's height, each toe's speed.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (F, 21, 3)
+        LOA1 positions (e.g. a reference walk's cycle), +Y up, floor at y = 0.
+    frame_rate : float
+
+    Returns
+    -------
+    dict
+        ``'time'`` (F,) seconds; ``'ankle_height'`` and ``'toe_speed'``, each ``{'left': (F,),
+        'right': (F,)}``, in metres and m/s (central differences, not smoothed).
+
+    Examples
+    --------
+    >>> from walkfit.skeleton import default_skeleton
+    >>> still = np.repeat(default_skeleton().rest_positions()[None], 3, axis=0)
+    >>> curves = foot_curves(still, 120.0)
+    >>> curves["time"].tolist(), curves["toe_speed"]["left"].tolist()
+    ([0.0, 0.008333333333333333, 0.016666666666666666], [0.0, 0.0, 0.0])
+    """
+    pos = check_array(positions, "positions", shape=("F", len(LOA1_JOINTS), 3))
+    frame_rate = check_positive(frame_rate, "frame_rate")
+    dt = 1.0 / frame_rate
+    sides = (("left", "l"), ("right", "r"))
+    return {
+        "time": np.arange(pos.shape[0]) * dt,
+        "ankle_height": {side: pos[:, _J[f"{s}_ankle"], 1] for side, s in sides},
+        "toe_speed": {side: np.linalg.norm(np.gradient(pos[:, _J[f"{s}_toe"]], dt, axis=0), axis=-1)
+                      for side, s in sides},
+    }
+
+
 def measure_gait(positions: np.ndarray, cycle: GaitCycle) -> dict:
     """Step length, step height and walking speed of a cut cycle, as the walk model defines them.
 

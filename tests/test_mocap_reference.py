@@ -3,11 +3,20 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from test_mocap_clips import clip
+
 from walkfit.errors import GaitDetectionError, MocapFormatError
-from walkfit.mocap import (cut_cycle, detect_gait_events, find_asf, load_motion, load_reference,
-                           loa1_positions, normalise_heading, read_bvh, reference_from_motion)
+from walkfit.mocap import (
+    cut_cycle,
+    detect_gait_events,
+    find_asf,
+    loa1_positions,
+    load_motion,
+    load_reference,
+    normalise_heading,
+    read_bvh,
+    reference_from_motion,
+)
 from walkfit.mocap.retarget import toe_tip_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import LOA1_JOINTS, limb_lengths
@@ -37,7 +46,8 @@ def test_reference_is_one_cycle_from_k1_left(cmu_dir, ref_0701):
     assert abs(travel[0]) < 1e-9 and travel[2] > 1.0
     # the left leg swings at frame 0: its ankle passes the right one going forward
     la, ra = LOA1_JOINTS.index("l_ankle"), LOA1_JOINTS.index("r_ankle")
-    assert ref.positions[5, la, 2] - ref.positions[5, ra, 2] > ref.positions[0, la, 2] - ref.positions[0, ra, 2]
+    lead = ref.positions[:, la, 2] - ref.positions[:, ra, 2]
+    assert lead[5] > lead[0]
 
 
 def test_reference_skeleton_has_the_performers_lengths(ref_0701):
@@ -97,3 +107,27 @@ def test_a_raw_cgspeed_bvh_gives_the_same_reference(cmu_dir, ref_0701):
     ref = reference_from_motion(raw, "07_01")
     assert ref.key_frames == ref_0701.key_frames
     assert np.abs(ref.positions - ref_0701.positions).max() < 1e-12
+
+
+def test_fingerprints_are_values_of_the_walk(cmu_dir, ref_0701):
+    from dataclasses import replace
+
+    from walkfit.attributes import PhaseFrames
+
+    again = load_reference(cmu_dir / "07_01.bvh")
+    assert again is not ref_0701 and again.fingerprint == ref_0701.fingerprint
+    copied = replace(ref_0701, positions=ref_0701.positions.copy(), motion=None)
+    assert copied.fingerprint == ref_0701.fingerprint          # the display motion is left out
+    signed = ref_0701.positions.copy()
+    signed[signed == 0.0] = -0.0
+    assert replace(ref_0701, positions=signed).fingerprint == ref_0701.fingerprint
+    moved = ref_0701.positions.copy()
+    moved[7, 3, 1] += 1e-12
+    changed = [replace(ref_0701, positions=moved), replace(ref_0701, name="other"),
+               replace(ref_0701, source="cmu:07_01"), replace(ref_0701, frame_rate=60.0),
+               replace(ref_0701, phase_frames=PhaseFrames(*(n + 1 for n in ref_0701.phase_frames))),
+               replace(ref_0701, key_frames={**ref_0701.key_frames, "K2_left": 1}),
+               replace(ref_0701, skeleton=replace(ref_0701.skeleton,
+                                                  offsets=ref_0701.skeleton.offsets * 1.01))]
+    prints = {walk.fingerprint for walk in changed}
+    assert ref_0701.fingerprint not in prints and len(prints) == len(changed)

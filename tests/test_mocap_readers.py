@@ -183,6 +183,10 @@ BAD_BVH = {  # edit of the 0-based line list -> expected 1-based line of the err
     "Frames too large": (lambda ls: ls.__setitem__(16, "Frames: 3"), 20, "truncated"),
     "Frames too small": (lambda ls: ls.__setitem__(16, "Frames: 1"), 20, "more motion lines"),
     "Frames not a number": (lambda ls: ls.__setitem__(16, "Frames: two"), 17, "whole number"),
+    "Frames in superscript digits": (lambda ls: ls.__setitem__(16, "Frames: \u00b2"), 17, "whole number"),
+    "channel count in superscript digits": (
+        lambda ls: ls.__setitem__(8, "    CHANNELS \u00b3 Xrotation Yrotation Zrotation"), 9,
+        "channel count"),
     "negative frame time": (lambda ls: ls.__setitem__(17, "Frame Time: -0.01"), 18, "positive"),
     "missing Frame Time": (lambda ls: ls.__delitem__(17), 18, "Frame Time"),
     "unbalanced brace": (lambda ls: ls.__delitem__(13), 14, "missing '}'"),
@@ -309,6 +313,14 @@ def test_amc_frame_numbers_out_of_sequence(asf_08, amc_head):
     lines[k] = "5"
     err = _amc_error(asf_08, lines)
     assert err.line == k + 1 and "does not follow" in str(err)
+
+
+def test_amc_frame_number_in_superscript_digits(asf_08, amc_head):
+    lines = list(amc_head)
+    k = lines.index("3")
+    lines[k] = "\u00b3"          # str.isdigit() says yes, int() says no
+    err = _amc_error(asf_08, lines)
+    assert err.line == k + 1 and "'\u00b3'" in str(err)
 
 
 def test_amc_without_frames(asf_08, amc_head):

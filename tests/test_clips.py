@@ -303,3 +303,12 @@ def test_an_upload_reads_as_the_same_walk_as_its_file(cmu_dir):
 def test_clip_locations_are_values():
     assert locate_clip("synthetic:4") == locate_clip("synthetic:4")
     assert hash(locate_clip("synthetic:4")) == hash(ClipLocation("synthetic:4", "synthetic", seed=4))
+
+
+@pytest.mark.parametrize("name", ["a" * 5000, "x\x00y", "file:" + "b" * 5000 + ".bvh", "/d" * 3000,
+                                  "cmu:\x00"])
+def test_names_the_file_system_cannot_look_up_are_input_errors(name, tmp_path):
+    for confine_to in (None, [tmp_path]):
+        with pytest.raises(InputError) as info:
+            locate_clip(name, folders=[tmp_path], confine_to=confine_to)
+        assert len(str(info.value)) < 800

@@ -162,7 +162,7 @@ def locate_clip(name, *, folders=None, asf=None, cache_dir=None, download=False,
     found = _Finder(folders, cache_dir, download, progress, confine_to).locate(name, single=True)
     if asf is not None:
         if found[0].seed is not None or found[0].path.suffix.lower() != ".amc":
-            raise InputError(f"clip {str(name)!r}: asf= is the skeleton of an .amc file; "
+            raise InputError(f"clip {_quoted(name)}: asf= is the skeleton of an .amc file; "
                              f"this clip is {found[0].path or found[0].source}")
         found[0] = ClipLocation(found[0].name, found[0].source, found[0].path, Path(asf))
     return found[0]
@@ -308,6 +308,8 @@ class _Finder:
         if not name:
             raise InputError("clip '': a clip name cannot be empty; expected e.g. '07_01', "
                              "'synthetic' or a .bvh file")
+        if "\x00" in name:
+            raise InputError(f"clip {_quoted(name)}: a clip name cannot hold a NUL character")
         kind, sep, rest = name.partition(":")
         if kind == "synthetic":
             return [self._synthetic(name, rest if sep else None)]
@@ -315,10 +317,10 @@ class _Finder:
             return [self._trial(name, rest)]
         if kind == "file" and sep:
             if not rest:
-                raise InputError(f"clip {name!r}: 'file:' needs a path, as in 'file:walks/07_01.bvh'")
+                raise InputError(f"clip {_quoted(name)}: 'file:' needs a path, as in 'file:walks/07_01.bvh'")
             return self._path(name, Path(rest), single)
         path = Path(name)
-        if path.exists() or "/" in name or os.sep in name or path.suffix:
+        if "/" in name or os.sep in name or path.suffix or _probe(path.exists):
             return self._path(name, path, single)
         if _is_trial_id(name):
             return [self._trial(name, name)]
@@ -326,7 +328,7 @@ class _Finder:
 
     def _synthetic(self, name, seed_text) -> ClipLocation:
         if seed_text is not None and not is_count(seed_text):
-            raise InputError(f"clip {name!r}: a synthetic walk is 'synthetic' or 'synthetic:K' "
+            raise InputError(f"clip {_quoted(name)}: a synthetic walk is 'synthetic' or 'synthetic:K' "
                              "with K an integer >= 0, e.g. 'synthetic:3'")
         seed = 0 if seed_text is None else int(seed_text)
         return ClipLocation("synthetic" if seed == 0 else f"synthetic:{seed}", "synthetic", seed=seed)
@@ -335,14 +337,14 @@ class _Finder:
         try:
             tid = cmu.parse_trial_id(trial)
         except InputError as exc:
-            raise InputError(f"clip {name!r}: {exc}") from None
+            raise InputError(f"clip {_quoted(name)}: {exc}") from None
         local = self._in_folders(tid.name)
         if local is not None:
             return ClipLocation(tid.name, f"cmu:{tid.name}", *local)
         files = cmu.cached_trial(tid.name, self.cache_dir)
         if files is None and not self.download:
             raise InputError(
-                f"clip {name!r}: CMU trial {tid.name} is in neither the clip folders "
+                f"clip {_quoted(name)}: CMU trial {tid.name} is in neither the clip folders "
                 f"({self._folders_text()}) nor the download cache "
                 f"({cmu.cmu_cache_dir(self.cache_dir)}), and downloading is not allowed here")
         if files is None:
@@ -354,37 +356,42 @@ class _Finder:
         local = self._in_folders(name)
         if local is None:
             raise InputError(
-                f"clip {name!r} is not 'synthetic[:K]', 'cmu:<trial>', a CMU trial id, a file, "
-                f"a folder, or a clip in the clip folders (looked for {name}.bvh and {name}.amc "
-                f"in {self._folders_text()})")
+                f"clip {_quoted(name)} is not 'synthetic[:K]', 'cmu:<trial>', a CMU trial id, a file, "
+                f"a folder, or a clip in the clip folders (looked for {_quoted(name)[1:-1]}.bvh "
+                f"and .amc in {self._folders_text()})")
         return ClipLocation(name, f"file:{local[0]}", *local)
 
     def _path(self, name, path: Path, single: bool) -> list[ClipLocation]:
         self._check_confined(name, path)
-        if path.is_dir():
+        if _probe(path.is_dir):
             return self._folder(name, path, single)
-        if not path.is_file():
-            raise InputError(f"clip {name!r}: no such file or folder ({path})")
+        if not _probe(path.is_file):
+            raise InputError(f"clip {_quoted(name)}: no such file or folder")
         suffix = path.suffix.lower()
         if suffix == ".asf":
-            raise InputError(f"clip {name!r}: an ASF file holds a skeleton, not a motion; name "
+            raise InputError(f"clip {_quoted(name)}: an ASF file holds a skeleton, not a motion; name "
                              "its .amc file")
         if suffix not in MOTION_SUFFIXES:
-            raise InputError(f"clip {name!r}: {path.name} is not a clip file; expected a .bvh "
+            raise InputError(f"clip {_quoted(name)}: {path.name} is not a clip file; expected a .bvh "
                              "file, or an .amc file with its .asf")
         asf = cmu.find_asf(path) if suffix == ".amc" else None
         return [ClipLocation(path.stem, f"file:{path}", path, asf)]
 
     def _folder(self, name, folder: Path, single: bool) -> list[ClipLocation]:
         by_name = {}
-        for clip in cmu.list_local_clips(folder):
+        try:
+            found = cmu.list_local_clips(folder)
+        except OSError as exc:
+            raise InputError(f"clip {_quoted(name)}: cannot list the folder {folder} "
+                             f"({exc.strerror or exc})") from None
+        for clip in found:
             if clip.name not in by_name or clip.format == "bvh":
                 by_name[clip.name] = clip
         if not by_name:
-            raise InputError(f"clip {name!r}: the folder {folder} holds no clip (a .bvh file, or "
+            raise InputError(f"clip {_quoted(name)}: the folder {folder} holds no clip (a .bvh file, or "
                              "an .amc file with its .asf)")
         if single:
-            raise InputError(f"clip {name!r} is a folder of {len(by_name)} clips "
+            raise InputError(f"clip {_quoted(name)} is a folder of {len(by_name)} clips "
                              f"({', '.join(sorted(by_name))}): name one of them")
         return [ClipLocation(clip.name, f"file:{clip.path}", clip.path, clip.asf)
                 for _, clip in sorted(by_name.items())]
@@ -394,9 +401,10 @@ class _Finder:
         one (names compared case-insensitively), else None."""
         wanted = [f"{stem.lower()}{suffix}" for suffix in MOTION_SUFFIXES]
         for folder in self.folders:
-            if not folder.is_dir():
+            try:
+                files = {p.name.lower(): p for p in folder.iterdir() if p.is_file()}
+            except OSError:      # not a folder, or not readable: nothing found there
                 continue
-            files = {p.name.lower(): p for p in folder.iterdir() if p.is_file()}
             for file_name in wanted:
                 if file_name in files:
                     path = files[file_name]
@@ -406,15 +414,34 @@ class _Finder:
     def _check_confined(self, name, path: Path) -> None:
         if self.confine_to is None:
             return
-        resolved = path.resolve()
-        if not any(resolved.is_relative_to(folder.resolve()) for folder in self.confine_to):
-            raise InputError(f"clip {name!r}: only clips in these folders can be opened here: "
+        try:
+            resolved = path.resolve()
+        except (OSError, RuntimeError):    # a name too long, a symlink loop
+            resolved = None
+        if resolved is None or not any(resolved.is_relative_to(folder.resolve())
+                                       for folder in self.confine_to):
+            raise InputError(f"clip {_quoted(name)}: only clips in these folders can be opened here: "
                              + ", ".join(str(folder) for folder in self.confine_to))
 
     def _folders_text(self) -> str:
         if not self.folders:
             return "none: set $WALKFIT_MOCAP_DIR"
         return ", ".join(str(f) + ("" if f.is_dir() else " (not a folder)") for f in self.folders)
+
+
+def _quoted(name) -> str:
+    """A name as messages show it: its repr, shortened when long."""
+    text = repr(str(name))
+    return text if len(text) <= 240 else f"{text[:160]}...{text[-60:]}"
+
+
+def _probe(check) -> bool:
+    """A file-system test (``path.exists``, ``path.is_file``) that is False where the system
+    cannot even look (a name too long, a symlink loop)."""
+    try:
+        return bool(check())
+    except (OSError, ValueError):
+        return False
 
 
 def _is_trial_id(text: str) -> bool:

@@ -6,15 +6,11 @@ through ``st.file_uploader`` in AppTest, the same code path the page uses
 """
 from __future__ import annotations
 
-import functools
-import http.server
-import shutil
-import threading
-
 import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
 from test_app_pages import APP, TIMEOUT, open_page
+from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
 
 from ui import reference
 from walkfit.uploads import MAX_UPLOAD_MB
@@ -134,35 +130,24 @@ def test_bad_trial_id_is_refused_and_the_walk_kept():
 
 
 @pytest.mark.data
-def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkeypatch):
+def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkeypatch, request):
     """A trial in neither the folder nor the cache is fetched (from a local mirror of CMU's site)."""
-    site = tmp_path / "site" / "07"
-    site.mkdir(parents=True)
-    shutil.copy(cmu_dir / "07.asf", site / "07.asf")
-    shutil.copy(cmu_dir / "07_05.amc", site / "07_05.amc")
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(tmp_path / "site"))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        empty = tmp_path / "no_clips"
-        empty.mkdir()
-        monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
-        monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
-        monkeypatch.setenv("WALKFIT_CMU_URL", f"http://127.0.0.1:{server.server_address[1]}")
-        at = open_page()
-        at.text_input(key="picker_trial").set_value("07_05")
-        next(b for b in at.button if b.label == "Load trial").click().run()
-        assert not at.exception and not at.error, [e.value for e in at.error]
-        assert at.session_state[REF].name == "07_05" and at.session_state[REF].source == "cmu:07_05"
-        assert (tmp_path / "cache" / "cmu" / "07_05.amc").read_bytes() == (cmu_dir / "07_05.amc").read_bytes()
-        # a trial the site does not have: the download error is shown and the walk kept
-        at.text_input(key="picker_trial").set_value("07_99")
-        next(b for b in at.button if b.label == "Load trial").click().run()
-        assert any("07_99" in e.value and "stays '07_05'" in e.value for e in at.error)
-    finally:
-        server.shutdown()
-        server.server_close()
+    mirror = request.getfixturevalue("cmu_mirror")
+    empty = tmp_path / "no_clips"
+    empty.mkdir()
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("WALKFIT_CMU_URL", mirror)
+    at = open_page()
+    at.text_input(key="picker_trial").set_value("07_05")
+    next(b for b in at.button if b.label == "Load trial").click().run()
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    assert at.session_state[REF].name == "07_05" and at.session_state[REF].source == "cmu:07_05"
+    assert (tmp_path / "cache" / "cmu" / "07_05.amc").read_bytes() == (cmu_dir / "07_05.amc").read_bytes()
+    # a trial the site does not have: the download error is shown and the walk kept
+    at.text_input(key="picker_trial").set_value("07_99")
+    next(b for b in at.button if b.label == "Load trial").click().run()
+    assert any("07_99" in e.value and "stays '07_05'" in e.value for e in at.error)
 
 
 def test_bad_upload_loses_nothing_else():

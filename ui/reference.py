@@ -38,6 +38,7 @@ FOLDERS_KEY = "_wf_clip_folders"
 #: The query parameter that carries the choice in a shared link.
 QUERY_KEY = "ref"
 
+
 def clip_folders() -> list[Path]:
     """The folders this session may open clips from: the clip folders and those chosen on Home."""
     return [*clips.default_clip_folders(), *map(Path, st.session_state.get(FOLDERS_KEY, ()))]

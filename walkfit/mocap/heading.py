@@ -22,9 +22,23 @@ MAX_LEVEL_DEG = 5.0
 FLOOR_PERCENTILE = 5.0
 
 
-def _yaw_matrix(angle: float) -> np.ndarray:
+def yaw_matrix(angle: float) -> np.ndarray:
+    """The rotation by ``angle`` radians about +Y (right-handed: +Z turns towards +X), (3, 3)."""
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def yaw_to_forward(direction: np.ndarray) -> np.ndarray:
+    """The turn about +Y taking a horizontal direction ``(dx, 0, dz)`` onto +Z, (3, 3).
+
+    ``R_y(a) @ (dx, 0, dz) = (0, 0, |d|)`` with ``a = -atan2(dx, dz)``.
+
+    Examples
+    --------
+    >>> np.round(yaw_to_forward(np.array([1.0, 0.0, 0.0])) @ [1.0, 0.0, 0.0], 12).tolist()
+    [0.0, 0.0, 1.0]
+    """
+    return yaw_matrix(-np.arctan2(direction[0], direction[2]))
 
 
 def walking_direction(motion: Motion) -> np.ndarray:
@@ -115,8 +129,7 @@ def normalise_heading(motion: Motion, floor: bool = True, level: bool = True) ->
     [[0.0, 1.0, 0.0], [0.0, 1.0, 1.0], [0.0, 1.0, 2.0]]
     """
     direction = walking_direction(motion)
-    # yaw taking `direction` to +Z: R_y(a) @ (dx, 0, dz) = (0, 0, 1) with a = -atan2(dx, dz)
-    yaw = _yaw_matrix(-np.arctan2(direction[0], direction[2]))
+    yaw = yaw_to_forward(direction)
     start = motion.root_positions[0].copy()
     start[1] = 0.0
     root = (motion.root_positions - start) @ yaw.T

@@ -16,7 +16,7 @@ from walkfit.errors import InputError, MocapFormatError, display_name
 from walkfit.mocap.asf_amc import CMU_FRAME_RATE, read_amc, read_asf
 from walkfit.mocap.bvh import read_bvh, reference_frame_count
 from walkfit.mocap.cmu import find_asf
-from walkfit.mocap.heading import normalise_heading
+from walkfit.mocap.heading import normalise_heading, yaw_to_forward
 from walkfit.mocap.keyframes import GaitCycle, GaitEvents, cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
 from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions
@@ -90,12 +90,6 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         raise MocapFormatError(where, None, "an ASF file holds a skeleton, not a motion: load its .amc")
     raise MocapFormatError(where, None,
                            f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
-
-
-def _yaw(direction: np.ndarray) -> np.ndarray:
-    angle = -np.arctan2(direction[0], direction[2])
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 class ClipGait(NamedTuple):
@@ -196,7 +190,7 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     part = walked.frames(cyc.start, cyc.stop)
     travel = targets[cyc.stop - 1, 0] - targets[cyc.start, 0]
     travel[1] = 0.0
-    yaw = _yaw(travel / np.linalg.norm(travel)) if np.linalg.norm(travel) > 1e-6 else np.eye(3)
+    yaw = yaw_to_forward(travel / np.linalg.norm(travel)) if np.linalg.norm(travel) > 1e-6 else np.eye(3)
     origin = targets[cyc.start, 0].copy()
     origin[1] = 0.0
     positions = (targets[cyc.start:cyc.stop] - origin) @ yaw.T

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from walkfit.errors import InputError, MocapFormatError
+from walkfit.mocap.heading import yaw_matrix
 from walkfit.mocap.motion import Motion
 from walkfit.skeleton import LOA1_JOINTS, LOA1_PARENTS, LimbLengths, Skeleton, forward_kinematics
 
@@ -440,9 +441,7 @@ def _rest_vectors(motion: Motion, idx: dict[str, int]):
     rest = motion.skeleton.rest_positions()
     pts = {loa: rest[j] - rest[idx["HumanoidRoot"]] for loa, j in idx.items()}
     across = pts["l_hip"] - pts["r_hip"]
-    yaw = np.arctan2(across[2], across[0])  # rotate about y by +yaw takes across onto +x
-    c, s = np.cos(yaw), np.sin(yaw)
-    turn = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    turn = yaw_matrix(np.arctan2(across[2], across[0]))  # takes `across` onto +x
     return {k: turn @ v for k, v in pts.items()}
 
 

@@ -101,8 +101,8 @@ def test_binary_or_missing_index_raises(tmp_path):
         cmu.read_index(tmp_path / "absent.txt")
 
 
-def test_real_index(cmu_dir):
-    path = cmu_dir / cmu.INDEX_FILENAME
+def test_real_index(shared_cmu_dir):
+    path = shared_cmu_dir / cmu.INDEX_FILENAME
     index = cmu.read_index(path)
     lines = path.read_text(encoding="utf-8").splitlines()
     trial_lines = [ln for ln in lines if re.match(r"\d+_\d+\t", ln)]
@@ -114,7 +114,7 @@ def test_real_index(cmu_dir):
         trial, text = ln.split("\t", 1)
         assert index.trials[trial] == text.strip()
     # the README's table of clips gives these descriptions
-    readme = (cmu_dir.parent / "README.md").read_text(encoding="utf-8")
+    readme = (shared_cmu_dir.parent / "README.md").read_text(encoding="utf-8")
     for trial in cmu.DEFAULT_STYLES.values():
         row = next(r for r in readme.splitlines() if r.startswith(f"| `{trial}."))
         assert index.describe(trial) == row.split("|")[3].strip()
@@ -181,9 +181,9 @@ def test_local_folder_absent_or_unset(monkeypatch, tmp_path):
         cmu.list_local_clips(tmp_path / "missing")
 
 
-def test_real_clip_folder(cmu_dir):
-    clips = cmu.list_local_clips(cmu_dir)
-    files = {p.name for p in Path(cmu_dir).iterdir()}
+def test_real_clip_folder(shared_cmu_dir):
+    clips = cmu.list_local_clips(shared_cmu_dir)
+    files = {p.name for p in Path(shared_cmu_dir).iterdir()}
     expected = {n.rsplit(".", 1)[0] + "/" + n.rsplit(".", 1)[1] for n in files
                 if n.endswith((".bvh", ".amc"))}
     assert {f"{c.name}/{c.format}" for c in clips} == expected

@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from walkfit.errors import InputError, InputTypeError
 from walkfit.fitting import SCHEDULES, anneal, anneal_chains
 
 
@@ -147,17 +148,28 @@ def test_penalised_candidates_never_win():
 @pytest.mark.parametrize("kwargs,word", [
     ({"schedule": "exp"}, "schedule"), ({"t0": -1.0}, "t0"), ({"c": 0.0}, "c"),
     ({"iterations": 0}, "iterations"), ({"local_search_max_iterations": 100}, "local_search"),
-    ({"local_search": "yes"}, "local_search"), ({"callback": 3}, "callback"),
     ({"steps": [0.1]}, "steps"),
 ])
-def test_bad_arguments(kwargs, word):
+def test_bad_values_are_value_errors_naming_the_parameter(kwargs, word):
     args = {"iterations": 100, "steps": [0.1, 0.1]} | kwargs
-    with pytest.raises(ValueError, match=word):
+    with pytest.raises(InputError, match=word):
         anneal(bumpy, [0.0, 0.0], **args)
     with pytest.raises(ValueError, match="seeds"):
-        anneal_chains(bumpy, [0.0, 0.0], seeds=3, steps=[0.1, 0.1])
+        anneal_chains(bumpy, [0.0, 0.0], seeds=[], steps=[0.1, 0.1])
     with pytest.raises(ValueError, match="x0"):
         anneal_chains(bumpy, np.zeros((3, 2)), seeds=[1, 2], steps=[0.1, 0.1])
+
+
+@pytest.mark.parametrize("kwargs,word", [
+    ({"local_search": "yes"}, "local_search"), ({"callback": 3}, "callback"),
+    ({"iterations": 10.0}, "iterations"), ({"seed": 1.5}, "seed"),
+])
+def test_wrong_types_are_type_errors_naming_the_parameter(kwargs, word):
+    args = {"iterations": 100, "steps": [0.1, 0.1]} | kwargs
+    with pytest.raises(InputTypeError, match=word):
+        anneal(bumpy, [0.0, 0.0], **args)
+    with pytest.raises(TypeError, match="seeds"):
+        anneal_chains(bumpy, [0.0, 0.0], seeds=3, steps=[0.1, 0.1])
 
 
 def test_replay_and_convergence_helpers():
@@ -186,3 +198,72 @@ def test_local_search_cap_and_sweeps():
     # one pass moves each attribute at most 3 steps; more passes go on while they improve
     assert one.n_local == 6 and many.n_local > one.n_local
     assert many.trace["current"].iloc[many.n_local - 1] < one.trace["current"].iloc[5]
+
+
+@pytest.mark.parametrize("neighbour", ["mixed", "one-attribute"])
+def test_result_records_each_iterations_move_and_uniform_as_drawn(neighbour):
+    from walkfit.fitting.neighbours import draw_moves
+
+    f = Counted(bumpy)
+    steps = np.array([0.2, 0.3, 0.1])
+    r = anneal(f, [1.5, -1.0, 0.5], t0=1.0, c=5.0, iterations=300, steps=steps, seed=17,
+               neighbour=neighbour)
+    h, m = r.n_local, r.nit - r.n_local
+    assert h > 0 and r.moves.shape == (r.nit, 3)
+    dims, moves, uniforms = draw_moves(np.random.default_rng(17), m, steps, neighbour)
+    np.testing.assert_array_equal(r.moves[h:], moves)
+    np.testing.assert_array_equal(r.trace["uniform"].to_numpy()[h:], uniforms)
+    # the recorded uniform decided each SA iteration: dE < -T ln(u) / C
+    sa = r.trace.iloc[h:]
+    with np.errstate(divide="ignore"):
+        threshold = np.where(sa["temperature"] > 0,
+                             -sa["temperature"] * np.log(sa["uniform"]) / 5.0, 0.0)
+    np.testing.assert_array_equal(sa["accepted"].to_numpy(), sa["delta"].to_numpy() < threshold)
+    # local search draws nothing; its move is -+ the neighbour range along the attribute tested
+    assert r.trace["uniform"].iloc[:h].isna().all()
+    local_dims = r.trace["dimension"].to_numpy()[:h]
+    np.testing.assert_array_equal(np.abs(r.moves[np.arange(h), local_dims]), steps[local_dims])
+    assert np.count_nonzero(r.moves[:h], axis=1).max() == 1
+    # every iteration's candidate is the vector before it plus its move, and its value is the
+    # current value before it plus delta
+    before = np.vstack([r.x0, r.x_history[:-1]])
+    candidates = before + r.moves
+    acc = r.trace["accepted"].to_numpy()
+    np.testing.assert_array_equal(r.x_history[acc], candidates[acc])
+    f_before = np.concatenate([[r.fun0], r.trace["current"].to_numpy()[:-1]])
+    np.testing.assert_allclose(bumpy(candidates), f_before + r.trace["delta"], rtol=1e-12)
+
+
+def test_a_shared_local_search_gives_the_results_of_chains_that_climb_themselves():
+    from walkfit.fitting.annealing import local_search
+
+    f = Counted(bumpy)
+    kw = dict(t0=1.0, c=5.0, iterations=300, steps=[0.2, 0.2])
+    own = anneal_chains(f, [1.7, -1.2], seeds=[3, 4, 5], **kw)
+    record = local_search(f, [1.7, -1.2], iterations=300, steps=[0.2, 0.2])
+    evaluations = f.nfev
+    shared = anneal_chains(f, [1.7, -1.2], seeds=[3, 4, 5], local_search_result=record, **kw)
+    assert f.nfev - evaluations == sum(r.nit - r.n_local for r in shared)  # no climb, no start
+    assert record.nit == own[0].n_local > 0 and 1 + record.nfev + (300 - record.nit) == own[0].nfev
+    for a, b in zip(own, shared):
+        assert a.trace.equals(b.trace) and a.nfev == b.nfev and a.fun == b.fun
+        np.testing.assert_array_equal(a.x_history, b.x_history)
+        np.testing.assert_array_equal(a.moves, b.moves)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    ({"x0": [1.0, 1.0]}, "another start"),
+    ({"max_steps_per_attribute": 3}, "other settings"),
+    ({"iterations": 100}, "other settings"),
+    ({"local_search": False}, "local_search=True"),
+    ({"callback": lambda info: False}, "callback"),
+])
+def test_a_shared_local_search_must_be_the_one_the_chains_would_run(kwargs, match):
+    from walkfit.fitting.annealing import local_search
+
+    record = local_search(bumpy, [1.7, -1.2], iterations=300, steps=[0.2, 0.2])
+    args = dict(x0=[1.7, -1.2], t0=1.0, c=5.0, iterations=300, steps=[0.2, 0.2]) | kwargs
+    with pytest.raises(InputError, match=match):
+        anneal_chains(bumpy, args.pop("x0"), seeds=[1, 2], local_search_result=record, **args)
+    with pytest.raises(InputTypeError, match="local_search_result"):
+        anneal_chains(bumpy, [1.7, -1.2], seeds=[1], local_search_result={"x": 1}, steps=[0.2, 0.2])

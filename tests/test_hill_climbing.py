@@ -3,10 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_annealing import Counted  # the counting toy objective
 
 from walkfit.fitting import hill_climb
-
-from test_annealing import Counted  # the counting toy objective
 
 
 def test_separable_quadratic_reaches_the_grid_optimum():
@@ -60,3 +59,31 @@ def test_bad_arguments(kwargs, word):
     args = {"x0": [0.0, 0.0], "steps": [0.1, 0.1]} | kwargs
     with pytest.raises(ValueError, match=word):
         hill_climb(lambda X: np.sum(X, axis=1), args.pop("x0"), **args)
+
+
+def test_the_climb_record_carries_its_counts_and_why_it_ended():
+    from walkfit.fitting.hill_climbing import ClimbRecord, ClimbSettings, climb
+
+    f = Counted(lambda X: np.sum((X - 1.0) ** 2, axis=1))
+    settings = ClimbSettings(steps=(0.25, 0.5), max_steps_per_attribute=2, max_iterations=100,
+                             sweeps=10)
+    x0 = np.zeros(2)
+    record = climb(f, x0, float(f(x0)), settings)
+    assert isinstance(record, ClimbRecord) and record.settings == settings
+    assert record.nfev == 2 * record.nit == f.nfev - 1
+    np.testing.assert_array_equal(record.x, [1.0, 1.0])
+    assert "improved nothing" in record.message and not record.stopped
+    np.testing.assert_array_equal(record.x_history[-1], record.x)
+    assert record.moves.shape == (record.nit, 2)
+    capped = climb(f, x0, float(f(x0)), ClimbSettings((0.25, 0.5), 2, 3, 10))
+    assert capped.nit == 3 and "budget of 3" in capped.message
+    one_pass = climb(f, x0, float(f(x0)), ClimbSettings((0.25, 0.5), 1, 100, 1))
+    assert one_pass.nit == 2 and "finished its 1 pass" in one_pass.message
+    np.testing.assert_array_equal(one_pass.moves, [[0.25, 0.0], [0.0, 0.5]])
+
+
+def test_hill_climb_wrong_types_are_type_errors():
+    with pytest.raises(TypeError, match="max_iterations"):
+        hill_climb(lambda X: np.sum(X, axis=1), [0.0], steps=[0.1], max_iterations=2.5)
+    with pytest.raises(TypeError, match="callback"):
+        hill_climb(lambda X: np.sum(X, axis=1), [0.0], steps=[0.1], callback="print")

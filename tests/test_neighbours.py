@@ -6,8 +6,7 @@ import pytest
 
 from walkfit.attributes import NEIGHBOUR_STEPS
 from walkfit.fitting import anneal, anneal_chains, calibrate_c
-from walkfit.fitting.neighbours import (ALL_ATTRIBUTE_SHARE, ALL_ATTRIBUTES, NEIGHBOURS,
-                                        draw_moves)
+from walkfit.fitting.neighbours import ALL_ATTRIBUTE_SHARE, ALL_ATTRIBUTES, NEIGHBOURS, draw_moves
 
 STEPS = np.asarray(NEIGHBOUR_STEPS, dtype=float)
 N = 20_000
@@ -63,11 +62,11 @@ def test_mixed_share_and_shape_of_the_moves(mixed):
 
 def test_unknown_neighbour_is_rejected_with_its_name():
     f = lambda X: np.sum(X ** 2, axis=1)  # noqa: E731
-    with pytest.raises(ValueError, match=r"neighbour must be one of \('mixed', 'one-attribute'\), got 'gauss'"):
+    with pytest.raises(ValueError, match=r"neighbour = 'gauss' is not one of \('mixed', 'one-attribute'\)"):
         anneal(f, [1.0, 1.0], neighbour="gauss", iterations=10)
-    with pytest.raises(ValueError, match="neighbour must be one of"):
+    with pytest.raises(ValueError, match="neighbour = None is not one of"):
         draw_moves(np.random.default_rng(0), 3, STEPS, neighbour=None)
-    with pytest.raises(ValueError, match="neighbour must be one of"):
+    with pytest.raises(ValueError, match="neighbour = 'one' is not one of"):
         calibrate_c(f, [1.0, 1.0], t0=1.0, steps=[0.1, 0.1], neighbour="one")
 
 

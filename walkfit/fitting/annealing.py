@@ -15,29 +15,55 @@ The loop, for iterations ``t = 0 .. m-1`` with temperatures ``T_t`` from
    ``dE < -T ln(u) / C`` with ``u`` uniform in [0, 1) drawn for every iteration: the same event
    as ``u < exp(-C dE / T)``, without evaluating the exponential.
 
-With ``local_search=True``, hill climbing (:func:`walkfit.fitting.hill_climb`'s loop) runs first
+With ``local_search=True``, hill climbing (:func:`walkfit.fitting.hill_climbing.climb`) runs first
 from ``x0`` and the budget of ``iterations`` covers both (Fig. 10): local search takes ``h``
 iterations (at most ``local_search_max_iterations``, default half the budget) and SA the remaining
 ``m = iterations - h``, with its schedule stretched over those ``m``. The local search makes passes
 over the attributes, at most ``max_steps_per_attribute`` (default 2) iterations per attribute and
-pass, until a pass improves nothing (at most ``local_search_sweeps`` passes). The result's ``x`` and ``fun`` are the best
-vector seen (the trace keeps the current one too).
+pass, until a pass improves nothing (at most ``local_search_sweeps`` passes). The result's ``x``
+and ``fun`` are the best vector seen (the trace keeps the current one too).
 
 :func:`anneal_chains` runs K independent chains in lock step: one objective call on a ``(K, 14)``
 batch per iteration. Chain k draws all its random numbers from its own generator
 ``default_rng(seeds[k])`` in the same order as :func:`anneal` does, so chain k's result equals
 ``anneal(..., seed=seeds[k])`` exactly (given an objective whose rows do not depend on each other,
 as :class:`WalkObjective`'s do not).
+
+The search in named parts, as scipy's ``optimize/_dual_annealing.py`` splits its own:
+
+* :class:`AnnealSettings`: the validated settings of a run (:func:`check_settings`);
+* :class:`ChainDraws` (:func:`draw_chain`): the visiting distribution, one chain's temperatures,
+  moves and acceptance uniforms drawn up front; :class:`LockstepPlan` lays the chains side by side;
+* :class:`ChainStates`: the energy state, every chain's current and best vector and the record of
+  each iteration;
+* :func:`lockstep_iteration`: one step of every running chain (evaluate, accept);
+* :func:`local_search`: the hill climb inside the budget, which chains sharing a start can share;
+* :func:`chain_result`: one chain's :class:`FitResult`.
 """
 from __future__ import annotations
 
+import numbers
+from dataclasses import dataclass
+
 import numpy as np
 
-from walkfit.fitting.hill_climbing import check_count, check_start, climb, evaluate
-from walkfit.fitting.neighbours import (DEFAULT_NEIGHBOUR, check_neighbour, draw_moves,
-                                        resolve_steps)
+from walkfit.errors import InputError, InputTypeError
+from walkfit.fitting.evaluation import check_start, evaluate, penalty_level
+from walkfit.fitting.hill_climbing import ClimbRecord, ClimbSettings, climb
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour, draw_moves, resolve_steps
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
+from walkfit.validation import (
+    as_rng,
+    check_array,
+    check_bool,
+    check_callable,
+    check_instance,
+    check_integer,
+    check_option,
+    check_positive,
+    check_scalar,
+)
 
 #: The paper's defaults.
 DEFAULT_T0: float = 400.0
@@ -51,12 +77,504 @@ DEFAULT_LOCAL_SEARCH_SWEEPS: int = 100
 #: on the four CMU test clips the median 1000-iteration fit ends 0.2-3.4 % above the best known
 #: with 2, 2-9 % with 20 (docs/FITTING.md).
 DEFAULT_LOCAL_SEARCH_MAX_STEPS: int = 2
+#: Iterations whose moves are gathered into one ``(block, K, D)`` array at a time. Each chain's
+#: moves are drawn up front as its own ``(m, D)`` array; gathering one iteration's ``(K, D)`` row
+#: from K arrays costs a Python loop over the chains, and gathering all ``m`` at once would hold
+#: ``m K D`` floats (1.1 GB for 10,000 iterations of 1,000 chains). A block of 512 runs that loop
+#: once per 512 iterations and holds at most 57 MB for 1,000 chains.
+MOVE_BLOCK_ITERATIONS: int = 512
 
 
-def _check_positive(name, value):
-    if isinstance(value, bool) or not np.isscalar(value) or not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
+# --------------------------------------------------------------------------------------------
+# The acceptance rule
+
+
+def acceptance_thresholds(temperatures, uniforms, c: float) -> np.ndarray:
+    """Accept a move iff ``dE < threshold``, ``threshold = -T ln(u) / C`` (0 where ``T = 0``).
+
+    For ``T > 0`` the event ``dE < -T ln(u) / C`` is ``u < exp(-C dE / T)`` (always true for
+    ``dE <= 0``, as ``-ln(u) >= 0``); at ``T = 0`` the threshold is 0: only downhill moves.
+
+    Examples
+    --------
+    >>> acceptance_thresholds(np.array([400.0, 0.0]), np.array([np.exp(-1.0), 0.5]), 2000.0)
+    array([0.2, 0. ])
+    """
+    with np.errstate(divide="ignore"):
+        neg_log_u = -np.log(uniforms)
+    hot = temperatures > 0.0
+    return np.where(hot, neg_log_u * np.where(hot, temperatures, 1.0) / c, 0.0)
+
+
+def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
+    """The probability that simulated annealing moves to a neighbour that is ``delta_e`` worse.
+
+    The rule of :func:`anneal` (the paper's Fig. 3): ``p = 1`` when ``delta_e < 0`` (a better
+    neighbour is always taken); while ``T > 0``, ``p = exp(-c * max(delta_e, 0) / T)`` (so an
+    equal neighbour is taken too); and ``p = 0`` for ``delta_e >= 0`` once ``T <= 0`` (the search
+    has frozen: only downhill moves).
+
+    Parameters
+    ----------
+    delta_e : float or array_like
+        Energy difference ``f(neighbour) - f(current)``.
+    c : float
+        The paper's "probability suppress" constant C, >= 0: larger C, fewer uphill moves.
+    temperature : float or array_like
+        Temperature(s) T; broadcast against ``delta_e``.
+
+    Returns
+    -------
+    ndarray
+        Probabilities in [0, 1], of the broadcast shape of ``delta_e`` and ``temperature``.
+
+    Examples
+    --------
+    >>> acceptance_probability(0.01, 100.0, [1.0, 0.5, 0.0]).round(4)
+    array([0.3679, 0.1353, 0.    ])
+    >>> acceptance_probability([-1.0, 0.0], 100.0, 0.0).tolist()
+    [1.0, 0.0]
+    """
+    c = check_scalar(c, "c", min_val=0)
+    de, temps = np.broadcast_arrays(np.asarray(delta_e, dtype=float),
+                                    np.asarray(temperature, dtype=float))
+    out = np.zeros(de.shape)
+    warm = temps > 0
+    with np.errstate(over="ignore"):  # a tiny T overflows the exponent to -inf: exp gives 0
+        out[warm] = np.exp(-c * np.maximum(de[warm], 0.0) / temps[warm])
+    out[de < 0] = 1.0
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Settings
+
+
+@dataclass(frozen=True)
+class AnnealSettings:
+    """The validated settings of an annealing run (see :func:`anneal_chains` for each).
+
+    Attributes
+    ----------
+    schedule : str
+    t0, c : float
+    iterations : int
+        The whole budget, local search included.
+    local_search : bool
+    neighbour : str
+    climb : ClimbSettings
+        The neighbour ranges and the local search's caps (``max_iterations`` is
+        ``local_search_max_iterations``).
+    """
+
+    schedule: str
+    t0: float
+    c: float
+    iterations: int
+    local_search: bool
+    neighbour: str
+    climb: ClimbSettings
+
+    @property
+    def steps(self) -> np.ndarray:
+        """Neighbour ranges, shape (D,)."""
+        return np.asarray(self.climb.steps, dtype=float)
+
+    def report(self, seed) -> dict:
+        """The settings as :attr:`FitResult.settings` records them (``seed``: an int or None)."""
+        return {"method": "anneal", "schedule": self.schedule, "t0": self.t0, "c": self.c,
+                "neighbour": self.neighbour, "iterations": self.iterations,
+                "local_search": self.local_search,
+                "local_search_max_iterations": self.climb.max_iterations,
+                "max_steps_per_attribute": self.climb.max_steps_per_attribute,
+                "local_search_sweeps": self.climb.sweeps, "steps": list(self.climb.steps),
+                "seed": int(seed) if isinstance(seed, numbers.Integral) else None}
+
+
+def local_search_settings(iterations: int, dim: int, *, steps=None,
+                          local_search_max_iterations: int | None = None,
+                          max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
+                          local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> ClimbSettings:
+    """The local search's settings within a budget of ``iterations`` (validated).
+
+    Examples
+    --------
+    >>> local_search_settings(1000, 2, steps=[0.1, 0.1]).max_iterations
+    500
+    """
+    iterations = check_integer(iterations, "iterations", min_val=1)
+    if local_search_max_iterations is None:
+        cap = iterations // 2
+    else:
+        cap = check_integer(local_search_max_iterations, "local_search_max_iterations", min_val=0,
+                            max_val=iterations - 1)
+    return ClimbSettings(
+        steps=tuple(resolve_steps(steps, dim).tolist()),
+        max_steps_per_attribute=check_integer(max_steps_per_attribute, "max_steps_per_attribute",
+                                              min_val=1),
+        max_iterations=cap,
+        sweeps=check_integer(local_search_sweeps, "local_search_sweeps", min_val=1))
+
+
+def check_settings(dim: int, *, schedule, t0, c, iterations, local_search, neighbour,
+                   **local) -> AnnealSettings:
+    """The settings of :func:`anneal_chains`, validated; ``local`` as :func:`local_search_settings`."""
+    return AnnealSettings(
+        schedule=check_option(schedule, "schedule", SCHEDULES),
+        t0=check_positive(t0, "t0"), c=check_positive(c, "c"),
+        iterations=check_integer(iterations, "iterations", min_val=1),
+        local_search=check_bool(local_search, "local_search"),
+        neighbour=check_neighbour(neighbour),
+        climb=local_search_settings(iterations, dim, **local))
+
+
+def check_chains(x0, seeds) -> tuple[np.ndarray, list]:
+    """The chains' start vectors ``(K, D)`` and their seeds (one per chain), validated."""
+    if (seeds is None or isinstance(seeds, (numbers.Integral, str, np.random.Generator,
+                                            np.random.SeedSequence))
+            or not hasattr(seeds, "__iter__")):
+        raise InputTypeError(f"seeds must be a sequence with one seed per chain, got {seeds!r}")
+    seeds = list(seeds)
+    if not seeds:
+        raise InputError("seeds must hold at least one seed (one per chain), got none")
+    n_chains = len(seeds)
+    starts = check_array(x0, "x0")
+    if starts.ndim == 1:
+        return np.repeat(check_start(starts)[None, :], n_chains, axis=0), seeds
+    if starts.ndim == 2 and starts.shape[0] == n_chains and starts.shape[1] > 0:
+        return starts, seeds
+    raise InputError(f"x0 must have shape (D,) or ({n_chains}, D) for {n_chains} chains, "
+                     f"got {starts.shape}")
+
+
+# --------------------------------------------------------------------------------------------
+# The visiting distribution: every chain's draws, up front
+
+
+@dataclass(frozen=True, eq=False)
+class ChainDraws:
+    """One chain's simulated-annealing iterations, drawn before the first of them.
+
+    Attributes
+    ----------
+    temperatures : ndarray, shape (m,)
+        The schedule stretched over the chain's ``m`` SA iterations.
+    dimensions : ndarray of int, shape (m,)
+        The attribute each move changes, or -1 for a move of every attribute.
+    moves : ndarray, shape (m, D)
+        What each iteration adds to the current vector to make its candidate.
+    uniforms : ndarray, shape (m,)
+        The acceptance test's uniform of each iteration.
+    """
+
+    temperatures: np.ndarray
+    dimensions: np.ndarray
+    moves: np.ndarray
+    uniforms: np.ndarray
+
+
+def draw_chain(rng: np.random.Generator, n_iterations: int, settings: AnnealSettings) -> ChainDraws:
+    """The schedule and the random numbers of ``n_iterations`` SA iterations of one chain.
+
+    Examples
+    --------
+    >>> s = check_settings(2, schedule="linear", t0=1.0, c=5.0, iterations=4, local_search=False,
+    ...                    neighbour="mixed", steps=[0.1, 0.1])
+    >>> draws = draw_chain(np.random.default_rng(0), 4, s)
+    >>> draws.temperatures.tolist(), draws.moves.shape
+    ([1.0, 0.6666666666666667, 0.33333333333333337, 0.0], (4, 2))
+    """
+    if n_iterations == 0:
+        dim = len(settings.climb.steps)
+        return ChainDraws(np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros((0, dim)), np.zeros(0))
+    temperatures = temperature_schedule(settings.schedule, settings.t0, n_iterations)
+    dimensions, moves, uniforms = draw_moves(rng, n_iterations, settings.steps, settings.neighbour)
+    return ChainDraws(temperatures, dimensions, moves, uniforms)
+
+
+@dataclass(frozen=True, eq=False)
+class LockstepPlan:
+    """Every chain's draws side by side, time-major ``(n_iterations, K)``: one row per iteration.
+
+    Attributes
+    ----------
+    chains : list of ChainDraws
+    lengths : ndarray of int, shape (K,)
+        SA iterations of each chain.
+    temperatures : ndarray, shape (n_iterations, K)
+    dimensions : ndarray of int, shape (n_iterations, K)
+    thresholds : ndarray, shape (n_iterations, K)
+        :func:`acceptance_thresholds`; ``-inf`` past a chain's end (never accepted).
+    """
+
+    chains: list
+    lengths: np.ndarray
+    temperatures: np.ndarray
+    dimensions: np.ndarray
+    thresholds: np.ndarray
+
+    @classmethod
+    def from_draws(cls, chains: list, c: float) -> LockstepPlan:
+        lengths = np.array([len(d.temperatures) for d in chains], dtype=np.int64)
+        shape = (int(lengths.max()), len(chains))
+        temperatures, dimensions = np.zeros(shape), np.zeros(shape, dtype=np.int64)
+        thresholds = np.full(shape, -np.inf)
+        for k, draws in enumerate(chains):
+            m = lengths[k]
+            temperatures[:m, k] = draws.temperatures
+            dimensions[:m, k] = draws.dimensions
+            thresholds[:m, k] = acceptance_thresholds(draws.temperatures, draws.uniforms, c)
+        return cls(chains, lengths, temperatures, dimensions, thresholds)
+
+    @property
+    def n_iterations(self) -> int:
+        """Iterations of the longest chain."""
+        return self.thresholds.shape[0]
+
+    def move_block(self, start: int) -> np.ndarray:
+        """The moves of iterations ``start ..`` (at most :data:`MOVE_BLOCK_ITERATIONS`), (n, K, D)."""
+        stop = min(start + MOVE_BLOCK_ITERATIONS, self.n_iterations)
+        block = np.zeros((stop - start, len(self.chains), self.chains[0].moves.shape[1]))
+        for k, draws in enumerate(self.chains):
+            piece = draws.moves[start:stop]
+            block[:piece.shape[0], k] = piece
+        return block
+
+
+# --------------------------------------------------------------------------------------------
+# The energy state and one step
+
+
+class ChainStates:
+    """Every chain's current and best vector and value, and the record of every SA iteration.
+
+    Parameters
+    ----------
+    x : ndarray, shape (K, D)
+        Where the chains start annealing.
+    values : ndarray, shape (K,)
+        Their objective values.
+    n_iterations : int
+        Rows of the records.
+
+    Attributes
+    ----------
+    x, values, best_x, best_values
+        Current and best (strictly lowest so far) vector and value per chain.
+    current_record, delta_record : ndarray, shape (n_iterations, K)
+        Value after each iteration; candidate minus current of each iteration.
+    accepted_record : ndarray of bool, shape (n_iterations, K)
+    x_record : ndarray, shape (n_iterations, K, D)
+        Current vector after each iteration.
+    """
+
+    def __init__(self, x: np.ndarray, values: np.ndarray, n_iterations: int):
+        self.x, self.values = x.copy(), values.copy()
+        self.best_x, self.best_values = x.copy(), values.copy()
+        n_chains, dim = x.shape
+        self.current_record = np.full((n_iterations, n_chains), np.nan)
+        self.delta_record = np.full((n_iterations, n_chains), np.nan)
+        self.accepted_record = np.zeros((n_iterations, n_chains), dtype=bool)
+        self.x_record = np.zeros((n_iterations, n_chains, dim))
+
+    def accept(self, t: int, candidates, candidate_values, thresholds, running=None) -> np.ndarray:
+        """Iteration ``t``'s acceptance test (``dE < threshold``), the moves made and recorded.
+
+        ``running`` (bool, (K,)) leaves the other chains where they are; None: all run.
+        """
+        delta = np.subtract(candidate_values, self.values, out=self.delta_record[t])
+        accepted = np.less(delta, thresholds, out=self.accepted_record[t])
+        if running is not None:
+            accepted &= running
+        np.copyto(self.x, candidates, where=accepted[:, None])
+        np.copyto(self.values, candidate_values, where=accepted)
+        better = self.values < self.best_values
+        np.copyto(self.best_x, self.x, where=better[:, None])
+        np.copyto(self.best_values, self.values, where=better)
+        self.current_record[t] = self.values
+        self.x_record[t] = self.x
+        return accepted
+
+
+def lockstep_iteration(objective, states: ChainStates, t: int, moves: np.ndarray,
+                       thresholds: np.ndarray, running=None) -> np.ndarray:
+    """One SA iteration of every running chain: candidates, one batched evaluation, acceptance.
+
+    Parameters
+    ----------
+    objective : callable
+        ``(B, D) -> (B,)``.
+    states : ChainStates
+    t : int
+        The iteration.
+    moves : ndarray, shape (K, D)
+    thresholds : ndarray, shape (K,)
+    running : ndarray of bool, shape (K,), or None
+        The chains that still run (None: all); only their candidates are evaluated.
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+        Which chains moved.
+    """
+    candidates = states.x + moves  # a fresh array: the objective may keep it
+    if running is None:
+        values = evaluate(objective, candidates)
+    else:
+        values = states.values.copy()
+        values[running] = evaluate(objective, candidates[running])
+    return states.accept(t, candidates, values, thresholds, running)
+
+
+def _report(callback, states: ChainStates, plan: LockstepPlan, t: int, running: np.ndarray,
+            n_local: np.ndarray) -> list:
+    """Tell the callback about iteration ``t`` of every running chain; the chains it stops."""
+    stopping = []
+    for k in np.flatnonzero(running):
+        info = IterationInfo(
+            iteration=int(n_local[k] + t), phase="sa", chain=int(k), x=states.x[k].copy(),
+            fun=float(states.values[k]), best_x=states.best_x[k].copy(),
+            best_fun=float(states.best_values[k]), temperature=float(plan.temperatures[t, k]),
+            delta=float(states.delta_record[t, k]), accepted=bool(states.accepted_record[t, k]),
+            dimension=int(plan.dimensions[t, k]))
+        if callback(info):
+            stopping.append(int(k))
+    return stopping
+
+
+def run_lockstep(objective, states: ChainStates, plan: LockstepPlan, callback,
+                 n_local: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Every chain's SA iterations in lock step; the iterations each ran and why any stopped early."""
+    done = plan.lengths.copy()
+    stopped_by_callback = {}
+    running = plan.lengths > 0
+    all_running = bool(running.all())
+    for t in range(plan.n_iterations):
+        if not running.any():
+            break
+        if t % MOVE_BLOCK_ITERATIONS == 0:
+            block = plan.move_block(t)
+        lockstep_iteration(objective, states, t, block[t % MOVE_BLOCK_ITERATIONS],
+                           plan.thresholds[t], None if all_running else running)
+        ending = plan.lengths == t + 1
+        if callback is not None:
+            for k in _report(callback, states, plan, t, running, n_local):
+                ending[k] = True
+                done[k] = t + 1
+                stopped_by_callback[k] = f"stopped by the callback at iteration {n_local[k] + t}"
+        if ending.any():
+            running = running & ~ending
+            all_running = False
+    return done, stopped_by_callback
+
+
+# --------------------------------------------------------------------------------------------
+# The local search
+
+
+def local_search(objective, x0, *, iterations: int = DEFAULT_ITERATIONS, steps=None,
+                 local_search_max_iterations: int | None = None,
+                 max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
+                 local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> ClimbRecord:
+    """The local search :func:`anneal` runs from ``x0`` within a budget of ``iterations``.
+
+    It has no randomness, so chains that start at the same ``x0`` climb identically: pass its
+    result to :func:`anneal_chains` (``local_search_result=``) to climb once for all of them.
+    Parameters as :func:`anneal_chains`.
+
+    Returns
+    -------
+    ClimbRecord
+        With ``nit`` iterations and ``nfev`` evaluations (the start's not counted).
+
+    Examples
+    --------
+    >>> f = lambda X: np.sum((X - 1.0) ** 2, axis=1)
+    >>> record = local_search(f, [0.0, 0.0], iterations=100, steps=[0.5, 0.5])
+    >>> record.x, record.nit, record.nfev
+    (array([1., 1.]), 6, 12)
+    """
+    x = check_start(x0)
+    settings = local_search_settings(
+        iterations, x.shape[0], steps=steps, local_search_max_iterations=local_search_max_iterations,
+        max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
+    fx = float(evaluate(objective, x[None, :])[0])
+    return climb(objective, x, fx, settings)
+
+
+def _check_shared_climb(record, starts: np.ndarray, settings: AnnealSettings, callback) -> ClimbRecord:
+    """A precomputed local search, if it is the one these chains would run."""
+    check_instance(record, "local_search_result", ClimbRecord, "a ClimbRecord from local_search()")
+    if not settings.local_search:
+        raise InputError("local_search_result needs local_search=True")
+    if callback is not None:
+        raise InputError("local_search_result cannot be combined with a callback: its iterations "
+                         "ran before this call and cannot be reported")
+    if not np.array_equal(starts, np.broadcast_to(record.x0, starts.shape)):
+        raise InputError("local_search_result was computed from another start than x0")
+    if record.settings != settings.climb:
+        raise InputError(f"local_search_result was computed with other settings "
+                         f"({record.settings}) than this run's ({settings.climb})")
+    return record
+
+
+def _start_and_climb(objective, starts: np.ndarray, settings: AnnealSettings, callback,
+                     shared) -> list:
+    """Each chain's local search (an empty record without one), from its start evaluated alone."""
+    if shared is not None:
+        return [_check_shared_climb(shared, starts, settings, callback)] * len(starts)
+    climbs = []
+    for k, start in enumerate(starts):
+        # one evaluation per chain, as its own B=1 batch (as a single run does)
+        value = float(evaluate(objective, start[None, :])[0])
+        if settings.local_search and settings.climb.max_iterations > 0:
+            climbs.append(climb(objective, start, value, settings.climb, callback, k))
+        else:
+            climbs.append(ClimbRecord.empty(start, value, settings.climb))
+    return climbs
+
+
+# --------------------------------------------------------------------------------------------
+# Results
+
+
+def _local_columns(record: ClimbRecord) -> dict:
+    """The trace columns of a local search (best = current: a climb never goes up)."""
+    h = record.nit
+    return {"current": record.current, "best": record.current, "temperature": np.full(h, np.nan),
+            "delta": record.delta, "accepted": record.accepted, "dimension": record.dimension,
+            "uniform": np.full(h, np.nan), "moves": record.moves, "x_history": record.x_history}
+
+
+def _sa_columns(k: int, states: ChainStates, draws: ChainDraws, n_sa: int, start_value: float):
+    """The trace columns of chain ``k``'s first ``n_sa`` SA iterations."""
+    current = states.current_record[:n_sa, k]
+    best = np.minimum.accumulate(np.concatenate([[start_value], current]))[1:]
+    return {"current": current, "best": best, "temperature": draws.temperatures[:n_sa],
+            "delta": states.delta_record[:n_sa, k], "accepted": states.accepted_record[:n_sa, k],
+            "dimension": draws.dimensions[:n_sa], "uniform": draws.uniforms[:n_sa],
+            "moves": draws.moves[:n_sa], "x_history": states.x_record[:n_sa, k]}
+
+
+def chain_result(record: ClimbRecord, sa_columns: dict, *, best_x: np.ndarray, best_value: float,
+                 message: str, settings: AnnealSettings, seed, penalty: float) -> FitResult:
+    """One chain's :class:`FitResult`: its local search (``record``), then its SA iterations."""
+    h, m = record.nit, len(sa_columns["current"])
+    local_columns = _local_columns(record)
+    columns = {name: np.concatenate([local_columns[name], sa_columns[name]])
+               for name in local_columns}
+    trace = make_trace(["local"] * h + ["sa"] * m, columns["current"], columns["best"],
+                       columns["temperature"], columns["delta"], columns["accepted"],
+                       columns["dimension"], columns["uniform"])
+    return FitResult(
+        x=np.array(best_x, dtype=float), fun=float(best_value), nit=h + m,
+        nfev=1 + record.nfev + m, message=message, success=bool(best_value < penalty),
+        trace=trace, x_history=columns["x_history"], x0=record.x0.copy(), fun0=record.fun0,
+        n_local=h, settings=settings.report(seed), moves=columns["moves"])
+
+
+# --------------------------------------------------------------------------------------------
+# The searches
 
 
 def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
@@ -65,7 +583,8 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                   steps=None, local_search_max_iterations: int | None = None,
                   max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
                   local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
-                  neighbour: str = DEFAULT_NEIGHBOUR, callback=None) -> list[FitResult]:
+                  neighbour: str = DEFAULT_NEIGHBOUR, callback=None,
+                  local_search_result: ClimbRecord | None = None) -> list[FitResult]:
     """Run K independent simulated-annealing chains as one batched computation.
 
     Parameters
@@ -76,7 +595,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         Start vector shared by all chains, or one per chain.
     seeds : sequence of length K
         One seed per chain (int, ``numpy.random.Generator`` or None), each normalised with
-        ``numpy.random.default_rng``.
+        :func:`walkfit.validation.as_rng` (``numpy.random.default_rng``).
     schedule : {'linear', 'cos', 'power', 'tanh'}, default 'power'
         Cooling schedule (eq. 3-5, and walkfit's tanh).
     t0 : float, default 400
@@ -103,6 +622,12 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     callback : callable, optional
         ``callback(info)`` after every iteration of every chain, ``info`` an
         :class:`IterationInfo` (``info.chain`` says which); returning True stops that chain.
+    local_search_result : ClimbRecord, optional
+        The local search of these chains, run before by :func:`local_search` from the same
+        ``x0`` with the same settings: every chain starts annealing where it ended instead of
+        climbing itself. The results are those of chains that climbed (their ``nfev`` counts the
+        climb's evaluations, ``fun0`` is the climb's start value), while the objective evaluates
+        the climb once. Needs ``local_search=True`` and no ``callback``.
 
     Returns
     -------
@@ -117,188 +642,37 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     >>> [r.nit for r in rs], all(r.fun < 0.01 for r in rs)
     ([300, 300], True)
     """
-    if schedule not in SCHEDULES:
-        raise ValueError(f"schedule must be one of {SCHEDULES}, got {schedule!r}")
-    t0 = _check_positive("t0", t0)
-    c = _check_positive("c", c)
-    iterations = check_count("iterations", iterations, 1)
-    max_steps = check_count("max_steps_per_attribute", max_steps_per_attribute, 1)
-    sweeps = check_count("local_search_sweeps", local_search_sweeps, 1)
-    if local_search_max_iterations is None:
-        hc_cap = iterations // 2
-    else:
-        hc_cap = check_count("local_search_max_iterations", local_search_max_iterations, 0)
-        if hc_cap > iterations - 1:
-            raise ValueError(f"local_search_max_iterations must be in [0, {iterations - 1}] "
-                             f"(iterations - 1), got {hc_cap}")
-    if not isinstance(local_search, (bool, np.bool_)):
-        raise ValueError(f"local_search must be True or False, got {local_search!r}")
-    neighbour = check_neighbour(neighbour)
-    if callback is not None and not callable(callback):
-        raise ValueError(f"callback must be callable or None, got {callback!r}")
-    if isinstance(seeds, (int, np.integer, np.random.Generator)) or seeds is None:
-        raise ValueError(f"seeds must be a sequence with one seed per chain, got {seeds!r}")
-    seeds = list(seeds)
-    n_chains = len(seeds)
-    if n_chains == 0:
-        raise ValueError("seeds must hold at least one seed (one per chain), got none")
-    x0 = np.array(x0, dtype=float)
-    if x0.ndim == 1:
-        starts = np.repeat(check_start(x0)[None, :], n_chains, axis=0)
-    elif x0.ndim == 2 and x0.shape[0] == n_chains and x0.shape[1] > 0:
-        starts = np.array([check_start(row) for row in x0])
-    else:
-        raise ValueError(f"x0 must have shape (D,) or ({n_chains}, D) for {n_chains} chains, "
-                         f"got {x0.shape}")
-    dim = starts.shape[1]
-    steps = resolve_steps(steps, dim)
-    rngs = [np.random.default_rng(s) for s in seeds]
+    starts, seeds = check_chains(x0, seeds)
+    settings = check_settings(
+        starts.shape[1], schedule=schedule, t0=t0, c=c, iterations=iterations,
+        local_search=local_search, neighbour=neighbour, steps=steps,
+        local_search_max_iterations=local_search_max_iterations,
+        max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
+    check_callable(callback, "callback", allow_none=True)
+    rngs = [as_rng(seed, f"seeds[{k}]") for k, seed in enumerate(seeds)]
 
-    # Start values: one evaluation per chain, each as its own B=1 batch (as a single run does).
-    f0 = np.array([evaluate(objective, starts[k:k + 1])[0] for k in range(n_chains)])
-    cur_x = starts.copy()
-    cur_f = f0.copy()
-    nfev = np.ones(n_chains, dtype=np.int64)
-    stopped = np.zeros(n_chains, dtype=bool)
-    reasons = [""] * n_chains
+    climbs = _start_and_climb(objective, starts, settings, callback, local_search_result)
+    n_local = np.array([record.nit for record in climbs], dtype=np.int64)
+    lengths = [0 if record.stopped else settings.iterations - record.nit for record in climbs]
+    plan = LockstepPlan.from_draws(
+        [draw_chain(rng, m, settings) for rng, m in zip(rngs, lengths)], settings.c)
+    states = ChainStates(np.array([record.x for record in climbs]),
+                         np.array([record.fun for record in climbs]), plan.n_iterations)
+    done, stopped = run_lockstep(objective, states, plan, callback, n_local)
 
-    # Local search, chain by chain (deterministic: chains sharing x0 climb identically).
-    local = [None] * n_chains
-    n_local = np.zeros(n_chains, dtype=np.int64)
-    if local_search and hc_cap > 0:
-        for k in range(n_chains):
-            rec = climb(objective, cur_x[k], cur_f[k], steps, max_steps, hc_cap, sweeps,
-                        callback, k)
-            local[k] = rec
-            n_local[k] = len(rec["current"])
-            cur_x[k] = rec["x"]
-            cur_f[k] = rec["fun"]
-            nfev[k] += rec["nfev"]
-            stopped[k] = rec["stopped"]
-            if rec["stopped"]:
-                reasons[k] = rec["reason"]
-    sa_start_x = cur_x.copy()
-    sa_start_f = cur_f.copy()
-
-    # SA: schedules and random moves per chain, drawn up front from the chain's own generator.
-    # Arrays are time-major, (m_max, K), so that one iteration reads and writes whole rows.
-    n_sa = np.where(stopped, 0, iterations - n_local)
-    m_max = int(n_sa.max())
-    temps = np.zeros((m_max, n_chains))
-    dims = np.zeros((m_max, n_chains), dtype=np.int64)
-    chain_moves = [None] * n_chains  # (m_k, D) moves of chain k
-    # Acceptance threshold: accept iff dE < thr, thr = -ln(u) T / C >= 0 (u uniform in [0, 1)).
-    # For T > 0 this is u < exp(-C dE / T) (always true for dE <= 0); for T = 0, thr = 0: only
-    # dE < 0. Iterations past a chain's end get thr = -inf (never accept; not evaluated).
-    thr = np.full((m_max, n_chains), -np.inf)
-    for k in range(n_chains):
-        m = int(n_sa[k])
-        if m > 0:
-            temps[:m, k] = temperature_schedule(schedule, t0, m)
-            dims[:m, k], chain_moves[k], u = draw_moves(rngs[k], m, steps, neighbour)
-            with np.errstate(divide="ignore"):
-                nlog = -np.log(u)
-            hot = temps[:m, k] > 0.0
-            thr[:m, k] = np.where(hot, nlog * np.where(hot, temps[:m, k], 1.0) / c, 0.0)
-    rec_cur = np.full((m_max, n_chains), np.nan)
-    rec_delta = np.full((m_max, n_chains), np.nan)
-    rec_acc = np.zeros((m_max, n_chains), dtype=bool)
-    rec_x = np.zeros((m_max, n_chains, dim))
-    done = n_sa.copy()  # SA iterations run per chain (lowered if the callback stops a chain)
-    finish_at = {}  # iteration t -> chains whose last SA iteration it is
-    for k in range(n_chains):
-        if n_sa[k] > 0:
-            finish_at.setdefault(int(n_sa[k]) - 1, []).append(k)
-    active = np.flatnonzero(n_sa > 0)
-    all_active = active.size == n_chains
-    if callback is not None:
-        best_x, best_f = cur_x.copy(), cur_f.copy()
-    block = 512  # moves are expanded to (block, K, D) arrays a block at a time
-    for t in range(m_max):
-        if active.size == 0:
-            break
-        if t % block == 0:
-            stop = min(t + block, m_max)
-            moves = np.zeros((stop - t, n_chains, dim))
-            for k in range(n_chains):
-                if chain_moves[k] is not None:
-                    piece = chain_moves[k][t:stop]
-                    moves[:piece.shape[0], k] = piece
-        cand = cur_x + moves[t % block]  # a fresh array: the objective may keep it
-        if all_active:
-            fc = evaluate(objective, cand)
-        else:
-            fc = cur_f.copy()
-            fc[active] = evaluate(objective, cand[active])
-        de = np.subtract(fc, cur_f, out=rec_delta[t])
-        acc = np.less(de, thr[t], out=rec_acc[t])
-        np.copyto(cur_x, cand, where=acc[:, None])
-        np.copyto(cur_f, fc, where=acc)
-        rec_cur[t] = cur_f
-        rec_x[t] = cur_x
-        ended = finish_at.get(t, ())
-        if callback is not None:
-            better = cur_f < best_f
-            np.copyto(best_x, cur_x, where=better[:, None])
-            np.copyto(best_f, cur_f, where=better)
-            for k in active:
-                info = IterationInfo(
-                    iteration=int(n_local[k] + t), phase="sa", chain=int(k),
-                    x=cur_x[k].copy(), fun=float(cur_f[k]), best_x=best_x[k].copy(),
-                    best_fun=float(best_f[k]), temperature=float(temps[t, k]),
-                    delta=float(de[k]), accepted=bool(acc[k]), dimension=int(dims[t, k]))
-                if callback(info):
-                    stopped[k] = True
-                    done[k] = t + 1
-                    thr[t + 1:, k] = -np.inf
-                    ended = [*ended, k]
-                    reasons[k] = f"stopped by the callback at iteration {n_local[k] + t}"
-        if ended:
-            active = np.setdiff1d(active, ended)
-            all_active = False
-
-    penalty = float(getattr(objective, "penalty", np.inf))
     results = []
-    for k in range(n_chains):
-        m = int(done[k])
-        rec = local[k]
-        h = int(n_local[k])
-        nfev[k] += m
-        sa_cur = rec_cur[:m, k]
-        # best over the run: the first occurrence of the minimum (the best only changes on a
-        # strict improvement); hill climbing never goes up, so the SA start is its best
-        run = np.concatenate([[sa_start_f[k]], sa_cur])
-        sa_best = np.minimum.accumulate(run)[1:]
-        i_best = int(np.argmin(run))
-        bx = sa_start_x[k] if i_best == 0 else rec_x[i_best - 1, k]
-        bf = float(run[i_best])
-        if rec is not None:
-            cur = np.concatenate([rec["current"], sa_cur])
-            best = np.concatenate([rec["current"], sa_best])
-            dl = np.concatenate([rec["delta"], rec_delta[:m, k]])
-            ac = np.concatenate([rec["accepted"], rec_acc[:m, k]])
-            dm = np.concatenate([rec["dimension"], dims[:m, k]])
-            xh = np.concatenate([rec["x_history"], rec_x[:m, k]])
+    for k, record in enumerate(climbs):
+        n_sa = int(done[k])
+        if record.stopped:
+            message = record.message
         else:
-            cur, best, dl = sa_cur, sa_best, rec_delta[:m, k]
-            ac, dm, xh = rec_acc[:m, k], dims[:m, k], rec_x[:m, k]
-        tt = np.concatenate([np.full(h, np.nan), temps[:m, k]])
-        trace = make_trace(["local"] * h + ["sa"] * m, cur, best, tt, dl, ac, dm)
-        if not reasons[k]:
-            reasons[k] = (f"completed {h + m} iterations ({h} local search, {m} simulated "
-                          f"annealing); the temperature reached 0")
-        results.append(FitResult(
-            x=np.array(bx, dtype=float), fun=bf, nit=h + m, nfev=int(nfev[k]),
-            message=reasons[k], success=bool(bf < penalty), trace=trace,
-            x_history=xh.copy(), x0=starts[k].copy(), fun0=float(f0[k]), n_local=h,
-            settings={"method": "anneal", "schedule": schedule, "t0": t0, "c": c,
-                      "neighbour": neighbour,
-                      "iterations": iterations, "local_search": bool(local_search),
-                      "local_search_max_iterations": hc_cap,
-                      "max_steps_per_attribute": max_steps, "local_search_sweeps": sweeps,
-                      "steps": steps.tolist(),
-                      "seed": seeds[k] if isinstance(seeds[k], (int, np.integer)) else None},
-        ))
+            message = stopped.get(k, f"completed {record.nit + n_sa} iterations ({record.nit} local "
+                                     f"search, {n_sa} simulated annealing); the temperature "
+                                     "reached 0")
+        results.append(chain_result(
+            record, _sa_columns(k, states, plan.chains[k], n_sa, record.fun),
+            best_x=states.best_x[k], best_value=states.best_values[k], message=message,
+            settings=settings, seed=seeds[k], penalty=penalty_level(objective)))
     return results
 
 
@@ -323,7 +697,8 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
     Returns
     -------
     FitResult
-        ``x``, ``fun``: best seen; ``trace``: per iteration; ``x_history``: current vectors.
+        ``x``, ``fun``: best seen; ``trace``: per iteration (with each iteration's acceptance
+        uniform); ``x_history``: current vectors; ``moves``: each iteration's move.
 
     Examples
     --------

@@ -17,12 +17,33 @@ from __future__ import annotations
 
 import numpy as np
 
-from walkfit.fitting.hill_climbing import check_count, check_start, evaluate
-from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, draw_moves, resolve_steps
+from walkfit.errors import InputError
+from walkfit.fitting.evaluation import check_start, evaluate, penalty_level
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour, draw_moves, resolve_steps
+from walkfit.validation import as_rng, check_integer, check_positive, check_scalar
+
+#: Default acceptance probability of the median uphill move at T0.
+DEFAULT_TARGET_ACCEPTANCE: float = 0.5
+#: Default number of random neighbour moves sampled.
+DEFAULT_SAMPLES: int = 256
+#: The fewest moves a median is taken over.
+MIN_SAMPLES: int = 8
 
 
-def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = 0.5,
-                n_samples: int = 256, steps=None, seed=0,
+def check_target_acceptance(target_acceptance) -> float:
+    """A target acceptance probability, in the open interval (0, 1).
+
+    Examples
+    --------
+    >>> check_target_acceptance(0.5)
+    0.5
+    """
+    return check_scalar(target_acceptance, "target_acceptance", min_val=0, max_val=1,
+                        include_boundaries="neither")
+
+
+def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = DEFAULT_TARGET_ACCEPTANCE,
+                n_samples: int = DEFAULT_SAMPLES, steps=None, seed=0,
                 neighbour: str = DEFAULT_NEIGHBOUR) -> float:
     """C such that a median uphill neighbour move of ``x0`` is accepted with ``target_acceptance`` at T0.
 
@@ -37,7 +58,7 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = 0.5,
     target_acceptance : float, default 0.5
         Acceptance probability of the median uphill move at ``T = t0``, in (0, 1).
     n_samples : int, default 256
-        Random neighbour moves sampled, >= 8.
+        Random neighbour moves sampled, >= 8 (:data:`MIN_SAMPLES`).
     steps : array_like, shape (D,), optional
         Neighbour ranges; default Table 1's.
     seed : int, Generator or None, default 0
@@ -58,25 +79,20 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = 0.5,
     (True, True)
     """
     x = check_start(x0)
-    if isinstance(t0, bool) or not np.isscalar(t0) or not np.isfinite(t0) or t0 <= 0:
-        raise ValueError(f"t0 must be a finite number > 0, got {t0!r}")
-    if (isinstance(target_acceptance, bool) or not np.isscalar(target_acceptance)
-            or not 0.0 < target_acceptance < 1.0):
-        raise ValueError(f"target_acceptance must be in (0, 1), got {target_acceptance!r}")
-    n_samples = check_count("n_samples", n_samples, 8)
+    t0 = check_positive(t0, "t0")
+    target_acceptance = check_target_acceptance(target_acceptance)
+    n_samples = check_integer(n_samples, "n_samples", min_val=MIN_SAMPLES)
     steps = resolve_steps(steps, x.shape[0])
-    rng = np.random.default_rng(seed)
-    _, moves, _ = draw_moves(rng, n_samples, steps, neighbour)
-    cand = np.concatenate([x[None, :], x[None, :] + moves])
-    values = evaluate(objective, cand)
-    f0, fc = values[0], values[1:]
-    penalty = float(getattr(objective, "penalty", np.inf))
-    if not f0 < penalty:
-        raise ValueError(f"x0 has a penalty value ({f0:.6g}): it is outside the attribute box or "
-                         "unreachable; calibrate from a valid start")
-    de = fc - f0
-    uphill = de[(de > 0) & (fc < penalty)]
+    _, moves, _ = draw_moves(as_rng(seed), n_samples, steps, check_neighbour(neighbour))
+    values = evaluate(objective, np.concatenate([x[None, :], x[None, :] + moves]))
+    start_value, candidate_values = values[0], values[1:]
+    penalty = penalty_level(objective)
+    if not start_value < penalty:
+        raise InputError(f"x0 has a penalty value ({start_value:.6g}): it is outside the attribute "
+                         "box or unreachable; calibrate from a valid start")
+    delta = candidate_values - start_value
+    uphill = delta[(delta > 0) & (candidate_values < penalty)]
     if uphill.size == 0:
-        raise ValueError(f"none of the {n_samples} sampled neighbour moves of x0 goes uphill "
+        raise InputError(f"none of the {n_samples} sampled neighbour moves of x0 goes uphill "
                          "within the box: cannot calibrate C (is the objective flat here?)")
-    return float(-float(t0) * np.log(target_acceptance) / np.median(uphill))
+    return float(-t0 * np.log(target_acceptance) / np.median(uphill))

@@ -9,57 +9,241 @@ walk forever: at most ``max_steps_per_attribute`` iterations are spent on each a
 **One hill-climbing iteration** is one such neighbourhood test: two candidates evaluated (2 of
 ``nfev``) and one move or the end of that attribute. This is how local search iterations are
 counted against the total budget when it runs before simulated annealing (Fig. 10).
+
+The parts: :func:`axis_test` is one iteration; :func:`climb` runs the passes over the attributes
+and returns a :class:`ClimbRecord` (where the climb ended, its counts and one row per iteration);
+:func:`hill_climb` is the public search, the record turned into a :class:`FitResult`.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
+from walkfit.fitting.evaluation import check_start, evaluate, penalty_level
 from walkfit.fitting.neighbours import axis_neighbours, resolve_steps
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
+from walkfit.validation import check_callable, check_integer
 
 #: Default cap of iterations spent on one attribute.
 DEFAULT_MAX_STEPS_PER_ATTRIBUTE: int = 20
+#: Default cap of iterations in total.
+DEFAULT_MAX_ITERATIONS: int = 10_000
+#: Objective evaluations of one hill-climbing iteration (the two neighbours along one attribute).
+EVALUATIONS_PER_ITERATION: int = 2
 
 
-def evaluate(objective, candidates: np.ndarray) -> np.ndarray:
-    """Call ``objective`` on a batch and check what comes back.
+@dataclass(frozen=True)
+class ClimbSettings:
+    """The caps a climb ran with (a precomputed climb is only reused with the same ones).
 
-    Parameters
+    Attributes
     ----------
-    objective : callable
-        Maps ``(B, D)`` to ``(B,)``.
-    candidates : ndarray, shape (B, D)
-
-    Returns
-    -------
-    ndarray of float, shape (B,)
+    steps : tuple of float
+        Neighbour ranges, one per dimension.
+    max_steps_per_attribute : int
+        Cap of iterations per attribute and pass.
+    max_iterations : int
+        Cap of iterations in total.
+    sweeps : int
+        Cap of passes over the attributes.
     """
-    out = np.asarray(objective(candidates), dtype=float)
-    if out.shape != (candidates.shape[0],):
-        raise ValueError(f"objective must map shape {candidates.shape} to "
-                         f"({candidates.shape[0]},), returned shape {out.shape}")
-    return out
+
+    steps: tuple
+    max_steps_per_attribute: int
+    max_iterations: int
+    sweeps: int
 
 
-def check_start(x0) -> np.ndarray:
-    """``x0`` as a finite float vector of shape (D,)."""
-    x = np.array(x0, dtype=float)
-    if x.ndim != 1 or x.size == 0:
-        raise ValueError(f"x0 must be a vector of shape (D,), got shape {x.shape}")
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"x0 must be finite, got {x.tolist()}")
-    return x
+@dataclass(frozen=True)
+class AxisTest:
+    """One hill-climbing iteration: the better neighbour along one attribute, and the verdict.
+
+    Attributes
+    ----------
+    candidate : ndarray, shape (D,)
+        The better of the two neighbours.
+    value : float
+        Its objective.
+    delta : float
+        ``value - f(current)``.
+    move : ndarray, shape (D,)
+        ``candidate - current``: ``-r_d`` or ``+r_d`` at the attribute, 0 elsewhere.
+    moved : bool
+        ``delta <= 0`` (the paper's "not worse"): the candidate becomes current.
+    """
+
+    candidate: np.ndarray
+    value: float
+    delta: float
+    move: np.ndarray
+    moved: bool
 
 
-def check_count(name: str, value, minimum: int) -> int:
-    """An integer parameter >= ``minimum``, or a ValueError naming it."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
+def axis_test(objective, x: np.ndarray, fx: float, dimension: int, steps: np.ndarray) -> AxisTest:
+    """Evaluate the two neighbours of ``x`` along ``dimension`` and decide (one iteration).
+
+    Examples
+    --------
+    >>> test = axis_test(lambda X: np.sum((X - 1.0) ** 2, axis=1), np.zeros(2), 2.0, 0,
+    ...                  np.array([0.5, 0.5]))
+    >>> test.candidate, test.delta, test.moved, test.move
+    (array([0.5, 0. ]), -0.75, True, array([0.5, 0. ]))
+    """
+    candidates = axis_neighbours(x, dimension, steps)
+    values = evaluate(objective, candidates)
+    better = int(np.argmin(values))
+    delta = float(values[better] - fx)
+    move = np.zeros_like(x)
+    move[dimension] = -steps[dimension] if better == 0 else steps[dimension]
+    return AxisTest(candidates[better], float(values[better]), delta, move, bool(delta <= 0.0))
 
 
-def climb(objective, x, fx, steps, max_steps, max_iterations, sweeps=1, callback=None, chain=0):
-    """The hill-climbing loop; returns its per-iteration records (used by :func:`anneal` too).
+@dataclass(frozen=True, eq=False)
+class ClimbRecord:
+    """What one climb did: where it started and ended, its counts, and one row per iteration.
+
+    Attributes
+    ----------
+    x0 : ndarray, shape (D,)
+        Start.
+    fun0 : float
+        Objective of the start.
+    x : ndarray, shape (D,)
+        Where the climb ended (also its best: a climb never goes up).
+    fun : float
+        Its objective.
+    current, delta : ndarray of float, shape (nit,)
+        Objective after each iteration, and the better neighbour's value minus the current one.
+    accepted : ndarray of bool, shape (nit,)
+    dimension : ndarray of int, shape (nit,)
+        The attribute tested.
+    moves : ndarray, shape (nit, D)
+        The better neighbour minus the current vector (``-+r_d`` at the attribute tested).
+    x_history : ndarray, shape (nit, D)
+        Current vector after each iteration.
+    nfev : int
+        Evaluations of the climb, 2 per iteration (the start's not included).
+    message : str
+        Why the climb ended.
+    stopped : bool
+        True when the callback stopped it.
+    settings : ClimbSettings
+    """
+
+    x0: np.ndarray
+    fun0: float
+    x: np.ndarray
+    fun: float
+    current: np.ndarray
+    delta: np.ndarray
+    accepted: np.ndarray
+    dimension: np.ndarray
+    moves: np.ndarray
+    x_history: np.ndarray
+    nfev: int
+    message: str
+    stopped: bool
+    settings: ClimbSettings
+
+    @property
+    def nit(self) -> int:
+        """Iterations run."""
+        return len(self.current)
+
+    @classmethod
+    def empty(cls, x0: np.ndarray, fun0: float, settings: ClimbSettings) -> ClimbRecord:
+        """The record of no climb at all (a run without local search): it ends at its start."""
+        dim = x0.shape[0]
+        return cls(x0=x0, fun0=fun0, x=x0, fun=fun0, current=np.zeros(0), delta=np.zeros(0),
+                   accepted=np.zeros(0, dtype=bool), dimension=np.zeros(0, dtype=np.int64),
+                   moves=np.zeros((0, dim)), x_history=np.zeros((0, dim)), nfev=0,
+                   message="no local search", stopped=False, settings=settings)
+
+
+@dataclass
+class _Climber:
+    """The state of a running climb: the current vector and the rows recorded so far."""
+
+    objective: object
+    x: np.ndarray
+    fx: float
+    steps: np.ndarray
+    settings: ClimbSettings
+    callback: object = None
+    chain: int = 0
+    rows: list = field(default_factory=list)   # (fx, delta, accepted, dimension, move, x)
+    stopped: bool = False
+    message: str = ""
+
+    @property
+    def out_of_budget(self) -> bool:
+        return len(self.rows) >= self.settings.max_iterations
+
+    def iterate(self, dimension: int) -> AxisTest:
+        """One iteration along ``dimension``: test, move if not worse, record, tell the callback."""
+        test = axis_test(self.objective, self.x, self.fx, dimension, self.steps)
+        if test.moved:
+            self.x, self.fx = test.candidate, test.value
+        self.rows.append((self.fx, test.delta, test.moved, dimension, test.move, self.x.copy()))
+        iteration = len(self.rows) - 1
+        if self.callback is not None and self.callback(IterationInfo(
+                iteration=iteration, phase="local", chain=self.chain, x=self.x.copy(),
+                fun=self.fx, best_x=self.x.copy(), best_fun=self.fx,
+                temperature=float("nan"), delta=test.delta, accepted=test.moved,
+                dimension=dimension)):
+            self.stopped = True
+            self.message = f"stopped by the callback at iteration {iteration}"
+        return test
+
+    def attribute(self, dimension: int) -> bool:
+        """Climb along one attribute until a test fails, the cap, the budget or a stop; improved?"""
+        improved = False
+        for _ in range(self.settings.max_steps_per_attribute):
+            if self.out_of_budget:
+                break
+            test = self.iterate(dimension)
+            improved = improved or (test.moved and test.delta < 0.0)
+            if self.stopped or not test.moved:
+                break
+        return improved
+
+    def run(self) -> None:
+        """Passes over the attributes until one improves nothing, the pass cap, budget or a stop."""
+        sweeps = self.settings.sweeps
+        for done in range(1, sweeps + 1):
+            improved = False
+            for dimension in range(self.x.shape[0]):
+                improved = self.attribute(dimension) or improved
+                if self.stopped or self.out_of_budget:
+                    break
+            if self.stopped:
+                return
+            if self.out_of_budget:
+                self.message = (f"local search reached its budget of {self.settings.max_iterations}"
+                                " iterations")
+                return
+            if not improved:
+                self.message = f"local search ended after pass {done}: it improved nothing"
+                return
+        self.message = f"local search finished its {sweeps} pass(es) over the attributes"
+
+    def record(self, x0: np.ndarray, fun0: float) -> ClimbRecord:
+        dim = x0.shape[0]
+        columns = list(zip(*self.rows)) if self.rows else [()] * 6
+        current, delta, accepted, dimension, moves, xs = columns
+        return ClimbRecord(
+            x0=x0, fun0=fun0, x=self.x, fun=self.fx,
+            current=np.array(current, dtype=float), delta=np.array(delta, dtype=float),
+            accepted=np.array(accepted, dtype=bool), dimension=np.array(dimension, dtype=np.int64),
+            moves=np.array(moves, dtype=float).reshape(len(moves), dim),
+            x_history=np.array(xs, dtype=float).reshape(len(xs), dim),
+            nfev=EVALUATIONS_PER_ITERATION * len(self.rows), message=self.message,
+            stopped=self.stopped, settings=self.settings)
+
+
+def climb(objective, x, fx, settings: ClimbSettings, callback=None, chain: int = 0) -> ClimbRecord:
+    """The hill-climbing loop from ``x`` (objective ``fx``); used by :func:`anneal` too.
 
     Parameters
     ----------
@@ -69,14 +253,8 @@ def climb(objective, x, fx, steps, max_steps, max_iterations, sweeps=1, callback
         Start.
     fx : float
         Objective of the start.
-    steps : ndarray, shape (D,)
-        Neighbour ranges.
-    max_steps : int
-        Cap of iterations per attribute.
-    max_iterations : int
-        Cap of iterations in total.
-    sweeps : int
-        Passes over the attributes (a pass that moves nothing ends the climb early).
+    settings : ClimbSettings
+        Neighbour ranges and caps.
     callback : callable or None
         ``callback(IterationInfo) -> bool``; True stops.
     chain : int
@@ -84,65 +262,19 @@ def climb(objective, x, fx, steps, max_steps, max_iterations, sweeps=1, callback
 
     Returns
     -------
-    dict
-        ``x`` (D,), ``fun``, ``current``, ``delta`` (n,), ``accepted`` (n,), ``dimension`` (n,),
-        ``x_history`` (n, D), ``nfev``, ``stopped`` (bool, by the callback), ``reason`` (str).
+    ClimbRecord
     """
-    x = x.copy()
-    dim = x.shape[0]
-    current, deltas, accepted, dims, xs = [], [], [], [], []
-    nfev = 0
-    stopped = False
-    reason = f"local search finished {sweeps} sweep(s) over the attributes"
-    it = 0
-    for _ in range(sweeps):
-        improved = False
-        for d in range(dim):
-            for _ in range(max_steps):
-                if it >= max_iterations:
-                    reason = f"local search reached its budget of {max_iterations} iterations"
-                    break
-                cand = axis_neighbours(x, d, steps)
-                fc = evaluate(objective, cand)
-                nfev += 2
-                j = int(np.argmin(fc))
-                delta = float(fc[j] - fx)
-                move = bool(delta <= 0.0)
-                if move:
-                    improved = improved or delta < 0.0
-                    x = cand[j]
-                    fx = float(fc[j])
-                current.append(fx)
-                deltas.append(delta)
-                accepted.append(move)
-                dims.append(d)
-                xs.append(x.copy())
-                it += 1
-                if callback is not None and callback(IterationInfo(
-                        iteration=it - 1, phase="local", chain=chain, x=x.copy(), fun=fx,
-                        best_x=x.copy(), best_fun=fx, temperature=float("nan"), delta=delta,
-                        accepted=move, dimension=d)):
-                    stopped = True
-                    reason = f"stopped by the callback at iteration {it - 1}"
-                    break
-                if not move:
-                    break
-            if stopped or it >= max_iterations:
-                break
-        if stopped or it >= max_iterations or not improved:
-            break
-    return {
-        "x": x, "fun": fx, "current": np.array(current, dtype=float),
-        "delta": np.array(deltas, dtype=float), "accepted": np.array(accepted, dtype=bool),
-        "dimension": np.array(dims, dtype=np.int64),
-        "x_history": np.array(xs, dtype=float).reshape(len(xs), dim),
-        "nfev": nfev, "stopped": stopped, "reason": reason,
-    }
+    start = np.array(x, dtype=float)
+    climber = _Climber(objective, start.copy(), float(fx), np.asarray(settings.steps, dtype=float),
+                       settings, callback, chain)
+    climber.run()
+    return climber.record(start, float(fx))
 
 
 def hill_climb(objective, x0, *, steps=None,
                max_steps_per_attribute: int = DEFAULT_MAX_STEPS_PER_ATTRIBUTE,
-               max_iterations: int = 10_000, sweeps: int = 1, callback=None) -> FitResult:
+               max_iterations: int = DEFAULT_MAX_ITERATIONS, sweeps: int = 1,
+               callback=None) -> FitResult:
     """Hill climbing one attribute at a time (Fig. 2).
 
     For each attribute d (in order), evaluate the two neighbours ``x -+ steps[d] e_d`` and move
@@ -170,7 +302,8 @@ def hill_climb(objective, x0, *, steps=None,
     Returns
     -------
     FitResult
-        ``trace['phase']`` is ``'local'`` throughout; ``nfev = 1 + 2 nit``.
+        ``trace['phase']`` is ``'local'`` throughout; ``nfev = 1 + 2 nit``; ``moves`` holds the
+        better neighbour minus the current vector of every iteration.
 
     Examples
     --------
@@ -180,22 +313,24 @@ def hill_climb(objective, x0, *, steps=None,
     (array([1., 1.]), 8, 17)
     """
     x = check_start(x0)
-    steps = resolve_steps(steps, x.shape[0])
-    max_steps = check_count("max_steps_per_attribute", max_steps_per_attribute, 1)
-    max_iterations = check_count("max_iterations", max_iterations, 0)
-    sweeps = check_count("sweeps", sweeps, 1)
-    if callback is not None and not callable(callback):
-        raise ValueError(f"callback must be callable or None, got {callback!r}")
+    settings = ClimbSettings(
+        steps=tuple(resolve_steps(steps, x.shape[0]).tolist()),
+        max_steps_per_attribute=check_integer(max_steps_per_attribute, "max_steps_per_attribute",
+                                              min_val=1),
+        max_iterations=check_integer(max_iterations, "max_iterations", min_val=0),
+        sweeps=check_integer(sweeps, "sweeps", min_val=1))
+    check_callable(callback, "callback", allow_none=True)
     f0 = float(evaluate(objective, x[None, :])[0])
-    rec = climb(objective, x, f0, steps, max_steps, max_iterations, sweeps, callback)
-    n = len(rec["current"])
-    trace = make_trace(["local"] * n, rec["current"], rec["current"], np.full(n, np.nan),
-                       rec["delta"], rec["accepted"], rec["dimension"])
-    penalty = float(getattr(objective, "penalty", np.inf))
+    record = climb(objective, x, f0, settings, callback)
+    n = record.nit
+    trace = make_trace(["local"] * n, record.current, record.current, np.full(n, np.nan),
+                       record.delta, record.accepted, record.dimension, np.full(n, np.nan))
     return FitResult(
-        x=rec["x"], fun=rec["fun"], nit=n, nfev=1 + rec["nfev"], message=rec["reason"],
-        success=bool(rec["fun"] < penalty), trace=trace, x_history=rec["x_history"], x0=x,
-        fun0=f0, n_local=n,
-        settings={"method": "hill_climb", "max_steps_per_attribute": max_steps,
-                  "max_iterations": max_iterations, "sweeps": sweeps, "steps": steps.tolist()},
+        x=record.x, fun=record.fun, nit=n, nfev=1 + record.nfev, message=record.message,
+        success=bool(record.fun < penalty_level(objective)), trace=trace,
+        x_history=record.x_history, x0=x, fun0=f0, n_local=n,
+        settings={"method": "hill_climb", "max_steps_per_attribute": settings.max_steps_per_attribute,
+                  "max_iterations": settings.max_iterations, "sweeps": settings.sweeps,
+                  "steps": list(settings.steps)},
+        moves=record.moves,
     )

@@ -27,14 +27,18 @@ Two definitions, one per search (the paper names them but does not define them):
   The candidate is *not* clipped to Table 1's box: a candidate outside it gets the objective's
   penalty and is (in practice) never accepted.
 
-For a search, all random moves of a chain are drawn up front from the chain's generator (first
-the D-way choices, then the one-attribute steps, then, for ``'mixed'``, the all-attribute draws
-and the all-attribute steps, then the acceptance uniforms), which makes a run a pure function of
-its seed; with ``'one-attribute'`` the draws are the ones walkfit made before ``'mixed'`` existed.
+For a search, all random moves of a chain are drawn up front from the chain's generator by
+:func:`draw_moves` (first the D-way choices, then the one-attribute steps, then, for ``'mixed'``,
+the all-attribute draws and the all-attribute steps, then the acceptance uniforms), which makes a
+run a pure function of its seed (``'one-attribute'`` draws the choices, the steps and the
+uniforms, in that order).
 """
 from __future__ import annotations
 
 import numpy as np
+
+from walkfit.errors import InputError
+from walkfit.validation import check_array, check_option
 
 #: Neighbour definitions of simulated annealing (see the module docstring).
 NEIGHBOURS: tuple[str, ...] = ("mixed", "one-attribute")
@@ -67,11 +71,9 @@ def resolve_steps(steps, dim: int) -> np.ndarray:
     -------
     ndarray, shape (D,)
     """
-    s = default_steps() if steps is None else np.array(steps, dtype=float)
-    if s.shape != (dim,):
-        raise ValueError(f"steps must have shape ({dim},) to match x0, got {s.shape}")
-    if not np.all(np.isfinite(s) & (s > 0)):
-        raise ValueError(f"steps must all be finite and > 0, got {s.tolist()}")
+    s = default_steps() if steps is None else check_array(steps, "steps", shape=(dim,))
+    if not np.all(s > 0):
+        raise InputError(f"steps must all be > 0, got {s.tolist()}")
     return s
 
 
@@ -90,10 +92,8 @@ def all_attribute_scale(dim: int) -> float:
 
 
 def check_neighbour(neighbour) -> str:
-    """``neighbour`` if it is one of :data:`NEIGHBOURS`, else a ValueError naming it."""
-    if not isinstance(neighbour, str) or neighbour not in NEIGHBOURS:
-        raise ValueError(f"neighbour must be one of {NEIGHBOURS}, got {neighbour!r}")
-    return neighbour
+    """``neighbour`` if it is one of :data:`NEIGHBOURS`, else an InputError naming it."""
+    return check_option(neighbour, "neighbour", NEIGHBOURS)
 
 
 def draw_moves(rng: np.random.Generator, n: int, steps: np.ndarray,
@@ -169,3 +169,24 @@ def axis_neighbours(x: np.ndarray, d: int, steps: np.ndarray) -> np.ndarray:
     out[0, d] -= steps[d]
     out[1, d] += steps[d]
     return out
+
+
+def largest_component(move: np.ndarray, steps: np.ndarray) -> int:
+    """The attribute a move changes most, counted in neighbour ranges (``argmax |move_d| / r_d``).
+
+    Parameters
+    ----------
+    move : ndarray, shape (D,)
+    steps : ndarray, shape (D,)
+        Neighbour ranges.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> largest_component(np.array([0.03, -2.5]), np.array([0.05, 3.0]))
+    1
+    """
+    return int(np.argmax(np.abs(move) / steps))

@@ -3,7 +3,8 @@
 Both searches (:func:`walkfit.fitting.hill_climb`, :func:`walkfit.fitting.anneal`) return a
 :class:`FitResult`, modelled on :class:`scipy.optimize.OptimizeResult` (``x, fun, nit, nfev,
 message, success``) plus a per-iteration trace and the current vector at every iteration, so that
-a run can be plotted and replayed.
+a run can be plotted and replayed: every iteration's move (``moves``) and random draw (the trace's
+``uniform``) are kept, so the decision of any iteration can be read back from the result.
 """
 from __future__ import annotations
 
@@ -12,9 +13,13 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from walkfit.fitting.convergence import DEFAULT_WINDOW, convergence
+from walkfit.validation import check_integer
+
 #: Columns of :attr:`FitResult.trace`, one row per iteration.
 TRACE_COLUMNS: tuple[str, ...] = (
     "iteration", "phase", "current", "best", "temperature", "delta", "accepted", "dimension",
+    "uniform",
 )
 
 
@@ -85,7 +90,9 @@ class FitResult:
         One row per iteration, columns :data:`TRACE_COLUMNS`: ``iteration`` (int), ``phase``
         (``'local'``/``'sa'``), ``current`` and ``best`` objective after the iteration,
         ``temperature`` (NaN for local search), ``delta`` (proposed change of objective),
-        ``accepted`` (bool) and ``dimension`` (attribute changed).
+        ``accepted`` (bool), ``dimension`` (attribute changed; -1 for a simulated-annealing move
+        of every attribute) and ``uniform`` (the acceptance test's uniform draw ``u`` in [0, 1);
+        NaN for local search, which draws nothing).
     x_history : ndarray, shape (nit, D)
         Current vector after every iteration, to replay the search.
     x0 : ndarray, shape (D,)
@@ -96,6 +103,11 @@ class FitResult:
         How many of the ``nit`` iterations were local search (they come first).
     settings : dict
         The settings of the run (schedule, t0, c, iterations, ...), for reports.
+    moves : ndarray, shape (nit, D), or None
+        The move of every iteration: the candidate minus the current vector before the
+        iteration (for simulated annealing the random neighbour's step, for local search the
+        better neighbour's ``-+r_d`` along the attribute tested), accepted or not. So the
+        candidate of iteration ``k`` is ``x_at(k - 1) + moves[k]``.
     """
 
     x: np.ndarray
@@ -110,6 +122,7 @@ class FitResult:
     fun0: float
     n_local: int = 0
     settings: dict = field(default_factory=dict)
+    moves: np.ndarray | None = None
 
     def x_at(self, iteration: int) -> np.ndarray:
         """Current vector after ``iteration`` (``-1``: the start), for replaying the search.
@@ -123,14 +136,12 @@ class FitResult:
         -------
         ndarray, shape (D,)
         """
-        if not -1 <= iteration < self.nit:
-            raise ValueError(f"iteration must be in [-1, {self.nit}), got {iteration}")
+        iteration = check_integer(iteration, "iteration", min_val=-1, max_val=self.nit - 1)
         return self.x0.copy() if iteration == -1 else self.x_history[iteration].copy()
 
-    def convergence(self, window: int = 200, tol: float | None = None,
+    def convergence(self, window: int = DEFAULT_WINDOW, tol: float | None = None,
                     rtol: float | None = None, truncate: bool = False):
         """Convergence of the current-objective curve (see :func:`walkfit.fitting.convergence`)."""
-        from walkfit.fitting.convergence import convergence
 
         return convergence(self.trace["current"].to_numpy(), window=window, tol=tol, rtol=rtol,
                            truncate=truncate)
@@ -140,7 +151,8 @@ class FitResult:
                 f"success={self.success}, message={self.message!r})")
 
 
-def make_trace(phase, current, best, temperature, delta, accepted, dimension) -> pd.DataFrame:
+def make_trace(phase, current, best, temperature, delta, accepted, dimension,
+               uniform) -> pd.DataFrame:
     """Build a trace DataFrame from per-iteration arrays of equal length.
 
     Parameters
@@ -149,6 +161,7 @@ def make_trace(phase, current, best, temperature, delta, accepted, dimension) ->
     current, best, temperature, delta : array_like of float, shape (N,)
     accepted : array_like of bool, shape (N,)
     dimension : array_like of int, shape (N,)
+    uniform : array_like of float, shape (N,)
 
     Returns
     -------
@@ -165,4 +178,5 @@ def make_trace(phase, current, best, temperature, delta, accepted, dimension) ->
         "delta": np.asarray(delta, dtype=float),
         "accepted": np.asarray(accepted, dtype=bool),
         "dimension": np.asarray(dimension, dtype=np.int64),
+        "uniform": np.asarray(uniform, dtype=float),
     })

@@ -16,8 +16,14 @@ import numbers
 
 import numpy as np
 
-from walkfit.attributes import (DEFAULT_PHASE_FRAMES, NEIGHBOUR_STEPS, PhaseFrames, bounds,
-                                default_attributes, validate_vector)
+from walkfit.attributes import (
+    DEFAULT_PHASE_FRAMES,
+    NEIGHBOUR_STEPS,
+    PhaseFrames,
+    bounds,
+    default_attributes,
+    validate_vector,
+)
 from walkfit.generator import generate_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import Skeleton, default_skeleton, limb_lengths

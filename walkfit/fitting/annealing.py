@@ -34,8 +34,8 @@ The search in named parts, as scipy's ``optimize/_dual_annealing.py`` splits its
 * :class:`AnnealSettings`: the validated settings of a run (:func:`check_settings`);
 * :class:`ChainDraws` (:func:`draw_chain`): the visiting distribution, one chain's temperatures,
   moves and acceptance uniforms drawn up front; :class:`LockstepPlan` lays the chains side by side;
-* :class:`ChainStates`: the energy state, every chain's current and best vector and the record of
-  each iteration;
+* :class:`ChainStates`: the energy state, every chain's current vector and the record of each
+  iteration, from which its best is read;
 * :func:`lockstep_iteration`: one step of every running chain (evaluate, accept);
 * :func:`local_search`: the hill climb inside the budget, which chains sharing a start can share;
 * :func:`chain_result`: one chain's :class:`FitResult`.
@@ -346,7 +346,7 @@ class LockstepPlan:
 
 
 class ChainStates:
-    """Every chain's current and best vector and value, and the record of every SA iteration.
+    """Every chain's current vector and value, and the record of every SA iteration.
 
     Parameters
     ----------
@@ -359,8 +359,10 @@ class ChainStates:
 
     Attributes
     ----------
-    x, values, best_x, best_values
-        Current and best (strictly lowest so far) vector and value per chain.
+    start_x, start_values
+        Where each chain started annealing.
+    x, values
+        Current vector and value per chain.
     current_record, delta_record : ndarray, shape (n_iterations, K)
         Value after each iteration; candidate minus current of each iteration.
     accepted_record : ndarray of bool, shape (n_iterations, K)
@@ -369,8 +371,8 @@ class ChainStates:
     """
 
     def __init__(self, x: np.ndarray, values: np.ndarray, n_iterations: int):
+        self.start_x, self.start_values = x.copy(), values.copy()
         self.x, self.values = x.copy(), values.copy()
-        self.best_x, self.best_values = x.copy(), values.copy()
         n_chains, dim = x.shape
         self.current_record = np.full((n_iterations, n_chains), np.nan)
         self.delta_record = np.full((n_iterations, n_chains), np.nan)
@@ -388,12 +390,19 @@ class ChainStates:
             accepted &= running
         np.copyto(self.x, candidates, where=accepted[:, None])
         np.copyto(self.values, candidate_values, where=accepted)
-        better = self.values < self.best_values
-        np.copyto(self.best_x, self.x, where=better[:, None])
-        np.copyto(self.best_values, self.values, where=better)
         self.current_record[t] = self.values
         self.x_record[t] = self.x
         return accepted
+
+    def best(self, k: int, n_iterations: int) -> tuple[np.ndarray, float]:
+        """Chain ``k``'s best vector and value over its start and first ``n_iterations``.
+
+        The first occurrence of the lowest value: the best changes only on a strict improvement.
+        """
+        run = np.concatenate([[self.start_values[k]], self.current_record[:n_iterations, k]])
+        i = int(np.argmin(run))
+        x = self.start_x[k] if i == 0 else self.x_record[i - 1, k]
+        return x.copy(), float(run[i])
 
 
 def lockstep_iteration(objective, states: ChainStates, t: int, moves: np.ndarray,
@@ -426,46 +435,72 @@ def lockstep_iteration(objective, states: ChainStates, t: int, moves: np.ndarray
     return states.accept(t, candidates, values, thresholds, running)
 
 
-def _report(callback, states: ChainStates, plan: LockstepPlan, t: int, running: np.ndarray,
-            n_local: np.ndarray) -> list:
-    """Tell the callback about iteration ``t`` of every running chain; the chains it stops."""
-    stopping = []
-    for k in np.flatnonzero(running):
-        info = IterationInfo(
-            iteration=int(n_local[k] + t), phase="sa", chain=int(k), x=states.x[k].copy(),
-            fun=float(states.values[k]), best_x=states.best_x[k].copy(),
-            best_fun=float(states.best_values[k]), temperature=float(plan.temperatures[t, k]),
-            delta=float(states.delta_record[t, k]), accepted=bool(states.accepted_record[t, k]),
-            dimension=int(plan.dimensions[t, k]))
-        if callback(info):
-            stopping.append(int(k))
-    return stopping
+class _Reporter:
+    """Tells the callback about every running chain after each iteration (with its best so far)."""
+
+    def __init__(self, callback, states: ChainStates, plan: LockstepPlan, n_local: np.ndarray):
+        self.callback, self.states, self.plan, self.n_local = callback, states, plan, n_local
+        self.best_x, self.best_values = states.x.copy(), states.values.copy()
+
+    def report(self, t: int, running: np.ndarray) -> list:
+        """The chains the callback stops after iteration ``t``."""
+        states, plan = self.states, self.plan
+        better = states.values < self.best_values
+        np.copyto(self.best_x, states.x, where=better[:, None])
+        np.copyto(self.best_values, states.values, where=better)
+        stopping = []
+        for k in np.flatnonzero(running):
+            info = IterationInfo(
+                iteration=int(self.n_local[k] + t), phase="sa", chain=int(k),
+                x=states.x[k].copy(), fun=float(states.values[k]), best_x=self.best_x[k].copy(),
+                best_fun=float(self.best_values[k]), temperature=float(plan.temperatures[t, k]),
+                delta=float(states.delta_record[t, k]),
+                accepted=bool(states.accepted_record[t, k]), dimension=int(plan.dimensions[t, k]))
+            if self.callback(info):
+                stopping.append(int(k))
+        return stopping
 
 
 def run_lockstep(objective, states: ChainStates, plan: LockstepPlan, callback,
                  n_local: np.ndarray) -> tuple[np.ndarray, dict]:
-    """Every chain's SA iterations in lock step; the iterations each ran and why any stopped early."""
+    """Every chain's SA iterations in lock step; the iterations each ran and why any stopped early.
+
+    Returns
+    -------
+    done : ndarray of int, shape (K,)
+        SA iterations each chain ran.
+    stopped : dict of int to str
+        The chains the callback stopped, with the message saying when.
+    """
     done = plan.lengths.copy()
-    stopped_by_callback = {}
+    stopped = {}
+    ends = {}  # iteration -> the chains whose last iteration it is
+    for k, m in enumerate(plan.lengths):
+        if m > 0:
+            ends.setdefault(int(m) - 1, []).append(k)
     running = plan.lengths > 0
-    all_running = bool(running.all())
+    n_running = int(running.sum())
+    all_running = n_running == len(running)
+    reporter = None if callback is None else _Reporter(callback, states, plan, n_local)
     for t in range(plan.n_iterations):
-        if not running.any():
+        if n_running == 0:
             break
         if t % MOVE_BLOCK_ITERATIONS == 0:
             block = plan.move_block(t)
         lockstep_iteration(objective, states, t, block[t % MOVE_BLOCK_ITERATIONS],
                            plan.thresholds[t], None if all_running else running)
-        ending = plan.lengths == t + 1
-        if callback is not None:
-            for k in _report(callback, states, plan, t, running, n_local):
-                ending[k] = True
+        ending = ends.get(t, [])
+        if reporter is not None:
+            for k in reporter.report(t, running):
                 done[k] = t + 1
-                stopped_by_callback[k] = f"stopped by the callback at iteration {n_local[k] + t}"
-        if ending.any():
-            running = running & ~ending
+                stopped[k] = f"stopped by the callback at iteration {n_local[k] + t}"
+                ending = [*ending, k]
+        if ending:
+            running = running.copy()
+            running[ending] = False
+            n_running = int(running.sum())
             all_running = False
-    return done, stopped_by_callback
+    return done, stopped
 
 
 # --------------------------------------------------------------------------------------------
@@ -669,10 +704,11 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
             message = stopped.get(k, f"completed {record.nit + n_sa} iterations ({record.nit} local "
                                      f"search, {n_sa} simulated annealing); the temperature "
                                      "reached 0")
+        best_x, best_value = states.best(k, n_sa)
         results.append(chain_result(
             record, _sa_columns(k, states, plan.chains[k], n_sa, record.fun),
-            best_x=states.best_x[k], best_value=states.best_values[k], message=message,
-            settings=settings, seed=seeds[k], penalty=penalty_level(objective)))
+            best_x=best_x, best_value=best_value, message=message, settings=settings,
+            seed=seeds[k], penalty=penalty_level(objective)))
     return results
 
 

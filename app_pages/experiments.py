@@ -4,9 +4,11 @@ import streamlit as st
 
 from ui import params, reference
 from walkfit.errors import WalkfitError
-from walkfit.experiments import SCHEDULES, available_peers, compare_peers, run_table2, summarise_peers
+from walkfit.experiments import (PAPER_TABLE2_SCHEDULES, available_peers, compare_peers, run_table2,
+                                 summarise_peers)
 from walkfit.experiments.figures import heatmap_t0_c, t0_c_grid, table2_boxes
 from walkfit.fitting.objective import WalkObjective
+from walkfit.fitting.schedules import SCHEDULES
 from walkfit.mocap.cmu import DEFAULT_STYLES
 from walkfit.plotting import fitting as fitplots
 
@@ -44,7 +46,7 @@ with st.form("table2_form"):
     clips = st.multiselect("Clips", clip_options, default=[CURRENT], key="t2_clips", **params.BOUND,
                            help=f"The current reference walk is {ref.name!r} ({ref.source}).")
     c1, c2, c3 = st.columns(3)
-    schedules = c1.multiselect("Schedules", SCHEDULES, default=["cos", "power", "linear"],
+    schedules = c1.multiselect("Schedules", SCHEDULES, default=list(PAPER_TABLE2_SCHEDULES),
                                key="t2_schedules", **params.BOUND)
     runs = c2.slider("Runs per cell", 2, 10, 3, key="t2_runs", **params.BOUND)
     iterations = c3.slider("Iterations per run", 50, 1500, 500, step=50, key="t2_iterations",

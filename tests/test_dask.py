@@ -6,10 +6,10 @@ import pytest
 
 distributed = pytest.importorskip("distributed", reason="dask.distributed is an optional extra")
 
+from test_table2 import SETTINGS, drop_wall, grid_clips, objective_factory  # noqa: E402
+
 from walkfit.experiments.distributed import run_tasks  # noqa: E402
 from walkfit.experiments.table2 import run_table2  # noqa: E402
-
-from test_table2 import SETTINGS, drop_wall, grid_clips, objective_factory  # noqa: E402
 
 
 def square(x):
@@ -45,7 +45,7 @@ def test_dask_table_equals_local_table(cluster):
 
 
 def test_bad_scheduler_is_rejected():
-    with pytest.raises(ValueError, match="scheduler"):
+    with pytest.raises(TypeError, match="scheduler"):   # a number is the wrong type
         run_tasks(square, [1], scheduler=42)
     with pytest.raises(ValueError, match="scheduler"):
         run_tasks(square, [1], scheduler="  ")

@@ -7,7 +7,6 @@ import plotly.graph_objects as go
 import pytest
 
 from walkfit.experiments import figures
-
 from walkfit.fitting import WalkObjective, synthetic_reference
 
 
@@ -82,10 +81,15 @@ def test_table2_boxes_one_trace_per_setting():
     assert total == len(runs)
 
 
-@pytest.mark.parametrize("bad", [{}, [1.0, 2.0], {"x": []}])
-def test_figures_reject_bad_input(bad):
+@pytest.mark.parametrize("bad", [{}, {"x": []}])
+def test_figures_reject_bad_values(bad):
     with pytest.raises(ValueError):
         figures.fig8_iterations(bad)
+
+
+def test_figures_reject_a_curve_that_is_not_a_mapping_as_a_type_error():
+    with pytest.raises(TypeError, match="mapping"):
+        figures.fig8_iterations([1.0, 2.0])
 
 
 def test_heatmap_needs_its_columns():

@@ -89,14 +89,20 @@ def test_budget_wrapper_maps_the_unit_box():
     np.testing.assert_allclose(wrapped.best_x, np.zeros(D))
 
 
-@pytest.mark.parametrize("bad", [0, -3, 2.5, True])
+@pytest.mark.parametrize("bad", [0, -3])
 def test_bad_budget_is_rejected(bad):
     with pytest.raises(ValueError, match="budget"):
         run_peer("powell", Rastrigin(), X0, LOWER, UPPER, budget=bad, seed=0)
 
 
+@pytest.mark.parametrize("bad", [2.5, True])
+def test_budget_of_the_wrong_type_is_a_type_error(bad):
+    with pytest.raises(TypeError, match="budget"):
+        run_peer("powell", Rastrigin(), X0, LOWER, UPPER, budget=bad, seed=0)
+
+
 def test_unknown_peer_and_bad_box_are_rejected():
-    with pytest.raises(ValueError, match="name must be one of"):
+    with pytest.raises(ValueError, match="name = 'bfgs' is not one of"):
         run_peer("bfgs", Rastrigin(), X0, LOWER, UPPER, budget=10)
     with pytest.raises(ValueError, match="inside"):
         run_peer("powell", Rastrigin(), np.full(D, 9.0), LOWER, UPPER, budget=10)

@@ -5,6 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from walkfit.errors import InputError, InputTypeError
 from walkfit.experiments import table2
 from walkfit.experiments.table2 import cell_seeds, run_table2
 from walkfit.fitting import WalkObjective, anneal
@@ -85,15 +86,14 @@ def test_process_parallel_equals_serial(serial, clips):
     assert progress[0] == (0, 4) and progress[-1] == (4, 4) and len(progress) == 5
 
 
-def test_cells_split_into_smaller_batches_agree(serial, clips):
-    # WalkObjective's rows agree across batch sizes to rounding (not always bitwise), so a cell
-    # split into smaller batches gives the same runs up to floating-point rounding
-    split = run_table2(clips, seed=7, objective_factory=objective_factory(), chains_per_task=2,
-                       **SETTINGS)
-    a, b = drop_wall(serial.runs), drop_wall(split.runs)
-    pd.testing.assert_frame_equal(a[["clip", "schedule", "run", "seed", "nit", "nfev"]],
-                                  b[["clip", "schedule", "run", "seed", "nit", "nfev"]])
-    np.testing.assert_allclose(b["best_value"], a["best_value"], rtol=1e-9)
+@pytest.mark.parametrize("chains_per_task", [1, 2])
+def test_cells_split_into_smaller_batches_give_the_same_runs_bit_for_bit(serial, clips,
+                                                                         chains_per_task):
+    # WalkObjective gives a row the same bits in any batch, so a cell split into smaller batches
+    # (one chain alone, too) gives exactly the same runs
+    split = run_table2(clips, seed=7, objective_factory=objective_factory(),
+                       chains_per_task=chains_per_task, **SETTINGS)
+    pd.testing.assert_frame_equal(drop_wall(serial.runs), drop_wall(split.runs))
 
 
 def test_a_run_reruns_exactly_from_its_recorded_seed(serial):
@@ -102,10 +102,11 @@ def test_a_run_reruns_exactly_from_its_recorded_seed(serial):
     f = WalkObjective(ref)
     res = anneal(f, table2.start_vector(ref), schedule=row["schedule"], t0=row["t0"], c=row["c"],
                  iterations=ITER, local_search=bool(row["local_search"]), seed=int(row["seed"]))
-    # one chain alone evaluates (1, 14) batches, the cell (3, 14): equal up to rounding
-    assert res.fun == pytest.approx(row["best_value"], rel=1e-9)
-    assert res.trace["current"].iloc[-1] == pytest.approx(row["final_value"], rel=1e-9)
-    assert res.nfev == row["nfev"]
+    # one chain alone evaluates (1, 14) batches, the cell (3, 14): the rows' bits do not depend
+    # on the batch
+    assert res.fun == row["best_value"]
+    assert res.trace["current"].iloc[-1] == row["final_value"]
+    assert res.nfev == row["nfev"] and res.n_local == row["n_local"]
 
 
 def test_rerun_cell_reproduces_the_cell(serial, clips):
@@ -153,12 +154,24 @@ def test_different_master_seeds_give_different_runs(serial, clips):
     ({"jobs": 0}, "jobs"),
     ({"tol": 0.1, "rtol": 0.1}, "at most one"),
     ({"seed": -2}, "seed"),
-    ({"local_search": ("yes",)}, "local_search"),
     ({"local_search": ()}, "local_search"),
     ({"neighbour": "diagonal"}, "neighbour"),
+    ({"target_acceptance": 1.0}, "target_acceptance"),
+    ({"window": 0}, "window"),
 ])
-def test_bad_arguments_are_rejected(clips, kwargs, match):
-    with pytest.raises(ValueError, match=match):
+def test_bad_values_are_rejected_naming_the_parameter(clips, kwargs, match):
+    with pytest.raises(InputError, match=match):
+        run_table2(clips, objective_factory=objective_factory(), **kwargs)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"local_search": ("yes",)}, "local_search"),
+    ({"runs": 2.0}, "runs"),
+    ({"progress": "bar"}, "progress"),
+    ({"share_local_search": 1}, "share_local_search"),
+])
+def test_wrong_types_are_type_errors_naming_the_parameter(clips, kwargs, match):
+    with pytest.raises(InputTypeError, match=match):
         run_table2(clips, objective_factory=objective_factory(), **kwargs)
 
 
@@ -230,7 +243,8 @@ def test_c_none_uses_anneals_default(clips):
 
 def test_beside_paper_matches_cells_by_clip_setting_and_schedule():
     paper = table2.paper_table2()
-    assert len(paper) == 24 and set(paper["clip"]) == set(table2.DEFAULT_STYLES)
+    assert len(paper) == 24 and list(paper["clip"].unique()) == list(table2.STYLE_OF_CLIP)
+    assert list(paper["style"].unique()) == list(table2.STYLE_OF_CLIP.values())
     ours = paper.drop(columns=["style_no"]).copy()
     ours["iters_mean"] = ours["iters_mean"] + 1.0
     ours = ours[ours["schedule"] != "linear"].iloc[::-1]   # a subset, in another order
@@ -267,11 +281,10 @@ def test_shared_local_search_equals_anneal_with_local_search(name, request):
     for seed, got in zip(seeds, shared):
         ref_run = anneal(f, x0, schedule="cos", iterations=150, local_search=True, seed=seed,
                          t0=400.0, c=3000.0)
-        assert got["nit"] == ref_run.nit and got["nfev"] == ref_run.nfev
-        assert got["n_local"] == ref_run.n_local > 0
-        np.testing.assert_allclose(got["current"], ref_run.trace["current"].to_numpy(),
-                                   rtol=1e-12, atol=0)
-        assert got["fun"] == pytest.approx(ref_run.fun, rel=1e-12)
+        assert got.nit == ref_run.nit and got.nfev == ref_run.nfev
+        assert got.n_local == ref_run.n_local > 0
+        assert got.trace.equals(ref_run.trace) and got.fun == ref_run.fun
+        np.testing.assert_array_equal(got.x, ref_run.x)
 
 
 def test_sharing_the_local_search_does_not_change_the_table(serial, clips):
@@ -288,7 +301,7 @@ def test_neighbour_reaches_every_chain_and_the_calibration(clips, monkeypatch):
     import walkfit.fitting as fitting
 
     calls, calibrations = [], []
-    real_chains, real_calibrate = fitting.anneal_chains, fitting.calibrate_c
+    real_chains, real_calibrate = table2.anneal_chains, fitting.calibrate_c
 
     def spy_chains(*args, **kwargs):
         calls.append((kwargs.get("neighbour"), len(kwargs["seeds"])))
@@ -298,14 +311,14 @@ def test_neighbour_reaches_every_chain_and_the_calibration(clips, monkeypatch):
         calibrations.append(kwargs.get("neighbour"))
         return real_calibrate(*args, **kwargs)
 
-    monkeypatch.setattr(fitting, "anneal_chains", spy_chains)
+    monkeypatch.setattr(table2, "anneal_chains", spy_chains)
     monkeypatch.setattr(fitting, "calibrate_c", spy_calibrate)
     res = run_table2(clips, seed=7, neighbour="one-attribute", runs=RUNS, iterations=ITER,
                      schedules=("power",), local_search=(True, False), window=WINDOW)
     assert calibrations == ["one-attribute"] * len(clips)
     assert calls and {n for n, _ in calls} == {"one-attribute"}
-    # shared local search: one chain with it, then the others from its end, per LS cell
-    assert sum(k for _, k in calls) == len(res.runs)
+    # one call per cell (with a shared local search or without one), every run a chain in it
+    assert len(calls) == len(res.table) and sum(k for _, k in calls) == len(res.runs)
     assert (res.runs["neighbour"] == "one-attribute").all()
     assert res.settings["neighbour"] == "one-attribute"
 
@@ -332,3 +345,23 @@ def test_one_attribute_runs_rerun_from_their_seeds_and_differ_from_mixed(serial,
     expected = one.runs[one.runs["schedule"] == "power"]
     pd.testing.assert_frame_equal(rows.reset_index(drop=True),
                                   drop_wall(expected).reset_index(drop=True))
+
+
+def test_style_of_clip_is_cmus_style_to_trial_mapping_turned_round():
+    from walkfit.mocap import cmu
+
+    assert {trial: style for style, trial in cmu.DEFAULT_STYLES.items()} == table2.STYLE_OF_CLIP
+    assert table2.PAPER_TABLE2_SCHEDULES == ("cos", "power", "linear")
+    assert run_table2.__kwdefaults__["schedules"] == table2.PAPER_TABLE2_SCHEDULES
+
+
+def test_shared_local_search_climbs_once_for_the_cell():
+    ref, = table2.resolve_references(["synthetic:1"])
+    f = WalkObjective(ref)
+    x0 = f.default_vector()
+    shared = table2.shared_local_search_chains(f, x0, seeds=[1, 2, 3], schedule="power",
+                                               iterations=120)
+    h = shared[0].n_local
+    # the objective saw one climb (2 per iteration), its start, and every chain's SA iterations
+    assert f.nfev == 1 + 2 * h + sum(r.nit - r.n_local for r in shared)
+    assert all(r.nfev == 1 + 2 * h + (120 - h) for r in shared)

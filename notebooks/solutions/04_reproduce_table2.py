@@ -14,11 +14,11 @@ if str(REPO) not in sys.path:
 
 import pandas as pd
 
-from walkfit.experiments import DEFAULT_STYLES, compare_peers, run_table2, summarise_peers
+from walkfit.experiments import STYLE_OF_CLIP, compare_peers, run_table2, summarise_peers
 
 pd.set_option("display.width", 160)
 CLIP_DIR = Path(os.environ.get("WALKFIT_MOCAP_DIR") or REPO.parent / "shared" / "mocap" / "cmu")
-clips = list(DEFAULT_STYLES) if (CLIP_DIR / "07_01.bvh").is_file() else [f"synthetic:{k}" for k in range(1, 5)]
+clips = list(STYLE_OF_CLIP) if (CLIP_DIR / "07_01.bvh").is_file() else [f"synthetic:{k}" for k in range(1, 5)]
 COMMON = dict(runs=3, iterations=1000, t0=400.0, jobs=2, clip_dir=CLIP_DIR)
 SHOW = ["clip", "local_search", "schedule", "iters_mean", "iters_std", "value_mean", "value_std"]
 

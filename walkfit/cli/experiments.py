@@ -63,7 +63,8 @@ def _add_common(p):
 def register(subparsers) -> None:
     """Add the ``table2`` and ``compare`` subcommands."""
     from walkfit.experiments.peers import PEERS
-    from walkfit.experiments.table2 import SCHEDULES
+    from walkfit.experiments.table2 import PAPER_TABLE2_SCHEDULES
+    from walkfit.fitting.schedules import SCHEDULES
     from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
 
     p = subparsers.add_parser(
@@ -73,7 +74,7 @@ def register(subparsers) -> None:
     p.add_argument("--runs", type=_positive_int, default=10, help="runs per cell (default 10)")
     p.add_argument("--iterations", type=_positive_int, default=1000,
                    help="iterations per run, local search included (default 1000)")
-    p.add_argument("--schedules", nargs="+", choices=SCHEDULES, default=list(SCHEDULES[:3]),
+    p.add_argument("--schedules", nargs="+", choices=SCHEDULES, default=list(PAPER_TABLE2_SCHEDULES),
                    help="cooling schedules (default: cos power linear)")
     p.add_argument("--local-search", choices=("both", "yes", "no"), default="both",
                    help="with local search, without, or both (default)")

@@ -10,8 +10,15 @@
 """
 from walkfit.experiments.distributed import run_tasks
 from walkfit.experiments.peers import PEERS, available_peers, compare_peers, run_peer, summarise_peers
-from walkfit.experiments.table2 import (DEFAULT_STYLES, SCHEDULES, Table2Result, cell_seeds,
-                                        derive_seed, resolve_references, run_table2)
+from walkfit.experiments.table2 import (
+    PAPER_TABLE2_SCHEDULES,
+    STYLE_OF_CLIP,
+    Table2Result,
+    cell_seeds,
+    derive_seed,
+    resolve_references,
+    run_table2,
+)
 
 __all__ = [
     "run_tasks",
@@ -20,8 +27,8 @@ __all__ = [
     "compare_peers",
     "run_peer",
     "summarise_peers",
-    "DEFAULT_STYLES",
-    "SCHEDULES",
+    "PAPER_TABLE2_SCHEDULES",
+    "STYLE_OF_CLIP",
     "Table2Result",
     "cell_seeds",
     "derive_seed",

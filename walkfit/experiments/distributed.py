@@ -17,8 +17,12 @@ Three back ends:
 """
 from __future__ import annotations
 
+import numbers
 import os
 from collections.abc import Callable, Sequence
+
+from walkfit.errors import InputError, InputTypeError
+from walkfit.validation import check_callable, check_integer
 
 __all__ = ["run_tasks", "validate_jobs"]
 
@@ -43,11 +47,12 @@ def validate_jobs(jobs) -> int:
     >>> validate_jobs(None) == (os.cpu_count() or 1)
     True
     """
-    if jobs is None or (isinstance(jobs, int) and not isinstance(jobs, bool) and jobs == -1):
+    if jobs is None or (isinstance(jobs, numbers.Integral) and not isinstance(jobs, bool)
+                        and jobs == -1):
         return os.cpu_count() or 1
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ValueError(f"jobs must be an integer >= 1 (or -1/None for all cores), got {jobs!r}")
-    return jobs
+    if isinstance(jobs, numbers.Integral) and not isinstance(jobs, bool) and jobs < 1:
+        raise InputError(f"jobs = {jobs!r} must be an integer >= 1 (or -1/None for all cores)")
+    return check_integer(jobs, "jobs", min_val=1)
 
 
 def _indexed_call(func, index, task):
@@ -85,8 +90,7 @@ def run_tasks(func: Callable, tasks: Sequence, *, jobs=1, scheduler=None, progre
     """
     tasks = list(tasks)
     jobs = validate_jobs(jobs)
-    if progress is not None and not callable(progress):
-        raise ValueError(f"progress must be a callable (done, total) or None, got {progress!r}")
+    check_callable(progress, "progress", allow_none=True)
     total = len(tasks)
     if progress is not None:
         progress(0, total)
@@ -124,14 +128,14 @@ def _run_dask(func, tasks, scheduler, progress):
         ) from exc
     if isinstance(scheduler, str):
         if not scheduler.strip():
-            raise ValueError(f"scheduler must be a Dask scheduler address, got {scheduler!r}")
+            raise InputError(f"scheduler must be a Dask scheduler address, got {scheduler!r}")
         client = Client(scheduler, set_as_default=False)
         owned = True
     elif isinstance(scheduler, Client):
         client = scheduler
         owned = False
     else:
-        raise ValueError(
+        raise InputTypeError(
             "scheduler must be a Dask scheduler address (str) or a distributed.Client, "
             f"got {type(scheduler).__name__}"
         )

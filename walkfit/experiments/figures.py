@@ -27,7 +27,12 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
-from walkfit.experiments.table2 import SCHEDULES, _check_count, derive_seed
+from walkfit.errors import InputError, InputTypeError
+from walkfit.experiments.table2 import PAPER_TABLE2_SCHEDULES, derive_seed
+from walkfit.fitting.annealing import DEFAULT_ITERATIONS, DEFAULT_SCHEDULE
+from walkfit.fitting.convergence import DEFAULT_WINDOW
+from walkfit.fitting.schedules import SCHEDULES
+from walkfit.validation import check_integer, check_positive
 
 __all__ = [
     "iteration_count_runs",
@@ -59,7 +64,7 @@ def _curve(name, result) -> dict:
         result = result.trace
     if isinstance(result, pd.DataFrame):
         if "current" not in result:
-            raise ValueError(f"{name}: a trace needs a 'current' column, got {list(result.columns)}")
+            raise InputError(f"{name}: a trace needs a 'current' column, got {list(result.columns)}")
         current = result["current"].to_numpy(dtype=float)
         best = result["best"].to_numpy(dtype=float) if "best" in result else None
         temp = result["temperature"].to_numpy(dtype=float) if "temperature" in result else None
@@ -69,15 +74,17 @@ def _curve(name, result) -> dict:
         current = np.asarray(result, dtype=float)
         best = temp = None
     if current.ndim != 1 or current.size == 0:
-        raise ValueError(f"{name}: expected a non-empty 1-D objective curve, got shape {current.shape}")
+        raise InputError(f"{name}: expected a non-empty 1-D objective curve, got shape {current.shape}")
     if best is None:
         best = np.minimum.accumulate(current)
     return {"current": current, "best": best, "temperature": temp, "n_local": n_local}
 
 
 def _curves(name, results) -> dict:
-    if not isinstance(results, Mapping) or not results:
-        raise ValueError(f"{name}: expected a non-empty mapping label -> result, got {type(results).__name__}")
+    if not isinstance(results, Mapping):
+        raise InputTypeError(f"{name}: expected a mapping label -> result, got {type(results).__name__}")
+    if not results:
+        raise InputError(f"{name}: expected a non-empty mapping label -> result, got an empty one")
     return {str(k): _curve(f"{name}[{k!r}]", v) for k, v in results.items()}
 
 
@@ -230,7 +237,7 @@ def heatmap_t0_c(grid: pd.DataFrame, value: str = "final_value", *, log_colour=T
     """
     for col in ("t0", "c", value):
         if col not in grid:
-            raise ValueError(f"grid needs a column {col!r}, got {list(grid.columns)}")
+            raise InputError(f"grid needs a column {col!r}, got {list(grid.columns)}")
     table = grid.pivot_table(index="t0", columns="c", values=value, aggfunc="mean").sort_index()
     table = table.sort_index(axis=1)
     z = table.to_numpy(dtype=float)
@@ -272,12 +279,11 @@ def table2_boxes(runs: pd.DataFrame, value: str = "iterations_to_converge") -> g
     """
     for col in ("clip", "local_search", "schedule", value):
         if col not in runs:
-            raise ValueError(f"runs needs a column {col!r}, got {list(runs.columns)}")
+            raise InputError(f"runs needs a column {col!r}, got {list(runs.columns)}")
     fig = go.Figure()
     settings = runs[["local_search", "schedule"]].drop_duplicates()
-    order = {s: i for i, s in enumerate(SCHEDULES)}
     settings = sorted(settings.itertuples(index=False),
-                      key=lambda r: (not r.local_search, order.get(r.schedule, len(order))))
+                      key=lambda r: (not r.local_search, _schedule_rank(r.schedule)))
     for i, (ls, sched) in enumerate(settings):
         part = runs[(runs["local_search"] == ls) & (runs["schedule"] == sched)]
         fig.add_trace(go.Box(x=part["clip"], y=part[value], name=f"LS {'yes' if ls else 'no'}, {sched}",
@@ -288,6 +294,15 @@ def table2_boxes(runs: pd.DataFrame, value: str = "iterations_to_converge") -> g
     return fig
 
 
+def _schedule_rank(name) -> int:
+    """Table 2's order of schedules: the paper's, then walkfit's others, then unknown names."""
+    if name in PAPER_TABLE2_SCHEDULES:
+        return PAPER_TABLE2_SCHEDULES.index(name)
+    if name in SCHEDULES:
+        return len(PAPER_TABLE2_SCHEDULES) + SCHEDULES.index(name)
+    return len(PAPER_TABLE2_SCHEDULES) + len(SCHEDULES)
+
+
 # --------------------------------------------------------------------------------------------
 # Runs
 
@@ -296,7 +311,7 @@ def _fit_options(t0, c):
     return {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
 
 
-def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedule="power",
+def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedule=DEFAULT_SCHEDULE,
                          t0=None, c=None, local_search=False, seed=0) -> dict:
     """Fig. 8's runs: one annealing run per iteration count.
 
@@ -324,14 +339,14 @@ def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedul
 
     out = {}
     for n in counts:
-        n = _check_count("counts", n, minimum=2)
+        n = check_integer(n, "counts", min_val=2)
         out[f"{n} iterations"] = anneal(objective, x0, schedule=schedule, iterations=n,
                                         local_search=local_search,
                                         seed=derive_seed(seed, "fig8", n), **_fit_options(t0, c))
     return out
 
 
-def c_runs(objective, x0, cs, *, iterations=1000, schedule="power", t0=None,
+def c_runs(objective, x0, cs, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT_SCHEDULE, t0=None,
            local_search=False, seed=0) -> dict:
     """Fig. 9's runs: one annealing run per value of C.
 
@@ -354,16 +369,15 @@ def c_runs(objective, x0, cs, *, iterations=1000, schedule="power", t0=None,
 
     out = {}
     for c in cs:
-        if not (np.isfinite(c) and c > 0):
-            raise ValueError(f"cs must hold positive finite numbers, got {c!r}")
+        c = check_positive(c, "cs")
         out[f"C = {c:g}"] = anneal(objective, x0, schedule=schedule, iterations=iterations,
                                    local_search=local_search, seed=derive_seed(seed, "fig9", f"{c:g}"),
                                    **_fit_options(t0, c))
     return out
 
 
-def local_search_runs(objective, x0, *, iterations=1000, schedule="power", t0=None, c=None,
-                      seed=0) -> dict:
+def local_search_runs(objective, x0, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT_SCHEDULE,
+                      t0=None, c=None, seed=0) -> dict:
     """Fig. 10's runs: the same seed with and without local search.
 
     Parameters
@@ -390,8 +404,9 @@ def local_search_runs(objective, x0, *, iterations=1000, schedule="power", t0=No
     }
 
 
-def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=1000, schedule="power",
-              local_search=False, window=200, seed=0, progress=None) -> pd.DataFrame:
+def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=DEFAULT_ITERATIONS,
+              schedule=DEFAULT_SCHEDULE, local_search=False, window=DEFAULT_WINDOW, seed=0,
+              progress=None) -> pd.DataFrame:
     """Runs over a T0 x C grid, ``runs`` batched chains per pair; one row per run.
 
     Parameters
@@ -420,10 +435,12 @@ def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=1000, schedule="powe
     from walkfit.experiments.table2 import convergence_point
     from walkfit.fitting import anneal_chains
 
-    runs = _check_count("runs", runs)
+    runs = check_integer(runs, "runs", min_val=1)
     for name, values in (("t0s", t0s), ("cs", cs)):
-        if len(values) == 0 or not all(np.isfinite(v) and v > 0 for v in values):
-            raise ValueError(f"{name} must be a non-empty sequence of positive numbers, got {values!r}")
+        if len(values) == 0:
+            raise InputError(f"{name} must be a non-empty sequence of positive numbers, got none")
+        for value in values:
+            check_positive(value, name)
     rows = []
     total, done = len(t0s) * len(cs), 0
     for t0 in t0s:

@@ -47,6 +47,9 @@ import numpy as np
 import pandas as pd
 from scipy import optimize
 
+from walkfit.errors import InputError
+from walkfit.validation import as_rng, check_callable, check_integer, check_option
+
 __all__ = [
     "PEERS",
     "BudgetedObjective",
@@ -156,16 +159,14 @@ class BudgetedObjective:
     """
 
     def __init__(self, objective, budget, lower=None, upper=None):
-        if not callable(objective):
-            raise ValueError(f"objective must be callable, got {objective!r}")
+        check_callable(objective, "objective")
         if not hasattr(objective, "nfev"):
-            raise ValueError("objective must count its evaluations in an 'nfev' attribute")
-        if isinstance(budget, bool) or not isinstance(budget, (int, np.integer)) or budget < 1:
-            raise ValueError(f"budget must be an integer >= 1, got {budget!r}")
+            raise InputError("objective must count its evaluations in an 'nfev' attribute")
+        budget = check_integer(budget, "budget", min_val=1)
         if (lower is None) != (upper is None):
-            raise ValueError("lower and upper must be given together")
+            raise InputError("lower and upper must be given together")
         self.objective = objective
-        self.budget = int(budget)
+        self.budget = budget
         self.lower = None if lower is None else np.asarray(lower, dtype=float)
         self.upper = None if upper is None else np.asarray(upper, dtype=float)
         self._start = int(objective.nfev)
@@ -269,22 +270,22 @@ def _check_box(x0, lower, upper):
     lower = np.asarray(lower, dtype=float)
     upper = np.asarray(upper, dtype=float)
     if x0.ndim != 1 or lower.shape != x0.shape or upper.shape != x0.shape:
-        raise ValueError(
+        raise InputError(
             f"x0, lower and upper must be 1-D of the same length, got shapes {x0.shape}, "
             f"{lower.shape}, {upper.shape}"
         )
     if not np.all(upper > lower):
-        raise ValueError("upper must be greater than lower in every dimension")
+        raise InputError("upper must be greater than lower in every dimension")
     if not np.all((x0 >= lower) & (x0 <= upper)):
-        raise ValueError("x0 must lie inside [lower, upper]")
+        raise InputError("x0 must lie inside [lower, upper]")
     return x0, lower, upper
 
 
 def _run_walkfit_sa(f, x0, budget, seed, local_search):
     from walkfit.fitting import anneal, hill_climb
+    from walkfit.fitting.annealing import DEFAULT_SCHEDULE
 
-    if budget < 3:
-        raise ValueError(f"budget must be >= 3 for walkfit's SA, got {budget}")
+    check_integer(budget, "budget", min_val=3)   # the start and two SA iterations at least
     start, messages, spent = np.asarray(x0, dtype=float), [], 0
     if local_search:
         hc = hill_climb(f, start, max_iterations=budget // 4)
@@ -292,11 +293,60 @@ def _run_walkfit_sa(f, x0, budget, seed, local_search):
         messages.append(f"hill climbing: {hc.nit} iterations, {hc.nfev} evaluations")
     sa_iterations = budget - spent - 1
     if sa_iterations >= 2:
-        result = anneal(f, start, schedule="power", iterations=sa_iterations,
+        result = anneal(f, start, schedule=DEFAULT_SCHEDULE, iterations=sa_iterations,
                         local_search=False, seed=seed)
         spent += int(result.nfev)
         messages.append(result.message)
     return "; ".join(messages), spent
+
+
+def _run_dual_annealing(f, u0, budget, seed, local_search):
+    res = optimize.dual_annealing(f, [(0.0, 1.0)] * len(u0), maxiter=budget, maxfun=budget, x0=u0,
+                                  rng=np.random.default_rng(seed), no_local_search=not local_search)
+    return str(res.message), int(res.nfev)
+
+
+def _run_minimize(f, u0, budget, method):
+    tolerances = ({"xtol": 1e-10, "ftol": 1e-12} if method == "Powell"
+                  else {"xatol": 1e-10, "fatol": 1e-12})
+    res = optimize.minimize(f, u0, method=method, bounds=[(0.0, 1.0)] * len(u0),
+                            options={"maxfev": budget, "maxiter": budget, **tolerances})
+    return str(res.message), int(res.nfev)
+
+
+def _run_differential_evolution(f, u0, budget, seed):
+    members = DE_POPSIZE * len(u0)
+    maxiter = max(-(-budget // members), 1)  # one generation more than fits: the wrapper cuts it
+    res = optimize.differential_evolution(
+        lambda u: f(np.asarray(u).T), [(0.0, 1.0)] * len(u0), maxiter=maxiter, popsize=DE_POPSIZE,
+        vectorized=True, updating="deferred", polish=False, x0=u0, tol=0.0,
+        rng=np.random.default_rng(seed),
+    )
+    return str(res.message), int(res.nfev)
+
+
+def _run_cma_es(f, u0, budget, seed):
+    es = _cma_module().CMAEvolutionStrategy(
+        u0, CMA_SIGMA0,
+        {"bounds": [0.0, 1.0], "maxfevals": budget, "seed": seed, "verbose": -9,
+         "tolfun": 0.0, "tolx": 0.0, "tolfunhist": 0.0, "tolflatfitness": 10**9},
+    )
+    while not es.stop():
+        pop = es.ask()
+        es.tell(pop, list(f(np.asarray(pop))))
+    return ", ".join(f"{k}={v}" for k, v in es.stop().items()), int(es.countevals)
+
+
+#: How each scipy or CMA-ES peer runs in the unit box: ``runner(f, u0, budget, seed)``.
+_UNIT_BOX_RUNNERS = {
+    "dual_annealing": lambda f, u0, budget, seed: _run_dual_annealing(f, u0, budget, seed, True),
+    "dual_annealing_nols": lambda f, u0, budget, seed: _run_dual_annealing(f, u0, budget, seed,
+                                                                           False),
+    "nelder_mead": lambda f, u0, budget, seed: _run_minimize(f, u0, budget, "Nelder-Mead"),
+    "powell": lambda f, u0, budget, seed: _run_minimize(f, u0, budget, "Powell"),
+    "differential_evolution": _run_differential_evolution,
+    "cma_es": _run_cma_es,
+}
 
 
 def run_peer(name, objective, x0, lower, upper, *, budget, seed=None) -> PeerResult:
@@ -335,60 +385,21 @@ def run_peer(name, objective, x0, lower, upper, *, budget, seed=None) -> PeerRes
     >>> r.nfev == f.nfev <= 50
     True
     """
-    if name not in PEERS:
-        raise ValueError(f"name must be one of {PEERS}, got {name!r}")
+    check_option(name, "name", PEERS)
     if name not in available_peers():
-        raise ValueError(f"peer {name!r} is not available here (optional dependency missing)")
+        raise InputError(f"peer {name!r} is not available here (optional dependency missing)")
     x0, lower, upper = _check_box(x0, lower, upper)
-    rng = np.random.default_rng(seed)
-    run_seed = int(rng.integers(1, 2**31 - 1))
-    use_unit_box = not name.startswith("walkfit_sa")
-    f = BudgetedObjective(objective, budget, lower, upper) if use_unit_box else BudgetedObjective(
-        objective, budget
-    )
-    u0 = (x0 - lower) / (upper - lower)
-    unit = [(0.0, 1.0)] * len(x0)
+    run_seed = int(as_rng(seed).integers(1, 2**31 - 1))
+    walkfit_sa = name.startswith("walkfit_sa")
+    f = BudgetedObjective(objective, budget) if walkfit_sa else BudgetedObjective(
+        objective, budget, lower, upper)
     start = time.perf_counter()
-    message, reported = "", None
     try:
-        if name.startswith("walkfit_sa"):
+        if walkfit_sa:
             message, reported = _run_walkfit_sa(f, x0, budget, run_seed, name == "walkfit_sa_ls")
-        elif name in ("dual_annealing", "dual_annealing_nols"):
-            res = optimize.dual_annealing(
-                f, unit, maxiter=budget, maxfun=budget, x0=u0, rng=np.random.default_rng(run_seed),
-                no_local_search=(name == "dual_annealing_nols"),
-            )
-            message, reported = str(res.message), int(res.nfev)
-        elif name in ("nelder_mead", "powell"):
-            method = "Nelder-Mead" if name == "nelder_mead" else "Powell"
-            res = optimize.minimize(
-                f, u0, method=method, bounds=unit,
-                options={"maxfev": budget, "maxiter": budget, "xtol": 1e-10, "ftol": 1e-12}
-                if method == "Powell" else
-                {"maxfev": budget, "maxiter": budget, "xatol": 1e-10, "fatol": 1e-12},
-            )
-            message, reported = str(res.message), int(res.nfev)
-        elif name == "differential_evolution":
-            members = DE_POPSIZE * len(x0)
-            maxiter = max(-(-budget // members), 1)  # one generation more than fits: the wrapper cuts it
-            res = optimize.differential_evolution(
-                lambda u: f(np.asarray(u).T), unit, maxiter=maxiter, popsize=DE_POPSIZE,
-                vectorized=True, updating="deferred", polish=False, x0=u0, tol=0.0,
-                rng=np.random.default_rng(run_seed),
-            )
-            message, reported = str(res.message), int(res.nfev)
-        elif name == "cma_es":
-            cma = _cma_module()
-            es = cma.CMAEvolutionStrategy(
-                u0, CMA_SIGMA0,
-                {"bounds": [0.0, 1.0], "maxfevals": budget, "seed": run_seed, "verbose": -9,
-                 "tolfun": 0.0, "tolx": 0.0, "tolfunhist": 0.0, "tolflatfitness": 10**9},
-            )
-            while not es.stop():
-                pop = es.ask()
-                es.tell(pop, list(f(np.asarray(pop))))
-            message = ", ".join(f"{k}={v}" for k, v in es.stop().items())
-            reported = int(es.countevals)
+        else:
+            u0 = (x0 - lower) / (upper - lower)
+            message, reported = _UNIT_BOX_RUNNERS[name](f, u0, budget, run_seed)
     except _BudgetExhausted:
         message, reported = f"stopped by the evaluation budget ({budget})", None
     wall = time.perf_counter() - start
@@ -412,7 +423,7 @@ class _PeerTask:
 
 
 def _run_peer_task(task: _PeerTask) -> dict:
-    from walkfit.experiments.table2 import make_objective, start_vector, attribute_box
+    from walkfit.experiments.table2 import attribute_box, make_objective, start_vector
 
     objective = make_objective(task.reference, task.objective_factory)
     x0 = start_vector(task.reference)
@@ -465,19 +476,18 @@ def compare_peers(clips=None, *, budget=1000, seeds=5, optimisers=None, seed=0, 
         stopped_by_budget, message``; ``nfev`` is the objective's own count.
     """
     from walkfit.experiments.distributed import run_tasks, validate_jobs
-    from walkfit.experiments.table2 import derive_seed, resolve_references, _check_count
+    from walkfit.experiments.table2 import derive_seed, resolve_references
 
-    budget = _check_count("budget", budget)
-    seeds = _check_count("seeds", seeds)
-    _check_count("seed", seed, minimum=0)
+    budget = check_integer(budget, "budget", min_val=1)
+    seeds = check_integer(seeds, "seeds", min_val=1)
+    check_integer(seed, "seed", min_val=0)
     validate_jobs(jobs)
     names = available_peers() if optimisers is None else tuple(optimisers)
     for name in names:
-        if name not in PEERS:
-            raise ValueError(f"optimisers must be drawn from {PEERS}, got {name!r}")
+        check_option(name, "optimisers", PEERS)
     missing = [n for n in names if n not in available_peers()]
     if missing:
-        raise ValueError(f"optimisers {missing} are not available here (optional dependency)")
+        raise InputError(f"optimisers {missing} are not available here (optional dependency)")
     references = resolve_references(clips, clip_dir)
     tasks = [
         _PeerTask(ref, name, k, derive_seed(seed, "peers", ref.name, name, k), budget,

@@ -5,8 +5,8 @@ independent annealing fits of ``iterations`` iterations each as batched chains
 (:func:`walkfit.fitting.anneal_chains`), finds each run's convergence point on its objective curve
 (:func:`walkfit.fitting.convergence`: the first iteration from which the next ``window`` values
 stay within the tolerance of it; by default the window may run past the end of the run, as the
-paper's numbers imply, see :func:`convergence_point`) and reports, per cell, the mean and standard deviation (ddof=1) of the
-iterations to converge and of the converged value.
+paper's numbers imply, see :func:`convergence_point`) and reports, per cell, the mean and
+standard deviation (ddof=1) of the iterations to converge and of the converged value.
 
 Seeds: one master ``seed`` is turned into one seed per run by :func:`derive_seed`, a
 :class:`numpy.random.SeedSequence` whose ``spawn_key`` is made from the cell (clip name,
@@ -30,11 +30,20 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from walkfit.errors import InputError
 from walkfit.experiments.distributed import run_tasks, validate_jobs
+from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_T0, anneal_chains
+from walkfit.fitting.calibration import DEFAULT_TARGET_ACCEPTANCE, check_target_acceptance
+from walkfit.fitting.convergence import DEFAULT_WINDOW
+from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour
+from walkfit.fitting.schedules import SCHEDULES
+from walkfit.mocap.cmu import DEFAULT_STYLES as CMU_TRIAL_OF_STYLE
+from walkfit.validation import check_bool, check_callable, check_integer, check_option, check_positive
 
 __all__ = [
-    "SCHEDULES",
-    "DEFAULT_STYLES",
+    "PAPER_TABLE2_SCHEDULES",
+    "STYLE_OF_CLIP",
+    "DEFAULT_RUNS",
     "default_clip_dir",
     "derive_seed",
     "cell_seeds",
@@ -53,15 +62,14 @@ __all__ = [
     "beside_paper",
 ]
 
-#: Cooling schedules of Table 2, in the paper's order, plus ``tanh`` (walkfit's own definition).
-SCHEDULES: tuple[str, ...] = ("cos", "power", "linear", "tanh")
-#: The paper's four styles as CMU trials (clip name -> style).
-DEFAULT_STYLES: dict[str, str] = {
-    "07_01": "normal",
-    "07_05": "slow",
-    "07_12": "brisk",
-    "08_07": "exaggerated stride",
-}
+#: The cooling schedules of the paper's Table 2, in its order (the default grid). Any schedule of
+#: :data:`walkfit.fitting.schedules.SCHEDULES` (walkfit's ``tanh`` too) may be run.
+PAPER_TABLE2_SCHEDULES: tuple[str, ...] = ("cos", "power", "linear")
+#: The paper's four styles as CMU trials, clip name -> style, in the paper's order (style 1-4):
+#: :data:`walkfit.mocap.cmu.DEFAULT_STYLES` (style -> trial) turned round.
+STYLE_OF_CLIP: dict[str, str] = {trial: style for style, trial in CMU_TRIAL_OF_STYLE.items()}
+#: Runs per cell (the paper's 10).
+DEFAULT_RUNS: int = 10
 #: The paper's Table 2: style (1-4) -> (local search, schedule) -> (iterations mean, std, value
 #: mean, std); its objective's units are not stated.
 _PAPER_ROWS = """
@@ -100,7 +108,7 @@ def paper_table2() -> pd.DataFrame:
     pandas.DataFrame
         24 rows; columns ``style_no, clip, style, local_search, schedule, iters_mean, iters_std,
         value_mean, value_std``. The paper's four clips are unnamed; ``clip`` is walkfit's stand-in
-        (:data:`DEFAULT_STYLES`, in order).
+        (:data:`STYLE_OF_CLIP`, in order).
 
     Examples
     --------
@@ -109,12 +117,12 @@ def paper_table2() -> pd.DataFrame:
     >>> len(t), t.loc[cell, 'iters_mean'].item()
     (24, 590.5)
     """
-    clips = list(DEFAULT_STYLES)
+    clips = list(STYLE_OF_CLIP)
     rows = []
     for line in _PAPER_ROWS.strip().splitlines():
         no, ls, sched, im, isd, vm, vsd = line.split()
         clip = clips[int(no) - 1]
-        rows.append({"style_no": int(no), "clip": clip, "style": DEFAULT_STYLES[clip],
+        rows.append({"style_no": int(no), "clip": clip, "style": STYLE_OF_CLIP[clip],
                      "local_search": ls == "yes", "schedule": sched, "iters_mean": float(im),
                      "iters_std": float(isd), "value_mean": float(vm), "value_std": float(vsd)})
     return pd.DataFrame(rows)
@@ -162,20 +170,12 @@ def default_clip_dir() -> Path:
     return Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu"
 
 
-def _check_count(name, value, minimum=1) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
 def _key(part) -> int:
     """A stable 32-bit key for a spawn key: ints as they are, strings by CRC-32, bools as 0/1."""
     if isinstance(part, (bool, np.bool_)):
         return int(part)
     if isinstance(part, (int, np.integer)):
-        if part < 0:
-            raise ValueError(f"seed key parts must be >= 0, got {part}")
-        return int(part)
+        return check_integer(part, "seed key part", min_val=0)
     return zlib.crc32(str(part).encode("utf-8"))
 
 
@@ -201,9 +201,8 @@ def derive_seed(master, *keys) -> int:
     >>> derive_seed(0, '07_01', True, 'cos', 0) != derive_seed(0, '07_01', True, 'cos', 1)
     True
     """
-    if isinstance(master, bool) or not isinstance(master, (int, np.integer)) or master < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {master!r}")
-    seq = np.random.SeedSequence(int(master), spawn_key=tuple(_key(k) for k in keys))
+    master = check_integer(master, "seed", min_val=0)
+    seq = np.random.SeedSequence(master, spawn_key=tuple(_key(k) for k in keys))
     return int(seq.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
 
 
@@ -254,7 +253,7 @@ def resolve_references(clips=None, clip_dir=None) -> list:
         Items are :class:`~walkfit.reference.ReferenceWalk` objects, ``'synthetic'`` or
         ``'synthetic:K'``, paths to ``.bvh``/``.amc`` files, folders (every clip inside, sorted),
         or names looked up in ``clip_dir`` (``NAME.bvh``, else ``NAME.amc``). Default: the four
-        styles of :data:`DEFAULT_STYLES`.
+        styles of :data:`STYLE_OF_CLIP`.
     clip_dir : str or Path or None
         Folder for names (default :func:`default_clip_dir`).
 
@@ -272,7 +271,7 @@ def resolve_references(clips=None, clip_dir=None) -> list:
     """
     folder = Path(clip_dir) if clip_dir is not None else default_clip_dir()
     if clips is None:
-        clips = list(DEFAULT_STYLES)
+        clips = list(STYLE_OF_CLIP)
     if isinstance(clips, (str, Path)):
         clips = [clips]
     references = []
@@ -338,16 +337,15 @@ def attribute_box(reference) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
 
 
-def calibrated_c(reference, t0=None, target_acceptance=0.5, objective_factory=None,
-                 neighbour=None) -> float:
+def calibrated_c(reference, t0=None, target_acceptance=DEFAULT_TARGET_ACCEPTANCE,
+                 objective_factory=None, neighbour=None) -> float:
     """C for a clip from :func:`walkfit.fitting.calibrate_c` at :func:`start_vector` (deterministic).
 
-    ``neighbour`` is the SA neighbour definition whose moves are sampled (None: the default,
-    ``'mixed'``); use the one the runs will use.
+    ``t0`` None: :data:`walkfit.fitting.annealing.DEFAULT_T0`. ``neighbour`` is the SA neighbour
+    definition whose moves are sampled (None: the default, ``'mixed'``); use the one the runs will
+    use.
     """
     from walkfit.fitting import calibrate_c
-    from walkfit.fitting.annealing import DEFAULT_T0
-    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR
 
     objective = make_objective(reference, objective_factory)
     return float(calibrate_c(objective, start_vector(reference),
@@ -378,13 +376,7 @@ class _CellTask:
     objective_factory: object
 
 
-def _trace_values(trace, name):
-    if isinstance(trace, pd.DataFrame):
-        return trace[name].to_numpy(dtype=float)
-    return np.asarray(trace[name], dtype=float)
-
-
-def convergence_point(values, window=200, tol=None, rtol=None, truncate=False):
+def convergence_point(values, window=DEFAULT_WINDOW, tol=None, rtol=None, truncate=False):
     """Iterations to converge and converged value of one objective curve.
 
     Wraps :func:`walkfit.fitting.convergence` (``tol`` absolute or ``rtol`` relative; neither:
@@ -412,75 +404,59 @@ def convergence_point(values, window=200, tol=None, rtol=None, truncate=False):
     return int(out.iteration), float(out.value)
 
 
+#: Options of :func:`walkfit.fitting.anneal_chains` that shape its local search.
+_LOCAL_SEARCH_OPTIONS = ("steps", "local_search_max_iterations", "max_steps_per_attribute",
+                         "local_search_sweeps")
+
+
 def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **options) -> list:
     """Chains that all start at ``x0`` with local search, the local search done once.
 
     :func:`walkfit.fitting.anneal_chains` with ``local_search=True`` climbs every chain from
     ``x0`` separately, and its hill climbing is deterministic, so chains that share ``x0`` climb
-    identically. Here chain 0 runs as ``anneal_chains(..., seeds=seeds[:1], local_search=True)``
-    and the other chains anneal, as one batch, from where chain 0's local search ended, over the
-    iterations it left (``local_search=False``), each with its own seed. Annealing draws all of a
-    chain's random numbers for the annealing part, so chain k's curve, best value, iterations and
-    evaluations equal ``anneal(..., local_search=True, seed=seeds[k])`` (tested), whatever the
-    local search does inside, at a fraction of the cost when the local search is long (the
-    exaggerated-stride clip climbs for about 300 iterations).
+    identically. Here :func:`walkfit.fitting.annealing.local_search` climbs once and every chain
+    anneals from where it ended (``anneal_chains(..., local_search_result=...)``), each with its
+    own seed, over the iterations the climb left. Each chain's result equals
+    ``anneal(..., local_search=True, seed=seeds[k])`` (tested), its iterations and evaluations
+    those the climb and the annealing report, at a fraction of the cost when the local search is
+    long (on the exaggerated-stride clip 08_07 the climb takes 368 of 1000 iterations).
+
+    Parameters
+    ----------
+    objective, x0, seeds, schedule, iterations
+        As :func:`walkfit.fitting.anneal_chains`.
+    **options
+        Its other options (``t0``, ``c``, ``neighbour``, the local search's caps, ...).
 
     Returns
     -------
-    list of dict
-        Per chain: ``current`` (ndarray (nit,)), ``fun``, ``nit``, ``nfev``, ``n_local``.
+    list of FitResult
+        One per seed.
     """
-    from walkfit.fitting import anneal_chains
+    from walkfit.fitting.annealing import local_search
 
-    seeds = list(seeds)
-    first = anneal_chains(objective, x0, seeds=seeds[:1], schedule=schedule,
-                          iterations=iterations, local_search=True, **options)[0]
-    h = int(first.n_local)
-    curve0 = _trace_values(first.trace, "current")
-    out = [{"current": curve0, "fun": float(first.fun), "nit": int(first.nit),
-            "nfev": int(first.nfev), "n_local": h}]
-    if len(seeds) == 1:
-        return out
-    if h >= first.nit:  # pragma: no cover - anneal keeps at least half the budget for SA
-        raise RuntimeError("local search used the whole budget; nothing to share")
-    x_local = first.x_at(h - 1) if h > 0 else np.asarray(x0, dtype=float)
-    local = curve0[:h]
-    # evaluations of chain 0's start and local search: one per SA iteration came after them
-    nfev_local = int(first.nfev) - (int(first.nit) - h)
-    rest = anneal_chains(objective, x_local, seeds=seeds[1:], schedule=schedule,
-                         iterations=iterations - h, local_search=False, **options)
-    best_local = float(np.min(local)) if h > 0 else np.inf
-    for r in rest:
-        out.append({"current": np.concatenate([local, _trace_values(r.trace, "current")]),
-                    "fun": float(min(best_local, r.fun)), "nit": h + int(r.nit),
-                    "nfev": nfev_local + int(r.nfev) - 1, "n_local": h})
-    return out
+    climb_options = {k: v for k, v in options.items() if k in _LOCAL_SEARCH_OPTIONS}
+    record = local_search(objective, x0, iterations=iterations, **climb_options)
+    return anneal_chains(objective, x0, seeds=list(seeds), schedule=schedule, iterations=iterations,
+                         local_search=True, local_search_result=record, **options)
 
 
 def _run_cell(task: _CellTask) -> list[dict]:
-    from walkfit.fitting import anneal_chains
-    from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0
-    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR
-
     start = time.perf_counter()
     objective = make_objective(task.reference, task.objective_factory)
     x0 = start_vector(task.reference)
     if task.local_search and task.share_local_search:
-        chains = shared_local_search_chains(objective, x0, seeds=list(task.seeds),
-                                            schedule=task.schedule, iterations=task.iterations,
-                                            **task.options)
+        results = shared_local_search_chains(objective, x0, seeds=list(task.seeds),
+                                             schedule=task.schedule, iterations=task.iterations,
+                                             **task.options)
     else:
-        chains = [
-            {"current": _trace_values(r.trace, "current"), "fun": float(r.fun), "nit": int(r.nit),
-             "nfev": int(r.nfev), "n_local": int(r.n_local)}
-            for r in anneal_chains(objective, x0, seeds=list(task.seeds), schedule=task.schedule,
-                                   iterations=task.iterations, local_search=task.local_search,
-                                   **task.options)
-        ]
+        results = anneal_chains(objective, x0, seeds=list(task.seeds), schedule=task.schedule,
+                                iterations=task.iterations, local_search=task.local_search,
+                                **task.options)
     wall = time.perf_counter() - start
     rows = []
-    for run, seed, res in zip(task.runs, task.seeds, chains):
-        curve = res["current"]
+    for run, seed, result in zip(task.runs, task.seeds, results):
+        curve = result.trace["current"].to_numpy(dtype=float)
         it, value = convergence_point(curve, task.window, task.tol, task.rtol, task.truncate)
         rows.append({
             "clip": task.reference.name,
@@ -495,10 +471,10 @@ def _run_cell(task: _CellTask) -> list[dict]:
             "iterations_to_converge": it,
             "converged_value": value,
             "final_value": float(curve[-1]),
-            "best_value": res["fun"],
-            "nit": res["nit"],
-            "n_local": res["n_local"],
-            "nfev": res["nfev"],
+            "best_value": float(result.fun),
+            "nit": int(result.nit),
+            "n_local": int(result.n_local),
+            "nfev": int(result.nfev),
             "task_wall": wall,
         })
     return rows
@@ -600,20 +576,15 @@ class Table2Result:
 
     def rerun_cell(self, clip, local_search, schedule, objective_factory=None) -> pd.DataFrame:
         """Run one cell again from its recorded seeds; returns its run rows (wall column dropped)."""
-        ref = {r.name: r for r in self.references}.get(clip)
-        if ref is None:
-            raise ValueError(f"clip must be one of {sorted(r.name for r in self.references)}, got {clip!r}")
+        references = {r.name: r for r in self.references}
+        ref = references[check_option(clip, "clip", sorted(references))]
         mask = ((self.runs["clip"] == clip) & (self.runs["local_search"] == bool(local_search))
                 & (self.runs["schedule"] == schedule))
         cell = self.runs[mask]
         if cell.empty:
-            raise ValueError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
+            raise InputError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
         s = self.settings
-        options = {"t0": float(s["t0"])} if s.get("t0") is not None else {}
-        if s["c_by_clip"].get(clip) is not None:
-            options["c"] = s["c_by_clip"][clip]
-        if s.get("neighbour") is not None:
-            options["neighbour"] = s["neighbour"]
+        options = _run_options(s.get("t0"), s["c_by_clip"].get(clip), s["neighbour"])
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
                          s["iterations"], options, s["window"], s["tol"], s["rtol"],
@@ -621,9 +592,85 @@ class Table2Result:
         return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
 
 
-def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
-               local_search=(True, False), t0=None, c="auto", seed=0, window=200, tol=None,
-               rtol=None, truncate_window=True, target_acceptance=0.5, neighbour=None,
+def _run_options(t0, c, neighbour) -> dict:
+    """The options every run of a clip passes to annealing: ``t0`` and ``c`` when set, the neighbour."""
+    options = {"t0": float(t0)} if t0 is not None else {}
+    if c is not None:
+        options["c"] = float(c)
+    options["neighbour"] = neighbour
+    return options
+
+
+def _check_positive_or_none(value, name):
+    return None if value is None else check_positive(value, name)
+
+
+def _check_grid(*, runs, iterations, schedules, local_search, t0, c, seed, window, tol, rtol,
+                truncate_window, target_acceptance, neighbour, share_local_search, jobs, progress,
+                chains_per_task) -> dict:
+    """:func:`run_table2`'s arguments, validated, as its result's ``settings`` record them."""
+    schedules = tuple(schedules)
+    if not schedules:
+        raise InputError("schedules must name at least one schedule, got none")
+    local_search = tuple(local_search)
+    if not local_search:
+        raise InputError("local_search must hold True and/or False, got none")
+    if isinstance(c, str) and c != "auto":
+        raise InputError(f"c must be a positive number, 'auto' or None, got {c!r}")
+    if tol is not None and rtol is not None:
+        raise InputError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
+    validate_jobs(jobs)
+    check_callable(progress, "progress", allow_none=True)
+    if chains_per_task is not None:
+        check_integer(chains_per_task, "chains_per_task", min_val=1)
+    return {
+        "seed": check_integer(seed, "seed", min_val=0),
+        "iterations": check_integer(iterations, "iterations", min_val=2),
+        "runs": check_integer(runs, "runs", min_val=1),
+        "schedules": tuple(check_option(name, "schedules", SCHEDULES) for name in schedules),
+        "local_search": tuple(check_bool(flag, "local_search") for flag in local_search),
+        "t0": _check_positive_or_none(t0, "t0"),
+        "c": c if isinstance(c, str) else _check_positive_or_none(c, "c"),
+        "neighbour": DEFAULT_NEIGHBOUR if neighbour is None else check_neighbour(neighbour),
+        "target_acceptance": check_target_acceptance(target_acceptance),
+        "window": check_integer(window, "window", min_val=1),
+        "tol": _check_positive_or_none(tol, "tol"),
+        "rtol": _check_positive_or_none(rtol, "rtol"),
+        "truncate_window": check_bool(truncate_window, "truncate_window"),
+        "share_local_search": check_bool(share_local_search, "share_local_search"),
+    }
+
+
+def _grid_tasks(references, settings: dict, chains_per_task, objective_factory):
+    """The tasks of the grid (cells, or parts of cells of ``chains_per_task`` runs) and C per clip."""
+    runs = settings["runs"]
+    step = chains_per_task or runs
+    tasks, c_by_clip = [], {}
+    for ref in references:
+        c = settings["c"]
+        if c == "auto":
+            c = calibrated_c(ref, settings["t0"], settings["target_acceptance"], objective_factory,
+                             settings["neighbour"])
+        c_by_clip[ref.name] = c
+        options = _run_options(settings["t0"], c, settings["neighbour"])
+        for ls in settings["local_search"]:
+            for schedule in settings["schedules"]:
+                seeds = cell_seeds(settings["seed"], ref.name, ls, schedule, runs)
+                for lo in range(0, runs, step):
+                    index = tuple(range(lo, min(lo + step, runs)))
+                    tasks.append(_CellTask(
+                        ref, STYLE_OF_CLIP.get(ref.name, ref.name), ls, schedule, index,
+                        seeds[lo:lo + len(index)], settings["iterations"], options,
+                        settings["window"], settings["tol"], settings["rtol"],
+                        settings["truncate_window"], settings["share_local_search"],
+                        objective_factory))
+    return tasks, c_by_clip
+
+
+def run_table2(clips=None, *, runs=DEFAULT_RUNS, iterations=DEFAULT_ITERATIONS,
+               schedules=PAPER_TABLE2_SCHEDULES, local_search=(True, False), t0=None, c="auto",
+               seed=0, window=DEFAULT_WINDOW, tol=None, rtol=None, truncate_window=True,
+               target_acceptance=DEFAULT_TARGET_ACCEPTANCE, neighbour=None,
                share_local_search=True, jobs=1, scheduler=None, progress=None,
                chains_per_task=None, clip_dir=None, objective_factory=None) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
@@ -637,7 +684,8 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     iterations : int, default 1000
         Iterations of each run (local search included, as in the paper).
     schedules : sequence of str, default ('cos', 'power', 'linear')
-        Cooling schedules, from :data:`SCHEDULES`.
+        Cooling schedules, from :data:`walkfit.fitting.schedules.SCHEDULES`; the default is the
+        paper's Table 2 (:data:`PAPER_TABLE2_SCHEDULES`).
     local_search : sequence of bool, default (True, False)
         Hill climbing before annealing or not.
     t0 : float or None
@@ -661,7 +709,7 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     seed : int, default 0
         Master seed (see :func:`derive_seed`).
     window : int, default 200
-        Convergence window (iterations).
+        Convergence window (iterations), :data:`walkfit.fitting.convergence.DEFAULT_WINDOW`.
     tol, rtol : float or None
         Absolute or relative convergence tolerance (at most one); neither uses
         :func:`walkfit.fitting.convergence`'s default (relative 0.2 %).
@@ -677,10 +725,9 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
         ``progress(done, total)`` after each task (a task is a cell, or part of one).
     chains_per_task : int or None
         Split each cell into tasks of at most this many batched chains (default: the whole cell
-        in one task, which makes serial, process and Dask runs bitwise identical). Splitting
-        changes the batch shapes the objective sees; :class:`WalkObjective`'s rows agree across
-        batch sizes to floating-point rounding (about 1e-17), not always bitwise, so split runs
-        agree with unsplit ones to rounding.
+        in one task). The runs are the same either way, bit for bit, and so are serial, process
+        and Dask runs: :class:`WalkObjective` gives a row the same bits in any batch (tested in
+        ``tests/test_objective.py``), and every chain draws from its own seed.
     clip_dir : str or Path or None
         Folder for clip names.
     objective_factory : callable or None
@@ -691,69 +738,17 @@ def run_table2(clips=None, *, runs=10, iterations=1000, schedules=SCHEDULES[:3],
     -------
     Table2Result
     """
-    runs = _check_count("runs", runs)
-    iterations = _check_count("iterations", iterations, minimum=2)
-    window = _check_count("window", window)
-    schedules = tuple(schedules)
-    if not schedules:
-        raise ValueError("schedules must name at least one schedule")
-    for s in schedules:
-        if s not in SCHEDULES:
-            raise ValueError(f"schedules must be drawn from {SCHEDULES}, got {s!r}")
-    local_search = tuple(local_search)
-    if not local_search or not all(isinstance(v, (bool, np.bool_)) for v in local_search):
-        raise ValueError(f"local_search must hold True and/or False, got {local_search!r}")
-    local_search = tuple(bool(v) for v in local_search)
-    validate_jobs(jobs)
-    if progress is not None and not callable(progress):
-        raise ValueError(f"progress must be a callable (done, total) or None, got {progress!r}")
-    if tol is not None and rtol is not None:
-        raise ValueError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
-    auto_c = isinstance(c, str)
-    if auto_c and c != "auto":
-        raise ValueError(f"c must be a positive number, 'auto' or None, got {c!r}")
-    if not (0 < target_acceptance < 1):
-        raise ValueError(f"target_acceptance must be in (0, 1), got {target_acceptance!r}")
-    for name, value in (("t0", t0), ("c", None if auto_c else c), ("tol", tol), ("rtol", rtol)):
-        if value is not None and not (np.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a positive finite number or None, got {value!r}")
-    if chains_per_task is not None:
-        chains_per_task = _check_count("chains_per_task", chains_per_task)
-    _check_count("seed", seed, minimum=0)
-    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour
-
-    neighbour = DEFAULT_NEIGHBOUR if neighbour is None else check_neighbour(neighbour)
+    settings = _check_grid(
+        runs=runs, iterations=iterations, schedules=schedules, local_search=local_search, t0=t0,
+        c=c, seed=seed, window=window, tol=tol, rtol=rtol, truncate_window=truncate_window,
+        target_acceptance=target_acceptance, neighbour=neighbour,
+        share_local_search=share_local_search, jobs=jobs, progress=progress,
+        chains_per_task=chains_per_task)
     references = resolve_references(clips, clip_dir)
-    step = chains_per_task or runs
-    tasks = []
-    c_by_clip = {}
-    for ref in references:
-        style = DEFAULT_STYLES.get(ref.name, ref.name)
-        options = {"t0": float(t0)} if t0 is not None else {}
-        if auto_c:
-            options["c"] = calibrated_c(ref, t0, target_acceptance, objective_factory, neighbour)
-        elif c is not None:
-            options["c"] = float(c)
-        c_by_clip[ref.name] = options.get("c")
-        options["neighbour"] = neighbour
-        for ls in local_search:
-            for sched in schedules:
-                seeds = cell_seeds(seed, ref.name, ls, sched, runs)
-                for lo in range(0, runs, step):
-                    idx = tuple(range(lo, min(lo + step, runs)))
-                    tasks.append(_CellTask(ref, style, ls, sched, idx, seeds[lo:lo + len(idx)],
-                                           iterations, options, window, tol, rtol,
-                                           bool(truncate_window), bool(share_local_search),
-                                           objective_factory))
+    tasks, c_by_clip = _grid_tasks(references, settings, chains_per_task, objective_factory)
     start = time.perf_counter()
     chunks = run_tasks(_run_cell, tasks, jobs=jobs, scheduler=scheduler, progress=progress)
     wall = time.perf_counter() - start
     run_table = pd.DataFrame([row for chunk in chunks for row in chunk])
-    settings = {"seed": int(seed), "iterations": iterations, "runs": runs,
-                "schedules": schedules, "local_search": local_search, "t0": t0, "c": c,
-                "c_by_clip": c_by_clip, "neighbour": neighbour,
-                "target_acceptance": target_acceptance,
-                "window": window, "tol": tol, "rtol": rtol,
-                "truncate_window": bool(truncate_window),
-                "share_local_search": bool(share_local_search), "clips": [r.name for r in references]}
+    settings = {**settings, "c": c, "c_by_clip": c_by_clip, "clips": [r.name for r in references]}
     return Table2Result(summarise_runs(run_table), run_table, settings, wall, references)

@@ -66,3 +66,8 @@ def test_bad_arguments(kwargs, word):
         convergence(np.ones(10), **kwargs)
     with pytest.raises(ValueError, match="one-dimensional"):
         convergence(np.ones((3, 3)))
+
+
+def test_a_window_that_is_not_an_integer_is_a_type_error():
+    with pytest.raises(TypeError, match="window"):
+        convergence(np.ones(10), window=2.5)

@@ -9,8 +9,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from walkfit.attributes import NEIGHBOUR_STEPS, PhaseFrames
-from walkfit.fitting import (DEFAULT_WEIGHTS, GROUPS, PENALTY, WalkObjective, anneal,
-                             anneal_chains, calibrate_c, synthetic_reference)
+from walkfit.fitting import (
+    DEFAULT_WEIGHTS,
+    GROUPS,
+    PENALTY,
+    WalkObjective,
+    anneal,
+    anneal_chains,
+    calibrate_c,
+    synthetic_reference,
+)
 from walkfit.fitting.neighbours import NEIGHBOURS, draw_moves
 from walkfit.generator import generate_positions
 
@@ -197,8 +205,10 @@ def test_bad_arguments(ref, kwargs, word):
 
 
 def test_bad_inputs(f):
-    with pytest.raises(ValueError, match="reference"):
+    with pytest.raises(TypeError, match="reference"):   # a name is not a ReferenceWalk
         WalkObjective("07_01")
+    with pytest.raises(TypeError, match="sampling_period"):
+        WalkObjective(f.reference, sampling_period=2.5)
     with pytest.raises(ValueError, match=r"\(14,\)"):
         f(np.zeros(13))
     assert f(np.full(14, np.nan)) >= 2 * PENALTY  # non-finite: penalised, not a crash
@@ -230,7 +240,10 @@ def test_synthetic_reference_options():
     pf = PhaseFrames(20, 10, 22)
     assert synthetic_reference(seed=1, phase_frames=pf).n_frames == pf.cycle_frames
     for kw, word in (({"noise": -1.0}, "noise"), ({"sway": 90.0}, "sway"),
-                     ({"phase_frames": (1, 2, 3)}, "phase_frames"),
                      ({"hidden": np.zeros(14)}, "ease_exponent")):
         with pytest.raises(ValueError, match=word):
+            synthetic_reference(**kw)
+    for kw, word in (({"phase_frames": (1, 2, 3)}, "phase_frames"), ({"noise": "0.01"}, "noise"),
+                     ({"skeleton": "cmu"}, "skeleton")):
+        with pytest.raises(TypeError, match=word):
             synthetic_reference(**kw)

@@ -60,8 +60,16 @@ def test_single_iteration_is_greedy():
     ({"name": "cos", "t0": 0.0, "n": 10}, "t0"),
     ({"name": "cos", "t0": float("nan"), "n": 10}, "t0"),
     ({"name": "cos", "t0": 1.0, "n": 0}, "n"),
-    ({"name": "cos", "t0": 1.0, "n": 2.5}, "n"),
 ])
-def test_bad_arguments(kwargs, word):
+def test_bad_values_are_value_errors_naming_the_parameter(kwargs, word):
     with pytest.raises(ValueError, match=word):
+        temperature_schedule(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs,word", [
+    ({"name": "cos", "t0": 1.0, "n": 2.5}, "n"),
+    ({"name": "cos", "t0": "hot", "n": 10}, "t0"),
+])
+def test_wrong_types_are_type_errors_naming_the_parameter(kwargs, word):
+    with pytest.raises(TypeError, match=word):
         temperature_schedule(**kwargs)

@@ -18,6 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from walkfit.errors import InputError
+from walkfit.validation import check_array, check_integer, check_scalar
+
 #: Default relative tolerance (fraction of the value at i).
 DEFAULT_RTOL: float = 0.002
 #: Default window length, iterations (the paper's 200).
@@ -80,17 +83,14 @@ def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
     >>> convergence(v, window=10, tol=0.01, truncate=True).iteration
     3
     """
-    v = np.asarray(values, dtype=float)
+    v = check_array(values, "values", finite=False)
     if v.ndim != 1:
-        raise ValueError(f"values must be one-dimensional, got shape {v.shape}")
-    if isinstance(window, bool) or int(window) != window or window < 1:
-        raise ValueError(f"window must be an integer >= 1, got {window!r}")
-    window = int(window)
+        raise InputError(f"values must be one-dimensional, got shape {v.shape}")
+    window = check_integer(window, "window", min_val=1)
     if tol is not None and rtol is not None:
-        raise ValueError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
-    for name, val in (("tol", tol), ("rtol", rtol)):
-        if val is not None and not (np.isfinite(val) and val >= 0):
-            raise ValueError(f"{name} must be a finite number >= 0, got {val!r}")
+        raise InputError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
+    tol = None if tol is None else check_scalar(tol, "tol", min_val=0)
+    rtol = None if rtol is None else check_scalar(rtol, "rtol", min_val=0)
     if truncate and v.size:
         # Padding with copies of the last value leaves every window's spread unchanged.
         v = np.concatenate([v, np.full(window - 1, v[-1])])
@@ -100,9 +100,9 @@ def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
     windows = sliding_window_view(v, window)  # (N - window + 1, window)
     start = windows[:, 0]
     if tol is not None:
-        limit = np.full(start.shape, float(tol))
+        limit = np.full(start.shape, tol)
     else:
-        limit = (DEFAULT_RTOL if rtol is None else float(rtol)) * np.abs(start)
+        limit = (DEFAULT_RTOL if rtol is None else rtol) * np.abs(start)
     ok = np.all(np.abs(windows - start[:, None]) <= limit[:, None], axis=1)
     hits = np.flatnonzero(ok)
     if hits.size == 0:

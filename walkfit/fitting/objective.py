@@ -25,15 +25,16 @@ reachable one, while both still grow with how far they are from being valid.
 from __future__ import annotations
 
 import math
-import numbers
 
 import numpy as np
 import pandas as pd
 
 from walkfit.attributes import VECTOR_NAMES, bounds, default_attributes
+from walkfit.errors import InputError
 from walkfit.generator import generate_positions, root_relative_chunks
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import limb_lengths
+from walkfit.validation import check_array, check_instance, check_integer, check_scalar
 
 #: Joint groups of eq. (2) and their LOA1 joints.
 GROUP_JOINTS: dict = {
@@ -60,21 +61,19 @@ def _weights(weights) -> dict:
     if isinstance(weights, dict):
         unknown = set(weights) - set(GROUPS)
         if unknown:
-            raise ValueError(f"weights: unknown joint group(s) {sorted(unknown)}; "
+            raise InputError(f"weights: unknown joint group(s) {sorted(unknown)}; "
                              f"allowed {list(GROUPS)}")
         out.update(weights)
     else:
-        vals = list(np.asarray(weights, dtype=float).ravel())
+        vals = list(check_array(weights, "weights").ravel())
         if len(vals) != len(GROUPS):
-            raise ValueError(f"weights must be a dict by group or {len(GROUPS)} numbers "
+            raise InputError(f"weights must be a dict by group or {len(GROUPS)} numbers "
                              f"{list(GROUPS)}, got {weights!r}")
         out = dict(zip(GROUPS, vals))
     for g, w in out.items():
-        if isinstance(w, bool) or not isinstance(w, numbers.Real) or not np.isfinite(w) or w < 0:
-            raise ValueError(f"weights[{g!r}] must be a finite number >= 0, got {w!r}")
-        out[g] = float(w)
+        out[g] = check_scalar(w, f"weights[{g!r}]", min_val=0)
     if sum(out.values()) <= 0:
-        raise ValueError(f"weights must not all be 0, got {out}")
+        raise InputError(f"weights must not all be 0, got {out}")
     return out
 
 
@@ -115,12 +114,8 @@ class WalkObjective:
     """
 
     def __init__(self, reference, weights=None, sampling_period: int = DEFAULT_SAMPLING_PERIOD):
-        if not isinstance(reference, ReferenceWalk):
-            raise ValueError(f"reference must be a ReferenceWalk, got {type(reference).__name__}")
-        if (isinstance(sampling_period, bool) or not isinstance(sampling_period, numbers.Integral)
-                or sampling_period < 1):
-            raise ValueError(f"sampling_period must be an integer >= 1 (frames), "
-                             f"got {sampling_period!r}")
+        check_instance(reference, "reference", ReferenceWalk)
+        sampling_period = check_integer(sampling_period, "sampling_period (frames)", min_val=1)
         self.reference = reference
         self.skeleton = reference.skeleton
         self.phase_frames = reference.phase_frames
@@ -168,7 +163,7 @@ class WalkObjective:
         single = X.ndim == 1
         X = np.atleast_2d(X)
         if X.ndim != 2 or X.shape[1] != len(VECTOR_NAMES):
-            raise ValueError(f"x must have shape (14,) or (B, 14), got {np.shape(x)}")
+            raise InputError(f"x must have shape (14,) or (B, 14), got {np.shape(x)}")
         return X, single
 
     def box_distance(self, x) -> np.ndarray:
@@ -283,9 +278,9 @@ class WalkObjective:
     def _single_squared(self, x):
         X, single = self._as_batch(x)
         if not single:
-            raise ValueError(f"x must have shape (14,), got {np.shape(x)}")
+            raise InputError(f"x must have shape (14,), got {np.shape(x)}")
         if self.box_distance(X)[0] > 0:
-            raise ValueError("x is outside Table 1's attribute box: no breakdown; "
+            raise InputError("x is outside Table 1's attribute box: no breakdown; "
                              f"bounds are {self.lower.tolist()} .. {self.upper.tolist()}")
         sq, _ = self._squared(X)
         return sq[0]  # (K, 9)

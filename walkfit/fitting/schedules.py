@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from walkfit.validation import check_integer, check_option, check_positive
+
 #: Schedule names accepted by :func:`temperature_schedule`.
 SCHEDULES: tuple[str, ...] = ("linear", "cos", "power", "tanh")
 
@@ -53,14 +55,9 @@ def temperature_schedule(name: str, t0: float, n: int) -> np.ndarray:
     >>> float(t[0]), float(t[50]), float(t[100])
     (400.0, 200.0, 0.0)
     """
-    if name not in SCHEDULES:
-        raise ValueError(f"schedule must be one of {SCHEDULES}, got {name!r}")
-    t0 = float(t0)
-    if not (np.isfinite(t0) and t0 > 0):
-        raise ValueError(f"t0 must be a finite number > 0, got {t0!r}")
-    if isinstance(n, bool) or int(n) != n or n < 1:
-        raise ValueError(f"n (iterations) must be an integer >= 1, got {n!r}")
-    n = int(n)
+    name = check_option(name, "schedule", SCHEDULES)
+    t0 = check_positive(t0, "t0")
+    n = check_integer(n, "n (iterations)", min_val=1)
     if n == 1:
         return np.zeros(1)
     i = np.arange(n, dtype=float)

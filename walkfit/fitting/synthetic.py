@@ -12,8 +12,6 @@ add what real data has and the model cannot fit exactly:
 """
 from __future__ import annotations
 
-import numbers
-
 import numpy as np
 
 from walkfit.attributes import (
@@ -24,14 +22,19 @@ from walkfit.attributes import (
     default_attributes,
     validate_vector,
 )
+from walkfit.errors import InputError
 from walkfit.generator import generate_positions
+from walkfit.mocap.asf_amc import CMU_FRAME_RATE
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import Skeleton, default_skeleton, limb_lengths
+from walkfit.validation import as_rng, check_instance, check_integer, check_scalar
 
 #: Default half-width of the random hidden vectors, in neighbour ranges around the defaults.
 DEFAULT_SPREAD: float = 3.0
-#: Frame rate of synthetic references (CMU's).
-FRAME_RATE: float = 120.0
+#: Frame rate of synthetic references: CMU's.
+FRAME_RATE: float = CMU_FRAME_RATE
+#: Largest amplitude of the synthetic torso sway, degrees.
+MAX_SWAY_DEG: float = 45.0
 
 
 def random_hidden_vector(skeleton, phase_frames, *, spread=DEFAULT_SPREAD, seed=None,
@@ -50,15 +53,15 @@ def random_hidden_vector(skeleton, phase_frames, *, spread=DEFAULT_SPREAD, seed=
         Half-width in neighbour ranges, >= 0.
     seed : int, Generator or None
     max_tries : int, default 200
-        Draws before giving up (ValueError).
+        Draws before giving up (InputError).
 
     Returns
     -------
     ndarray, shape (14,)
     """
-    if not isinstance(spread, numbers.Real) or not np.isfinite(spread) or spread < 0:
-        raise ValueError(f"spread must be a finite number >= 0, got {spread!r}")
-    rng = np.random.default_rng(seed)
+    spread = check_scalar(spread, "spread", min_val=0)
+    max_tries = check_integer(max_tries, "max_tries", min_val=1)
+    rng = as_rng(seed)
     base = default_attributes(skeleton).to_vector()
     lo, hi = bounds(limb_lengths(skeleton).leg_length)
     for _ in range(max_tries):
@@ -67,7 +70,7 @@ def random_hidden_vector(skeleton, phase_frames, *, spread=DEFAULT_SPREAD, seed=
                                             joints=np.array([0]))
         if not bool(np.asarray(unreachable)[0]):
             return x
-    raise ValueError(f"no reachable vector found in {max_tries} draws with spread={spread}")
+    raise InputError(f"no reachable vector found in {max_tries} draws with spread={spread}")
 
 
 def _upper_body(skeleton: Skeleton) -> np.ndarray:
@@ -120,16 +123,12 @@ def synthetic_reference(hidden=None, phase_frames: PhaseFrames = DEFAULT_PHASE_F
     >>> bool(np.all(synthetic_reference(seed=1).positions == ref.positions))
     True
     """
-    if not isinstance(phase_frames, PhaseFrames):
-        raise ValueError(f"phase_frames must be a PhaseFrames, got {phase_frames!r}")
-    skeleton = default_skeleton() if skeleton is None else skeleton
-    if not isinstance(skeleton, Skeleton):
-        raise ValueError(f"skeleton must be a Skeleton or None, got {type(skeleton).__name__}")
-    for pname, val, top in (("noise", noise, np.inf), ("sway", sway, 45.0)):
-        if (isinstance(val, bool) or not isinstance(val, numbers.Real) or not np.isfinite(val)
-                or not 0 <= val <= top):
-            raise ValueError(f"{pname} must be a number in [0, {top:g}], got {val!r}")
-    rng = np.random.default_rng(seed)
+    check_instance(phase_frames, "phase_frames", PhaseFrames)
+    skeleton = default_skeleton() if skeleton is None else check_instance(
+        skeleton, "skeleton", Skeleton, "a Skeleton or None")
+    noise = check_scalar(noise, "noise", min_val=0, unit="m")
+    sway = check_scalar(sway, "sway", min_val=0, max_val=MAX_SWAY_DEG, unit="deg")
+    rng = as_rng(seed)
     leg = limb_lengths(skeleton).leg_length
     if hidden is None:
         hidden = random_hidden_vector(skeleton, phase_frames, spread=spread, seed=rng)

@@ -2,6 +2,7 @@
 import streamlit as st
 
 from ui import annealing_steps, params, reference
+from walkfit.fitting.annealing import DEFAULT_SCHEDULE
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
 from walkfit.plotting import fitting as fitplots
 
@@ -67,8 +68,8 @@ st.markdown(
     "Some changes only help together (a longer step with wider leg angles, say); this kind of "
     "neighbour can try them in one go.\n\n"
     "   With the **mixed** neighbour (the default) a coin toss chooses the kind at each "
-    "iteration; with **one-attribute** every neighbour is of the first kind, as in walkfit's "
-    "earlier runs. Either way no attribute moves by more than its range.\n"
+    "iteration; with **one-attribute** every neighbour is of the first kind (the paper's "
+    "literal reading). Either way no attribute moves by more than its range.\n"
     "2. **ΔE** = f(neighbour) − f(current): how much worse (positive) or better (negative) it is.\n"
     "3. **The probability** of moving there: 1 if it is better, else exp(−C·ΔE / T).\n"
     "4. **The random draw**: a number u uniform between 0 and 1; the move is **accepted** when "
@@ -76,7 +77,7 @@ st.markdown(
 )
 col_sched, col_neighbour, col_seed = st.columns(3)
 with col_sched:
-    step_schedule = st.selectbox("Schedule", SCHEDULES, index=SCHEDULES.index("power"),
+    step_schedule = st.selectbox("Schedule", SCHEDULES, index=SCHEDULES.index(DEFAULT_SCHEDULE),
                                  key="step_schedule", **params.BOUND)
 with col_neighbour:
     step_neighbour = params.neighbour_select("step_neighbour")

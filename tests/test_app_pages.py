@@ -206,7 +206,8 @@ def test_schedules_page_curves_follow_t0_and_n():
     fig = figure(at, "schedules_chart")
     assert [t["name"] for t in fig["data"]] == ["linear", "cos", "power", "tanh"]
     for tr in fig["data"]:
-        np.testing.assert_allclose(np.asarray(tr["y"], dtype=float), temperature_schedule(tr["name"], 250.0, 200))
+        np.testing.assert_allclose(np.asarray(tr["y"], dtype=float),
+                                   temperature_schedule(tr["name"], 250.0, 200))
     at.slider(key="t0").set_value(600.0).run()
     assert np.asarray(figure(at, "schedules_chart")["data"][0]["y"], dtype=float)[0] == pytest.approx(600.0)
     acc = figure(at, "acceptance_chart")
@@ -242,8 +243,10 @@ def test_schedules_page_step_table_follows_the_mixed_neighbours_draws():
     at = open_page("app_pages/schedules.py", n="300", step_seed="0")
     assert at.selectbox(key="step_neighbour").value == "mixed"
     run = at.session_state["_wf_annealing_steps"][1]
-    assert run.consistent and run.neighbour == "mixed"
+    assert run.neighbour == "mixed"
     table = run.table
+    # the recorded draw decided each move: accepted exactly when u is below the probability
+    assert (table["accepted"] == (table["u"] < table["probability"])).all()
     steps = default_steps()
     dims, moves, u = draw_moves(np.random.default_rng(0), 300, steps, "mixed")
     m = len(table)
@@ -281,9 +284,10 @@ def test_schedules_page_one_attribute_neighbour_from_the_control_and_the_link():
     at.selectbox(key="step_neighbour").set_value("one-attribute").run()
     assert not at.exception, [e.value for e in at.exception]
     run = at.session_state["_wf_annealing_steps"][1]
-    assert run.consistent and run.neighbour == "one-attribute"
-    dims, moves, _ = draw_moves(np.random.default_rng(0), 300, default_steps(), "one-attribute")
+    assert run.neighbour == "one-attribute"
+    dims, moves, u = draw_moves(np.random.default_rng(0), 300, default_steps(), "one-attribute")
     m = len(run.table)
+    np.testing.assert_array_equal(run.table["u"], u[:m])   # the draws of the seed, read back
     assert list(run.table["attribute"]) == [VECTOR_NAMES[d] for d in dims[:m]]
     assert run.table["step"].notna().all()
     at.slider(key="step").set_value(3).run()
@@ -530,3 +534,12 @@ def test_fit_page_chooses_its_clip(cmu_dir, monkeypatch):
     at.button[0].click().run()
     assert at.session_state["_wf_fit_result"].reference_name == "07_12"
     assert at.selectbox(key="fit_reference").value == "cmu:07_12"
+
+
+def test_first_decisions_are_cached_by_the_references_value_not_its_identity():
+    from ui import annealing_steps
+    from walkfit.fitting import synthetic_reference
+
+    a, same, other = synthetic_reference(seed=0), synthetic_reference(seed=0), synthetic_reference(seed=1)
+    assert annealing_steps._reference_key(a) == annealing_steps._reference_key(same)
+    assert annealing_steps._reference_key(a) != annealing_steps._reference_key(other)

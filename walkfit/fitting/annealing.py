@@ -74,8 +74,8 @@ DEFAULT_SCHEDULE: str = "power"
 DEFAULT_LOCAL_SEARCH_SWEEPS: int = 100
 #: The local search's cap of iterations per attribute and pass. Small caps with repeated passes
 #: interleave the attributes, which the reach limits (step length against the leg angles) need:
-#: on the four CMU test clips the median 1000-iteration fit ends 0.2-3.4 % above the best known
-#: with 2, 2-9 % with 20 (docs/FITTING.md).
+#: on the four CMU test clips the median 1000-iteration fit ends 0.2-2.8 % above the best known
+#: with 2, 1.4-3.8 % with 20 (``python scripts/local_search_caps.py``, docs/FITTING.md).
 DEFAULT_LOCAL_SEARCH_MAX_STEPS: int = 2
 #: Iterations whose moves are gathered into one ``(block, K, D)`` array at a time. Each chain's
 #: moves are drawn up front as its own ``(m, D)`` array; gathering one iteration's ``(K, D)`` row

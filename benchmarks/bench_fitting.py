@@ -25,8 +25,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from walkfit.attributes import NEIGHBOUR_STEPS  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb  # noqa: E402
-from walkfit.fitting import synthetic_reference  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb, synthetic_reference  # noqa: E402
 from walkfit.generator import generate_root_relative  # noqa: E402
 
 

@@ -64,8 +64,8 @@ def register(subparsers) -> None:
     """Add the ``table2`` and ``compare`` subcommands."""
     from walkfit.experiments.peers import PEERS
     from walkfit.experiments.table2 import PAPER_TABLE2_SCHEDULES
-    from walkfit.fitting.schedules import SCHEDULES
     from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
+    from walkfit.fitting.schedules import SCHEDULES
 
     p = subparsers.add_parser(
         "table2", help="reproduce the paper's Table 2",

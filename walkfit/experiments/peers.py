@@ -52,6 +52,8 @@ from walkfit.validation import as_rng, check_callable, check_integer, check_opti
 
 __all__ = [
     "PEERS",
+    "DEFAULT_BUDGET",
+    "DEFAULT_SEEDS",
     "BudgetedObjective",
     "PeerResult",
     "available_peers",
@@ -72,6 +74,11 @@ PEERS: tuple[str, ...] = (
     "cma_es",
 )
 
+#: Default evaluation budget per run: the evaluations of walkfit's default 1000-iteration
+#: annealing without local search (one per iteration, plus the start).
+DEFAULT_BUDGET: int = 1000
+#: Default runs (seeds) per optimiser and clip.
+DEFAULT_SEEDS: int = 5
 #: Population size multiplier of differential evolution (population = 5 x 14 = 70).
 DE_POPSIZE = 5
 #: CMA-ES initial step size in the unit box.
@@ -445,8 +452,8 @@ def _run_peer_task(task: _PeerTask) -> dict:
     }
 
 
-def compare_peers(clips=None, *, budget=1000, seeds=5, optimisers=None, seed=0, jobs=1,
-                  scheduler=None, progress=None, objective_factory=None,
+def compare_peers(clips=None, *, budget=DEFAULT_BUDGET, seeds=DEFAULT_SEEDS, optimisers=None,
+                  seed=0, jobs=1, scheduler=None, progress=None, objective_factory=None,
                   clip_dir=None) -> pd.DataFrame:
     """Run every peer on every clip with the same budget; one row per run.
 

@@ -15,7 +15,6 @@ script imports the ``walkfit`` of the checkout it sits in).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -23,7 +22,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bench_fitting import rate  # noqa: E402
+from bench_fitting import rate, report  # noqa: E402
 
 from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb, synthetic_reference  # noqa: E402
 
@@ -59,12 +58,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seconds", type=float, default=1.0)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    out = measure(args.seconds)
-    if args.json:
-        print(json.dumps(out, indent=2))
-    else:
-        for name, value in out.items():
-            print(f"{name:45s} {value:>12,.0f}")
+    report(measure(args.seconds), args.json)
     return 0
 
 

@@ -96,12 +96,17 @@ def main(argv=None) -> int:
     hc = hill_climb(f, x0)
     out["hill_climb_iterations_per_s"] = rate(lambda: hill_climb(f, x0), hc.nit, s)
     out["sampled_frames"] = int(len(f.frames))
-    if args.json:
+    report(out, args.json)
+    return 0
+
+
+def report(out: dict, as_json: bool) -> None:
+    """Print the measured numbers, as JSON or one per line."""
+    if as_json:
         print(json.dumps(out, indent=2))
     else:
         for k, v in out.items():
-            print(f"{k:40s} {v:>14,.0f}")
-    return 0
+            print(f"{k:45s} {v:>14,.0f}")
 
 
 if __name__ == "__main__":

@@ -66,8 +66,8 @@ class Decisions:
             ``change`` in the attribute's unit, signed.
         """
         move = self.moves[row]
-        d = largest_component(move, default_steps())
-        return VECTOR_NAMES[d], float(move[d])
+        changed = largest_component(move, default_steps())
+        return VECTOR_NAMES[changed], float(move[changed])
 
 
 def _compute(ref: ReferenceWalk, schedule: str, t0: float, n: int, c: float, seed: int,

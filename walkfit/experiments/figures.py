@@ -284,9 +284,10 @@ def table2_boxes(runs: pd.DataFrame, value: str = "iterations_to_converge") -> g
     settings = runs[["local_search", "schedule"]].drop_duplicates()
     settings = sorted(settings.itertuples(index=False),
                       key=lambda r: (not r.local_search, _schedule_rank(r.schedule)))
-    for i, (ls, sched) in enumerate(settings):
-        part = runs[(runs["local_search"] == ls) & (runs["schedule"] == sched)]
-        fig.add_trace(go.Box(x=part["clip"], y=part[value], name=f"LS {'yes' if ls else 'no'}, {sched}",
+    for i, (with_local_search, sched) in enumerate(settings):
+        part = runs[(runs["local_search"] == with_local_search) & (runs["schedule"] == sched)]
+        fig.add_trace(go.Box(x=part["clip"], y=part[value],
+                             name=f"LS {'yes' if with_local_search else 'no'}, {sched}",
                              marker_color=_COLOURS[i % len(_COLOURS)], boxpoints="all",
                              jitter=0.3, pointpos=0))
     fig.update_layout(boxmode="group", title=f"Table 2 runs: {value}", xaxis_title="clip",
@@ -396,11 +397,12 @@ def local_search_runs(objective, x0, *, iterations=DEFAULT_ITERATIONS, schedule=
     """
     from walkfit.fitting import anneal
 
-    s = derive_seed(seed, "fig10")
+    run_seed = derive_seed(seed, "fig10")
     return {
-        label: anneal(objective, x0, schedule=schedule, iterations=iterations, local_search=ls,
-                      seed=s, **_fit_options(t0, c))
-        for label, ls in (("with local search", True), ("without local search", False))
+        label: anneal(objective, x0, schedule=schedule, iterations=iterations,
+                      local_search=with_local_search, seed=run_seed, **_fit_options(t0, c))
+        for label, with_local_search in (("with local search", True),
+                                         ("without local search", False))
     }
 
 
@@ -448,13 +450,13 @@ def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=DEFAULT_ITERATIONS,
             seeds = [derive_seed(seed, "t0c", f"{t0:g}", f"{c:g}", k) for k in range(runs)]
             results = anneal_chains(objective, x0, seeds=seeds, schedule=schedule, t0=float(t0),
                                     c=float(c), iterations=iterations, local_search=local_search)
-            for k, (s, r) in enumerate(zip(seeds, results)):
+            for k, (run_seed, r) in enumerate(zip(seeds, results)):
                 cur = r.trace["current"].to_numpy(dtype=float)
-                it, val = convergence_point(cur, window)
-                rows.append({"t0": float(t0), "c": float(c), "run": k, "seed": s,
+                to_converge, val = convergence_point(cur, window)
+                rows.append({"t0": float(t0), "c": float(c), "run": k, "seed": run_seed,
                              "start_value": float(r.fun0), "final_value": float(cur[-1]),
                              "best_value": float(r.fun), "max_value": float(cur.max()),
-                             "iterations_to_converge": it, "converged_value": val})
+                             "iterations_to_converge": to_converge, "converged_value": val})
             done += 1
             if progress is not None:
                 progress(done, total)

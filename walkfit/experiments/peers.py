@@ -295,9 +295,9 @@ def _run_walkfit_sa(f, x0, budget, seed, local_search):
     check_integer(budget, "budget", min_val=3)   # the start and two SA iterations at least
     start, messages, spent = np.asarray(x0, dtype=float), [], 0
     if local_search:
-        hc = hill_climb(f, start, max_iterations=budget // 4)
-        start, spent = hc.x, int(hc.nfev)
-        messages.append(f"hill climbing: {hc.nit} iterations, {hc.nfev} evaluations")
+        climbed = hill_climb(f, start, max_iterations=budget // 4)
+        start, spent = climbed.x, int(climbed.nfev)
+        messages.append(f"hill climbing: {climbed.nit} iterations, {climbed.nfev} evaluations")
     sa_iterations = budget - spent - 1
     if sa_iterations >= 2:
         result = anneal(f, start, schedule=DEFAULT_SCHEDULE, iterations=sa_iterations,

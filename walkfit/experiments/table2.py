@@ -120,11 +120,13 @@ def paper_table2() -> pd.DataFrame:
     clips = list(STYLE_OF_CLIP)
     rows = []
     for line in _PAPER_ROWS.strip().splitlines():
-        no, ls, sched, im, isd, vm, vsd = line.split()
-        clip = clips[int(no) - 1]
-        rows.append({"style_no": int(no), "clip": clip, "style": STYLE_OF_CLIP[clip],
-                     "local_search": ls == "yes", "schedule": sched, "iters_mean": float(im),
-                     "iters_std": float(isd), "value_mean": float(vm), "value_std": float(vsd)})
+        style_no, with_local_search, schedule, *figures = line.split()
+        iters_mean, iters_std, value_mean, value_std = (float(v) for v in figures)
+        clip = clips[int(style_no) - 1]
+        rows.append({"style_no": int(style_no), "clip": clip, "style": STYLE_OF_CLIP[clip],
+                     "local_search": with_local_search == "yes", "schedule": schedule,
+                     "iters_mean": iters_mean, "iters_std": iters_std, "value_mean": value_mean,
+                     "value_std": value_std})
     return pd.DataFrame(rows)
 
 
@@ -457,7 +459,8 @@ def _run_cell(task: _CellTask) -> list[dict]:
     rows = []
     for run, seed, result in zip(task.runs, task.seeds, results):
         curve = result.trace["current"].to_numpy(dtype=float)
-        it, value = convergence_point(curve, task.window, task.tol, task.rtol, task.truncate)
+        to_converge, value = convergence_point(curve, task.window, task.tol, task.rtol,
+                                               task.truncate)
         rows.append({
             "clip": task.reference.name,
             "style": task.style,
@@ -468,7 +471,7 @@ def _run_cell(task: _CellTask) -> list[dict]:
             "t0": task.options.get("t0", DEFAULT_T0),
             "c": task.options.get("c", DEFAULT_C),
             "neighbour": task.options.get("neighbour", DEFAULT_NEIGHBOUR),
-            "iterations_to_converge": it,
+            "iterations_to_converge": to_converge,
             "converged_value": value,
             "final_value": float(curve[-1]),
             "best_value": float(result.fun),
@@ -583,12 +586,14 @@ class Table2Result:
         cell = self.runs[mask]
         if cell.empty:
             raise InputError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
-        s = self.settings
-        options = _run_options(s.get("t0"), s["c_by_clip"].get(clip), s["neighbour"])
+        settings = self.settings
+        options = _run_options(settings.get("t0"), settings["c_by_clip"].get(clip),
+                               settings["neighbour"])
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
-                         s["iterations"], options, s["window"], s["tol"], s["rtol"],
-                         s["truncate_window"], s["share_local_search"], objective_factory)
+                         settings["iterations"], options, settings["window"], settings["tol"],
+                         settings["rtol"], settings["truncate_window"],
+                         settings["share_local_search"], objective_factory)
         return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
 
 
@@ -653,14 +658,14 @@ def _grid_tasks(references, settings: dict, chains_per_task, objective_factory):
                              settings["neighbour"])
         c_by_clip[ref.name] = c
         options = _run_options(settings["t0"], c, settings["neighbour"])
-        for ls in settings["local_search"]:
+        for with_local_search in settings["local_search"]:
             for schedule in settings["schedules"]:
-                seeds = cell_seeds(settings["seed"], ref.name, ls, schedule, runs)
-                for lo in range(0, runs, step):
-                    index = tuple(range(lo, min(lo + step, runs)))
+                seeds = cell_seeds(settings["seed"], ref.name, with_local_search, schedule, runs)
+                for first in range(0, runs, step):
+                    index = tuple(range(first, min(first + step, runs)))
                     tasks.append(_CellTask(
-                        ref, STYLE_OF_CLIP.get(ref.name, ref.name), ls, schedule, index,
-                        seeds[lo:lo + len(index)], settings["iterations"], options,
+                        ref, STYLE_OF_CLIP.get(ref.name, ref.name), with_local_search, schedule,
+                        index, seeds[first:first + len(index)], settings["iterations"], options,
                         settings["window"], settings["tol"], settings["rtol"],
                         settings["truncate_window"], settings["share_local_search"],
                         objective_factory))

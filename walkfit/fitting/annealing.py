@@ -136,13 +136,13 @@ def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
     [1.0, 0.0]
     """
     c = check_scalar(c, "c", min_val=0)
-    de, temps = np.broadcast_arrays(np.asarray(delta_e, dtype=float),
-                                    np.asarray(temperature, dtype=float))
-    out = np.zeros(de.shape)
+    delta, temps = np.broadcast_arrays(np.asarray(delta_e, dtype=float),
+                                       np.asarray(temperature, dtype=float))
+    out = np.zeros(delta.shape)
     warm = temps > 0
     with np.errstate(over="ignore"):  # a tiny T overflows the exponent to -inf: exp gives 0
-        out[warm] = np.exp(-c * np.maximum(de[warm], 0.0) / temps[warm])
-    out[de < 0] = 1.0
+        out[warm] = np.exp(-c * np.maximum(delta[warm], 0.0) / temps[warm])
+    out[delta < 0] = 1.0
     return out
 
 
@@ -315,7 +315,7 @@ class LockstepPlan:
 
     @classmethod
     def from_draws(cls, chains: list, c: float) -> LockstepPlan:
-        lengths = np.array([len(d.temperatures) for d in chains], dtype=np.int64)
+        lengths = np.array([len(draws.temperatures) for draws in chains], dtype=np.int64)
         shape = (int(lengths.max()), len(chains))
         temperatures, dimensions = np.zeros(shape), np.zeros(shape, dtype=np.int64)
         thresholds = np.full(shape, -np.inf)

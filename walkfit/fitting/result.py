@@ -51,7 +51,8 @@ class IterationInfo:
     accepted : bool
         Whether the candidate became current.
     dimension : int
-        Index of the attribute that was changed.
+        Index of the attribute that was changed (-1: a simulated-annealing move of every
+        attribute).
     """
 
     iteration: int

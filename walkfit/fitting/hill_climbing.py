@@ -55,7 +55,7 @@ class ClimbSettings:
     sweeps: int
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class AxisTest:
     """One hill-climbing iteration: the better neighbour along one attribute, and the verdict.
 
@@ -67,8 +67,10 @@ class AxisTest:
         Its objective.
     delta : float
         ``value - f(current)``.
-    move : ndarray, shape (D,)
-        ``candidate - current``: ``-r_d`` or ``+r_d`` at the attribute, 0 elsewhere.
+    dimension : int
+        The attribute tested.
+    step : float
+        ``candidate - current`` along it: ``-r_d`` or ``+r_d`` (0 along the others).
     moved : bool
         ``delta <= 0`` (the paper's "not worse"): the candidate becomes current.
     """
@@ -76,8 +78,16 @@ class AxisTest:
     candidate: np.ndarray
     value: float
     delta: float
-    move: np.ndarray
+    dimension: int
+    step: float
     moved: bool
+
+    @property
+    def move(self) -> np.ndarray:
+        """``candidate - current``, shape (D,)."""
+        move = np.zeros(self.candidate.shape)
+        move[self.dimension] = self.step
+        return move
 
 
 def axis_test(objective, x: np.ndarray, fx: float, dimension: int, steps: np.ndarray) -> AxisTest:
@@ -94,9 +104,9 @@ def axis_test(objective, x: np.ndarray, fx: float, dimension: int, steps: np.nda
     values = evaluate(objective, candidates)
     better = int(np.argmin(values))
     delta = float(values[better] - fx)
-    move = np.zeros_like(x)
-    move[dimension] = -steps[dimension] if better == 0 else steps[dimension]
-    return AxisTest(candidates[better], float(values[better]), delta, move, bool(delta <= 0.0))
+    step = -steps[dimension] if better == 0 else steps[dimension]
+    return AxisTest(candidates[better], float(values[better]), delta, dimension, float(step),
+                    delta <= 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -172,7 +182,7 @@ class _Climber:
     settings: ClimbSettings
     callback: object = None
     chain: int = 0
-    rows: list = field(default_factory=list)   # (fx, delta, accepted, dimension, move, x)
+    rows: list = field(default_factory=list)   # (fx, delta, accepted, dimension, step, x)
     stopped: bool = False
     message: str = ""
 
@@ -185,7 +195,7 @@ class _Climber:
         test = axis_test(self.objective, self.x, self.fx, dimension, self.steps)
         if test.moved:
             self.x, self.fx = test.candidate, test.value
-        self.rows.append((self.fx, test.delta, test.moved, dimension, test.move, self.x.copy()))
+        self.rows.append((self.fx, test.delta, test.moved, dimension, test.step, self.x.copy()))
         iteration = len(self.rows) - 1
         if self.callback is not None and self.callback(IterationInfo(
                 iteration=iteration, phase="local", chain=self.chain, x=self.x.copy(),
@@ -231,12 +241,14 @@ class _Climber:
     def record(self, x0: np.ndarray, fun0: float) -> ClimbRecord:
         dim = x0.shape[0]
         columns = list(zip(*self.rows)) if self.rows else [()] * 6
-        current, delta, accepted, dimension, moves, xs = columns
+        current, delta, accepted, dimension, step, xs = columns
+        dimension = np.array(dimension, dtype=np.int64)
+        moves = np.zeros((len(dimension), dim))
+        moves[np.arange(len(dimension)), dimension] = step
         return ClimbRecord(
             x0=x0, fun0=fun0, x=self.x, fun=self.fx,
             current=np.array(current, dtype=float), delta=np.array(delta, dtype=float),
-            accepted=np.array(accepted, dtype=bool), dimension=np.array(dimension, dtype=np.int64),
-            moves=np.array(moves, dtype=float).reshape(len(moves), dim),
+            accepted=np.array(accepted, dtype=bool), dimension=dimension, moves=moves,
             x_history=np.array(xs, dtype=float).reshape(len(xs), dim),
             nfev=EVALUATIONS_PER_ITERATION * len(self.rows), message=self.message,
             stopped=self.stopped, settings=self.settings)

@@ -3,11 +3,13 @@
 Public API (see ``docs/FITTING.md``): :class:`WalkObjective`, :func:`synthetic_reference`,
 :func:`temperature_schedule`, :func:`hill_climb`,
 :func:`anneal`, :func:`anneal_chains`, :func:`calibrate_c`, :func:`convergence`,
-:class:`FitResult`, :class:`IterationInfo`, :class:`Convergence`.
+:class:`FitResult`, :class:`IterationInfo`, :class:`Convergence`, :func:`decision_table` (an
+annealing run's decisions read back from its result).
 """
 from walkfit.fitting.annealing import anneal, anneal_chains
 from walkfit.fitting.calibration import calibrate_c
 from walkfit.fitting.convergence import Convergence, convergence
+from walkfit.fitting.decisions import decision_table
 from walkfit.fitting.hill_climbing import hill_climb
 from walkfit.fitting.objective import DEFAULT_WEIGHTS, GROUPS, PENALTY, WalkObjective
 from walkfit.fitting.result import FitResult, IterationInfo
@@ -17,5 +19,6 @@ from walkfit.fitting.synthetic import random_hidden_vector, synthetic_reference
 __all__ = [
     "DEFAULT_WEIGHTS", "GROUPS", "PENALTY", "SCHEDULES", "Convergence", "FitResult",
     "IterationInfo", "WalkObjective", "anneal", "anneal_chains", "calibrate_c", "convergence",
-    "hill_climb", "random_hidden_vector", "synthetic_reference", "temperature_schedule",
+    "decision_table", "hill_climb", "random_hidden_vector", "synthetic_reference",
+    "temperature_schedule",
 ]

@@ -55,7 +55,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from walkfit.errors import InputError
-from walkfit.mocap import cmu
+from walkfit.mocap import cmu, samples
 from walkfit.mocap.tokens import is_count
 from walkfit.reference import ReferenceWalk
 from walkfit.validation import check_callable, check_instance, check_scalar
@@ -73,8 +73,9 @@ def default_clip_folders() -> tuple[Path, ...]:
     """Where clip names are looked up when a caller names no folders.
 
     ``$WALKFIT_MOCAP_DIR`` when it is set (even when it is not a folder: a name then names
-    nothing, and the error says where it looked), else :data:`SHARED_CLIP_FOLDER` when it is a
-    folder, else none.
+    nothing, and the error says where it looked); else :data:`SHARED_CLIP_FOLDER` when it is a
+    folder, and the sample clips in walkfit's cache when all of them are there
+    (:func:`walkfit.mocap.samples.cached_samples`; ``walkfit samples`` downloads them).
 
     Returns
     -------
@@ -88,7 +89,11 @@ def default_clip_folders() -> tuple[Path, ...]:
     env = cmu.mocap_dir()
     if env is not None:
         return (env,)
-    return (SHARED_CLIP_FOLDER,) if SHARED_CLIP_FOLDER.is_dir() else ()
+    folders = [SHARED_CLIP_FOLDER] if SHARED_CLIP_FOLDER.is_dir() else []
+    downloaded = samples.cached_samples()
+    if downloaded is not None:
+        folders.append(downloaded)
+    return tuple(folders)
 
 
 def cmu_base_url() -> str:

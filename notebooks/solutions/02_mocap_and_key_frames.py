@@ -4,13 +4,12 @@ Run from anywhere once walkfit is installed: ``python notebooks/solutions/02_moc
 The clips: ``$WALKFIT_MOCAP_DIR``, ``../shared/mocap/cmu`` beside the repository, or the sample clips
 that ``walkfit samples`` downloads.
 """
-import os
 import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from walkfit.clips import default_clip_folders
 from walkfit.mocap import (
     cut_cycle,
     detect_gait_events,
@@ -23,10 +22,9 @@ from walkfit.mocap import (
 )
 from walkfit.mocap.samples import sample_folder
 
-SHARED_CLIPS = Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu"
-CLIP_DIR = sample_folder(os.environ.get("WALKFIT_MOCAP_DIR"), SHARED_CLIPS)
+CLIP_DIR = sample_folder(*default_clip_folders())
 if CLIP_DIR is None:
-    sys.exit(f"these solutions need the CMU clips: set WALKFIT_MOCAP_DIR, put them in {SHARED_CLIPS}, "
+    sys.exit("these solutions need the CMU clips: set WALKFIT_MOCAP_DIR, put them in ../shared/mocap/cmu, "
              "or download the sample clips with `walkfit samples`")
 
 print("1. Phase frames, durations and speeds of the four styles")

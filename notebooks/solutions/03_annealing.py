@@ -4,21 +4,19 @@ Run from anywhere once walkfit is installed: ``python notebooks/solutions/03_ann
 half a minute). Uses the CMU clip 07_01 when at hand ($WALKFIT_MOCAP_DIR, ../shared/mocap/cmu, or
 the sample clips of ``walkfit samples``), else a synthetic reference.
 """
-import os
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES
+from walkfit.clips import default_clip_folders
 from walkfit.experiments.table2 import convergence_point
 from walkfit.fitting import SCHEDULES, WalkObjective, anneal, anneal_chains, calibrate_c, synthetic_reference
 from walkfit.fitting.neighbours import ALL_ATTRIBUTES
 from walkfit.mocap import load_reference
 from walkfit.mocap.samples import sample_folder
 
-CLIP_DIR = sample_folder(os.environ.get("WALKFIT_MOCAP_DIR"),
-                         Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu")
+CLIP_DIR = sample_folder(*default_clip_folders())
 if CLIP_DIR is not None:
     reference = load_reference(CLIP_DIR / "07_01.bvh")
 else:

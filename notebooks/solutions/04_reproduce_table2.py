@@ -4,18 +4,16 @@ Run from anywhere once walkfit is installed: ``python notebooks/solutions/04_rep
 (two to three minutes on two cores). Uses the four CMU styles when at hand ($WALKFIT_MOCAP_DIR,
 ../shared/mocap/cmu, or the sample clips of ``walkfit samples``), else four synthetic targets.
 """
-import os
-from pathlib import Path
 
 import pandas as pd
 
-from walkfit.experiments import DEFAULT_STYLES, compare_peers, run_table2, summarise_peers
+from walkfit.clips import default_clip_folders
+from walkfit.experiments import STYLE_OF_CLIP, compare_peers, run_table2, summarise_peers
 from walkfit.mocap.samples import sample_folder
 
 pd.set_option("display.width", 160)
-CLIP_DIR = sample_folder(os.environ.get("WALKFIT_MOCAP_DIR"),
-                         Path(__file__).resolve().parents[3] / "shared" / "mocap" / "cmu")
-clips = list(DEFAULT_STYLES) if CLIP_DIR is not None else [f"synthetic:{k}" for k in range(1, 5)]
+CLIP_DIR = sample_folder(*default_clip_folders())
+clips = list(STYLE_OF_CLIP) if CLIP_DIR is not None else [f"synthetic:{k}" for k in range(1, 5)]
 COMMON = dict(runs=3, iterations=1000, t0=400.0, jobs=2, clip_dir=CLIP_DIR)
 SHOW = ["clip", "local_search", "schedule", "iters_mean", "iters_std", "value_mean", "value_std"]
 

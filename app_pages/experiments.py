@@ -63,7 +63,7 @@ if go_table2:
     else:
         try:
             refs = chosen_references(clips)
-        except (WalkfitError, ValueError) as err:
+        except WalkfitError as err:
             st.error(f"A clip could not be loaded: {err}")
         else:
             bar, progress = progress_bar("Table 2 cells")
@@ -106,7 +106,7 @@ if go_grid:
         try:
             st.session_state[GRID_KEY] = t0_c_grid(objective, objective.default_vector(), t0s, cs, runs=2,
                                                    iterations=grid_iterations, progress=progress)
-        except ValueError as err:
+        except WalkfitError as err:
             st.error(str(err))
         bar.empty()
 grid = st.session_state.get(GRID_KEY)

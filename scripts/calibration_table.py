@@ -28,7 +28,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from walkfit.experiments.table2 import STYLE_OF_CLIP, markdown_table  # noqa: E402
+from walkfit.experiments.table2 import STYLE_OF_TRIAL, markdown_table  # noqa: E402
 from walkfit.fitting import WalkObjective, anneal_chains, calibrate_c, synthetic_reference  # noqa: E402
 from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0  # noqa: E402
 from walkfit.mocap import load_reference  # noqa: E402
@@ -36,7 +36,7 @@ from walkfit.mocap import load_reference  # noqa: E402
 
 def targets(cmu_dir: Path, synthetic_seeds) -> list:
     """The CMU test clips found in ``cmu_dir`` and the synthetic targets of the given seeds."""
-    refs = [load_reference(cmu_dir / f"{clip}.bvh") for clip in STYLE_OF_CLIP
+    refs = [load_reference(cmu_dir / f"{clip}.bvh") for clip in STYLE_OF_TRIAL
             if (cmu_dir / f"{clip}.bvh").is_file()]
     return refs + [synthetic_reference(seed=s, name=f"synthetic:{s}") for s in synthetic_seeds]
 

@@ -541,5 +541,6 @@ def test_first_decisions_are_cached_by_the_references_value_not_its_identity():
     from walkfit.fitting import synthetic_reference
 
     a, same, other = synthetic_reference(seed=0), synthetic_reference(seed=0), synthetic_reference(seed=1)
-    assert annealing_steps._reference_key(a) == annealing_steps._reference_key(same)
-    assert annealing_steps._reference_key(a) != annealing_steps._reference_key(other)
+    first = annealing_steps.first_decisions(a, "power", 400.0, 20, 2000.0, 0, "mixed")
+    assert annealing_steps.first_decisions(same, "power", 400.0, 20, 2000.0, 0, "mixed") is first
+    assert annealing_steps.first_decisions(other, "power", 400.0, 20, 2000.0, 0, "mixed") is not first

@@ -243,8 +243,8 @@ def test_c_none_uses_anneals_default(clips):
 
 def test_beside_paper_matches_cells_by_clip_setting_and_schedule():
     paper = table2.paper_table2()
-    assert len(paper) == 24 and list(paper["clip"].unique()) == list(table2.STYLE_OF_CLIP)
-    assert list(paper["style"].unique()) == list(table2.STYLE_OF_CLIP.values())
+    assert len(paper) == 24 and list(paper["clip"].unique()) == list(table2.STYLE_OF_TRIAL)
+    assert list(paper["style"].unique()) == list(table2.STYLE_OF_TRIAL.values())
     ours = paper.drop(columns=["style_no"]).copy()
     ours["iters_mean"] = ours["iters_mean"] + 1.0
     ours = ours[ours["schedule"] != "linear"].iloc[::-1]   # a subset, in another order
@@ -350,7 +350,7 @@ def test_one_attribute_runs_rerun_from_their_seeds_and_differ_from_mixed(serial,
 def test_style_of_clip_is_cmus_style_to_trial_mapping_turned_round():
     from walkfit.mocap import cmu
 
-    assert {trial: style for style, trial in cmu.DEFAULT_STYLES.items()} == table2.STYLE_OF_CLIP
+    assert {trial: style for style, trial in cmu.DEFAULT_STYLES.items()} == table2.STYLE_OF_TRIAL
     assert table2.PAPER_TABLE2_SCHEDULES == ("cos", "power", "linear")
     assert run_table2.__kwdefaults__["schedules"] == table2.PAPER_TABLE2_SCHEDULES
 

@@ -11,7 +11,6 @@ when a setting or the reference changes.
 """
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,12 +102,6 @@ def describe_move(decisions: Decisions, row: int) -> str:
             f"(a step of {r['step']:+.4g}{' ' + unit if unit else ''})")
 
 
-def _reference_key(ref: ReferenceWalk) -> tuple[str, str]:
-    """The reference by value: its name and a digest of its positions."""
-    positions = np.ascontiguousarray(ref.positions, dtype=float)
-    return ref.name, hashlib.sha256(positions.tobytes()).hexdigest()
-
-
 def first_decisions(ref: ReferenceWalk, schedule: str, t0: float, n: int, c: float, seed: int,
                     neighbour: str = DEFAULT_NEIGHBOUR) -> Decisions:
     """The first :data:`N_DECISIONS` decisions of ``anneal`` on ``ref`` from the default attributes.
@@ -135,7 +128,7 @@ def first_decisions(ref: ReferenceWalk, schedule: str, t0: float, n: int, c: flo
     Decisions
     """
     neighbour = check_neighbour(neighbour)
-    key = (_reference_key(ref), schedule, float(t0), int(n), float(c), int(seed), neighbour)
+    key = (ref.fingerprint, schedule, float(t0), int(n), float(c), int(seed), neighbour)
     cached = st.session_state.get(_STATE_KEY)
     if cached is None or cached[0] != key:
         cached = (key, _compute(ref, schedule, float(t0), int(n), float(c), int(seed), neighbour))

@@ -203,8 +203,8 @@ def _quick_label(choice) -> str:
     if choice.startswith("synthetic"):
         return "synthetic target" + ("" if choice == "synthetic" else f" (seed {choice.partition(':')[2]})")
     trial = choice.partition(":")[2]
-    styles = {t: style for style, t in cmu.DEFAULT_STYLES.items()}
-    return f"{trial} ({styles[trial]})" if trial in styles else Path(trial).name
+    style = cmu.STYLE_OF_TRIAL.get(trial)
+    return f"{trial} ({style})" if style else Path(trial).name
 
 
 def _on_quick(key):

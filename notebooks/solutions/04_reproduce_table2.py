@@ -8,12 +8,12 @@ Run from anywhere once walkfit is installed: ``python notebooks/solutions/04_rep
 import pandas as pd
 
 from walkfit.clips import default_clip_folders
-from walkfit.experiments import STYLE_OF_CLIP, compare_peers, run_table2, summarise_peers
+from walkfit.experiments import STYLE_OF_TRIAL, compare_peers, run_table2, summarise_peers
 from walkfit.mocap.samples import sample_folder
 
 pd.set_option("display.width", 160)
 CLIP_DIR = sample_folder(*default_clip_folders())
-clips = list(STYLE_OF_CLIP) if CLIP_DIR is not None else [f"synthetic:{k}" for k in range(1, 5)]
+clips = list(STYLE_OF_TRIAL) if CLIP_DIR is not None else [f"synthetic:{k}" for k in range(1, 5)]
 COMMON = dict(runs=3, iterations=1000, t0=400.0, jobs=2, clip_dir=CLIP_DIR)
 SHOW = ["clip", "local_search", "schedule", "iters_mean", "iters_std", "value_mean", "value_std"]
 

@@ -12,7 +12,7 @@ from walkfit.experiments.distributed import run_tasks
 from walkfit.experiments.peers import PEERS, available_peers, compare_peers, run_peer, summarise_peers
 from walkfit.experiments.table2 import (
     PAPER_TABLE2_SCHEDULES,
-    STYLE_OF_CLIP,
+    STYLE_OF_TRIAL,
     Table2Result,
     cell_seeds,
     derive_seed,
@@ -28,7 +28,7 @@ __all__ = [
     "run_peer",
     "summarise_peers",
     "PAPER_TABLE2_SCHEDULES",
-    "STYLE_OF_CLIP",
+    "STYLE_OF_TRIAL",
     "Table2Result",
     "cell_seeds",
     "derive_seed",

@@ -36,12 +36,12 @@ from walkfit.fitting.calibration import DEFAULT_TARGET_ACCEPTANCE, check_target_
 from walkfit.fitting.convergence import DEFAULT_WINDOW
 from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour
 from walkfit.fitting.schedules import SCHEDULES
-from walkfit.mocap.cmu import DEFAULT_STYLES as CMU_TRIAL_OF_STYLE
+from walkfit.mocap.cmu import STYLE_OF_TRIAL
 from walkfit.validation import check_bool, check_callable, check_integer, check_option, check_positive
 
 __all__ = [
     "PAPER_TABLE2_SCHEDULES",
-    "STYLE_OF_CLIP",
+    "STYLE_OF_TRIAL",
     "DEFAULT_RUNS",
     "derive_seed",
     "cell_seeds",
@@ -63,9 +63,6 @@ __all__ = [
 #: The cooling schedules of the paper's Table 2, in its order (the default grid). Any schedule of
 #: :data:`walkfit.fitting.schedules.SCHEDULES` (walkfit's ``tanh`` too) may be run.
 PAPER_TABLE2_SCHEDULES: tuple[str, ...] = ("cos", "power", "linear")
-#: The paper's four styles as CMU trials, clip name -> style, in the paper's order (style 1-4):
-#: :data:`walkfit.mocap.cmu.DEFAULT_STYLES` (style -> trial) turned round.
-STYLE_OF_CLIP: dict[str, str] = {trial: style for style, trial in CMU_TRIAL_OF_STYLE.items()}
 #: Runs per cell (the paper's 10).
 DEFAULT_RUNS: int = 10
 #: The paper's Table 2: style (1-4) -> (local search, schedule) -> (iterations mean, std, value
@@ -106,7 +103,7 @@ def paper_table2() -> pd.DataFrame:
     pandas.DataFrame
         24 rows; columns ``style_no, clip, style, local_search, schedule, iters_mean, iters_std,
         value_mean, value_std``. The paper's four clips are unnamed; ``clip`` is walkfit's stand-in
-        (:data:`STYLE_OF_CLIP`, in order).
+        (:data:`STYLE_OF_TRIAL`, in order).
 
     Examples
     --------
@@ -115,13 +112,13 @@ def paper_table2() -> pd.DataFrame:
     >>> len(t), t.loc[cell, 'iters_mean'].item()
     (24, 590.5)
     """
-    clips = list(STYLE_OF_CLIP)
+    clips = list(STYLE_OF_TRIAL)
     rows = []
     for line in _PAPER_ROWS.strip().splitlines():
         style_no, with_local_search, schedule, *figures = line.split()
         iters_mean, iters_std, value_mean, value_std = (float(v) for v in figures)
         clip = clips[int(style_no) - 1]
-        rows.append({"style_no": int(style_no), "clip": clip, "style": STYLE_OF_CLIP[clip],
+        rows.append({"style_no": int(style_no), "clip": clip, "style": STYLE_OF_TRIAL[clip],
                      "local_search": with_local_search == "yes", "schedule": schedule,
                      "iters_mean": iters_mean, "iters_std": iters_std, "value_mean": value_mean,
                      "value_std": value_std})
@@ -217,7 +214,7 @@ def resolve_references(clips=None, clip_dir=None) -> list:
         Clip names of :mod:`walkfit.clips` (``'synthetic'``, ``'synthetic:K'``, CMU trial ids,
         ``.bvh``/``.amc`` files, folders, which stand for every clip inside, or names in the clip
         folders) and ready :class:`~walkfit.reference.ReferenceWalk` objects. Default: the four
-        styles of :data:`STYLE_OF_CLIP`.
+        styles of :data:`STYLE_OF_TRIAL`.
     clip_dir : str or Path or None
         The folder names are looked up in (default :func:`walkfit.clips.default_clip_folders`).
 
@@ -235,7 +232,7 @@ def resolve_references(clips=None, clip_dir=None) -> list:
     """
     from walkfit.clips import resolve_clips
 
-    return resolve_clips(list(STYLE_OF_CLIP) if clips is None else clips,
+    return resolve_clips(list(STYLE_OF_TRIAL) if clips is None else clips,
                          folders=None if clip_dir is None else [clip_dir])
 
 
@@ -589,7 +586,7 @@ def _grid_tasks(references, settings: dict, chains_per_task, objective_factory):
                 for first in range(0, runs, step):
                     index = tuple(range(first, min(first + step, runs)))
                     tasks.append(_CellTask(
-                        ref, STYLE_OF_CLIP.get(ref.name, ref.name), with_local_search, schedule,
+                        ref, STYLE_OF_TRIAL.get(ref.name, ref.name), with_local_search, schedule,
                         index, seeds[first:first + len(index)], settings["iterations"], options,
                         settings["window"], settings["tol"], settings["rtol"],
                         settings["truncate_window"], settings["share_local_search"],

@@ -47,6 +47,8 @@ DEFAULT_STYLES: Mapping[str, str] = {
     "brisk": "07_12",
     "exaggerated stride": "08_07",
 }
+#: The same four trials the other way round, trial id -> style, in the paper's order (style 1-4).
+STYLE_OF_TRIAL: Mapping[str, str] = {trial: style for style, trial in DEFAULT_STYLES.items()}
 
 #: sha256 of CMU files whose original bytes are known (``35.asf`` and ``35_01.amc`` match the
 #: hashes recorded for CMU's own downloads; see ``../shared/mocap/README.md``).

@@ -266,7 +266,8 @@ def test_real_cmu_clips_by_name(cmu_dir):
         assert (res.runs.loc[res.runs["clip"] == ref.name, "best_value"] < start).all()
 
 
-@pytest.mark.parametrize("name", ["synthetic:1", "07_01", "08_07"])
+@pytest.mark.parametrize("name", ["synthetic:1", pytest.param("07_01", marks=pytest.mark.network),
+                                  pytest.param("08_07", marks=pytest.mark.network)])
 def test_shared_local_search_equals_anneal_with_local_search(name, request):
     if name != "synthetic:1":
         cmu_dir = request.getfixturevalue("cmu_dir")

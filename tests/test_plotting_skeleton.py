@@ -9,9 +9,18 @@ import plotly.graph_objects as go
 import pytest
 from scipy.spatial.transform import Rotation
 
-from walkfit.plotting import (MOCAP_COLOUR, PROCEDURAL_COLOUR, add_angle, add_measure,
-                              ankle_path_figure, foot_events_figure, side_by_side_offsets,
-                              side_view, skeleton_animation, skeleton_pose)
+from walkfit.plotting import (
+    MOCAP_COLOUR,
+    PROCEDURAL_COLOUR,
+    add_angle,
+    add_measure,
+    ankle_path_figure,
+    foot_events_figure,
+    side_by_side_offsets,
+    side_view,
+    skeleton_animation,
+    skeleton_pose,
+)
 from walkfit.plotting.skeleton3d import sample_frames, to_plot_axes
 from walkfit.plotting.walk2d import angle_between
 from walkfit.skeleton import LOA1_PARENTS, default_skeleton, forward_kinematics
@@ -63,36 +72,90 @@ def test_plot_axes_put_y_up_and_z_along_the_walk():
     assert np.isclose(np.linalg.det(perm), 1.0)
 
 
+def traces_named(fig, name):
+    return [t for t in fig.data if t.name == name]
+
+
+def frame_ranges(fig):
+    """The forward range of every frame, (N, 2)."""
+    return np.array([frame.layout.scene.xaxis.range for frame in fig.frames], dtype=float)
+
+
 # --- skeleton_animation ----------------------------------------------------------------------
 
-def test_animation_of_loa1_walk_frames_ranges_bones():
+def test_animation_of_loa1_walk_frames_bones_and_ground():
     positions, sk = loa1_walk(n_frames=240, frame_rate=120.0)
     fig = skeleton_animation(positions, sk.parents, frame_rate=120.0, title="walk")
     duration = (positions.shape[0] - 1) / 120.0
     assert abs(len(fig.frames) - duration * 30) <= 1
-    # ground grid + bones + joints; bones = joints with a parent
-    assert len(fig.data) == 3
-    assert bone_count(fig.data[1]) == int(np.sum(np.asarray(sk.parents) >= 0)) == 20
-    assert len(fig.data[2].x) == sk.n_joints
+    names = [t.name for t in fig.data]
+    assert names[:2] == ["ground", "ground grid"] and names[-2:] == ["skeleton 1", "skeleton 1 joints"]
+    bones, joints = fig.data[-2], fig.data[-1]
+    assert bone_count(bones) == int(np.sum(np.asarray(sk.parents) >= 0)) == 20
+    assert len(joints.x) == sk.n_joints
+    moving = [len(fig.data) - 2, len(fig.data) - 1]
     for frame in fig.frames:
-        assert list(frame.traces) == [1, 2]
+        assert list(frame.traces) == moving
         assert bone_count(frame.data[0]) == 20
-    # ranges contain every point of every (sampled) frame and of the full motion
     scene = fig.layout.scene
-    ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
-    pts = np.concatenate([all_frame_points(fig, {1, 2}), to_plot_axes(positions).reshape(-1, 3)])
-    assert np.all(pts >= ranges[:, 0]) and np.all(pts <= ranges[:, 1])
-    assert ranges[2, 0] <= 0.0                               # the ground is inside
+    # sideways and up: every point of every frame inside; the ground (y = 0) at the bottom
+    pts = to_plot_axes(positions).reshape(-1, 3)
+    for axis, column in ((scene.yaxis, 1), (scene.zaxis, 2)):
+        assert axis.range[0] <= pts[:, column].min() and axis.range[1] >= pts[:, column].max()
+    assert scene.zaxis.range[0] == pytest.approx(min(0.0, positions[..., 1].min()))
+    assert {v for v in traces_named(fig, "ground grid")[0].z if v is not None} == {0.0}
     # Y up: the plot's vertical axis is walkfit's y, the camera's up is plot z
     assert scene.camera.up.to_plotly_json() == {"x": 0, "y": 0, "z": 1}
-    assert np.allclose(ranges[2], [min(0, positions[..., 1].min()) - 0.1, positions[..., 1].max() + 0.1])
-    # the walk goes along the horizontal plot x axis
-    assert ranges[0, 1] - ranges[0, 0] > 1.3 * duration
-    # ground grid lies at walkfit y = 0
-    assert {v for v in fig.data[0].z if v is not None} == {0.0}
-    # fixed view
-    assert scene.uirevision and fig.layout.uirevision
-    assert scene.aspectmode == "manual"
+    assert scene.camera.projection.type == "orthographic"
+    assert scene.uirevision and fig.layout.uirevision and scene.aspectmode == "manual"
+
+
+def test_follow_camera_holds_each_frame_in_a_window_moving_at_constant_speed():
+    positions, sk = loa1_walk(n_frames=240, frame_rate=120.0)
+    fig = skeleton_animation(positions, sk.parents, frame_rate=120.0)
+    ranges = frame_ranges(fig)
+    idx, _ = sample_frames(240, 120.0)
+    for (low, high), k in zip(ranges, idx):                 # each frame's walker is inside its window
+        forward = to_plot_axes(positions[k])[:, 0]
+        assert low <= forward.min() and forward.max() <= high
+    widths = ranges[:, 1] - ranges[:, 0]
+    assert np.allclose(widths, widths[0], atol=1e-3)       # one window, moved
+    centres = ranges.mean(axis=1)
+    assert np.allclose(np.diff(centres, 2), 0.0, atol=2e-4)  # at constant speed
+    travel = positions[-1, 0, 2] - positions[0, 0, 2]
+    assert centres[-1] - centres[0] == pytest.approx(travel, rel=0.05)
+    assert widths[0] < 0.5 * (np.ptp(positions[..., 2]) + 0.2)   # much shorter than the whole walk
+    assert fig.layout.scene.xaxis.range == pytest.approx(ranges[0], abs=1e-4)
+    # the ground covers every window
+    ground = traces_named(fig, "ground")[0]
+    assert min(ground.x) <= ranges[:, 0].min() and max(ground.x) >= ranges[:, 1].max()
+
+
+def test_fixed_camera_holds_every_frame_of_every_motion():
+    positions, sk = loa1_walk(n_frames=240)
+    fig = skeleton_animation(positions, sk.parents, frame_rate=120, camera="fixed")
+    assert all(frame.layout.scene is None or frame.layout.scene.xaxis.range is None for frame in fig.frames)
+    scene = fig.layout.scene
+    ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
+    pts = np.concatenate([all_frame_points(fig, {len(fig.data) - 2, len(fig.data) - 1}),
+                          to_plot_axes(positions).reshape(-1, 3)])
+    assert np.all(pts >= ranges[:, 0]) and np.all(pts <= ranges[:, 1])
+
+
+def test_scene_box_has_the_same_height_whatever_its_length():
+    from walkfit.plotting.scene3d import BOX_HEIGHT
+
+    positions, sk = loa1_walk(n_frames=240)
+    short = skeleton_animation(positions, sk.parents, frame_rate=120)
+    long = skeleton_animation(positions, sk.parents, frame_rate=120, camera="fixed")
+    for fig in (short, long):
+        ratio = fig.layout.scene.aspectratio
+        assert ratio.z == pytest.approx(BOX_HEIGHT)
+        scene = fig.layout.scene
+        spans = [np.ptp(scene.xaxis.range), np.ptp(scene.yaxis.range), np.ptp(scene.zaxis.range)]
+        assert ratio.x / ratio.z == pytest.approx(spans[0] / spans[2])   # equal scale on the axes
+        assert ratio.y / ratio.z == pytest.approx(spans[1] / spans[2])
+    assert long.layout.scene.aspectratio.x > short.layout.scene.aspectratio.x
 
 
 def test_animation_frames_follow_the_motion_at_sampled_times():
@@ -103,9 +166,10 @@ def test_animation_frames_follow_the_motion_at_sampled_times():
     for frame, k in zip(fig.frames, idx):
         joints = np.array([frame.data[1].x, frame.data[1].y, frame.data[1].z]).T
         assert np.allclose(joints, to_plot_axes(positions[k]), atol=1e-4)
-    # slider labels are the frame times; Play advances at the sampled rate
-    labels = [float(step.label) for step in fig.layout.sliders[0].steps]
-    assert np.allclose(labels, np.round(idx / 120.0, 2))
+    # Play advances at the sampled rate; the slider has one step per frame, named after it
+    steps = fig.layout.sliders[0].steps
+    assert [list(step.args[0]) for step in steps] == [[str(n)] for n in range(len(idx))]
+    assert [float(step.label) for step in steps] == pytest.approx(np.round(idx / 120.0, 2))
     play, pause = fig.layout.updatemenus[0].buttons
     assert play.label.endswith("Play") and pause.label.endswith("Pause")
     assert play.args[1]["frame"]["duration"] == pytest.approx(1000 / 30)
@@ -129,26 +193,36 @@ def test_side_by_side_and_overlaid_two_skeletons_with_colours():
     fig = skeleton_animation([positions, hand], [sk.parents, HAND_PARENTS], frame_rate=120,
                              names=["procedural", "mocap"],
                              colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR], offsets=offsets)
-    assert [t.name for t in fig.data] == ["ground", "procedural", "procedural joints",
-                                          "mocap", "mocap joints"]
-    assert fig.data[1].line.color == fig.data[2].marker.color == PROCEDURAL_COLOUR
-    assert fig.data[3].line.color == fig.data[4].marker.color == MOCAP_COLOUR
-    assert bone_count(fig.data[1]) == 20 and bone_count(fig.data[3]) == 7
-    assert list(fig.frames[0].traces) == [1, 2, 3, 4]
+    assert [t.name for t in fig.data][-4:] == ["procedural", "procedural joints", "mocap", "mocap joints"]
+    pro, pro_joints, mocap, mocap_joints = fig.data[-4:]
+    assert pro.line.color == pro_joints.marker.color == PROCEDURAL_COLOUR
+    assert mocap.line.color == mocap_joints.marker.color == MOCAP_COLOUR
+    assert bone_count(pro) == 20 and bone_count(mocap) == 7
+    assert list(fig.frames[0].traces) == list(range(len(fig.data) - 4, len(fig.data)))
     # side by side: walkfit x (plot y) shifted by the offsets
-    first = np.array([fig.data[2].x, fig.data[2].y, fig.data[2].z]).T
+    first = np.array([pro_joints.x, pro_joints.y, pro_joints.z]).T
     assert np.allclose(first, to_plot_axes(positions[0] + offsets[0]), atol=1e-4)
-    second = np.array([fig.data[4].x, fig.data[4].y, fig.data[4].z]).T
+    second = np.array([mocap_joints.x, mocap_joints.y, mocap_joints.z]).T
     assert np.allclose(second, to_plot_axes(hand[0] + offsets[1]), atol=1e-4)
     ranges = np.array([fig.layout.scene.yaxis.range])
     assert ranges[0, 0] <= (hand[..., 0] + offsets[1, 0]).min()
     assert ranges[0, 1] >= (positions[..., 0] + offsets[0, 0]).max()
+    # only the LOA1 skeleton gets footprints by default
+    assert [t.name for t in fig.data if "footprints" in t.name] == ["procedural footprints"]
     # overlaid: same parents for both, no offsets, default colours red then blue
     over = skeleton_animation([positions, positions + [0, 0, 0.05]], sk.parents, frame_rate=120)
-    assert over.data[1].line.color == PROCEDURAL_COLOUR and over.data[3].line.color == MOCAP_COLOUR
-    a = np.array([over.data[2].x, over.data[2].y, over.data[2].z]).T
-    b = np.array([over.data[4].x, over.data[4].y, over.data[4].z]).T
+    assert over.data[-4].line.color == PROCEDURAL_COLOUR and over.data[-2].line.color == MOCAP_COLOUR
+    a = np.array([over.data[-3].x, over.data[-3].y, over.data[-3].z]).T
+    b = np.array([over.data[-1].x, over.data[-1].y, over.data[-1].z]).T
     assert np.allclose(b - a, [0.05, 0, 0], atol=2e-4)
+
+
+def test_side_by_side_offsets_along_the_walk_put_the_first_behind():
+    along = side_by_side_offsets(3, spacing=1.2, axis="z")
+    assert np.allclose(along[:, :2], 0.0) and np.allclose(np.diff(along[:, 2]), 1.2)
+    assert along[:, 2].sum() == pytest.approx(0.0)
+    with pytest.raises(ValueError, match="axis"):
+        side_by_side_offsets(2, axis="y")
 
 
 def test_shorter_motion_holds_its_last_pose():
@@ -177,12 +251,126 @@ def test_real_bvh_clip_animation(cmu_dir):
                              joint_names=motion.skeleton.names)
     duration = (positions.shape[0] - 1) / motion.frame_rate
     assert abs(len(fig.frames) - duration * 30) <= 1
-    assert bone_count(fig.data[1]) == positions.shape[1] - 1
+    assert bone_count(fig.data[-2]) == positions.shape[1] - 1
     scene = fig.layout.scene
-    ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
     pts = to_plot_axes(positions).reshape(-1, 3)
-    assert np.all(pts >= ranges[:, 0]) and np.all(pts <= ranges[:, 1])
-    assert list(fig.data[2].text) == list(motion.skeleton.names)
+    assert scene.zaxis.range[1] >= pts[:, 2].max() and scene.yaxis.range[0] <= pts[:, 1].min()
+    assert list(fig.data[-1].text) == list(motion.skeleton.names)
+
+
+# --- footprints and trails -------------------------------------------------------------------
+
+def procedural_cycle(vector=None):
+    from walkfit.attributes import PhaseFrames, default_attributes
+    from walkfit.generator import generate_cycle
+
+    return generate_cycle(default_attributes() if vector is None else vector, PhaseFrames(26, 13, 26))
+
+
+def test_footprints_lie_under_the_resting_feet():
+    cycle = procedural_cycle()
+    sk, kf = cycle.skeleton, cycle.key_frames
+    fig = skeleton_animation(cycle.positions, sk.parents, frame_rate=cycle.frame_rate, names=["walk"])
+    prints = np.array([[a, b, c] for a, b, c in zip(*(traces_named(fig, "walk footprints")[0][k]
+                                                      for k in "xyz")) if a is not None]).reshape(-1, 2, 3)
+    # the right foot rests at the cycle's start and again after K2_right, the left between its
+    # K2 and the right step's K3: three prints, each under that foot's ankle and toe mid-stance
+    resting = [("r", kf["K1_left"]), ("l", kf["K1_right"]), ("r", cycle.n_frames - 1)]
+    assert len(prints) == len(resting)
+    for (side, frame), footprint in zip(resting, sorted(prints, key=lambda p: p[1, 0])):
+        ankle, toe = (to_plot_axes(cycle.positions[frame, sk.index(f"{side}_{j}")]) for j in ("ankle", "toe"))
+        assert footprint[1] == pytest.approx([toe[0], toe[1], 0.0], abs=1e-4)
+        assert footprint[0, :2] == pytest.approx(ankle[:2], abs=1e-4) and footprint[0, 2] == 0.0
+
+
+def test_trails_are_the_joints_paths_in_a_lighter_colour():
+    from walkfit.plotting import LOA1_TRAILS
+    from walkfit.plotting.colours import lighter
+    from walkfit.plotting.scene3d import TRAIL_LIGHTNESS
+
+    cycle = procedural_cycle()
+    fig = skeleton_animation(cycle.positions, cycle.skeleton.parents, frame_rate=120, names=["walk"],
+                             colors=[PROCEDURAL_COLOUR], trails=LOA1_TRAILS)
+    trail = traces_named(fig, "walk trails")[0]
+    assert trail.line.color == lighter(PROCEDURAL_COLOUR, TRAIL_LIGHTNESS) != PROCEDURAL_COLOUR
+    xs = list(trail.x)
+    breaks = [i for i, v in enumerate(xs) if v is None]
+    assert len(breaks) == len(LOA1_TRAILS)                 # one path per joint
+    paths = np.split(np.array([trail.x, trail.y, trail.z], dtype=object).T, np.array(breaks) + 1)[:-1]
+    for joint, path in zip(LOA1_TRAILS, paths):
+        points = path[:-1].astype(float)
+        expected = to_plot_axes(cycle.positions[:, joint])
+        assert np.allclose(points[[0, -1]], expected[[0, -1]], atol=1e-4)
+        distance = np.linalg.norm(points[:, None] - expected[None], axis=-1).min(axis=1)
+        assert distance.max() < 1e-4                        # every point is a frame's position
+
+
+def test_camera_track_is_the_least_squares_line_of_the_roots():
+    from walkfit.plotting.scene3d import camera_track
+
+    t = np.arange(50) / 10.0
+    assert np.allclose(camera_track(0.3 + 1.2 * t, 10.0), 0.3 + 1.2 * t)
+    wobble = 1.2 * t + 0.05 * np.sin(2 * np.pi * t)
+    track = camera_track(wobble, 10.0)
+    assert np.allclose(np.diff(track, 2), 0.0)
+    assert np.polyfit(t, wobble - track, 1) == pytest.approx([0.0, 0.0], abs=1e-12)
+
+
+# --- comparing two walks ---------------------------------------------------------------------
+
+def test_compare_walks_overlay_puts_the_procedural_walk_on_the_mocap_root_path():
+    from walkfit.plotting import compare_walks
+    from walkfit.plotting.skeleton3d import on_root_path
+
+    mocap, sk = loa1_walk(n_frames=130)
+    procedural = procedural_cycle().positions
+    fig = compare_walks(procedural, mocap, sk.parents, frame_rate=120, trails=False)
+    moved = on_root_path(procedural, mocap[:, 0])
+    assert np.allclose(moved[:, 0], mocap[:, 0])
+    assert np.allclose(moved - moved[:, :1], procedural - procedural[:, :1])   # the pose is kept
+    for frame, k in zip(fig.frames, sample_frames(130, 120.0)[0]):
+        red = np.array([frame.data[1].x, frame.data[1].y, frame.data[1].z]).T
+        blue = np.array([frame.data[3].x, frame.data[3].y, frame.data[3].z]).T
+        assert np.allclose(red[0], blue[0], atol=1e-4)                          # one root
+        assert np.allclose(red, to_plot_axes(moved[k]), atol=1e-4)
+    assert fig.data[-4].line.color == PROCEDURAL_COLOUR and fig.data[-2].line.color == MOCAP_COLOUR
+    assert not [t for t in fig.data if "trails" in t.name]
+
+
+def test_compare_walks_side_by_side_puts_the_procedural_walk_behind_on_its_own_path():
+    from walkfit.plotting import compare_walks
+    from walkfit.plotting.skeleton3d import SIDE_BY_SIDE_SPACING
+
+    mocap, sk = loa1_walk(n_frames=130)
+    procedural = procedural_cycle().positions
+    fig = compare_walks(procedural, mocap, sk.parents, frame_rate=120, layout="side by side")
+    red = np.array([fig.data[-3].x, fig.data[-3].y, fig.data[-3].z]).T
+    blue = np.array([fig.data[-1].x, fig.data[-1].y, fig.data[-1].z]).T
+    assert np.allclose(red, to_plot_axes(procedural[0] - [0, 0, SIDE_BY_SIDE_SPACING / 2]), atol=1e-4)
+    assert np.allclose(blue, to_plot_axes(mocap[0] + [0, 0, SIDE_BY_SIDE_SPACING / 2]), atol=1e-4)
+    assert {t.name for t in fig.data if "trails" in t.name} == {"procedural walk trails",
+                                                                "motion capture trails"}
+    with pytest.raises(ValueError, match="layout"):
+        compare_walks(procedural, mocap, sk.parents, frame_rate=120, layout="stacked")
+
+
+def test_one_source_for_the_walk_colours():
+    from walkfit.plotting import colours, fitting, skeleton3d, walk2d
+
+    for module in (fitting, skeleton3d, walk2d):
+        assert module.PROCEDURAL_COLOUR is colours.PROCEDURAL_COLOUR
+        assert module.MOCAP_COLOUR is colours.MOCAP_COLOUR
+    assert colours.MOTION_COLOURS[:2] == (colours.PROCEDURAL_COLOUR, colours.MOCAP_COLOUR)
+
+
+def test_lighter_mixes_with_white():
+    from walkfit.plotting.colours import lighter
+
+    assert lighter("#d62728", 0.0) == "rgb(214,39,40)" and lighter("#d62728", 1.0) == "rgb(255,255,255)"
+    with pytest.raises(ValueError, match="colour"):
+        lighter("red", 0.5)
+    with pytest.raises(ValueError, match="amount"):
+        lighter("#d62728", 1.5)
 
 
 # --- skeleton_pose ---------------------------------------------------------------------------
@@ -191,7 +379,8 @@ def test_pose_of_default_skeleton():
     positions, sk = loa1_walk(n_frames=2)
     fig = skeleton_pose(positions[0], LOA1_PARENTS, color="#123456", name="rest",
                         joint_names=sk.names)
-    assert bone_count(fig.data[1]) == 20 and fig.data[1].line.color == "#123456"
+    bones = traces_named(fig, "rest")[0]
+    assert bone_count(bones) == 20 and bones.line.color == "#123456"
     scene = fig.layout.scene
     ranges = np.array([scene.xaxis.range, scene.yaxis.range, scene.zaxis.range])
     pts = to_plot_axes(positions[0])
@@ -214,12 +403,16 @@ def test_pose_of_default_skeleton():
     (lambda p, s: skeleton_animation([p, p], s.parents, frame_rate=120, offsets=np.zeros((3, 3))),
      "offsets"),
     (lambda p, s: skeleton_animation(np.where(p > 1, np.nan, p), s.parents, frame_rate=120), "NaN"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, camera="orbit"), "camera"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, trails=[4, 99]), "trails"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, feet=[(4, 99)]), "feet"),
+    (lambda p, s: skeleton_animation(p, s.parents, frame_rate=120, feet="all"), "feet"),
     (lambda p, s: skeleton_pose(p, s.parents), "positions"),
     (lambda p, s: side_view(p[0], s.parents), "positions"),
     (lambda p, s: side_view(p, s.parents, frames=[0, 99]), "frames"),
     (lambda p, s: side_view(p, s.parents, markers={"m": [1, 2, 3]}), "markers"),
 ])
-def test_bad_shapes_raise_value_error_naming_the_parameter(call, name):
+def test_bad_input_raises_value_error_naming_the_parameter(call, name):
     positions, sk = loa1_walk(n_frames=20)
     with pytest.raises(ValueError, match=re.escape(name)):
         call(positions, sk)
@@ -307,6 +500,13 @@ def test_ankle_path_figure():
         ankle_path_figure(c1, c2[:, :1], polys)
     with pytest.raises(ValueError, match="ankle_samples"):
         ankle_path_figure(c1, c2, polys, ankle_samples=np.ones((3, 3)))
+    both = ankle_path_figure(c1, c2, polys, reference={"left": reference, "right": reference + 0.01})
+    left, right = both.data[-2:]
+    assert (left.name, right.name) == ("left", "right") and left.line.dash != right.line.dash
+    assert left.line.color == right.line.color == MOCAP_COLOUR
+    assert np.allclose(right.y, reference[:, 1] + 0.01)
+    with pytest.raises(ValueError, match="right"):
+        ankle_path_figure(c1, c2, polys, reference={"right": np.ones((3, 3))})
 
 
 # --- foot events -----------------------------------------------------------------------------
@@ -366,7 +566,7 @@ def test_figures_of_a_generated_cycle():
     fig = skeleton_animation(pos, sk.parents, frame_rate=cycle.frame_rate,
                              colors=[PROCEDURAL_COLOUR], joint_names=sk.names)
     assert abs(len(fig.frames) - (len(pos) - 1) / 120 * 30) <= 1
-    assert bone_count(fig.data[1]) == len(sk.names) - 1
+    assert bone_count(fig.data[-2]) == len(sk.names) - 1
     t = np.arange(len(pos)) / cycle.frame_rate
     la, ra = pos[:, sk.index("l_ankle")], pos[:, sk.index("r_ankle")]
     speed = [np.linalg.norm(np.gradient(p, axis=0), axis=1) * 120 for p in (la, ra)]
@@ -383,8 +583,9 @@ def test_figures_of_a_generated_cycle():
 
 @pytest.mark.browser
 @pytest.mark.slow
-def test_animation_plays_in_chromium_with_camera_and_ranges_fixed(tmp_path):
-    """Play advances the slider through the frames; camera and axis ranges stay as set."""
+def test_animation_plays_in_chromium_camera_kept_window_following(tmp_path):
+    """Play advances the slider through the frames; the camera stays where it was, the height range
+    stays, and the forward range is the active frame's window."""
     from pathlib import Path
 
     chromium = Path("/usr/bin/chromium")
@@ -411,10 +612,13 @@ def test_animation_plays_in_chromium_with_camera_and_ranges_fixed(tmp_path):
             page.get_by_text("Play").click()
             page.wait_for_function("() => document.getElementById('anim')._fullLayout"
                                    ".sliders[0].active > 5", timeout=20000)
+            page.get_by_text("Pause").click()
+            page.wait_for_timeout(300)
             after = page.evaluate(state)
         finally:
             browser.close()
     assert before["active"] == 0 and after["active"] > 5
     assert after["eye"] == before["eye"] and after["up"] == {"x": 0, "y": 0, "z": 1}
-    assert after["x"] == before["x"] and after["z"] == before["z"]
-    assert np.allclose(before["x"], fig.layout.scene.xaxis.range)
+    assert np.allclose(after["z"], before["z"])
+    assert np.allclose(before["x"], fig.layout.scene.xaxis.range, atol=1e-4)
+    assert np.allclose(after["x"], fig.frames[after["active"]].layout.scene.xaxis.range, atol=1e-4)

@@ -28,22 +28,22 @@ from collections.abc import Mapping
 import numpy as np
 import plotly.graph_objects as go
 
-#: Colours used throughout walkfit's figures: the procedural walk is red, the mocap walk blue (Fig. 5).
-PROCEDURAL_COLOUR = "#d62728"
-MOCAP_COLOUR = "#1f77b4"
-_SCHEDULE_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2")
+from walkfit.errors import InputError
+from walkfit.plotting.colours import MOCAP_COLOUR, MUTED_COLOUR, PROCEDURAL_COLOUR
+from walkfit.plotting.colours import SERIES_COLOURS as _SCHEDULE_COLOURS
 
 
 def _as_curve(name, values) -> np.ndarray:
     arr = np.asarray(values, dtype=float)
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"{name}: expected a non-empty 1-D array, got shape {arr.shape}")
+        raise InputError(f"{name}: expected a non-empty 1-D array, got shape {arr.shape}")
     return arr
 
 
 def _check_mapping(name, curves) -> dict[str, np.ndarray]:
     if not isinstance(curves, Mapping) or len(curves) == 0:
-        raise ValueError(f"{name}: expected a non-empty mapping of name -> 1-D array, got {type(curves).__name__}")
+        raise InputError(f"{name}: expected a non-empty mapping of name -> 1-D array, "
+                         f"got {type(curves).__name__}")
     return {str(key): _as_curve(f"{name}[{key!r}]", val) for key, val in curves.items()}
 
 
@@ -114,7 +114,7 @@ def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
     """
     c = float(c)
     if not np.isfinite(c) or c < 0:
-        raise ValueError(f"c must be a finite number >= 0, got {c!r}")
+        raise InputError(f"c must be a finite number >= 0, got {c!r}")
     de = np.asarray(delta_e, dtype=float)
     temps = np.asarray(temperature, dtype=float)
     de, temps = np.broadcast_arrays(de, temps)
@@ -154,7 +154,7 @@ def acceptance_figure(temperatures, delta_e, c, *, uirevision="acceptance") -> g
     curves = _check_mapping("temperatures", temperatures)
     de = float(delta_e)
     if not np.isfinite(de):
-        raise ValueError(f"delta_e must be finite, got {delta_e!r}")
+        raise InputError(f"delta_e must be finite, got {delta_e!r}")
     fig = go.Figure()
     for i, (name, temps) in enumerate(curves.items()):
         fig.add_trace(go.Scatter(x=np.arange(temps.size), y=acceptance_probability(de, c, temps),
@@ -204,7 +204,7 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
     cur = _as_curve("current", current)
     best_arr = np.minimum.accumulate(cur) if best is None else _as_curve("best", best)
     if best_arr.shape != cur.shape:
-        raise ValueError(f"best must have the shape of current {cur.shape}, got {best_arr.shape}")
+        raise InputError(f"best must have the shape of current {cur.shape}, got {best_arr.shape}")
     x = np.arange(cur.size)
     fig = go.Figure()
     fig.add_trace(go.Scatter(x=x, y=cur, mode="lines", name="current",
@@ -214,7 +214,7 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
     if temperature is not None:
         temps = _as_curve("temperature", temperature)
         if temps.shape != cur.shape:
-            raise ValueError(f"temperature must have the shape of current {cur.shape}, got {temps.shape}")
+            raise InputError(f"temperature must have the shape of current {cur.shape}, got {temps.shape}")
         fig.add_trace(go.Scatter(x=x, y=temps, mode="lines", name="temperature", yaxis="y2",
                                  line=dict(color="#7f7f7f", width=1, dash="dash")))
         top = float(np.nanmax(temps)) if np.any(np.isfinite(temps)) else 1.0
@@ -223,14 +223,14 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
     if local_search_end is not None:
         end = int(local_search_end)
         if not 0 <= end <= cur.size:
-            raise ValueError(f"local_search_end must be in [0, {cur.size}], got {local_search_end!r}")
+            raise InputError(f"local_search_end must be in [0, {cur.size}], got {local_search_end!r}")
         if end > 0:
             fig.add_vrect(x0=0, x1=end, fillcolor="#bcbd22", opacity=0.15, line_width=0,
                           annotation_text="hill climbing", annotation_position="top left")
     if iteration is not None:
         k = int(iteration)
         if not 0 <= k < cur.size:
-            raise ValueError(f"iteration must be in [0, {cur.size - 1}], got {iteration!r}")
+            raise InputError(f"iteration must be in [0, {cur.size - 1}], got {iteration!r}")
         fig.add_vline(x=k, line=dict(color="#17becf", width=2))
     fig.update_layout(title="Objective f (metres², weighted) per iteration", xaxis_title="iteration",
                       yaxis_title="objective f", uirevision=uirevision,
@@ -268,7 +268,7 @@ def joint_group_error_figure(errors, *, compare=None, labels=("fitted", "default
     [['head', 'wrists'], ['head', 'wrists']]
     """
     if not isinstance(errors, Mapping) or len(errors) == 0:
-        raise ValueError("errors: expected a non-empty mapping of joint group -> error")
+        raise InputError("errors: expected a non-empty mapping of joint group -> error")
     groups = [str(k) for k in errors]
     values = np.array([float(errors[k]) for k in errors])
     fig = go.Figure()
@@ -276,9 +276,9 @@ def joint_group_error_figure(errors, *, compare=None, labels=("fitted", "default
     if compare is not None:
         missing = [k for k in errors if k not in compare]
         if missing:
-            raise ValueError(f"compare is missing joint groups {missing}")
+            raise InputError(f"compare is missing joint groups {missing}")
         fig.add_trace(go.Bar(x=groups, y=[float(compare[k]) for k in errors], name=labels[1],
-                             marker_color="#aaaaaa"))
+                             marker_color=MUTED_COLOUR))
     fig.update_layout(title="Error per joint group", yaxis_title=unit, barmode="group",
                       uirevision=uirevision, legend=dict(orientation="h", y=1.02, yanchor="bottom"),
                       margin=dict(l=50, r=20, t=60, b=40))
@@ -328,17 +328,17 @@ def attribute_comparison_figure(names, fitted, default, lower, upper, *, hidden=
             continue
         arr = np.asarray(val, dtype=float)
         if arr.shape != (d,):
-            raise ValueError(f"{key} must have shape ({d},) like names, got {arr.shape}")
+            raise InputError(f"{key} must have shape ({d},) like names, got {arr.shape}")
         arrays[key] = arr
     span = arrays["upper"] - arrays["lower"]
     if np.any(span <= 0):
         bad = labels[int(np.argmax(span <= 0))]
-        raise ValueError(f"upper must exceed lower for every attribute; not for {bad!r}")
+        raise InputError(f"upper must exceed lower for every attribute; not for {bad!r}")
     unit_list = [""] * d if units is None else [str(u) for u in units]
     if len(unit_list) != d:
-        raise ValueError(f"units must have length {d}, got {len(unit_list)}")
+        raise InputError(f"units must have length {d}, got {len(unit_list)}")
     fig = go.Figure()
-    styles = (("default", "#aaaaaa", "circle-open"), ("fitted", PROCEDURAL_COLOUR, "circle"),
+    styles = (("default", MUTED_COLOUR, "circle-open"), ("fitted", PROCEDURAL_COLOUR, "circle"),
               ("hidden", MOCAP_COLOUR, "x"))
     for key, colour, symbol in styles:
         if key not in arrays:
@@ -386,7 +386,7 @@ def peers_figure(runs, value="fun", *, uirevision="peers") -> go.Figure:
     """
     for col in ("clip", "optimiser", value):
         if col not in getattr(runs, "columns", ()):
-            raise ValueError(f"runs needs a column {col!r}, got {list(getattr(runs, 'columns', []))}")
+            raise InputError(f"runs needs a column {col!r}, got {list(getattr(runs, 'columns', []))}")
     fig = go.Figure()
     for i, (clip, part) in enumerate(runs.groupby("clip", sort=False)):
         fig.add_trace(go.Box(x=list(part["optimiser"]), y=part[value].to_numpy(dtype=float), name=str(clip),

@@ -19,8 +19,10 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from walkfit.plotting.skeleton3d import (MOCAP_COLOUR, PROCEDURAL_COLOUR, bone_pairs,
-                                         check_parents, check_positions, segment_coordinates)
+from walkfit.errors import InputError
+from walkfit.measures import sagittal_angle
+from walkfit.plotting.colours import MOCAP_COLOUR, PROCEDURAL_COLOUR, SECOND_CURVE_COLOUR
+from walkfit.plotting.skeleton3d import bone_pairs, check_parents, check_positions, segment_coordinates
 
 #: Colours of the two legs in foot-event plots.
 LEG_COLOURS: Mapping[str, str] = {"left": "#1f77b4", "right": "#ff7f0e"}
@@ -34,12 +36,12 @@ def _points2(values, name, rows=None) -> np.ndarray:
     try:
         arr = np.asarray(values, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name}: expected a float array of shape (N, 2)") from exc
+        raise InputError(f"{name}: expected a float array of shape (N, 2)") from exc
     want = "(N, 2)" if rows is None else f"({rows}, 2)"
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0 or (rows and arr.shape[0] != rows):
-        raise ValueError(f"{name}: expected shape {want} of (z, y) points, got {arr.shape}")
+        raise InputError(f"{name}: expected shape {want} of (z, y) points, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: holds NaN or infinite values")
+        raise InputError(f"{name}: holds NaN or infinite values")
     return arr
 
 
@@ -91,7 +93,8 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
 
     Examples
     --------
-    >>> pos = np.zeros((10, 3, 3)); pos[:, :, 1] = [1.0, 0.5, 0.0]; pos[:, :, 2] = np.arange(10)[:, None] * 0.1
+    >>> pos = np.zeros((10, 3, 3))
+    >>> pos[:, :, 1] = [1.0, 0.5, 0.0]; pos[:, :, 2] = np.arange(10)[:, None] * 0.1
     >>> fig = side_view(pos, [-1, 0, 1], frames=[0, 9])
     >>> [t.name for t in fig.data]
     ['ground', 'walk frame 0', 'walk frame 9']
@@ -123,9 +126,9 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
 def _frame_indices(frames, name, n_frames) -> np.ndarray:
     arr = np.asarray(frames)
     if arr.ndim != 1 or arr.size == 0 or not np.issubdtype(arr.dtype, np.integer):
-        raise ValueError(f"{name}={frames!r}: expected a non-empty 1-D sequence of frame indices")
+        raise InputError(f"{name}={frames!r}: expected a non-empty 1-D sequence of frame indices")
     if arr.min() < 0 or arr.max() >= n_frames:
-        raise ValueError(f"{name}={arr.tolist()}: every index must be in [0, {n_frames - 1}]")
+        raise InputError(f"{name}={arr.tolist()}: every index must be in [0, {n_frames - 1}]")
     return arr.astype(int)
 
 
@@ -133,7 +136,7 @@ def _add_markers(fig, markers, **trace_kwargs):
     if markers is None:
         return
     if not isinstance(markers, Mapping):
-        raise ValueError(f"markers: expected a mapping of name -> (N, 2) points, got "
+        raise InputError(f"markers: expected a mapping of name -> (N, 2) points, got "
                          f"{type(markers).__name__}")
     for label, points in markers.items():
         pts = _points2(points, f"markers[{label!r}]")
@@ -148,7 +151,7 @@ def _add_annotations(fig, annotations):
         elif isinstance(item, Sequence) and len(item) == 3 and isinstance(item[2], str):
             fig.add_annotation(x=float(item[0]), y=float(item[1]), text=item[2], showarrow=False)
         else:
-            raise ValueError(f"annotations[{i}]={item!r}: expected (z, y, text) or a dict")
+            raise InputError(f"annotations[{i}]={item!r}: expected (z, y, text) or a dict")
 
 
 def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure:
@@ -175,7 +178,7 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure
     a = _points2([start], "start", 1)[0]
     b = _points2([end], "end", 1)[0]
     if not np.isfinite(lift):
-        raise ValueError(f"lift={lift!r}: expected a finite number (metres)")
+        raise InputError(f"lift={lift!r}: expected a finite number (metres)")
     up = np.array([0.0, float(lift)])
     p, q = a + up, b + up
     fig.add_trace(go.Scatter(x=[p[0], q[0]], y=[p[1], q[1]], mode="lines+markers", name=label,
@@ -192,21 +195,8 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure
     return fig
 
 
-def angle_between(vertex, a, b=None) -> float:
-    """The angle at `vertex` between the rays to `a` and to `b` (default: straight down), degrees.
-
-    Examples
-    --------
-    >>> round(angle_between((0, 1), (1, 0)), 6)
-    45.0
-    """
-    v = _points2([vertex], "vertex", 1)[0]
-    u = _points2([a], "a", 1)[0] - v
-    w = np.array([0.0, -1.0]) if b is None else _points2([b], "b", 1)[0] - v
-    if np.linalg.norm(u) == 0 or np.linalg.norm(w) == 0:
-        raise ValueError("a, b: must differ from vertex")
-    cos = np.dot(u, w) / (np.linalg.norm(u) * np.linalg.norm(w))
-    return float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
+#: The angle at a vertex between two rays, in the side view (:func:`walkfit.measures.sagittal_angle`).
+angle_between = sagittal_angle
 
 
 def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black") -> go.Figure:
@@ -235,7 +225,7 @@ def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black")
     'a_F = 20.6°'
     """
     if not (np.isfinite(radius) and radius > 0):
-        raise ValueError(f"radius={radius!r}: expected a finite number > 0 (metres)")
+        raise InputError(f"radius={radius!r}: expected a finite number > 0 (metres)")
     angle = angle_between(vertex, a, b)
     v = np.asarray(vertex, dtype=float)
     pa = np.asarray(a, dtype=float)
@@ -273,8 +263,9 @@ def ankle_path_figure(curve1, curve2, control_polygons, ankle_samples=None, refe
         The four control points of each curve (P0..P3), (z, y).
     ankle_samples : array_like, shape (K, 2), optional
         The ankle at each frame of the swing; their spacing shows the ease.
-    reference : array_like, shape (R, 2), optional
-        A reference ankle path (e.g. the mocap's) to overlay.
+    reference : array_like of shape (R, 2), or a mapping of name to such arrays, optional
+        Reference ankle paths (e.g. the mocap's) to overlay, in blue (the first dotted, the next
+        solid, dashed, ...); a single array is named ``'reference ankle'``.
     title : str, optional
     uirevision : str
 
@@ -282,7 +273,7 @@ def ankle_path_figure(curve1, curve2, control_polygons, ankle_samples=None, refe
     -------
     plotly.graph_objects.Figure
         Traces: curve 1, curve 2, control polygon 1, control polygon 2, then the ankle samples
-        and the reference when given.
+        and the references when given.
 
     Examples
     --------
@@ -296,14 +287,14 @@ def ankle_path_figure(curve1, curve2, control_polygons, ankle_samples=None, refe
     polys = np.asarray(control_polygons, dtype=float) if _is_numeric(control_polygons) else None
     if polys is None or polys.shape != (2, 4, 2) or not np.all(np.isfinite(polys)):
         shape = None if polys is None else polys.shape
-        raise ValueError(f"control_polygons: expected shape (2, 4, 2) (two curves x four (z, y) "
+        raise InputError(f"control_polygons: expected shape (2, 4, 2) (two curves x four (z, y) "
                          f"control points), got {shape}")
     fig = go.Figure()
     for curve, colour, label in [(c1, PROCEDURAL_COLOUR, "curve 1 (lift → peak)"),
-                                 (c2, "#9467bd", "curve 2 (peak → land)")]:
+                                 (c2, SECOND_CURVE_COLOUR, "curve 2 (peak → land)")]:
         fig.add_trace(go.Scatter(x=curve[:, 0], y=curve[:, 1], mode="lines", name=label,
                                  line={"color": colour, "width": 3}))
-    for k, colour in enumerate([PROCEDURAL_COLOUR, "#9467bd"]):
+    for k, colour in enumerate([PROCEDURAL_COLOUR, SECOND_CURVE_COLOUR]):
         poly = polys[k]
         fig.add_trace(go.Scatter(x=poly[:, 0], y=poly[:, 1], mode="lines+markers+text",
                                  name=f"control polygon {k + 1}",
@@ -315,11 +306,13 @@ def ankle_path_figure(curve1, curve2, control_polygons, ankle_samples=None, refe
         fig.add_trace(go.Scatter(x=pts[:, 0], y=pts[:, 1], mode="markers",
                                  name="ankle at each frame",
                                  marker={"color": "black", "size": 6}))
-    if reference is not None:
-        ref = _points2(reference, "reference")
-        fig.add_trace(go.Scatter(x=ref[:, 0], y=ref[:, 1], mode="lines+markers",
-                                 name="reference ankle", marker={"size": 4, "color": MOCAP_COLOUR},
-                                 line={"color": MOCAP_COLOUR, "width": 2, "dash": "dot"}))
+    references = {} if reference is None else (
+        dict(reference) if isinstance(reference, Mapping) else {"reference ankle": reference})
+    for (label, path), dash in zip(references.items(), ("dot", "solid", "dash", "dashdot")):
+        ref = _points2(path, f"reference[{label!r}]" if isinstance(reference, Mapping) else "reference")
+        fig.add_trace(go.Scatter(x=ref[:, 0], y=ref[:, 1], mode="lines+markers", name=str(label),
+                                 marker={"size": 4, "color": MOCAP_COLOUR},
+                                 line={"color": MOCAP_COLOUR, "width": 2, "dash": dash}))
     return _sagittal_layout(fig, title, uirevision)
 
 
@@ -337,7 +330,7 @@ def _key_frame_table(key_frames, n_frames) -> dict:
     Accepts ``{'K1_left': 0, 'K2_left': [14, 140], ...}`` or ``{'left': {'K1': [...]}, ...}``.
     """
     if not isinstance(key_frames, Mapping):
-        raise ValueError(f"key_frames: expected a mapping such as {{'K2_left': 14}}, got "
+        raise InputError(f"key_frames: expected a mapping such as {{'K2_left': 14}}, got "
                          f"{type(key_frames).__name__}")
     flat = {}
     for key, value in key_frames.items():
@@ -350,7 +343,7 @@ def _key_frame_table(key_frames, n_frames) -> dict:
     for key, value in flat.items():
         parts = str(key).split("_")
         if len(parts) != 2 or parts[0] not in KEY_SYMBOLS or parts[1] not in LEG_COLOURS:
-            raise ValueError(f"key_frames: unknown key {key!r}; expected K1/K2/K3 and left/right, "
+            raise InputError(f"key_frames: unknown key {key!r}; expected K1/K2/K3 and left/right, "
                              "e.g. 'K2_left'")
         frames = np.atleast_1d(np.asarray(value))
         if frames.size == 0:
@@ -395,14 +388,14 @@ def foot_events_figure(time, left_height, right_height, left_speed, right_speed,
     """
     t = np.asarray(time, dtype=float) if _is_numeric(time) else np.empty((0, 0))
     if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
-        raise ValueError(f"time: expected a finite 1-D array of shape (F,), got shape {t.shape}")
+        raise InputError(f"time: expected a finite 1-D array of shape (F,), got shape {t.shape}")
     n = t.size
     curves = {}
     for label, values in [("left_height", left_height), ("right_height", right_height),
                           ("left_speed", left_speed), ("right_speed", right_speed)]:
         arr = np.asarray(values, dtype=float) if _is_numeric(values) else np.empty((0, 0))
         if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-            raise ValueError(f"{label}: expected a finite array of shape ({n},) like time, "
+            raise InputError(f"{label}: expected a finite array of shape ({n},) like time, "
                              f"got shape {arr.shape}")
         curves[label] = arr
     table = _key_frame_table(key_frames, n)

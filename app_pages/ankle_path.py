@@ -1,13 +1,13 @@
-"""Ankle path: the two Bézier curves the swinging ankle follows, their control points, the ease."""
+"""Ankle path: the two Bézier curves the swinging ankle follows, over the reference ankle's path."""
 import numpy as np
 import streamlit as st
 
 from ui import params, reference
-from walkfit.attributes import ATTRIBUTES, DEFAULT_PHASE_FRAMES, VECTOR_NAMES, WalkAttributes, bounds, default_attributes
-from walkfit.bezier import ankle_path_control_points, cubic_bezier
-from walkfit.generator import generate_cycle
-from walkfit.plotting import walk2d
-from walkfit.skeleton import default_skeleton, limb_lengths
+from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, bounds, default_attributes
+from walkfit.plotting import PROCEDURAL_COLOUR, swing_figure
+from walkfit.plotting.colours import lighter
+from walkfit.skeleton import limb_lengths
+from walkfit.swing import LEGS, compare_swings
 
 st.title("Ankle path")
 st.markdown(
@@ -22,64 +22,55 @@ st.markdown(
 )
 params.share_caption()
 
-skeleton = default_skeleton()
-L = limb_lengths(skeleton).leg_length
-lower, upper = bounds(L)
-defaults = default_attributes(skeleton).to_vector()
+with st.columns(3)[0]:
+    reference.quick_picker("ankle_reference")
+ref = reference.current_reference()
+lower, upper = bounds(limb_lengths(ref.skeleton).leg_length)
+defaults = default_attributes(ref.skeleton).to_vector()
 by_attr = {a.name: a for a in ATTRIBUTES}
 
-
-def slider(name, step=0.01):
-    """A control of one vector component, kept in the link under the component's name."""
-    i = VECTOR_NAMES.index(name)
-    return st.slider(name.replace("_", " "), min_value=float(lower[i]), max_value=float(upper[i]),
-                     value=float(defaults[i]), step=step, key=name, **params.BOUND)
-
-
-values = dict(zip(VECTOR_NAMES, defaults.tolist()))
-cols = st.columns(5)
-with cols[0]:
-    st.markdown("**Step**")
-    values["step_length"] = slider("step_length")
-    values["step_height"] = slider("step_height")
-    values["ease_exponent"] = slider("ease_exponent", 0.05)
-for col, attr_name in zip(cols[1:], ("lift_cp", "peak1_cp", "peak2_cp", "land_cp")):
+values = dict(zip(VECTOR_NAMES, defaults.tolist()))   # the arm angle does not move the ankle: default
+cols = st.columns(6)
+for col, names in zip(cols[:2], (("step_length", "step_height", "ease_exponent"),
+                                 ("forward_angle", "backward_angle"))):
+    with col:
+        st.markdown("**Step**" if "step_length" in names else "**Legs**",
+                    help=None if "step_length" in names else "The leg angles at K2 and K3 set where the "
+                    "rear foot rolls to and so the lift-off point.")
+        for name in names:
+            values[name] = params.attribute_slider(name, lower, upper, defaults)
+for col, attr_name in zip(cols[2:], ("lift_cp", "peak1_cp", "peak2_cp", "land_cp")):
     with col:
         attr = by_attr[attr_name]
         st.markdown(f"**{attr.label}**", help=attr.description)
         for comp in attr.components:
-            values[comp] = slider(comp)
+            values[comp] = params.attribute_slider(comp, lower, upper, defaults)
 
 vector = np.array([values[name] for name in VECTOR_NAMES])
-attrs = WalkAttributes.from_vector(vector)
-cycle = generate_cycle(attrs, DEFAULT_PHASE_FRAMES, skeleton)
-kf = cycle.key_frames
-sag = cycle.positions[:, skeleton.index("r_ankle")][:, [2, 1]]       # the right leg swings K3_left -> K2_right
-lift, peak, land = sag[kf["K3_left"]], sag[kf["K1_right"]], sag[kf["K2_right"]]
-polys = ankle_path_control_points(lift, peak, land, attrs.lift_cp, attrs.peak1_cp, attrs.peak2_cp, attrs.land_cp)
-u = np.linspace(0.0, 1.0, 100)
-samples = sag[kf["K3_left"]:kf["K2_right"] + 1]
+swings = compare_swings(vector, ref)
+st.plotly_chart(swing_figure(swings, title=f"The swing ankle's path in the step frame (side view, metres): "
+                                           f"the procedural curves over {ref.name}'s ankles"),
+                key="ankle_path_chart", width="stretch")
+metrics = st.columns(4)
+for k, leg in enumerate(LEGS):
+    side = leg.capitalize()
+    metrics[2 * k].metric(f"{side} ankle: RMS distance", f"{100 * swings[leg].rms:.1f} cm")
+    metrics[2 * k + 1].metric(f"{side} ankle: largest distance", f"{100 * swings[leg].max:.1f} cm")
+swing = swings["right"].procedural
+st.caption(
+    "Both legs' swings are drawn in the **step frame**: forward distance from the standing ankle at the "
+    "moment the legs cross, height above the ground as recorded. Red and purple: the procedural walk's "
+    "two curves (both its legs follow them: its right step mirrors the left), dashed: their control "
+    f"polygons; black dots: its ankle at each frame ({len(swing.points)} frames at {ref.frame_rate:g} fps). "
+    f"They bunch up near lift-off, peak and landing and spread out between: that is the ease (exponent "
+    f"{values['ease_exponent']:.2f}). Blue: the reference walk {ref.name!r}'s ankles, each with its distance "
+    "to the nearest point of the curves. The procedural walk uses the reference's skeleton and phase frames."
+)
 
-with st.columns(3)[0]:
-    reference.quick_picker("ankle_reference")
-ref = reference.current_reference()
-rkf = ref.key_frames
-ref_path = None
-if all(k in rkf for k in ("K3_left", "K2_right")) and rkf["K3_left"] < rkf["K2_right"]:
-    ref_sag = ref.positions[rkf["K3_left"]:rkf["K2_right"] + 1, ref.skeleton.index("r_ankle")][:, [2, 1]]
-    ref_path = ref_sag + np.array([lift[0] - ref_sag[0, 0], 0.0])   # same lift-off z, heights as recorded
-
-fig = walk2d.ankle_path_figure(cubic_bezier(polys[0], u), cubic_bezier(polys[1], u), polys,
-                               ankle_samples=samples, reference=ref_path,
-                               title="The swing ankle's path (side view, metres)", uirevision="ankle-path")
-st.plotly_chart(fig, key="ankle_path_chart", width="stretch")
-st.caption(f"Black dots: the ankle at each frame of the swing ({len(samples)} frames at "
-           f"{cycle.frame_rate:g} fps). They bunch up near lift-off, peak and landing and spread out "
-           f"between: that is the ease (exponent {values['ease_exponent']:.2f}). "
-           + (f"Dotted blue: the reference walk {ref.name!r}'s ankle over its own swing, moved "
-              "forward so that both lift off at the same place." if ref_path is not None else ""))
-
-times = np.arange(len(samples)) / cycle.frame_rate
-st.line_chart({"time since lift-off (s)": times, "forward z (m)": samples[:, 0] - samples[0, 0],
-               "height y (m)": samples[:, 1]}, x="time since lift-off (s)", height=240)
-st.caption("The same swing against time: forward distance and height of the ankle.")
+times = np.arange(len(swing.points)) / ref.frame_rate
+st.line_chart({"time since lift-off (s)": times, "forward z (m)": swing.points[:, 0] - swing.points[0, 0],
+               "height y (m)": swing.points[:, 1]}, x="time since lift-off (s)", height=240,
+              color=[PROCEDURAL_COLOUR, lighter(PROCEDURAL_COLOUR, 0.5)])
+st.caption("The procedural swing against time: forward distance and height of the ankle.")
+st.page_link("app_pages/attributes.py", label="Open this walk in Walk attributes", icon=":material/tune:",
+             query_params=params.walk_query(vector, reference.current_choice()))

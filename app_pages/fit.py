@@ -10,6 +10,7 @@ from walkfit.fitting import SCHEDULES, anneal, calibrate_c
 from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
 from walkfit.fitting.objective import WalkObjective
 from walkfit.plotting import fitting as fitplots
+from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS
 
 RESULT_KEY = "_wf_fit_result"
 
@@ -66,10 +67,12 @@ if run_clicked:
                     local_search=local_search, seed=seed, neighbour=neighbour, callback=report)
     seconds = time.perf_counter() - start
     bar.empty()
-    st.session_state[RESULT_KEY] = fit_views.FitRecord(result, id(ref), ref.name, float(c), seconds)
+    search = fit_views.search_figure(result, ref)
+    st.session_state[RESULT_KEY] = fit_views.FitRecord(result, fit_views.reference_key(ref), ref.name,
+                                                       float(c), seconds, search)
 
 record = st.session_state.get(RESULT_KEY)
-if record is None or record.reference_id != id(ref):
+if record is None or record.reference_key != fit_views.reference_key(ref):
     st.info("Press **Run the fit** to start. A short run (100 iterations) takes a second or two.")
 else:
     result = record.result
@@ -81,13 +84,28 @@ else:
                f"neighbour {result.settings['neighbour']}.")
     rms = objective.rms_cm(result.x)
     cols = st.columns(4)
-    cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}", delta_color="inverse")
+    cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}",
+                   delta_color="inverse")
     cols[1].metric("RMS error, all joints", f"{rms['all']:.1f} cm")
     cols[2].metric("RMS error, wrists", f"{rms['wrists']:.1f} cm")
     cols[3].metric("RMS error, ankles", f"{rms['ankles']:.1f} cm")
 
+    st.subheader("Watch the search")
+    st.caption("Press ▶ Play: the red walk is the best found so far, at iterations spread over the run, over "
+               "the reference (blue) at the same moment of the cycle (K2, the left heel strikes); the faint "
+               "lines are the paths of the ankles and wrists relative to the root, which is what the "
+               "objective compares. On the right the marker moves along the objective curve in step.")
+    charts.skeleton_chart(record.search, key="fit_search_chart")
+    links = st.columns(3)
+    fitted = params.walk_query(result.x, reference.current_choice())
+    links[0].page_link("app_pages/attributes.py", label="Open the fitted walk in Walk attributes",
+                       icon=":material/tune:", query_params=fitted)
+    links[1].page_link("app_pages/ankle_path.py", label="Open the fitted walk in Ankle path",
+                       icon=":material/gesture:", query_params=fitted)
+
+    st.subheader("Replay the search, one iteration at a time")
     trace = result.trace
-    k = st.slider("Replay the search: the walk at iteration", min_value=-1, max_value=result.nit - 1,
+    k = st.slider("The walk at iteration", min_value=-1, max_value=result.nit - 1,
                   value=result.nit - 1, key="replay",
                   help="-1 is the start (the default attributes).")
     st.caption(fit_views.iteration_caption(result, k))
@@ -96,14 +114,19 @@ else:
                                               iteration=max(k, 0), local_search_end=result.n_local),
                     key="fit_objective_chart", width="stretch")
     x_k = result.x_at(k)
-    charts.skeleton_chart(fit_views.side_by_side_figure(x_k, ref, title=f"Red: procedural walk at iteration {k}; "
-                                                                  "blue: reference"),
-                          key="fit_skeletons_chart")
+    layout = st.segmented_control("Compare the walks", COMPARE_LAYOUTS, default="side by side", required=True,
+                                  key="fit_compare", **params.BOUND,
+                                  help="Overlay: the procedural walk on the reference's root path, so "
+                                       "only what the objective compares differs. Side by side: each on "
+                                       "its own path.")
+    title = f"Red: procedural walk at iteration {k}; blue: reference"
+    charts.skeleton_chart(fit_views.compare_figure(x_k, ref, layout, title=title), key="fit_skeletons_chart")
 
     col_err, col_attr = st.columns(2)
     with col_err:
         st.plotly_chart(fitplots.joint_group_error_figure(
-            objective.rms_cm(x_k).drop("all").to_dict(), compare=objective.rms_cm(default_x).drop("all").to_dict(),
+            objective.rms_cm(x_k).drop("all").to_dict(),
+            compare=objective.rms_cm(default_x).drop("all").to_dict(),
             labels=(f"iteration {k}", "default attributes"), unit="RMS error (cm)"),
             key="fit_error_chart", width="stretch")
     with col_attr:

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
 
-from walkfit.attributes import DEFAULT_PHASE_FRAMES, VECTOR_NAMES, default_attributes
+from walkfit.attributes import VECTOR_NAMES, default_attributes
 from walkfit.fitting.schedules import temperature_schedule
 
 APP = Path(__file__).resolve().parents[1] / "app.py"
@@ -125,10 +125,8 @@ def test_attributes_page_has_a_control_per_attribute_and_redraws():
     fig3d = figure(at, "attributes_3d")
     assert fig3d["frames"], "the 3-D chart is not an animation"
     assert "uirevision" in fig3d["layout"]
-    from walkfit.plotting.skeleton3d import DEFAULT_EYE
-
-    eye = fig3d["layout"]["scene"]["camera"]["eye"]
-    assert eye["y"] == pytest.approx(1.5 * DEFAULT_EYE["y"])  # moved back: the column is narrow
+    assert all(f["layout"]["scene"]["xaxis"]["range"] for f in fig3d["frames"])  # the camera follows
+    assert any(t.get("name") == "procedural walk trails" for t in fig3d["data"])
     side = figure(at, "attributes_side")
     default_s = default_attributes().step_length
     assert any(f"step length {default_s:.2f} m" in a.get("text", "") for a in side["layout"]["annotations"])
@@ -136,7 +134,17 @@ def test_attributes_page_has_a_control_per_attribute_and_redraws():
     at.slider(key="step_length").set_value(0.8).run()
     assert not at.exception
     side2 = figure(at, "attributes_side")
-    assert any("step length 0.80 m" in a.get("text", "") for a in side2["layout"]["annotations"])
+    # measured on the skeleton: the legs cannot reach 0.80 m with the default angles, and say so
+    from walkfit.generator import generate_cycle
+    from walkfit.measures import measure_key_frames
+
+    ref = at.session_state["_wf_reference"]
+    vector = np.array([at.slider(key=name).value for name in VECTOR_NAMES])
+    cycle = generate_cycle(vector, ref.phase_frames, ref.skeleton)
+    measured = measure_key_frames(cycle.positions, cycle.key_frames).step_length
+    assert cycle.any_unreachable and round(measured, 2) < 0.8
+    assert any(f"step length {measured:.2f} m" in a.get("text", "") for a in side2["layout"]["annotations"])
+    assert any("clamps" in w.value for w in at.warning)
     moved = figure(at, "attributes_3d")
     assert not np.allclose(np.asarray(moved["frames"][5]["data"][0]["z"], dtype=float),
                            np.asarray(fig3d["frames"][5]["data"][0]["z"], dtype=float))
@@ -146,13 +154,72 @@ def test_attributes_page_has_a_control_per_attribute_and_redraws():
 
     at.button(key="reset").click().run()
     assert at.slider(key="step_length").value == pytest.approx(default_s)
-    assert at.slider(key="n1").value == DEFAULT_PHASE_FRAMES.n1
+    assert at.slider(key="n1").value == at.session_state["_wf_reference"].phase_frames.n1
 
 
 def test_attributes_page_reads_its_settings_from_the_link():
     at = open_page("app_pages/attributes.py", step_length="0.7", arm_angle="60")
     assert at.slider(key="step_length").value == pytest.approx(0.7)
     assert at.slider(key="arm_angle").value == pytest.approx(60.0)
+
+
+def joints_of_frame(fig: dict, frame: int, trace: int) -> np.ndarray:
+    """(J, 3) joint markers of one frame of a figure read back from the page (plot axes)."""
+    data = fig["frames"][frame]["data"][trace]
+    return np.array([data["x"], data["y"], data["z"]], dtype=float).T
+
+
+def walk_link(vector) -> dict:
+    """The link parameters of a walk, as the pages' "Open in" links write them."""
+    return {name: repr(float(v)) for name, v in zip(VECTOR_NAMES, vector)}
+
+
+def fitted_vector(seed=0):
+    """A walk that is not the default one: the synthetic target's hidden attributes of `seed`."""
+    from walkfit.fitting import synthetic_reference
+
+    return synthetic_reference(seed=seed).hidden_vector
+
+
+@pytest.mark.data
+def test_attributes_page_draws_the_linked_walk_on_the_reference_skeleton(cmu_dir, monkeypatch):
+    from walkfit.generator import generate_cycle
+    from walkfit.plotting.skeleton3d import to_plot_axes
+    from walkfit.skeleton import default_skeleton
+
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    vector = fitted_vector(1)
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.query_params["ref"] = "cmu:07_01"                      # a shared link opens the session
+    at.run()
+    at.query_params.update(walk_link(vector))
+    at.switch_page("app_pages/attributes.py").run()
+    assert not at.exception, [e.value for e in at.exception]
+    ref = at.session_state["_wf_reference"]
+    assert ref.name == "07_01"
+    assert [at.slider(key=name).value for name in VECTOR_NAMES] == pytest.approx(vector.tolist())
+    cycle = generate_cycle(vector, ref.phase_frames, ref.skeleton, frame_rate=ref.frame_rate)
+    drawn = joints_of_frame(figure(at, "attributes_3d"), 0, 1)
+    assert np.allclose(drawn, to_plot_axes(cycle.positions[0]), atol=1e-4)
+    on_default = generate_cycle(vector, ref.phase_frames, default_skeleton()).positions[0]
+    assert not np.allclose(drawn, to_plot_axes(on_default), atol=1e-2)   # not the default skeleton
+    link = next(p for p in at.get("page_link") if p.proto.page == "ankle-path")
+    query = link.proto.query_string
+    assert f"step_length={float(vector[0])!r}" in query and "ref=cmu%3A07_01" in query
+
+
+def test_attributes_page_compares_the_walk_with_the_reference():
+    at = open_page("app_pages/attributes.py")
+    at.segmented_control(key="attributes_compare").set_value("overlay").run()
+    assert not at.exception, [e.value for e in at.exception]
+    ref = at.session_state["_wf_reference"]
+    fig = figure(at, "attributes_3d")
+    names = [t.get("name") for t in fig["data"]]
+    assert "procedural walk" in names and f"reference {ref.name}" in names
+    red, blue = joints_of_frame(fig, 0, 1), joints_of_frame(fig, 0, 3)
+    assert np.allclose(red[0], blue[0], atol=1e-4)            # overlaid on one root path
+    linked = open_page("app_pages/attributes.py", attributes_compare="side by side")
+    assert linked.segmented_control(key="attributes_compare").value == "side by side"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -172,7 +239,35 @@ def test_ankle_path_control_point_moves_its_polygon_point():
     assert moved[1] - poly[1] == pytest.approx(round(lift_y + 0.1, 2) - lift_y, abs=1e-4)
     np.testing.assert_allclose(moved[[0, 2, 3]], poly[[0, 2, 3]], atol=1e-9)
     names = [t["name"] for t in figure(at, "ankle_path_chart")["data"]]
-    assert "ankle at each frame" in names and "reference ankle" in names
+    assert "ankle at each frame" in names
+    assert [n.split(",")[0] for n in names if "recorded" in n] == ["left ankle", "right ankle"]
+
+
+def test_ankle_path_draws_the_linked_walk_over_both_recorded_ankles():
+    from walkfit.swing import compare_swings
+
+    vector = fitted_vector(2)
+    at = open_page("app_pages/ankle_path.py", **walk_link(vector))
+    assert not at.exception, [e.value for e in at.exception]
+    ref = at.session_state["_wf_reference"]
+    linked = np.array([at.slider(key=name).value if name != "arm_angle" else v
+                       for name, v in zip(VECTOR_NAMES, vector)])
+    assert np.allclose(linked, vector)
+    swings = compare_swings(vector, ref)
+    fig = figure(at, "ankle_path_chart")
+    for k in (1, 2):
+        poly = trace(fig, f"control polygon {k}")
+        assert np.allclose(np.c_[poly["x"], poly["y"]], swings["left"].control_points[k - 1], atol=1e-9)
+    for leg in ("left", "right"):
+        recorded = next(t for t in fig["data"] if t["name"].startswith(f"{leg} ankle, recorded"))
+        assert np.allclose(np.c_[recorded["x"], recorded["y"]], swings[leg].reference.points)
+        assert f"{100 * swings[leg].rms:.1f} cm RMS" in recorded["name"]
+    metrics = {m.label: m.value for m in at.metric}
+    assert metrics["Left ankle: RMS distance"] == f"{100 * swings['left'].rms:.1f} cm"
+    assert metrics["Right ankle: largest distance"] == f"{100 * swings['right'].max:.1f} cm"
+    # the synthetic target is made from its hidden attributes: at them, the curves meet its ankles
+    at = open_page("app_pages/ankle_path.py", **walk_link(ref.hidden_vector))
+    assert {m.label: m.value for m in at.metric}["Left ankle: largest distance"] == "0.0 cm"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -325,6 +420,19 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     np.testing.assert_allclose(np.asarray(trace(obj, "best")["y"], dtype=float), result.trace["best"])
     skel = figure(at, "fit_skeletons_chart")
     assert len(skel["frames"]) > 10
+    assert at.segmented_control(key="fit_compare").value == "side by side"
+    from walkfit.plotting.search import best_so_far, snapshot_iterations
+
+    search = figure(at, "fit_search_chart")
+    its = snapshot_iterations(result.nit)
+    assert len(search["frames"]) == len(its)
+    _, best = best_so_far(result, its)
+    assert [f["data"][-1]["y"][0] for f in search["frames"]] == pytest.approx(best.tolist())
+    links = {p.proto.page: p.proto.query_string for p in at.get("page_link") if p.proto.query_string}
+    assert set(links) == {"attributes", "ankle-path"}
+    for query in links.values():
+        values = dict(pair.split("=") for pair in query.split("&"))
+        assert [float(values[name]) for name in VECTOR_NAMES] == result.x.tolist()   # exact
     for key in ("fit_error_chart", "fit_attributes_chart"):
         figure(at, key)
     downloads = [d.proto.label for d in at.get("download_button")]
@@ -335,6 +443,35 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     x0 = np.asarray(trace(start, "fitted")["x"], dtype=float)
     default = np.asarray(trace(start, "default")["x"], dtype=float)
     np.testing.assert_allclose(x0, default)  # iteration -1 is the start: the default attributes
+
+
+def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
+    from walkfit.fitting import synthetic_reference
+
+    at = open_page("app_pages/fit.py", iterations="20", seed="1")
+    at.button[0].click().run()
+    assert at.session_state["_wf_fit_result"].result.nit == 20
+    at.session_state["_wf_reference"] = synthetic_reference(seed=0)   # read again: a new object
+    at.run()
+    assert at.success and "20 iterations" in at.success[0].value
+    at.session_state["_wf_reference"] = synthetic_reference(seed=1)
+    at.run()
+    assert not at.success and any("Run the fit" in i.value for i in at.info)
+
+
+def test_reference_key_is_a_value():
+    from dataclasses import replace
+
+    from ui.fit_views import reference_key
+    from walkfit.attributes import PhaseFrames
+    from walkfit.fitting import synthetic_reference
+
+    one, again = synthetic_reference(seed=0), synthetic_reference(seed=0)
+    assert one is not again and reference_key(one) == reference_key(again)
+    assert reference_key(one) != reference_key(synthetic_reference(seed=1))
+    assert reference_key(one) != reference_key(replace(one, phase_frames=PhaseFrames(25, 13, 27)))
+    moved = replace(one, positions=one.positions + [0.0, 0.0, 1e-9])
+    assert reference_key(one) != reference_key(moved)
 
 
 def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):

@@ -1,21 +1,34 @@
-"""What the Fit page shows of a run: the record it keeps, the side-by-side walk, the downloads.
+"""What the Fit page shows of a run: the record it keeps, the walks compared, the downloads.
 
 A run's :class:`FitRecord` lives in this browser session's ``st.session_state`` only; nothing
 of a search is cached across sessions.
 """
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
+import plotly.graph_objects as go
 
 from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, WalkAttributes
 from walkfit.fitting.neighbours import ALL_ATTRIBUTES
 from walkfit.fitting.result import FitResult
 from walkfit.generator import generate_cycle, generate_positions
 from walkfit.mocap import write_bvh
-from walkfit.plotting import skeleton3d
+from walkfit.plotting import compare_walks, search_animation
 from walkfit.reference import ReferenceWalk
+
+
+def reference_key(ref: ReferenceWalk) -> str:
+    """A value that names a reference walk: equal for equal walks, different for different ones.
+
+    Built from the name, the source, the phase frames and a hash of the positions' bytes, so a
+    walk read again from the same clip has the same key and an edited one (other key frames, other
+    phase frames) another.
+    """
+    digest = hashlib.sha1(np.ascontiguousarray(ref.positions).tobytes()).hexdigest()[:16]
+    return f"{ref.name}|{ref.source}|{tuple(ref.phase_frames)}|{digest}"
 
 
 @dataclass(frozen=True)
@@ -25,20 +38,24 @@ class FitRecord:
     Attributes
     ----------
     result : FitResult
-    reference_id : int
-        ``id`` of the session's reference walk it was run against (a new walk hides old results).
+    reference_key : str
+        :func:`reference_key` of the reference walk it was run against (a new walk hides old
+        results).
     reference_name : str
     c : float
         The C used (given or calibrated).
     seconds : float
         Wall-clock time of the run.
+    search : plotly.graph_objects.Figure
+        The run as an animation (:func:`walkfit.plotting.search_animation`), made once.
     """
 
     result: FitResult
-    reference_id: int
+    reference_key: str
     reference_name: str
     c: float
     seconds: float
+    search: go.Figure
 
 
 #: How a move of every attribute at once (trace ``dimension`` -1) is named.
@@ -110,8 +127,8 @@ def vector_units() -> list[str]:
     return [unit[name] for name in VECTOR_NAMES]
 
 
-def side_by_side_figure(x, ref: ReferenceWalk, *, title=None):
-    """The procedural walk of ``x`` (red) beside the reference walk (blue), animated at ~30 fps.
+def compare_figure(x, ref: ReferenceWalk, layout: str, *, phase_frames=None, title=None):
+    """The procedural walk of ``x`` (red) with the reference walk (blue), animated at ~30 fps.
 
     Parameters
     ----------
@@ -119,19 +136,27 @@ def side_by_side_figure(x, ref: ReferenceWalk, *, title=None):
         Attribute vector.
     ref : ReferenceWalk
         Supplies the skeleton, the phase frames and the blue walk.
+    layout : {'overlay', 'side by side'}
+        See :func:`walkfit.plotting.compare_walks`.
+    phase_frames : PhaseFrames, optional
+        Of the procedural walk; default the reference's.
     title : str, optional
 
     Returns
     -------
     plotly.graph_objects.Figure
     """
-    positions, _ = generate_positions(np.asarray(x, dtype=float), ref.phase_frames, ref.skeleton)
-    parents = ref.skeleton.parents
-    return skeleton3d.skeleton_animation(
-        [positions, ref.positions], [parents, parents], frame_rate=ref.frame_rate,
-        names=["procedural", f"reference {ref.name}"],
-        colors=[skeleton3d.PROCEDURAL_COLOUR, skeleton3d.MOCAP_COLOUR],
-        offsets=skeleton3d.side_by_side_offsets(2), title=title, uirevision="fit-skeletons")
+    frames = ref.phase_frames if phase_frames is None else phase_frames
+    positions, _ = generate_positions(np.asarray(x, dtype=float), frames, ref.skeleton)
+    return compare_walks(positions, ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
+                         layout=layout, names=("procedural walk", f"reference {ref.name}"), title=title,
+                         uirevision=f"fit-skeletons-{layout}")
+
+
+def search_figure(result: FitResult, ref: ReferenceWalk):
+    """The run as an animation of the best walk so far (:func:`walkfit.plotting.search_animation`)."""
+    return search_animation(result, ref, title="The search: the best walk so far (red) over the "
+                                                "reference (blue), at K2")
 
 
 def fitted_bvh(x, ref: ReferenceWalk) -> str:

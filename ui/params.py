@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import streamlit as st
 
-from walkfit.attributes import VECTOR_NAMES
+from ui.reference import QUERY_KEY
+from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES
 from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS, all_attribute_scale
 
 #: Pass as ``**BOUND`` together with ``key=...`` to a widget to keep it in the link.
@@ -52,7 +53,7 @@ NEIGHBOUR_HELP = (
     "step of at most its neighbour range; the other half every attribute moves a little at once "
     f"(each by at most {ALL_ATTRIBUTE_SCALE:.2f} of its range), so attributes that only help "
     "together can change together. "
-    "**one-attribute**: always the first kind (walkfit's earlier definition)."
+    "**one-attribute**: always the first kind."
 )
 
 
@@ -79,3 +80,56 @@ def share_caption() -> None:
     """Tell the reader that the page's link reproduces it."""
     st.caption(":material/link: The settings of this page are in its link: copy the address bar "
                "to share exactly this view.")
+
+
+#: Slider step of an attribute component, by unit.
+ATTRIBUTE_STEP = {"m": 0.01, "deg": 1.0, "": 0.05}
+_UNIT = {comp: attr.unit for attr in ATTRIBUTES for comp in attr.components}
+
+
+def attribute_slider(name: str, lower, upper, default, label: str | None = None) -> float:
+    """A slider of one attribute-vector component, kept in the link under the component's name.
+
+    Every page that shows a walk names its controls after :data:`walkfit.attributes.VECTOR_NAMES`,
+    so one link (:func:`walk_query`) opens the same walk on any of them.
+
+    Parameters
+    ----------
+    name : str
+        A name of ``VECTOR_NAMES`` (widget key and query parameter).
+    lower, upper : array_like, shape (14,)
+        The ranges of every component (``walkfit.attributes.bounds``).
+    default : array_like, shape (14,)
+        The default walk's vector.
+    label : str, optional
+        Default: the name with spaces.
+
+    Returns
+    -------
+    float
+    """
+    i = VECTOR_NAMES.index(name)
+    return st.slider(name.replace("_", " ") if label is None else label, min_value=float(lower[i]),
+                     max_value=float(upper[i]), value=float(default[i]), step=ATTRIBUTE_STEP[_UNIT[name]],
+                     key=name, **BOUND)
+
+
+def walk_query(vector, choice: str | None) -> dict[str, str]:
+    """The link parameters that open the walk of `vector` (against the reference `choice`).
+
+    Parameters
+    ----------
+    vector : array_like, shape (14,)
+    choice : str or None
+        The reference walk's choice string (:func:`ui.reference.current_choice`); None for an
+        upload, which a link cannot carry.
+
+    Returns
+    -------
+    dict of str to str
+        One entry per component (its shortest exact decimal form) and ``ref`` (the walk).
+    """
+    query = {name: repr(float(v)) for name, v in zip(VECTOR_NAMES, vector)}
+    if choice is not None:
+        query[QUERY_KEY] = choice
+    return query

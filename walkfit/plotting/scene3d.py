@@ -178,22 +178,34 @@ def _runs(mask) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)))
 
 
+def _depth(value) -> int:
+    """How deeply sequences nest in `value` (0 for a number; an empty sequence counts as one level)."""
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return 1 + max((_depth(v) for v in value), default=0)
+    return 0
+
+
 def check_joint_lists(values, name, n_motions, n_joints, pairs=False) -> list:
     """Per motion, a list of joint indices (or index pairs) that exist in it.
 
-    ``values`` is None (nothing for any motion), one list for every motion, or one list per motion.
+    ``values`` is None (nothing for any motion), one list for every motion (of indices, or of
+    pairs), or one such list per motion.
     """
     if values is None:
         return [[] for _ in range(n_motions)]
     items = list(values)
-    depth = 2 if pairs else 1
-    per_motion = len(items) > 0 and np.ndim(items[0]) == depth
+    shared = 2 if pairs else 1
+    per_motion = len(items) > 0 and _depth(items) == shared + 1
     lists = items if per_motion else [items] * n_motions
     if len(lists) != n_motions:
         raise InputError(f"{name}: got {len(lists)} lists for {n_motions} motions")
     out = []
     for i, (joints, count) in enumerate(zip(lists, n_joints)):
-        arr = np.asarray(joints, dtype=int).reshape((-1, 2) if pairs else (-1,))
+        try:
+            arr = np.asarray(joints, dtype=int).reshape((-1, 2) if pairs else (-1,))
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"{name}: expected joint indices{' in pairs' if pairs else ''}, got "
+                             f"{joints!r}") from exc
         if arr.size and (arr.min() < 0 or arr.max() >= count):
             raise InputError(f"{name}: joint indices of motion {i} must be in [0, {count - 1}], "
                              f"got {arr.tolist()}")

@@ -2,11 +2,15 @@
 
 Opens every page, checks that it ran without an exception, that its plotly charts were drawn and
 that the 3-D skeleton charts rendered into a WebGL canvas holding the skeleton's colours (not a
-blank canvas), runs a short fit on the Fit page, and saves a screenshot of each page under
-``artifacts/`` (ignored by git) to be looked at.
+blank canvas) with the walkers standing at least :data:`MIN_WALKER_HEIGHT` of their chart's height
+at a 1400 x 1000 window; runs a short fit on the Fit page, plays its search animation, opens the
+fitted walk on Ankle path; and saves a screenshot of each page under ``artifacts/`` (ignored by
+git) to be looked at. What it measures (seconds to open each page, walker heights, frames drawn per
+second while playing) is printed (``pytest -s``) and written to ``artifacts/browser_measures.json``.
 """
 from __future__ import annotations
 
+import json
 import os
 import socket
 import subprocess
@@ -38,10 +42,16 @@ PAGES = {
     "fit": ("Fit the procedural walk", "Fit", None),
     "experiments": ("Experiments", "Experiments", None),
 }
+#: The walkers each page's first 3-D chart shows on opening, by colour (procedural red, mocap blue).
+WALKERS = {"": ("blue",), "attributes": ("red",), "mocap": ("blue",)}
 #: A plotly chart holding a 3-D (gl3d) scene.
 CHART_3D = '.js-plotly-plot:has(div[id^="scene"])'
-#: Skeleton colours of walkfit.plotting.skeleton3d (procedural red, mocap blue), RGB.
-SKELETON_RGB = ((0xD6, 0x27, 0x28), (0x1F, 0x77, 0xB4))
+#: Skeleton colours of walkfit.plotting.colours (procedural red, mocap blue), RGB.
+SKELETON_RGB = {"red": (0xD6, 0x27, 0x28), "blue": (0x1F, 0x77, 0xB4)}
+#: Issue 15: at 1400 x 1000 the 3-D walkers stand at least this share of their chart's height.
+MIN_WALKER_HEIGHT = 0.60
+#: What the tests measured, written to artifacts/browser_measures.json at the end of the module.
+MEASURES: dict = {}
 
 
 def _free_port() -> int:
@@ -88,6 +98,14 @@ def app_url(tmp_path_factory):
             proc.kill()
 
 
+@pytest.fixture(scope="module", autouse=True)
+def measures_file():
+    yield
+    if MEASURES:
+        ARTIFACTS.mkdir(exist_ok=True)
+        (ARTIFACTS / "browser_measures.json").write_text(json.dumps(MEASURES, indent=1))
+
+
 @pytest.fixture(scope="module")
 def browser(app_url):
     from playwright.sync_api import sync_playwright
@@ -131,18 +149,54 @@ def _wait_idle(tab, timeout_ms=30000):
     raise AssertionError("the app kept running for longer than the timeout")
 
 
-def _skeleton_pixels(png: bytes) -> int:
-    """Pixels close to one of the skeleton colours in a PNG screenshot."""
+def _colour_mask(png: bytes, rgb, tolerance=60):
+    """Pixels of a PNG screenshot within `tolerance` (sum of |dR| + |dG| + |dB|) of one colour."""
     import io
 
     import numpy as np
     from PIL import Image
 
     img = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
-    count = 0
-    for rgb in SKELETON_RGB:
-        count += int(np.sum(np.abs(img - np.array(rgb)).sum(axis=-1) < 60))
-    return count
+    return np.abs(img - np.array(rgb)).sum(axis=-1) < tolerance
+
+
+def _skeleton_pixels(png: bytes) -> int:
+    """Pixels close to one of the skeleton colours in a PNG screenshot."""
+    return sum(int(_colour_mask(png, rgb).sum()) for rgb in SKELETON_RGB.values())
+
+
+def walker_heights(png: bytes, columns=None, exclude=()) -> dict:
+    """Each skeleton colour's height in a chart's screenshot, as a share of the screenshot's height.
+
+    A walker's height is the span of the pixel rows holding at least two pixels of its exact colour
+    (its bones and joints; the trails and footprints are lighter shades and do not count), within
+    `columns` ``(x0, x1)`` (the 3-D scene) and outside the `exclude` boxes ``(x0, y0, x1, y1)``
+    (the legend's colour swatches). Colours with fewer than 200 such pixels are left out.
+    ``'together'`` is the span of both colours' rows: overlaid walkers hide parts of each other.
+    """
+    import numpy as np
+
+    out = {}
+    masks = {name: _colour_mask(png, rgb) for name, rgb in SKELETON_RGB.items()}
+    masks["together"] = masks["red"] | masks["blue"]
+    for name, mask in masks.items():
+        if columns is not None:
+            mask[:, :max(int(columns[0]), 0)] = False
+            mask[:, int(np.ceil(columns[1])):] = False
+        for x0, y0, x1, y1 in exclude:
+            mask[max(int(y0), 0):int(np.ceil(y1)) + 1, max(int(x0), 0):int(np.ceil(x1)) + 1] = False
+        if mask.sum() < 200:
+            continue
+        rows = np.flatnonzero(mask.sum(axis=1) >= 2)
+        out[name] = float((rows[-1] - rows[0] + 1) / mask.shape[0])
+    return out
+
+
+_BOXES = """el => { const at = el.getBoundingClientRect();
+    const box = e => { const r = e.getBoundingClientRect();
+                       return [r.left - at.left, r.top - at.top, r.right - at.left, r.bottom - at.top]; };
+    return {scene: box(el.querySelector('div[id^="scene"]')),
+            legends: Array.from(el.querySelectorAll('.legend')).map(box)}; }"""
 
 
 def _distinct_colours(png: bytes) -> int:
@@ -153,7 +207,10 @@ def _distinct_colours(png: bytes) -> int:
     return len(Image.open(io.BytesIO(png)).convert("RGB").getcolors(maxcolors=1 << 20) or [])
 
 
-def _check_3d_chart(tab, name, nth=0):
+def _check_3d_chart(tab, name, nth=0, walkers=("red", "blue")):
+    """The nth 3-D chart is drawn, and each of the `walkers` in it stands at least
+    MIN_WALKER_HEIGHT of the chart's height (the chart element's bounding box); `walkers` are
+    colour names, or ``'together'`` for walkers overlaid on one another."""
     chart = tab.locator(CHART_3D).nth(nth)
     chart.locator("canvas").first.wait_for(state="visible", timeout=30000)
     chart.scroll_into_view_if_needed()
@@ -163,20 +220,58 @@ def _check_3d_chart(tab, name, nth=0):
     skeleton = _skeleton_pixels(shot)
     assert colours > 50, f"{name}: the 3-D chart looks blank ({colours} distinct colours)"
     assert skeleton > 100, f"{name}: no skeleton drawn in the 3-D chart ({skeleton} skeleton pixels)"
+    boxes = chart.evaluate(_BOXES)
+    heights = walker_heights(shot, columns=(boxes["scene"][0], boxes["scene"][2]), exclude=boxes["legends"])
+    MEASURES.setdefault("walker height (share of the chart's height)", {})[name] = heights
+    print(f"{name}: walkers stand " + ", ".join(f"{c} {h:.0%}" for c, h in heights.items())
+          + " of the chart's height")
+    for colour in walkers:
+        assert colour in heights, f"{name}: no {colour} walker in the 3-D chart ({heights})"
+        assert heights[colour] >= MIN_WALKER_HEIGHT, \
+            f"{name}: the {colour} walker stands {heights[colour]:.0%} of its chart's height"
 
 
-def _check_animation_plays(tab, name):
-    """Press Play on the first 3-D chart: the skeleton moves and the camera stays where it was."""
-    chart = tab.locator(CHART_3D).first
-    chart.scroll_into_view_if_needed()
-    eye = "el => JSON.stringify(el._fullLayout.scene.camera.eye)"
-    before_eye, before = chart.evaluate(eye), chart.screenshot()
-    chart.get_by_text("Play").first.click()
-    tab.wait_for_timeout(700)
-    after_eye, after = chart.evaluate(eye), chart.screenshot(path=str(ARTIFACTS / f"chart3d_{name}_playing.png"))
-    assert after != before, f"{name}: nothing moved after Play"
-    assert after_eye == before_eye, f"{name}: the camera moved while playing ({before_eye} -> {after_eye})"
+#: Counts plotly's 'plotly_animatingframe' events (one per animation frame drawn) on a chart.
+_COUNT_FRAMES = """el => { el._wfFrames = 0;
+                            el.on('plotly_animatingframe', () => { el._wfFrames += 1; }); }"""
+#: Seconds an animation plays while its frames are counted.
+PLAY_SECONDS = 2.0
+#: How the page fixture records a promise rejected without a reason. Pause interrupts Play:
+#: plotly.js then rejects the promise of Play's ``Plotly.animate`` call (its last queued frame's
+#: ``onInterrupt``) with no reason, and plotly's own buttons do not catch it.
+BARE_REJECTION = "undefined () "
+
+
+def _pause(tab, chart):
+    """Press Pause; forget the rejection of the interrupted Play that plotly.js leaves uncaught."""
+    known = len(tab.js_errors)
     chart.get_by_text("Pause").first.click()
+    tab.wait_for_timeout(300)
+    tab.js_errors[known:] = [e for e in tab.js_errors[known:] if e != BARE_REJECTION]
+
+
+def _check_animation_plays(tab, name, nth=0):
+    """Press Play on a 3-D chart: its frames advance (the slider moves, the picture changes), the
+    camera stays where it was; the frames drawn per second are measured and returned."""
+    chart = tab.locator(CHART_3D).nth(nth)
+    chart.scroll_into_view_if_needed()
+    state = "el => JSON.stringify([el._fullLayout.scene.camera.eye, el._fullLayout.sliders[0].active])"
+    before_state, before = json.loads(chart.evaluate(state)), chart.screenshot()
+    chart.evaluate(_COUNT_FRAMES)
+    chart.get_by_text("Play").first.click()
+    start = time.monotonic()
+    tab.wait_for_timeout(PLAY_SECONDS * 1000)
+    drawn = chart.evaluate("el => el._wfFrames")
+    fps = drawn / (time.monotonic() - start)
+    after = chart.screenshot(path=str(ARTIFACTS / f"chart3d_{name}_playing.png"))
+    after_state = json.loads(chart.evaluate(state))
+    _pause(tab, chart)
+    MEASURES.setdefault("frames drawn per second while playing", {})[name] = round(fps, 1)
+    print(f"{name}: {drawn} animation frames drawn in {PLAY_SECONDS:g} s of play ({fps:.1f} per second)")
+    assert drawn >= 3 and after_state[1] != before_state[1], f"{name}: the frames did not advance ({drawn})"
+    assert after != before, f"{name}: nothing moved after Play"
+    assert after_state[0] == before_state[0], f"{name}: the camera moved while playing"
+    return fps
 
 
 def _screenshot_whole_page(tab, path):
@@ -229,10 +324,11 @@ def test_every_page_renders(app_url, page):
         assert urllib.parse.urlparse(page.url).path.strip("/") == path, f"{page.url} is not the {name} page"
         _no_exception(page, name)
         if PAGES[path][2] == "3d":
-            _check_3d_chart(page, name)
+            _check_3d_chart(page, name, walkers=WALKERS[path])
         if path == "attributes":
             _check_animation_plays(page, name)
         _screenshot_whole_page(page, ARTIFACTS / f"page_{name}.png")
+    MEASURES["seconds from a sidebar click to the drawn page"] = {k: round(v, 2) for k, v in times.items()}
     print("seconds to open each page: " + ", ".join(f"{name} {secs:.2f}" for name, secs in times.items()))
 
     # back on Home: a corrupt upload shows the reader's message and keeps the synthetic target
@@ -249,7 +345,9 @@ def test_every_page_renders(app_url, page):
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
 
-def test_fit_page_runs_a_short_fit(app_url, page):
+def test_fit_page_runs_a_short_fit_plays_it_and_opens_the_fitted_walk(app_url, page):
+    """A short fit: its search animation plays, the walks compared stand tall and play, and
+    "Open the fitted walk in Ankle path" draws the fitted curves over the reference's ankles."""
     ARTIFACTS.mkdir(exist_ok=True)
     page.goto(f"{app_url}/fit?iterations=60&seed=3")
     _heading(page, PAGES["fit"][0]).wait_for(timeout=60000)
@@ -261,9 +359,63 @@ def test_fit_page_runs_a_short_fit(app_url, page):
     assert "60 iterations" in page.locator('[data-testid="stAlert"]').first.inner_text()
     query = urllib.parse.parse_qs(urllib.parse.urlparse(page.url).query)
     assert query.get("iterations") == ["60"] and query.get("seed") == ["3"], page.url  # a shareable link
-    _check_3d_chart(page, "fit")
+    _check_3d_chart(page, "fit_search", nth=0, walkers=("together", "red"))   # overlaid at K2
+    _check_search_plays(page)
+    _check_3d_chart(page, "fit", nth=1)
+    _check_animation_plays(page, "fit", nth=1)
     _screenshot_whole_page(page, ARTIFACTS / "page_fit_result.png")
+
+    link = page.get_by_role("link", name="Open the fitted walk in Ankle path")
+    linked = urllib.parse.parse_qs(urllib.parse.urlparse(link.get_attribute("href")).query)
+    start = time.monotonic()
+    link.click()
+    _heading(page, PAGES["ankle-path"][0]).wait_for(timeout=30000)
+    page.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=30000)
+    _wait_idle(page)
+    MEASURES["seconds from 'Open the fitted walk in Ankle path' to the drawn page"] = \
+        round(time.monotonic() - start - 0.5, 2)
+    _no_exception(page, "ankle path of the fitted walk")
+    opened = urllib.parse.parse_qs(urllib.parse.urlparse(page.url).query)
+    assert all(opened.get(name) == linked[name] for name in linked), (page.url, linked)
+    _check_fitted_curves(page, {name: float(values[0]) for name, values in opened.items() if name != "ref"})
+    _screenshot_whole_page(page, ARTIFACTS / "page_ankle-path_fitted.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
+
+
+def _check_search_plays(tab):
+    """Play the search animation: the slider and the objective curve's marker advance together."""
+    chart = tab.locator(CHART_3D).first
+    chart.scroll_into_view_if_needed()
+    marker = """el => { const t = el._fullData.findIndex(d => d.name === 'shown on the left');
+                        return [el._fullLayout.sliders[0].active, el._fullData[t].x[0]]; }"""
+    before = chart.evaluate(marker)
+    chart.get_by_text("Play").first.click()
+    tab.wait_for_timeout(2500)
+    after = chart.evaluate(marker)
+    _pause(tab, chart)
+    chart.screenshot(path=str(ARTIFACTS / "chart3d_fit_search_playing.png"))
+    assert before == [0, 0] and after[0] > 2, f"the search animation did not advance ({before} -> {after})"
+    assert after[1] > 0, f"the objective's marker did not move ({before} -> {after})"
+
+
+def _check_fitted_curves(tab, values):
+    """The Ankle path chart draws the curves of the linked walk (computed here with walkfit.swing)."""
+    import numpy as np
+
+    from walkfit.attributes import VECTOR_NAMES, default_attributes
+    from walkfit.fitting import synthetic_reference
+    from walkfit.swing import compare_swings
+
+    ref = synthetic_reference(seed=0)                       # the session's walk: the link has no ref
+    vector = np.array([values[name] for name in VECTOR_NAMES])
+    expected = compare_swings(vector, ref)["left"].control_points
+    default = compare_swings(default_attributes(ref.skeleton), ref)["left"].control_points
+    drawn = tab.locator(".js-plotly-plot").first.evaluate(
+        """el => [1, 2].map(k => { const t = el._fullData.find(d => d.name === 'control polygon ' + k);
+                                  return [Array.from(t.x), Array.from(t.y)]; })""")
+    for k, (xs, ys) in enumerate(drawn):
+        assert np.allclose(np.c_[xs, ys], expected[k], atol=1e-9), f"control polygon {k + 1}"
+    assert not np.allclose(expected, default, atol=1e-3), "the fitted walk is the default one"
 
 
 def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
@@ -284,13 +436,26 @@ def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
 
+def _long_table2_link(app_url) -> str:
+    """The Experiments page set for a Table 2 run of a minute or more: the largest runs and
+    iterations, every schedule, and, when the CMU clips are here, the four styles as well."""
+    from walkfit.mocap.cmu import DEFAULT_STYLES
+
+    clips = ["current reference walk"]
+    if find_cmu_dir() is not None:
+        clips += [f"{trial} ({style})" for style, trial in DEFAULT_STYLES.items()]
+    query = {"t2_runs": 10, "t2_iterations": 1500, "t2_schedules": ["cos", "power", "linear", "tanh"],
+             "t2_clips": clips}
+    return f"{app_url}/experiments?{urllib.parse.urlencode(query, doseq=True)}"
+
+
 def test_a_long_run_does_not_block_another_session(app_url, browser):
-    """While one session runs a Table 2 grid, another opens and draws a page before it ends."""
+    """While one session runs a Table 2 grid, another opens and draws a page before it ends; the
+    first then stops its run from the status widget, as a user can."""
     first = browser.new_context(viewport={"width": 1400, "height": 1000}).new_page()
     second = browser.new_context(viewport={"width": 1400, "height": 1000}).new_page()
     try:
-        first.goto(f"{app_url}/experiments?t2_runs=10&t2_iterations=1500&t2_schedules=cos"
-                   "&t2_schedules=power&t2_schedules=linear&t2_schedules=tanh")
+        first.goto(_long_table2_link(app_url))
         _heading(first, PAGES["experiments"][0]).wait_for(timeout=60000)
         _wait_idle(first)
         second.goto(app_url)
@@ -299,12 +464,15 @@ def test_a_long_run_does_not_block_another_session(app_url, browser):
         first.get_by_role("button", name="Run Table 2").click()
         first.locator('[data-testid="stProgress"]').first.wait_for(timeout=30000)
         _open_from_sidebar(second, "schedules")
+        _no_exception(second, "schedules")
         assert first.locator('[data-testid="stProgress"]').count() > 0, \
             "the other session's run ended before this page was drawn: the check proves nothing"
         assert first.locator('[data-testid="stDataFrame"]').count() == 0
-        first.locator('[data-testid="stDataFrame"]').first.wait_for(timeout=180000)
+        first.locator('[data-testid="stStatusWidget"]').get_by_role("button", name="Stop").click()
+        _wait_idle(first)
         _no_exception(first, "experiments")
-        _no_exception(second, "schedules")
+        assert first.locator('[data-testid="stDataFrame"]').count() == 0, "the stopped run finished"
+        _heading(first, PAGES["experiments"][0]).wait_for(timeout=10000)
     finally:
         first.context.close()
         second.context.close()

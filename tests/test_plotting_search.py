@@ -83,7 +83,7 @@ def test_animation_frames_show_the_best_walk_and_move_the_marker(run):
 def test_animation_trails_are_relative_to_the_root(run):
     ref, _, result = run
     fig = search_animation(result, ref, count=4, pose_frame=0)
-    trail = next(t for t in fig.data if t.name == f"reference {ref.name}: ankle and wrist paths")
+    trail = next(t for t in fig.data if t.name == f"reference {ref.name} trails")
     xs = np.array([v for v in trail.x if v is not None], dtype=float)
     root = to_plot_axes(ref.positions[0, 0])
     ankle = to_plot_axes(ref.positions[:, ref.skeleton.index("l_ankle")] - ref.positions[:, :1][:, 0]) + root

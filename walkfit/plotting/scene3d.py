@@ -233,34 +233,31 @@ def ground_traces(x_range, y_range, step=GROUND_STEP) -> list:
     return [plane, grid]
 
 
-def segments_trace(segments, colour, name, width, legendgroup, showlegend=False) -> go.Scatter3d:
-    """One line trace of 3-D segments ``(..., 2, 3)`` with ``None`` between them."""
+def paths_trace(paths, colour, name, width, legendgroup) -> go.Scatter3d:
+    """One line trace through each of `paths` (each ``(N, 3)``, plot axes), ``None`` between them."""
     xs, ys, zs = [], [], []
-    for seg in segments:
-        for coords, out in zip(np.round(np.asarray(seg, dtype=float), 4).T, (xs, ys, zs)):
+    for path in paths:
+        for coords, out in zip(np.round(np.asarray(path, dtype=float), 4).T, (xs, ys, zs)):
             out += [*coords.tolist(), None]
     return go.Scatter3d(x=xs, y=ys, z=zs, mode="lines", name=name, legendgroup=legendgroup,
-                        showlegend=showlegend, hoverinfo="skip", line={"color": colour, "width": width})
+                        showlegend=False, hoverinfo="skip", line={"color": colour, "width": width})
 
 
 def footprint_trace(prints, colour, name) -> go.Scatter3d:
-    """The footprints of one walker, in a lighter shade of its colour."""
-    return segments_trace(prints, lighter(colour, FOOTPRINT_LIGHTNESS), f"{name} footprints", 14,
-                          legendgroup=name)
+    """The footprints (heel-to-toe segments) of one walker, in a lighter shade of its colour."""
+    return paths_trace(prints, lighter(colour, FOOTPRINT_LIGHTNESS), f"{name} footprints", 14, name)
 
 
-def trail_trace(plot, joints, colour, name, max_points=120) -> go.Scatter3d:
-    """The paths of `joints` over the motion ``plot (F, J, 3)``, in a lighter shade of `colour`."""
+def trail_trace(paths, colour, name) -> go.Scatter3d:
+    """Paths of joints (each ``(N, 3)``) in a lighter shade of their walker's `colour`."""
+    return paths_trace(paths, lighter(colour, TRAIL_LIGHTNESS), f"{name} trails", 3, name)
+
+
+def joint_paths(plot, joints, max_points=120) -> list[np.ndarray]:
+    """The paths of `joints` over the motion ``plot (F, J, 3)``, at most `max_points` each."""
     every = max(1, int(np.ceil(len(plot) / max_points)))
     rows = np.unique(np.r_[np.arange(0, len(plot), every), len(plot) - 1])
-    paths = [plot[rows, j] for j in joints]
-    xs, ys, zs = [], [], []
-    for path in paths:
-        for coords, out in zip(np.round(path, 4).T, (xs, ys, zs)):
-            out += [*coords.tolist(), None]
-    return go.Scatter3d(x=xs, y=ys, z=zs, mode="lines", name=f"{name} trails", legendgroup=name,
-                        showlegend=False, hoverinfo="skip",
-                        line={"color": lighter(colour, TRAIL_LIGHTNESS), "width": 3})
+    return [plot[rows, j] for j in joints]
 
 
 def scene_layout(bounds, uirevision) -> dict:

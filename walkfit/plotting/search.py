@@ -28,7 +28,7 @@ from walkfit.plotting.skeleton3d import (
     bone_pairs,
     on_root_path,
     play_buttons,
-    segment_coordinates,
+    pose_traces,
     time_slider,
     to_plot_axes,
 )
@@ -156,19 +156,8 @@ def _walker(positions, reference_positions, frame) -> tuple[np.ndarray, np.ndarr
 
 
 def _walker_traces(pose, trails, bones, colour, name) -> list:
-    bx, by, bz = segment_coordinates(pose, bones)
-    xs, ys, zs = [], [], []
-    for path in np.round(trails, 4):
-        for coords, out in zip(path.T, (xs, ys, zs)):
-            out += [*coords.tolist(), None]
-    return [go.Scatter3d(x=bx, y=by, z=bz, mode="lines", name=name, legendgroup=name,
-                         line={"color": colour, "width": 7}, hoverinfo="skip"),
-            go.Scatter3d(x=pose[:, 0], y=pose[:, 1], z=pose[:, 2], mode="markers", legendgroup=name,
-                         showlegend=False, name=f"{name} joints", marker={"color": colour, "size": 3.5},
-                         hoverinfo="skip"),
-            go.Scatter3d(x=xs, y=ys, z=zs, mode="lines", name=f"{name}: ankle and wrist paths",
-                         legendgroup=name, showlegend=False, hoverinfo="skip",
-                         line={"color": lighter(colour, scene3d.TRAIL_LIGHTNESS), "width": 3})]
+    """Bones, joints and trails of one walker (:func:`walkfit.plotting.skeleton3d.pose_traces`)."""
+    return [*pose_traces(pose, bones, colour, name), scene3d.trail_trace(trails, colour, name)]
 
 
 def _add_objective(fig, result, iterations, values):

@@ -224,7 +224,7 @@ def on_root_path(positions, root_path) -> np.ndarray:
     return pos - pos[:, :1] + target[:, None]
 
 
-def _pose_traces(points_plot, bones, color, name, joint_names=None) -> list:
+def pose_traces(points_plot, bones, color, name, joint_names=None) -> list:
     """Bones (one line trace) and joints (one marker trace) of one pose, ``points_plot (J, 3)``."""
     bx, by, bz = segment_coordinates(points_plot, bones)
     joints = np.round(points_plot, 4)
@@ -290,7 +290,7 @@ def skeleton_pose(positions, parents, *, color=MOCAP_COLOUR, name="skeleton", jo
     plot = to_plot_axes(points)
     bounds = scene3d.scene_bounds(plot)
     ground = scene3d.ground_traces(*scene3d.ground_extent(plot, bounds[0]))
-    fig = go.Figure([*ground, *_pose_traces(plot, bones, color, name, joint_names)])
+    fig = go.Figure([*ground, *pose_traces(plot, bones, color, name, joint_names)])
     return _figure_layout(fig, scene3d.scene_layout(bounds, uirevision), title, uirevision)
 
 
@@ -408,13 +408,13 @@ def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=N
             world.append(scene3d.footprint_trace(scene3d.foot_contacts(plot, pairs, frame_rate),
                                                  colour, name))
         if joints:
-            world.append(scene3d.trail_trace(plot, joints, colour, name))
+            world.append(scene3d.trail_trace(scene3d.joint_paths(plot, joints), colour, name))
     bounds, windows = _view(plots, idx, frame_rate, camera)
     world[:2] = scene3d.ground_traces(*scene3d.ground_extent(
         np.concatenate([p.reshape(-1, 3) for p in plots]), [windows.min(), windows.max()]))
     first = []
     for i, plot in enumerate(plots):
-        first += _pose_traces(plot[0], bones[i], colors[i], names[i], joint_names if i == 0 else None)
+        first += pose_traces(plot[0], bones[i], colors[i], names[i], joint_names if i == 0 else None)
     fig = go.Figure(data=[*world, *first])
     fig.frames = _frames(plots, bones, idx, windows if camera == "follow" else None, len(world))
     _figure_layout(fig, scene3d.scene_layout(bounds, uirevision), title, uirevision)

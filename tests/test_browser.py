@@ -12,40 +12,32 @@ from __future__ import annotations
 
 import json
 import os
-import socket
-import subprocess
-import sys
 import time
 import urllib.parse
-import urllib.request
 from pathlib import Path
 
 import pytest
+from browser_app import (
+    CHART_3D,
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    PAGES,
+    VIEWPORT,
+    heading,
+    open_from_sidebar,
+    play_and_count,
+    running_app,
+    wait_idle,
+)
 from conftest import find_cmu_dir
 
 pytestmark = pytest.mark.browser
 
 REPO = Path(__file__).resolve().parents[1]
 ARTIFACTS = REPO / "artifacts"
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
-#: url path -> (title text on the page, sidebar link, what it shows on opening: '3d' a 3-D
-#: skeleton chart, '2d' plotly charts only, None no chart until something is run)
-PAGES = {
-    "": ("walkfit: fitting a procedural walk", "Home", "3d"),
-    "attributes": ("Walk attributes", "Walk attributes", "3d"),
-    "ankle-path": ("Ankle path", "Ankle path", "2d"),
-    "mocap": ("Mocap and key frames", "Mocap and key frames", "3d"),
-    "schedules": ("Cooling schedules", "Cooling schedules", "2d"),
-    "fit": ("Fit the procedural walk", "Fit", None),
-    "experiments": ("Experiments", "Experiments", None),
-}
 #: The walkers each page's first 3-D chart shows on opening, by colour (procedural red, mocap blue).
 WALKERS = {"": ("blue",), "attributes": ("red",), "mocap": ("blue",)}
-#: A plotly chart holding a 3-D (gl3d) scene.
-CHART_3D = '.js-plotly-plot:has(div[id^="scene"])'
 #: Skeleton colours of walkfit.plotting.colours (procedural red, mocap blue), RGB.
 SKELETON_RGB = {"red": (0xD6, 0x27, 0x28), "blue": (0x1F, 0x77, 0xB4)}
 #: Issue 15: at 1400 x 1000 the 3-D walkers stand at least this share of their chart's height.
@@ -54,48 +46,19 @@ MIN_WALKER_HEIGHT = 0.60
 MEASURES: dict = {}
 
 
-def _free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def app_url(tmp_path_factory):
     if not CHROMIUM.is_file():
         pytest.skip("browser test needs Debian's Chromium at /usr/bin/chromium (apt-get install chromium)")
-    port = _free_port()
-    log_path = tmp_path_factory.mktemp("streamlit") / "streamlit.log"
     env = dict(os.environ, PYTHONPATH=str(REPO))
     clips = find_cmu_dir()
     if clips is not None:
         env["WALKFIT_MOCAP_DIR"] = str(clips)  # the CMU styles load from the test clips
-    with open(log_path, "w") as log:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "streamlit", "run", "app.py", "--server.headless", "true",
-             "--server.port", str(port), "--server.address", "127.0.0.1",
-             "--browser.gatherUsageStats", "false", "--server.fileWatcherType", "none"],
-            cwd=REPO, stdout=log, stderr=subprocess.STDOUT, env=env)
-    url = f"http://127.0.0.1:{port}"
     try:
-        deadline = time.monotonic() + 60
-        while True:
-            try:
-                with urllib.request.urlopen(f"{url}/_stcore/health", timeout=2) as resp:
-                    if resp.status == 200:
-                        break
-            except OSError:
-                pass
-            if proc.poll() is not None or time.monotonic() > deadline:
-                pytest.fail(f"streamlit did not become healthy; log:\n{log_path.read_text()[-3000:]}")
-            time.sleep(0.3)
-        yield url
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
+        with running_app(REPO, env, tmp_path_factory.mktemp("streamlit") / "streamlit.log") as url:
+            yield url
+    except RuntimeError as err:
+        pytest.fail(str(err))
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -120,33 +83,15 @@ def browser(app_url):
 
 @pytest.fixture()
 def page(browser):
-    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    context = browser.new_context(viewport=VIEWPORT)
     tab = context.new_page()
     errors = []
-    # the message alone can be just 'undefined' (a rejected promise without a reason, seen once
-    # in a loaded CI run and not reproduced since): keep the error's name and stack too
+    # the message alone can be just 'undefined' (a promise rejected without a reason, such as
+    # BARE_REJECTION): keep the error's name and stack too
     tab.on("pageerror", lambda exc: errors.append(f"{exc} ({exc.name}) {exc.stack or ''}"[:2000]))
     tab.js_errors = errors
     yield tab
     context.close()
-
-
-def _wait_idle(tab, timeout_ms=30000):
-    """Wait until Streamlit has finished running the script (no running indicator for 0.5 s)."""
-    tab.wait_for_selector('[data-testid="stApp"]', timeout=timeout_ms)
-    deadline = time.monotonic() + timeout_ms / 1000
-    quiet_since = None
-    while time.monotonic() < deadline:
-        running = tab.locator('[data-testid="stStatusWidget"]').count() > 0
-        now = time.monotonic()
-        if running:
-            quiet_since = None
-        elif quiet_since is None:
-            quiet_since = now
-        elif now - quiet_since > 0.5:
-            return
-        time.sleep(0.1)
-    raise AssertionError("the app kept running for longer than the timeout")
 
 
 def _colour_mask(png: bytes, rgb, tolerance=60):
@@ -231,9 +176,6 @@ def _check_3d_chart(tab, name, nth=0, walkers=("red", "blue")):
             f"{name}: the {colour} walker stands {heights[colour]:.0%} of its chart's height"
 
 
-#: Counts plotly's 'plotly_animatingframe' events (one per animation frame drawn) on a chart.
-_COUNT_FRAMES = """el => { el._wfFrames = 0;
-                            el.on('plotly_animatingframe', () => { el._wfFrames += 1; }); }"""
 #: Seconds an animation plays while its frames are counted.
 PLAY_SECONDS = 2.0
 #: How the page fixture records a promise rejected without a reason. Pause interrupts Play:
@@ -257,12 +199,8 @@ def _check_animation_plays(tab, name, nth=0):
     chart.scroll_into_view_if_needed()
     state = "el => JSON.stringify([el._fullLayout.scene.camera.eye, el._fullLayout.sliders[0].active])"
     before_state, before = json.loads(chart.evaluate(state)), chart.screenshot()
-    chart.evaluate(_COUNT_FRAMES)
-    chart.get_by_text("Play").first.click()
-    start = time.monotonic()
-    tab.wait_for_timeout(PLAY_SECONDS * 1000)
-    drawn = chart.evaluate("el => el._wfFrames")
-    fps = drawn / (time.monotonic() - start)
+    drawn = play_and_count(tab, chart, PLAY_SECONDS)
+    fps = drawn / PLAY_SECONDS
     after = chart.screenshot(path=str(ARTIFACTS / f"chart3d_{name}_playing.png"))
     after_state = json.loads(chart.evaluate(state))
     _pause(tab, chart)
@@ -289,38 +227,19 @@ def _no_exception(tab, name):
     assert errors.count() == 0, f"{name}: {errors.first.inner_text()}"
 
 
-def _heading(tab, title):
-    """The page's own title (an h1 in the main block; the sidebar holds the same words)."""
-    return tab.locator('[data-testid="stMain"] h1', has_text=title).first
-
-
-def _open_from_sidebar(tab, path):
-    """Click the page's sidebar link, wait until it has run and drawn; returns the seconds taken."""
-    title, link, shows = PAGES[path]
-    start = time.monotonic()
-    tab.locator('[data-testid="stSidebarNav"]').get_by_text(link, exact=True).click()
-    _heading(tab, title).wait_for(timeout=30000)
-    if shows is not None:
-        tab.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=30000)
-    if shows == "3d":
-        tab.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=30000)
-    _wait_idle(tab)
-    return time.monotonic() - start - 0.5  # less _wait_idle's quiet period
-
-
 def test_every_page_renders(app_url, page):
     """Open Home from its link, then every page from the sidebar as a user does; check and shoot each;
     finally upload a corrupt file on Home."""
     ARTIFACTS.mkdir(exist_ok=True)
     start = time.monotonic()
     page.goto(app_url)
-    _heading(page, PAGES[""][0]).wait_for(timeout=60000)
+    heading(page, PAGES[""][0]).wait_for(timeout=60000)
     page.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=60000)
-    _wait_idle(page)
+    wait_idle(page)
     times = {"home (first load)": time.monotonic() - start - 0.5}
     for path in list(PAGES)[1:] + [""]:
         name = path or "home"
-        times[name] = _open_from_sidebar(page, path)
+        times[name] = open_from_sidebar(page, path)
         assert urllib.parse.urlparse(page.url).path.strip("/") == path, f"{page.url} is not the {name} page"
         _no_exception(page, name)
         if PAGES[path][2] == "3d":
@@ -350,11 +269,11 @@ def test_fit_page_runs_a_short_fit_plays_it_and_opens_the_fitted_walk(app_url, p
     "Open the fitted walk in Ankle path" draws the fitted curves over the reference's ankles."""
     ARTIFACTS.mkdir(exist_ok=True)
     page.goto(f"{app_url}/fit?iterations=60&seed=3")
-    _heading(page, PAGES["fit"][0]).wait_for(timeout=60000)
-    _wait_idle(page)
+    heading(page, PAGES["fit"][0]).wait_for(timeout=60000)
+    wait_idle(page)
     page.get_by_role("button", name="Run the fit").click()
     page.get_by_text("iterations/s").first.wait_for(timeout=60000)
-    _wait_idle(page)
+    wait_idle(page)
     _no_exception(page, "fit")
     assert "60 iterations" in page.locator('[data-testid="stAlert"]').first.inner_text()
     query = urllib.parse.parse_qs(urllib.parse.urlparse(page.url).query)
@@ -369,9 +288,9 @@ def test_fit_page_runs_a_short_fit_plays_it_and_opens_the_fitted_walk(app_url, p
     linked = urllib.parse.parse_qs(urllib.parse.urlparse(link.get_attribute("href")).query)
     start = time.monotonic()
     link.click()
-    _heading(page, PAGES["ankle-path"][0]).wait_for(timeout=30000)
+    heading(page, PAGES["ankle-path"][0]).wait_for(timeout=30000)
     page.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=30000)
-    _wait_idle(page)
+    wait_idle(page)
     MEASURES["seconds from 'Open the fitted walk in Ankle path' to the drawn page"] = \
         round(time.monotonic() - start - 0.5, 2)
     _no_exception(page, "ankle path of the fitted walk")
@@ -422,16 +341,16 @@ def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
     """A CMU style is one click away; the Mocap page then overlays the recorded and LOA1 skeletons."""
     ARTIFACTS.mkdir(exist_ok=True)
     page.goto(app_url)
-    _heading(page, PAGES[""][0]).wait_for(timeout=60000)
-    _wait_idle(page)
+    heading(page, PAGES[""][0]).wait_for(timeout=60000)
+    wait_idle(page)
     page.get_by_role("tab", name="CMU trial").click()
     page.get_by_role("button", name="07_01 · normal").click()
     page.locator('[data-testid="stSidebar"]', has_text="cmu:07_01").wait_for(timeout=60000)
-    _wait_idle(page)
-    _open_from_sidebar(page, "mocap")
+    wait_idle(page)
+    open_from_sidebar(page, "mocap")
     _no_exception(page, "mocap 07_01")
     assert page.get_by_text("recorded skeleton").count() > 0
-    _check_3d_chart(page, "mocap_07_01")
+    _check_3d_chart(page, "mocap_07_01", walkers=WALKERS["mocap"])   # the recorded skeleton is grey
     _screenshot_whole_page(page, ARTIFACTS / "page_mocap_07_01.png")
     assert not page.js_errors, f"JavaScript errors {page.js_errors}"
 
@@ -452,27 +371,27 @@ def _long_table2_link(app_url) -> str:
 def test_a_long_run_does_not_block_another_session(app_url, browser):
     """While one session runs a Table 2 grid, another opens and draws a page before it ends; the
     first then stops its run from the status widget, as a user can."""
-    first = browser.new_context(viewport={"width": 1400, "height": 1000}).new_page()
-    second = browser.new_context(viewport={"width": 1400, "height": 1000}).new_page()
+    first = browser.new_context(viewport=VIEWPORT).new_page()
+    second = browser.new_context(viewport=VIEWPORT).new_page()
     try:
         first.goto(_long_table2_link(app_url))
-        _heading(first, PAGES["experiments"][0]).wait_for(timeout=60000)
-        _wait_idle(first)
+        heading(first, PAGES["experiments"][0]).wait_for(timeout=60000)
+        wait_idle(first)
         second.goto(app_url)
-        _heading(second, PAGES[""][0]).wait_for(timeout=60000)
-        _wait_idle(second)
+        heading(second, PAGES[""][0]).wait_for(timeout=60000)
+        wait_idle(second)
         first.get_by_role("button", name="Run Table 2").click()
         first.locator('[data-testid="stProgress"]').first.wait_for(timeout=30000)
-        _open_from_sidebar(second, "schedules")
+        open_from_sidebar(second, "schedules")
         _no_exception(second, "schedules")
         assert first.locator('[data-testid="stProgress"]').count() > 0, \
             "the other session's run ended before this page was drawn: the check proves nothing"
         assert first.locator('[data-testid="stDataFrame"]').count() == 0
         first.locator('[data-testid="stStatusWidget"]').get_by_role("button", name="Stop").click()
-        _wait_idle(first)
+        wait_idle(first)
         _no_exception(first, "experiments")
         assert first.locator('[data-testid="stDataFrame"]').count() == 0, "the stopped run finished"
-        _heading(first, PAGES["experiments"][0]).wait_for(timeout=10000)
+        heading(first, PAGES["experiments"][0]).wait_for(timeout=10000)
     finally:
         first.context.close()
         second.context.close()

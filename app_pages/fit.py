@@ -68,11 +68,11 @@ if run_clicked:
     seconds = time.perf_counter() - start
     bar.empty()
     search = fit_views.search_figure(result, ref)
-    st.session_state[RESULT_KEY] = fit_views.FitRecord(result, fit_views.reference_key(ref), ref.name,
+    st.session_state[RESULT_KEY] = fit_views.FitRecord(result, ref.fingerprint, ref.name,
                                                        float(c), seconds, search)
 
 record = st.session_state.get(RESULT_KEY)
-if record is None or record.reference_key != fit_views.reference_key(ref):
+if record is None or record.reference_key != ref.fingerprint:
     st.info("Press **Run the fit** to start. A short run (100 iterations) takes a second or two.")
 else:
     result = record.result

@@ -35,7 +35,7 @@ if ref.motion is not None:
         [recorded, ref.positions], [ref.motion.skeleton.parents, parents], frame_rate=ref.frame_rate,
         names=[f"recorded skeleton ({ref.motion.skeleton.n_joints} joints)", "retargeted LOA1 (21 joints)"],
         colors=["#7f7f7f", skeleton3d.MOCAP_COLOUR], title="One gait cycle of the clip (as Fig. 7)",
-        offsets=skeleton3d.side_by_side_offsets(2) if layout == "side by side" else None,
+        offsets=skeleton3d.side_by_side_offsets(2, 1.3, axis="z") if layout == "side by side" else None,
         uirevision=f"mocap-3d-{layout}")
     st.caption("Grey: the recorded skeleton as captured; blue: the LOA1 skeleton built from the "
                "performer's limb lengths and posed to follow it. Where they part, the LOA1 skeleton "

@@ -463,21 +463,6 @@ def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
     assert not at.success and any("Run the fit" in i.value for i in at.info)
 
 
-def test_reference_key_is_a_value():
-    from dataclasses import replace
-
-    from ui.fit_views import reference_key
-    from walkfit.attributes import PhaseFrames
-    from walkfit.fitting import synthetic_reference
-
-    one, again = synthetic_reference(seed=0), synthetic_reference(seed=0)
-    assert one is not again and reference_key(one) == reference_key(again)
-    assert reference_key(one) != reference_key(synthetic_reference(seed=1))
-    assert reference_key(one) != reference_key(replace(one, phase_frames=PhaseFrames(25, 13, 27)))
-    moved = replace(one, positions=one.positions + [0.0, 0.0, 1e-9])
-    assert reference_key(one) != reference_key(moved)
-
-
 def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):
     from ui import fit_views
     from walkfit.mocap import read_bvh
@@ -639,10 +624,13 @@ def test_mocap_page_overlays_recorded_and_retargeted_skeletons(cmu_dir, monkeypa
     overlaid = figure(at, "mocap_3d")
     at.segmented_control(key="mocap_layout").set_value("side by side").run()
     apart = figure(at, "mocap_3d")
-    # plot axes are (z, x, y) of walkfit: the LOA1 skeleton moves sideways (walkfit x = plot y)
-    shift = np.asarray(apart["data"][-1]["y"], dtype=float) - np.asarray(overlaid["data"][-1]["y"], dtype=float)
-    assert np.nanmax(np.abs(shift)) > 0.3
-    assert f"n1 = {ref.phase_frames.n1}, n2 = {ref.phase_frames.n2}, n3 = {ref.phase_frames.n3}" in at.success[0].value
+    # plot axes are (z, x, y) of walkfit: side by side, the LOA1 skeleton moves along the walk
+    # (walkfit z = plot x), which the side camera shows beside the recorded one
+    shift = (np.asarray(apart["data"][-1]["x"], dtype=float)
+             - np.asarray(overlaid["data"][-1]["x"], dtype=float))
+    assert np.nanmax(np.abs(shift)) > 0.6
+    phases = f"n1 = {ref.phase_frames.n1}, n2 = {ref.phase_frames.n2}, n3 = {ref.phase_frames.n3}"
+    assert phases in at.success[0].value
 
 
 def test_experiments_page_heat_map_over_t0_and_c():

@@ -52,7 +52,7 @@ def test_acceptance_probability_falls_with_c_and_rises_with_temperature():
 
 @pytest.mark.parametrize("c", [-1.0, float("nan"), float("inf")])
 def test_acceptance_probability_refuses_bad_c(c):
-    with pytest.raises(ValueError, match="c must be"):
+    with pytest.raises(ValueError, match=r"^c = "):
         pf.acceptance_probability(1.0, c, 1.0)
 
 

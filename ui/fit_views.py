@@ -5,7 +5,6 @@ of a search is cached across sessions.
 """
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,17 +19,6 @@ from walkfit.plotting import compare_walks, search_animation
 from walkfit.reference import ReferenceWalk
 
 
-def reference_key(ref: ReferenceWalk) -> str:
-    """A value that names a reference walk: equal for equal walks, different for different ones.
-
-    Built from the name, the source, the phase frames and a hash of the positions' bytes, so a
-    walk read again from the same clip has the same key and an edited one (other key frames, other
-    phase frames) another.
-    """
-    digest = hashlib.sha1(np.ascontiguousarray(ref.positions).tobytes()).hexdigest()[:16]
-    return f"{ref.name}|{ref.source}|{tuple(ref.phase_frames)}|{digest}"
-
-
 @dataclass(frozen=True)
 class FitRecord:
     """A finished run as the Fit page keeps it.
@@ -39,8 +27,8 @@ class FitRecord:
     ----------
     result : FitResult
     reference_key : str
-        :func:`reference_key` of the reference walk it was run against (a new walk hides old
-        results).
+        :attr:`~walkfit.reference.ReferenceWalk.fingerprint` of the reference walk it was run
+        against (a new walk hides old results).
     reference_name : str
     c : float
         The C used (given or calibrated).

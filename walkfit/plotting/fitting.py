@@ -9,10 +9,9 @@ Functions
 ---------
 schedules_figure
     Temperature against iteration for several cooling schedules.
-acceptance_probability
-    ``exp(-C * dE / T)``, the chance that simulated annealing accepts a worse neighbour.
 acceptance_figure
-    That probability over the iterations of each schedule.
+    :func:`walkfit.fitting.annealing.acceptance_probability`, the chance that simulated annealing
+    accepts a worse neighbour, over the iterations of each schedule.
 objective_figure
     Current and best objective value per iteration, with the temperature on a second axis.
 joint_group_error_figure
@@ -29,6 +28,7 @@ import numpy as np
 import plotly.graph_objects as go
 
 from walkfit.errors import InputError
+from walkfit.fitting.annealing import acceptance_probability
 from walkfit.plotting.colours import MOCAP_COLOUR, MUTED_COLOUR, PROCEDURAL_COLOUR
 from walkfit.plotting.colours import SERIES_COLOURS as _SCHEDULE_COLOURS
 
@@ -81,49 +81,6 @@ def schedules_figure(temperatures, *, title="Cooling schedules", uirevision="sch
                       uirevision=uirevision, legend=dict(orientation="h", y=1.02, yanchor="bottom"),
                       margin=dict(l=50, r=20, t=60, b=40))
     return fig
-
-
-def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
-    """The probability that simulated annealing moves to a neighbour that is ``delta_e`` worse.
-
-    The rule of :func:`walkfit.fitting.anneal` (the paper's Fig. 3): ``p = 1`` when
-    ``delta_e < 0`` (a better neighbour is always taken); while ``T > 0``,
-    ``p = exp(-c * max(delta_e, 0) / T)`` (so an equal neighbour is taken too); and ``p = 0`` for
-    ``delta_e >= 0`` once ``T <= 0`` (the search has frozen: only downhill moves).
-
-    Parameters
-    ----------
-    delta_e : float or array_like
-        Energy difference ``f(neighbour) - f(current)``.
-    c : float
-        The paper's "probability suppress" constant C, >= 0: larger C, fewer uphill moves.
-    temperature : float or array_like
-        Temperature(s) T; broadcast against ``delta_e``.
-
-    Returns
-    -------
-    ndarray
-        Probabilities in [0, 1], of the broadcast shape of ``delta_e`` and ``temperature``.
-
-    Examples
-    --------
-    >>> acceptance_probability(0.01, 100.0, [1.0, 0.5, 0.0]).round(4)
-    array([0.3679, 0.1353, 0.    ])
-    >>> acceptance_probability([-1.0, 0.0], 100.0, 0.0).tolist()
-    [1.0, 0.0]
-    """
-    c = float(c)
-    if not np.isfinite(c) or c < 0:
-        raise InputError(f"c must be a finite number >= 0, got {c!r}")
-    de = np.asarray(delta_e, dtype=float)
-    temps = np.asarray(temperature, dtype=float)
-    de, temps = np.broadcast_arrays(de, temps)
-    out = np.zeros(de.shape)
-    warm = temps > 0
-    with np.errstate(over="ignore"):  # a tiny T overflows the exponent to -inf: exp gives 0
-        out[warm] = np.exp(-c * np.maximum(de[warm], 0.0) / temps[warm])
-    out[de < 0] = 1.0
-    return out
 
 
 def acceptance_figure(temperatures, delta_e, c, *, uirevision="acceptance") -> go.Figure:

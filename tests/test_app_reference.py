@@ -1,23 +1,19 @@
 """The reference-walk picker: uploads (good and bad), the CMU one-click styles, the local folder.
 
 A bad upload must show the reader's message and keep the previous reference walk. Uploads go
-through ``st.file_uploader`` in AppTest and through :func:`ui.reference.classify_upload`, the
-same code path the page uses.
+through ``st.file_uploader`` in AppTest, the same code path the page uses
+(:func:`walkfit.uploads.classify_upload`, tested in ``test_clips.py``, sorts the files).
 """
 from __future__ import annotations
-
-import functools
-import http.server
-import shutil
-import threading
 
 import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
-
 from test_app_pages import APP, TIMEOUT, open_page
+from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
+
 from ui import reference
-from walkfit.errors import MocapFormatError
+from walkfit.uploads import MAX_UPLOAD_MB
 
 REF, CHOICE = reference.REFERENCE_KEY, reference.CHOICE_KEY
 
@@ -34,29 +30,6 @@ def local_clips(cmu_dir, monkeypatch):
     """Point the app's local clip folder at the CMU test clips."""
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
     return cmu_dir
-
-
-# ---------------------------------------------------------------------------------------------
-# classify_upload: what counts as one clip
-
-
-@pytest.mark.parametrize("files, match", [
-    ([], "no file"),
-    ([("walk.txt", b"hello")], "wrong format"),
-    ([("walk", b"hello")], "no extension"),
-    ([("07_05.amc", b"x")], "needs its ASF"),
-    ([("a.bvh", b"x"), ("b.bvh", b"y")], "upload one clip"),
-    ([("07.asf", b"x")], "upload one clip"),
-    ([("big.bvh", b"0" * (reference.MAX_UPLOAD_MB * 1_000_000 + 1))], "limited to"),
-])
-def test_classify_upload_refuses_what_is_not_one_clip(files, match):
-    with pytest.raises(MocapFormatError, match=match):
-        reference.classify_upload(files)
-
-
-def test_classify_upload_sorts_amc_and_asf():
-    name, data, asf_name, asf_data = reference.classify_upload([("07.ASF", b"s"), ("07_05.amc", b"m")])
-    assert (name, data, asf_name, asf_data) == ("07_05.amc", b"m", "07.ASF", b"s")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -82,7 +55,7 @@ def test_wrong_format_and_too_large_uploads_are_refused():
     # the uploader itself only takes .bvh/.asf/.amc names; a picture renamed .bvh reaches the reader
     upload(at, ("photo.bvh", b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 4))
     assert any("photo.bvh" in e.value and "stays 'synthetic'" in e.value for e in at.error)
-    upload(at, ("huge.bvh", b" " * (reference.MAX_UPLOAD_MB * 1_000_000 + 10)))
+    upload(at, ("huge.bvh", b" " * (MAX_UPLOAD_MB * 1_000_000 + 10)))
     assert any("limited to" in e.value for e in at.error)
     assert at.session_state[CHOICE] == "synthetic"
 
@@ -157,35 +130,24 @@ def test_bad_trial_id_is_refused_and_the_walk_kept():
 
 
 @pytest.mark.data
-def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkeypatch):
+def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkeypatch, request):
     """A trial in neither the folder nor the cache is fetched (from a local mirror of CMU's site)."""
-    site = tmp_path / "site" / "07"
-    site.mkdir(parents=True)
-    shutil.copy(cmu_dir / "07.asf", site / "07.asf")
-    shutil.copy(cmu_dir / "07_05.amc", site / "07_05.amc")
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(tmp_path / "site"))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    try:
-        empty = tmp_path / "no_clips"
-        empty.mkdir()
-        monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
-        monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
-        monkeypatch.setenv("WALKFIT_CMU_URL", f"http://127.0.0.1:{server.server_address[1]}")
-        at = open_page()
-        at.text_input(key="picker_trial").set_value("07_05")
-        next(b for b in at.button if b.label == "Load trial").click().run()
-        assert not at.exception and not at.error, [e.value for e in at.error]
-        assert at.session_state[REF].name == "07_05" and at.session_state[REF].source == "cmu:07_05"
-        assert (tmp_path / "cache" / "cmu" / "07_05.amc").read_bytes() == (cmu_dir / "07_05.amc").read_bytes()
-        # a trial the site does not have: the download error is shown and the walk kept
-        at.text_input(key="picker_trial").set_value("07_99")
-        next(b for b in at.button if b.label == "Load trial").click().run()
-        assert any("07_99" in e.value and "stays '07_05'" in e.value for e in at.error)
-    finally:
-        server.shutdown()
-        server.server_close()
+    mirror = request.getfixturevalue("cmu_mirror")
+    empty = tmp_path / "no_clips"
+    empty.mkdir()
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("WALKFIT_CMU_URL", mirror)
+    at = open_page()
+    at.text_input(key="picker_trial").set_value("07_05")
+    next(b for b in at.button if b.label == "Load trial").click().run()
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    assert at.session_state[REF].name == "07_05" and at.session_state[REF].source == "cmu:07_05"
+    assert (tmp_path / "cache" / "cmu" / "07_05.amc").read_bytes() == (cmu_dir / "07_05.amc").read_bytes()
+    # a trial the site does not have: the download error is shown and the walk kept
+    at.text_input(key="picker_trial").set_value("07_99")
+    next(b for b in at.button if b.label == "Load trial").click().run()
+    assert any("07_99" in e.value and "stays '07_05'" in e.value for e in at.error)
 
 
 def test_bad_upload_loses_nothing_else():

@@ -28,17 +28,26 @@ def test_parse_trial_id(trial, subject, take):
 
 
 @pytest.mark.parametrize("bad", ["7_1", "07-01", "07_1", "0701", "07_01.amc", "ab_cd", "",
-                                 "1234_01", "00_01", "07_00", 701, None])
+                                 "1234_01", "00_01", "07_00"])
 def test_bad_trial_ids_raise_value_error_naming_the_value(bad):
     with pytest.raises(ValueError, match=re.escape(f"trial={bad!r}")):
+        cmu.parse_trial_id(bad)
+
+
+@pytest.mark.parametrize("bad", [701, None])
+def test_trial_ids_that_are_not_strings_raise_type_error_naming_the_value(bad):
+    with pytest.raises(TypeError, match=re.escape(f"trial={bad!r}")):
         cmu.parse_trial_id(bad)
 
 
 def test_subject_id():
     assert cmu.subject_id(7) == cmu.subject_id("7") == cmu.subject_id("07") == "07"
     assert cmu.subject_id("131_01") == "131"
-    for bad in (0, 1000, "x", True, 7.0, "-3"):
+    for bad in (0, 1000, "x", "-3"):
         with pytest.raises(ValueError, match="subject="):
+            cmu.subject_id(bad)
+    for bad in (True, 7.0):
+        with pytest.raises(TypeError, match="subject="):
             cmu.subject_id(bad)
 
 
@@ -92,8 +101,8 @@ def test_binary_or_missing_index_raises(tmp_path):
         cmu.read_index(tmp_path / "absent.txt")
 
 
-def test_real_index(cmu_dir):
-    path = cmu_dir / cmu.INDEX_FILENAME
+def test_real_index(shared_cmu_dir):
+    path = shared_cmu_dir / cmu.INDEX_FILENAME
     index = cmu.read_index(path)
     lines = path.read_text(encoding="utf-8").splitlines()
     trial_lines = [ln for ln in lines if re.match(r"\d+_\d+\t", ln)]
@@ -105,7 +114,7 @@ def test_real_index(cmu_dir):
         trial, text = ln.split("\t", 1)
         assert index.trials[trial] == text.strip()
     # the README's table of clips gives these descriptions
-    readme = (cmu_dir.parent / "README.md").read_text(encoding="utf-8")
+    readme = (shared_cmu_dir.parent / "README.md").read_text(encoding="utf-8")
     for trial in cmu.DEFAULT_STYLES.values():
         row = next(r for r in readme.splitlines() if r.startswith(f"| `{trial}."))
         assert index.describe(trial) == row.split("|")[3].strip()
@@ -172,9 +181,9 @@ def test_local_folder_absent_or_unset(monkeypatch, tmp_path):
         cmu.list_local_clips(tmp_path / "missing")
 
 
-def test_real_clip_folder(cmu_dir):
-    clips = cmu.list_local_clips(cmu_dir)
-    files = {p.name for p in Path(cmu_dir).iterdir()}
+def test_real_clip_folder(shared_cmu_dir):
+    clips = cmu.list_local_clips(shared_cmu_dir)
+    files = {p.name for p in Path(shared_cmu_dir).iterdir()}
     expected = {n.rsplit(".", 1)[0] + "/" + n.rsplit(".", 1)[1] for n in files
                 if n.endswith((".bvh", ".amc"))}
     assert {f"{c.name}/{c.format}" for c in clips} == expected

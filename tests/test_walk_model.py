@@ -108,8 +108,8 @@ def test_the_ease_and_bezier_functions_the_app_draws_are_the_models():
                         imported = getattr(importlib.import_module(node.module), alias.name)
                         assert imported is the_models[alias.name], (path.name, node.module, alias.name)
                         seen.add((path.name, alias.name))
-    # the pages that draw the ease and the curves are among those checked
-    assert ("attributes.py", "ease") in seen and ("ankle_path.py", "cubic_bezier") in seen
+    # the figure of the ease (the Walk attributes page) and the Ankle path page are among those checked
+    assert ("walk_views.py", "ease") in seen and ("ankle_path.py", "cubic_bezier") in seen
 
 
 def test_the_model_poses_the_swing_with_the_bezier_and_ease_functions(monkeypatch):

@@ -8,36 +8,21 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
-from walkfit.errors import MocapFormatError, display_name
+from walkfit.errors import InputError, MocapFormatError, display_name
 from walkfit.mocap.asf_amc import CMU_FRAME_RATE, read_amc, read_asf
 from walkfit.mocap.bvh import read_bvh, reference_frame_count
-from walkfit.mocap.heading import normalise_heading
-from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
+from walkfit.mocap.cmu import find_asf
+from walkfit.mocap.heading import normalise_heading, yaw_to_forward
+from walkfit.mocap.keyframes import GaitCycle, GaitEvents, cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
 from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import loa1_skeleton
-
-
-def find_asf(amc_path) -> Path | None:
-    """The ASF beside an AMC file: ``07_05.amc`` -> ``07.asf`` (or ``07_05.asf``), else None.
-
-    Examples
-    --------
-    >>> find_asf("/nowhere/07_05.amc") is None
-    True
-    """
-    path = Path(amc_path)
-    stem = path.stem
-    names = [f"{stem.split('_')[0]}.asf", f"{stem}.asf"]
-    for name in names:
-        for cand in (path.with_name(name), path.with_name(name.upper())):
-            if cand.is_file():
-                return cand
-    return None
+from walkfit.validation import check_instance
 
 
 def load_motion(source, asf=None, name=None, drop_reference_frames=True,
@@ -75,7 +60,9 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
     suffix = Path(label).suffix.lower() if label else ""
     guessed = False
     if not suffix and not is_path:
-        head = source[:64].decode("utf-8", "replace") if isinstance(source, (bytes, bytearray)) else source[:64]
+        head = source[:64]
+        if isinstance(head, (bytes, bytearray)):
+            head = head.decode("utf-8", "replace")
         suffix = ".bvh" if head.lstrip().upper().startswith("HIERARCHY") else ".amc"
         guessed = True
     where = label if is_path else f"<upload {name}>" if name else "<text>"
@@ -101,13 +88,50 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         return read_amc(source, skeleton, name=name, frame_rate=frame_rate)
     if suffix == ".asf":
         raise MocapFormatError(where, None, "an ASF file holds a skeleton, not a motion: load its .amc")
-    raise MocapFormatError(where, None, f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
+    raise MocapFormatError(where, None,
+                           f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
 
 
-def _yaw(direction: np.ndarray) -> np.ndarray:
-    angle = -np.arctan2(direction[0], direction[2])
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+class ClipGait(NamedTuple):
+    """A clip's gait: what :func:`clip_gait` finds.
+
+    Attributes
+    ----------
+    walked : Motion
+        The clip heading-normalised (:func:`~walkfit.mocap.heading.normalise_heading`).
+    targets : ndarray, shape (F, 21, 3)
+        Its LOA1 positions (:func:`~walkfit.mocap.retarget.loa1_positions`).
+    events : GaitEvents
+        The gait events of both legs (:func:`~walkfit.mocap.keyframes.detect_gait_events`).
+    cycle : GaitCycle
+        The cut cycle (:func:`~walkfit.mocap.keyframes.cut_cycle`).
+    """
+
+    walked: Motion
+    targets: np.ndarray
+    events: GaitEvents
+    cycle: GaitCycle
+
+
+def clip_gait(motion: Motion, overrides=None, cycle=None) -> ClipGait:
+    """Normalise a clip's heading, take its LOA1 positions, detect its gait events, cut a cycle.
+
+    Parameters
+    ----------
+    motion : Motion
+        A walking clip without leading conversion poses (as :func:`load_motion` returns it).
+    overrides, cycle
+        As for :func:`~walkfit.mocap.keyframes.cut_cycle` (frames of ``motion``).
+
+    Returns
+    -------
+    ClipGait
+    """
+    walked = normalise_heading(motion)
+    every = walked.positions()
+    targets = loa1_positions(walked, every)
+    events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
+    return ClipGait(walked, targets, events, cut_cycle(events, overrides, cycle))
 
 
 def reference_from_motion(motion: Motion, name: str, source=None, overrides=None,
@@ -153,23 +177,20 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     """
     if isinstance(source, Mapping) and overrides is None:
         source, overrides = None, source
-    if not isinstance(name, str) or not name:
-        raise ValueError(f"name must be a non-empty string, got {name!r}")
+    check_instance(name, "name", str, "a non-empty string")
+    if not name:
+        raise InputError("name must be a non-empty string, got ''")
     skip = reference_frame_count(motion)  # a cgspeed BVH read with read_bvh still has its pose
     if skip:
         overrides = {k: v - skip for k, v in (overrides or {}).items()}
         motion = motion.frames(skip)
-    walked = normalise_heading(motion)
-    every = walked.positions()
-    targets = loa1_positions(walked, every)
-    events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
-    cyc = cut_cycle(events, overrides, cycle)
+    walked, targets, _, cyc = clip_gait(motion, overrides, cycle)
     limbs = measure_limbs(targets)
     skeleton = loa1_skeleton(limbs)
     part = walked.frames(cyc.start, cyc.stop)
     travel = targets[cyc.stop - 1, 0] - targets[cyc.start, 0]
     travel[1] = 0.0
-    yaw = _yaw(travel / np.linalg.norm(travel)) if np.linalg.norm(travel) > 1e-6 else np.eye(3)
+    yaw = yaw_to_forward(travel / np.linalg.norm(travel)) if np.linalg.norm(travel) > 1e-6 else np.eye(3)
     origin = targets[cyc.start, 0].copy()
     origin[1] = 0.0
     positions = (targets[cyc.start:cyc.stop] - origin) @ yaw.T
@@ -188,7 +209,8 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     )
 
 
-def load_reference(path, asf=None, name=None, overrides=None, cycle=None) -> ReferenceWalk:
+def load_reference(path, asf=None, name=None, overrides=None, cycle=None,
+                   source=None) -> ReferenceWalk:
     """:func:`load_motion` then :func:`reference_from_motion`, named after the file.
 
     Parameters
@@ -201,12 +223,13 @@ def load_reference(path, asf=None, name=None, overrides=None, cycle=None) -> Ref
         Default: the file's stem (``'07_01'``).
     overrides, cycle
         As for :func:`reference_from_motion`.
+    source : str or None
+        The walk's source; default ``'file:<path>'``.
 
     Returns
     -------
     ReferenceWalk
-        ``source`` is ``'file:<path>'``.
     """
     motion = load_motion(path, asf=asf)
     return reference_from_motion(motion, name or Path(display_name(path)).stem,
-                                 source=f"file:{path}", overrides=overrides, cycle=cycle)
+                                 source=source or f"file:{path}", overrides=overrides, cycle=cycle)

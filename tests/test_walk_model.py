@@ -183,6 +183,7 @@ def test_sampled_frames_and_the_root_relative_form_equal_the_model(walks):
         assert flags[b] == rel_flags[b] == bool(m.clamped[frames].any() or m.key_frames_clamped)
 
 
+@pytest.mark.data
 def test_the_kernel_equals_the_model_for_a_real_performer(cmu_dir):
     from walkfit.mocap import load_reference
 

@@ -81,11 +81,12 @@ _DRAWN = ("ease", "cubic_bezier", "ankle_path_control_points", "ankle_path")
 
 
 def _sources():
-    """(file, Python source) of the app's pages, its helpers, plotting and the notebooks."""
-    for pattern in ("app.py", "app_pages/*.py", "ui/*.py", "walkfit/plotting/*.py",
-                    "notebooks/solutions/*.py"):
+    """(file, Python source) of the app, walkfit (but the model and bezier) and the notebooks."""
+    own = {Path(model.__file__).resolve(), Path(bezier.__file__).resolve()}
+    for pattern in ("app.py", "app_pages/*.py", "ui/*.py", "walkfit/**/*.py", "notebooks/solutions/*.py"):
         for path in sorted(REPO.glob(pattern)):
-            yield path, path.read_text()
+            if path.resolve() not in own:
+                yield path, path.read_text()
     for path in sorted(REPO.glob("notebooks/*.ipynb")):
         cells = json.loads(path.read_text())["cells"]
         code = "\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
@@ -108,8 +109,9 @@ def test_the_ease_and_bezier_functions_the_app_draws_are_the_models():
                         imported = getattr(importlib.import_module(node.module), alias.name)
                         assert imported is the_models[alias.name], (path.name, node.module, alias.name)
                         seen.add((path.name, alias.name))
-    # the figure of the ease (the Walk attributes page) and the Ankle path page are among those checked
-    assert ("walk_views.py", "ease") in seen and ("ankle_path.py", "cubic_bezier") in seen
+    # the figures of the ease (Walk attributes page) and of the swing curves (Ankle path page)
+    assert {("walk_views.py", "ease"), ("walk_views.py", "cubic_bezier"), ("swing.py", "cubic_bezier"),
+            ("swing.py", "ankle_path_control_points")} <= seen, seen
 
 
 def test_the_model_poses_the_swing_with_the_bezier_and_ease_functions(monkeypatch):

@@ -72,7 +72,8 @@ def main(argv=None) -> int:
     V = np.clip(v + rng.normal(size=(args.batch, 14)) * steps, lo, hi)
 
     try:
-        load = ", load average %.2f %.2f %.2f" % os.getloadavg()
+        one, five, fifteen = os.getloadavg()
+        load = f", load average {one:.2f} {five:.2f} {fifteen:.2f}"
     except OSError:
         load = ""
     print(f"walkfit generator benchmark: {len(frames)} sampled frames of a {pf.cycle_frames}-frame "

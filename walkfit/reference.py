@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from walkfit.attributes import PhaseFrames
-from walkfit.errors import InputError
 from walkfit.skeleton import Skeleton
+from walkfit.validation import check_array
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,14 +55,8 @@ class ReferenceWalk:
     motion: object | None = None
 
     def __post_init__(self):
-        pos = np.asarray(self.positions, dtype=float)
-        if pos.ndim != 3 or pos.shape[1:] != (self.skeleton.n_joints, 3):
-            raise InputError(
-                f"ReferenceWalk {self.name!r}: positions must have shape (frames, "
-                f"{self.skeleton.n_joints}, 3), got {pos.shape}"
-            )
-        if not np.all(np.isfinite(pos)):
-            raise InputError(f"ReferenceWalk {self.name!r}: positions hold NaN or inf")
+        pos = check_array(self.positions, f"ReferenceWalk {self.name!r}: positions",
+                          shape=("frames", self.skeleton.n_joints, 3))
         object.__setattr__(self, "positions", pos)
 
     @property

@@ -17,12 +17,12 @@ import plotly.graph_objects as go
 
 from walkfit.bezier import cubic_bezier
 from walkfit.errors import InputError
-from walkfit.generator import ease
 from walkfit.measures import KeyFrameMeasures
 from walkfit.plotting.colours import MEASURE_COLOURS, MUTED_COLOUR, PROCEDURAL_COLOUR
 from walkfit.plotting.walk2d import add_angle, add_measure, ankle_path_figure, side_view
 from walkfit.swing import LEGS, SwingComparison
 from walkfit.validation import check_instance, check_scalar
+from walkfit.walk_model import ease
 
 #: Parameter samples per swing curve when drawn.
 _CURVE_POINTS = 100

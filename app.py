@@ -18,14 +18,16 @@ st.set_page_config(page_title="walkfit", page_icon=":material/directions_walk:",
 
 PAGES = [
     st.Page("app_pages/home.py", title="Home", icon=":material/home:", default=True),
-    st.Page("app_pages/attributes.py", title="Walk attributes", icon=":material/tune:", url_path="attributes"),
+    st.Page("app_pages/attributes.py", title="Walk attributes", icon=":material/tune:",
+            url_path="attributes"),
     st.Page("app_pages/ankle_path.py", title="Ankle path", icon=":material/gesture:", url_path="ankle-path"),
     st.Page("app_pages/mocap.py", title="Mocap and key frames", icon=":material/accessibility_new:",
             url_path="mocap"),
     st.Page("app_pages/schedules.py", title="Cooling schedules", icon=":material/thermostat:",
             url_path="schedules"),
     st.Page("app_pages/fit.py", title="Fit", icon=":material/model_training:", url_path="fit"),
-    st.Page("app_pages/experiments.py", title="Experiments", icon=":material/science:", url_path="experiments"),
+    st.Page("app_pages/experiments.py", title="Experiments", icon=":material/science:",
+            url_path="experiments"),
 ]
 
 page = st.navigation(PAGES)

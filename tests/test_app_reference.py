@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
+
 from test_app_pages import APP, TIMEOUT, open_page
 from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
-
 from ui import reference
 from walkfit.uploads import MAX_UPLOAD_MB
 

@@ -17,6 +17,7 @@ import urllib.parse
 from pathlib import Path
 
 import pytest
+
 from browser_app import (
     CHART_3D,
     CHROMIUM,

@@ -8,8 +8,15 @@ from scipy.spatial.transform import Rotation
 from test_mocap_clips import clip
 from walkfit.attributes import PhaseFrames, default_attributes
 from walkfit.generator import generate_cycle
-from walkfit.mocap import Motion, bvh_text, load_motion, read_bvh, retarget_to_loa1, write_bvh
-from walkfit.mocap import normalise_heading
+from walkfit.mocap import (
+    Motion,
+    bvh_text,
+    load_motion,
+    normalise_heading,
+    read_bvh,
+    retarget_to_loa1,
+    write_bvh,
+)
 from walkfit.skeleton import LOA1_JOINTS, Skeleton, default_skeleton
 
 

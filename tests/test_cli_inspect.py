@@ -6,10 +6,8 @@ import json
 import re
 import shutil
 
-import pytest
-
-from walkfit.cli import main
 from walkfit.cli import inspect as inspect_cli
+from walkfit.cli import main
 
 
 def run(capsys, *argv):

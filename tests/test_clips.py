@@ -244,6 +244,7 @@ def test_the_same_bad_name_gives_the_same_error_in_the_cli_table2_and_the_app(ba
 
 def test_the_app_shows_the_resolvers_message_for_a_bad_link(bad_folder, no_downloads, monkeypatch):
     from streamlit.testing.v1 import AppTest
+
     from test_app_pages import APP, TIMEOUT
 
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(bad_folder))

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_annealing import Counted, bumpy
 
+from test_annealing import Counted, bumpy
 from walkfit.errors import InputError, InputTypeError
 from walkfit.fitting import anneal, hill_climb
 from walkfit.fitting.decisions import DECISION_COLUMNS, decision_table

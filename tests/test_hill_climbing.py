@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_annealing import Counted  # the counting toy objective
 
+from test_annealing import Counted  # the counting toy objective
 from walkfit.fitting import hill_climb
 
 

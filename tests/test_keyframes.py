@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_mocap_clips import STYLISED_CLIPS, WALKING_CLIPS, clip
 
+from test_mocap_clips import STYLISED_CLIPS, WALKING_CLIPS, clip
 from walkfit.attributes import PhaseFrames
 from walkfit.errors import GaitDetectionError
 from walkfit.mocap import CYCLE_KEYS, cut_cycle, detect_gait_events, loa1_positions, normalise_heading

@@ -20,7 +20,7 @@ STYLISED_CLIPS = ("131_01.amc", "131_02.amc")
 BVH_CLIPS = tuple(c for c in WALKING_CLIPS if c.endswith(".bvh"))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def clip(folder: str, name: str, raw: bool = False):
     """The clip ``name`` of ``folder`` through :func:`load_motion` (``raw``: :func:`read_bvh`, all frames)."""
     path = Path(folder) / name

@@ -7,8 +7,8 @@ import tracemalloc
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-from test_mocap_clips import WALKING_CLIPS, clip
 
+from test_mocap_clips import WALKING_CLIPS, clip
 from walkfit.errors import MocapFormatError
 from walkfit.mocap import load_motion, read_amc, read_asf, read_bvh
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_mocap_clips import clip
 
+from test_mocap_clips import clip
 from walkfit.errors import GaitDetectionError, MocapFormatError
 from walkfit.mocap import (
     cut_cycle,

@@ -7,8 +7,14 @@ from scipy.spatial.transform import Rotation
 
 from test_mocap_clips import STYLISED_CLIPS, WALKING_CLIPS, clip
 from walkfit.errors import MocapFormatError
-from walkfit.mocap import (Motion, find_correspondence, loa1_positions, measure_limbs,
-                           normalise_heading, retarget_to_loa1)
+from walkfit.mocap import (
+    Motion,
+    find_correspondence,
+    loa1_positions,
+    measure_limbs,
+    normalise_heading,
+    retarget_to_loa1,
+)
 from walkfit.mocap.retarget import LIMB_JOINTS, kabsch, minimal_rotation
 from walkfit.skeleton import LOA1_JOINTS, Skeleton, forward_kinematics
 

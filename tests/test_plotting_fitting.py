@@ -16,7 +16,7 @@ def test_schedules_figure_draws_each_curve_as_given():
     curves = {"linear": np.linspace(400, 0, 50), "noise": rng.uniform(0, 10, 50)}
     fig = pf.schedules_figure(curves)
     assert [t.name for t in fig.data] == ["linear", "noise"]
-    for trace, (name, values) in zip(fig.data, curves.items()):
+    for trace, values in zip(fig.data, curves.values()):
         np.testing.assert_allclose(trace.y, values)
         np.testing.assert_array_equal(trace.x, np.arange(values.size))
     assert fig.layout.uirevision == "schedules"

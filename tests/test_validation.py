@@ -4,11 +4,19 @@ import numbers
 import numpy as np
 import pytest
 
-from walkfit.errors import (GaitDetectionError, InputError, InputTypeError, MocapFormatError,
-                            WalkfitError)
-from walkfit.validation import (as_rng, check_array, check_bool, check_callable, check_instance,
-                                check_integer, check_option, check_positive, check_scalar,
-                                interval_text)
+from walkfit.errors import GaitDetectionError, InputError, InputTypeError, MocapFormatError, WalkfitError
+from walkfit.validation import (
+    as_rng,
+    check_array,
+    check_bool,
+    check_callable,
+    check_instance,
+    check_integer,
+    check_option,
+    check_positive,
+    check_scalar,
+    interval_text,
+)
 
 
 def test_input_errors_are_both_walkfit_errors_and_the_standard_types():

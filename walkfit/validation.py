@@ -298,7 +298,8 @@ def as_rng(seed, name: str = "seed") -> np.random.Generator:
     >>> as_rng(-1)
     Traceback (most recent call last):
     ...
-    walkfit.errors.InputError: seed = -1 is not a valid seed (None, an integer >= 0, a SeedSequence or a Generator)
+    walkfit.errors.InputError: seed = -1 is not a valid seed (None, an integer >= 0, a SeedSequence
+    or a Generator)
     """
     if isinstance(seed, (bool, np.bool_, float)):
         raise InputTypeError(f"{name} must be None, an integer >= 0, a SeedSequence or a "

@@ -5,6 +5,7 @@ exercise prints its answer.
 """
 import numpy as np
 
+from walkfit import walk_model
 from walkfit.attributes import VECTOR_NAMES, PhaseFrames, WalkAttributes, default_attributes
 from walkfit.bezier import ankle_path_control_points, cubic_bezier
 from walkfit.generator import generate_cycle, generate_positions
@@ -52,11 +53,14 @@ travel = fast.positions[-1, 0, 2] - fast.positions[0, 0, 2]
 speed = 2 * attrs.step_length / fast.duration
 print(f"   {fast.n_frames} frames = {fast.duration:.3f} s per cycle; speed 2 S / duration = {speed:.2f} m/s "
       f"(the root travels {travel:.3f} m over the {fast.n_frames - 1} frame steps of the cycle)")
-print(f"   the default (26, 13, 26): {cycle.duration:.3f} s, {2 * attrs.step_length / cycle.duration:.2f} m/s")
+default_speed = 2 * attrs.step_length / cycle.duration
+print(f"   the default (26, 13, 26): {cycle.duration:.3f} s, {default_speed:.2f} m/s")
 
 print("4. Peak control points (0, 0): the path gets a corner at the peak")
-flat = WalkAttributes.from_vector(with_value(with_value(with_value(with_value(v, "peak1_z", 0), "peak1_y", 0),
-                                                        "peak2_z", 0), "peak2_y", 0))
+flat_vector = v
+for name in ("peak1_z", "peak1_y", "peak2_z", "peak2_y"):
+    flat_vector = with_value(flat_vector, name, 0)
+flat = WalkAttributes.from_vector(flat_vector)
 c2 = generate_cycle(flat, pf, skeleton)
 sag = c2.positions[:, j["r_ankle"]][:, [2, 1]]
 kf = c2.key_frames
@@ -74,7 +78,8 @@ print("   points at (0, 0), P2 = P3 for curve 1 and P1 = P0 for curve 2, so thos
 print("   curves arrive from lift + Lift CP and leave towards land + Land CP instead: two directions that")
 print("   need not agree, hence a corner. Equal and opposite peak offsets (the defaults: -0.12 L and")
 print("   +0.12 L horizontally) make the tangents line up and the top smooth.")
-print("   (Drawing: walkfit.plotting.ankle_path_figure(cubic_bezier(polys[0], u), cubic_bezier(polys[1], u), polys).)")
+print("   (Drawing: walkfit.plotting.ankle_path_figure(cubic_bezier(polys[0], u),")
+print("    cubic_bezier(polys[1], u), polys).)")
 
 print("5. Longest reachable step length (5 cm grid) per forward angle")
 lengths = np.round(np.arange(0.05, 1.75, 0.05), 2)
@@ -83,4 +88,24 @@ for angle in (10.0, 20.0, 30.0):
     batch[:, 0] = lengths
     _, bad = generate_positions(batch, pf, skeleton)          # every frame of the cycle
     ok = lengths[~bad]
-    print(f"   forward angle {angle:4.1f} deg: longest reachable S = {ok.max() if ok.size else float('nan'):.2f} m")
+    longest = ok.max() if ok.size else float("nan")
+    print(f"   forward angle {angle:4.1f} deg: longest reachable S = {longest:.2f} m")
+
+print("6. The swing, by hand: the right ankle in phase 3 of the left step")
+cycle = generate_cycle(attrs, pf, skeleton)
+curve1 = walk_model.swing_control_points(attrs, limbs, attrs.step_length,
+                                         walk_model.lift_off(attrs, limbs).ankle)[0]
+from_model, by_hand = [], []
+n1, n2, n3 = pf
+for frame in range(n1 + n2, n1 + n2 + n3):
+    phase = walk_model.frame_phase(frame, pf)
+    recorded = cycle.positions[frame, j["r_ankle"], [2, 1]]
+    from_model.append(np.subtract(walk_model.swing_ankle(3, phase.time, attrs, limbs), recorded))
+    point = cubic_bezier(curve1, walk_model.ease(phase.time, attrs.ease_exponent))
+    by_hand.append(point - recorded)
+print(f"   {n3} frames; largest difference from cycle.positions: swing_ankle "
+      f"{np.abs(from_model).max():.1e} m, cubic_bezier by hand {np.abs(by_hand).max():.1e} m")
+print("   swing_ankle takes the lift point from lift_off (the rear foot rolled about its toe at K3),")
+print("   builds the two curves with swing_control_points (bezier.ankle_path_control_points, the peak")
+print("   above the stance ankle, the landing S ahead of it), eases the phase's time with ease and")
+print("   evaluates curve 1 (phase 3) or curve 2 (phase 1) there with bezier.cubic_bezier.")

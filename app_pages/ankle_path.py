@@ -20,6 +20,14 @@ st.markdown(
     "* curve 1 (lift → peak): lift, lift + **Lift CP**, peak + **Peak 1 CP**, peak;\n"
     "* curve 2 (peak → land): peak, peak + **Peak 2 CP**, land + **Land CP**, land."
 )
+st.caption(
+    "In the code: `walkfit.walk_model.swing_control_points` builds the two curves from the attributes "
+    "(with `walkfit.bezier.ankle_path_control_points`), and `walkfit.walk_model.swing_ankle` moves the "
+    "ankle along them at the eased time (`walkfit.walk_model.ease`, `walkfit.bezier.cubic_bezier`). The "
+    "lift point is where the rear foot's roll about its toe leaves the ankle at K3 "
+    "(`walkfit.walk_model.lift_off`). The recorded ankles are compared with the curves by "
+    "`walkfit.swing.compare_swings`."
+)
 params.share_caption()
 
 with st.columns(3)[0]:
@@ -36,7 +44,7 @@ for col, names in zip(cols[:2], (("step_length", "step_height", "ease_exponent")
     with col:
         st.markdown("**Step**" if "step_length" in names else "**Legs**",
                     help=None if "step_length" in names else "The leg angles at K2 and K3 set where the "
-                    "rear foot rolls to and so the lift-off point.")
+                    "rear foot rolls to and so the lift-off point (`walkfit.walk_model.lift_off`).")
         for name in names:
             values[name] = params.attribute_slider(name, lower, upper, defaults)
 for col, attr_name in zip(cols[2:], ("lift_cp", "peak1_cp", "peak2_cp", "land_cp")):

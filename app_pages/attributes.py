@@ -17,6 +17,18 @@ st.markdown(
     "**K1** (legs cross, left leg swinging), reaches **K2** (left heel strikes) and **K3** (right "
     "toe leaves), then the right leg does the same."
 )
+st.caption(
+    "In the code, each rule is one function of the reference model `walkfit.walk_model`: the step "
+    "length and the leg angles put the hip over the stance ankle (`walkfit.walk_model.key_frame_hips`, "
+    "`walkfit.walk_model.pendulum_hip`; in double support `walkfit.walk_model.double_support_hip`), "
+    "the legs follow by two-bone IK (`walkfit.walk_model.leg_ik`), the rear foot rolls about its toe "
+    "(`walkfit.walk_model.rear_foot_roll`), the swing ankle follows the Bézier curves "
+    "(`walkfit.walk_model.swing_ankle`, the Ankle path page), the arms swing "
+    "(`walkfit.walk_model.upper_arm_angles`) with the elbow rule (`walkfit.walk_model.forearm_angle`), "
+    "and the right step is the left one mirrored (`walkfit.walk_model.mirrored_pose`). The page draws "
+    "the same walk from the fast generator (`walkfit.generator.generate_cycle`) and measures it with "
+    "`walkfit.measures.measure_key_frames`."
+)
 params.share_caption()
 
 with st.columns(3)[0]:
@@ -97,6 +109,6 @@ with chart_area:
         st.plotly_chart(ease_figure(values["ease_exponent"]), key="attributes_ease", width="stretch")
         st.caption("The ease: time t in a phase becomes progress u = tᵉ / (tᵉ + (1 − t)ᵉ). With e = 1 "
                    "the swing ankle and the arms move at a constant pace; a larger e starts and stops "
-                   "them more slowly and rushes the middle.")
+                   "them more slowly and rushes the middle. In the code: `walkfit.walk_model.ease`.")
     st.page_link("app_pages/ankle_path.py", label="Open this walk in Ankle path", icon=":material/gesture:",
                  query_params=params.walk_query(vector, reference.current_choice()))

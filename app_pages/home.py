@@ -50,6 +50,22 @@ st.graphviz_chart(
     """,
     width="stretch",
 )
+st.markdown(
+    "**In the code**, each step is one part of the `walkfit` library, to read beside the paper "
+    "(`docs/ARCHITECTURE.md` lists every concept's file and function):\n\n"
+    "* a clip by name: `walkfit.clips.resolve_clip`; reading it: `walkfit.mocap.load_motion`;\n"
+    "* retargeting to LOA1: `walkfit.mocap.retarget.retarget_to_loa1`;\n"
+    "* key frames K1 K2 K3 (Fig. 1) and the phase frames: `walkfit.mocap.keyframes.detect_gait_events`, "
+    "`walkfit.mocap.keyframes.cut_cycle`; the whole clip to a reference walk: "
+    "`walkfit.mocap.reference_from_motion`;\n"
+    "* the procedural walk of the 13 attributes (Table 1): the reference model `walkfit.walk_model`, "
+    "one function per rule (`walkfit.walk_model.frame_pose` poses one frame), computed fast by "
+    "`walkfit.generator.generate_positions`;\n"
+    "* the objective f (eq. 1-2): `walkfit.fitting.objective.WalkObjective`;\n"
+    "* hill climbing (Fig. 2): `walkfit.fitting.hill_climbing.hill_climb`; simulated annealing "
+    "(Fig. 3): `walkfit.fitting.annealing.anneal`, with the cooling schedules (eq. 3-5) of "
+    "`walkfit.fitting.schedules.temperature_schedule`."
+)
 
 reference.render_picker()
 ref = reference.current_reference()

@@ -15,6 +15,9 @@ st.markdown(
     "almost never when T is near 0 (the search settles). The *cooling schedule* is the shape of "
     "that fall."
 )
+st.caption("In the code: `walkfit.fitting.schedules.temperature_schedule` (the paper's eq. 3-5 and "
+           "walkfit's tanh), `walkfit.fitting.annealing.acceptance_probability` (the probability) and "
+           "`walkfit.fitting.annealing.anneal` (the search, the paper's Fig. 3).")
 params.share_caption()
 
 col_t0, col_n = st.columns(2)
@@ -40,7 +43,7 @@ st.markdown(
     "the same worse neighbour is accepted less often; with a smaller C the search wanders more. "
     "T0 and C act together: only the ratio C/T matters, so doubling both changes nothing. "
     "walkfit's objective is in square metres, not the paper's units, so the paper's C = 2000 is a "
-    "starting point only (the Fit page can calibrate C)."
+    "starting point only (the Fit page can calibrate C: `walkfit.fitting.calibration.calibrate_c`)."
 )
 col_de, col_c = st.columns(2)
 delta_e = col_de.number_input("ΔE: how much worse the neighbour is", min_value=1e-6, max_value=10.0,
@@ -73,7 +76,10 @@ st.markdown(
     "2. **ΔE** = f(neighbour) − f(current): how much worse (positive) or better (negative) it is.\n"
     "3. **The probability** of moving there: 1 if it is better, else exp(−C·ΔE / T).\n"
     "4. **The random draw**: a number u uniform between 0 and 1; the move is **accepted** when "
-    "u is below the probability."
+    "u is below the probability.\n\n"
+    "In the code: `walkfit.fitting.neighbours.draw_moves` draws the neighbours (and the draws u) of "
+    "a run from its seed, `walkfit.fitting.annealing.lockstep_iteration` makes one decision, and the "
+    "table below is `walkfit.fitting.decisions.decision_table` of the run's result."
 )
 col_sched, col_neighbour, col_seed = st.columns(3)
 with col_sched:

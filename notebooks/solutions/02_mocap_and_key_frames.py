@@ -39,7 +39,8 @@ for clip in ("07_01", "07_05", "07_12", "08_07"):
 table = pd.DataFrame(rows)
 print(table.round(3).to_string(index=False))
 print("   Slower walks have longer cycles in every phase, but phase 2 (double support) changes most:")
-print(f"   its share of the cycle goes from {table['double support'].min():.0%} to {table['double support'].max():.0%}.")
+shares = table["double support"]
+print(f"   its share of the cycle goes from {shares.min():.0%} to {shares.max():.0%}.")
 
 print("2. 07_05 from BVH and from ASF/AMC")
 from_bvh = reference_from_motion(load_motion(CLIP_DIR / "07_05.bvh"), "07_05 bvh")
@@ -48,7 +49,8 @@ print(f"   phase frames: BVH {tuple(from_bvh.phase_frames)}, AMC {tuple(from_amc
 a = loa1_positions(normalise_heading(load_motion(CLIP_DIR / "07_05.bvh")))
 b = loa1_positions(normalise_heading(load_motion(CLIP_DIR / "07_05.amc")))
 gap = np.abs(a - b).max(axis=(0, 2)) * 1000              # per LOA1 joint, mm
-print(f"   largest LOA1 position difference, legs: {gap[:12].max():.3f} mm, upper body: {gap[12:].max():.1f} mm")
+print(f"   largest LOA1 position difference, legs: {gap[:12].max():.3f} mm, "
+      f"upper body: {gap[12:].max():.1f} mm")
 print("   The legs (which the key frames are read from) agree, so the phase frames agree. The upper body")
 print("   joints come from differently named joints in the two skeletons (BVH Neck/Head/LeftArm vs ASF")
 print("   lowerneck/head/lhumerus ends), so they need not be the same points.")

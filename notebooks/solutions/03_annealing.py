@@ -32,7 +32,8 @@ fs = WalkObjective(synthetic)
 cs = calibrate_c(fs, fs.default_vector(), t0=T0)
 fit = anneal(fs, fs.default_vector(), schedule="power", t0=T0, c=cs, iterations=1000, seed=0)
 off = (fit.x - synthetic.hidden_vector) / NEIGHBOUR_STEPS
-print(f"   f: {fit.fun0:.4f} -> {fit.fun:.5f} m^2 (0 is the answer); RMS error {fs.rms_cm(fit.x)['all']:.2f} cm")
+rms = fs.rms_cm(fit.x)["all"]
+print(f"   f: {fit.fun0:.4f} -> {fit.fun:.5f} m^2 (0 is the answer); RMS error {rms:.2f} cm")
 print("   furthest from the hidden vector, in neighbour steps:")
 print(pd.Series(off, index=VECTOR_NAMES).abs().sort_values(ascending=False).head(4).round(2).to_string())
 print("   Attributes that barely change the sampled joint positions (control points, the ease) are the")
@@ -53,8 +54,9 @@ for target in (0.1, 0.5, 0.9):
     r = anneal(f, x0, schedule="power", t0=T0, c=c, iterations=1000, local_search=False, seed=5)
     tr = r.trace
     uphill = int(((tr["delta"] > 0) & tr["accepted"]).sum())
+    wobble = tr["current"].iloc[100:500].std()
     print(f"   target {target}: C = {c:9.4g}, uphill moves accepted {uphill:4d}, "
-          f"std of the curve over iterations 100-500 {tr['current'].iloc[100:500].std():.4f}, best {r.fun:.4f}")
+          f"std of the curve over iterations 100-500 {wobble:.4f}, best {r.fun:.4f}")
 print("   The highest target acceptance (smallest C) oscillates most.")
 
 print("4. Legs and head only (wrists and elbows weight 0)")
@@ -63,7 +65,8 @@ cl = calibrate_c(legs, x0, t0=T0)
 r_all = anneal(f, x0, t0=T0, c=C, iterations=1000, seed=2)
 r_legs = anneal(legs, x0, t0=T0, c=cl, iterations=1000, seed=2)
 i = VECTOR_NAMES.index("arm_angle")
-print(f"   arm angle: default {x0[i]:.1f} deg, full objective {r_all.x[i]:.1f} deg, legs only {r_legs.x[i]:.1f} deg")
+print(f"   arm angle: default {x0[i]:.1f} deg, full objective {r_all.x[i]:.1f} deg, "
+      f"legs only {r_legs.x[i]:.1f} deg")
 print("   With the arm joints weighted 0 nothing measures the arms: the arm angle wanders freely (only")
 print("   the head term is left above the hips, and the arm swing does not move the head).")
 

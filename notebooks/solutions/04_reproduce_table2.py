@@ -46,7 +46,8 @@ print(seed0[seed0["clip"] == clips[0]][SHOW].round(3).to_string(index=False))
 
 print("3. The optimisers on 1000 evaluations, 3 seeds, one clip")
 peers = summarise_peers(compare_peers(clips[:1], budget=1000, seeds=3, jobs=2, clip_dir=CLIP_DIR))
-print(peers[["clip", "optimiser", "fun_median", "fun_best", "fun_mean", "nfev_max"]].round(4).to_string(index=False))
+peer_columns = ["clip", "optimiser", "fun_median", "fun_best", "fun_mean", "nfev_max"]
+print(peers[peer_columns].round(4).to_string(index=False))
 print("   ranking by median:", " < ".join(peers.sort_values("fun_median")["optimiser"]))
 
 print("4. With the tanh schedule (one clip)")

@@ -261,7 +261,8 @@ def table2_boxes(runs: pd.DataFrame, value: str = "iterations_to_converge") -> g
     Parameters
     ----------
     runs : pandas.DataFrame
-        :attr:`Table2Result.runs` (columns ``clip``, ``local_search``, ``schedule`` and ``value``).
+        :attr:`walkfit.experiments.table2.Table2Result.runs` (columns ``clip``, ``local_search``,
+        ``schedule`` and ``value``).
     value : str, default 'iterations_to_converge'
         Column to show (or ``'converged_value'``, ``'best_value'``).
 

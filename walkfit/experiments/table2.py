@@ -653,8 +653,8 @@ def run_table2(clips=None, *, runs=DEFAULT_RUNS, iterations=DEFAULT_ITERATIONS,
     chains_per_task : int or None
         Split each cell into tasks of at most this many batched chains (default: the whole cell
         in one task). The runs are the same either way, bit for bit, and so are serial, process
-        and Dask runs: :class:`WalkObjective` gives a row the same bits in any batch (tested in
-        ``tests/test_objective.py``), and every chain draws from its own seed.
+        and Dask runs: :class:`~walkfit.fitting.WalkObjective` gives a row the same bits in any
+        batch (tested in ``tests/test_objective.py``), and every chain draws from its own seed.
     clip_dir : str or Path or None
         Folder for clip names.
     objective_factory : callable or None

@@ -27,7 +27,7 @@ and ``fun`` are the best vector seen (the trace keeps the current one too).
 batch per iteration. Chain k draws all its random numbers from its own generator
 ``default_rng(seeds[k])`` in the same order as :func:`anneal` does, so chain k's result equals
 ``anneal(..., seed=seeds[k])`` exactly (given an objective whose rows do not depend on each other,
-as :class:`WalkObjective`'s do not).
+as :class:`~walkfit.fitting.WalkObjective`'s do not).
 
 The search in named parts, as scipy's ``optimize/_dual_annealing.py`` splits its own:
 
@@ -625,7 +625,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     Parameters
     ----------
     objective : callable
-        Maps ``(B, D)`` to ``(B,)`` (e.g. :class:`WalkObjective`; D = 14).
+        Maps ``(B, D)`` to ``(B,)`` (e.g. :class:`~walkfit.fitting.WalkObjective`; D = 14).
     x0 : array_like, shape (D,) or (K, D)
         Start vector shared by all chains, or one per chain.
     seeds : sequence of length K
@@ -636,7 +636,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     t0 : float, default 400
         Start temperature, > 0.
     c : float, default 2000
-        Probability-suppress constant C, > 0 (see :func:`calibrate_c` for our units).
+        Probability-suppress constant C, > 0 (see :func:`~walkfit.fitting.calibrate_c` for our units).
     iterations : int, default 1000
         Total budget of iterations per chain (local search included), >= 1.
     local_search : bool, default True

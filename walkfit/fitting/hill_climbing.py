@@ -255,7 +255,7 @@ class _Climber:
 
 
 def climb(objective, x, fx, settings: ClimbSettings, callback=None, chain: int = 0) -> ClimbRecord:
-    """The hill-climbing loop from ``x`` (objective ``fx``); used by :func:`anneal` too.
+    """The hill-climbing loop from ``x`` (objective ``fx``); used by :func:`~walkfit.fitting.anneal` too.
 
     Parameters
     ----------
@@ -297,7 +297,7 @@ def hill_climb(objective, x0, *, steps=None,
     Parameters
     ----------
     objective : callable
-        Maps a batch ``(B, D)`` to ``(B,)`` (e.g. :class:`WalkObjective`).
+        Maps a batch ``(B, D)`` to ``(B,)`` (e.g. :class:`~walkfit.fitting.WalkObjective`).
     x0 : array_like, shape (D,)
         Start vector.
     steps : array_like, shape (D,), optional

@@ -34,7 +34,7 @@ class IterationInfo:
     phase : str
         ``'local'`` (hill climbing) or ``'sa'`` (simulated annealing).
     chain : int
-        Chain index (0 for a single run; ``k`` for chain ``k`` of :func:`anneal_chains`).
+        Chain index (0 for a single run; ``k`` for chain ``k`` of :func:`~walkfit.fitting.anneal_chains`).
     x : ndarray, shape (D,)
         Current vector after the iteration (a copy).
     fun : float

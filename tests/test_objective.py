@@ -13,6 +13,7 @@ from walkfit.fitting import (
     DEFAULT_WEIGHTS,
     GROUPS,
     PENALTY,
+    REACH_WEIGHT,
     WalkObjective,
     anneal,
     anneal_chains,
@@ -138,8 +139,12 @@ def test_penalties_grow_with_distance_and_unreachable_is_between(f):
     y[0] = 1.6 * f.leg_length  # step too long for the legs: unreachable
     _, bad = generate_positions(y, f.phase_frames, f.skeleton)
     assert bool(bad)
-    assert PENALTY <= f(y) < 2 * PENALTY
-    assert f(y) > f(x)
+    cliff = WalkObjective(f.reference, reach="penalty")
+    assert PENALTY <= cliff(y) < 2 * PENALTY
+    assert cliff(y) > cliff(x)
+    # the continuous objective: the clamped pose's distances plus the reach term, below the box's
+    assert f(y) == pytest.approx(cliff(y) - PENALTY + REACH_WEIGHT * f.reach_excess(y) ** 2, rel=1e-12)
+    assert f(x) < f(y) < 2 * PENALTY
 
 
 def test_breakdown_and_rms(f):
@@ -188,7 +193,8 @@ def test_calibrate_c_hits_the_target_acceptance(f, neighbour):
     # from another seed) is accepted with about 0.3
     _, moves, _ = draw_moves(np.random.default_rng(99), 400, np.asarray(NEIGHBOUR_STEPS), neighbour)
     de = f(x0 + moves) - f(x0)
-    up = de[(de > 0) & (de < PENALTY)]
+    reachable = np.array([f.box_distance(x) == 0 and f.reach_excess(x) == 0 for x in x0 + moves])
+    up = de[(de > 0) & (de < PENALTY) & reachable]
     p = np.exp(-c * up / 400.0)
     assert 0.2 < np.median(p) < 0.4
     with pytest.raises(ValueError, match="target_acceptance"):

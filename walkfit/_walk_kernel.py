@@ -412,6 +412,7 @@ class KeyFramePoses:
     lift_z: object
     lift_y: object
     reach_fails: object
+    reach_excess: object          # metres by which the key-frame reaches miss the IK's limits (0: none)
 
 
 def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp) -> KeyFramePoses:
@@ -436,8 +437,14 @@ def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp) -> 
     d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
     fails = ((d1 < body.reach_min) | (d1 > body.reach_max) | (d2 > body.reach_max) | (d2 < body.reach_min)
              | (d3 > body.reach_max) | (d3 < body.reach_min))
+    excess = (_outside_reach(d1, body, xp) + _outside_reach(d2, body, xp)) + _outside_reach(d3, body, xp)
     return KeyFramePoses(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1, pitch, lift_z,
-                         lift_y, fails)
+                         lift_y, fails, excess)
+
+
+def _outside_reach(distance, body: BodyGeometry, xp):
+    """How far (m) a hip-ankle distance lies outside the IK's limits [reach_min, reach_max]; 0 inside."""
+    return xp.maximum(distance - body.reach_max, 0.0) + xp.maximum(body.reach_min - distance, 0.0)
 
 
 #: Rows of the double-support array (5, n2, B) of :func:`double_support`: the root's z, the hip's
@@ -490,6 +497,7 @@ class VectorConstants:
     curve_input: np.ndarray       # (17, B) [vector, lift z, lift y, 1]: the input of curve_map
                                   # (for one vector (17, 2), its column twice: swing_coefficients)
     key_reach_fails: object       # (B,) bool
+    key_reach_excess: object      # (B,) m: KeyFramePoses.reach_excess
 
     def columns(self, b0, b1) -> VectorConstants:
         """Columns b0:b1 of a batch's constants (B > 1)."""
@@ -497,7 +505,8 @@ class VectorConstants:
         return VectorConstants(self.step_length[b0:b1], self.arm_angle[b0:b1],
                                self.leg_angles[:, b0:b1], self.ease_exponent[b0:b1],
                                None if dbl is None else dbl[:, :, b0:b1], self.lift_pitch[b0:b1],
-                               self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1])
+                               self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1],
+                               self.key_reach_excess[b0:b1])
 
 
 def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
@@ -510,7 +519,7 @@ def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstant
     key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], body, table, np)
     curve_input = np.concatenate([VT, key.lift_z[None], key.lift_y[None], np.ones((1, V.shape[0]))])
     return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent, double_support(key, body, table),
-                           key.lift_pitch, curve_input, key.reach_fails)
+                           key.lift_pitch, curve_input, key.reach_fails, key.reach_excess)
 
 
 def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
@@ -528,7 +537,7 @@ def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorCon
     # the input column twice (see swing_coefficients), as np.concatenate([column, column], 1) lays it out
     curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0]).repeat(2).reshape(17, 2)
     return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, body, table),
-                           key.lift_pitch, curve_input, key.reach_fails)
+                           key.lift_pitch, curve_input, key.reach_fails, key.reach_excess)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -674,6 +683,8 @@ class Poses:
     yz: np.ndarray                # (2 (y, z), R rows, K, B) of table.rows
     clamped: np.ndarray           # (2 legs, K, B) the leg's reach was clamped at the frame
     unreachable: np.ndarray       # (B,) clamped in a requested frame, or a key-frame reach fails
+    reach_excess: np.ndarray      # (B,) m: the clamped lengths summed over legs and requested frames,
+                                  # plus the key-frame reaches' misses; > 0 exactly where unreachable
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
 
@@ -720,7 +731,19 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
     yz += const
     unreachable = np.logical_or.reduce(clamped, axis=(0, 1)) | constants.key_reach_fails
     return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable,
+                 clamped_lengths(distance, reach) + constants.key_reach_excess,
                  constants.step_length, angles if want_angles else None)
+
+
+def clamped_lengths(distance, reach) -> np.ndarray:
+    """``sum |distance - reach|`` over legs and frames, (B,): how much the IK clamped, in metres.
+
+    Summed along contiguous rows of a (B, 2 K) copy, so that a row's sum has the same bits
+    whatever the batch it is in (as the objective's sums).
+    """
+    legs, K, B = distance.shape
+    gap = np.abs(distance - reach).reshape(legs * K, B)
+    return np.ascontiguousarray(gap.T).sum(axis=1)
 
 
 def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False):

@@ -139,11 +139,19 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
             np.concatenate([unreachable for _, unreachable in chunks]))
 
 
-def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, joints=None):
+def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, joints=None,
+                         reach_excess=False):
     """:func:`generate_root_relative` of a batch, one chunk of at most :data:`BATCH_CHUNK`
     vectors at a time, so that the caller can use each while it is in cache.
 
     The per-vector constants are computed once for the whole batch (faster than batch by batch).
+
+    Parameters
+    ----------
+    vectors, phase_frames, skeleton, frames, joints
+        As for :func:`generate_root_relative`.
+    reach_excess : bool, default False
+        Also yield how far each vector is from reachable (see below).
 
     Yields
     ------
@@ -151,12 +159,20 @@ def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, join
         The chunk's rows ``b0:b1`` of `vectors`.
     yz : ndarray, shape (2, K * Jsel, b1 - b0)
     unreachable : ndarray of bool, shape (b1 - b0,)
+    excess : ndarray, shape (b1 - b0,)
+        Only with ``reach_excess=True``: how much the legs' reach was clamped, in metres (the
+        clamped lengths ``|hip-ankle distance - reach|`` summed over both legs and the requested
+        frames, plus how far the key-frame reaches lie outside the limits); 0 exactly where
+        `unreachable` is False, and continuous in the vector.
     """
     V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
     for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True):
-        yield b0, b1, kernel.root_relative(poses.yz, table), poses.unreachable
+        if reach_excess:
+            yield b0, b1, kernel.root_relative(poses.yz, table), poses.unreachable, poses.reach_excess
+        else:
+            yield b0, b1, kernel.root_relative(poses.yz, table), poses.unreachable
 
 
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):

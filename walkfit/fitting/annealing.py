@@ -21,7 +21,8 @@ iterations (at most ``local_search_max_iterations``, default half the budget) an
 ``m = iterations - h``, with its schedule stretched over those ``m``. The local search makes passes
 over the attributes, at most ``max_steps_per_attribute`` (default 2) iterations per attribute and
 pass, until a pass improves nothing (at most ``local_search_sweeps`` passes). The result's ``x``
-and ``fun`` are the best vector seen (the trace keeps the current one too).
+and ``fun`` are the best feasible (reachable) vector evaluated
+(:class:`walkfit.fitting.evaluation.BestFeasible`; the trace keeps the current one too).
 
 :func:`anneal_chains` runs K independent chains in lock step: one objective call on a ``(K, 14)``
 batch per iteration. Chain k draws all its random numbers from its own generator
@@ -48,7 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from walkfit.errors import InputError, InputTypeError
-from walkfit.fitting.evaluation import check_start, evaluate, penalty_level
+from walkfit.fitting.evaluation import BestFeasible, check_start, evaluate, evaluate_reach, penalty_level
 from walkfit.fitting.hill_climbing import ClimbRecord, ClimbSettings, climb
 from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour, draw_moves, resolve_steps
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
@@ -356,6 +357,8 @@ class ChainStates:
         Their objective values.
     n_iterations : int
         Rows of the records.
+    best : BestFeasible
+        Each chain's best feasible vector before annealing (its start, or its local search's).
 
     Attributes
     ----------
@@ -368,21 +371,29 @@ class ChainStates:
     accepted_record : ndarray of bool, shape (n_iterations, K)
     x_record : ndarray, shape (n_iterations, K, D)
         Current vector after each iteration.
+    best : BestFeasible
+        Every chain's best feasible candidate so far (candidates, not only accepted ones).
+    best_record : ndarray, shape (n_iterations, K)
+        The best value after each iteration.
     """
 
-    def __init__(self, x: np.ndarray, values: np.ndarray, n_iterations: int):
+    def __init__(self, x: np.ndarray, values: np.ndarray, n_iterations: int, best: BestFeasible):
         self.start_x, self.start_values = x.copy(), values.copy()
         self.x, self.values = x.copy(), values.copy()
+        self.best_so_far = best
         n_chains, dim = x.shape
+        self.best_record = np.full((n_iterations, n_chains), np.nan)
         self.current_record = np.full((n_iterations, n_chains), np.nan)
         self.delta_record = np.full((n_iterations, n_chains), np.nan)
         self.accepted_record = np.zeros((n_iterations, n_chains), dtype=bool)
         self.x_record = np.zeros((n_iterations, n_chains, dim))
 
-    def accept(self, t: int, candidates, candidate_values, thresholds, running=None) -> np.ndarray:
+    def accept(self, t: int, candidates, candidate_values, thresholds, running=None,
+               feasible=None) -> np.ndarray:
         """Iteration ``t``'s acceptance test (``dE < threshold``), the moves made and recorded.
 
         ``running`` (bool, (K,)) leaves the other chains where they are; None: all run.
+        ``feasible`` (bool, (K,)): which candidates are feasible, for the best (None: all).
         """
         delta = np.subtract(candidate_values, self.values, out=self.delta_record[t])
         accepted = np.less(delta, thresholds, out=self.accepted_record[t])
@@ -392,17 +403,20 @@ class ChainStates:
         np.copyto(self.values, candidate_values, where=accepted)
         self.current_record[t] = self.values
         self.x_record[t] = self.x
+        if feasible is None:
+            feasible = np.ones(len(candidate_values), dtype=bool)
+        self.best_so_far.update(candidates, candidate_values, feasible, where=running)
+        self.best_record[t] = self.best_so_far.values
         return accepted
 
-    def best(self, k: int, n_iterations: int) -> tuple[np.ndarray, float]:
-        """Chain ``k``'s best vector and value over its start and first ``n_iterations``.
+    def best(self, k: int) -> tuple[np.ndarray, float, bool]:
+        """Chain ``k``'s best feasible vector evaluated, its value and whether it is feasible.
 
-        The first occurrence of the lowest value: the best changes only on a strict improvement.
+        The first candidate with the lowest value: the best changes only on a strict
+        improvement; an infeasible one only while no feasible one has been evaluated.
         """
-        run = np.concatenate([[self.start_values[k]], self.current_record[:n_iterations, k]])
-        i = int(np.argmin(run))
-        x = self.start_x[k] if i == 0 else self.x_record[i - 1, k]
-        return x.copy(), float(run[i])
+        best = self.best_so_far
+        return best.x[k].copy(), float(best.values[k]), bool(best.feasible[k])
 
 
 def lockstep_iteration(objective, states: ChainStates, t: int, moves: np.ndarray,
@@ -428,11 +442,11 @@ def lockstep_iteration(objective, states: ChainStates, t: int, moves: np.ndarray
     """
     candidates = states.x + moves  # a fresh array: the objective may keep it
     if running is None:
-        values = evaluate(objective, candidates)
+        values, feasible = evaluate_reach(objective, candidates)
     else:
-        values = states.values.copy()
-        values[running] = evaluate(objective, candidates[running])
-    return states.accept(t, candidates, values, thresholds, running)
+        values, feasible = states.values.copy(), np.zeros(len(candidates), dtype=bool)
+        values[running], feasible[running] = evaluate_reach(objective, candidates[running])
+    return states.accept(t, candidates, values, thresholds, running, feasible)
 
 
 class _Reporter:
@@ -440,20 +454,17 @@ class _Reporter:
 
     def __init__(self, callback, states: ChainStates, plan: LockstepPlan, n_local: np.ndarray):
         self.callback, self.states, self.plan, self.n_local = callback, states, plan, n_local
-        self.best_x, self.best_values = states.x.copy(), states.values.copy()
 
     def report(self, t: int, running: np.ndarray) -> list:
         """The chains the callback stops after iteration ``t``."""
         states, plan = self.states, self.plan
-        better = states.values < self.best_values
-        np.copyto(self.best_x, states.x, where=better[:, None])
-        np.copyto(self.best_values, states.values, where=better)
+        best = states.best_so_far
         stopping = []
         for k in np.flatnonzero(running):
             info = IterationInfo(
                 iteration=int(self.n_local[k] + t), phase="sa", chain=int(k),
-                x=states.x[k].copy(), fun=float(states.values[k]), best_x=self.best_x[k].copy(),
-                best_fun=float(self.best_values[k]), temperature=float(plan.temperatures[t, k]),
+                x=states.x[k].copy(), fun=float(states.values[k]), best_x=best.x[k].copy(),
+                best_fun=float(best.values[k]), temperature=float(plan.temperatures[t, k]),
                 delta=float(states.delta_record[t, k]),
                 accepted=bool(states.accepted_record[t, k]), dimension=int(plan.dimensions[t, k]))
             if self.callback(info):
@@ -561,11 +572,12 @@ def _start_and_climb(objective, starts: np.ndarray, settings: AnnealSettings, ca
     climbs = []
     for k, start in enumerate(starts):
         # one evaluation per chain, as its own B=1 batch (as a single run does)
-        value = float(evaluate(objective, start[None, :])[0])
+        values, feasible = evaluate_reach(objective, start[None, :])
+        value, feasible = float(values[0]), bool(feasible[0])
         if settings.local_search and settings.climb.max_iterations > 0:
-            climbs.append(climb(objective, start, value, settings.climb, callback, k))
+            climbs.append(climb(objective, start, value, settings.climb, callback, k, feasible))
         else:
-            climbs.append(ClimbRecord.empty(start, value, settings.climb))
+            climbs.append(ClimbRecord.empty(start, value, settings.climb, feasible))
     return climbs
 
 
@@ -576,23 +588,24 @@ def _start_and_climb(objective, starts: np.ndarray, settings: AnnealSettings, ca
 def _local_columns(record: ClimbRecord) -> dict:
     """The trace columns of a local search (best = current: a climb never goes up)."""
     h = record.nit
-    return {"current": record.current, "best": record.current, "temperature": np.full(h, np.nan),
+    return {"current": record.current, "best": record.best, "temperature": np.full(h, np.nan),
             "delta": record.delta, "accepted": record.accepted, "dimension": record.dimension,
             "uniform": np.full(h, np.nan), "moves": record.moves, "x_history": record.x_history}
 
 
-def _sa_columns(k: int, states: ChainStates, draws: ChainDraws, n_sa: int, start_value: float):
+def _sa_columns(k: int, states: ChainStates, draws: ChainDraws, n_sa: int):
     """The trace columns of chain ``k``'s first ``n_sa`` SA iterations."""
     current = states.current_record[:n_sa, k]
-    best = np.minimum.accumulate(np.concatenate([[start_value], current]))[1:]
-    return {"current": current, "best": best, "temperature": draws.temperatures[:n_sa],
+    return {"current": current, "best": states.best_record[:n_sa, k],
+            "temperature": draws.temperatures[:n_sa],
             "delta": states.delta_record[:n_sa, k], "accepted": states.accepted_record[:n_sa, k],
             "dimension": draws.dimensions[:n_sa], "uniform": draws.uniforms[:n_sa],
             "moves": draws.moves[:n_sa], "x_history": states.x_record[:n_sa, k]}
 
 
 def chain_result(record: ClimbRecord, sa_columns: dict, *, best_x: np.ndarray, best_value: float,
-                 message: str, settings: AnnealSettings, seed, penalty: float) -> FitResult:
+                 message: str, settings: AnnealSettings, seed, penalty: float,
+                 feasible: bool = True) -> FitResult:
     """One chain's :class:`FitResult`: its local search (``record``), then its SA iterations."""
     h, m = record.nit, len(sa_columns["current"])
     local_columns = _local_columns(record)
@@ -603,7 +616,7 @@ def chain_result(record: ClimbRecord, sa_columns: dict, *, best_x: np.ndarray, b
                        columns["dimension"], columns["uniform"])
     return FitResult(
         x=np.array(best_x, dtype=float), fun=float(best_value), nit=h + m,
-        nfev=1 + record.nfev + m, message=message, success=bool(best_value < penalty),
+        nfev=1 + record.nfev + m, message=message, success=bool(feasible and best_value < penalty),
         trace=trace, x_history=columns["x_history"], x0=record.x0.copy(), fun0=record.fun0,
         n_local=h, settings=settings.report(seed), moves=columns["moves"])
 
@@ -691,8 +704,11 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     lengths = [0 if record.stopped else settings.iterations - record.nit for record in climbs]
     plan = LockstepPlan.from_draws(
         [draw_chain(rng, m, settings) for rng, m in zip(rngs, lengths)], settings.c)
+    best = BestFeasible(np.array([record.best_x for record in climbs]),
+                        np.array([record.best_fun for record in climbs]),
+                        np.array([record.best_feasible for record in climbs]))
     states = ChainStates(np.array([record.x for record in climbs]),
-                         np.array([record.fun for record in climbs]), plan.n_iterations)
+                         np.array([record.fun for record in climbs]), plan.n_iterations, best)
     done, stopped = run_lockstep(objective, states, plan, callback, n_local)
 
     results = []
@@ -704,11 +720,11 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
             message = stopped.get(k, f"completed {record.nit + n_sa} iterations ({record.nit} local "
                                      f"search, {n_sa} simulated annealing); the temperature "
                                      "reached 0")
-        best_x, best_value = states.best(k, n_sa)
+        best_x, best_value, feasible = states.best(k)
         results.append(chain_result(
-            record, _sa_columns(k, states, plan.chains[k], n_sa, record.fun),
+            record, _sa_columns(k, states, plan.chains[k], n_sa),
             best_x=best_x, best_value=best_value, message=message, settings=settings,
-            seed=seeds[k], penalty=penalty_level(objective)))
+            seed=seeds[k], penalty=penalty_level(objective), feasible=feasible))
     return results
 
 

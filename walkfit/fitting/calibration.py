@@ -10,15 +10,16 @@ the start (``T = T0``), and solve ``exp(-C dE_typ / T0) = p``:
 where ``dE+`` are the positive changes of objective of ``n_samples`` random SA neighbours of
 ``x0`` (the same neighbour definition as :func:`walkfit.fitting.anneal`), drawn from a fixed seed
 so the calibration is deterministic. Candidates whose value is a penalty (at or above the
-objective's ``penalty`` attribute, when it has one) are left out: they would otherwise dominate the
-median.
+objective's ``penalty`` attribute, when it has one) or that are infeasible (unreachable walks, see
+:func:`walkfit.fitting.evaluation.evaluate_reach`) are left out: they would otherwise dominate the
+median, and C is the same whichever way the objective counts the reach.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from walkfit.errors import InputError
-from walkfit.fitting.evaluation import check_start, evaluate, penalty_level
+from walkfit.fitting.evaluation import check_start, evaluate_reach, penalty_level
 from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour, draw_moves, resolve_steps
 from walkfit.validation import as_rng, check_integer, check_positive, check_scalar
 
@@ -84,14 +85,14 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = DEFAULT_
     n_samples = check_integer(n_samples, "n_samples", min_val=MIN_SAMPLES)
     steps = resolve_steps(steps, x.shape[0])
     _, moves, _ = draw_moves(as_rng(seed), n_samples, steps, check_neighbour(neighbour))
-    values = evaluate(objective, np.concatenate([x[None, :], x[None, :] + moves]))
+    values, feasible = evaluate_reach(objective, np.concatenate([x[None, :], x[None, :] + moves]))
     start_value, candidate_values = values[0], values[1:]
     penalty = penalty_level(objective)
-    if not start_value < penalty:
-        raise InputError(f"x0 has a penalty value ({start_value:.6g}): it is outside the attribute "
-                         "box or unreachable; calibrate from a valid start")
+    if not (start_value < penalty and feasible[0]):
+        raise InputError(f"x0 has a penalty value ({start_value:.6g}) or is unreachable: it is "
+                         "outside the attribute box or a leg cannot reach; calibrate from a valid start")
     delta = candidate_values - start_value
-    uphill = delta[(delta > 0) & (candidate_values < penalty)]
+    uphill = delta[(delta > 0) & (candidate_values < penalty) & feasible[1:]]
     if uphill.size == 0:
         raise InputError(f"none of the {n_samples} sampled neighbour moves of x0 goes uphill "
                          "within the box: cannot calibrate C (is the objective flat here?)")

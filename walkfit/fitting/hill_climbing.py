@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from walkfit.fitting.evaluation import check_start, evaluate, penalty_level
+from walkfit.fitting.evaluation import BestFeasible, check_start, evaluate_reach, penalty_level
 from walkfit.fitting.neighbours import axis_neighbours, resolve_steps
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
 from walkfit.validation import check_callable, check_integer
@@ -73,6 +73,8 @@ class AxisTest:
         ``candidate - current`` along it: ``-r_d`` or ``+r_d`` (0 along the others).
     moved : bool
         ``delta <= 0`` (the paper's "not worse"): the candidate becomes current.
+    tested, tested_values, tested_feasible : ndarray, shapes (2, D), (2,), (2,)
+        Both neighbours, their values and whether each is feasible (for the best feasible).
     """
 
     candidate: np.ndarray
@@ -81,6 +83,9 @@ class AxisTest:
     dimension: int
     step: float
     moved: bool
+    tested: np.ndarray
+    tested_values: np.ndarray
+    tested_feasible: np.ndarray
 
     @property
     def move(self) -> np.ndarray:
@@ -101,12 +106,12 @@ def axis_test(objective, x: np.ndarray, fx: float, dimension: int, steps: np.nda
     (array([0.5, 0. ]), -0.75, True, array([0.5, 0. ]))
     """
     candidates = axis_neighbours(x, dimension, steps)
-    values = evaluate(objective, candidates)
+    values, feasible = evaluate_reach(objective, candidates)
     better = int(np.argmin(values))
     delta = float(values[better] - fx)
     step = -steps[dimension] if better == 0 else steps[dimension]
     return AxisTest(candidates[better], float(values[better]), delta, dimension, float(step),
-                    delta <= 0.0)
+                    delta <= 0.0, candidates, values, feasible)
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,9 +125,17 @@ class ClimbRecord:
     fun0 : float
         Objective of the start.
     x : ndarray, shape (D,)
-        Where the climb ended (also its best: a climb never goes up).
+        Where the climb ended.
     fun : float
         Its objective.
+    best_x : ndarray, shape (D,)
+        The best feasible vector evaluated, the start included (:class:`BestFeasible`).
+    best_fun : float
+        Its objective.
+    best_feasible : bool
+        False when no feasible vector was evaluated (``best_x`` is then the lowest infeasible).
+    best : ndarray of float, shape (nit,)
+        ``best_fun`` after each iteration.
     current, delta : ndarray of float, shape (nit,)
         Objective after each iteration, and the better neighbour's value minus the current one.
     accepted : ndarray of bool, shape (nit,)
@@ -145,6 +158,10 @@ class ClimbRecord:
     fun0: float
     x: np.ndarray
     fun: float
+    best_x: np.ndarray
+    best_fun: float
+    best_feasible: bool
+    best: np.ndarray
     current: np.ndarray
     delta: np.ndarray
     accepted: np.ndarray
@@ -162,10 +179,12 @@ class ClimbRecord:
         return len(self.current)
 
     @classmethod
-    def empty(cls, x0: np.ndarray, fun0: float, settings: ClimbSettings) -> ClimbRecord:
+    def empty(cls, x0: np.ndarray, fun0: float, settings: ClimbSettings,
+              feasible: bool = True) -> ClimbRecord:
         """The record of no climb at all (a run without local search): it ends at its start."""
         dim = x0.shape[0]
-        return cls(x0=x0, fun0=fun0, x=x0, fun=fun0, current=np.zeros(0), delta=np.zeros(0),
+        return cls(x0=x0, fun0=fun0, x=x0, fun=fun0, best_x=x0, best_fun=fun0,
+                   best_feasible=bool(feasible), best=np.zeros(0), current=np.zeros(0), delta=np.zeros(0),
                    accepted=np.zeros(0, dtype=bool), dimension=np.zeros(0, dtype=np.int64),
                    moves=np.zeros((0, dim)), x_history=np.zeros((0, dim)), nfev=0,
                    message="no local search", stopped=False, settings=settings)
@@ -182,7 +201,8 @@ class _Climber:
     settings: ClimbSettings
     callback: object = None
     chain: int = 0
-    rows: list = field(default_factory=list)   # (fx, delta, accepted, dimension, step, x)
+    best: BestFeasible = None
+    rows: list = field(default_factory=list)   # (fx, delta, accepted, dimension, step, x, best)
     stopped: bool = False
     message: str = ""
 
@@ -195,11 +215,17 @@ class _Climber:
         test = axis_test(self.objective, self.x, self.fx, dimension, self.steps)
         if test.moved:
             self.x, self.fx = test.candidate, test.value
-        self.rows.append((self.fx, test.delta, test.moved, dimension, test.step, self.x.copy()))
+        for k in np.argsort(-test.tested_values, kind="stable"):   # the chosen neighbour last
+            chosen = test.moved and np.array_equal(test.tested[k], test.candidate)
+            self.best.update(test.tested[k:k + 1], test.tested_values[k:k + 1],
+                             test.tested_feasible[k:k + 1], ties=chosen)
+        best_fun = float(self.best.values[0])
+        self.rows.append((self.fx, test.delta, test.moved, dimension, test.step, self.x.copy(),
+                          best_fun))
         iteration = len(self.rows) - 1
         if self.callback is not None and self.callback(IterationInfo(
                 iteration=iteration, phase="local", chain=self.chain, x=self.x.copy(),
-                fun=self.fx, best_x=self.x.copy(), best_fun=self.fx,
+                fun=self.fx, best_x=self.best.x[0].copy(), best_fun=best_fun,
                 temperature=float("nan"), delta=test.delta, accepted=test.moved,
                 dimension=dimension)):
             self.stopped = True
@@ -240,21 +266,23 @@ class _Climber:
 
     def record(self, x0: np.ndarray, fun0: float) -> ClimbRecord:
         dim = x0.shape[0]
-        columns = list(zip(*self.rows)) if self.rows else [()] * 6
-        current, delta, accepted, dimension, step, xs = columns
+        columns = list(zip(*self.rows)) if self.rows else [()] * 7
+        current, delta, accepted, dimension, step, xs, best = columns
         dimension = np.array(dimension, dtype=np.int64)
         moves = np.zeros((len(dimension), dim))
         moves[np.arange(len(dimension)), dimension] = step
         return ClimbRecord(
-            x0=x0, fun0=fun0, x=self.x, fun=self.fx,
-            current=np.array(current, dtype=float), delta=np.array(delta, dtype=float),
+            x0=x0, fun0=fun0, x=self.x, fun=self.fx, best_x=self.best.x[0].copy(),
+            best_fun=float(self.best.values[0]), best_feasible=bool(self.best.feasible[0]),
+            best=np.array(best, dtype=float), current=np.array(current, dtype=float), delta=np.array(delta, dtype=float),
             accepted=np.array(accepted, dtype=bool), dimension=dimension, moves=moves,
             x_history=np.array(xs, dtype=float).reshape(len(xs), dim),
             nfev=EVALUATIONS_PER_ITERATION * len(self.rows), message=self.message,
             stopped=self.stopped, settings=self.settings)
 
 
-def climb(objective, x, fx, settings: ClimbSettings, callback=None, chain: int = 0) -> ClimbRecord:
+def climb(objective, x, fx, settings: ClimbSettings, callback=None, chain: int = 0,
+          feasible: bool = True) -> ClimbRecord:
     """The hill-climbing loop from ``x`` (objective ``fx``); used by :func:`anneal` too.
 
     Parameters
@@ -271,14 +299,17 @@ def climb(objective, x, fx, settings: ClimbSettings, callback=None, chain: int =
         ``callback(IterationInfo) -> bool``; True stops.
     chain : int
         Chain index reported to the callback.
+    feasible : bool, default True
+        Whether the start is feasible (reachable).
 
     Returns
     -------
     ClimbRecord
     """
     start = np.array(x, dtype=float)
+    best = BestFeasible(start[None, :], np.array([float(fx)]), np.array([bool(feasible)]))
     climber = _Climber(objective, start.copy(), float(fx), np.asarray(settings.steps, dtype=float),
-                       settings, callback, chain)
+                       settings, callback, chain, best)
     climber.run()
     return climber.record(start, float(fx))
 
@@ -332,14 +363,15 @@ def hill_climb(objective, x0, *, steps=None,
         max_iterations=check_integer(max_iterations, "max_iterations", min_val=0),
         sweeps=check_integer(sweeps, "sweeps", min_val=1))
     check_callable(callback, "callback", allow_none=True)
-    f0 = float(evaluate(objective, x[None, :])[0])
-    record = climb(objective, x, f0, settings, callback)
+    values, feasible = evaluate_reach(objective, x[None, :])
+    f0 = float(values[0])
+    record = climb(objective, x, f0, settings, callback, feasible=bool(feasible[0]))
     n = record.nit
-    trace = make_trace(["local"] * n, record.current, record.current, np.full(n, np.nan),
+    trace = make_trace(["local"] * n, record.current, record.best, np.full(n, np.nan),
                        record.delta, record.accepted, record.dimension, np.full(n, np.nan))
     return FitResult(
-        x=record.x, fun=record.fun, nit=n, nfev=1 + record.nfev, message=record.message,
-        success=bool(record.fun < penalty_level(objective)), trace=trace,
+        x=record.best_x, fun=record.best_fun, nit=n, nfev=1 + record.nfev, message=record.message,
+        success=bool(record.best_feasible and record.best_fun < penalty_level(objective)), trace=trace,
         x_history=record.x_history, x0=x, fun0=f0, n_local=n,
         settings={"method": "hill_climb", "max_steps_per_attribute": settings.max_steps_per_attribute,
                   "max_iterations": settings.max_iterations, "sweeps": settings.sweeps,

@@ -14,13 +14,26 @@ point is the ``head_top`` end site, the foot point the toe-base end site (``l_to
 Units: m^2. Default weights: head 1, elbows 1, wrists 2, ankles 2, feet 1 (the paper gives wrists
 and ankles larger weights, without numbers).
 
-**Penalties.** Outside Table 1's box (:func:`walkfit.attributes.bounds` for the reference's leg
-length) the objective is ``PENALTY * (2 + dist)``, ``dist`` the sum over components of the distance
-outside the range divided by the range's width; the generator is not run for such vectors. Inside
-the box, a vector that the generator flags unreachable (a reach was clamped) gets
-``PENALTY + min(f, PENALTY)``. With ``PENALTY = 1e6`` m^2, far above any real fit (a few m^2 at
-most), an out-of-range vector never beats an in-range one, and an unreachable one never beats a
-reachable one, while both still grow with how far they are from being valid.
+**The reach.** Where a leg cannot reach the target the walk asks for, the generator clamps the
+reach and flags the vector unreachable (:mod:`walkfit.generator`); how far it had to clamp, in
+metres, is the vector's *reach excess* ``e(A)`` (0 exactly when it is reachable, continuous in
+``A``: :meth:`WalkObjective.reach_excess`). How it enters the objective is the option ``reach``:
+
+``'continuous'`` (the default)
+    ``f(A) = eq. (1) on the clamped pose + REACH_WEIGHT * e(A)^2``: equal to eq. (1) wherever
+    ``A`` is reachable, continuous (and smooth to first order) across the edge of reach, growing
+    with how much was clamped. It is a sum of squares, ``sum r_i^2`` of :meth:`~WalkObjective.residuals`.
+    A walk that cannot be realised never wins because every search of :mod:`walkfit.fitting`
+    reports the best *reachable* vector it evaluated (:func:`walkfit.fitting.evaluation.evaluate_reach`).
+``'penalty'``
+    the cliff: an unreachable vector gets ``PENALTY + min(f, PENALTY)``, so it loses against every
+    reachable one by its value alone.
+
+Outside Table 1's box (:func:`walkfit.attributes.bounds` for the reference's leg length) the
+objective is ``PENALTY * (2 + dist)`` in both, ``dist`` the sum over components of the distance
+outside the range divided by the range's width; the generator is not run for such vectors. With
+``PENALTY = 1e6`` m^2, far above any real fit (a few m^2 at most), an out-of-range vector never
+beats an in-range one, and with ``reach='penalty'`` an unreachable one never beats a reachable one.
 """
 from __future__ import annotations
 
@@ -29,12 +42,12 @@ import math
 import numpy as np
 import pandas as pd
 
-from walkfit.attributes import VECTOR_NAMES, bounds, default_attributes
+from walkfit.attributes import NEIGHBOUR_STEPS, bounds, default_attributes
 from walkfit.errors import InputError
 from walkfit.generator import generate_positions, root_relative_chunks
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import limb_lengths
-from walkfit.validation import check_array, check_instance, check_integer, check_scalar
+from walkfit.validation import check_array, check_instance, check_integer, check_option, check_scalar
 
 #: Joint groups of eq. (2) and their LOA1 joints.
 GROUP_JOINTS: dict = {
@@ -52,6 +65,13 @@ DEFAULT_WEIGHTS: dict = {"head": 1.0, "elbows": 1.0, "wrists": 2.0, "ankles": 2.
 PENALTY: float = 1e6
 #: Default sampling period, frames.
 DEFAULT_SAMPLING_PERIOD: int = 12
+#: How the reach enters the objective (see the module docstring): the first is the default.
+REACH_MODES: tuple[str, ...] = ("continuous", "penalty")
+#: Weight of the squared reach excess in the continuous objective (m^2 of objective per m^2 of
+#: clamped length). 1 cm clamped costs 1 m^2, twice a good fit's whole objective, so a search does
+#: not linger beyond the edge; the least-squares optimum of the continuous objective lies within a
+#: fraction of a millimetre of clamping (docs/FITTING.md, "The reach").
+REACH_WEIGHT: float = 1e4
 
 
 def _weights(weights) -> dict:
@@ -89,6 +109,8 @@ class WalkObjective:
         may give only some (the rest keep :data:`DEFAULT_WEIGHTS`).
     sampling_period : int, default 12
         s in eq. (1), >= 1.
+    reach : {'continuous', 'penalty'}, default 'continuous'
+        How a clamped reach enters the objective (the module docstring).
 
     Attributes
     ----------
@@ -99,8 +121,17 @@ class WalkObjective:
         :data:`PENALTY`: values at or above it are penalties.
     frames : ndarray of int, shape (K,)
         The sampled frames ``0, s, 2s, ... < n``.
-    lower, upper : ndarray, shape (14,)
-        Table 1's box for the reference's leg length.
+    lower, upper : ndarray, shape (D,)
+        Table 1's box for the reference's leg length (D = 14 attributes).
+    steps : ndarray, shape (D,)
+        The neighbour ranges (:data:`walkfit.attributes.NEIGHBOUR_STEPS`): the natural scale of
+        each attribute, which the searches use.
+    n_dims : int
+        D, the length of an attribute vector.
+    n_residuals : int
+        M, the length of :meth:`residuals`.
+    reach_weight : float
+        :data:`REACH_WEIGHT`: the last residual is ``sqrt(reach_weight)`` times the reach excess.
 
     Examples
     --------
@@ -111,11 +142,16 @@ class WalkObjective:
     0.0
     >>> f(np.stack([ref.hidden_vector, f.default_vector()])).shape, f.nfev
     ((2,), 3)
+    >>> r = f.residuals(f.default_vector())
+    >>> r.shape == (f.n_residuals,), bool(np.isclose(np.sum(r ** 2), f(f.default_vector())))
+    (True, True)
     """
 
-    def __init__(self, reference, weights=None, sampling_period: int = DEFAULT_SAMPLING_PERIOD):
+    def __init__(self, reference, weights=None, sampling_period: int = DEFAULT_SAMPLING_PERIOD,
+                 reach: str = REACH_MODES[0]):
         check_instance(reference, "reference", ReferenceWalk)
         sampling_period = check_integer(sampling_period, "sampling_period (frames)", min_val=1)
+        self.reach = check_option(reach, "reach", REACH_MODES)
         self.reference = reference
         self.skeleton = reference.skeleton
         self.phase_frames = reference.phase_frames
@@ -123,6 +159,9 @@ class WalkObjective:
         self.weights = _weights(weights)
         self.leg_length = limb_lengths(self.skeleton).leg_length
         self.lower, self.upper = bounds(self.leg_length)
+        self.steps = np.array(NEIGHBOUR_STEPS, dtype=float)
+        self.reach_weight = REACH_WEIGHT
+        self.n_dims = int(self.lower.shape[0])
         self.penalty = PENALTY
         n = min(self.phase_frames.cycle_frames, reference.n_frames)
         self.frames = np.arange(0, n, self.sampling_period)
@@ -155,6 +194,8 @@ class WalkObjective:
         self._x_term = float(np.sum(self._w_coords[..., 0] * dx * dx))
         self._width = self.upper - self.lower
         self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
+        self._sqrt_w_yz = np.sqrt(self._w_yz).ravel()            # (2 K 9,) for the residuals
+        self.n_residuals = int(self._sqrt_w_yz.size) + 2         # + the x constant + the reach
         self.nfev = 0
 
     # -- evaluation ------------------------------------------------------------------------
@@ -162,8 +203,9 @@ class WalkObjective:
         X = np.asarray(x, dtype=float)
         single = X.ndim == 1
         X = np.atleast_2d(X)
-        if X.ndim != 2 or X.shape[1] != len(VECTOR_NAMES):
-            raise InputError(f"x must have shape (14,) or (B, 14), got {np.shape(x)}")
+        if X.ndim != 2 or X.shape[1] != self.n_dims:
+            raise InputError(f"x must have shape ({self.n_dims},) or (B, {self.n_dims}), "
+                             f"got {np.shape(x)}")
         return X, single
 
     def box_distance(self, x) -> np.ndarray:
@@ -200,64 +242,78 @@ class WalkObjective:
         return generate_positions(X, self.phase_frames, self.skeleton,
                                   frames=self._frames_key, joints=self._joints_key)
 
+    def _chunks(self, X):
+        """The generator's root-relative chunks of X (rows in the box), with the reach excess."""
+        return root_relative_chunks(X, self.phase_frames, self.skeleton, frames=self._frames_key,
+                                    joints=self._rel_joints_key, reach_excess=True)
+
+    def _chunk_differences(self, yz):
+        """A chunk's generated minus target coordinates, a fresh C-ordered (B, 2, K * 9) array.
+
+        The C order is given explicitly: numpy would lay the output out like the transposed
+        input, and row sums would then run in another order (pairwise only along contiguous rows).
+        """
+        diff = np.empty((yz.shape[2], 2, yz.shape[1]))
+        np.subtract(yz.transpose(2, 0, 1), self._target_yz, out=diff)
+        return diff
+
     def _weighted_sums(self, X):
-        """Eq. (1) without penalties for rows of X in the box: (B,), and unreachable (B,).
+        """Eq. (1) on the clamped poses of rows of X in the box: (B,), unreachable (B,), excess (B,).
 
         The generator's root-relative heights and forward coordinates
         (:func:`walkfit.generator.root_relative_chunks`: chunks of at most
         :data:`walkfit.generator.BATCH_CHUNK` rows, batch axis last), each summed while it is in
-        cache: minus the target, written transposed into a fresh C-ordered (B, 2, K * 9) array,
-        squared and weighted in place and summed along each row of its (B, K * 18) view, plus
-        the constant of the x coordinates. The same elements in the same memory order whatever
-        B, so a row's sum does not depend on the batch it is in.
+        cache: minus the target (:meth:`_chunk_differences`), squared and weighted in place and
+        summed along each row of its (B, K * 18) view, plus the constant of the x coordinates.
+        The same elements in the same memory order whatever B, so a row's sum does not depend
+        on the batch it is in.
         """
         n = X.shape[0]
-        out = np.empty(n)
+        out, excess = np.empty(n), np.empty(n)
         unreachable = np.empty(n, dtype=bool)
-        for b0, b1, yz, bad in root_relative_chunks(X, self.phase_frames, self.skeleton,
-                                                    frames=self._frames_key,
-                                                    joints=self._rel_joints_key):
-            unreachable[b0:b1] = bad
-            # a C-ordered output given explicitly: numpy would lay it out like the transposed
-            # input, and the row sums would then run in another order (pairwise only along
-            # contiguous rows)
-            diff = np.empty((b1 - b0, 2, yz.shape[1]))               # (B, 2, K * 9)
-            np.subtract(yz.transpose(2, 0, 1), self._target_yz, out=diff)
+        for b0, b1, yz, bad, clamped in self._chunks(X):
+            unreachable[b0:b1], excess[b0:b1] = bad, clamped
+            diff = self._chunk_differences(yz)
             diff *= diff
             diff *= self._w_yz
             out[b0:b1] = diff.reshape(b1 - b0, -1).sum(axis=1)
         out += self._x_term
-        return out, unreachable
+        return out, unreachable, excess
 
     def _values(self, X):
-        """Objective with penalties for a batch (B, 14) -> (B,), without counting."""
+        """Objective for a batch (B, 14) -> (B,), and the reach excess (B,), without counting.
+
+        The excess is NaN for rows outside the box (the generator is not run for them).
+        """
         if X.shape[0] == 1:  # one vector: the box test with Python floats is faster
             in_box = all(lo <= v <= hi for v, lo, hi in zip(X[0].tolist(), self._lower_list,
                                                               self._upper_list))  # NaN: outside
             if in_box:
-                out, unreachable = self._weighted_sums(X)
+                out, unreachable, excess = self._weighted_sums(X)
                 if not unreachable[0] and math.isfinite(out[0]):
-                    return out
-                return self._penalised(out, unreachable)
+                    return out, excess
+                return self._penalised(out, unreachable, excess), excess
         inside = ((X >= self.lower) & (X <= self.upper)).all(axis=1)  # NaN: outside
         if inside.all():
-            out, unreachable = self._weighted_sums(X)
-        else:
-            out = np.empty(X.shape[0])
-            outside = ~inside
-            dist = self.box_distance(X[outside])
-            out[outside] = self.penalty * (2.0 + np.minimum(dist, 1e12))
-            if not inside.any():
-                return out
-            f, unreachable_inside = self._weighted_sums(X[inside])
-            out[inside] = f
-            unreachable = np.zeros(X.shape[0], dtype=bool)
-            unreachable[inside] = unreachable_inside
-        return self._penalised(out, unreachable)
+            out, unreachable, excess = self._weighted_sums(X)
+            return self._penalised(out, unreachable, excess), excess
+        out, excess = np.empty(X.shape[0]), np.full(X.shape[0], np.nan)
+        outside = ~inside
+        dist = self.box_distance(X[outside])
+        out[outside] = self.penalty * (2.0 + np.minimum(dist, 1e12))
+        if inside.any():
+            f, unreachable, excess[inside] = self._weighted_sums(X[inside])
+            out[inside] = self._penalised(f, unreachable, excess[inside])
+        return out, excess
 
-    def _penalised(self, out, unreachable):
-        """``out`` with the unreachable or non-finite entries replaced by their penalty."""
-        bad = unreachable | ~np.isfinite(out)
+    def _penalised(self, out, unreachable, excess):
+        """``out`` with the reach's term (``reach``) and non-finite entries replaced by penalties."""
+        bad = ~np.isfinite(out)
+        if self.reach == "continuous":
+            if unreachable.any():
+                out += self.reach_weight * (excess * excess)
+        else:
+            bad |= unreachable
         if bad.any():
             f = np.nan_to_num(out[bad], nan=self.penalty, posinf=self.penalty)
             out[bad] = self.penalty + np.minimum(f, self.penalty)
@@ -270,9 +326,110 @@ class WalkObjective:
         to the same row of a batch.
         """
         X, single = self._as_batch(x)
-        out = self._values(X)
+        out, _ = self._values(X)
         self.nfev += X.shape[0]
         return float(out[0]) if single else out
+
+    def evaluate_reach(self, x):
+        """The objective and the reach excess of one vector or a batch; adds B to :attr:`nfev`.
+
+        What the searches call to tell reachable candidates from the others (one generator run
+        for both).
+
+        Parameters
+        ----------
+        x : array_like, shape (D,) or (B, D)
+
+        Returns
+        -------
+        values : float or ndarray, shape (B,)
+            As :meth:`__call__`.
+        excess : float or ndarray, shape (B,)
+            :meth:`reach_excess` (m): 0 where reachable, NaN outside the box.
+        """
+        X, single = self._as_batch(x)
+        out, excess = self._values(X)
+        self.nfev += X.shape[0]
+        if single:
+            return float(out[0]), float(excess[0])
+        return out, excess
+
+    def reach_excess(self, x):
+        """How much the generator clamped the legs' reach for ``x``, in metres (not counted).
+
+        The clamped lengths ``|hip-ankle distance - reach|`` summed over both legs and the
+        sampled frames, plus how far the reaches of the key frames K1, K2, K3 (checked in closed
+        form, whichever frames are sampled) lie outside the IK's limits. 0 exactly where the
+        generator flags nothing, continuous in ``x``.
+
+        Parameters
+        ----------
+        x : array_like, shape (D,) or (B, D)
+            Inside Table 1's box.
+
+        Returns
+        -------
+        float or ndarray, shape (B,)
+        """
+        X, single = self._in_box(x)
+        excess = self._weighted_sums(X)[2]
+        return float(excess[0]) if single else excess
+
+    def residuals(self, x, with_values: bool = False):
+        """The weighted residuals ``r`` of one vector or a batch; adds B to :attr:`nfev`.
+
+        ``sum r^2`` is the continuous objective (``reach='continuous'``) to rounding, and so the
+        objective of either kind wherever ``x`` is reachable: ``r`` holds ``sqrt(w_g)`` times
+        each sampled joint's root-relative height and forward coordinate minus the target's
+        (``2 K 9`` entries, (coordinate, frame, joint) order), then ``sqrt`` of the x coordinates'
+        constant term, then ``sqrt(REACH_WEIGHT)`` times the reach excess (the last entry: 0
+        exactly where ``x`` is reachable).
+
+        Parameters
+        ----------
+        x : array_like, shape (D,) or (B, D)
+            Inside Table 1's box.
+        with_values : bool, default False
+            Also return the objective's values and reach excesses (from the same generator run,
+            with the bits :meth:`evaluate_reach` gives).
+
+        Returns
+        -------
+        r : ndarray, shape (M,) or (B, M)
+            ``M`` = :attr:`n_residuals`. A row has the same bits whatever the batch it is in.
+        values, excess : float or ndarray, shape (B,)
+            Only with ``with_values``.
+        """
+        X, single = self._in_box(x)
+        n = X.shape[0]
+        out, values = np.empty((n, self.n_residuals)), np.empty(n)
+        excess, unreachable = np.empty(n), np.empty(n, dtype=bool)
+        for b0, b1, yz, unreachable[b0:b1], excess[b0:b1] in self._chunks(X):
+            diff = self._chunk_differences(yz).reshape(b1 - b0, -1)
+            np.multiply(diff, self._sqrt_w_yz, out=out[b0:b1, :-2])
+            if with_values:   # the arithmetic of _weighted_sums, in its order
+                diff *= diff
+                diff *= self._w_yz.reshape(-1)
+                values[b0:b1] = diff.sum(axis=1)
+        out[:, -2] = math.sqrt(self._x_term)
+        np.multiply(excess, math.sqrt(self.reach_weight), out=out[:, -1])
+        self.nfev += n
+        r = out[0] if single else out
+        if not with_values:
+            return r
+        values += self._x_term
+        values = self._penalised(values, unreachable, excess)
+        return (r, float(values[0]), float(excess[0])) if single else (r, values, excess)
+
+    def _in_box(self, x):
+        """A batch of vectors inside Table 1's box, else an InputError naming the first outside."""
+        X, single = self._as_batch(x)
+        outside = ~((X >= self.lower) & (X <= self.upper)).all(axis=1)
+        if outside.any():
+            b = int(np.flatnonzero(outside)[0])
+            raise InputError(f"x[{b}] is outside Table 1's attribute box; bounds are "
+                             f"{self.lower.tolist()} .. {self.upper.tolist()}")
+        return X, single
 
     # -- diagnostics -----------------------------------------------------------------------
     def _single_squared(self, x):
@@ -327,4 +484,4 @@ class WalkObjective:
 
     def __repr__(self) -> str:
         return (f"WalkObjective({self.reference.name!r}, sampling_period={self.sampling_period}, "
-                f"frames={len(self.frames)}, nfev={self.nfev})")
+                f"reach={self.reach!r}, frames={len(self.frames)}, nfev={self.nfev})")

@@ -15,6 +15,7 @@ paths to ``.bvh``/``.amc`` files, folders, or ``synthetic`` / ``synthetic:K``.
 """
 from __future__ import annotations
 
+import functools
 import sys
 import time
 
@@ -41,6 +42,10 @@ def _add_common(p):
     p.add_argument("--markdown", metavar="PATH", help="write the table as Markdown")
     p.add_argument("--quiet", action="store_true",
                    help="no progress bar (there is none either when stderr is not a terminal)")
+    p.add_argument("--reach", choices=("continuous", "penalty"), default="continuous",
+                   help="how a clamped reach enters the objective: 'continuous' (default: the "
+                        "clamped pose plus a penalty growing from 0 with the clamped length) or "
+                        "'penalty' (the cliff: 1e6 + f)")
 
 
 def register(subparsers) -> None:
@@ -105,6 +110,13 @@ def _write(args, table, markdown_text, runs):
         runs.to_csv(args.runs_csv, index=False)
 
 
+def objective_factory(args):
+    """The objective of ``--reach`` (a picklable factory ``reference -> WalkObjective``)."""
+    from walkfit.fitting import WalkObjective
+
+    return functools.partial(WalkObjective, reach=args.reach)
+
+
 def run_table2_command(args) -> int:
     """``walkfit table2``."""
     from walkfit.experiments.table2 import run_table2
@@ -118,6 +130,7 @@ def run_table2_command(args) -> int:
                 seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol,
                 neighbour=args.neighbour, jobs=args.jobs,
                 scheduler=args.scheduler, clip_dir=args.clip_dir, progress=progress,
+                objective_factory=objective_factory(args),
             )
     except ValueError as exc:
         print(f"walkfit table2: error: {exc}", file=sys.stderr)
@@ -154,7 +167,7 @@ def run_compare_command(args) -> int:
             runs = compare_peers(args.clips, budget=args.budget, seeds=args.seeds,
                                  optimisers=args.optimisers, seed=args.seed, jobs=args.jobs,
                                  scheduler=args.scheduler, progress=progress,
-                                 clip_dir=args.clip_dir)
+                                 clip_dir=args.clip_dir, objective_factory=objective_factory(args))
     except ValueError as exc:
         print(f"walkfit compare: error: {exc}", file=sys.stderr)
         return 2

@@ -4,8 +4,12 @@
 table as Markdown; ``--csv``/``--markdown`` write it, ``--runs-csv`` writes the per-run table with
 the seed of every run. ``--jobs N`` uses N processes, ``--scheduler ADDRESS`` a Dask cluster.
 
-``compare`` runs the peers (scipy's optimisers, CMA-ES when installed, walkfit's SA) on the same
-objective with the same evaluation budget and prints their table.
+``compare`` runs the peers (walkfit's least squares and SA, CMA-ES and NGOpt when installed,
+scipy's optimisers) on the same objective with the same evaluation budget and prints their table.
+
+``race`` runs every method on every walking clip with several seeds and budgets up to 30,000
+evaluations, and writes the anytime curves, the time to 1 % and 0.1 % of the best known and their
+figures (:mod:`walkfit.experiments.race`).
 
 Both show a tqdm progress bar on stderr (:class:`walkfit.progress.TerminalProgress`), except with
 ``--quiet`` or when stderr is not a terminal.
@@ -16,16 +20,21 @@ paths to ``.bvh``/``.amc`` files, folders, or ``synthetic`` / ``synthetic:K``.
 from __future__ import annotations
 
 import functools
+import shlex
 import sys
 import time
+from datetime import datetime, timezone
+from pathlib import Path
 
 from walkfit.cli.arguments import number
 from walkfit.progress import TerminalProgress
 
-__all__ = ["register", "run_table2_command", "run_compare_command"]
+__all__ = ["register", "run_table2_command", "run_compare_command", "run_race_command"]
 
 
 _positive_int = number(int, at_least=1)
+#: The repository's best known objectives (scripts/best_known.py writes them).
+_DEFAULT_BEST_KNOWN = Path(__file__).resolve().parents[2] / "data" / "best_known.json"
 _c_value = number(float, above=0, keywords=("auto",))
 
 
@@ -98,6 +107,33 @@ def register(subparsers) -> None:
                    help=f"peers to run (default: all available of {', '.join(PEERS)})")
     q.add_argument("--runs-csv", metavar="PATH", help="write the per-run table as CSV")
     q.set_defaults(func=run_compare_command)
+    _register_race(subparsers, PEERS)
+
+
+def _register_race(subparsers, peers) -> None:
+    r = subparsers.add_parser(
+        "race", help="anytime curves of walkfit's methods and the tuned peers",
+        description="Run every method on every walking clip (seeds x budgets) and write the "
+                    "best-so-far curves against evaluations and wall time, the time to 1 %% and "
+                    "0.1 %% of the best known, and their figures.")
+    r.add_argument("--clips", nargs="+", metavar="CLIP",
+                   help="clip names, files or folders (default: every walking clip of the clip "
+                        "folder, the stylised 131_* trials left out)")
+    r.add_argument("--clip-dir", metavar="DIR", help="folder for clip names")
+    r.add_argument("--methods", nargs="+", choices=peers, metavar="NAME",
+                   help=f"methods to run (default: all available of {', '.join(peers)})")
+    r.add_argument("--seeds", type=_positive_int, default=5, help="seeds per method (default 5)")
+    r.add_argument("--max-budget", type=number(int, at_least=4), default=30000,
+                   help="evaluations of the longest run (default 30000)")
+    r.add_argument("--seed", type=int, default=0, help="master seed (default 0)")
+    r.add_argument("--jobs", type=_positive_int, default=1, help="worker processes (default 1)")
+    r.add_argument("--out", metavar="DIR", default="race",
+                   help="folder for the CSV tables, the figures and race.json (default ./race)")
+    r.add_argument("--best-known", metavar="JSON", default=str(_DEFAULT_BEST_KNOWN),
+                   help="best known objectives (default: the repository's data/best_known.json)")
+    r.add_argument("--quiet", action="store_true",
+                   help="no progress bar (there is none either when stderr is not a terminal)")
+    r.set_defaults(func=run_race_command)
 
 
 def _write(args, table, markdown_text, runs):
@@ -180,4 +216,48 @@ def run_compare_command(args) -> int:
     if "cma_es" not in available_peers():
         print("\nnote: cma_es left out: the optional package 'cma' is not installed")
     print(f"\n{len(runs)} runs of {args.budget} evaluations in {time.perf_counter() - start:.1f} s wall")
+    return 0
+
+
+def run_race_command(args) -> int:
+    """``walkfit race``."""
+    from walkfit.experiments.race import (
+        best_known_values,
+        budget_table,
+        run_race,
+        speed_ratios,
+        stored_best_known,
+        write_race_tables,
+    )
+    from walkfit.experiments.table2 import markdown_table
+
+    start = time.perf_counter()
+    try:
+        with TerminalProgress("race", unit="run", quiet=args.quiet) as progress:
+            result = run_race(args.clips, methods=args.methods, seeds=args.seeds,
+                              max_budget=args.max_budget, seed=args.seed, jobs=args.jobs,
+                              progress=progress, clip_dir=args.clip_dir)
+    except ValueError as exc:
+        print(f"walkfit race: error: {exc}", file=sys.stderr)
+        return 2
+    result.settings.update({"command": "walkfit race " + shlex.join(sys.argv[2:]),
+                            "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                            "wall_seconds": round(time.perf_counter() - start, 1)})
+    best_known = best_known_values(result, stored_best_known(args.best_known))
+    result.write(args.out)
+    paths = write_race_tables(result, args.out, best_known)
+    from walkfit.experiments.race import anytime_curves, time_to_target
+
+    at_budgets = budget_table(anytime_curves(result, best_known))
+    at_budgets = (100 * at_budgets).reset_index()
+    at_budgets.columns = [str(c) for c in at_budgets.columns]
+    print("median excess over the best known (%), by budget:\n"
+          + markdown_table(at_budgets, floatfmt=".3g"))
+    targets = time_to_target(result, best_known)
+    print("\ntime to 1 % and 0.1 % of the best known (median over seeds):\n"
+          + markdown_table(targets))
+    print("\nwalkfit's fastest method against the fastest peer, to 1 %:\n"
+          + markdown_table(speed_ratios(targets)))
+    print(f"\n{len(result.runs)} runs in {time.perf_counter() - start:.1f} s wall; written to "
+          f"{args.out} ({', '.join(p.name for p in paths.values())})")
     return 0

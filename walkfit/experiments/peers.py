@@ -1,41 +1,52 @@
-"""The optimisers a sceptical reader would try instead, on the same objective and the same budget.
+"""The optimisers a researcher would try instead, tuned as their users would tune them.
 
-Every peer minimises the same objective (for a clip, :class:`walkfit.fitting.WalkObjective`) inside
-the same attribute box, starts from the same vector and gets the same number of objective
-evaluations, ``budget``. The budget is passed to each optimiser's own limit (``maxfun``,
-``maxfev``, ``maxiter``, ``maxfevals``) **and** enforced by :class:`BudgetedObjective`, a hard
-wrapper that stops the optimiser once the objective has been evaluated ``budget`` times (a batch is
-cut at the budget). Evaluations are always read from the objective's own ``nfev`` counter, never
-from what the optimiser reports, and the best value ever evaluated is the peer's result (so an
-optimiser stopped by the wrapper still reports what it found).
+Every peer minimises the same objective (for a clip, :class:`walkfit.fitting.WalkObjective`, the
+continuous reach by default), inside the same box (Table 1), from the same start (the default
+attributes), with the same hard budget of objective evaluations, counted by the objective's own
+``nfev`` (:class:`RecordedObjective` stops an optimiser at the budget; a batch is cut there). Each
+peer's result is the best **reachable** vector it evaluated, read from that record, whatever the
+optimiser itself reports; the record also keeps every improvement with its evaluation count and
+wall time (the race's anytime curves, :mod:`walkfit.experiments.race`).
+
+The black-box peers search coordinates scaled by the neighbour ranges, ``x = x0 + z * s``, with
+``s`` = :data:`SEARCH_SCALE` neighbour ranges per unit: metres, degrees and the ease exponent then
+have comparable steps, and a unit of ``z`` is about a quarter of the region where the best walks
+lie (up to 8-30 neighbour ranges from the default walk on the CMU clips).
 
 Peers (names in :data:`PEERS`):
 
-``walkfit_sa``
-    walkfit's own simulated annealing (power schedule, no local search, its default ``'mixed'``
-    neighbour) with ``iterations = budget - 1`` (one evaluation per iteration plus the start). Needs
-    :mod:`walkfit.fitting`.
-``walkfit_sa_ls``
-    the same after local search: :func:`walkfit.fitting.hill_climb` (at most ``budget // 4``
-    iterations of two evaluations each, so at most half the budget), then annealing from its
-    result with exactly the evaluations that are left.
-``dual_annealing`` / ``dual_annealing_nols``
-    :func:`scipy.optimize.dual_annealing` with its local search (L-BFGS-B) and with
-    ``no_local_search=True``; ``maxfun=budget``.
-``nelder_mead``, ``powell``
-    :func:`scipy.optimize.minimize` with bounds, ``maxfev=budget``.
-``differential_evolution``
-    :func:`scipy.optimize.differential_evolution` with ``vectorized=True`` (the population arrives
-    as a ``(14, S)`` array and is transposed for the objective), ``popsize=5`` (70 members),
-    ``maxiter = ceil(budget / 70)`` (the wrapper cuts the last generation at the budget),
-    ``polish=False``.
+``walkfit_least_squares``
+    :func:`walkfit.fitting.fit_least_squares`: scipy's trust region on the residuals, Jacobians
+    as one batch, the reach weight raised by continuation, restarts while budget remains.
+``walkfit_sa_paper`` / ``walkfit_sa_mixed``
+    walkfit's simulated annealing with the paper's settings (power schedule, T0 = 400, C = 2000,
+    local search first) and the one-attribute neighbour, or the ``'mixed'`` one. Its schedule
+    spans the budget: the local search (:func:`walkfit.fitting.annealing.local_search`, at most
+    half the budget), then annealing over the evaluations left.
 ``cma_es``
-    CMA-ES from the optional :mod:`cma` package (``maxfevals=budget``, sigma0 = 0.25 of the box);
-    left out with a note when :mod:`cma` is not installed.
+    CMA-ES (the optional :mod:`cma` package, ``cma.fmin2``) from ``z = 0`` with ``sigma0 = 1``
+    (cma's documentation: about a quarter of the width where the optimum is expected), the box as
+    cma's ``bounds``, IPOP restarts (``restarts=9, incpopsize=2``: each restart doubles the
+    population), every population evaluated as one batch (``parallel_objective``).
+``ngopt``
+    nevergrad's ``NGOpt`` (the optional :mod:`nevergrad` package), the recommended black-box
+    optimiser, on ``ng.p.Array`` with the box as bounds (nevergrad's optimisers assume a centred,
+    reduced prior: the scaled ``z``), told the budget, asked for :data:`NGOPT_WORKERS` candidates
+    at a time (``num_workers``), evaluated as one batch.
+``scipy_least_squares``
+    :func:`scipy.optimize.least_squares` on the residuals as a user would call it: trust-region
+    reflective, scipy's own finite differences (one evaluation per column), the box as bounds,
+    ``x_scale`` the neighbour ranges; it stops when it converges.
+``nelder_mead``
+    :func:`scipy.optimize.minimize` (``method='Nelder-Mead'``, ``adaptive=True`` as scipy
+    recommends for many dimensions, bounds), the initial simplex one neighbour range along each
+    attribute; restarted from its best with a fresh simplex while budget remains.
+``dual_annealing``
+    :func:`scipy.optimize.dual_annealing` with its defaults (local search by L-BFGS-B), ``x0`` and
+    ``maxfun`` the budget, on the scaled box.
 
-The scipy and CMA-ES peers search the unit box ``u in [0, 1]^14`` with ``x = lower + u (upper -
-lower)``, so that metres, degrees and the ease exponent have comparable steps; the objective they
-minimise is the same.
+The peers whose search depends on the budget they are given (:data:`BUDGET_AWARE`: the annealing
+schedules, NGOpt's choice of algorithm) are run once per budget; the others' runs are anytime.
 """
 from __future__ import annotations
 
@@ -48,13 +59,15 @@ import pandas as pd
 from scipy import optimize
 
 from walkfit.errors import InputError
+from walkfit.fitting.evaluation import BestFeasible
 from walkfit.validation import as_rng, check_callable, check_integer, check_option
 
 __all__ = [
     "PEERS",
+    "BUDGET_AWARE",
     "DEFAULT_BUDGET",
     "DEFAULT_SEEDS",
-    "BudgetedObjective",
+    "RecordedObjective",
     "PeerResult",
     "available_peers",
     "run_peer",
@@ -62,123 +75,114 @@ __all__ = [
     "summarise_peers",
 ]
 
-#: Every peer walkfit knows, in the order of the comparison table.
+#: Every peer walkfit knows, walkfit's own first.
 PEERS: tuple[str, ...] = (
-    "walkfit_sa",
-    "walkfit_sa_ls",
-    "dual_annealing",
-    "dual_annealing_nols",
-    "nelder_mead",
-    "powell",
-    "differential_evolution",
+    "walkfit_least_squares",
+    "walkfit_sa_paper",
+    "walkfit_sa_mixed",
     "cma_es",
+    "ngopt",
+    "scipy_least_squares",
+    "nelder_mead",
+    "dual_annealing",
 )
-
-#: Default evaluation budget per run: the evaluations of walkfit's default 1000-iteration
-#: annealing without local search (one per iteration, plus the start).
+#: walkfit's own methods (the rest are the peers proper).
+WALKFIT_METHODS: tuple[str, ...] = PEERS[:3]
+#: Peers whose search depends on the budget they are told (run once per budget in the race).
+BUDGET_AWARE: frozenset = frozenset({"walkfit_sa_paper", "walkfit_sa_mixed", "ngopt"})
+#: The optional package each peer needs.
+OPTIONAL_PACKAGE: dict = {"cma_es": "cma", "ngopt": "nevergrad"}
+#: Default evaluation budget per run (about one Table 2 run).
 DEFAULT_BUDGET: int = 1000
 #: Default runs (seeds) per optimiser and clip.
 DEFAULT_SEEDS: int = 5
-#: Population size multiplier of differential evolution (population = 5 x 14 = 70).
-DE_POPSIZE = 5
-#: CMA-ES initial step size in the unit box.
-CMA_SIGMA0 = 0.25
+#: Neighbour ranges per unit of the black-box peers' coordinates.
+SEARCH_SCALE: float = 4.0
+#: CMA-ES initial step size in those coordinates, and its IPOP restarts.
+CMA_SIGMA0: float = 1.0
+CMA_RESTARTS: int = 9
+#: Candidates NGOpt is asked for at a time (one batch of the objective).
+NGOPT_WORKERS: int = 14
+#: The paper's annealing settings.
+PAPER_T0, PAPER_C = 400.0, 2000.0
 
 
 class _BudgetExhausted(Exception):
-    """Raised inside an optimiser's loop by :class:`BudgetedObjective` (caught by :func:`run_peer`)."""
+    """Raised inside an optimiser's loop by :class:`RecordedObjective` (caught by :func:`run_peer`)."""
 
 
-def _cma_module():
-    """The :mod:`cma` module, or None when it is not installed."""
+def _optional(module_name):
+    """An optional module, or None when it is not installed."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # cma warns that matplotlib is missing
-            import cma
+            return __import__(module_name)
     except ImportError:
         return None
-    return cma
-
-
-def _fitting_available() -> bool:
-    try:
-        from walkfit.fitting import anneal  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def available_peers() -> tuple[str, ...]:
-    """The peers that can run here: all of :data:`PEERS` less ``cma_es`` without :mod:`cma`.
+    """The peers that can run here: :data:`PEERS` less those whose optional package is missing.
 
     Examples
     --------
     >>> set(available_peers()) <= set(PEERS)
     True
-    >>> 'nelder_mead' in available_peers()
+    >>> 'walkfit_least_squares' in available_peers()
     True
     """
-    names = []
-    for name in PEERS:
-        if name == "cma_es" and _cma_module() is None:
-            continue
-        if name.startswith("walkfit_sa") and not _fitting_available():
-            continue
-        names.append(name)
-    return tuple(names)
+    return tuple(name for name in PEERS
+                 if name not in OPTIONAL_PACKAGE or _optional(OPTIONAL_PACKAGE[name]) is not None)
 
 
-class BudgetedObjective:
-    """A hard evaluation budget around an objective with an ``nfev`` counter.
+class RecordedObjective:
+    """A walk objective with a hard evaluation budget and a record of the best reachable vector.
 
-    Counts come from the wrapped objective's own ``nfev``: the wrapper reads it before the first
-    call and compares after. A call that would go beyond the budget evaluates only what is left
-    (the first rows of a batch) and then raises an internal exception that :func:`run_peer`
-    catches. The best point evaluated so far is kept.
+    Counts come from the objective's own ``nfev``. A call that would go beyond the budget
+    evaluates only what is left (the first rows of a batch) and then raises an internal exception
+    that :func:`run_peer` catches. Every improvement of the best reachable vector is recorded with
+    the evaluations and the wall time so far (:attr:`events`).
 
     Parameters
     ----------
-    objective : callable
-        ``f(x)`` with ``x (14,)`` -> float and ``x (B, 14)`` -> ``(B,)``; must have ``nfev``.
+    objective : WalkObjective
+        Needs ``evaluate_reach``, ``nfev``, ``lower``, ``upper``, ``steps`` (and ``residuals`` for
+        the least-squares peers).
     budget : int
         Maximum number of evaluations, >= 1.
-    lower, upper : array_like of shape (D,) or None
-        When given, calls are made in the unit box: ``x = lower + u (upper - lower)``.
+    origin : array_like, shape (D,), optional
+        With it, ``__call__`` takes the peers' coordinates ``z``: ``x = origin + z * scale``,
+        ``scale`` = :data:`SEARCH_SCALE` neighbour ranges.
 
     Attributes
     ----------
-    best_x : ndarray of shape (D,) or None
-        Best point evaluated, in the objective's coordinates.
-    best_f : float
-        Its value (``inf`` before the first call).
+    best : BestFeasible
+        The best reachable vector evaluated (the lowest unreachable one while there is none).
+    events : list of (int, float, float)
+        ``(evaluations, wall seconds, best value)`` after each improvement.
 
     Examples
     --------
-    >>> class Sphere:
-    ...     nfev = 0
-    ...     def __call__(self, x):
-    ...         x = np.asarray(x, float)
-    ...         self.nfev += 1 if x.ndim == 1 else len(x)
-    ...         return np.sum(x ** 2, axis=-1)
-    >>> f = BudgetedObjective(Sphere(), budget=3)
-    >>> f(np.ones(2)), f.used, f.remaining
-    (2.0, 1, 2)
+    >>> from walkfit.fitting import WalkObjective, synthetic_reference
+    >>> f = WalkObjective(synthetic_reference(seed=0))
+    >>> g = RecordedObjective(f, budget=3)
+    >>> value = g(f.default_vector()); g.used, g.remaining, g.events[0][0]
+    (1, 2, 1)
     """
 
-    def __init__(self, objective, budget, lower=None, upper=None):
+    def __init__(self, objective, budget, origin=None):
         check_callable(objective, "objective")
-        if not hasattr(objective, "nfev"):
-            raise InputError("objective must count its evaluations in an 'nfev' attribute")
-        budget = check_integer(budget, "budget", min_val=1)
-        if (lower is None) != (upper is None):
-            raise InputError("lower and upper must be given together")
+        for name in ("nfev", "evaluate_reach", "lower", "upper", "steps"):
+            if not hasattr(objective, name):
+                raise InputError(f"objective must have {name!r} (a walkfit WalkObjective)")
         self.objective = objective
-        self.budget = budget
-        self.lower = None if lower is None else np.asarray(lower, dtype=float)
-        self.upper = None if upper is None else np.asarray(upper, dtype=float)
+        self.budget = check_integer(budget, "budget", min_val=1)
+        self.origin = None if origin is None else np.asarray(origin, dtype=float)
+        self.scale = SEARCH_SCALE * np.asarray(objective.steps, dtype=float)
         self._start = int(objective.nfev)
-        self.best_x = None
-        self.best_f = np.inf
+        self._t0 = time.perf_counter()
+        self.best = None
+        self.events = []
         self.exhausted = False
 
     @property
@@ -191,44 +195,67 @@ class BudgetedObjective:
         """Evaluations left in the budget."""
         return self.budget - self.used
 
-    @property
-    def nfev(self) -> int:
-        """The wrapped objective's counter (so code that reads ``nfev`` sees the real count)."""
-        return self.objective.nfev
-
     def __getattr__(self, name):
-        # Forward anything else (reference, bounds, ...) to the objective.
+        # everything else (lower, upper, steps, reach_weight, nfev, ...) is the objective's
         if name == "objective":
             raise AttributeError(name)
         return getattr(self.objective, name)
 
-    def to_x(self, u):
-        """Map unit-box coordinates to the objective's (identity without a box)."""
-        u = np.asarray(u, dtype=float)
-        if self.lower is None:
-            return u
-        return self.lower + u * (self.upper - self.lower)
+    def to_x(self, z):
+        """The peers' coordinates in attribute units (identity without an origin)."""
+        z = np.asarray(z, dtype=float)
+        return z if self.origin is None else self.origin + z * self.scale
 
-    def __call__(self, u):
+    def to_z(self, x):
+        """Attribute units in the peers' coordinates."""
+        return (np.asarray(x, dtype=float) - self.origin) / self.scale
+
+    def _take(self, X, values, excess) -> None:
+        feasible = np.asarray(excess) == 0.0
+        if self.best is None:
+            self.best = BestFeasible(X[:1], values[:1], feasible[:1])
+        before = (bool(self.best.feasible[0]), float(self.best.values[0]))
+        self.best.offer(X, values, feasible)
+        after = (bool(self.best.feasible[0]), float(self.best.values[0]))
+        if after != before or not self.events:
+            self.events.append((self.used, time.perf_counter() - self._t0, after[1]))
+
+    def _rows(self, X):
+        """The rows of X the budget still covers (raising when none is left)."""
         left = self.remaining
         if left <= 0:
             self.exhausted = True
             raise _BudgetExhausted
-        x = self.to_x(u)
-        if x.ndim == 1:
-            f = float(self.objective(x))
-            if f < self.best_f:
-                self.best_f, self.best_x = f, x.copy()
-            return f
-        batch = x[:left]
-        values = np.asarray(self.objective(batch), dtype=float).reshape(len(batch))
-        if len(values):
-            k = int(np.argmin(values))
-            if values[k] < self.best_f:
-                self.best_f, self.best_x = float(values[k]), batch[k].copy()
-        if len(x) > left:
+        return X[:left]
+
+    def evaluate_reach(self, x):
+        """The objective's ``evaluate_reach`` (attribute units), recorded and within the budget."""
+        X = np.atleast_2d(np.asarray(x, dtype=float))
+        rows = self._rows(X)
+        values, excess = self.objective.evaluate_reach(rows)
+        self._take(rows, values, excess)
+        if len(rows) < len(X):
             self.exhausted = True
             raise _BudgetExhausted
+        return (float(values[0]), float(excess[0])) if np.ndim(x) == 1 else (values, excess)
+
+    def residuals(self, x, with_values=False):
+        """The objective's ``residuals`` (attribute units), recorded and within the budget."""
+        X = np.atleast_2d(np.asarray(x, dtype=float))
+        if len(X) > self.remaining:
+            self.exhausted = True
+            raise _BudgetExhausted
+        r, values, excess = self.objective.residuals(X, with_values=True)
+        self._take(X, values, excess)
+        single = np.ndim(x) == 1
+        r = r[0] if single else r
+        if not with_values:
+            return r
+        return (r, float(values[0]), float(excess[0])) if single else (r, values, excess)
+
+    def __call__(self, z):
+        """The objective at the peers' coordinates ``z`` (D,) or (B, D)."""
+        values, _ = self.evaluate_reach(self.to_x(z))
         return values
 
 
@@ -241,136 +268,157 @@ class PeerResult:
     optimiser : str
         Name from :data:`PEERS`.
     x : ndarray of shape (D,)
-        Best point evaluated.
+        Best reachable vector evaluated.
     fun : float
         Its objective value.
+    reachable : bool
+        False when the run evaluated no reachable vector (``x`` is then the lowest unreachable).
     nfev : int
         Evaluations, from the objective's own counter (<= ``budget``).
-    reported_nfev : int or None
-        What the optimiser itself reported (None when it was stopped by the budget wrapper).
     budget : int
-        The evaluation budget it was given.
     wall : float
         Wall time in seconds.
     seed : int
         The seed it ran with.
     stopped_by_budget : bool
-        True when the hard wrapper stopped it.
+        True when the hard budget stopped it.
     message : str
         The optimiser's message, or a note that the budget stopped it.
+    events : list of (int, float, float)
+        ``(evaluations, wall seconds, best value)`` at every improvement.
     """
 
     optimiser: str
     x: np.ndarray
     fun: float
+    reachable: bool
     nfev: int
-    reported_nfev: int | None
     budget: int
     wall: float
     seed: int
     stopped_by_budget: bool
     message: str
+    events: list
 
 
-def _check_box(x0, lower, upper):
-    x0 = np.asarray(x0, dtype=float)
-    lower = np.asarray(lower, dtype=float)
-    upper = np.asarray(upper, dtype=float)
-    if x0.ndim != 1 or lower.shape != x0.shape or upper.shape != x0.shape:
-        raise InputError(
-            f"x0, lower and upper must be 1-D of the same length, got shapes {x0.shape}, "
-            f"{lower.shape}, {upper.shape}"
-        )
-    if not np.all(upper > lower):
-        raise InputError("upper must be greater than lower in every dimension")
-    if not np.all((x0 >= lower) & (x0 <= upper)):
-        raise InputError("x0 must lie inside [lower, upper]")
-    return x0, lower, upper
+def _run_walkfit_least_squares(f, x0, budget, seed):
+    from walkfit.fitting import fit_least_squares
+
+    return fit_least_squares(f, x0, max_nfev=budget, seed=seed).message
 
 
-def _run_walkfit_sa(f, x0, budget, seed, local_search):
-    from walkfit.fitting import anneal, hill_climb
-    from walkfit.fitting.annealing import DEFAULT_SCHEDULE
+def _run_walkfit_sa(f, x0, budget, seed, neighbour):
+    from walkfit.fitting import anneal
+    from walkfit.fitting.annealing import local_search
 
-    check_integer(budget, "budget", min_val=3)   # the start and two SA iterations at least
-    start, messages, spent = np.asarray(x0, dtype=float), [], 0
-    if local_search:
-        climbed = hill_climb(f, start, max_iterations=budget // 4)
-        start, spent = climbed.x, int(climbed.nfev)
-        messages.append(f"hill climbing: {climbed.nit} iterations, {climbed.nfev} evaluations")
-    sa_iterations = budget - spent - 1
-    if sa_iterations >= 2:
-        result = anneal(f, start, schedule=DEFAULT_SCHEDULE, iterations=sa_iterations,
-                        local_search=False, seed=seed)
-        spent += int(result.nfev)
+    check_integer(budget, "budget", min_val=4)   # the start, a climb's test and two SA iterations
+    climbed = local_search(f, x0, iterations=max(budget // 2, 1))
+    left = budget - 2 - climbed.nfev               # the start, the climb, the annealing's start
+    messages = [f"local search: {climbed.nit} iterations, {climbed.nfev} evaluations"]
+    if left >= 2:
+        result = anneal(f, climbed.x, schedule="power", t0=PAPER_T0, c=PAPER_C, iterations=left,
+                        local_search=False, seed=seed, neighbour=neighbour)
         messages.append(result.message)
-    return "; ".join(messages), spent
+    return "; ".join(messages)
 
 
-def _run_dual_annealing(f, u0, budget, seed, local_search):
-    res = optimize.dual_annealing(f, [(0.0, 1.0)] * len(u0), maxiter=budget, maxfun=budget, x0=u0,
-                                  rng=np.random.default_rng(seed), no_local_search=not local_search)
-    return str(res.message), int(res.nfev)
+def _run_cma_es(f, x0, budget, seed):
+    cma = _optional("cma")
+    lower, upper = f.to_z(f.lower), f.to_z(f.upper)
+    options = {"bounds": [lower.tolist(), upper.tolist()], "maxfevals": budget, "seed": seed,
+               "verbose": -9}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _, es = cma.fmin2(None, np.zeros(len(x0)), CMA_SIGMA0, options, restarts=CMA_RESTARTS,
+                          incpopsize=2, parallel_objective=lambda Z: list(f(np.asarray(Z))))
+    return ", ".join(f"{k}={v}" for k, v in es.stop().items())
 
 
-def _run_minimize(f, u0, budget, method):
-    tolerances = ({"xtol": 1e-10, "ftol": 1e-12} if method == "Powell"
-                  else {"xatol": 1e-10, "fatol": 1e-12})
-    res = optimize.minimize(f, u0, method=method, bounds=[(0.0, 1.0)] * len(u0),
-                            options={"maxfev": budget, "maxiter": budget, **tolerances})
-    return str(res.message), int(res.nfev)
+def _run_ngopt(f, x0, budget, seed):
+    ng = _optional("nevergrad")
+    lower, upper = f.to_z(f.lower), f.to_z(f.upper)
+    parametrization = ng.p.Array(init=np.zeros(len(x0))).set_bounds(lower, upper)
+    parametrization.random_state = np.random.RandomState(seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        optimiser = ng.optimizers.NGOpt(parametrization=parametrization, budget=budget,
+                                        num_workers=NGOPT_WORKERS)
+        try:
+            while f.remaining > 0:
+                asked = [optimiser.ask() for _ in range(min(NGOPT_WORKERS, f.remaining))]
+                values = f(np.array([c.value for c in asked]))
+                for candidate, value in zip(asked, values):
+                    optimiser.tell(candidate, float(value))
+        except (TypeError, ValueError) as exc:   # nevergrad's own failures, reported as such
+            return f"nevergrad raised {type(exc).__name__}: {exc}"
+    return f"budget spent ({type(optimiser.optim).__name__})"
 
 
-def _run_differential_evolution(f, u0, budget, seed):
-    members = DE_POPSIZE * len(u0)
-    maxiter = max(-(-budget // members), 1)  # one generation more than fits: the wrapper cuts it
-    res = optimize.differential_evolution(
-        lambda u: f(np.asarray(u).T), [(0.0, 1.0)] * len(u0), maxiter=maxiter, popsize=DE_POPSIZE,
-        vectorized=True, updating="deferred", polish=False, x0=u0, tol=0.0,
-        rng=np.random.default_rng(seed),
-    )
-    return str(res.message), int(res.nfev)
+def _run_scipy_least_squares(f, x0, budget, seed):
+    res = optimize.least_squares(f.residuals, x0, bounds=(f.lower, f.upper),
+                                 x_scale=np.asarray(f.steps, dtype=float), max_nfev=budget)
+    return str(res.message)
 
 
-def _run_cma_es(f, u0, budget, seed):
-    es = _cma_module().CMAEvolutionStrategy(
-        u0, CMA_SIGMA0,
-        {"bounds": [0.0, 1.0], "maxfevals": budget, "seed": seed, "verbose": -9,
-         "tolfun": 0.0, "tolx": 0.0, "tolfunhist": 0.0, "tolflatfitness": 10**9},
-    )
-    while not es.stop():
-        pop = es.ask()
-        es.tell(pop, list(f(np.asarray(pop))))
-    return ", ".join(f"{k}={v}" for k, v in es.stop().items()), int(es.countevals)
+def _run_nelder_mead(f, x0, budget, seed):
+    z = np.zeros(len(x0))
+    bounds = list(zip(f.to_z(f.lower), f.to_z(f.upper)))
+    messages = []
+    while f.remaining > len(x0) + 1:
+        simplex = np.vstack([z, z + np.eye(len(z)) / SEARCH_SCALE])
+        simplex = np.clip(simplex, f.to_z(f.lower), f.to_z(f.upper))
+        res = optimize.minimize(f, z, method="Nelder-Mead", bounds=bounds,
+                                options={"maxfev": f.remaining, "adaptive": True,
+                                         "initial_simplex": simplex})
+        messages.append(str(res.message))
+        z = f.to_z(f.best.x[0])
+    return f"{len(messages)} start(s): {messages[-1] if messages else ''}"
 
 
-#: How each scipy or CMA-ES peer runs in the unit box: ``runner(f, u0, budget, seed)``.
-_UNIT_BOX_RUNNERS = {
-    "dual_annealing": lambda f, u0, budget, seed: _run_dual_annealing(f, u0, budget, seed, True),
-    "dual_annealing_nols": lambda f, u0, budget, seed: _run_dual_annealing(f, u0, budget, seed,
-                                                                           False),
-    "nelder_mead": lambda f, u0, budget, seed: _run_minimize(f, u0, budget, "Nelder-Mead"),
-    "powell": lambda f, u0, budget, seed: _run_minimize(f, u0, budget, "Powell"),
-    "differential_evolution": _run_differential_evolution,
+def _run_dual_annealing(f, x0, budget, seed):
+    bounds = list(zip(f.to_z(f.lower), f.to_z(f.upper)))
+    res = optimize.dual_annealing(f, bounds, maxfun=budget, x0=np.zeros(len(x0)),
+                                  rng=np.random.default_rng(seed))
+    return str(res.message)
+
+
+#: How each peer runs: ``runner(f, x0, budget, seed)``; ``f`` a :class:`RecordedObjective`.
+_RUNNERS = {
+    "walkfit_least_squares": _run_walkfit_least_squares,
+    "walkfit_sa_paper": lambda f, x0, budget, seed: _run_walkfit_sa(f, x0, budget, seed,
+                                                                     "one-attribute"),
+    "walkfit_sa_mixed": lambda f, x0, budget, seed: _run_walkfit_sa(f, x0, budget, seed, "mixed"),
     "cma_es": _run_cma_es,
+    "ngopt": _run_ngopt,
+    "scipy_least_squares": _run_scipy_least_squares,
+    "nelder_mead": _run_nelder_mead,
+    "dual_annealing": _run_dual_annealing,
 }
 
 
-def run_peer(name, objective, x0, lower, upper, *, budget, seed=None) -> PeerResult:
-    """Run one peer on ``objective`` with a hard evaluation budget.
+def _check_start(objective, x0):
+    x0 = np.asarray(x0, dtype=float)
+    lower, upper = np.asarray(objective.lower), np.asarray(objective.upper)
+    if x0.shape != lower.shape:
+        raise InputError(f"x0 must have shape {lower.shape}, got {x0.shape}")
+    if not np.all((x0 >= lower) & (x0 <= upper)):
+        raise InputError("x0 must lie inside the objective's box [lower, upper]")
+    return x0
+
+
+def run_peer(name, objective, x0, *, budget, seed=None) -> PeerResult:
+    """Run one peer on a walk objective with a hard evaluation budget.
 
     Parameters
     ----------
     name : str
         One of :func:`available_peers`.
-    objective : callable
-        ``f(x (D,)) -> float`` and ``f(x (B, D)) -> (B,)`` with an ``nfev`` counter.
+    objective : WalkObjective
+        The objective (its box, neighbour ranges and counter are used).
     x0 : array_like of shape (D,)
         Start vector (inside the box).
-    lower, upper : array_like of shape (D,)
-        The box searched.
     budget : int
-        Evaluation budget, >= 1.
+        Evaluation budget, >= 1 (>= 4 for walkfit's annealing).
     seed : int or None
         Seed of the peer's randomness; normalised with ``np.random.default_rng``, from which the
         optimiser's own seed is drawn.
@@ -381,42 +429,31 @@ def run_peer(name, objective, x0, lower, upper, *, budget, seed=None) -> PeerRes
 
     Examples
     --------
-    >>> class Sphere:
-    ...     nfev = 0
-    ...     def __call__(self, x):
-    ...         x = np.asarray(x, float)
-    ...         self.nfev += 1 if x.ndim == 1 else len(x)
-    ...         return np.sum((x - 0.3) ** 2, axis=-1)
-    >>> f = Sphere()
-    >>> r = run_peer('nelder_mead', f, [0.0, 0.0], [-1, -1], [1, 1], budget=50, seed=1)
-    >>> r.nfev == f.nfev <= 50
-    True
+    >>> from walkfit.fitting import WalkObjective, synthetic_reference
+    >>> f = WalkObjective(synthetic_reference(seed=0))
+    >>> r = run_peer('nelder_mead', f, f.default_vector(), budget=200, seed=1)
+    >>> r.nfev == f.nfev <= 200, r.fun < f(f.default_vector()), r.reachable
+    (True, True, True)
     """
     check_option(name, "name", PEERS)
     if name not in available_peers():
-        raise InputError(f"peer {name!r} is not available here (optional dependency missing)")
-    x0, lower, upper = _check_box(x0, lower, upper)
+        raise InputError(f"peer {name!r} needs the optional package {OPTIONAL_PACKAGE[name]!r}, "
+                         "which is not installed")
+    x0 = _check_start(objective, x0)
     run_seed = int(as_rng(seed).integers(1, 2**31 - 1))
-    walkfit_sa = name.startswith("walkfit_sa")
-    f = BudgetedObjective(objective, budget) if walkfit_sa else BudgetedObjective(
-        objective, budget, lower, upper)
+    f = RecordedObjective(objective, budget, origin=x0)
     start = time.perf_counter()
     try:
-        if walkfit_sa:
-            message, reported = _run_walkfit_sa(f, x0, budget, run_seed, name == "walkfit_sa_ls")
-        else:
-            u0 = (x0 - lower) / (upper - lower)
-            message, reported = _UNIT_BOX_RUNNERS[name](f, u0, budget, run_seed)
+        message = _RUNNERS[name](f, x0, budget, run_seed)
     except _BudgetExhausted:
-        message, reported = f"stopped by the evaluation budget ({budget})", None
+        message = f"stopped by the evaluation budget ({budget})"
     wall = time.perf_counter() - start
-    if f.best_x is None:
-        raise RuntimeError(f"peer {name!r} made no evaluation")  # pragma: no cover
+    if f.best is None:
+        raise InputError(f"peer {name!r} made no evaluation within a budget of {budget}")
     return PeerResult(
-        optimiser=name, x=f.best_x, fun=float(f.best_f), nfev=f.used, reported_nfev=reported,
-        budget=int(budget), wall=wall, seed=run_seed, stopped_by_budget=f.exhausted,
-        message=message,
-    )
+        optimiser=name, x=f.best.x[0].copy(), fun=float(f.best.values[0]),
+        reachable=bool(f.best.feasible[0]), nfev=f.used, budget=int(budget), wall=wall,
+        seed=run_seed, stopped_by_budget=f.exhausted, message=message, events=list(f.events))
 
 
 @dataclass(frozen=True)
@@ -430,13 +467,12 @@ class _PeerTask:
 
 
 def _run_peer_task(task: _PeerTask) -> dict:
-    from walkfit.experiments.table2 import attribute_box, make_objective, start_vector
+    from walkfit.experiments.table2 import make_objective, start_vector
 
     objective = make_objective(task.reference, task.objective_factory)
     x0 = start_vector(task.reference)
-    lower, upper = attribute_box(task.reference)
     before = int(objective.nfev)
-    r = run_peer(task.optimiser, objective, x0, lower, upper, budget=task.budget, seed=task.seed)
+    r = run_peer(task.optimiser, objective, x0, budget=task.budget, seed=task.seed)
     return {
         "clip": task.reference.name,
         "optimiser": task.optimiser,
@@ -444,8 +480,8 @@ def _run_peer_task(task: _PeerTask) -> dict:
         "seed": task.seed,
         "budget": task.budget,
         "fun": r.fun,
+        "reachable": r.reachable,
         "nfev": int(objective.nfev) - before,
-        "reported_nfev": r.reported_nfev,
         "wall": r.wall,
         "stopped_by_budget": r.stopped_by_budget,
         "message": r.message,
@@ -479,7 +515,7 @@ def compare_peers(clips=None, *, budget=DEFAULT_BUDGET, seeds=DEFAULT_SEEDS, opt
     Returns
     -------
     pandas.DataFrame
-        Columns ``clip, optimiser, run, seed, budget, fun, nfev, reported_nfev, wall,
+        Columns ``clip, optimiser, run, seed, budget, fun, reachable, nfev, wall,
         stopped_by_budget, message``; ``nfev`` is the objective's own count.
     """
     from walkfit.experiments.distributed import run_tasks, validate_jobs
@@ -494,7 +530,7 @@ def compare_peers(clips=None, *, budget=DEFAULT_BUDGET, seeds=DEFAULT_SEEDS, opt
         check_option(name, "optimisers", PEERS)
     missing = [n for n in names if n not in available_peers()]
     if missing:
-        raise InputError(f"optimisers {missing} are not available here (optional dependency)")
+        raise InputError(f"optimisers {missing} are not available here (optional package missing)")
     references = resolve_references(clips, clip_dir)
     tasks = [
         _PeerTask(ref, name, k, derive_seed(seed, "peers", ref.name, name, k), budget,
@@ -518,7 +554,7 @@ def summarise_peers(runs: pd.DataFrame) -> pd.DataFrame:
     pandas.DataFrame
         Columns ``clip, optimiser, runs, fun_mean, fun_std, fun_median, fun_best, nfev_mean,
         nfev_max, budget, wall_mean`` (std with ddof=1), in the order the runs came. The median
-        is there because one run stuck on a penalty value (about 1e6) dominates a mean.
+        is there because one run stuck far from the others dominates a mean.
 
     Examples
     --------

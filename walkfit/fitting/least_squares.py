@@ -57,6 +57,9 @@ RESTART_SPREAD: float = 2.0
 MIN_RESTART_EVALUATIONS: int = 50
 #: Relative tolerances of each stage (scipy's ftol and xtol).
 STAGE_TOLERANCE: float = 1e-10
+#: Trust-region iterations of a stage at most (each a trial point and, mostly, a Jacobian): a
+#: stage does not spend a long budget on the stiff edge before the next, stiffer one.
+STAGE_ITERATIONS: int = 10
 _MULTIPLES = np.array([1.0, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0, 6.0, 10.0, 20.0, 50.0, 100.0])
 
 
@@ -227,30 +230,37 @@ def _stage(problem: ResidualProblem, x0, weight: float) -> None:
                                  bounds=(objective.lower, objective.upper),
                                  x_scale=np.asarray(objective.steps, dtype=float), method="trf",
                                  ftol=STAGE_TOLERANCE, xtol=STAGE_TOLERANCE, gtol=STAGE_TOLERANCE,
-                                 max_nfev=max(problem.budget, 1))
+                                 max_nfev=STAGE_ITERATIONS)
 
 
-def _one_start(problem: ResidualProblem, settings: LeastSquaresSettings, reserve: int) -> str:
-    """The stages and the back-off from the current iterate; a note on how it ended."""
-    budget = problem.budget
-    problem.budget = budget - reserve
-    note = "converged"
-    try:
-        for weight in settings.reach_weights:
-            _stage(problem, problem.current_x, weight)
-    except _Stop:
-        note = "budget spent"
-    finally:
-        problem.budget = budget
-    if problem.stopped_by_callback:
-        return "stopped by the callback"
+def _back_to_reach(problem: ResidualProblem) -> None:
+    """The back-off batch from the current iterate when it is unreachable, as one iteration."""
     excess = problem.current_excess
-    if excess > 0.0:
+    if excess > 0.0 and problem.used < problem.budget:
         before = float(problem.best.values[0])
         _back_off(problem, problem.current_x, excess, problem.best.x[0].copy())
         after = float(problem.best.values[0])
         problem.trace.add("back_off", problem.current_value, after, after - before, after < before,
                           problem.current_x, np.zeros_like(problem.current_x))
+
+
+def _one_start(problem: ResidualProblem, settings: LeastSquaresSettings, reserve: int) -> str:
+    """The stages, each followed by a back-off, from the current iterate; how it ended."""
+    budget = problem.budget
+    note = "converged"
+    for weight in settings.reach_weights:
+        problem.budget = budget - reserve
+        try:
+            _stage(problem, problem.current_x, weight)
+        except _Stop:
+            note = "budget spent"
+        finally:
+            problem.budget = budget
+        if problem.stopped_by_callback:
+            return "stopped by the callback"
+        _back_to_reach(problem)
+        if note != "converged":
+            break
     return note
 
 

@@ -19,6 +19,10 @@ joint_group_error_figure
 attribute_comparison_figure
     Fitted against default (and, for synthetic targets, hidden) attribute values, each placed
     inside its allowed range.
+peers_figure
+    Final objective of every peer run, per clip.
+race_figure
+    The race's anytime curves (:mod:`walkfit.experiments.race`), one panel per clip.
 """
 from __future__ import annotations
 
@@ -353,4 +357,68 @@ def peers_figure(runs, value="fun", *, uirevision="peers") -> go.Figure:
                       boxmode="group", xaxis_title="optimiser", yaxis_title=value, yaxis_type="log",
                       uirevision=uirevision, legend=dict(orientation="h", y=1.02, yanchor="bottom"),
                       margin=dict(l=50, r=20, t=60, b=40))
+    return fig
+
+
+#: Line colours of the race's methods: walkfit's own in red and the paper's annealing in oranges,
+#: the peers in the other series colours.
+RACE_COLOURS = {
+    "walkfit_least_squares": PROCEDURAL_COLOUR, "walkfit_sa_paper": "#ff7f0e",
+    "walkfit_sa_mixed": "#e6a817", "cma_es": "#1f77b4", "ngopt": "#9467bd",
+    "scipy_least_squares": "#8c564b", "nelder_mead": "#2ca02c", "dual_annealing": "#7f7f7f",
+}
+#: The smallest relative excess drawn (a log axis has no 0).
+RACE_FLOOR = 1e-6
+
+
+def race_figure(curves, *, x="evaluations", clips=None, uirevision="race") -> go.Figure:
+    """The race's anytime curves: excess over the best known against evaluations or wall time.
+
+    Parameters
+    ----------
+    curves : pandas.DataFrame
+        :func:`walkfit.experiments.race.anytime_curves` (``x='evaluations'``) or
+        :func:`walkfit.experiments.race.time_curves` (``x='wall'``), with the ``*_excess`` columns.
+    x : {'evaluations', 'wall'}
+    clips : sequence of str, optional
+        The clips to draw, one panel each (default all).
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One panel per clip; per method the median over seeds (line) and the quartiles (band),
+        both axes logarithmic; excesses below :data:`RACE_FLOOR` are drawn at it.
+    """
+    from plotly.subplots import make_subplots
+
+    needed = {"clip", "method", x, "median_excess", "q25_excess", "q75_excess"}
+    if not needed <= set(getattr(curves, "columns", ())):
+        raise InputError(f"curves must be a DataFrame with columns {sorted(needed)}")
+    clips = list(dict.fromkeys(curves["clip"])) if clips is None else list(clips)
+    cols = min(2, max(len(clips), 1))
+    rows = -(-len(clips) // cols)
+    fig = make_subplots(rows=rows, cols=cols, subplot_titles=clips, shared_xaxes=True,
+                        vertical_spacing=0.3 / max(rows, 1), horizontal_spacing=0.08)
+    for i, clip in enumerate(clips):
+        row, col = i // cols + 1, i % cols + 1
+        for method, part in curves[curves["clip"] == clip].groupby("method", sort=False):
+            part = part.sort_values(x)
+            colour = RACE_COLOURS.get(method, MUTED_COLOUR)
+            low, mid, high = (np.maximum(part[c].to_numpy(), RACE_FLOOR)
+                              for c in ("q25_excess", "median_excess", "q75_excess"))
+            fig.add_trace(go.Scatter(x=np.concatenate([part[x], part[x][::-1]]),
+                                     y=np.concatenate([high, low[::-1]]), fill="toself",
+                                     fillcolor=colour, opacity=0.15, line={"width": 0},
+                                     hoverinfo="skip", showlegend=False, legendgroup=method),
+                          row=row, col=col)
+            fig.add_trace(go.Scatter(x=part[x], y=mid, mode="lines+markers", name=method,
+                                     line={"color": colour, "width": 2}, marker={"size": 4},
+                                     legendgroup=method, showlegend=i == 0),
+                          row=row, col=col)
+    fig.update_xaxes(type="log", title_text="evaluations" if x == "evaluations" else "wall time (s)",
+                     row=rows)
+    fig.update_yaxes(type="log", title_text="best / best known - 1", col=1)
+    fig.update_layout(title=f"Best reachable objective against {'evaluations' if x == 'evaluations' else 'wall time'}"
+                            " (median and quartiles over seeds)",
+                      height=300 * rows + 120, uirevision=uirevision, legend={"orientation": "h"})
     return fig

@@ -88,6 +88,8 @@ PEERS: tuple[str, ...] = (
 )
 #: walkfit's own methods (the rest are the peers proper).
 WALKFIT_METHODS: tuple[str, ...] = PEERS[:3]
+#: Peers that work in attribute units (the others in the scaled coordinates of RecordedObjective).
+ATTRIBUTE_UNIT_PEERS: frozenset = frozenset({*WALKFIT_METHODS, "scipy_least_squares"})
 #: Peers whose search depends on the budget they are told (run once per budget in the race).
 BUDGET_AWARE: frozenset = frozenset({"walkfit_sa_paper", "walkfit_sa_mixed", "ngopt"})
 #: The optional package each peer needs.
@@ -207,8 +209,9 @@ class RecordedObjective:
         return z if self.origin is None else self.origin + z * self.scale
 
     def to_z(self, x):
-        """Attribute units in the peers' coordinates."""
-        return (np.asarray(x, dtype=float) - self.origin) / self.scale
+        """Attribute units in the peers' coordinates (identity without an origin)."""
+        x = np.asarray(x, dtype=float)
+        return x if self.origin is None else (x - self.origin) / self.scale
 
     def _take(self, X, values, excess) -> None:
         feasible = np.asarray(excess) == 0.0
@@ -441,7 +444,8 @@ def run_peer(name, objective, x0, *, budget, seed=None) -> PeerResult:
                          "which is not installed")
     x0 = _check_start(objective, x0)
     run_seed = int(as_rng(seed).integers(1, 2**31 - 1))
-    f = RecordedObjective(objective, budget, origin=x0)
+    f = RecordedObjective(objective, budget,
+                          origin=None if name in ATTRIBUTE_UNIT_PEERS else x0)
     start = time.perf_counter()
     try:
         message = _RUNNERS[name](f, x0, budget, run_seed)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 
 import numpy as np
 import pandas as pd
@@ -85,10 +86,10 @@ def test_table2_cli_rejects_an_unknown_neighbour(capsys):
 def test_compare_cli_same_budget_for_every_peer(tmp_path, capsys):
     runs_csv = tmp_path / "runs.csv"
     assert main(["compare", "--clips", "synthetic:1", "--budget", "120", "--seeds", "2",
-                 "--optimisers", "walkfit_sa", "nelder_mead", "differential_evolution",
+                 "--optimisers", "walkfit_sa_mixed", "nelder_mead", "walkfit_least_squares",
                  "--quiet", "--runs-csv", str(runs_csv), "--csv", str(tmp_path / "t.csv")]) == 0
     runs = pd.read_csv(runs_csv)
-    assert set(runs["optimiser"]) == {"walkfit_sa", "nelder_mead", "differential_evolution"}
+    assert set(runs["optimiser"]) == {"walkfit_sa_mixed", "nelder_mead", "walkfit_least_squares"}
     assert (runs["budget"] == 120).all() and (runs["nfev"] <= 120).all()
     table = pd.read_csv(tmp_path / "t.csv")
     assert len(table) == 3 and (table["runs"] == 2).all()
@@ -115,3 +116,25 @@ def test_registered_in_the_dispatcher():
     assert "experiments" in COMMAND_MODULES
     args = build_parser().parse_args(["compare", "--budget", "10"])
     assert args.func is cli_experiments.run_compare_command and args.budget == 10
+
+
+def test_race_cli_writes_the_data_the_tables_and_the_figures(tmp_path, capsys):
+    out = tmp_path / "race"
+    best = tmp_path / "none.json"
+    assert main(["race", "--clips", "synthetic:2", "--methods", "walkfit_least_squares",
+                 "walkfit_sa_paper", "--seeds", "2", "--max-budget", "300", "--quiet",
+                 "--out", str(out), "--best-known", str(best)]) == 0
+    text = capsys.readouterr().out
+    assert "time to 1 % and 0.1 %" in text and "walkfit_least_squares" in text
+    for name in ("runs.csv", "events.csv", "race.json", "curves.csv", "targets.csv",
+                 "race_evaluations.html", "race_time.html"):
+        assert (out / name).is_file(), name
+    runs = pd.read_csv(out / "runs.csv")
+    assert set(runs["budget"]) == {100, 300} and (runs["nfev"] <= runs["budget"]).all()
+    settings = json.loads((out / "race.json").read_text())
+    assert settings["command"].startswith("walkfit race") and settings["seeds"] == 2
+
+
+def test_race_cli_rejects_an_unknown_method():
+    with pytest.raises(SystemExit):
+        main(["race", "--methods", "bfgs"])

@@ -132,3 +132,43 @@ def test_save_bvh(capsys, tmp_path):
     assert code == 0 and path.is_file() and str(path) in out
     motion = mocap.read_bvh(path)
     assert motion.root_positions.shape[0] == synthetic_reference(seed=0).n_frames
+
+
+def test_fit_least_squares_matches_the_library(capsys):
+    from walkfit.fitting import fit_least_squares
+
+    code, out, _ = run(capsys, "fit", "synthetic:3", "--method", "least-squares", "--max-nfev",
+                       "200", "--seed", "2", "--sway", "3", "--json")
+    assert code == 0
+    rep = json.loads(out)
+    ref = synthetic_reference(seed=3, sway=3.0)
+    f = WalkObjective(ref)
+    r = fit_least_squares(f, f.default_vector(), max_nfev=200, seed=2)
+    assert rep["method"] == "least-squares" and rep["objective_after"] == r.fun
+    assert rep["nfev"] == r.nfev <= 200 and rep["schedule"] is None
+    assert [rep["attributes"][n]["fitted"] for n in VECTOR_NAMES] == r.x.tolist()
+
+
+def test_fit_reach_penalty_is_the_cliff_objective(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic:1", "--iterations", "80", "--reach", "penalty",
+                       "--json")
+    assert code == 0
+    rep = json.loads(out)
+    f = WalkObjective(synthetic_reference(seed=1), reach="penalty")
+    r = anneal(f, f.default_vector(), iterations=80, seed=0)
+    assert rep["reach"] == "penalty" and rep["objective_after"] == r.fun
+
+
+def test_fit_progress_is_reported_every_two_hundredth_of_the_run():
+    calls = []
+    callback = fit_cli._progress_callback(lambda done, total: calls.append((done, total)), 1000, 5)
+    for k in range(1000):
+        assert callback(argparse.Namespace(iteration=k)) is False
+    assert len(calls) == 200 and calls[0] == (1, 1000) and calls[-1] == (996, 1000)
+
+
+def test_fit_quiet_and_non_terminal_runs_draw_no_bar(capsys):
+    code, _, err = run(capsys, "fit", "synthetic", "--iterations", "50", "--quiet")
+    assert code == 0 and "it/s" not in err and "fit:" not in err
+    code, _, err = run(capsys, "fit", "synthetic", "--iterations", "50")   # stderr is captured
+    assert code == 0 and "fit:" not in err

@@ -7,6 +7,8 @@ clip in the clip folders (``$WALKFIT_MOCAP_DIR``, else ``../shared/mocap/cmu`` b
 repository). It prints the objective
 before and after, the RMS error per joint group in cm, the iterations to converge, the fitted
 attributes and the run's iterations per second (``--json`` for one JSON document instead).
+``--method least-squares`` fits by :func:`walkfit.fitting.fit_least_squares` instead of the paper's
+annealing; a long fit shows a tqdm progress bar on a terminal (``--quiet``: none).
 
 ``bench`` prints objective evaluations per second (single vector, batch of 1024) and simulated
 annealing iterations per second (single chain) on a synthetic target.
@@ -62,24 +64,53 @@ def _download_notice(spec):
     return progress
 
 
-def _fit(args) -> int:
-    from walkfit.attributes import VECTOR_NAMES
-    from walkfit.fitting import WalkObjective, anneal, calibrate_c
+def _progress_callback(progress, total, every):
+    """A search callback that reports ``progress(done, total)`` every ``every`` iterations."""
+    def callback(info):
+        if info.iteration % every == 0:
+            progress(min(info.iteration + 1, total) if total else info.iteration + 1, total)
+        return False
 
-    ref = load_target(args.target, noise=args.noise, sway=args.sway)
-    objective = WalkObjective(ref, sampling_period=args.sampling_period)
-    x0 = objective.default_vector()
-    f_before = objective(x0)
+    return callback
+
+
+def _search(args, objective, x0, callback):
+    """The fit the arguments ask for: (result, C or None)."""
+    from walkfit.fitting import anneal, calibrate_c, fit_least_squares
+
+    if args.method == "least-squares":
+        return fit_least_squares(objective, x0, max_nfev=args.max_nfev, seed=args.seed,
+                                 callback=callback), None
     c = args.c
     if args.calibrate is not None:
         c = calibrate_c(objective, x0, t0=args.t0, target_acceptance=args.calibrate,
                         neighbour=args.neighbour)
     objective.nfev = 0
-    start = time.perf_counter()
-    result = anneal(objective, x0, schedule=args.schedule, t0=args.t0, c=c,
-                    iterations=args.iterations, local_search=args.local_search, seed=args.seed,
-                    neighbour=args.neighbour)
-    wall = time.perf_counter() - start
+    return anneal(objective, x0, schedule=args.schedule, t0=args.t0, c=c,
+                  iterations=args.iterations, local_search=args.local_search, seed=args.seed,
+                  neighbour=args.neighbour, callback=callback), c
+
+
+def _run_fit(args, objective, x0):
+    """Run the search with a progress bar on a terminal (unless ``--quiet``): result, C, wall."""
+    from walkfit.progress import TerminalProgress
+
+    shown = not args.quiet and hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
+    with TerminalProgress("fit", unit="it", quiet=not shown) as progress:
+        total = args.iterations if args.method == "anneal" else None
+        every = max(1, (args.iterations if total else args.max_nfev) // 200)
+        callback = _progress_callback(progress, total, every) if shown else None
+        start = time.perf_counter()
+        result, c = _search(args, objective, x0, callback)
+        wall = time.perf_counter() - start
+        if shown:
+            progress(result.nit, total)
+    return result, c, wall
+
+
+def _fit_report(args, ref, objective, x0, f_before, result, c, wall) -> dict:
+    from walkfit.attributes import VECTOR_NAMES
+
     conv = result.convergence()
     paper_conv = result.convergence(truncate=True)
     rms = pd.DataFrame({"before": objective.rms_cm(x0), "after": objective.rms_cm(result.x)})
@@ -87,20 +118,18 @@ def _fit(args) -> int:
                                                                           name="attribute"))
     if ref.hidden_vector is not None:
         table["hidden"] = ref.hidden_vector
-    if args.save_bvh:
-        from walkfit.generator import generate_cycle
-        from walkfit.attributes import WalkAttributes
-        from walkfit.mocap import write_bvh
-
-        cycle = generate_cycle(WalkAttributes.from_vector(result.x), ref.phase_frames,
-                               ref.skeleton, frame_rate=ref.frame_rate)
-        write_bvh(cycle, args.save_bvh)
-    report = {
+    anneal = args.method == "anneal"
+    return {
         "target": ref.name, "source": ref.source, "frames": int(ref.n_frames),
         "phase_frames": list(ref.phase_frames), "sampled_frames": int(len(objective.frames)),
-        "schedule": args.schedule, "t0": args.t0, "c": c, "calibrated": args.calibrate is not None,
-        "iterations": args.iterations, "local_search": args.local_search, "seed": args.seed,
-        "neighbour": args.neighbour, "objective_before": f_before, "objective_after": result.fun,
+        "method": args.method, "reach": args.reach,
+        "schedule": args.schedule if anneal else None, "t0": args.t0 if anneal else None,
+        "c": c, "calibrated": anneal and args.calibrate is not None,
+        "iterations": args.iterations if anneal else None,
+        "max_nfev": None if anneal else args.max_nfev,
+        "local_search": args.local_search if anneal else None, "seed": args.seed,
+        "neighbour": args.neighbour if anneal else None, "objective_before": f_before,
+        "objective_after": result.fun,
         "local_search_iterations": result.n_local, "nit": result.nit, "nfev": result.nfev,
         "message": result.message,
         "converged": conv.converged, "iterations_to_converge": conv.iteration,
@@ -112,36 +141,70 @@ def _fit(args) -> int:
                        for name in VECTOR_NAMES},
         "seconds": wall, "iterations_per_second": result.nit / wall,
         "bvh": args.save_bvh,
+        "_rms": rms, "_table": table, "_conv": conv, "_paper_conv": paper_conv,
     }
-    if args.json:
-        json.dump(report, sys.stdout, indent=2)
-        print()
-        return 0
+
+
+def _print_fit_report(args, ref, objective, report) -> None:
+    rms, table = report.pop("_rms"), report.pop("_table")
+    conv, paper_conv = report.pop("_conv"), report.pop("_paper_conv")
+    f_before, fun = report["objective_before"], report["objective_after"]
     with pd.option_context("display.float_format", "{:.4f}".format, "display.width", 120):
         print(f"target: {ref.name} ({ref.source}), {ref.n_frames} frames, phase frames "
               f"{tuple(ref.phase_frames)}, {len(objective.frames)} sampled frames")
-        print(f"settings: schedule={args.schedule} t0={args.t0:g} C={c:.6g}"
-              f"{' (calibrated)' if args.calibrate is not None else ''} "
-              f"iterations={args.iterations} local_search={args.local_search} seed={args.seed} "
-              f"neighbour={args.neighbour}")
-        print(f"objective (m^2): before {f_before:.6g}  after {result.fun:.6g}  "
-              f"({100 * result.fun / f_before:.2f} % of before)")
-        print(f"run: {result.nit} iterations ({result.n_local} local search), "
-              f"{result.nfev} evaluations; {result.message}")
-        if conv.converged:
-            print(f"converged at iteration {conv.iteration} (value {conv.value:.6g}, "
-                  "window 200, relative tolerance 0.2 %)")
+        if args.method == "anneal":
+            print(f"settings: method=anneal schedule={args.schedule} t0={args.t0:g} "
+                  f"C={report['c']:.6g}{' (calibrated)' if args.calibrate is not None else ''} "
+                  f"iterations={args.iterations} local_search={args.local_search} seed={args.seed} "
+                  f"neighbour={args.neighbour} reach={args.reach}")
         else:
-            print(f"{conv.message} (window 200, relative tolerance 0.2 %)")
-        print(f"paper's reading (the window may run past the end, as in Table 2): converged at "
-              f"iteration {paper_conv.iteration} (value {paper_conv.value:.6g})")
+            print(f"settings: method=least-squares max_nfev={args.max_nfev} seed={args.seed} "
+                  f"reach={args.reach}")
+        print(f"objective (m^2): before {f_before:.6g}  after {fun:.6g}  "
+              f"({100 * fun / f_before:.2f} % of before)")
+        print(f"run: {report['nit']} iterations ({report['local_search_iterations']} local "
+              f"search), {report['nfev']} evaluations; {report['message']}")
+        if args.method == "anneal":
+            if conv.converged:
+                print(f"converged at iteration {conv.iteration} (value {conv.value:.6g}, "
+                      "window 200, relative tolerance 0.2 %)")
+            else:
+                print(f"{conv.message} (window 200, relative tolerance 0.2 %)")
+            print(f"paper's reading (the window may run past the end, as in Table 2): converged "
+                  f"at iteration {paper_conv.iteration} (value {paper_conv.value:.6g})")
         print("\nRMS error per joint group (cm):")
         print(rms.to_string())
         print("\nattributes:")
         print(table.to_string())
         if args.save_bvh:
             print(f"\nwrote {args.save_bvh}")
-        print(f"\nspeed: {result.nit / wall:,.0f} iterations/s ({wall:.3f} s)")
+        print(f"\nspeed: {report['iterations_per_second']:,.0f} iterations/s "
+              f"({report['seconds']:.3f} s)")
+
+
+def _fit(args) -> int:
+    from walkfit.fitting import WalkObjective
+
+    ref = load_target(args.target, noise=args.noise, sway=args.sway)
+    objective = WalkObjective(ref, sampling_period=args.sampling_period, reach=args.reach)
+    x0 = objective.default_vector()
+    f_before = objective(x0)
+    objective.nfev = 0
+    result, c, wall = _run_fit(args, objective, x0)
+    if args.save_bvh:
+        from walkfit.attributes import WalkAttributes
+        from walkfit.generator import generate_cycle
+        from walkfit.mocap import write_bvh
+
+        cycle = generate_cycle(WalkAttributes.from_vector(result.x), ref.phase_frames,
+                               ref.skeleton, frame_rate=ref.frame_rate)
+        write_bvh(cycle, args.save_bvh)
+    report = _fit_report(args, ref, objective, x0, f_before, result, c, wall)
+    if args.json:
+        json.dump({k: v for k, v in report.items() if not k.startswith("_")}, sys.stdout, indent=2)
+        print()
+        return 0
+    _print_fit_report(args, ref, objective, report)
     return 0
 
 
@@ -227,14 +290,26 @@ def register(subparsers) -> None:
     from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
     from walkfit.fitting.schedules import SCHEDULES
 
+    from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
+    from walkfit.fitting.objective import REACH_MODES
+
     p = subparsers.add_parser(
         "fit", help="fit the procedural walk to a clip or a synthetic walk",
         description="Hill climbing then simulated annealing from the default attributes "
-                    "(Liang & Li, Fig. 2-3). TARGET: 'synthetic', 'synthetic:K', a CMU trial "
+                    "(Liang & Li, Fig. 2-3), or (--method least-squares) a least-squares fit "
+                    "of the residuals. TARGET: 'synthetic', 'synthetic:K', a CMU trial "
                     "(07_01 or cmu:07_01: from $WALKFIT_MOCAP_DIR or ../shared/mocap/cmu, the "
                     "download cache, else downloaded), a .bvh/.amc file, or a clip name in "
                     "$WALKFIT_MOCAP_DIR.")
     p.add_argument("target", metavar="CLIP_OR_SYNTHETIC")
+    p.add_argument("--method", choices=("anneal", "least-squares"), default="anneal",
+                   help="the paper's hill climbing and simulated annealing (default), or "
+                        "walkfit's least-squares fit (scipy's trust region on the residuals)")
+    p.add_argument("--max-nfev", type=number(int, at_least=2), default=DEFAULT_MAX_NFEV,
+                   help=f"least squares: evaluations, Jacobians included (default {DEFAULT_MAX_NFEV})")
+    p.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
+                   help="how a clamped reach enters the objective: 'continuous' (default) or "
+                        "'penalty' (the cliff)")
     p.add_argument("--schedule", choices=SCHEDULES, default=DEFAULT_SCHEDULE,
                    help=f"cooling schedule (default {DEFAULT_SCHEDULE})")
     p.add_argument("--t0", type=_positive(float), default=DEFAULT_T0,
@@ -262,6 +337,8 @@ def register(subparsers) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--save-bvh", metavar="PATH", default=None,
                    help="write the fitted walk cycle as BVH")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (there is none either when stderr is not a terminal)")
     p.set_defaults(func=_fit)
 
     b = subparsers.add_parser("bench", help="measure objective and annealing speed",

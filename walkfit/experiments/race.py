@@ -393,14 +393,19 @@ def speed_ratios(targets: pd.DataFrame, target: float = TARGETS[0]) -> pd.DataFr
     rows = []
     part = targets[targets["target"] == target]
     for clip, group in part.groupby("clip", sort=False):
-        ours = group[group["method"].isin(WALKFIT_METHODS)].sort_values("wall").iloc[0]
-        theirs = group[~group["method"].isin(WALKFIT_METHODS)].sort_values("wall").iloc[0]
+        ours = group[group["method"].isin(WALKFIT_METHODS)].sort_values("wall")
+        theirs = group[~group["method"].isin(WALKFIT_METHODS)].sort_values("wall")
+        if ours.empty or theirs.empty:     # a race without peers (or without walkfit's methods)
+            continue
+        ours, theirs = ours.iloc[0], theirs.iloc[0]
         rows.append({"clip": clip, "walkfit_method": ours["method"], "walkfit_wall": ours["wall"],
                      "walkfit_evaluations": ours["evaluations"], "peer": theirs["method"],
                      "peer_wall": theirs["wall"], "peer_evaluations": theirs["evaluations"],
                      "wall_ratio": theirs["wall"] / ours["wall"],
                      "evaluation_ratio": theirs["evaluations"] / ours["evaluations"]})
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows, columns=["clip", "walkfit_method", "walkfit_wall",
+                                       "walkfit_evaluations", "peer", "peer_wall",
+                                       "peer_evaluations", "wall_ratio", "evaluation_ratio"])
 
 
 def stored_best_known(path) -> dict:

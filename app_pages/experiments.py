@@ -1,18 +1,22 @@
-"""Experiments: the paper's Table 2, a T0 × C heat map, and walkfit's annealing against other optimisers."""
-import numpy as np
+"""Experiments: the paper's Table 2, a T0 × C heat map, and the race of walkfit's methods against tuned peers."""
+from pathlib import Path
+
 import streamlit as st
 
 from ui import params, reference
 from walkfit.errors import WalkfitError
-from walkfit.experiments import (PAPER_TABLE2_SCHEDULES, available_peers, compare_peers, run_table2,
-                                 summarise_peers)
+from walkfit.experiments import PAPER_TABLE2_SCHEDULES, available_peers, run_table2
+from walkfit.experiments import race
 from walkfit.experiments.figures import heatmap_t0_c, t0_c_grid, table2_boxes
 from walkfit.fitting.objective import WalkObjective
 from walkfit.fitting.schedules import SCHEDULES
 from walkfit.mocap.cmu import DEFAULT_STYLES
 from walkfit.plotting import fitting as fitplots
 
-TABLE2_KEY, GRID_KEY, PEERS_KEY = "_wf_table2", "_wf_t0c", "_wf_peers"
+TABLE2_KEY, GRID_KEY, RACE_KEY = "_wf_table2", "_wf_t0c", "_wf_race"
+#: The race written by ``walkfit race --out data/race`` (its commit is in race.json).
+STORED_RACE = Path(__file__).resolve().parents[1] / "data" / "race"
+BEST_KNOWN = Path(__file__).resolve().parents[1] / "data" / "best_known.json"
 
 st.title("Experiments")
 st.markdown(
@@ -113,24 +117,59 @@ grid = st.session_state.get(GRID_KEY)
 if grid is not None:
     st.plotly_chart(heatmap_t0_c(grid, "final_value"), key="t0c_heatmap", width="stretch")
 
-st.header("Other optimisers, same budget")
-st.markdown("The same objective and the same number of evaluations for walkfit's annealing and for "
-            "general-purpose optimisers (scipy's, and CMA-ES when installed).")
-with st.form("peers_form"):
-    p1, p2 = st.columns(2)
-    optimisers = p1.multiselect("Optimisers", available_peers(),
-                                default=[p for p in ("walkfit_sa_ls", "powell", "nelder_mead")
-                                         if p in available_peers()], key="peer_names", **params.BOUND)
-    budget = p2.slider("Evaluations per run", 200, 5000, 1000, step=100, key="peer_budget", **params.BOUND)
-    peer_seeds = p2.slider("Runs per optimiser", 1, 5, 2, key="peer_runs", **params.BOUND)
-    go_peers = st.form_submit_button("Compare", type="primary")
-if go_peers and optimisers:
-    bar, progress = progress_bar("Optimiser runs")
-    runs_df = compare_peers([ref], budget=budget, seeds=peer_seeds, optimisers=optimisers, progress=progress)
-    st.session_state[PEERS_KEY] = runs_df
+
+
+@st.cache_data(show_spinner=False)
+def stored_race(folder: str):
+    """The stored race's curves against evaluations and wall time, and its settings."""
+    result = race.RaceResult.read(folder)
+    best = race.best_known_values(result, race.stored_best_known(BEST_KNOWN))
+    return race.anytime_curves(result, best), race.time_curves(result, best), result.settings
+
+
+st.header("The race: walkfit's methods against optimisers tuned as their users would tune them")
+st.markdown("Every method gets the same objective, start and box and is counted by the same evaluation "
+            "counter; each curve is the best reachable objective so far, as the excess over the best known "
+            "(median over seeds, the band the quartiles). *walkfit_least_squares* fits the residuals by "
+            "least squares; *walkfit_sa_paper* is the paper's annealing.")
+axis = st.segmented_control("Against", ("evaluations", "wall time"), default="evaluations", required=True,
+                            key="race_axis", **params.BOUND)
+x_column = "evaluations" if axis == "evaluations" else "wall"
+try:
+    curves, timed, settings = stored_race(str(STORED_RACE))
+except WalkfitError as err:
+    st.info(f"No stored race: {err}")
+else:
+    shown = st.multiselect("Clips", settings["clips"], default=settings["clips"][:2], key="race_clips",
+                           **params.BOUND)
+    st.plotly_chart(fitplots.race_figure(curves if x_column == "evaluations" else timed, x=x_column,
+                                         clips=shown), key="race_stored_chart", width="stretch")
+    st.caption(f"Stored: `{settings.get('command', 'walkfit race')}` at commit "
+               f"{str(settings.get('git_commit'))[:12]}, {settings.get('date', '')}: {settings['seeds']} "
+               f"seeds, budgets up to {settings['max_budget']:,} evaluations.")
+
+with st.form("race_form"):
+    r1, r2 = st.columns(2)
+    methods = r1.multiselect("Methods", available_peers(),
+                             default=[m for m in ("walkfit_least_squares", "walkfit_sa_paper", "nelder_mead")
+                                      if m in available_peers()], key="race_methods", **params.BOUND)
+    max_budget = r2.select_slider("Largest budget (evaluations)", options=[300, 1000, 3000], value=1000,
+                                  key="race_budget", **params.BOUND)
+    race_seeds = r2.slider("Seeds", 1, 5, 2, key="race_seeds", **params.BOUND)
+    go_race = st.form_submit_button("Run a short race on the current reference", type="primary")
+if go_race and methods:
+    bar, progress = progress_bar("Race runs")
+    try:
+        st.session_state[RACE_KEY] = race.run_race([ref], methods=methods, seeds=race_seeds,
+                                                   max_budget=max_budget, progress=progress)
+    except WalkfitError as err:
+        st.error(str(err))
     bar.empty()
-peers = st.session_state.get(PEERS_KEY)
-if peers is not None:
-    st.dataframe(summarise_peers(peers), hide_index=True, width="stretch")
-    st.plotly_chart(fitplots.peers_figure(peers), key="peers_chart", width="stretch")
-    st.caption(f"Best run: {peers.iloc[int(np.argmin(peers['fun'].to_numpy()))]['optimiser']}.")
+short = st.session_state.get(RACE_KEY)
+if short is not None:
+    best = race.best_known_values(short)
+    frame = race.anytime_curves(short, best) if x_column == "evaluations" else race.time_curves(short, best)
+    st.plotly_chart(fitplots.race_figure(frame, x=x_column), key="race_short_chart", width="stretch")
+    st.dataframe(race.time_to_target(short, best), hide_index=True, width="stretch")
+    st.caption(f"{len(short.runs)} runs on {ref.name!r}; the best known here is the best of these runs "
+               f"({min(best.values()):.5g}).")

@@ -1,4 +1,4 @@
-"""Fit: run hill climbing + simulated annealing on the reference walk, then look at the result."""
+"""Fit: run hill climbing + simulated annealing (or the least-squares fit) on the reference walk."""
 import json
 import time
 
@@ -6,13 +6,15 @@ import streamlit as st
 
 from ui import charts, fit_views, params, reference
 from walkfit.attributes import VECTOR_NAMES
-from walkfit.fitting import SCHEDULES, anneal, calibrate_c
+from walkfit.fitting import SCHEDULES, anneal, calibrate_c, fit_least_squares
 from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
+from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
 from walkfit.fitting.objective import WalkObjective
 from walkfit.plotting import fitting as fitplots
 from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS
 
 RESULT_KEY = "_wf_fit_result"
+METHODS = ("Simulated annealing (the paper)", "Least squares (walkfit)")
 
 st.title("Fit the procedural walk to the reference")
 reference.quick_picker("fit_reference")
@@ -22,11 +24,15 @@ st.markdown(
     "The search starts from the default attributes. With **local search**, hill climbing first "
     "improves one attribute at a time; its iterations count inside the budget. Then simulated "
     "annealing tries random neighbours while the temperature falls from **T0** to 0 along the "
-    "**schedule**; **C** sets how readily it accepts a worse walk (see *Cooling schedules*)."
+    "**schedule**; **C** sets how readily it accepts a worse walk (see *Cooling schedules*). "
+    "**Least squares** treats eq. (1)-(2) as the sum of squares it is: a trust-region method on the "
+    "residuals, a few hundred evaluations (its result is the best reachable walk it evaluated)."
 )
 params.share_caption()
 
 with st.form("fit_settings", border=True):
+    method = st.segmented_control("Method", METHODS, default=METHODS[0], required=True,
+                                  key="fit_method", **params.BOUND)
     col1, col2, col3 = st.columns(3)
     schedule = col1.selectbox("Cooling schedule", SCHEDULES, index=SCHEDULES.index(DEFAULT_SCHEDULE),
                               key="schedule", **params.BOUND)
@@ -45,26 +51,32 @@ with st.form("fit_settings", border=True):
                          value=0.5, step=0.05, key="p_start", **params.BOUND)
     c_value = col3.number_input("C (when not calibrated)", min_value=0.01, max_value=1e9, value=DEFAULT_C,
                                 step=100.0, key="fit_c", **params.BOUND)
+    max_nfev = col1.slider("Evaluations (least squares)", min_value=50, max_value=5000,
+                           value=DEFAULT_MAX_NFEV, step=50, key="max_nfev", **params.BOUND)
     seed = params.seed_input("seed")
     run_clicked = st.form_submit_button("Run the fit", type="primary")
 
 if run_clicked:
     objective = WalkObjective(ref)
     x0 = objective.default_vector()
-    c = calibrate_c(objective, x0, t0=t0, target_acceptance=target,
-                    neighbour=neighbour) if calibrate else c_value
+    least_squares = method == METHODS[1]
+    c = float("nan") if least_squares else (calibrate_c(objective, x0, t0=t0, target_acceptance=target,
+                                                        neighbour=neighbour) if calibrate else c_value)
     bar = st.progress(0.0, text="Starting…")
-    every = max(1, iterations // 100)
+    total = max_nfev // 15 if least_squares else iterations    # about one Jacobian per iteration
+    every = max(1, total // 100)
 
     def report(info):
-        if info.iteration % every == 0 or info.iteration == iterations - 1:
-            bar.progress(min((info.iteration + 1) / iterations, 1.0),
-                         text=f"Iteration {info.iteration + 1} of {iterations} ({info.phase}): "
-                              f"best f = {info.best_fun:.5g}")
+        if info.iteration % every == 0 or info.iteration == total - 1:
+            bar.progress(min((info.iteration + 1) / total, 1.0),
+                         text=f"Iteration {info.iteration + 1} ({info.phase}): best f = {info.best_fun:.5g}")
 
     start = time.perf_counter()
-    result = anneal(objective, x0, schedule=schedule, t0=t0, c=c, iterations=iterations,
-                    local_search=local_search, seed=seed, neighbour=neighbour, callback=report)
+    if least_squares:
+        result = fit_least_squares(objective, x0, max_nfev=max_nfev, seed=seed, callback=report)
+    else:
+        result = anneal(objective, x0, schedule=schedule, t0=t0, c=c, iterations=iterations,
+                        local_search=local_search, seed=seed, neighbour=neighbour, callback=report)
     seconds = time.perf_counter() - start
     bar.empty()
     search = fit_views.search_figure(result, ref)
@@ -78,10 +90,11 @@ else:
     result = record.result
     objective = WalkObjective(ref)
     default_x = objective.default_vector()
+    how = (f"C = {record.c:.4g}; neighbour {result.settings['neighbour']}"
+           if result.settings["method"] == "anneal" else "least squares")
     st.success(f"{result.message[:1].upper()}{result.message[1:]}. The objective fell from {result.fun0:.5g} "
                f"to {result.fun:.5g}; {result.nfev} evaluations in {record.seconds:.1f} s "
-               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); C = {record.c:.4g}; "
-               f"neighbour {result.settings['neighbour']}.")
+               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); {how}.")
     rms = objective.rms_cm(result.x)
     cols = st.columns(4)
     cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}",

@@ -449,6 +449,25 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     np.testing.assert_allclose(x0, default)  # iteration -1 is the start: the default attributes
 
 
+def test_fit_page_method_selector_runs_the_least_squares_fit():
+    from walkfit.fitting import WalkObjective, fit_least_squares
+
+    at = open_page("app_pages/fit.py")
+    assert at.segmented_control(key="fit_method").value.startswith("Simulated annealing")
+    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.slider(key="max_nfev").set_value(200)
+    at.number_input(key="seed").set_value(2)
+    at.button[0].click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    result = at.session_state["_wf_fit_result"].result
+    assert result.settings["method"] == "least_squares" and result.nfev <= 200
+    objective = WalkObjective(at.session_state["_wf_reference"])
+    expected = fit_least_squares(objective, objective.default_vector(), max_nfev=200, seed=2)
+    assert result.fun == expected.fun and "least squares" in at.success[0].value
+    at.slider(key="replay").set_value(1).run()
+    assert not at.exception and any("trust region" in c.value for c in at.caption)
+
+
 def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
     from walkfit.fitting import synthetic_reference
 
@@ -590,15 +609,25 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     boxes = figure(at, "table2_boxes")
     assert sorted(t["name"] for t in boxes["data"]) == ["LS no, power", "LS yes, power"]
 
-    at.multiselect(key="peer_names").set_value(["powell", "walkfit_sa"])
-    at.slider(key="peer_budget").set_value(200)
-    at.slider(key="peer_runs").set_value(1)
-    next(b for b in at.button if b.label == "Compare").click().run()
+    at.multiselect(key="race_methods").set_value(["walkfit_least_squares", "walkfit_sa_paper"])
+    at.select_slider(key="race_budget").set_value(300)
+    at.slider(key="race_seeds").set_value(1)
+    next(b for b in at.button if b.label.startswith("Run a short race")).click().run()
     assert not at.exception, [e.value for e in at.exception]
-    summary = at.dataframe[1].value
-    assert set(summary["optimiser"]) == {"powell", "walkfit_sa"}
-    assert (summary["nfev_max"] <= 200).all()
-    figure(at, "peers_chart")
+    short = at.session_state["_wf_race"]
+    assert set(short.runs["method"]) == {"walkfit_least_squares", "walkfit_sa_paper"}
+    assert (short.runs["nfev"] <= short.runs["budget"]).all() and short.runs["budget"].max() == 300
+    drawn = figure(at, "race_short_chart")
+    assert {t["name"] for t in drawn["data"] if t.get("showlegend", True) is not False} >= {
+        "walkfit_least_squares", "walkfit_sa_paper"}
+
+
+def test_experiments_page_draws_the_stored_race():
+    at = open_page("app_pages/experiments.py")
+    stored = figure(at, "race_stored_chart")
+    names = {t["name"] for t in stored["data"] if "name" in t}
+    assert "walkfit_least_squares" in names and "walkfit_sa_paper" in names
+    assert any("Stored: `walkfit race" in c.value for c in at.caption)
 
 
 def test_experiments_page_grid_refuses_bad_numbers():

@@ -97,12 +97,18 @@ def iteration_caption(result: FitResult, iteration: int) -> str:
         return "Iteration -1: the start, the default attributes."
     row = result.trace.iloc[iteration]
     name = attribute_names([row["dimension"]])[0]
+    verdict = "moved there" if row["accepted"] else "stayed"
+    if row["phase"] == "least_squares":
+        return (f"Iteration {iteration}: the trust region tried a step of all attributes "
+                f"(ΔE = {row['delta']:+.4g}) and {verdict}.")
+    if row["phase"] == "back_off":
+        return (f"Iteration {iteration}: one batch back to reachable walks from beyond the edge of "
+                f"reach (best reachable {row['best']:.5g}).")
     if row["phase"] == "local":
         what = f"hill climbing tried the two neighbours along {name}"
     else:
         what = (f"annealing tried a neighbour moving {name}" if name == ALL_LABEL else
                 f"annealing tried a neighbour changing {name}")
-    verdict = "moved there" if row["accepted"] else "stayed"
     return f"Iteration {iteration}: {what} (ΔE = {row['delta']:+.4g}) and {verdict}."
 
 

@@ -1,16 +1,19 @@
-"""The best-known objective of each real test clip, by a long multi-start search.
+"""The best-known objective of every walking clip, by the strongest method, confirmed by the others.
 
-For each clip: 20 starts (the default attributes, then 19 random reachable vectors within 4
-neighbour ranges of them) x 10,000 iterations of hill climbing + simulated annealing (power
-schedule, T0 = 400, C = 2000), run as batched chains once with each SA neighbour definition
-('mixed' and 'one-attribute', so the yardstick does not depend on the default one), then a final
-multi-sweep hill climb from the best vector. The result is written to ``data/best_known.json`` with the command, date, settings and
-seeds, and is what ``tests/test_real_fits.py`` compares the default 1000-iteration fit against.
+For each walking clip of the clip folder (every BVH and AMC trial but the stylised 131_* ones,
+:func:`walkfit.experiments.race.walking_clips`): the least-squares fit
+(:func:`walkfit.fitting.fit_least_squares`, the strongest method of the race in
+``docs/RESULTS.md``) from ``--starts`` starts (the default attributes, then random reachable vectors
+within 4 neighour ranges of them), each with ``--evaluations`` evaluations (restarts included).
+The best reachable vector of all is written to ``data/best_known.json`` with the command, date,
+commit and settings. With ``--race DIR`` (a folder written by ``walkfit race``), every method of
+the race is compared with it: its best run, and how far its median run at the largest budget
+lies above the best known ("confirmations").
 
 Usage::
 
-    python scripts/best_known.py [--clips 07_01 07_05 07_12 08_07] [--starts 20]
-        [--iterations 10000] [--seed 2026] [--cmu-dir DIR] [--out data/best_known.json]
+    python scripts/best_known.py [--clips 07_01 ...] [--starts 10] [--evaluations 30000]
+        [--seed 2026] [--cmu-dir DIR] [--race data/race] [--out data/best_known.json]
 """
 from __future__ import annotations
 
@@ -23,97 +26,113 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from walkfit.attributes import VECTOR_NAMES  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_chains, hill_climb  # noqa: E402
-from walkfit.fitting.neighbours import NEIGHBOURS  # noqa: E402
+from walkfit.clips import resolve_clip  # noqa: E402
+from walkfit.experiments.race import walking_clips  # noqa: E402
+from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
 from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
 
-CLIPS = ("07_01", "07_05", "07_12", "08_07")
+START_SPREAD = 4.0
 
 
-def clip_path(cmu_dir: Path, clip: str) -> Path:
-    for ext in (".bvh", ".amc"):
-        p = cmu_dir / f"{clip}{ext}"
-        if p.is_file():
-            return p
-    raise SystemExit(f"best_known.py: no {clip}.bvh or {clip}.amc in {cmu_dir}")
-
-
-def search(path: Path, starts: int, iterations: int, seed: int) -> dict:
-    from walkfit.mocap import load_reference
-
-    ref = load_reference(path)
+def search(clip: str, cmu_dir: Path, starts: int, evaluations: int, seed: int) -> dict:
+    """The least-squares fits of one clip from ``starts`` starts; the best and every start's."""
+    ref = resolve_clip(clip, folders=[cmu_dir])
     f = WalkObjective(ref)
     x_default = f.default_vector()
     rng = np.random.default_rng(seed)
-    x0 = [x_default] + [random_hidden_vector(ref.skeleton, ref.phase_frames, spread=4.0, seed=rng)
-                        for _ in range(starts - 1)]
-    seeds = [seed * 1000 + k for k in range(starts)]
+    x0 = [x_default] + [random_hidden_vector(ref.skeleton, ref.phase_frames, spread=START_SPREAD,
+                                             seed=rng) for _ in range(starts - 1)]
     t = time.perf_counter()
-    runs = [r for neighbour in NEIGHBOURS
-            for r in anneal_chains(f, np.array(x0), seeds=seeds, iterations=iterations,
-                                   neighbour=neighbour)]
-    best = min(runs, key=lambda r: r.fun)
-    polish = hill_climb(f, best.x, sweeps=10)
+    runs = [fit_least_squares(f, x, max_nfev=evaluations, seed=seed * 1000 + k)
+            for k, x in enumerate(x0)]
     wall = time.perf_counter() - t
-    final = polish if polish.fun < best.fun else best
+    best = min(runs, key=lambda r: r.fun)
+    assert f.reach_excess(best.x) == 0.0
+    path = ref.source.split(":", 1)[1] if ref.source.startswith("file:") else ref.source
     return {
-        "file": path.name, "source": ref.source, "frames": int(ref.n_frames),
+        "file": Path(path).name, "frames": int(ref.n_frames),
         "phase_frames": list(ref.phase_frames),
         "default_objective": float(f(x_default)),
-        "best_objective": float(final.fun),
-        "best_vector": dict(zip(VECTOR_NAMES, map(float, final.x))),
-        "best_rms_cm": {k: float(v) for k, v in f.rms_cm(final.x).items()},
-        "best_chain": int(runs.index(best) % starts),
-        "best_neighbour": best.settings["neighbour"],
-        "polished_by_hill_climb": bool(polish.fun < best.fun),
-        "chain_objectives": {nb: [float(r.fun) for r in runs if r.settings["neighbour"] == nb]
-                             for nb in NEIGHBOURS},
+        "best_objective": float(best.fun),
+        "best_vector": dict(zip(VECTOR_NAMES, map(float, best.x))),
+        "best_rms_cm": {k: float(v) for k, v in f.rms_cm(best.x).items()},
+        "best_start": int(runs.index(best)),
+        "start_objectives": [float(r.fun) for r in runs],
         "seconds": wall,
     }
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--clips", nargs="+", default=list(CLIPS))
-    ap.add_argument("--starts", type=int, default=20)
-    ap.add_argument("--iterations", type=int, default=10_000)
-    ap.add_argument("--seed", type=int, default=2026)
-    ap.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
-    ap.add_argument("--out", type=Path, default=REPO / "data" / "best_known.json")
-    args = ap.parse_args(argv)
+def confirmations(race_dir: Path, best: dict) -> dict:
+    """Per clip and race method: its best run and its median run at its largest budget, relative."""
+    runs = pd.read_csv(race_dir / "runs.csv")
+    runs = runs[runs["reachable"]]
+    out = {}
+    for (clip, method), group in runs.groupby(["clip", "method"], sort=False):
+        if clip not in best:
+            continue
+        largest = group[group["budget"] == group["budget"].max()]
+        value = best[clip]
+        out.setdefault(clip, {})[method] = {
+            "best": float(group["fun"].min()),
+            "best_above_best_known": float(group["fun"].min() / value - 1),
+            "largest_budget": int(largest["budget"].iloc[0]),
+            "median_above_best_known": float(largest["fun"].median() / value - 1)}
+    return out
+
+
+def _commit():
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True,
                                 text=True, check=True).stdout.strip()
         dirty = bool(subprocess.run(["git", "status", "--porcelain", "--", "walkfit"], cwd=REPO,
                                     capture_output=True, text=True, check=True).stdout.strip())
     except (OSError, subprocess.CalledProcessError):
-        commit, dirty = None, None
+        return None, None
+    return commit, dirty
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--clips", nargs="+", help="default: every walking clip of --cmu-dir")
+    ap.add_argument("--starts", type=int, default=10)
+    ap.add_argument("--evaluations", type=int, default=30_000)
+    ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    ap.add_argument("--race", type=Path, help="a folder written by 'walkfit race' to compare with")
+    ap.add_argument("--out", type=Path, default=REPO / "data" / "best_known.json")
+    args = ap.parse_args(argv)
+    clips = args.clips or walking_clips(args.cmu_dir)
+    commit, dirty = _commit()
     out = {
         "command": "python scripts/best_known.py " + " ".join(argv if argv is not None
                                                                else sys.argv[1:]),
         "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "git_commit": commit,
         "walkfit_has_uncommitted_changes": dirty,
-        "settings": {"starts": args.starts, "iterations": args.iterations, "schedule": "power",
-                     "t0": 400.0, "c": 2000.0, "local_search": True, "sampling_period": 12,
-                     "weights": "default", "start_spread_neighbour_ranges": 4.0,
-                     "final_hill_climb_sweeps": 10, "seed": args.seed,
-                     "neighbours": list(NEIGHBOURS),
-                     "starts_per_neighbour": args.starts,
-                     "chain_seeds": f"seed * 1000 + k, k = 0..{args.starts - 1}"},
+        "settings": {"method": "fit_least_squares", "starts": args.starts,
+                     "evaluations_per_start": args.evaluations, "reach": "continuous",
+                     "sampling_period": 12, "weights": "default",
+                     "start_spread_neighbour_ranges": START_SPREAD, "seed": args.seed,
+                     "start_seeds": f"seed * 1000 + k, k = 0..{args.starts - 1}"},
         "clips": {},
     }
-    for clip in args.clips:
-        res = search(clip_path(args.cmu_dir, clip), args.starts, args.iterations, args.seed)
+    for clip in clips:
+        res = search(clip, args.cmu_dir, args.starts, args.evaluations, args.seed)
         out["clips"][clip] = res
         print(f"{clip}: default {res['default_objective']:.6g}  best {res['best_objective']:.6g}"
-              f"  ankle RMS {res['best_rms_cm']['ankles']:.2f} cm  ({res['seconds']:.1f} s)",
-              flush=True)
+              f"  ankle RMS {res['best_rms_cm']['ankles']:.2f} cm  starts within 0.1 %: "
+              f"{sum(v <= 1.001 * res['best_objective'] for v in res['start_objectives'])}"
+              f"/{args.starts}  ({res['seconds']:.1f} s)", flush=True)
+    if args.race:
+        best = {clip: entry["best_objective"] for clip, entry in out["clips"].items()}
+        out["confirmations"] = confirmations(args.race, best)
+        out["settings"]["confirmed_by"] = str(args.race)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(out, indent=2) + "\n")
     print(f"wrote {args.out}")

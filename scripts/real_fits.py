@@ -6,12 +6,13 @@ run as batched chains, as in ``tests/test_real_fits.py``; prints the default-att
 the median and range of the fits, the best known from ``data/best_known.json``, how far the median
 and the worst run end above it, the share of runs within 5 % of it, and the median run's ankle RMS
 error. ``--neighbour one-attribute`` runs the same fits with walkfit's earlier SA neighbour (one
-attribute per move), for comparison.
+attribute per move), ``--reach penalty`` on the objective with the cliff at the edge of reach, for
+comparison.
 
 Usage::
 
     python scripts/real_fits.py [--cmu-dir ../shared/mocap/cmu] [--seeds 15]
-        [--neighbour {mixed,one-attribute}] [--markdown]
+        [--neighbour {mixed,one-attribute}] [--reach {continuous,penalty}] [--clips ...] [--markdown]
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from walkfit.fitting import WalkObjective, anneal_chains  # noqa: E402
+from walkfit.fitting import REACH_MODES, WalkObjective, anneal_chains  # noqa: E402
 from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
 from walkfit.mocap import load_reference  # noqa: E402
@@ -38,6 +39,9 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", type=int, default=15, help="number of seeds 0..N-1 (default 15)")
     parser.add_argument("--neighbour", choices=NEIGHBOURS, default=DEFAULT_NEIGHBOUR,
                         help=f"SA neighbour definition (default {DEFAULT_NEIGHBOUR})")
+    parser.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
+                        help="how a clamped reach enters the objective (default continuous)")
+    parser.add_argument("--clips", nargs="+", help="default: every clip of data/best_known.json")
     parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = parser.parse_args(argv)
     if args.seeds < 1:
@@ -45,10 +49,12 @@ def main(argv=None) -> int:
     best_known = json.loads((REPO / "data" / "best_known.json").read_text())
     rows = []
     for clip, entry in best_known["clips"].items():
+        if args.clips and clip not in args.clips:
+            continue
         path = args.cmu_dir / entry["file"]
         if not path.is_file():
             parser.error(f"{path} not found (give --cmu-dir)")
-        f = WalkObjective(load_reference(path))
+        f = WalkObjective(load_reference(path), reach=args.reach)
         x0 = f.default_vector()
         runs = anneal_chains(f, x0, seeds=range(args.seeds), iterations=1000,
                              neighbour=args.neighbour)

@@ -63,11 +63,35 @@ def _median_run(runs):
 
 
 def test_best_known_file_is_complete(best_known):
-    assert set(best_known["clips"]) == set(CLIPS)
-    for key in ("command", "date", "settings"):
+    assert set(CLIPS) <= set(best_known["clips"])
+    assert not any(clip.startswith("131_") for clip in best_known["clips"])
+    for key in ("command", "date", "settings", "git_commit"):
         assert best_known[key]
     s = best_known["settings"]
-    assert s["starts"] >= 20 and s["iterations"] >= 10_000
+    assert s["starts"] >= 10 and s["evaluations_per_start"] >= 30_000
+    for clip, entry in best_known["clips"].items():
+        assert entry["best_objective"] == min(entry["start_objectives"])
+        assert entry["best_objective"] < 0.5 * entry["default_objective"], clip
+
+
+@pytest.mark.data
+def test_best_known_covers_every_walking_clip(cmu_dir, best_known):
+    from walkfit.experiments.race import walking_clips
+
+    assert set(walking_clips(cmu_dir)) == set(best_known["clips"])
+
+
+@pytest.mark.data
+@pytest.mark.parametrize("clip", CLIPS)
+def test_best_known_vector_is_reachable_and_has_the_stored_objective(cmu_dir, best_known, clip):
+    from walkfit.attributes import VECTOR_NAMES
+    from walkfit.mocap import load_reference
+
+    entry = best_known["clips"][clip]
+    f = WalkObjective(load_reference(cmu_dir / entry["file"]))
+    x = np.array([entry["best_vector"][name] for name in VECTOR_NAMES])
+    assert f.reach_excess(x) == 0.0
+    assert f(x) == pytest.approx(entry["best_objective"], rel=1e-12)
 
 
 @pytest.mark.slow

@@ -683,14 +683,15 @@ class Poses:
     yz: np.ndarray                # (2 (y, z), R rows, K, B) of table.rows
     clamped: np.ndarray           # (2 legs, K, B) the leg's reach was clamped at the frame
     unreachable: np.ndarray       # (B,) clamped in a requested frame, or a key-frame reach fails
-    reach_excess: np.ndarray      # (B,) m: the clamped lengths summed over legs and requested frames,
-                                  # plus the key-frame reaches' misses; > 0 exactly where unreachable
+    reach_excess: np.ndarray | None   # (B,) m, when asked for: the clamped lengths summed over legs
+                                  # and requested frames, plus the key-frame reaches' misses; > 0
+                                  # exactly where unreachable
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
 
 
 def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
-             want_angles=False, relative=False) -> Poses:
+             want_angles=False, relative=False, reach_excess=False) -> Poses:
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
     With ``relative``, yz is relative to the root (row 0) instead, which then holds for the right
@@ -730,8 +731,8 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
     unreachable = np.logical_or.reduce(clamped, axis=(0, 1)) | constants.key_reach_fails
-    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable,
-                 clamped_lengths(distance, reach) + constants.key_reach_excess,
+    excess = clamped_lengths(distance, reach) + constants.key_reach_excess if reach_excess else None
+    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable, excess,
                  constants.step_length, angles if want_angles else None)
 
 
@@ -746,7 +747,7 @@ def clamped_lengths(distance, reach) -> np.ndarray:
     return np.ascontiguousarray(gap.T).sum(axis=1)
 
 
-def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False):
+def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False, reach_excess=False):
     """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
     cache: several times faster than one big batch), the per-vector constants once for all.
 
@@ -757,7 +758,7 @@ def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False)
     for b0 in range(0, max(B, 1), BATCH_CHUNK):
         b1 = min(b0 + BATCH_CHUNK, B)
         yield b0, b1, evaluate(constants if b1 - b0 == B else constants.columns(b0, b1), body, table,
-                               relative=relative)
+                               relative=relative, reach_excess=reach_excess)
 
 
 def world_positions(yz, step_length, body: BodyGeometry, table: FrameTable, out=None):

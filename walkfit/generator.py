@@ -168,7 +168,8 @@ def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, join
     V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True):
+    for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True,
+                                                    reach_excess=reach_excess):
         if reach_excess:
             yield b0, b1, kernel.root_relative(poses.yz, table), poses.unreachable, poses.reach_excess
         else:

@@ -1,12 +1,11 @@
-"""Experiments: the paper's Table 2, a T0 × C heat map, and the race of walkfit's methods against tuned peers."""
+"""Experiments: the paper's Table 2, a T0 × C heat map, the race of walkfit's methods and tuned peers."""
 from pathlib import Path
 
 import streamlit as st
 
 from ui import params, reference
 from walkfit.errors import WalkfitError
-from walkfit.experiments import PAPER_TABLE2_SCHEDULES, available_peers, run_table2
-from walkfit.experiments import race
+from walkfit.experiments import PAPER_TABLE2_SCHEDULES, available_peers, race, run_table2
 from walkfit.experiments.figures import heatmap_t0_c, t0_c_grid, table2_boxes
 from walkfit.fitting.objective import WalkObjective
 from walkfit.fitting.schedules import SCHEDULES

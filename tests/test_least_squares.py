@@ -4,7 +4,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import NEIGHBOUR_STEPS
 from walkfit.fitting import (
     PENALTY,
     REACH_WEIGHT,

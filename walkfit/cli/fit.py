@@ -287,11 +287,10 @@ def _positive(kind):
 def register(subparsers) -> None:
     """Add the ``fit`` and ``bench`` subcommands."""
     from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
-    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
-    from walkfit.fitting.schedules import SCHEDULES
-
     from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
+    from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
     from walkfit.fitting.objective import REACH_MODES
+    from walkfit.fitting.schedules import SCHEDULES
 
     p = subparsers.add_parser(
         "fit", help="fit the procedural walk to a clip or a synthetic walk",

@@ -1,8 +1,9 @@
 """Fitting a procedural walk to a reference: objective, searches, schedules, convergence.
 
 Public API (see ``docs/FITTING.md``): :class:`WalkObjective`, :func:`synthetic_reference`,
-:func:`temperature_schedule`, :func:`hill_climb`,
-:func:`anneal`, :func:`fit_least_squares` (the least-squares fit of the residuals), :func:`anneal_chains`, :func:`calibrate_c`, :func:`convergence`,
+:func:`temperature_schedule`, :func:`hill_climb`, :func:`anneal`, :func:`anneal_chains`,
+:func:`fit_least_squares` (the least-squares fit of the residuals), :func:`calibrate_c`,
+:func:`convergence`,
 :class:`FitResult`, :class:`IterationInfo`, :class:`Convergence`, :func:`decision_table` (an
 annealing run's decisions read back from its result).
 """
@@ -27,6 +28,6 @@ from walkfit.fitting.synthetic import random_hidden_vector, synthetic_reference
 __all__ = [
     "DEFAULT_WEIGHTS", "GROUPS", "PENALTY", "REACH_MODES", "REACH_WEIGHT", "SCHEDULES",
     "Convergence", "FitResult", "IterationInfo", "WalkObjective", "anneal", "anneal_chains",
-    "calibrate_c", "convergence", "decision_table", "fit_least_squares", "hill_climb", "random_hidden_vector", "synthetic_reference",
-    "temperature_schedule",
+    "calibrate_c", "convergence", "decision_table", "fit_least_squares", "hill_climb",
+    "random_hidden_vector", "synthetic_reference", "temperature_schedule",
 ]

@@ -274,7 +274,8 @@ class _Climber:
         return ClimbRecord(
             x0=x0, fun0=fun0, x=self.x, fun=self.fx, best_x=self.best.x[0].copy(),
             best_fun=float(self.best.values[0]), best_feasible=bool(self.best.feasible[0]),
-            best=np.array(best, dtype=float), current=np.array(current, dtype=float), delta=np.array(delta, dtype=float),
+            best=np.array(best, dtype=float), current=np.array(current, dtype=float),
+            delta=np.array(delta, dtype=float),
             accepted=np.array(accepted, dtype=bool), dimension=dimension, moves=moves,
             x_history=np.array(xs, dtype=float).reshape(len(xs), dim),
             nfev=EVALUATIONS_PER_ITERATION * len(self.rows), message=self.message,

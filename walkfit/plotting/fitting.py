@@ -418,7 +418,7 @@ def race_figure(curves, *, x="evaluations", clips=None, uirevision="race") -> go
     fig.update_xaxes(type="log", title_text="evaluations" if x == "evaluations" else "wall time (s)",
                      row=rows)
     fig.update_yaxes(type="log", title_text="best / best known - 1", col=1)
-    fig.update_layout(title=f"Best reachable objective against {'evaluations' if x == 'evaluations' else 'wall time'}"
-                            " (median and quartiles over seeds)",
+    against = "evaluations" if x == "evaluations" else "wall time"
+    fig.update_layout(title=f"Best reachable objective against {against} (median and quartiles over seeds)",
                       height=300 * rows + 120, uirevision=uirevision, legend={"orientation": "h"})
     return fig

@@ -133,6 +133,11 @@ def test_race_cli_writes_the_data_the_tables_and_the_figures(tmp_path, capsys):
     assert set(runs["budget"]) == {100, 300} and (runs["nfev"] <= runs["budget"]).all()
     settings = json.loads((out / "race.json").read_text())
     assert settings["command"].startswith("walkfit race") and settings["seeds"] == 2
+    curves = pd.read_csv(out / "curves.csv")
+    (out / "curves.csv").unlink()
+    assert main(["race", "--tables-only", "--out", str(out), "--best-known", str(best)]) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(out / "curves.csv"), curves)
+    assert pd.read_csv(out / "runs.csv").equals(runs)        # nothing ran again
 
 
 def test_race_cli_rejects_an_unknown_method():

@@ -131,6 +131,9 @@ def _register_race(subparsers, peers) -> None:
                    help="folder for the CSV tables, the figures and race.json (default ./race)")
     r.add_argument("--best-known", metavar="JSON", default=str(_DEFAULT_BEST_KNOWN),
                    help="best known objectives (default: the repository's data/best_known.json)")
+    r.add_argument("--tables-only", action="store_true",
+                   help="run nothing: derive the tables and figures again from the race stored "
+                        "in --out (e.g. after the best known objectives changed)")
     r.add_argument("--quiet", action="store_true",
                    help="no progress bar (there is none either when stderr is not a terminal)")
     r.set_defaults(func=run_race_command)
@@ -219,37 +222,46 @@ def run_compare_command(args) -> int:
     return 0
 
 
+def _race_result(args):
+    """The race: run now, or (``--tables-only``) the one stored in ``--out``."""
+    from walkfit.experiments.race import RaceResult, run_race
+
+    if args.tables_only:
+        return RaceResult.read(args.out)
+    start = time.perf_counter()
+    with TerminalProgress("race", unit="run", quiet=args.quiet) as progress:
+        result = run_race(args.clips, methods=args.methods, seeds=args.seeds,
+                          max_budget=args.max_budget, seed=args.seed, jobs=args.jobs,
+                          progress=progress, clip_dir=args.clip_dir)
+    result.settings.update({"command": "walkfit race " + shlex.join(sys.argv[2:]),
+                            "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                            "wall_seconds": round(time.perf_counter() - start, 1)})
+    result.write(args.out)
+    return result
+
+
 def run_race_command(args) -> int:
     """``walkfit race``."""
     from walkfit.experiments.race import (
+        anytime_curves,
         best_known_values,
         budget_table,
-        run_race,
         speed_ratios,
         stored_best_known,
+        time_to_target,
         write_race_tables,
     )
     from walkfit.experiments.table2 import markdown_table
 
     start = time.perf_counter()
     try:
-        with TerminalProgress("race", unit="run", quiet=args.quiet) as progress:
-            result = run_race(args.clips, methods=args.methods, seeds=args.seeds,
-                              max_budget=args.max_budget, seed=args.seed, jobs=args.jobs,
-                              progress=progress, clip_dir=args.clip_dir)
+        result = _race_result(args)
     except ValueError as exc:
         print(f"walkfit race: error: {exc}", file=sys.stderr)
         return 2
-    result.settings.update({"command": "walkfit race " + shlex.join(sys.argv[2:]),
-                            "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
-                            "wall_seconds": round(time.perf_counter() - start, 1)})
     best_known = best_known_values(result, stored_best_known(args.best_known))
-    result.write(args.out)
     paths = write_race_tables(result, args.out, best_known)
-    from walkfit.experiments.race import anytime_curves, time_to_target
-
-    at_budgets = budget_table(anytime_curves(result, best_known))
-    at_budgets = (100 * at_budgets).reset_index()
+    at_budgets = (100 * budget_table(anytime_curves(result, best_known))).reset_index()
     at_budgets.columns = [str(c) for c in at_budgets.columns]
     print("median excess over the best known (%), by budget:\n"
           + markdown_table(at_budgets, floatfmt=".3g"))
@@ -258,6 +270,6 @@ def run_race_command(args) -> int:
           + markdown_table(targets))
     print("\nwalkfit's fastest method against the fastest peer, to 1 %:\n"
           + markdown_table(speed_ratios(targets)))
-    print(f"\n{len(result.runs)} runs in {time.perf_counter() - start:.1f} s wall; written to "
+    print(f"\n{len(result.runs)} runs; {time.perf_counter() - start:.1f} s wall; written to "
           f"{args.out} ({', '.join(p.name for p in paths.values())})")
     return 0

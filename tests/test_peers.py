@@ -218,3 +218,14 @@ def test_walking_clips_leave_out_the_stylised_trials(cmu_dir):
     names = race.walking_clips(cmu_dir)
     assert "07_01" in names and not any(n.startswith("131_") for n in names)
     assert len(names) == len(set(names))
+
+
+def test_walkfit_against_peers_compares_the_lowest_medians(tiny_race):
+    curves = race.anytime_curves(tiny_race, race.best_known_values(tiny_race))
+    table = race.walkfit_against_peers(curves, budgets=(300,))
+    assert len(table) == 1
+    row = table.iloc[0]
+    at = curves[curves["evaluations"] == 300].set_index("method")["median"]
+    ours = at[[m for m in at.index if m in peers.WALKFIT_METHODS]]
+    assert row["walkfit_median"] == ours.min() and row["peer"] == "nelder_mead"
+    assert row["at_or_below"] == (ours.min() <= at["nelder_mead"])

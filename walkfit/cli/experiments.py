@@ -249,6 +249,7 @@ def run_race_command(args) -> int:
         speed_ratios,
         stored_best_known,
         time_to_target,
+        walkfit_against_peers,
         write_race_tables,
     )
     from walkfit.experiments.table2 import markdown_table
@@ -265,6 +266,8 @@ def run_race_command(args) -> int:
     at_budgets.columns = [str(c) for c in at_budgets.columns]
     print("median excess over the best known (%), by budget:\n"
           + markdown_table(at_budgets, floatfmt=".3g"))
+    print("\nwalkfit's best method against the best tuned peer, median over seeds:\n"
+          + markdown_table(walkfit_against_peers(anytime_curves(result, best_known)), ".6g"))
     targets = time_to_target(result, best_known)
     print("\ntime to 1 % and 0.1 % of the best known (median over seeds):\n"
           + markdown_table(targets))

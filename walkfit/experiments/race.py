@@ -435,3 +435,30 @@ def write_race_tables(result: RaceResult, folder, best_known: dict) -> dict:
         paths[name] = folder / f"{name}.html"
         race_figure(frame, x=x).write_html(paths[name], include_plotlyjs="cdn")
     return paths
+
+
+def walkfit_against_peers(curves: pd.DataFrame, budgets=RACE_BUDGETS[1:]) -> pd.DataFrame:
+    """At each budget, walkfit's best method (lowest median) against the best tuned peer.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``clip, budget, walkfit_method, walkfit_median, peer, peer_median, at_or_below`` (medians
+        of the best value over seeds; ``at_or_below``: walkfit's is not higher than the peer's).
+    """
+    from walkfit.experiments.peers import WALKFIT_METHODS
+
+    rows = []
+    part = curves[curves["evaluations"].isin(budgets)]
+    for (clip, budget), group in part.groupby(["clip", "evaluations"], sort=False):
+        ours = group[group["method"].isin(WALKFIT_METHODS)].sort_values("median")
+        theirs = group[~group["method"].isin(WALKFIT_METHODS)].sort_values("median")
+        if ours.empty or theirs.empty:
+            continue
+        ours, theirs = ours.iloc[0], theirs.iloc[0]
+        rows.append({"clip": clip, "budget": int(budget), "walkfit_method": ours["method"],
+                     "walkfit_median": ours["median"], "peer": theirs["method"],
+                     "peer_median": theirs["median"],
+                     "at_or_below": bool(ours["median"] <= theirs["median"])})
+    return pd.DataFrame(rows, columns=["clip", "budget", "walkfit_method", "walkfit_median",
+                                       "peer", "peer_median", "at_or_below"])

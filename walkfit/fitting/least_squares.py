@@ -374,6 +374,8 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
             break
         problem.start_at(start, R[0], values[0])
         problem.reach_gradient = None
-    message = (f"{len(notes)} start(s), {problem.used} evaluations: " + ", ".join(notes))
+    counts = {note: notes.count(note) for note in dict.fromkeys(notes)}
+    message = (f"{len(notes)} start(s), {problem.used} evaluations: "
+               + ", ".join(f"{n} {note}" for note, n in counts.items()))
     return _result(problem, trace, x, fun0, settings, seed, message,
                    ended_normally=not problem.stopped_by_callback)

@@ -217,6 +217,7 @@ def run_race(clips=None, *, methods=None, seeds: int = 5, max_budget: int = RACE
     for name in names:
         check_option(name, "methods", available_peers())
     references = resolve_references(walking_clips(clip_dir) if clips is None else clips, clip_dir)
+    commit = git_commit()          # the code that runs, before anything else changes it
     tasks = [_RaceTask(ref, name, k, derive_seed(seed, "race", ref.name, name, k), budget)
              for ref in references for name in names for k in range(seeds)
              for budget in _budgets_of(name, max_budget, budgets)]
@@ -231,7 +232,7 @@ def run_race(clips=None, *, methods=None, seeds: int = 5, max_budget: int = RACE
     settings = {"clips": [ref.name for ref in references], "methods": list(names),
                 "seeds": seeds, "max_budget": max_budget, "budgets": budgets, "seed": seed,
                 "ngopt_max_budget": NGOPT_MAX_BUDGET, "event_resolution": EVENT_RESOLUTION,
-                "git_commit": git_commit(), "jobs": jobs}
+                "git_commit": commit, "jobs": jobs}
     return RaceResult(runs, events, settings)
 
 

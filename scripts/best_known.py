@@ -32,7 +32,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from walkfit.attributes import VECTOR_NAMES  # noqa: E402
-from walkfit.clips import resolve_clip  # noqa: E402
+from walkfit.clips import locate_clip, resolve_clip  # noqa: E402
 from walkfit.experiments.race import walking_clips  # noqa: E402
 from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
 from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
@@ -42,6 +42,9 @@ START_SPREAD = 4.0
 
 def search(clip: str, cmu_dir: Path, starts: int, evaluations: int, seed: int) -> dict:
     """The least-squares fits of one clip from ``starts`` starts; the best and every start's."""
+    location = locate_clip(clip, folders=[cmu_dir])
+    if location.path is None:
+        raise SystemExit(f"best_known.py: clip {clip!r} is not a file in {cmu_dir}")
     ref = resolve_clip(clip, folders=[cmu_dir])
     f = WalkObjective(ref)
     x_default = f.default_vector()
@@ -54,9 +57,8 @@ def search(clip: str, cmu_dir: Path, starts: int, evaluations: int, seed: int) -
     wall = time.perf_counter() - t
     best = min(runs, key=lambda r: r.fun)
     assert f.reach_excess(best.x) == 0.0
-    path = ref.source.split(":", 1)[1] if ref.source.startswith("file:") else ref.source
     return {
-        "file": Path(path).name, "frames": int(ref.n_frames),
+        "file": Path(location.path).name, "frames": int(ref.n_frames),
         "phase_frames": list(ref.phase_frames),
         "default_objective": float(f(x_default)),
         "best_objective": float(best.fun),

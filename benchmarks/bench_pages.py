@@ -48,6 +48,8 @@ def server_times(runs: int) -> None:
 
 def browser_times(runs: int, app_dir: Path) -> None:
     sys.path.insert(0, str(REPO / "tests"))
+    from playwright.sync_api import sync_playwright
+
     from browser_app import (
         CHART_3D,
         CHROMIUM,
@@ -60,7 +62,6 @@ def browser_times(runs: int, app_dir: Path) -> None:
     )
     from browser_app import PAGES as URL_PAGES
     from conftest import find_cmu_dir
-    from playwright.sync_api import sync_playwright
 
     env = dict(os.environ, PYTHONPATH=str(app_dir))
     clips = find_cmu_dir()

@@ -70,7 +70,7 @@ def test_compare_shows_progress_on_a_terminal(monkeypatch, capsys):
     terminal = Terminal()
     monkeypatch.setattr("sys.stderr", terminal)
     assert main(["compare", "--clips", "synthetic:1", "--budget", "30", "--seeds", "1",
-                 "--optimisers", "walkfit_sa", "nelder_mead"]) == 0
+                 "--optimisers", "walkfit_sa_paper", "nelder_mead"]) == 0
     assert "compare" in terminal.getvalue() and last_count(terminal.getvalue()) == (2, 2)
 
 

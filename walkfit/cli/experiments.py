@@ -27,6 +27,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from walkfit.cli.arguments import number
+from walkfit.errors import InputError
 from walkfit.progress import TerminalProgress
 
 __all__ = ["register", "run_table2_command", "run_compare_command", "run_race_command"]
@@ -134,6 +135,10 @@ def _register_race(subparsers, peers) -> None:
     r.add_argument("--tables-only", action="store_true",
                    help="run nothing: derive the tables and figures again from the race stored "
                         "in --out (e.g. after the best known objectives changed)")
+    r.add_argument("--update", action="store_true",
+                   help="run only --methods and put their rows in place of those methods' rows "
+                        "of the race stored in --out (the other methods' rows are kept; race.json "
+                        "records the sitting of each method's rows)")
     r.add_argument("--quiet", action="store_true",
                    help="no progress bar (there is none either when stderr is not a terminal)")
     r.set_defaults(func=run_race_command)
@@ -224,10 +229,13 @@ def run_compare_command(args) -> int:
 
 def _race_result(args):
     """The race: run now, or (``--tables-only``) the one stored in ``--out``."""
-    from walkfit.experiments.race import RaceResult, run_race
+    from walkfit.experiments.race import RaceResult, replace_methods, run_race
 
     if args.tables_only:
         return RaceResult.read(args.out)
+    if args.update and not args.methods:
+        raise InputError("--update needs --methods: the methods whose rows are run again")
+    stored = RaceResult.read(args.out) if args.update else None
     start = time.perf_counter()
     with TerminalProgress("race", unit="run", quiet=args.quiet) as progress:
         result = run_race(args.clips, methods=args.methods, seeds=args.seeds,
@@ -236,6 +244,8 @@ def _race_result(args):
     result.settings.update({"command": "walkfit race " + shlex.join(sys.argv[2:]),
                             "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
                             "wall_seconds": round(time.perf_counter() - start, 1)})
+    if stored is not None:
+        result = replace_methods(stored, result)
     result.write(args.out)
     return result
 

@@ -33,8 +33,9 @@ from walkfit.errors import InputError
 from walkfit.experiments.peers import BUDGET_AWARE, available_peers, run_peer
 from walkfit.validation import check_integer, check_option
 
-__all__ = ["RACE_BUDGETS", "TARGETS", "RaceResult", "walking_clips", "run_race",
-           "anytime_curves", "time_curves", "time_to_target", "best_known_values"]
+__all__ = ["RACE_BUDGETS", "TARGETS", "RaceResult", "walking_clips", "run_race", "replace_methods",
+           "method_sittings", "anytime_curves", "time_curves", "time_to_target",
+           "best_known_values"]
 
 #: The budgets a budget-aware method runs with, and the evaluations the curves are read at.
 RACE_BUDGETS: tuple[int, ...] = (100, 300, 1000, 3000, 10000, 30000)
@@ -44,12 +45,19 @@ NGOPT_MAX_BUDGET: int = 10000
 #: Relative distances from the best known objective of the time-to-target table.
 TARGETS: tuple[float, ...] = (0.01, 0.001)
 #: A run keeps an improvement only when it lowers the best value kept by at least this fraction
-#: (and always its first and last one): the stored events stay small, the targets exact enough.
+#: (and always its first and last one, and its last one at or before each evaluation count the
+#: curves are read at): the stored events stay small, the targets exact enough, the curves exact.
 EVENT_RESOLUTION: float = 1e-4
 #: Trials of the shared clip folder that are not walks of the paper's kind (stylised walks).
 STYLISED_TRIAL_PREFIXES: tuple[str, ...] = ("131_",)
 #: Evaluations the anytime curves are read at (besides the race budgets).
 CURVE_POINTS: int = 41
+#: The settings every method's rows of one stored race share (:func:`replace_methods`).
+SHARED_SETTINGS: tuple[str, ...] = ("clips", "seeds", "max_budget", "budgets", "seed",
+                                    "ngopt_max_budget", "event_resolution")
+#: The settings of the sitting that measured a method's rows (the code, the date, the command).
+SITTING_SETTINGS: tuple[str, ...] = ("git_commit", "date", "command", "jobs", "wall_seconds",
+                                     "events_exact_at_curve_points")
 
 
 def walking_clips(clip_dir=None) -> list[str]:
@@ -87,14 +95,25 @@ class _RaceTask:
     budget: int
 
 
-def _kept_events(events) -> list:
-    """The improvements worth storing (see :data:`EVENT_RESOLUTION`)."""
+def _kept_events(events, read_at=()) -> list:
+    """The improvements worth storing (see :data:`EVENT_RESOLUTION`).
+
+    ``events`` are ``(evaluations, wall, best)`` in order; besides the first, the last and every
+    one that lowers the best kept by the resolution, the last event at or before each evaluation
+    count of ``read_at`` is kept, so that the best-so-far read there is the run's own.
+
+    >>> _kept_events([(1, 0.0, 2.0), (5, 0.0, 1.99999), (9, 0.0, 1.99998)], read_at=[6])
+    [(1, 0.0, 2.0), (5, 0.0, 1.99999), (9, 0.0, 1.99998)]
+    >>> _kept_events([(1, 0.0, 2.0), (5, 0.0, 1.99999), (9, 0.0, 1.99998)])
+    [(1, 0.0, 2.0), (9, 0.0, 1.99998)]
+    """
+    evaluations = np.array([event[0] for event in events])
+    last_before = set(np.searchsorted(evaluations, np.asarray(read_at), side="right") - 1)
     kept = []
-    for event in events:
-        if not kept or event[2] <= kept[-1][2] * (1.0 - EVENT_RESOLUTION):
+    for index, event in enumerate(events):
+        if (not kept or event[2] <= kept[-1][2] * (1.0 - EVENT_RESOLUTION)
+                or index in last_before or index == len(events) - 1):
             kept.append(event)
-    if events and kept[-1] != events[-1]:
-        kept.append(events[-1])
     return kept
 
 
@@ -108,7 +127,9 @@ def _run_race_task(task: _RaceTask) -> dict:
            "budget": task.budget}
     run = {**key, "fun": r.fun, "reachable": r.reachable, "nfev": r.nfev, "wall": r.wall,
            "run_seed": r.seed, "message": r.message}
-    events = [{**key, "nfev": n, "wall": w, "best": b} for n, w, b in _kept_events(r.events)]
+    read_at = [] if task.method in BUDGET_AWARE else curve_points(task.budget)
+    events = [{**key, "nfev": n, "wall": w, "best": b}
+              for n, w, b in _kept_events(r.events, read_at)]
     return {"run": run, "events": events}
 
 
@@ -232,8 +253,57 @@ def run_race(clips=None, *, methods=None, seeds: int = 5, max_budget: int = RACE
     settings = {"clips": [ref.name for ref in references], "methods": list(names),
                 "seeds": seeds, "max_budget": max_budget, "budgets": budgets, "seed": seed,
                 "ngopt_max_budget": NGOPT_MAX_BUDGET, "event_resolution": EVENT_RESOLUTION,
-                "git_commit": commit, "jobs": jobs}
+                "git_commit": commit, "jobs": jobs, "events_exact_at_curve_points": True}
     return RaceResult(runs, events, settings)
+
+
+def method_sittings(settings: dict) -> dict:
+    """Each method's sitting (:data:`SITTING_SETTINGS`) in a race's settings.
+
+    A race run in one sitting has them at the top level; one whose methods were measured apart
+    (:func:`replace_methods`) has them per method under ``'sittings'``.
+    """
+    own = {key: settings[key] for key in SITTING_SETTINGS if key in settings}
+    by_method = settings.get("sittings", {})
+    return {method: dict(by_method.get(method, own)) for method in settings["methods"]}
+
+
+def replace_methods(stored: RaceResult, new: RaceResult) -> RaceResult:
+    """``stored`` with the rows of ``new``'s methods in place of its own rows of those methods.
+
+    Parameters
+    ----------
+    stored, new : RaceResult
+        Races with the same :data:`SHARED_SETTINGS` (clips, seeds, budgets, master seed...).
+
+    Returns
+    -------
+    RaceResult
+        The other methods' rows of ``stored`` and every row of ``new``; the settings record each
+        method's sitting under ``'sittings'`` (:func:`method_sittings`).
+
+    Raises
+    ------
+    InputError
+        When a shared setting differs (the rows would not be comparable).
+    """
+    differing = [key for key in SHARED_SETTINGS if stored.settings.get(key) != new.settings.get(key)]
+    if differing:
+        details = "; ".join(f"{key}: stored {stored.settings.get(key)!r}, new "
+                            f"{new.settings.get(key)!r}" for key in differing)
+        raise InputError(f"cannot put the new rows into the stored race: {details}")
+    replaced = set(new.settings["methods"])
+    kept = [m for m in stored.settings["methods"] if m not in replaced]
+    sittings = {**method_sittings(stored.settings), **method_sittings(new.settings)}
+    settings = {key: stored.settings[key] for key in SHARED_SETTINGS if key in stored.settings}
+    settings["methods"] = kept + list(new.settings["methods"])
+    settings["sittings"] = {method: sittings[method] for method in settings["methods"]}
+
+    def merged(stored_rows: pd.DataFrame, new_rows: pd.DataFrame) -> pd.DataFrame:
+        return pd.concat([stored_rows[stored_rows["method"].isin(kept)], new_rows],
+                         ignore_index=True)
+
+    return RaceResult(merged(stored.runs, new.runs), merged(stored.events, new.events), settings)
 
 
 def best_known_values(result: RaceResult, stored=None) -> dict:

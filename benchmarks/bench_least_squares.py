@@ -12,7 +12,13 @@
     one-batch Jacobians, the stages, the back-off, the restarts, the budget);
 ``one stage 1e4`` / ``one stage 1e6``
     scipy's trust region without the continuation: one stage with the objective's reach weight,
-    or with the stiffest one.
+    or with the stiffest one;
+``last stage 100``
+    the last stage (1e6) allowed 100 trust-region iterations instead of ``STAGE_ITERATIONS``: a
+    polish to convergence;
+``short restarts``
+    the restarts run two stages (1e3, 1e6) instead of all three (the first start runs all three):
+    cheaper restarts, more of them.
 
 For each clip and budget it prints the objective each reaches relative to the best known
 (``data/best_known.json``) and the wall time; the variants are alternated, ``--rounds`` times
@@ -21,10 +27,12 @@ For each clip and budget it prints the objective each reaches relative to the be
 Usage::
 
     python benchmarks/bench_least_squares.py [--budgets 200 500 1000] [--rounds 3] [--clips ...]
+        [--variants ...]
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -68,23 +76,46 @@ def lm_stage(problem, x0, weight: float) -> None:
             break
 
 
-#: The variants: (stage function or None for scipy's, reach weights).
-VARIANTS = {"scipy trf": (None, lsq.REACH_WEIGHTS), "own LM": (lm_stage, lsq.REACH_WEIGHTS),
-            "one stage 1e4": (None, (1e4,)), "one stage 1e6": (None, (1e6,))}
+#: The fit's own pieces, which the variants below stand in for.
+ONE_START, ORIGINAL_STAGE = lsq._one_start, lsq._stage
+
+
+def polished_stage(problem, x0, weight: float) -> None:
+    """scipy's stage; the last (stiffest) one with up to 100 trust-region iterations."""
+    iterations = 100 if weight >= lsq.REACH_WEIGHTS[-1] else lsq.STAGE_ITERATIONS
+    ORIGINAL_STAGE(problem, x0, weight, iterations)
+
+
+#: Reach weights of a restart in the ``short restarts`` variant.
+SHORT_RESTART_WEIGHTS = (1e3, 1e6)
+
+
+def short_restart(problem, settings, reserve: int) -> str:
+    """One start; a restart (a trace already written) runs the stages of SHORT_RESTART_WEIGHTS."""
+    if len(problem.trace):
+        settings = dataclasses.replace(settings, reach_weights=SHORT_RESTART_WEIGHTS)
+    return ONE_START(problem, settings, reserve)
+
+
+#: The variants: (stage function or None for scipy's, reach weights, start function or None).
+VARIANTS = {"scipy trf": (None, lsq.REACH_WEIGHTS, None),
+            "own LM": (lm_stage, lsq.REACH_WEIGHTS, None),
+            "one stage 1e4": (None, (1e4,), None), "one stage 1e6": (None, (1e6,), None),
+            "last stage 100": (polished_stage, lsq.REACH_WEIGHTS, None),
+            "short restarts": (None, lsq.REACH_WEIGHTS, short_restart)}
 
 
 def run(variant: str, f, budget: int, seed: int):
-    stage, weights = VARIANTS[variant]
-    original = lsq._stage
-    if stage is not None:
-        lsq._stage = stage
+    stage, weights, one_start = VARIANTS[variant]
+    lsq._stage = stage or ORIGINAL_STAGE
+    lsq._one_start = one_start or ONE_START
     try:
         t = time.perf_counter()
         result = fit_least_squares(f, f.default_vector(), max_nfev=budget, seed=seed,
                                    reach_weights=weights)
         return result.fun, time.perf_counter() - t
     finally:
-        lsq._stage = original
+        lsq._stage, lsq._one_start = ORIGINAL_STAGE, ONE_START
 
 
 def main(argv=None) -> int:

@@ -221,16 +221,16 @@ def _back_off(problem: ResidualProblem, x, excess: float, anchor):
     problem._evaluate(X[:left])
 
 
-def _stage(problem: ResidualProblem, x0, weight: float) -> None:
-    """One continuation stage from ``x0`` with reach weight ``weight`` (it ends at the current
-    iterate of the problem)."""
+def _stage(problem: ResidualProblem, x0, weight: float, iterations: int = STAGE_ITERATIONS) -> None:
+    """One continuation stage from ``x0`` with reach weight ``weight``, at most ``iterations``
+    trust-region iterations long (it ends at the current iterate of the problem)."""
     problem.set_reach_weight(weight)
     objective = problem.objective
     optimize.least_squares(problem.fun, x0, jac=problem.jac,
-                                 bounds=(objective.lower, objective.upper),
-                                 x_scale=np.asarray(objective.steps, dtype=float), method="trf",
-                                 ftol=STAGE_TOLERANCE, xtol=STAGE_TOLERANCE, gtol=STAGE_TOLERANCE,
-                                 max_nfev=STAGE_ITERATIONS)
+                           bounds=(objective.lower, objective.upper),
+                           x_scale=np.asarray(objective.steps, dtype=float), method="trf",
+                           ftol=STAGE_TOLERANCE, xtol=STAGE_TOLERANCE, gtol=STAGE_TOLERANCE,
+                           max_nfev=iterations)
 
 
 def _back_to_reach(problem: ResidualProblem) -> None:

@@ -18,7 +18,9 @@
     polish to convergence;
 ``short restarts``
     the restarts run two stages (1e3, 1e6) instead of all three (the first start runs all three):
-    cheaper restarts, more of them.
+    cheaper restarts, more of them;
+``spread 0.5`` / ``spread 8`` / ``diff step 1e-8``
+    the fit with another ``restart_spread`` (default 2) or ``diff_step`` (default 1e-6).
 
 For each clip and budget it prints the objective each reaches relative to the best known
 (``data/best_known.json``) and the wall time; the variants are alternated, ``--rounds`` times
@@ -97,22 +99,26 @@ def short_restart(problem, settings, reserve: int) -> str:
     return ONE_START(problem, settings, reserve)
 
 
-#: The variants: (stage function or None for scipy's, reach weights, start function or None).
-VARIANTS = {"scipy trf": (None, lsq.REACH_WEIGHTS, None),
-            "own LM": (lm_stage, lsq.REACH_WEIGHTS, None),
-            "one stage 1e4": (None, (1e4,), None), "one stage 1e6": (None, (1e6,), None),
-            "last stage 100": (polished_stage, lsq.REACH_WEIGHTS, None),
-            "short restarts": (None, lsq.REACH_WEIGHTS, short_restart)}
+#: The variants: (stage function or None for scipy's, start function or None, fit_least_squares
+#: keywords).
+VARIANTS = {"scipy trf": (None, None, {}),
+            "own LM": (lm_stage, None, {}),
+            "one stage 1e4": (None, None, {"reach_weights": (1e4,)}),
+            "one stage 1e6": (None, None, {"reach_weights": (1e6,)}),
+            "last stage 100": (polished_stage, None, {}),
+            "short restarts": (None, short_restart, {}),
+            "spread 0.5": (None, None, {"restart_spread": 0.5}),
+            "spread 8": (None, None, {"restart_spread": 8.0}),
+            "diff step 1e-8": (None, None, {"diff_step": 1e-8})}
 
 
 def run(variant: str, f, budget: int, seed: int):
-    stage, weights, one_start = VARIANTS[variant]
+    stage, one_start, keywords = VARIANTS[variant]
     lsq._stage = stage or ORIGINAL_STAGE
     lsq._one_start = one_start or ONE_START
     try:
         t = time.perf_counter()
-        result = fit_least_squares(f, f.default_vector(), max_nfev=budget, seed=seed,
-                                   reach_weights=weights)
+        result = fit_least_squares(f, f.default_vector(), max_nfev=budget, seed=seed, **keywords)
         return result.fun, time.perf_counter() - t
     finally:
         lsq._stage, lsq._one_start = ORIGINAL_STAGE, ONE_START

@@ -3,8 +3,10 @@
 Every method of :data:`walkfit.experiments.peers.PEERS` (walkfit's least-squares fit and
 annealing, and the tuned peers) runs on every walking clip from the default attributes with
 ``seeds`` seeds, on the same objective and box, with evaluations counted by the objective
-(:func:`walkfit.experiments.peers.run_peer`). A run keeps every improvement of its best reachable
-value with the evaluations and the wall time at which it happened (its *events*). From them:
+(:func:`walkfit.experiments.peers.run_peer`). A run keeps the improvements of its best reachable
+value with the evaluations and the wall time at which they happened (its *events*: those that
+lower it by :data:`EVENT_RESOLUTION` or more, and the last one at or before every evaluation count
+the curves are read at). From them:
 
 * **anytime curves** (:func:`anytime_curves`): the median and quartiles over seeds of the best
   value after ``E`` evaluations, for ``E`` from 100 to the largest budget. A method whose search
@@ -18,6 +20,9 @@ value with the evaluations and the wall time at which it happened (its *events*)
 The clip's best known objective is the lowest of the stored one (``data/best_known.json``) and
 every run's. :func:`run_race` returns a :class:`RaceResult`; ``walkfit race`` writes its tables
 (CSV) and figures (HTML) and a ``race.json`` with the command, commit and settings.
+:func:`replace_methods` (``walkfit race --update``) puts a new sitting's rows of some methods in
+place of theirs in a stored race; ``race.json`` then records each method's sitting
+(:func:`method_sittings`): wall times of different sittings are not measured side by side.
 """
 from __future__ import annotations
 

@@ -89,7 +89,12 @@ def register(subparsers) -> None:
     group.add_argument("--tol", type=float, help="absolute convergence tolerance")
     group.add_argument("--rtol", type=float,
                        help="relative convergence tolerance (default: convergence()'s, 0.002)")
+    p.add_argument("--window-inside", action="store_true",
+                   help="the whole convergence window must lie inside the run (a run of N "
+                        "iterations cannot converge after N - window); default: the window may run "
+                        "past the last iteration, as the paper's numbers imply")
     p.add_argument("--runs-csv", metavar="PATH", help="write the per-run table (with seeds) as CSV")
+    _add_out(p, "table.csv, runs.csv and table2.json")
     p.add_argument("--beside-paper", metavar="PATH",
                    help="also write our cells beside the paper's Table 2 as Markdown "
                         "(cells of the four default styles only)")
@@ -106,8 +111,24 @@ def register(subparsers) -> None:
     q.add_argument("--optimisers", nargs="+", choices=PEERS, metavar="NAME",
                    help=f"peers to run (default: all available of {', '.join(PEERS)})")
     q.add_argument("--runs-csv", metavar="PATH", help="write the per-run table as CSV")
+    _add_out(q, "table.csv, runs.csv and compare.json")
     q.set_defaults(func=run_compare_command)
     _register_race(subparsers, PEERS)
+
+
+def _add_out(parser, files) -> None:
+    parser.add_argument("--out", metavar="DIR",
+                        help=f"also store the results in DIR ({files}: the tables, the settings, the "
+                             "command, the commit and the date), as the app's Experiments page reads "
+                             "them from data/")
+
+
+def _record(args) -> dict:
+    """What a stored result records of the command that made it."""
+    return {"command": "walkfit " + shlex.join(sys.argv[1:]) if sys.argv[1:2] == [args.command]
+            else f"walkfit {args.command}",
+            "date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "reach": getattr(args, "reach", None)}
 
 
 def _register_race(subparsers, peers) -> None:
@@ -167,7 +188,7 @@ def run_table2_command(args) -> int:
                 args.clips, runs=args.runs, iterations=args.iterations,
                 schedules=tuple(args.schedules), local_search=local_search, t0=args.t0, c=args.c,
                 seed=args.seed, window=args.window, tol=args.tol, rtol=args.rtol,
-                neighbour=args.neighbour, jobs=args.jobs,
+                neighbour=args.neighbour, truncate_window=not args.window_inside, jobs=args.jobs,
                 scheduler=args.scheduler, clip_dir=args.clip_dir, progress=progress,
                 objective_factory=objective_factory(args),
             )
@@ -176,6 +197,8 @@ def run_table2_command(args) -> int:
         return 2
     text = result.to_markdown()
     _write(args, result.table, text, result.runs)
+    if args.out:
+        result.write(args.out, **_record(args))
     print(text)
     if args.beside_paper:
         from walkfit.experiments.table2 import beside_paper, markdown_table
@@ -213,6 +236,13 @@ def run_compare_command(args) -> int:
     table = summarise_peers(runs)
     text = markdown_table(table)
     _write(args, table, text, runs)
+    if args.out:
+        from walkfit.experiments.stored import write_results
+
+        write_results(args.out, {"table.csv": table, "runs.csv": runs}, "compare.json",
+                      {"settings": {"budget": args.budget, "seeds": args.seeds, "seed": args.seed,
+                                    "clips": sorted(runs["clip"].unique().tolist())},
+                       "wall_seconds": round(time.perf_counter() - start, 1), **_record(args)})
     print(text)
     from walkfit.experiments.peers import available_peers
 

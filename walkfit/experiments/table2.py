@@ -383,6 +383,7 @@ def _run_cell(task: _CellTask) -> list[dict]:
         curve = result.trace["current"].to_numpy(dtype=float)
         to_converge, value = convergence_point(curve, task.window, task.tol, task.rtol,
                                                task.truncate)
+        inside, inside_value = convergence_point(curve, task.window, task.tol, task.rtol, False)
         rows.append({
             "clip": task.reference.name,
             "style": task.style,
@@ -395,6 +396,8 @@ def _run_cell(task: _CellTask) -> list[dict]:
             "neighbour": task.options.get("neighbour", DEFAULT_NEIGHBOUR),
             "iterations_to_converge": to_converge,
             "converged_value": value,
+            "iterations_window_inside": inside,
+            "value_window_inside": inside_value,
             "final_value": float(curve[-1]),
             "best_value": float(result.fun),
             "nit": int(result.nit),
@@ -415,7 +418,9 @@ def summarise_runs(runs: pd.DataFrame) -> pd.DataFrame:
     Returns a DataFrame with columns ``clip, style, local_search, schedule, runs, iters_mean,
     iters_std, value_mean, value_std, unconverged, best_mean, nfev_mean``; std with ddof=1;
     runs that never converged (NaN iterations) are left out of the means and counted in
-    ``unconverged``.
+    ``unconverged``. When the runs table has the column ``iterations_window_inside`` (the
+    convergence point with the whole window inside the run, see :func:`convergence_point`), the
+    table also has ``converged_window_inside``: how many of the cell's runs converge that way.
 
     Examples
     --------
@@ -437,6 +442,8 @@ def summarise_runs(runs: pd.DataFrame) -> pd.DataFrame:
         best_mean=("best_value", "mean"),
         nfev_mean=("nfev", "mean"),
     )
+    if "iterations_window_inside" in runs:
+        table["converged_window_inside"] = grouped["iterations_window_inside"].count()
     return table.reset_index()
 
 
@@ -474,8 +481,11 @@ class Table2Result:
         One row per cell (see :func:`summarise_runs`).
     runs : pandas.DataFrame
         One row per run: ``clip, style, local_search, schedule, run, seed, t0, c, neighbour,
-        iterations_to_converge, converged_value, final_value, best_value, nit, n_local, nfev,
-        task_wall``.
+        iterations_to_converge, converged_value, iterations_window_inside, value_window_inside,
+        final_value, best_value, nit, n_local, nfev, task_wall``. ``iterations_window_inside``
+        and ``value_window_inside`` are the convergence point with the whole window inside the
+        run (``truncate=False`` of :func:`convergence_point`; NaN when the run never settles that
+        way), whatever ``truncate_window`` chose for the first two.
     settings : dict
         ``seed, iterations, runs, schedules, local_search, t0, c, c_by_clip, neighbour,
         target_acceptance, window, tol, rtol, truncate_window, share_local_search, clips``.
@@ -499,6 +509,41 @@ class Table2Result:
         """The per-cell table as Markdown."""
         return markdown_table(self.table, floatfmt)
 
+    def write(self, folder, **record) -> dict:
+        """Write ``table.csv``, ``runs.csv`` and ``table2.json`` into ``folder``; their paths.
+
+        ``table2.json`` holds :attr:`settings`, the wall time, the git commit of the code that ran
+        and whatever ``record`` adds (the CLI adds the command and the date); see
+        :func:`walkfit.experiments.stored.write_results`. :meth:`read` reads the folder back.
+        """
+        from walkfit.experiments.stored import write_results
+
+        return write_results(folder, {"table.csv": self.table, "runs.csv": self.runs},
+                             "table2.json", {"settings": self.settings,
+                                             "wall_seconds": round(self.wall, 1), **record})
+
+    @classmethod
+    def read(cls, folder) -> Table2Result:
+        """A result written by :meth:`write`; its settings hold the record's commit, command and date.
+
+        The references are not stored, so :meth:`rerun_cell` needs a result :func:`run_table2`
+        returned.
+
+        Raises
+        ------
+        walkfit.errors.InputError
+            When a file is missing or damaged, naming the file.
+        """
+        from walkfit.experiments.stored import read_results
+
+        frames, record = read_results(folder, {"table.csv": _TABLE_COLUMNS, "runs.csv": _RUN_COLUMNS},
+                                      "table2.json", "walkfit table2")
+        if not isinstance(record.get("settings"), dict):
+            raise InputError(f"{folder}: table2.json has no 'settings' object")
+        settings = {**record["settings"], **{k: v for k, v in record.items() if k != "settings"}}
+        return cls(frames["table.csv"], frames["runs.csv"], settings,
+                   float(record.get("wall_seconds", float("nan"))))
+
     def rerun_cell(self, clip, local_search, schedule, objective_factory=None) -> pd.DataFrame:
         """Run one cell again from its recorded seeds; returns its run rows (wall column dropped)."""
         references = {r.name: r for r in self.references}
@@ -517,6 +562,13 @@ class Table2Result:
                          settings["rtol"], settings["truncate_window"],
                          settings["share_local_search"], objective_factory)
         return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
+
+
+#: Columns a stored Table 2 must have (:meth:`Table2Result.read`).
+_TABLE_COLUMNS = ("clip", "local_search", "schedule", "iters_mean", "iters_std", "value_mean",
+                  "value_std")
+_RUN_COLUMNS = ("clip", "local_search", "schedule", "run", "seed", "iterations_to_converge",
+                "converged_value")
 
 
 def _run_options(t0, c, neighbour) -> dict:

@@ -29,7 +29,8 @@ from pathlib import Path
 from walkfit.cli.arguments import number
 from walkfit.progress import TerminalProgress
 
-__all__ = ["register", "run_table2_command", "run_compare_command", "run_race_command"]
+__all__ = ["register", "run_table2_command", "run_compare_command", "run_race_command",
+           "run_t0c_command", "t0c_pivot"]
 
 
 _positive_int = number(int, at_least=1)
@@ -114,6 +115,35 @@ def register(subparsers) -> None:
     _add_out(q, "table.csv, runs.csv and compare.json")
     q.set_defaults(func=run_compare_command)
     _register_race(subparsers, PEERS)
+    _register_t0c(subparsers, SCHEDULES, NEIGHBOURS)
+
+
+def _register_t0c(subparsers, schedules, neighbours) -> None:
+    g = subparsers.add_parser(
+        "t0c", help="the T0 x C grid of the paper's Fig. 11",
+        description="Anneal one clip over a grid of start temperatures T0 and constants C, a few "
+                    "runs per pair and schedule, and print the mean final objective per pair.")
+    g.add_argument("--clip", default="07_01", help="clip name, file or synthetic[:K] (default 07_01)")
+    g.add_argument("--clip-dir", metavar="DIR", help="folder for clip names")
+    g.add_argument("--t0", nargs="+", type=number(float, above=0), default=[100.0, 400.0, 1000.0],
+                   help="start temperatures (default 100 400 1000)")
+    g.add_argument("--c", nargs="+", type=number(float, above=0),
+                   default=[2.0, 20.0, 200.0, 2000.0, 20000.0],
+                   help="values of C (default 2 20 200 2000 20000)")
+    g.add_argument("--schedules", nargs="+", choices=schedules, default=["power", "linear"],
+                   help="cooling schedules (default: power linear)")
+    g.add_argument("--runs", type=_positive_int, default=3, help="runs per pair (default 3)")
+    g.add_argument("--iterations", type=_positive_int, default=1000,
+                   help="iterations per run (default 1000)")
+    g.add_argument("--neighbour", choices=neighbours, default=None,
+                   help="simulated annealing's random neighbour (default: anneal's, 'mixed')")
+    g.add_argument("--seed", type=int, default=0, help="master seed (default 0)")
+    g.add_argument("--reach", choices=("continuous", "penalty"), default="continuous",
+                   help="how a clamped reach enters the objective (default continuous)")
+    g.add_argument("--quiet", action="store_true",
+                   help="no progress bar (there is none either when stderr is not a terminal)")
+    _add_out(g, "grid.csv and t0c.json")
+    g.set_defaults(func=run_t0c_command)
 
 
 def _add_out(parser, files) -> None:
@@ -305,4 +335,51 @@ def run_race_command(args) -> int:
           + markdown_table(speed_ratios(targets)))
     print(f"\n{len(result.runs)} runs; {time.perf_counter() - start:.1f} s wall; written to "
           f"{args.out} ({', '.join(p.name for p in paths.values())})")
+    return 0
+
+
+def t0c_pivot(grid):
+    """The mean final objective per schedule and T0 (rows) and C (columns) of a T0 x C grid."""
+    return grid.pivot_table(index=["schedule", "t0"], columns="c", values="final_value",
+                            aggfunc="mean").reset_index()
+
+
+def run_t0c_command(args) -> int:
+    """``walkfit t0c``."""
+    import pandas as pd
+
+    from walkfit.experiments.figures import t0_c_grid
+    from walkfit.experiments.table2 import make_objective, markdown_table, resolve_references
+
+    start = time.perf_counter()
+    try:
+        reference = resolve_references([args.clip], args.clip_dir)[0]
+        objective = make_objective(reference, objective_factory(args))
+        x0 = objective.default_vector()
+        frames = []
+        with TerminalProgress("t0c", unit="pair", quiet=args.quiet) as progress:
+            for schedule in args.schedules:
+                grid = t0_c_grid(objective, x0, args.t0, args.c, runs=args.runs,
+                                 iterations=args.iterations, schedule=schedule,
+                                 neighbour=args.neighbour, seed=args.seed, progress=progress)
+                frames.append(grid.assign(schedule=schedule))
+    except ValueError as exc:
+        print(f"walkfit t0c: error: {exc}", file=sys.stderr)
+        return 2
+    grid = pd.concat(frames, ignore_index=True)
+    grid.insert(0, "clip", reference.name)
+    table = t0c_pivot(grid)
+    table.columns = [f"C = {c:g}" if isinstance(c, float) else c for c in table.columns]
+    print(f"mean final objective of {args.runs} runs on {reference.name} "
+          f"(start {float(objective(x0[None, :])[0]):.4g}):\n" + markdown_table(table))
+    wall = time.perf_counter() - start
+    if args.out:
+        from walkfit.experiments.stored import write_results
+
+        write_results(args.out, {"grid.csv": grid}, "t0c.json",
+                      {"settings": {k: getattr(args, k) for k in
+                                    ("clip", "t0", "c", "schedules", "runs", "iterations",
+                                     "neighbour", "seed")},
+                       "wall_seconds": round(wall, 1), **_record(args)})
+    print(f"\n{len(grid)} runs x {args.iterations} iterations in {wall:.1f} s wall")
     return 0

@@ -1,4 +1,4 @@
-"""The paper's experiment figures (Fig. 8-11), a T0 x C heat map and Table 2 box plots, in plotly.
+"""The paper's experiment figures (Fig. 8-12), a T0 x C heat map and Table 2 box plots, in plotly.
 
 Two kinds of functions:
 
@@ -16,6 +16,7 @@ Two kinds of functions:
 | Fig. 9, effect of C | :func:`c_runs` | :func:`fig9_c` |
 | Fig. 10, with and without local search | :func:`local_search_runs` | :func:`fig10_local_search` |
 | Fig. 11, a failing T0/C pair | :func:`t0_c_grid`, :func:`failing_pair` | :func:`fig11_failure` |
+| Fig. 12, the fitted walk and the mocap one | :func:`fitted_walk_measures` | :func:`fig12_fitted_walk` |
 | T0 x C heat map | :func:`t0_c_grid` | :func:`heatmap_t0_c` |
 | Table 2 spread | :func:`walkfit.experiments.run_table2` | :func:`table2_boxes` |
 """
@@ -44,6 +45,8 @@ __all__ = [
     "fig9_c",
     "fig10_local_search",
     "fig11_failure",
+    "fitted_walk_measures",
+    "fig12_fitted_walk",
     "heatmap_t0_c",
     "table2_boxes",
 ]
@@ -309,8 +312,12 @@ def _schedule_rank(name) -> int:
 # Runs
 
 
-def _fit_options(t0, c):
-    return {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
+def _fit_options(t0, c, neighbour=None):
+    """``anneal``'s options that are set: ``t0`` and ``c`` as floats, the neighbour's name."""
+    options = {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
+    if neighbour is not None:
+        options["neighbour"] = neighbour
+    return options
 
 
 def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedule=DEFAULT_SCHEDULE,
@@ -349,7 +356,7 @@ def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedul
 
 
 def c_runs(objective, x0, cs, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT_SCHEDULE, t0=None,
-           local_search=False, seed=0) -> dict:
+           local_search=False, neighbour=None, seed=0) -> dict:
     """Fig. 9's runs: one annealing run per value of C.
 
     Parameters
@@ -359,6 +366,8 @@ def c_runs(objective, x0, cs, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT
     cs : sequence of float
         Values of C, each > 0.
     iterations : int, default 1000
+    neighbour : {'mixed', 'one-attribute'}, optional
+        Simulated annealing's neighbour (default: ``anneal``'s, ``'mixed'``).
     seed : int, default 0
         Master seed.
 
@@ -374,12 +383,12 @@ def c_runs(objective, x0, cs, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT
         c = check_positive(c, "cs")
         out[f"C = {c:g}"] = anneal(objective, x0, schedule=schedule, iterations=iterations,
                                    local_search=local_search, seed=derive_seed(seed, "fig9", f"{c:g}"),
-                                   **_fit_options(t0, c))
+                                   **_fit_options(t0, c, neighbour))
     return out
 
 
 def local_search_runs(objective, x0, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT_SCHEDULE,
-                      t0=None, c=None, seed=0) -> dict:
+                      t0=None, c=None, neighbour=None, seed=0) -> dict:
     """Fig. 10's runs: the same seed with and without local search.
 
     Parameters
@@ -388,6 +397,8 @@ def local_search_runs(objective, x0, *, iterations=DEFAULT_ITERATIONS, schedule=
         As :func:`iteration_count_runs`.
     iterations : int, default 1000
         The budget of both runs (local search included, as in the paper's Fig. 10).
+    neighbour : {'mixed', 'one-attribute'}, optional
+        As :func:`c_runs`.
     seed : int, default 0
         Master seed; both runs use ``derive_seed(seed, 'fig10')``.
 
@@ -401,15 +412,16 @@ def local_search_runs(objective, x0, *, iterations=DEFAULT_ITERATIONS, schedule=
     run_seed = derive_seed(seed, "fig10")
     return {
         label: anneal(objective, x0, schedule=schedule, iterations=iterations,
-                      local_search=with_local_search, seed=run_seed, **_fit_options(t0, c))
+                      local_search=with_local_search, seed=run_seed,
+                      **_fit_options(t0, c, neighbour))
         for label, with_local_search in (("with local search", True),
                                          ("without local search", False))
     }
 
 
 def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=DEFAULT_ITERATIONS,
-              schedule=DEFAULT_SCHEDULE, local_search=False, window=DEFAULT_WINDOW, seed=0,
-              progress=None) -> pd.DataFrame:
+              schedule=DEFAULT_SCHEDULE, local_search=False, window=DEFAULT_WINDOW, neighbour=None,
+              seed=0, progress=None) -> pd.DataFrame:
     """Runs over a T0 x C grid, ``runs`` batched chains per pair; one row per run.
 
     Parameters
@@ -424,6 +436,8 @@ def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=DEFAULT_ITERATIONS,
     local_search : bool, default False
     window : int, default 200
         Convergence window for ``iterations_to_converge`` / ``converged_value``.
+    neighbour : {'mixed', 'one-attribute'}, optional
+        As :func:`c_runs`.
     seed : int, default 0
         Master seed; run seeds ``derive_seed(seed, 't0c', str(t0), str(c), k)``.
     progress : callable or None
@@ -449,8 +463,9 @@ def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=DEFAULT_ITERATIONS,
     for t0 in t0s:
         for c in cs:
             seeds = [derive_seed(seed, "t0c", f"{t0:g}", f"{c:g}", k) for k in range(runs)]
-            results = anneal_chains(objective, x0, seeds=seeds, schedule=schedule, t0=float(t0),
-                                    c=float(c), iterations=iterations, local_search=local_search)
+            results = anneal_chains(objective, x0, seeds=seeds, schedule=schedule,
+                                    iterations=iterations, local_search=local_search,
+                                    **_fit_options(t0, c, neighbour))
             for k, (run_seed, r) in enumerate(zip(seeds, results)):
                 cur = r.trace["current"].to_numpy(dtype=float)
                 to_converge, val = convergence_point(cur, window)
@@ -480,3 +495,106 @@ def failing_pair(grid: pd.DataFrame) -> tuple[float, float]:
     score = (grid["final_value"] / grid["start_value"]).groupby([grid["t0"], grid["c"]]).mean()
     t0, c = score.idxmax()
     return float(t0), float(c)
+
+
+# --------------------------------------------------------------------------------------------
+# Fig. 12: the fitted walk beside the mocap one
+
+
+def _cycle_of(reference, x):
+    """The procedural gait cycle of ``x`` on the reference's skeleton and phase frames."""
+    from walkfit.generator import generate_cycle
+
+    return generate_cycle(np.asarray(x, dtype=float), reference.phase_frames, reference.skeleton,
+                          frame_rate=reference.frame_rate)
+
+
+def fitted_walk_measures(objective, vectors) -> pd.DataFrame:
+    """Fig. 12 in numbers: how close the walks of some vectors come to the mocap walk.
+
+    Parameters
+    ----------
+    objective : walkfit.fitting.WalkObjective
+        The fit's objective; its ``reference`` is the mocap walk.
+    vectors : mapping of str to array_like, shape (14,)
+        Label -> attribute vector (e.g. ``{'default': x0, 'fitted': result.x}``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per quantity: the objective (m²), the RMS position error per joint group and
+        over all joints (cm, :meth:`walkfit.fitting.WalkObjective.rms_cm`), then the step length
+        (m), the forward angle (rear leg at K2), the backward angle (front leg at K3) and the arm
+        swing (degrees) measured on each walk (:func:`walkfit.measures.measure_key_frames`).
+        Columns ``quantity, unit, mocap`` (NaN for the objective and the errors) and one per
+        label.
+
+    Examples
+    --------
+    >>> from walkfit.fitting import WalkObjective
+    >>> from walkfit.fitting.synthetic import synthetic_reference
+    >>> f = WalkObjective(synthetic_reference(seed=1))
+    >>> t = fitted_walk_measures(f, {'hidden': f.reference.hidden_vector})
+    >>> bool(t.loc[t['quantity'] == 'RMS error: all', 'hidden'].item() < 1e-6)
+    True
+    """
+    from walkfit.measures import measure_key_frames
+
+    reference = objective.reference
+    vectors = {label: np.asarray(x, dtype=float) for label, x in vectors.items()}
+    rms = {label: objective.rms_cm(x) for label, x in vectors.items()}
+    rows = [{"quantity": "objective", "unit": "m²", "mocap": float("nan"),
+             **{label: float(objective(x[None, :])[0]) for label, x in vectors.items()}}]
+    rows += [{"quantity": f"RMS error: {group}", "unit": "cm", "mocap": float("nan"),
+              **{label: float(rms[label][group]) for label in vectors}}
+             for group in next(iter(rms.values())).index]
+    walks = {"mocap": measure_key_frames(reference.positions, reference.key_frames)}
+    for label, x in vectors.items():
+        cycle = _cycle_of(reference, x)
+        walks[label] = measure_key_frames(cycle.positions, cycle.key_frames)
+    for quantity, unit in (("step_length", "m"), ("forward_angle", "deg"),
+                           ("backward_angle", "deg"), ("arm_swing", "deg")):
+        rows.append({"quantity": quantity.replace("_", " "), "unit": unit,
+                     **{label: float(getattr(m, quantity)) for label, m in walks.items()}})
+    return pd.DataFrame(rows, columns=["quantity", "unit", "mocap", *vectors])
+
+
+def fig12_fitted_walk(reference, x, *, key_frames=("K1_left", "K2_left", "K3_left"),
+                      title=None) -> go.Figure:
+    """Fig. 12: the fitted walk (red) over the mocap walk (blue), side view at the key frames.
+
+    Parameters
+    ----------
+    reference : walkfit.reference.ReferenceWalk
+        The mocap walk.
+    x : array_like, shape (14,)
+        The fitted attribute vector (generated on the reference's skeleton and phase frames).
+    key_frames : sequence of str
+        Key frames drawn, each in both walks' ``key_frames`` (K1 is frame 0 of both cycles).
+    title : str, optional
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        A side (sagittal) strobe view: the mocap walk's traces first, then the fitted walk's.
+    """
+    from walkfit.plotting import MOCAP_COLOUR, PROCEDURAL_COLOUR
+    from walkfit.plotting.walk2d import side_view
+
+    cycle = _cycle_of(reference, x)
+    frames = {}
+    for label, walk_frames in (("mocap", reference.key_frames), ("fitted", cycle.key_frames)):
+        known = {"K1_left": 0, **walk_frames}
+        missing = [k for k in key_frames if k not in known]
+        if missing:
+            raise InputError(f"key_frames: {', '.join(missing)} not among the {label} walk's key "
+                             f"frames {sorted(known)}")
+        frames[label] = [int(known[k]) for k in key_frames]
+    fig = side_view(reference.positions, reference.skeleton.parents, frames["mocap"],
+                    color=MOCAP_COLOUR, name=f"mocap {reference.name}", fade=False,
+                    title=title or f"Fig. 12: the fitted walk over the mocap walk {reference.name} "
+                                   f"({', '.join(key_frames)})")
+    fitted = side_view(cycle.positions, reference.skeleton.parents, frames["fitted"],
+                       color=PROCEDURAL_COLOUR, name="fitted walk", fade=False)
+    fig.add_traces(list(fitted.data))
+    return fig

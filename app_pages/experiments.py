@@ -1,9 +1,7 @@
-"""Experiments: the paper's Table 2, a T0 × C heat map, the race of walkfit's methods and tuned peers."""
-from pathlib import Path
-
+"""Experiments: the last measured results first, then Table 2, a T0 × C grid and a race to run again."""
 import streamlit as st
 
-from ui import params, reference
+from ui import params, reference, stored_results
 from walkfit.errors import WalkfitError
 from walkfit.experiments import PAPER_TABLE2_SCHEDULES, available_peers, race, run_table2
 from walkfit.experiments.figures import heatmap_t0_c, t0_c_grid, table2_boxes
@@ -13,21 +11,75 @@ from walkfit.mocap.cmu import DEFAULT_STYLES
 from walkfit.plotting import fitting as fitplots
 
 TABLE2_KEY, GRID_KEY, RACE_KEY = "_wf_table2", "_wf_t0c", "_wf_race"
-#: The race written by ``walkfit race --out data/race`` (its commit is in race.json).
-STORED_RACE = Path(__file__).resolve().parents[1] / "data" / "race"
-BEST_KNOWN = Path(__file__).resolve().parents[1] / "data" / "best_known.json"
 
 st.title("Experiments")
 st.markdown(
     "The paper compares its settings by running each one many times and asking two questions: "
     "**how many iterations until the objective curve settles** (it has *converged* at iteration i "
     "when the next 200 values all stay within a small tolerance of the value at i) and **how "
-    "good the settled value is**. Runs take from seconds to minutes: start small."
+    "good the settled value is**. First the results as last measured (`docs/RESULTS.md` says what "
+    "they show); below, run them again on the current reference walk. Runs take from seconds to "
+    "minutes: start small."
 )
 params.share_caption()
 ref = reference.current_reference()
 CURRENT = "current reference walk"
 clip_options = [CURRENT] + [f"{trial} ({style})" for style, trial in DEFAULT_STYLES.items()]
+
+st.header("As last measured")
+tab_table2, tab_grid, tab_peers, tab_race = st.tabs(
+    ["Table 2", "T0 × C", "Optimisers at 1000 evaluations", "The race"])
+with tab_table2:
+    stored_table2 = stored_results.show("Table 2", stored_results.table2)
+    if stored_table2 is not None:
+        settings = stored_table2.settings
+        st.caption(stored_results.measured(settings) + f" Neighbour {settings['neighbour']}, C "
+                   f"{'calibrated per clip' if settings['c'] == 'auto' else settings['c']}, "
+                   f"{settings['runs']} runs of {settings['iterations']} iterations per cell; "
+                   "*converged_window_inside* counts the runs that converge with the whole 200-iteration "
+                   "window inside the run.")
+        st.dataframe(stored_table2.table, hide_index=True, width="stretch", key="stored_table2")
+with tab_grid:
+    stored_grid = stored_results.show("T0 × C grid", stored_results.t0c_grid)
+    if stored_grid is not None:
+        grid_runs, grid_record = stored_grid
+        schedule = st.radio("Schedule", sorted(grid_runs["schedule"].unique()), horizontal=True,
+                            key="stored_t0c_schedule")
+        shown_grid = grid_runs[grid_runs["schedule"] == schedule]
+        st.plotly_chart(heatmap_t0_c(shown_grid, "final_value"), key="stored_t0c_heatmap", width="stretch")
+        st.caption(stored_results.measured(grid_record) + f" Clip {grid_runs['clip'].iloc[0]}, "
+                   f"{grid_record['settings']['runs']} runs per pair; each cell is the mean final objective.")
+with tab_peers:
+    stored_peers = stored_results.show("optimiser comparison", stored_results.comparison)
+    if stored_peers is not None:
+        peers_table, peers_runs, peers_record = stored_peers
+        st.dataframe(peers_table, hide_index=True, width="stretch", key="stored_peers")
+        st.plotly_chart(fitplots.peers_figure(peers_runs), key="stored_peers_chart", width="stretch")
+        st.caption(stored_results.measured(peers_record) + f" {peers_record['settings']['seeds']} seeds, "
+                   f"{peers_record['settings']['budget']} evaluations per run.")
+with tab_race:
+    st.markdown("Every method gets the same objective, start and box and is counted by the same evaluation "
+                "counter; each curve is the best reachable objective so far, as the excess over the best "
+                "known (median over seeds, the band the quartiles). *walkfit_least_squares* fits the "
+                "residuals by least squares; *walkfit_sa_paper* is the paper's annealing.")
+    axis = st.segmented_control("Against", ("evaluations", "wall time"), default="evaluations",
+                                required=True, key="race_axis", **params.BOUND)
+    x_column = "evaluations" if axis == "evaluations" else "wall"
+    stored_race = stored_results.show("race", stored_results.race_curves)
+    if stored_race is not None:
+        curves, timed, race_settings = stored_race
+        shown = st.multiselect("Clips", race_settings["clips"], default=race_settings["clips"][:2],
+                               key="race_clips", **params.BOUND)
+        st.plotly_chart(fitplots.race_figure(curves if x_column == "evaluations" else timed, x=x_column,
+                                             clips=shown), key="race_stored_chart", width="stretch")
+        st.caption(f"Stored: `{race_settings.get('command', 'walkfit race')}`. "
+                   + stored_results.measured(race_settings)
+                   + f" {race_settings['seeds']} seeds, budgets up to {race_settings['max_budget']:,} "
+                   "evaluations.")
+
+st.header("Run them again")
+st.markdown("The buttons below compute on the current reference walk; what they compute stays below its "
+            "form for this session, beside the stored results above.")
 
 
 def progress_bar(label):
@@ -44,7 +96,7 @@ def chosen_references(labels):
     return refs
 
 
-st.header("Table 2: styles × local search × cooling schedule")
+st.subheader("Table 2: styles × local search × cooling schedule")
 with st.form("table2_form"):
     clips = st.multiselect("Clips", clip_options, default=[CURRENT], key="t2_clips", **params.BOUND,
                            help=f"The current reference walk is {ref.name!r} ({ref.source}).")
@@ -86,7 +138,7 @@ if table2 is not None:
     st.download_button("Download the runs (CSV)", table2.runs.to_csv(index=False), "table2_runs.csv",
                        mime="text/csv", key="t2_download", on_click="ignore")
 
-st.header("Start temperature × C")
+st.subheader("Start temperature × C")
 st.markdown("Fig. 11 of the paper: with a bad pair the search climbs and never comes down. Each cell "
             "is the mean final objective of a few runs on the current reference walk.")
 with st.form("t0c_form"):
@@ -118,35 +170,7 @@ if grid is not None:
 
 
 
-@st.cache_data(show_spinner=False)
-def stored_race(folder: str):
-    """The stored race's curves against evaluations and wall time, and its settings."""
-    result = race.RaceResult.read(folder)
-    best = race.best_known_values(result, race.stored_best_known(BEST_KNOWN))
-    return race.anytime_curves(result, best), race.time_curves(result, best), result.settings
-
-
-st.header("The race: walkfit's methods against optimisers tuned as their users would tune them")
-st.markdown("Every method gets the same objective, start and box and is counted by the same evaluation "
-            "counter; each curve is the best reachable objective so far, as the excess over the best known "
-            "(median over seeds, the band the quartiles). *walkfit_least_squares* fits the residuals by "
-            "least squares; *walkfit_sa_paper* is the paper's annealing.")
-axis = st.segmented_control("Against", ("evaluations", "wall time"), default="evaluations", required=True,
-                            key="race_axis", **params.BOUND)
-x_column = "evaluations" if axis == "evaluations" else "wall"
-try:
-    curves, timed, settings = stored_race(str(STORED_RACE))
-except WalkfitError as err:
-    st.info(f"No stored race: {err}")
-else:
-    shown = st.multiselect("Clips", settings["clips"], default=settings["clips"][:2], key="race_clips",
-                           **params.BOUND)
-    st.plotly_chart(fitplots.race_figure(curves if x_column == "evaluations" else timed, x=x_column,
-                                         clips=shown), key="race_stored_chart", width="stretch")
-    st.caption(f"Stored: `{settings.get('command', 'walkfit race')}` at commit "
-               f"{str(settings.get('git_commit'))[:12]}, {settings.get('date', '')}: {settings['seeds']} "
-               f"seeds, budgets up to {settings['max_budget']:,} evaluations.")
-
+st.subheader("A short race")
 with st.form("race_form"):
     r1, r2 = st.columns(2)
     methods = r1.multiselect("Methods", available_peers(),

@@ -81,10 +81,11 @@ def fig9(references, seeds) -> pd.DataFrame:
             objective = WalkObjective(ref)
             x0 = objective.default_vector()
             calibrated = _c_of("auto", ref, neighbour)
+            cs = sorted((200.0, 2000.0, calibrated, 20000.0))
             for seed in range(seeds):
-                runs = figures.c_runs(objective, x0, [200.0, 2000.0, calibrated, 20000.0],
-                                      schedule="power", neighbour=neighbour, seed=seed)
-                for c_value, result in zip((200.0, 2000.0, calibrated, 20000.0), runs.values()):
+                runs = figures.c_runs(objective, x0, cs, schedule="power", neighbour=neighbour,
+                                      seed=seed)
+                for c_value, result in zip(cs, runs.values()):
                     rows.append({"neighbour": neighbour, "clip": ref.name,
                                  "C": round(c_value), **_curve_numbers(result)})
     return _summary(rows, ["neighbour", "clip", "C"])

@@ -603,7 +603,8 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     assert result.settings["neighbour"] == "one-attribute"
     assert (result.runs["neighbour"] == "one-attribute").all()
     assert any("one-attribute neighbour" in c.value for c in at.caption)
-    table = at.dataframe[0].value
+    shown = [d.value for d in at.dataframe]
+    table = next(t for t in shown if t.reset_index(drop=True).equals(result.table))
     assert len(table) == 2 and set(table["local_search"]) == {True, False}
     assert (table["runs"] == 2).all()
     boxes = figure(at, "table2_boxes")
@@ -628,6 +629,54 @@ def test_experiments_page_draws_the_stored_race():
     names = {t["name"] for t in stored["data"] if "name" in t}
     assert "walkfit_least_squares" in names and "walkfit_sa_paper" in names
     assert any("Stored: `walkfit race" in c.value for c in at.caption)
+
+
+def test_experiments_page_shows_the_stored_results_without_pressing_anything():
+    from walkfit.experiments.stored import read_comparison, read_t0c_grid
+    from walkfit.experiments.table2 import Table2Result
+
+    data = Path(__file__).resolve().parents[1] / "data"
+    at = open_page("app_pages/experiments.py")
+    assert not at.warning, [w.value for w in at.warning]
+    table2 = Table2Result.read(data / "table2")
+    shown = [d.value.reset_index(drop=True) for d in at.dataframe]
+    assert any(t.equals(table2.table) for t in shown), "the stored Table 2 is not on the page"
+    peers_table, _, peers_record = read_comparison(data / "compare")
+    assert any(t.equals(peers_table) for t in shown), "the stored comparison is not on the page"
+    captions = "\n".join(c.value for c in at.caption)
+    for record in (table2.settings, peers_record, read_t0c_grid(data / "t0c")[1]):
+        assert record["git_commit"][:12] in captions and record["date"] in captions
+    grid, _ = read_t0c_grid(data / "t0c")
+    schedule = at.radio(key="stored_t0c_schedule").value
+    part = grid[grid["schedule"] == schedule]
+    expected = part.pivot_table(index="t0", columns="c", values="final_value", aggfunc="mean")
+    heat = figure(at, "stored_t0c_heatmap")
+    assert np.allclose(np.asarray(heat["data"][0]["customdata"], dtype=float), expected.to_numpy())
+    assert figure(at, "stored_peers_chart")["data"]
+
+
+def test_experiments_page_explains_a_damaged_stored_file_and_still_runs(tmp_path, monkeypatch):
+    import shutil
+
+    from ui import stored_results
+
+    damaged = tmp_path / "table2"
+    shutil.copytree(stored_results.DATA / "table2", damaged)
+    (damaged / "table.csv").write_text("not,a\ntable 2\n", encoding="utf-8")
+    monkeypatch.setattr(stored_results, "TABLE2", damaged)
+    monkeypatch.setattr(stored_results, "T0C", tmp_path / "no_grid_here")
+    at = open_page("app_pages/experiments.py")
+    warnings = "\n".join(w.value for w in at.warning)
+    assert "table.csv" in warnings and "expected the columns" in warnings
+    assert "no_grid_here" in warnings and "t0c.json" in warnings
+    assert figure(at, "stored_peers_chart")["data"], "one damaged folder hides the others"
+    at.multiselect(key="t2_schedules").set_value(["power"])
+    at.slider(key="t2_runs").set_value(2)
+    at.slider(key="t2_iterations").set_value(50)
+    next(b for b in at.button if b.label == "Run Table 2").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert len(at.session_state["_wf_table2"].runs) == 4
+    assert "table.csv" in "\n".join(w.value for w in at.warning)
 
 
 def test_experiments_page_grid_refuses_bad_numbers():

@@ -16,7 +16,13 @@ import pandas as pd
 
 from walkfit.errors import InputError
 
-__all__ = ["write_results", "read_results", "json_ready"]
+__all__ = ["write_results", "read_results", "read_t0c_grid", "read_comparison", "json_ready",
+           "T0C_COLUMNS", "COMPARISON_COLUMNS"]
+
+#: Columns a stored T0 x C grid (``walkfit t0c --out``) must have.
+T0C_COLUMNS = ("clip", "schedule", "t0", "c", "run", "start_value", "final_value")
+#: Columns a stored optimiser comparison (``walkfit compare --out``) must have, per table.
+COMPARISON_COLUMNS = {"table.csv": ("clip", "optimiser"), "runs.csv": ("clip", "optimiser", "fun")}
 
 
 def json_ready(value):
@@ -96,3 +102,15 @@ def read_results(folder, tables: dict, record_name: str, command: str) -> tuple[
     if not isinstance(record, dict):
         raise InputError(f"{folder / record_name}: expected a JSON object, got {type(record).__name__}")
     return frames, record
+
+
+def read_t0c_grid(folder) -> tuple[pd.DataFrame, dict]:
+    """The grid ``walkfit t0c --out FOLDER`` stored (one row per run) and its record."""
+    frames, record = read_results(folder, {"grid.csv": T0C_COLUMNS}, "t0c.json", "walkfit t0c")
+    return frames["grid.csv"], record
+
+
+def read_comparison(folder) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """The table and runs ``walkfit compare --out FOLDER`` stored, and its record."""
+    frames, record = read_results(folder, COMPARISON_COLUMNS, "compare.json", "walkfit compare")
+    return frames["table.csv"], frames["runs.csv"], record

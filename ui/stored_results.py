@@ -1,0 +1,102 @@
+"""The Experiments page's stored results: the last measured Table 2, T0 x C grid, comparison and race.
+
+Each is a folder under ``data/`` written by the command that regenerates it (``walkfit table2
+--out data/table2``, ``walkfit t0c --out data/t0c``, ``walkfit compare --out data/compare``,
+``walkfit race --out data/race``), with a JSON record of the command, the commit and the date.
+Each loader reads the module's folder constant when called (None), so a test can point it
+elsewhere. The loaders are cached per folder and files' modification times, so a regenerated folder is read
+again; a missing or damaged file raises :class:`walkfit.errors.WalkfitError` naming it, which
+:func:`show` turns into a message on the page while the rest of the page goes on.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import streamlit as st
+
+from walkfit.errors import WalkfitError
+from walkfit.experiments import race
+from walkfit.experiments.stored import read_comparison, read_t0c_grid
+from walkfit.experiments.table2 import Table2Result
+
+#: The repository's data folder.
+DATA = Path(__file__).resolve().parents[1] / "data"
+TABLE2, T0C, COMPARISON, RACE = (DATA / name for name in ("table2", "t0c", "compare", "race"))
+BEST_KNOWN = DATA / "best_known.json"
+
+
+def _stamp(folder: str) -> tuple:
+    """The folder's files and their modification times (the loaders' cache key)."""
+    path = Path(folder)
+    if not path.is_dir():
+        return ()
+    return tuple(sorted((p.name, p.stat().st_mtime) for p in path.iterdir() if p.is_file()))
+
+
+@st.cache_data(max_entries=4, show_spinner=False)
+def _table2(folder: str, stamp: tuple) -> Table2Result:
+    del stamp  # cache key only
+    return Table2Result.read(folder)
+
+
+@st.cache_data(max_entries=4, show_spinner=False)
+def _t0c(folder: str, stamp: tuple):
+    del stamp
+    return read_t0c_grid(folder)
+
+
+@st.cache_data(max_entries=4, show_spinner=False)
+def _comparison(folder: str, stamp: tuple):
+    del stamp
+    return read_comparison(folder)
+
+
+@st.cache_data(max_entries=4, show_spinner=False)
+def _race(folder: str, stamp: tuple, best_known: str):
+    del stamp
+    result = race.RaceResult.read(folder)
+    best = race.best_known_values(result, race.stored_best_known(best_known))
+    return race.anytime_curves(result, best), race.time_curves(result, best), result.settings
+
+
+def table2(folder=None) -> Table2Result:
+    """The stored Table 2 (:meth:`walkfit.experiments.table2.Table2Result.read`)."""
+    folder = TABLE2 if folder is None else folder
+    return _table2(str(folder), _stamp(folder))
+
+
+def t0c_grid(folder=None):
+    """The stored T0 x C grid and its record (:func:`walkfit.experiments.stored.read_t0c_grid`)."""
+    folder = T0C if folder is None else folder
+    return _t0c(str(folder), _stamp(folder))
+
+
+def comparison(folder=None):
+    """The stored comparison: table, runs, record (:func:`walkfit.experiments.stored.read_comparison`)."""
+    folder = COMPARISON if folder is None else folder
+    return _comparison(str(folder), _stamp(folder))
+
+
+def race_curves(folder=None, best_known=None):
+    """The stored race's curves against evaluations and wall time, and its settings."""
+    folder = RACE if folder is None else folder
+    best_known = BEST_KNOWN if best_known is None else best_known
+    return _race(str(folder), _stamp(folder), str(best_known))
+
+
+def measured(record: dict) -> str:
+    """'Measured by `command` at commit abc123, date' for a stored result's record."""
+    commit = str(record.get("git_commit") or "unknown")
+    return (f"Measured by `{record.get('command', 'unknown command')}` at commit `{commit[:12]}`"
+            f"{' (with uncommitted changes)' if commit.endswith('+uncommitted') else ''}, "
+            f"{record.get('date', 'date unknown')}.")
+
+
+def show(what: str, loader, *args):
+    """``loader(*args)``, or None after a warning naming ``what`` and the problem."""
+    try:
+        return loader(*args)
+    except (WalkfitError, OSError) as err:
+        st.warning(f"The stored {what} cannot be shown: {err}. The Run button below still "
+                   "computes it on the current reference walk.")
+        return None

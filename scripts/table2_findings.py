@@ -124,6 +124,9 @@ def main(argv=None) -> int:
               f"{settings.get('date')}; C {settings['c']}, neighbour {settings['neighbour']}, "
               f"window {'past the end' if settings['truncate_window'] else 'inside the run'})\n")
         table = cells(result.runs)
+        if not set(PAPER_TABLE2_SCHEDULES) <= set(table["schedule"]):
+            print(markdown_table(table, ".4g"))   # not the paper's grid: the cells as they are
+            continue
         print(markdown_table(speed_table(table), ".1f") + "\n")
         print(markdown_table(value_table(table), ".3f"))
     return 0

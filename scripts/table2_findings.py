@@ -111,14 +111,14 @@ def main(argv=None) -> int:
     parser.add_argument("folders", nargs="+", type=Path, help="folders of 'walkfit table2 --out'")
     parser.add_argument("--paired", action="store_true", help="compare two folders run by run")
     args = parser.parse_args(argv)
-    results = {folder: Table2Result.read(folder) for folder in args.folders}
+    results = [(folder, Table2Result.read(folder)) for folder in args.folders]
     if args.paired:
         if len(results) != 2:
             parser.error("--paired takes exactly two folders")
-        a, b = (r.runs for r in results.values())
+        a, b = (r.runs for _, r in results)
         print(markdown_table(paired_table(a, b), ".4g"))
         return 0
-    for folder, result in results.items():
+    for folder, result in results:
         settings = result.settings
         print(f"\n## {folder}: {settings.get('command', '')} (commit {settings.get('git_commit')}, "
               f"{settings.get('date')}; C {settings['c']}, neighbour {settings['neighbour']}, "

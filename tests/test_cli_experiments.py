@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 
 import numpy as np
 import pandas as pd
@@ -143,3 +144,58 @@ def test_race_cli_writes_the_data_the_tables_and_the_figures(tmp_path, capsys):
 def test_race_cli_rejects_an_unknown_method():
     with pytest.raises(SystemExit):
         main(["race", "--methods", "bfgs"])
+
+
+def test_table2_out_stores_the_tables_with_the_command_commit_and_date(tmp_path):
+    from walkfit.experiments.table2 import Table2Result
+
+    out = tmp_path / "stored"
+    assert main(["table2", "--clips", CLIPS[0], *SMALL, "--window-inside", "--out", str(out)]) == 0
+    stored = Table2Result.read(out)
+    assert stored.settings["truncate_window"] is False
+    assert stored.settings["command"].startswith("walkfit table2")
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", stored.settings["date"])
+    assert stored.settings["reach"] == "continuous"
+    # with the window inside, both readings agree and no run converges after iterations - window
+    runs = stored.runs
+    assert runs["iterations_to_converge"].equals(runs["iterations_window_inside"])
+    assert (runs["iterations_to_converge"].dropna() <= 200 - 50).all()
+
+
+def test_t0c_grid_prints_and_stores_its_runs(tmp_path, capsys):
+    from walkfit.experiments.figures import t0_c_grid
+    from walkfit.experiments.stored import read_t0c_grid
+    from walkfit.experiments.table2 import make_objective, resolve_references
+
+    out = tmp_path / "t0c"
+    argv = ["t0c", "--clip", "synthetic:1", "--t0", "10", "100", "--c", "20", "2000", "--runs", "2",
+            "--iterations", "60", "--schedules", "power", "linear", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "| schedule | t0 | C = 20 | C = 2000 |" in printed
+    grid, record = read_t0c_grid(out)
+    assert len(grid) == 2 * 2 * 2 * 2 and set(grid["schedule"]) == {"power", "linear"}
+    assert record["settings"]["runs"] == 2 and record["command"].startswith("walkfit t0c")
+    objective = make_objective(resolve_references(["synthetic:1"])[0])
+    again = t0_c_grid(objective, objective.default_vector(), [10, 100], [20, 2000], runs=2,
+                      iterations=60, schedule="linear")
+    np.testing.assert_array_equal(grid[grid["schedule"] == "linear"]["final_value"], again["final_value"])
+    table = cli_experiments.t0c_pivot(grid)
+    assert table.shape == (4, 4)
+
+
+def test_t0c_refuses_a_bad_temperature(capsys):
+    with pytest.raises(SystemExit):
+        main(["t0c", "--clip", "synthetic:1", "--t0", "-5"])
+    assert "--t0" in capsys.readouterr().err
+
+
+def test_compare_out_stores_the_comparison(tmp_path):
+    from walkfit.experiments.stored import read_comparison
+
+    out = tmp_path / "peers"
+    assert main(["compare", "--clips", CLIPS[0], "--budget", "40", "--seeds", "1", "--optimisers",
+                 "nelder_mead", "walkfit_sa_paper", "--quiet", "--out", str(out)]) == 0
+    table, runs, record = read_comparison(out)
+    assert set(table["optimiser"]) == {"nelder_mead", "walkfit_sa_paper"}
+    assert (runs["nfev"] <= 40).all() and record["settings"]["budget"] == 40

@@ -6,6 +6,7 @@ import pandas as pd
 import plotly.graph_objects as go
 import pytest
 
+from walkfit.errors import InputError
 from walkfit.experiments import figures
 from walkfit.fitting import WalkObjective, synthetic_reference
 
@@ -95,3 +96,46 @@ def test_figures_reject_a_curve_that_is_not_a_mapping_as_a_type_error():
 def test_heatmap_needs_its_columns():
     with pytest.raises(ValueError, match="'c'"):
         figures.heatmap_t0_c(pd.DataFrame({"t0": [1.0], "final_value": [1.0]}))
+
+
+def test_fig12_numbers_of_the_hidden_vector_match_the_synthetic_walk():
+    f = WalkObjective(synthetic_reference(seed=4))
+    hidden, default = f.reference.hidden_vector, f.default_vector()
+    table = figures.fitted_walk_measures(f, {"hidden": hidden, "default": default}).set_index("quantity")
+    assert table.loc["objective", "hidden"] == pytest.approx(0.0, abs=1e-12)
+    assert table.loc["RMS error: all", "hidden"] < 1e-5 < table.loc["RMS error: all", "default"]
+    assert table.loc["objective", "default"] == pytest.approx(float(f(default[None, :])[0]))
+    for quantity in ("step length", "forward angle", "backward angle", "arm swing"):
+        assert table.loc[quantity, "hidden"] == pytest.approx(table.loc[quantity, "mocap"], abs=1e-6)
+    assert np.isnan(table.loc["RMS error: ankles", "mocap"])
+
+
+def test_fig12_draws_the_mocap_walk_then_the_fitted_walk_at_the_key_frames():
+    from walkfit.generator import generate_cycle
+    from walkfit.plotting.skeleton3d import bone_pairs, segment_coordinates
+
+    ref = synthetic_reference(seed=4)
+    x = WalkObjective(ref).default_vector()
+    fig = figures.fig12_fitted_walk(ref, x)
+    names = [trace.name for trace in fig.data]
+    mocap = [i for i, n in enumerate(names) if n.startswith(f"mocap {ref.name} frame")]
+    fitted = [i for i, n in enumerate(names) if n.startswith("fitted walk frame")]
+    assert len(mocap) == len(fitted) == 3 and max(mocap) < min(fitted)
+    assert names.count("ground") == 1
+    cycle = generate_cycle(x, ref.phase_frames, ref.skeleton, frame_rate=ref.frame_rate)
+    bones = bone_pairs(ref.skeleton.parents)
+    for index, (trace, key) in enumerate(zip(fitted, ("K1_left", "K2_left", "K3_left"))):
+        frame = 0 if key == "K1_left" else cycle.key_frames[key]
+        zs, ys = segment_coordinates(cycle.positions[frame][:, [2, 1]], bones)
+        np.testing.assert_allclose(np.array(fig.data[trace].x, dtype=float), np.array(zs, dtype=float))
+        np.testing.assert_allclose(np.array(fig.data[trace].y, dtype=float), np.array(ys, dtype=float))
+        mocap_frame = ref.key_frames.get(key, 0)
+        zs, _ = segment_coordinates(ref.positions[mocap_frame][:, [2, 1]], bones)
+        np.testing.assert_allclose(np.array(fig.data[mocap[index]].x, dtype=float),
+                                   np.array(zs, dtype=float))
+
+
+def test_fig12_names_a_key_frame_the_walk_does_not_have():
+    ref = synthetic_reference(seed=4)
+    with pytest.raises(InputError, match="K9_left"):
+        figures.fig12_fitted_walk(ref, WalkObjective(ref).default_vector(), key_frames=("K9_left",))

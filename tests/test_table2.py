@@ -366,3 +366,47 @@ def test_shared_local_search_climbs_once_for_the_cell():
     # the objective saw one climb (2 per iteration), its start, and every chain's SA iterations
     assert f.nfev == 1 + 2 * h + sum(r.nit - r.n_local for r in shared)
     assert all(r.nfev == 1 + 2 * h + (120 - h) for r in shared)
+
+
+def test_every_run_also_records_convergence_with_the_window_inside(serial):
+    runs = serial.runs
+    for row in runs.itertuples():   # the window inside the run is the stricter reading
+        if np.isfinite(row.iterations_window_inside):
+            assert row.iterations_window_inside <= ITER - WINDOW
+            assert row.iterations_window_inside >= row.iterations_to_converge
+    counted = runs.groupby(["clip", "local_search", "schedule"], sort=False)[
+        "iterations_window_inside"].count().to_numpy()
+    assert serial.table["converged_window_inside"].tolist() == counted.tolist()
+
+
+def test_window_inside_columns_equal_a_grid_run_with_the_window_inside(serial, clips):
+    inside = run_table2(clips, seed=7, truncate_window=False, **SETTINGS)
+    pd.testing.assert_series_equal(serial.runs["iterations_window_inside"],
+                                   inside.runs["iterations_to_converge"], check_names=False)
+    pd.testing.assert_series_equal(serial.runs["value_window_inside"],
+                                   inside.runs["converged_value"], check_names=False)
+
+
+def test_a_stored_table2_reads_back_with_its_record(serial, tmp_path):
+    paths = serial.write(tmp_path / "t2", command="walkfit table2 --test", date="2026-01-01T00:00:00Z")
+    assert sorted(p.name for p in paths.values()) == ["runs.csv", "table.csv", "table2.json"]
+    back = table2.Table2Result.read(tmp_path / "t2")
+    pd.testing.assert_frame_equal(back.table, serial.table, check_dtype=False)
+    pd.testing.assert_frame_equal(drop_wall(back.runs), drop_wall(serial.runs), check_dtype=False)
+    assert back.settings["command"] == "walkfit table2 --test"
+    assert back.settings["neighbour"] == serial.settings["neighbour"]
+    assert back.settings["git_commit"] is None or len(back.settings["git_commit"]) >= 40
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda folder: (folder / "runs.csv").unlink(), "runs.csv missing"),
+    (lambda folder: (folder / "table.csv").write_text("a,b\n1,2\n"), "expected the columns"),
+    (lambda folder: (folder / "table2.json").write_text("{not json"), "not valid JSON"),
+    (lambda folder: (folder / "table2.json").write_text("[1, 2]"), "expected a JSON object"),
+    (lambda folder: (folder / "table2.json").write_text("{}"), "no 'settings'"),
+])
+def test_a_damaged_stored_table2_names_the_file(serial, tmp_path, damage, message):
+    serial.write(tmp_path / "t2")
+    damage(tmp_path / "t2")
+    with pytest.raises(InputError, match=message):
+        table2.Table2Result.read(tmp_path / "t2")

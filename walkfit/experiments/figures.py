@@ -576,7 +576,9 @@ def fig12_fitted_walk(reference, x, *, key_frames=("K1_left", "K2_left", "K3_lef
     Returns
     -------
     plotly.graph_objects.Figure
-        A side (sagittal) strobe view: the mocap walk's traces first, then the fitted walk's.
+        A side (sagittal) strobe view (:func:`walkfit.plotting.walk2d.side_view`): the ground, the
+        mocap walk's frames (``'mocap <name> frame <k>'``), then the fitted walk's (``'fitted walk
+        frame <k>'``).
     """
     from walkfit.plotting import MOCAP_COLOUR, PROCEDURAL_COLOUR
     from walkfit.plotting.walk2d import side_view
@@ -596,5 +598,5 @@ def fig12_fitted_walk(reference, x, *, key_frames=("K1_left", "K2_left", "K3_lef
                                    f"({', '.join(key_frames)})")
     fitted = side_view(cycle.positions, reference.skeleton.parents, frames["fitted"],
                        color=PROCEDURAL_COLOUR, name="fitted walk", fade=False)
-    fig.add_traces(list(fitted.data))
+    fig.add_traces(list(fitted.data)[1:])   # its own ground line is the mocap walk's
     return fig

@@ -378,6 +378,7 @@ def test_a_long_run_does_not_block_another_session(app_url, browser):
         first.goto(_long_table2_link(app_url))
         heading(first, PAGES["experiments"][0]).wait_for(timeout=60000)
         wait_idle(first)
+        stored_tables = first.locator('[data-testid="stDataFrame"]').count()   # the stored results
         second.goto(app_url)
         heading(second, PAGES[""][0]).wait_for(timeout=60000)
         wait_idle(second)
@@ -387,11 +388,12 @@ def test_a_long_run_does_not_block_another_session(app_url, browser):
         _no_exception(second, "schedules")
         assert first.locator('[data-testid="stProgress"]').count() > 0, \
             "the other session's run ended before this page was drawn: the check proves nothing"
-        assert first.locator('[data-testid="stDataFrame"]').count() == 0
+        assert first.locator('[data-testid="stDataFrame"]').count() == stored_tables
         first.locator('[data-testid="stStatusWidget"]').get_by_role("button", name="Stop").click()
         wait_idle(first)
         _no_exception(first, "experiments")
-        assert first.locator('[data-testid="stDataFrame"]').count() == 0, "the stopped run finished"
+        assert first.locator('[data-testid="stDataFrame"]').count() == stored_tables, \
+            "the stopped run finished"
         heading(first, PAGES["experiments"][0]).wait_for(timeout=10000)
     finally:
         first.context.close()

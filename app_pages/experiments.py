@@ -56,7 +56,8 @@ with tab_peers:
         st.dataframe(peers_table, hide_index=True, width="stretch", key="stored_peers")
         st.plotly_chart(fitplots.peers_figure(peers_runs), key="stored_peers_chart", width="stretch")
         st.caption(stored_results.measured(peers_record) + f" {peers_record['settings']['seeds']} seeds, "
-                   f"{peers_record['settings']['budget']} evaluations per run.")
+                   f"{peers_record['settings']['budget']} evaluations per run. The short race below runs "
+                   "these methods on the current reference walk.")
 with tab_race:
     st.markdown("Every method gets the same objective, start and box and is counted by the same evaluation "
                 "counter; each curve is the best reachable objective so far, as the excess over the best "

@@ -84,10 +84,10 @@ def race_curves(folder=None, best_known=None):
     return _race(str(folder), _stamp(folder), str(best_known))
 
 
-def measured(record: dict) -> str:
-    """'Measured by `command` at commit abc123, date' for a stored result's record."""
+def measured(record: dict, lead: str = "Measured by") -> str:
+    """'Measured by `command` at commit abc123, date.' for a stored result's record."""
     commit = str(record.get("git_commit") or "unknown")
-    return (f"Measured by `{record.get('command', 'unknown command')}` at commit `{commit[:12]}`"
+    return (f"{lead} `{record.get('command', 'unknown command')}` at commit `{commit[:12]}`"
             f"{' (with uncommitted changes)' if commit.endswith('+uncommitted') else ''}, "
             f"{record.get('date', 'date unknown')}.")
 

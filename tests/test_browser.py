@@ -378,7 +378,9 @@ def test_a_long_run_does_not_block_another_session(app_url, browser):
         first.goto(_long_table2_link(app_url))
         heading(first, PAGES["experiments"][0]).wait_for(timeout=60000)
         wait_idle(first)
-        stored_tables = first.locator('[data-testid="stDataFrame"]').count()   # the stored results
+        # the stored Table 2 and optimiser comparison (one in a hidden tab): wait until both are there
+        first.locator('[data-testid="stDataFrame"]').nth(1).wait_for(state="attached", timeout=60000)
+        stored_tables = first.locator('[data-testid="stDataFrame"]').count()
         second.goto(app_url)
         heading(second, PAGES[""][0]).wait_for(timeout=60000)
         wait_idle(second)

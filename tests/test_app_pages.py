@@ -747,3 +747,17 @@ def test_first_decisions_are_cached_by_the_references_value_not_its_identity():
     first = annealing_steps.first_decisions(a, "power", 400.0, 20, 2000.0, 0, "mixed")
     assert annealing_steps.first_decisions(same, "power", 400.0, 20, 2000.0, 0, "mixed") is first
     assert annealing_steps.first_decisions(other, "power", 400.0, 20, 2000.0, 0, "mixed") is not first
+
+
+def test_measured_names_each_sitting_of_a_race_once_with_its_methods():
+    from ui import stored_results
+
+    first = {"command": "walkfit race --jobs 2 --out data/race", "git_commit": "a" * 40, "date": "d1"}
+    second = {"command": "walkfit race --update --methods m3", "git_commit": "b" * 40, "date": "d2"}
+    record = {"sittings": {"m1": first, "m2": dict(first), "m3": second}}
+    text = stored_results.measured(record, lead="Stored:")
+    assert text.count("walkfit race --jobs 2") == 1 and text.count("--update") == 1
+    assert "(m1, m2)" in text and "(m3)" in text
+    single = stored_results.measured({"sittings": {"m1": first, "m2": first}}, lead="Stored:")
+    assert single == f"Stored: `{first['command']}` at commit `{'a' * 12}`, d1."
+    assert stored_results.measured(first) == f"Measured by `{first['command']}` at commit `{'a' * 12}`, d1."

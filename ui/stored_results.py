@@ -85,11 +85,27 @@ def race_curves(folder=None, best_known=None):
 
 
 def measured(record: dict, lead: str = "Measured by") -> str:
-    """'Measured by `command` at commit abc123, date.' for a stored result's record."""
+    """'Measured by `command` at commit abc123, date.' for a stored result's record.
+
+    A race's record names a sitting per method (``sittings``, :func:`walkfit.experiments.race.
+    method_sittings`); each sitting is then named once, with the methods measured in it.
+    """
+    if "sittings" in record and "command" not in record:
+        methods_of = {}
+        for method, sitting in record["sittings"].items():
+            methods_of.setdefault(_sitting_text(sitting), []).append(method)
+        if len(methods_of) == 1:
+            return f"{lead} {next(iter(methods_of))}."
+        return f"{lead} " + "; ".join(f"{text} ({', '.join(methods)})"
+                                      for text, methods in methods_of.items()) + "."
+    return f"{lead} {_sitting_text(record)}."
+
+
+def _sitting_text(record: dict) -> str:
     commit = str(record.get("git_commit") or "unknown")
-    return (f"{lead} `{record.get('command', 'unknown command')}` at commit `{commit[:12]}`"
+    return (f"`{record.get('command', 'unknown command')}` at commit `{commit[:12]}`"
             f"{' (with uncommitted changes)' if commit.endswith('+uncommitted') else ''}, "
-            f"{record.get('date', 'date unknown')}.")
+            f"{record.get('date', 'date unknown')}")
 
 
 def show(what: str, loader, *args):

@@ -25,9 +25,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from walkfit.mocap import load_reference  # noqa: E402
-
-#: The CMU walking trials of ../shared/mocap (the 131_* clips are stylised, not walks).
-WALKING_TRIALS = ("02_01", "07_01", "07_05", "07_12", "08_01", "08_04", "08_07", "35_01")
+from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
 
 
 def sagittal_angle(v: np.ndarray) -> np.ndarray:

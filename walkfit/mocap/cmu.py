@@ -49,6 +49,10 @@ DEFAULT_STYLES: Mapping[str, str] = {
 }
 #: The same four trials the other way round, trial id -> style, in the paper's order (style 1-4).
 STYLE_OF_TRIAL: Mapping[str, str] = {trial: style for style, trial in DEFAULT_STYLES.items()}
+#: Every CMU walking trial among the project's shared clips (``../shared/mocap/cmu``): the four
+#: styles and four more walks by subjects 2, 8 and 35 (the ``131_*`` clips there are stylised
+#: dance moves, not walks). The scripts that measure "every walking clip" run over these.
+WALKING_TRIALS: tuple[str, ...] = ("02_01", "07_01", "07_05", "07_12", "08_01", "08_04", "08_07", "35_01")
 
 #: sha256 of CMU files whose original bytes are known (``35.asf`` and ``35_01.amc`` match the
 #: hashes recorded for CMU's own downloads; see ``../shared/mocap/README.md``).

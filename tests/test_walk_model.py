@@ -330,7 +330,7 @@ def test_the_arms_swing_through_the_arm_angle_opposite_to_the_legs_with_the_elbo
     assert left[pf.n1] == pytest.approx(model.ARM_CENTRE_DEG - A.arm_angle / 2)    # rearmost at K2
     np.testing.assert_allclose(left + right, 2 * model.ARM_CENTRE_DEG, atol=1e-12)  # opposite arms
     for upper in np.radians(left):
-        flexion = math.degrees(model.forearm_angle(upper, A) - upper)
+        flexion = math.degrees(model.forearm_angle(upper, model.arm_swing(A).left) - upper)
         rearmost = model.ARM_CENTRE_DEG - A.arm_angle / 2
         ahead = math.degrees(upper) - rearmost
         assert flexion == pytest.approx(model.ELBOW_REST_DEG + model.ELBOW_GAIN * ahead)

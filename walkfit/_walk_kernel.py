@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -38,6 +38,7 @@ from walkfit.walk_model import (
     ELBOW_REST_DEG,
     KEY_REACH,
     REACH_MARGIN,
+    Extensions,
 )
 
 #: Batches are evaluated in chunks of this many vectors (the temporaries then stay in cache).
@@ -45,6 +46,8 @@ BATCH_CHUNK = 128
 
 _DEG = np.pi / 180.0
 N_JOINTS = len(LOA1_JOINTS)
+N_PAPER = len(VECTOR_NAMES)        # the paper's attributes; an extended vector has N_EXTENDED
+N_EXTENDED = N_PAPER + len(fields(Extensions))
 _MIRROR = np.array(LOA1_MIRROR, dtype=np.intp)
 _ARM_JOINTS = frozenset(range(15, 21))   # l_shoulder .. r_wrist
 
@@ -113,6 +116,7 @@ class BodyGeometry:
     rest_x: np.ndarray          # (21,) lateral offset of every joint
     fk_memo: dict               # (rows, relative, knees) -> fk_rows_for's result (filled on use)
     curve_map: np.ndarray       # (16, 17) affine map [vector, lift z, lift y, 1] -> Horner coefficients
+    torso_rest: np.ndarray      # (5, 2) (x, y) rest offset from the root of each torso slot's joint
 
 
 @functools.lru_cache(maxsize=64)
@@ -133,6 +137,7 @@ def body_geometry(limbs: LimbLengths) -> BodyGeometry:
                             (shank * shank - thigh * thigh) / (2 * shank)])[:, None, None, None],
         segment_rest=_segment_rest(limbs), row_heights=_row_heights(limbs), fk_memo={},
         rest_x=skeleton.rest_positions()[:, 0].copy(), curve_map=_curve_map(ah),
+        torso_rest=(skeleton.rest_positions() - skeleton.rest_positions()[0])[list(_TORSO_SLOT_JOINT), :2],
     ))
 
 
@@ -223,6 +228,7 @@ class FrameTable:
     joints: np.ndarray              # (Jsel,)
     needs_arms: bool                # any arm joint requested
     needs_knees: bool               # any knee row needed (else no leg angles: hip_ankle_lines)
+    extension_frames: ExtensionFrames   # what the extensions' rules need of the frames
 
 
 @functools.lru_cache(maxsize=256)
@@ -252,6 +258,7 @@ def frame_table(phase_frames: PhaseFrames, frames: tuple | None, joints: tuple |
         arm_sign=np.stack([sign, -sign])[:, :, None], leg_swings=np.stack([p1, p3])[:, :, None],
         swing_pitch_sign=-np.stack([np.zeros(K), p3.astype(float)])[:, :, None],
         phase2_per_phase1=n2 / n1, phase2_per_phase3=n2 / n3,
+        extension_frames=_extension_frames(phase_frames, out_frames, t, p1, p3, times[1], sign, joints),
         **_output_selection(right, K, joints),
     ))
 
@@ -414,28 +421,35 @@ class KeyFramePoses:
     reach_fails: object
 
 
-def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp) -> KeyFramePoses:
+def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp,
+                    extension: KeyFrameExtension | None = None) -> KeyFramePoses:
     """Key-frame hips, Hermite tangents, lift-off and key-frame reaches of the left step.
 
-    S, H, aF, aB (m, rad): floats with :class:`ScalarMath`, (B,) arrays with numpy.
+    S, H, aF, aB (m, rad): floats with :class:`ScalarMath`, (B,) arrays with numpy; ``extension``
+    the crossing lead and the sway at the key frames of an extended walk (None: the paper's).
     """
     r, ah = body.stance_reach, body.ankle_height
     sF, cF, sB, cB = xp.sin(aF), xp.cos(aF), xp.sin(aB), xp.cos(aB)
     z2, z3, y2, y3 = r * sF, S - r * sB, r * cF, r * cB      # hip at K2 and K3, above ankle height
-    mz0 = xp.maximum(r * cF * aF * table.phase2_per_phase1, 0.0)   # hip velocity at K2, K3 (phase-2 time)
-    mz1 = xp.maximum(r * cB * aB * table.phase2_per_phase3, 0.0)
-    my0 = -r * sF * aF * table.phase2_per_phase1
-    my1 = r * sB * aB * table.phase2_per_phase3
+    # the pendulum angle's rates: aF and aB, or aF - c and aB + c with a crossing lead c
+    rate2, rate3 = (aF, aB) if extension is None else (aF - extension.lead, aB + extension.lead)
+    mz0 = xp.maximum(r * cF * rate2 * table.phase2_per_phase1, 0.0)   # hip velocity at K2, K3 (phase-2 time)
+    mz1 = xp.maximum(r * cB * rate3 * table.phase2_per_phase3, 0.0)
+    my0 = -r * sF * rate2 * table.phase2_per_phase1
+    my1 = r * sB * rate3 * table.phase2_per_phase3
     dz = z3 - z2
     norm = xp.sqrt(mz0 * mz0 + mz1 * mz1)                     # Fritsch-Carlson: monotone when dz > 0
     scale = xp.where(dz > 0, xp.minimum(1.0, 3.0 * dz / xp.maximum(norm, 1e-300)), 0.0)
     pitch, lift_z, lift_y = foot_roll(z3 - body.foot, y3 + ah, body, xp)   # rear foot at K3: lift-off
-    # reach at the key frames: K1 swing ankle at the peak; K2 front foot; K3 rear foot at lift-off
-    d1 = xp.maximum(r - H, H - r)
-    d2 = xp.hypot(S - z2, y2)
-    d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
-    fails = ((d1 < body.reach_min) | (d1 > body.reach_max) | (d2 > body.reach_max) | (d2 < body.reach_min)
-             | (d3 > body.reach_max) | (d3 < body.reach_min))
+    if extension is None:
+        # reach at the key frames: K1 swing ankle at the peak; K2 front foot; K3 rear foot at lift-off
+        d1 = xp.maximum(r - H, H - r)
+        d2 = xp.hypot(S - z2, y2)
+        d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
+        fails = ((d1 < body.reach_min) | (d1 > body.reach_max) | (d2 > body.reach_max)
+                 | (d2 < body.reach_min) | (d3 > body.reach_max) | (d3 < body.reach_min))
+    else:
+        fails = extended_key_reach_fails(S, H, z2, z3, y2, y3, lift_z, lift_y, extension, body, xp)
     return KeyFramePoses(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1, pitch, lift_z,
                          lift_y, fails)
 
@@ -490,27 +504,32 @@ class VectorConstants:
     curve_input: np.ndarray       # (17, B) [vector, lift z, lift y, 1]: the input of curve_map
                                   # (for one vector (17, 2), its column twice: swing_coefficients)
     key_reach_fails: object       # (B,) bool
+    extensions: np.ndarray | None = None   # (E, B) the extension values of an extended walk
 
     def columns(self, b0, b1) -> VectorConstants:
         """Columns b0:b1 of a batch's constants (B > 1)."""
-        dbl = self.double_support
+        dbl, ext = self.double_support, self.extensions
         return VectorConstants(self.step_length[b0:b1], self.arm_angle[b0:b1],
                                self.leg_angles[:, b0:b1], self.ease_exponent[b0:b1],
                                None if dbl is None else dbl[:, :, b0:b1], self.lift_pitch[b0:b1],
-                               self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1])
+                               self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1],
+                               None if ext is None else ext[:, b0:b1])
 
 
 def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
-    """The :class:`VectorConstants` of vectors V (B, 14)."""
+    """The :class:`VectorConstants` of vectors V (B, 14), or (B, 14 + E) with the extensions."""
     if V.shape[0] == 1:
         return _one_vector_constants(V, body, table)
-    VT = np.ascontiguousarray(V.T)            # (14, B)
+    VT = np.ascontiguousarray(V.T)            # (14, B) or (14 + E, B)
+    extensions = VT[N_PAPER:] if VT.shape[0] > N_PAPER else None
+    VT = VT[:N_PAPER]
     leg_angles = VT[3:5] * _DEG               # (2, B)
     ease_exponent = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
-    key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], body, table, np)
+    key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], body, table, np,
+                          None if extensions is None else key_frame_extension(extensions, table, np))
     curve_input = np.concatenate([VT, key.lift_z[None], key.lift_y[None], np.ones((1, V.shape[0]))])
     return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent, double_support(key, body, table),
-                           key.lift_pitch, curve_input, key.reach_fails)
+                           key.lift_pitch, curve_input, key.reach_fails, extensions)
 
 
 def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
@@ -521,14 +540,128 @@ def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorCon
     (tests/test_generator.py checks).
     """
     values = V[0].tolist()
+    extensions = V[0, N_PAPER:, None].copy() if len(values) > N_PAPER else None
+    values = values[:N_PAPER]
     S, H, A, aF, aB, e = values[:6]
     A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
     e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch
-    key = key_frame_poses(S, H, aF, aB, body, table, ScalarMath)
+    extension = None if extensions is None else key_frame_extension(extensions[:, 0], table, ScalarMath)
+    key = key_frame_poses(S, H, aF, aB, body, table, ScalarMath, extension)
     # the input column twice (see swing_coefficients), as np.concatenate([column, column], 1) lays it out
     curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0]).repeat(2).reshape(17, 2)
     return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, body, table),
-                           key.lift_pitch, curve_input, key.reach_fails)
+                           key.lift_pitch, curve_input, key.reach_fails, extensions)
+
+
+# ----------------------------------------------------------------------------------------------
+# Extensions (walk_model.Extensions, walkfit.extensions): their constants
+# ----------------------------------------------------------------------------------------------
+# An extended vector is the paper's 14 numbers, then walk_model.Extensions' fields in order. Every
+# rule below is exact at its neutral value (a rotation by 0 is the identity to the bit, a lag of 0
+# leaves the arms' clock as it is, ...), so an extended vector with every extension neutral gives
+# the paper's walk bit for bit (tests/test_extensions.py).
+
+#: Row of each extension value in VectorConstants.extensions.
+EXT = {field.name: k for k, field in enumerate(fields(Extensions))}
+#: +1, or -1 for the one-sided values (walk_model.Extensions.ONE_SIDED), per extension row.
+_ONE_SIDED_SIGN = np.array([-1.0 if f.name in Extensions.ONE_SIDED else 1.0 for f in fields(Extensions)])
+
+
+@dataclass(slots=True)
+class KeyFrameExtension:
+    """What the key frames need of an extended walk: the crossing lead (rad) and the root's sway
+    (m) at K1, K2 and K3 of the left step (floats for one vector, (B,) arrays for a batch)."""
+
+    lead: object
+    sway: tuple
+
+
+def key_frame_extension(values, table: FrameTable, xp) -> KeyFrameExtension:
+    """The :class:`KeyFrameExtension` of extension values (E,) floats or (E, B) arrays."""
+    a, b = values[EXT["pelvis_sway_cos"]], values[EXT["pelvis_sway_sin"]]
+    sway = tuple(a * cos + b * sin for cos, sin in table.extension_frames.key_waves)
+    lead = values[EXT["crossing_lead"]] * _DEG
+    return KeyFrameExtension(float(lead) if xp is ScalarMath else lead,
+                             tuple(float(x) for x in sway) if xp is ScalarMath else sway)
+
+
+def plane_depth(down, ankle_offset, sway, xp):
+    """walk_model.leg_plane: the ankle's depth below the hip in the leg's tilted plane.
+
+    ``down`` without sway (exactly); with sway ``sqrt(down^2 + (q - sway)^2 - q^2)``, ``q`` the
+    ankle's sideways offset from the hip in the leg's plane.
+    """
+    across = ankle_offset - sway
+    depth = xp.sqrt(xp.maximum(down * down + across * across - ankle_offset * ankle_offset, 0.0))
+    return xp.where(sway == 0.0, down, depth)
+
+
+def extended_key_reach_fails(S, H, z2, z3, y2, y3, lift_z, lift_y, extension: KeyFrameExtension,
+                             body: BodyGeometry, xp):
+    """The key-frame reach checks of an extended walk: each leg at K1, K2 and K3 of the left step.
+
+    As the paper's (K1 swing ankle at the peak, K2 front foot, K3 rear foot at lift-off), with the
+    hip at the crossing lead at K1 and each leg's reach measured in its tilted plane
+    (:func:`plane_depth`); the stance legs are checked too (the sway can stretch them).
+    """
+    r, ah = body.stance_reach, body.ankle_height
+    left, right = -body.limbs.ankle_inset, body.limbs.ankle_inset
+    s1, s2, s3 = extension.sway
+    z1, y1 = r * xp.sin(extension.lead), r * xp.cos(extension.lead)   # the hip at K1, above ankle height
+    legs = ((-z1, y1 - H, left, s1), (-z1, y1, right, s1),              # K1: swing (left), stance
+            (S - z2, y2, left, s2), (-z2, y2, right, s2),               # K2: front, rear
+            (z3 - lift_z, y3 + ah - lift_y, right, s3), (S - z3, y3, left, s3))   # K3: rear, front
+    fails = False
+    for forward, down, offset, sway in legs:
+        reach = xp.hypot(forward, plane_depth(down, offset, sway, xp))
+        fails = fails | (reach < body.reach_min) | (reach > body.reach_max)
+    return fails
+
+
+@dataclass(frozen=True)
+class ExtensionFrames:
+    """Per-frame constants of the extensions' rules, for one request (shapes as FrameTable's)."""
+
+    step_sign: np.ndarray       # (K, 1) +1 in the left step, -1 in the right: the one-sided values' sign
+    lead_weights: np.ndarray    # (K, 1) the crossing lead's weight in the pendulum angle
+    arm_time: np.ndarray        # (K, 1) the paper's arm clock (walk_model.FramePhase.arm_time)
+    arm_forward: np.ndarray     # (K, 1) True where the left arm swings forward (without a lag)
+    waves: np.ndarray           # (4, K, 1) cos and sin of pi s, then of 2 pi s, s = g / N
+    key_waves: tuple            # (cos, sin) of pi s at K1, K2 and K3 of the left step
+    delta_index: np.ndarray     # (K * Jsel,) flat (torso slot, frame) index of each output
+                                # (TORSO_SLOT: the part of the upper body that moves it)
+    mirror: np.ndarray          # (K * Jsel, 1) -1.0 where the output frame is in the right step
+
+
+#: Which rigid part of the upper body each LOA1 joint moves with when the torso turns: 0 none
+#: (the root, the legs), 1-3 vl5, skullbase, head top, 4 the left shoulder (and its arm), 5 the right.
+TORSO_SLOT = np.zeros(N_JOINTS, dtype=np.intp)
+TORSO_SLOT[[12, 13, 14]] = [1, 2, 3]
+TORSO_SLOT[15:18] = 4
+TORSO_SLOT[18:21] = 5
+#: The joint whose rest offset from the root each torso slot turns (slots 1-5).
+_TORSO_SLOT_JOINT = (12, 13, 14, 15, 18)
+
+
+def _extension_frames(phase_frames, out_frames, t, p1, p3, arm_time, arm_sign, joints) -> ExtensionFrames:
+    """The :class:`ExtensionFrames` of a request (walk_model.FramePhase's clocks)."""
+    n1, n2, _ = phase_frames
+    N = phase_frames.step_frames
+    K = len(out_frames)
+    s = (out_frames % N) / N
+    right = out_frames >= N
+    selected = np.arange(N_JOINTS) if joints is None else np.array(joints, dtype=np.intp)
+    source = np.where(right[:, None], _MIRROR[selected][None, :], selected[None, :])
+    return _read_only(ExtensionFrames(
+        step_sign=np.where(right, -1.0, 1.0)[:, None],
+        lead_weights=np.where(p1, 1.0 - t, np.where(p3, t, 0.0))[:, None],
+        arm_time=arm_time.copy(), arm_forward=(arm_sign > 0)[:, None],
+        waves=np.stack([np.cos(np.pi * s), np.sin(np.pi * s), np.cos(2 * np.pi * s),
+                        np.sin(2 * np.pi * s)])[:, :, None],
+        key_waves=tuple((math.cos(math.pi * g / N), math.sin(math.pi * g / N)) for g in (0, n1, n1 + n2)),
+        delta_index=(TORSO_SLOT[source] * K + np.arange(K)[:, None]).ravel(),
+        mirror=np.repeat(np.where(right, -1.0, 1.0), len(selected))[:, None],
+    ))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -563,6 +696,8 @@ def root_path(constants: VectorConstants, body: BodyGeometry, table: FrameTable)
     """Root z and hip height (K, B): pendulum in single support, Hermite in double support."""
     r = body.stance_reach
     angle = table.pendulum_weights @ constants.leg_angles          # (K, B)
+    if constants.extensions is not None:       # walk_model.pendulum_angle's crossing lead
+        angle += table.extension_frames.lead_weights * (constants.extensions[EXT["crossing_lead"]] * _DEG)
     root_z = table.in_phase3 * constants.step_length + r * np.sin(angle)
     hip_y = r * np.cos(angle) + body.ankle_height
     if table.has_double_support:
@@ -667,6 +802,139 @@ def fk_rows_for(body: BodyGeometry, rows: np.ndarray, relative=False, knees=True
     return hit
 
 
+# ----------------------------------------------------------------------------------------------
+# Extensions: the rules of a chunk
+# ----------------------------------------------------------------------------------------------
+
+@dataclass(slots=True)
+class LegPlanes:
+    """walk_model.leg_plane for both legs at every frame of a chunk (each (2 legs, K, B), the
+    sway (K, B))."""
+
+    sway: np.ndarray      # the root's sideways offset (m), walk_model.pelvis_sway
+    depth: np.ndarray     # the ankle target's depth below the hip in the leg's plane
+    cos: np.ndarray       # cosine and sine of the leg's tilt about the forward axis
+    sin: np.ndarray
+
+
+def _ankle_offsets(body: BodyGeometry):
+    """(2, 1, 1): each ankle's sideways offset from its hip in the leg's plane (left, right)."""
+    inset = body.limbs.ankle_inset
+    return np.array([-inset, inset])[:, None, None]
+
+
+def leg_planes(extensions, down, body: BodyGeometry, table: FrameTable) -> LegPlanes:
+    """The legs' planes under the pelvis sway (walk_model.pelvis_sway, leg_plane).
+
+    Without sway (every value 0) the depth is ``down`` and the tilt 0, to the bit.
+    """
+    waves = table.extension_frames.waves
+    sway = extensions[EXT["pelvis_sway_cos"]] * waves[0] + extensions[EXT["pelvis_sway_sin"]] * waves[1]
+    offset = _ankle_offsets(body)
+    depth = plane_depth(down, offset, sway, np)
+    across = offset - sway
+    # the rotation taking (offset, -depth) to (across, -down), normalised as atan2 would
+    dot = offset * across + depth * down
+    cross = offset * -down + depth * across
+    norm = np.hypot(dot, cross)
+    degenerate = norm == 0.0
+    norm[degenerate] = 1.0
+    dot[degenerate] = 1.0
+    return LegPlanes(sway, depth, dot / norm, cross / norm)
+
+
+def tilt_legs(segments, planes: LegPlanes, body: BodyGeometry, knees: bool) -> np.ndarray:
+    """Tilt the legs' segments (in place) about the forward axis; -> their sideways moves.
+
+    ``segments`` (2 (y, z), C, K B) as :func:`evaluate` lays them out: the thighs and shanks
+    (columns 0-3) with knees, else the hip -> ankle lines (0-1). A segment with sideways rest
+    component ``q`` and height ``y`` becomes ``(q cos - y sin, q sin + y cos)`` in (x, y); returns
+    (C, K B), each column's change of x (0 for the others, and for every column without tilt).
+    """
+    limbs = body.limbs
+    if knees:   # thigh l, r, shank l, r: the knee and the ankle nearer the midline
+        offsets = [-limbs.knee_inset, limbs.knee_inset, limbs.knee_inset - limbs.ankle_inset,
+                   limbs.ankle_inset - limbs.knee_inset]
+    else:       # the hip -> ankle lines, l, r
+        offsets = [-limbs.ankle_inset, limbs.ankle_inset]
+    n = len(offsets)
+    KB = segments.shape[2]
+    cos = np.tile(planes.cos.reshape(2, KB), (n // 2, 1))
+    sin = np.tile(planes.sin.reshape(2, KB), (n // 2, 1))
+    q = np.array(offsets)[:, None]
+    y = segments[0, :n]
+    lateral = np.zeros(segments.shape[1:])
+    lateral[:n] = (q * cos - y * sin) - q
+    segments[0, :n] = q * sin + y * cos
+    return lateral
+
+
+def extended_arm_angles(constants: VectorConstants, table: FrameTable):
+    """walk_model.upper_arm_angles and forearm_angle of an extended walk: (upper arm, forearm),
+    each (2 arms, K, B), with the arm lag (arm_clock), the arm asymmetry (arm_swing) and the
+    elbow flexion's rest and gain."""
+    ext, frames = constants.extensions, table.extension_frames
+    clock = frames.arm_time - ext[EXT["arm_lag"]]                  # (K, B)
+    turns = np.floor(clock)
+    clock -= turns
+    forward = frames.arm_forward == (np.remainder(turns, 2.0) == 0.0)
+    odds = np.divide(1.0 - clock, clock, out=np.full_like(clock, np.inf), where=clock > 0)
+    progress = odds ** constants.ease_exponent
+    progress += 1.0
+    np.divide(1.0, progress, out=progress)
+    side = np.array([1.0, -1.0])[:, None, None] * frames.step_sign      # (2, K, 1): one-sided signs
+    swing = constants.arm_angle + (0.5 * side * ext[EXT["arm_swing_difference"]]) * _DEG   # (2, K, B)
+    centre = ARM_CENTRE_DEG + 0.5 * side * ext[EXT["arm_centre_difference"]]                # degrees
+    arm_sign = np.where(forward, 1.0, -1.0) * np.array([1.0, -1.0])[:, None, None]
+    upper = arm_sign * (swing * (progress - 0.5)) + centre * _DEG
+    gain = ext[EXT["elbow_gain"]]
+    forearm = (1.0 + gain) * upper + ((ext[EXT["elbow_rest"]] - gain * centre) * _DEG + 0.5 * gain * swing)
+    return upper, forearm
+
+
+@dataclass(slots=True)
+class ExtendedPoses:
+    """What an extended walk adds to a chunk's poses (in the left step's coordinates)."""
+
+    lateral: np.ndarray       # (R, K, B) the tilted legs' change of x, per row of table.rows
+    torso: np.ndarray         # (3 (x, y, z), 6 TORSO_SLOT, K, B) each slot's move when the torso turns
+    sway: np.ndarray          # (K, B) the root's sideways offset
+    tilt: np.ndarray | None   # (2 (cos, sin), 2 legs, K, B) when the angles are asked for
+
+
+def torso_angles(extensions, table: FrameTable) -> np.ndarray:
+    """walk_model.torso_angles at every frame: (2 [pitch, roll], K, B), rad (the lean to the
+    left one-sided: negated in the right step's frames)."""
+    frames = table.extension_frames
+    waves = frames.waves
+    pitch = (extensions[EXT["torso_lean_forward"]] + extensions[EXT["torso_pitch_cos"]] * waves[2]
+             + extensions[EXT["torso_pitch_sin"]] * waves[3])
+    roll = (frames.step_sign * extensions[EXT["torso_lean_left"]]
+            + extensions[EXT["torso_roll_cos"]] * waves[0] + extensions[EXT["torso_roll_sin"]] * waves[1])
+    return np.stack([pitch, roll]) * _DEG
+
+
+def torso_moves(extensions, body: BodyGeometry, table: FrameTable) -> np.ndarray:
+    """How far each part of the upper body moves when the torso turns (walk_model.torso_angles).
+
+    The torso pitches forward by ``p``, then rolls to the left by ``r`` about the root
+    (``Rz(-r) Rx(p)``); each slot's joint (:data:`TORSO_SLOT`) at rest offset ``(x0, y0, 0)`` from
+    the root moves by ``(x0 cos r + y0 cos p sin r - x0, -x0 sin r + y0 cos p cos r - y0,
+    y0 sin p)``, exactly 0 without a turn. -> (3, 6, K, B), slot 0 (no move) zero.
+    """
+    angles = torso_angles(extensions, table)                                   # (2, K, B)
+    K, B = angles.shape[1:]
+    trig = cos_sin(angles.reshape(2, K * B))                                   # (2, [cos, sin], K B)
+    cp, sp, cr, sr = trig[0, 0], trig[0, 1], trig[1, 0], trig[1, 1]
+    rest = body.torso_rest                                                     # (5, 2) (x0, y0)
+    x0, y0 = rest[:, :1], rest[:, 1:]
+    moves = np.zeros((3, 6, K * B))
+    moves[0, 1:] = (x0 * cr + (y0 * cp) * sr) - x0
+    moves[1, 1:] = (-x0 * sr + (y0 * cp) * cr) - y0
+    moves[2, 1:] = y0 * sp
+    return moves.reshape(3, 6, K, B)
+
+
 @dataclass(slots=True)
 class Poses:
     """The poses of a chunk, in the left step's coordinates."""
@@ -676,6 +944,7 @@ class Poses:
     unreachable: np.ndarray       # (B,) clamped in a requested frame, or a key-frame reach fails
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
+    extension: ExtendedPoses | None = None   # what an extended walk adds
 
 
 def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
@@ -694,13 +963,18 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
     # two-bone IK: the hip -> ankle target, its length clamped to the reachable (flagged)
     forward = target_z - root_z
     down = hip_y - target_y
+    planes = None if constants.extensions is None else leg_planes(constants.extensions, down, body, table)
+    if planes is not None:     # the legs' tilted planes under the pelvis sway
+        down = planes.depth
     distance = np.hypot(forward, down)
     reach = np.minimum(np.maximum(distance, body.reach_min), body.reach_max)
     clamped = reach != distance                                    # (2, K, B)
-    if table.needs_arms or want_angles:
+    if not (table.needs_arms or want_angles):   # the arm rows are not computed (see fk_rows_for)
+        upper = forearm = foot_angle            # any finite values do
+    elif constants.extensions is None:
         upper, forearm = arm_angles(constants, progress, table)
-    else:    # the arm rows are not computed (see fk_rows_for): any finite values do
-        upper = forearm = foot_angle
+    else:
+        upper, forearm = extended_arm_angles(constants, table)
     K, B = root_z.shape
     knees = table.needs_knees or want_angles
     if knees:
@@ -713,14 +987,18 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
         trig = cos_sin(angles.reshape(5, K * B))
         segments = np.concatenate((hip_ankle_lines(forward, down, distance, reach),
                                    (body.segment_rest[5:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 7, K B)
+    lateral = None if planes is None else tilt_legs(segments, planes, body, knees)
     rows, const = fk_rows_for(body, table.rows, relative, knees)
     yz = rows @ segments                                                      # (2, R, K B)
     if not relative:     # relative to the root, the base (hip height, root z) cancels
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
     unreachable = np.logical_or.reduce(clamped, axis=(0, 1)) | constants.key_reach_fails
+    extension = None if planes is None else ExtendedPoses(
+        (rows @ lateral).reshape(const.shape[1], K, B), torso_moves(constants.extensions, body, table),
+        planes.sway, np.stack([planes.cos, planes.sin]) if want_angles else None)
     return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable,
-                 constants.step_length, angles if want_angles else None)
+                 constants.step_length, angles if want_angles else None, extension)
 
 
 def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False):
@@ -757,6 +1035,42 @@ def root_relative(yz, table: FrameTable):
     return yz.reshape(2, yz.shape[1] * yz.shape[2], B).take(table.output_index, axis=1)
 
 
+def _extended_xyz(poses: Poses, body: BodyGeometry, table: FrameTable, relative: bool) -> np.ndarray:
+    """An extended walk's output frames and joints, (3 (x, y, z), K * Jsel, B), mirroring the
+    right step (x negated); world positions without the right step's forward shift unless
+    ``relative`` (then relative to the root)."""
+    ext, frames = poses.extension, table.extension_frames
+    B = poses.yz.shape[-1]
+    yz = poses.yz.reshape(2, -1, B).take(table.output_index, axis=1)          # (2, K Jsel, B)
+    torso = ext.torso.reshape(3, -1, B).take(frames.delta_index, axis=1)      # (3, K Jsel, B)
+    x = ext.lateral.reshape(-1, B).take(table.output_index, axis=0)           # (K Jsel, B)
+    x += body.rest_x[table.source_joint.ravel()][:, None]
+    x += torso[0]
+    if not relative:
+        x += np.repeat(ext.sway, len(table.joints), axis=0)
+    x *= frames.mirror
+    yz += torso[1:]
+    return np.concatenate([x[None], yz])
+
+
+def extended_world_positions(poses: Poses, body: BodyGeometry, table: FrameTable, out=None):
+    """world_positions of an extended walk: (B, K, Jsel, 3), written into `out`."""
+    xyz = _extended_xyz(poses, body, table, relative=False)
+    B = xyz.shape[-1]
+    K, J = table.n_frames, len(table.joints)
+    if out is None:
+        out = np.empty((B, K, J, 3))
+    out[...] = xyz.transpose(2, 1, 0).reshape(B, K, J, 3)
+    shift = poses.step_length if B == 1 else poses.step_length[:, None, None]
+    out[..., 2] += table.in_right_step * shift
+    return out
+
+
+def extended_root_relative(poses: Poses, body: BodyGeometry, table: FrameTable):
+    """root_relative of an extended walk, with x: (3 (x, y, z), K * Jsel, B) relative to the root."""
+    return _extended_xyz(poses, body, table, relative=True)
+
+
 def check_vectors(vectors):
     """Vectors (B, 14) as floats and whether one (14,) vector was given; finite, checked."""
     try:
@@ -767,11 +1081,13 @@ def check_vectors(vectors):
     single = V.ndim == 1
     if single:
         V = V[None, :]
-    if V.ndim != 2 or V.shape[1] != 14:
-        raise InputError(f"vectors must have shape (14,) or (B, 14), got {np.shape(vectors)}")
+    if V.ndim != 2 or V.shape[1] not in (N_PAPER, N_EXTENDED):
+        raise InputError(f"vectors must have shape (14,) or (B, 14) (the paper's walk), or "
+                         f"({N_EXTENDED},) or (B, {N_EXTENDED}) (with the extensions), "
+                         f"got {np.shape(vectors)}")
     finite = all(map(math.isfinite, V[0].tolist())) if len(V) == 1 else np.isfinite(V).all()
     if not finite:
         b, i = np.argwhere(~np.isfinite(V))[0]
-        raise InputError(f"vectors[{b}] has {VECTOR_NAMES[i]} = {V[b, i]!r}; every component "
-                         "must be finite")
+        name = VECTOR_NAMES[i] if i < N_PAPER else fields(Extensions)[i - N_PAPER].name
+        raise InputError(f"vectors[{b}] has {name} = {V[b, i]!r}; every component must be finite")
     return V, single

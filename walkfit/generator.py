@@ -43,6 +43,8 @@ from walkfit.walk_model import (
     ELBOW_REST_DEG,
     KEY_REACH,
     REACH_MARGIN,
+    TORSO_JOINTS,
+    Extensions,
     ease,
 )
 
@@ -95,6 +97,20 @@ def _request(vectors, phase_frames, skeleton, frames, joints):
     return V, single, _body_geometry(skeleton), kernel.request_table(pf, frames, joints)
 
 
+def _root_relative(poses, body, table):
+    """A chunk's root-relative output: (2, K * Jsel, B) (y, z), or (3, ...) (x, y, z) extended."""
+    if poses.extension is None:
+        return kernel.root_relative(poses.yz, table)
+    return kernel.extended_root_relative(poses, body, table)
+
+
+def _world_positions(poses, body, table, out=None):
+    """A chunk's world positions (B, K, Jsel, 3), written into `out`."""
+    if poses.extension is None:
+        return kernel.world_positions(poses.yz, poses.step_length, body, table, out)
+    return kernel.extended_world_positions(poses, body, table, out)
+
+
 def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, joints=None):
     """Sagittal (y, z) positions of selected joints relative to the root, batch axis last.
 
@@ -131,7 +147,7 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
     V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    chunks = [(kernel.root_relative(poses.yz, table), poses.unreachable)
+    chunks = [(_root_relative(poses, body, table), poses.unreachable)
               for _, _, poses in kernel.evaluate_in_chunks(V, body, table, relative=True)]
     if len(chunks) == 1:
         return chunks[0]
@@ -156,7 +172,7 @@ def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, join
     if single:
         raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
     for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True):
-        yield b0, b1, kernel.root_relative(poses.yz, table), poses.unreachable
+        yield b0, b1, _root_relative(poses, body, table), poses.unreachable
 
 
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -207,7 +223,7 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     out = np.empty((B, table.n_frames, len(table.joints), 3))
     unreachable = np.empty(B, dtype=bool)
     for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table):
-        kernel.world_positions(poses.yz, poses.step_length, body, table, out[b0:b1])
+        _world_positions(poses, body, table, out[b0:b1])
         unreachable[b0:b1] = poses.unreachable
     if single:
         return out[0], unreachable[0]
@@ -235,6 +251,8 @@ class WalkCycle:
         The LOA1 skeleton the cycle was posed on (built from the limb lengths of the one given).
     phase_frames : PhaseFrames
     attributes : WalkAttributes
+    extensions : walkfit.walk_model.Extensions
+        The extensions' values (all neutral: the paper's walk).
     """
 
     positions: np.ndarray
@@ -246,6 +264,7 @@ class WalkCycle:
     skeleton: Skeleton
     phase_frames: PhaseFrames
     attributes: WalkAttributes
+    extensions: Extensions = Extensions()
 
     @property
     def n_frames(self) -> int:
@@ -293,17 +312,85 @@ def _local_rotations(segment_angles, table) -> np.ndarray:
     return _rotations_x(local)
 
 
-def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) -> WalkCycle:
+def _extended_local_rotations(poses, extensions, table) -> np.ndarray:
+    """Joint rotations relative to the parent (K, 21, 3, 3) of an extended walk.
+
+    The global rotations of :func:`walkfit.walk_model.global_rotations`: ``Rx(-angle)`` of each
+    segment, the hips and knees first tilted about the forward axis (``Rz(tilt) Rx(-angle)``),
+    the torso joints (:data:`walkfit.walk_model.TORSO_JOINTS`) ``Rz(-roll) Rx(pitch)``; the right
+    step's mirrored (``M R M``, ``M = diag(-1, 1, 1)``) from the left step's pose of the mirror
+    joint.
+    """
+    a = -poses.segment_angles[..., 0]                           # (10 segments, K)
+    K = table.n_frames
+    glob = np.broadcast_to(np.eye(3), (K, kernel.N_JOINTS, 3, 3)).copy()
+    segment_of = {2: 0, 3: 2, 4: 4, 5: 4, 6: 4, 15: 6, 16: 8, 17: 8}   # left joint -> left segment
+    for joint, segment in segment_of.items():
+        for side, shift in ((0, 0), (1, 5 if joint < 15 else 3)):
+            glob[:, joint + shift] = _rotations_x(a[segment + side])
+    cos, sin = poses.extension.tilt[..., 0]                     # (2 legs, K) each
+    for side, hip in ((0, 2), (1, 7)):                          # the hip and the knee tilt
+        tilt = np.zeros((K, 3, 3))
+        tilt[:, 0, 0], tilt[:, 0, 1], tilt[:, 1, 0], tilt[:, 1, 1], tilt[:, 2, 2] = (
+            cos[side], -sin[side], sin[side], cos[side], 1.0)
+        glob[:, hip:hip + 2] = tilt[:, None] @ glob[:, hip:hip + 2]
+    pitch, roll = kernel.torso_angles(extensions, table)[..., 0]
+    torso = _rotations_z(-roll) @ _rotations_x(pitch)
+    glob[:, [kernel.LOA1_JOINTS.index(j) for j in TORSO_JOINTS]] = torso[:, None]
+    glob = glob[np.arange(K)[:, None], table.source_joint]      # (K, 21, 3, 3) of each output joint
+    mirror = np.diag([-1.0, 1.0, 1.0])
+    right = table.in_right_step[:, 0] > 0
+    glob[right] = mirror @ glob[right] @ mirror
+    local = glob.copy()
+    local[:, 1:] = np.swapaxes(glob[:, _PARENTS[1:]], -1, -2) @ glob[:, 1:]
+    return local
+
+
+def _rotations_z(angles):
+    """Rotation matrices about +z (+x towards +y), shape angles.shape + (3, 3)."""
+    c, s = np.cos(angles), np.sin(angles)
+    R = np.zeros(angles.shape + (3, 3))
+    R[..., 0, 0] = c
+    R[..., 0, 1] = -s
+    R[..., 1, 0] = s
+    R[..., 1, 1] = c
+    R[..., 2, 2] = 1.0
+    return R
+
+
+def _cycle_input(attributes, extensions) -> tuple:
+    """The attributes and extensions of generate_cycle's arguments, checked."""
+    if isinstance(attributes, WalkAttributes):
+        attrs, values = attributes, None
+    else:
+        values = np.asarray(attributes, dtype=float)
+        if values.shape == (kernel.N_EXTENDED,):
+            attrs, values = WalkAttributes.from_vector(values[:kernel.N_PAPER]), values[kernel.N_PAPER:]
+        else:
+            attrs, values = WalkAttributes.from_vector(attributes), None
+    if extensions is not None:
+        if values is not None:
+            raise InputError("generate_cycle: give the extensions either in a full extended vector "
+                             "or as extensions=, not both")
+        values = check_instance(extensions, "extensions", Extensions).to_vector()
+    return attrs, Extensions() if values is None else Extensions.from_vector(values)
+
+
+def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0,
+                   extensions: Extensions | None = None) -> WalkCycle:
     """Generate one full gait cycle with positions, rotations and key frames.
 
     Parameters
     ----------
-    attributes : WalkAttributes or array_like of shape (14,)
+    attributes : WalkAttributes, or array_like of shape (14,) or (14 + E,)
+        The paper's attributes, or a full extended vector (:mod:`walkfit.extensions`).
     phase_frames : PhaseFrames or (n1, n2, n3)
     skeleton : Skeleton, optional
         An LOA1 skeleton (default :func:`walkfit.skeleton.default_skeleton`).
     frame_rate : float
         Frames per second, in (0, 10000].
+    extensions : walkfit.walk_model.Extensions, optional
+        The extensions' values (default: the paper's walk, or those of a full extended vector).
 
     Returns
     -------
@@ -315,25 +402,32 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0) ->
     >>> cycle = generate_cycle(default_attributes(), PhaseFrames(26, 13, 26))
     >>> cycle.positions.shape, cycle.key_frames["K2_left"], cycle.any_unreachable
     ((130, 21, 3), 26, False)
+    >>> lean = generate_cycle(default_attributes(), PhaseFrames(26, 13, 26),
+    ...                       extensions=Extensions(torso_lean_forward=10.0))
+    >>> bool((lean.positions[:, 14, 2] > cycle.positions[:, 14, 2]).all())   # the head is ahead
+    True
     """
-    if isinstance(attributes, WalkAttributes):
-        attrs = attributes
-    else:
-        attrs = WalkAttributes.from_vector(attributes)
+    attrs, extended = _cycle_input(attributes, extensions)
     frame_rate = check_scalar(frame_rate, "frame_rate", min_val=0, max_val=10000,
                               include_boundaries="right", unit="frames per second")
     pf = _check_phase_frames(phase_frames)
     skeleton = _check_skeleton(skeleton)
     body = _body_geometry(skeleton)
     table = kernel.frame_table(pf, None, None)
-    poses = kernel.evaluate(kernel.vector_constants(attrs.to_vector()[None, :], body, table), body, table,
+    vector = attrs.to_vector() if extended.is_neutral and extensions is None else np.concatenate(
+        [attrs.to_vector(), extended.to_vector()])
+    poses = kernel.evaluate(kernel.vector_constants(vector[None, :], body, table), body, table,
                             want_angles=True)
-    positions = kernel.world_positions(poses.yz, poses.step_length, body, table)[0]
+    positions = _world_positions(poses, body, table)[0]
+    if poses.extension is None:
+        rotations = _local_rotations(poses.segment_angles, table)
+    else:
+        rotations = _extended_local_rotations(poses, extended.to_vector()[:, None], table)
     if np.abs(body.skeleton.offsets - skeleton.offsets).max() > 1e-12:   # not built by loa1_skeleton
         skeleton = body.skeleton
     return WalkCycle(
-        positions=positions, local_rotations=_local_rotations(poses.segment_angles, table),
+        positions=positions, local_rotations=rotations,
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,
         unreachable=poses.clamped.any(0)[:, 0], frame_rate=frame_rate, skeleton=skeleton,
-        phase_frames=pf, attributes=attrs,
+        phase_frames=pf, attributes=attrs, extensions=extended,
     )

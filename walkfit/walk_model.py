@@ -28,14 +28,15 @@ step is the left step mirrored and moved forward by ``S`` (:func:`mirrored_pose`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+import numbers
+from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
 import numpy as np
 
 from walkfit import bezier
 from walkfit.attributes import PhaseFrames, WalkAttributes
-from walkfit.errors import InputError
+from walkfit.errors import InputError, InputTypeError
 from walkfit.skeleton import LOA1_JOINTS, LOA1_PARENTS, LimbLengths, forward_kinematics, loa1_skeleton
 from walkfit.validation import check_array, check_instance, check_integer
 
@@ -80,6 +81,98 @@ class Sides(NamedTuple):
     def swapped(self) -> Sides:
         """The mirror image: left and right exchanged."""
         return Sides(self.right, self.left)
+
+
+@dataclass(frozen=True)
+class Extensions:
+    """The values of the walk's extensions (:mod:`walkfit.extensions`), default all neutral.
+
+    With every field at its default the walk is exactly the paper's (bit for bit:
+    ``tests/test_extensions.py``). What each rule does, with its range and neighbour step, is in
+    :data:`walkfit.extensions.EXTENSIONS`; the rules are the functions of this module that take
+    ``extensions``.
+
+    Attributes
+    ----------
+    arm_lag : float
+        The arms' delay behind the legs, a share of a step (:func:`arm_clock`).
+    crossing_lead : float
+        The stance leg's angle at K1, degrees (:func:`pendulum_angle`).
+    torso_lean_forward, torso_lean_left : float
+        Constant torso lean, degrees (:func:`torso_angles`).
+    arm_swing_difference, arm_centre_difference : float
+        The left arm's swing range and centre minus the right's, degrees (:func:`arm_swing`).
+    pelvis_sway_cos, pelvis_sway_sin : float
+        The root's sideways sway, metres (:func:`pelvis_sway`).
+    elbow_rest, elbow_gain : float
+        The elbow rule's flexion at the rearmost (degrees) and gain (:func:`forearm_angle`).
+    torso_pitch_cos, torso_pitch_sin, torso_roll_cos, torso_roll_sin : float
+        The torso's pitch and roll waves, degrees (:func:`torso_angles`).
+
+    Examples
+    --------
+    >>> Extensions().is_neutral, Extensions(arm_lag=0.1).is_neutral
+    (True, False)
+    >>> Extensions(torso_lean_left=2.0, arm_lag=0.1).mirrored()
+    Extensions(arm_lag=0.1, torso_lean_left=-2.0)
+    """
+
+    arm_lag: float = 0.0
+    crossing_lead: float = 0.0
+    torso_lean_forward: float = 0.0
+    torso_lean_left: float = 0.0
+    arm_swing_difference: float = 0.0
+    arm_centre_difference: float = 0.0
+    pelvis_sway_cos: float = 0.0
+    pelvis_sway_sin: float = 0.0
+    elbow_rest: float = ELBOW_REST_DEG
+    elbow_gain: float = ELBOW_GAIN
+    torso_pitch_cos: float = 0.0
+    torso_pitch_sin: float = 0.0
+    torso_roll_cos: float = 0.0
+    torso_roll_sin: float = 0.0
+
+    #: The numbers about one side of the body (a lean to the left, the left arm's difference):
+    #: the right step, posed as the mirror image of a left step, is computed with them negated,
+    #: so that after the mirror the same side keeps them (:meth:`mirrored`, :func:`frame_pose`).
+    ONE_SIDED = ("torso_lean_left", "arm_swing_difference", "arm_centre_difference")
+
+    def __post_init__(self):
+        for field in fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+                raise InputTypeError(f"Extensions: {field.name} must be a real number, got {value!r}")
+            if not math.isfinite(value):
+                raise InputError(f"Extensions: {field.name} = {value!r} is not finite")
+            object.__setattr__(self, field.name, float(value))
+
+    def __repr__(self) -> str:
+        changed = [f"{f.name}={getattr(self, f.name)!r}" for f in fields(self)
+                   if getattr(self, f.name) != f.default]
+        return f"Extensions({', '.join(changed)})" if changed else "Extensions()"
+
+    def to_vector(self) -> np.ndarray:
+        """The fields in order, shape (14,)."""
+        return np.array([getattr(self, f.name) for f in fields(self)])
+
+    @classmethod
+    def from_vector(cls, values) -> Extensions:
+        """Extensions from the fields' values in order."""
+        values = check_array(values, "extension values", shape=(len(fields(cls)),))
+        return cls(*values.tolist())
+
+    def mirrored(self) -> Extensions:
+        """The values the right step's pose is computed with: :attr:`ONE_SIDED` negated."""
+        return replace(self, **{name: -getattr(self, name) for name in self.ONE_SIDED})
+
+    @property
+    def is_neutral(self) -> bool:
+        """Whether every field is at its neutral default (the paper's walk)."""
+        return all(getattr(self, f.name) == f.default for f in fields(self))
+
+
+#: The paper's walk: every extension neutral.
+NEUTRAL = Extensions()
 
 
 # ----------------------------------------------------------------------------------------------
@@ -136,6 +229,9 @@ class FramePhase(NamedTuple):
         Normalised time inside the phase, in [0, 1).
     arm_time : float
         Normalised time since the left heel strike (K2), in [0, 1): the arms' clock.
+    step_time : float
+        Normalised time since K1 of the step, ``g / N``, in [0, 1): the clock of the extensions'
+        waves (:func:`torso_angles`, :func:`pelvis_sway`).
     """
 
     right_step: bool
@@ -143,6 +239,7 @@ class FramePhase(NamedTuple):
     phase: int
     time: float
     arm_time: float
+    step_time: float
 
 
 def frame_phase(frame, phase_frames) -> FramePhase:
@@ -172,7 +269,7 @@ def frame_phase(frame, phase_frames) -> FramePhase:
         phase, time = 2, (g - n1) / n2
     else:
         phase, time = 3, (g - n1 - n2) / n3
-    return FramePhase(frame >= N, g, phase, time, ((g - n1) % N) / N)
+    return FramePhase(frame >= N, g, phase, time, ((g - n1) % N) / N, g / N)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -221,14 +318,38 @@ def pendulum_hip(ankle_z: float, angle: float, limbs: LimbLengths) -> tuple:
     return ankle_z + r * math.sin(angle), limbs.ankle_height + r * math.cos(angle)
 
 
-def single_support_hip(phase: int, time: float, attributes: WalkAttributes,
-                       limbs: LimbLengths) -> tuple:
-    """The hip in phase 1 or 3: the pendulum angle goes linearly in time.
+def pendulum_angle(phase: int, time: float, attributes: WalkAttributes,
+                   extensions: Extensions = NEUTRAL) -> float:
+    """The stance leg's angle from the vertical in phase 1 or 3 (rad): linear in time.
 
-    Phase 1 (right foot stance at z = 0): from 0 (K1, leg vertical) to ``aF`` (K2, the rear leg at
-    the forward angle). Phase 3 (left foot stance at z = S): from ``-aB`` (K3, the front leg at
-    the backward angle) to 0 (the next K1). ``WALK_MODEL.md``: "Forward Angle", "Backward Angle";
-    ``WALK_GENERATOR.md``, "Single support".
+    Phase 1 (right foot stance at z = 0): from the crossing lead ``c`` (K1) to ``aF`` (K2, the
+    rear leg at the forward angle). Phase 3 (left foot stance at z = S): from ``-aB`` (K3, the
+    front leg at the backward angle) to ``c`` (the next K1). In the paper's walk ``c = 0``: the
+    leg is vertical at K1. ``WALK_MODEL.md``: "Forward Angle", "Backward Angle";
+    ``WALK_GENERATOR.md``, "Single support" and "Extensions" (crossing lead).
+
+    Examples
+    --------
+    >>> from walkfit.attributes import default_attributes
+    >>> a = default_attributes()
+    >>> pendulum_angle(1, 0.0, a), round(math.degrees(pendulum_angle(1, 1.0, a)), 6)
+    (0.0, 20.0)
+    >>> round(math.degrees(pendulum_angle(1, 0.0, a, Extensions(crossing_lead=4.0))), 6)
+    4.0
+    """
+    lead = math.radians(extensions.crossing_lead)
+    if phase == 1:
+        return lead + time * (math.radians(attributes.forward_angle) - lead)
+    if phase == 3:
+        return -(1.0 - time) * math.radians(attributes.backward_angle) + time * lead
+    raise InputError(f"pendulum_angle: phase must be 1 or 3, got {phase!r}")
+
+
+def single_support_hip(phase: int, time: float, attributes: WalkAttributes,
+                       limbs: LimbLengths, extensions: Extensions = NEUTRAL) -> tuple:
+    """The hip in phase 1 or 3: on the pendulum about the stance ankle at :func:`pendulum_angle`.
+
+    The stance ankle is the right one at z = 0 in phase 1 and the left one at z = S in phase 3.
 
     Examples
     --------
@@ -237,12 +358,8 @@ def single_support_hip(phase: int, time: float, attributes: WalkAttributes,
     >>> pendulum_hip(0.0, math.radians(a.forward_angle), limbs) == single_support_hip(1, 1.0, a, limbs)
     True
     """
-    if phase == 1:
-        return pendulum_hip(0.0, time * math.radians(attributes.forward_angle), limbs)
-    if phase == 3:
-        return pendulum_hip(attributes.step_length,
-                            -(1.0 - time) * math.radians(attributes.backward_angle), limbs)
-    raise InputError(f"single_support_hip: phase must be 1 or 3, got {phase!r}")
+    angle = pendulum_angle(phase, time, attributes, extensions)
+    return pendulum_hip(attributes.step_length if phase == 3 else 0.0, angle, limbs)
 
 
 class KeyHips(NamedTuple):
@@ -253,8 +370,10 @@ class KeyHips(NamedTuple):
     k3: tuple
 
 
-def key_frame_hips(attributes: WalkAttributes, limbs: LimbLengths) -> KeyHips:
-    """The hip at K1 (over the stance ankle), K2 (rear leg at aF) and K3 (front leg at aB).
+def key_frame_hips(attributes: WalkAttributes, limbs: LimbLengths,
+                   extensions: Extensions = NEUTRAL) -> KeyHips:
+    """The hip at K1 (over the stance ankle, or the crossing lead ahead), K2 (rear leg at aF)
+    and K3 (front leg at aB).
 
     ``WALK_GENERATOR.md``, the table of "The stance leg and the root".
 
@@ -265,17 +384,19 @@ def key_frame_hips(attributes: WalkAttributes, limbs: LimbLengths) -> KeyHips:
     >>> [round(z, 3) for z, _ in hips]
     [0.0, 0.288, 0.393]
     """
-    return KeyHips(single_support_hip(1, 0.0, attributes, limbs),
-                   single_support_hip(1, 1.0, attributes, limbs),
-                   single_support_hip(3, 0.0, attributes, limbs))
+    return KeyHips(*(single_support_hip(phase, time, attributes, limbs, extensions)
+                     for phase, time in ((1, 0.0), (1, 1.0), (3, 0.0))))
 
 
-def hip_velocities(attributes: WalkAttributes, limbs: LimbLengths, phase_frames) -> tuple:
+def hip_velocities(attributes: WalkAttributes, limbs: LimbLengths, phase_frames,
+                   extensions: Extensions = NEUTRAL) -> tuple:
     """The pendulum's hip velocity (z, y) at K2 and at K3, per unit of phase-2 time.
 
-    The derivative of :func:`single_support_hip` at the end of phase 1 and the start of phase 3,
-    times ``n2 / n1`` and ``n2 / n3`` (phase-2 time runs ``n1 / n2`` and ``n3 / n2`` times as
-    fast). The z components are taken as at least 0: the root does not move back at the ends.
+    The derivative of :func:`single_support_hip` at the end of phase 1 and the start of phase 3
+    (the pendulum angle's rates are ``aF - c`` and ``aB + c`` per unit of phase time, ``c`` the
+    crossing lead), times ``n2 / n1`` and ``n2 / n3`` (phase-2 time runs ``n1 / n2`` and
+    ``n3 / n2`` times as fast). The z components are taken as at least 0: the root does not move
+    back at the ends.
 
     Returns
     -------
@@ -293,8 +414,10 @@ def hip_velocities(attributes: WalkAttributes, limbs: LimbLengths, phase_frames)
     n1, n2, n3 = phase_frames
     r = stance_reach(limbs)
     aF, aB = math.radians(attributes.forward_angle), math.radians(attributes.backward_angle)
-    at_k2 = (max(r * math.cos(aF) * aF * (n2 / n1), 0.0), -r * math.sin(aF) * aF * (n2 / n1))
-    at_k3 = (max(r * math.cos(aB) * aB * (n2 / n3), 0.0), r * math.sin(aB) * aB * (n2 / n3))
+    lead = math.radians(extensions.crossing_lead)
+    rate2, rate3 = aF - lead, aB + lead              # the pendulum angle's rates per phase time
+    at_k2 = (max(r * math.cos(aF) * rate2 * (n2 / n1), 0.0), -r * math.sin(aF) * rate2 * (n2 / n1))
+    at_k3 = (max(r * math.cos(aB) * rate3 * (n2 / n3), 0.0), r * math.sin(aB) * rate3 * (n2 / n3))
     return at_k2, at_k3
 
 
@@ -340,7 +463,7 @@ def hermite(p0: float, m0: float, p1: float, m1: float, t: float) -> float:
 
 
 def double_support_hip(time: float, attributes: WalkAttributes, limbs: LimbLengths,
-                       phase_frames) -> tuple:
+                       phase_frames, extensions: Extensions = NEUTRAL) -> tuple:
     """The hip in phase 2: cubic Hermite curves from the K2 hip to the K3 hip.
 
     The end tangents are the pendulum's velocities (:func:`hip_velocities`), so the root's path is
@@ -354,14 +477,14 @@ def double_support_hip(time: float, attributes: WalkAttributes, limbs: LimbLengt
     >>> double_support_hip(0.0, a, limbs, pf) == key_frame_hips(a, limbs).k2
     True
     """
-    _, (z2, y2), (z3, y3) = key_frame_hips(attributes, limbs)
-    (vz2, vy2), (vz3, vy3) = hip_velocities(attributes, limbs, phase_frames)
+    _, (z2, y2), (z3, y3) = key_frame_hips(attributes, limbs, extensions)
+    (vz2, vy2), (vz3, vy3) = hip_velocities(attributes, limbs, phase_frames, extensions)
     mz2, mz3 = fritsch_carlson(z3 - z2, vz2, vz3)
     return hermite(z2, mz2, z3, mz3, time), hermite(y2, vy2, y3, vy3, time)
 
 
 def hip_position(phase: FramePhase, attributes: WalkAttributes, limbs: LimbLengths,
-                 phase_frames) -> tuple:
+                 phase_frames, extensions: Extensions = NEUTRAL) -> tuple:
     """The hip (z, y) at a frame of the left step: pendulum in single support, Hermite in double.
 
     Examples
@@ -373,8 +496,8 @@ def hip_position(phase: FramePhase, attributes: WalkAttributes, limbs: LimbLengt
     (0.0, 0.9213)
     """
     if phase.phase == 2:
-        return double_support_hip(phase.time, attributes, limbs, phase_frames)
-    return single_support_hip(phase.phase, phase.time, attributes, limbs)
+        return double_support_hip(phase.time, attributes, limbs, phase_frames, extensions)
+    return single_support_hip(phase.phase, phase.time, attributes, limbs, extensions)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -583,6 +706,51 @@ def reach_limits(limbs: LimbLengths) -> tuple:
     return abs(thigh - shank) + margin, limbs.sagittal_leg_length - margin
 
 
+class LegPlane(NamedTuple):
+    """A leg's plane and its ankle target in it (:func:`leg_plane`)."""
+
+    tilt: float      # rad, about the forward axis through the hip (x towards y positive)
+    ankle: tuple     # (z, y) target in the leg's own plane, for :func:`leg_ik`
+
+
+def leg_plane(hip: tuple, ankle: tuple, ankle_offset: float, sway: float) -> LegPlane:
+    """Where a leg's plane is when the root sways sideways: the ankle stays on its track.
+
+    ``WALK_GENERATOR.md``, "Extensions" (pelvis sway). Every leg hangs in its plane with its ankle
+    ``ankle_offset`` to the side of its hip (``-ankle_inset`` for the left leg, ``+ankle_inset``
+    for the right: towards the midline). With the root (and so the hips) moved ``sway`` to the
+    left, the ankle must be ``ankle_offset - sway`` to the side of the hip to stay on its track,
+    so the leg tilts about the forward axis through the hip; in its plane the ankle is then
+    ``h = sqrt(down^2 + (ankle_offset - sway)^2 - ankle_offset^2)`` below the hip instead of the
+    sagittal ``down`` (the tilt keeps the distance). Without sway the plane is the sagittal one.
+
+    Parameters
+    ----------
+    hip, ankle : (z, y)
+        The hip and the ankle target (m).
+    ankle_offset : float
+        The ankle's sideways offset from the hip in the leg's plane (m, left positive).
+    sway : float
+        The root's sideways offset (m, left positive; :func:`pelvis_sway`).
+
+    Examples
+    --------
+    >>> leg_plane((0.0, 0.9), (0.1, 0.08), -0.05, 0.0)
+    LegPlane(tilt=0.0, ankle=(0.1, 0.08))
+    >>> plane = leg_plane((0.0, 0.9), (0.1, 0.08), -0.05, 0.03)
+    >>> round(math.degrees(plane.tilt), 3), round(0.9 - plane.ankle[1], 6)
+    (-2.093, 0.822375)
+    """
+    if sway == 0.0:
+        return LegPlane(0.0, ankle)
+    down = hip[1] - ankle[1]
+    across = ankle_offset - sway                    # the track, seen from the swayed hip
+    depth = math.sqrt(max(down * down + across * across - ankle_offset * ankle_offset, 0.0))
+    # the rotation about the forward axis that takes (ankle_offset, -depth) to (across, -down)
+    tilt = math.atan2(ankle_offset * -down + depth * across, ankle_offset * across + depth * down)
+    return LegPlane(tilt, (ankle[0], hip[1] - depth))
+
+
 class LegAngles(NamedTuple):
     """A leg placed by IK: thigh and shank segment angles (rad), and whether the reach was clamped."""
 
@@ -624,14 +792,66 @@ def leg_ik(hip: tuple, ankle: tuple, limbs: LimbLengths) -> LegAngles:
 # Arms: swing and elbow
 # ----------------------------------------------------------------------------------------------
 
-def upper_arm_angles(phase: FramePhase, attributes: WalkAttributes) -> Sides:
+class ArmClock(NamedTuple):
+    """The left arm's swing clock: the time since its last extreme (a share of a step) and its
+    direction (the right arm swings the other way)."""
+
+    time: float
+    forward: bool
+
+
+def arm_clock(phase: FramePhase, extensions: Extensions = NEUTRAL) -> ArmClock:
+    """When the left arm was last at an extreme, and which way it swings now.
+
+    The paper's arms are anchored at the heel strikes: the left arm is at its rearmost at the left
+    heel strike (K2 of the left step), swings forward for one step (``time`` = the frame's
+    ``arm_time``), and back for the next. With an arm lag ``l`` (a share of a step; ``WALK_GENERATOR.md``,
+    "Extensions") every extreme comes ``l`` steps later: the clock runs ``l`` behind, a clock
+    behind an extreme still in the half-swing before it.
+
+    Examples
+    --------
+    >>> pf = PhaseFrames(26, 13, 26)
+    >>> arm_clock(frame_phase(26, pf))
+    ArmClock(time=0.0, forward=True)
+    >>> clock = arm_clock(frame_phase(26, pf), Extensions(arm_lag=0.1))
+    >>> round(clock.time, 6), clock.forward
+    (0.9, False)
+    """
+    time = phase.arm_time - extensions.arm_lag
+    turns = math.floor(time)                     # whole half-swings the lag moves the clock back
+    return ArmClock(time - turns, (phase.phase > 1) == (turns % 2 == 0))
+
+
+def arm_swing(attributes: WalkAttributes, extensions: Extensions = NEUTRAL) -> Sides:
+    """Each arm's swing range and centre, ``(range, centre)`` in rad.
+
+    The paper's arms both swing through the arm waving angle ``A`` about :data:`ARM_CENTRE_DEG`;
+    with the arm asymmetry extension the left arm's range is ``A + d/2`` and the right's ``A - d/2``,
+    their centres ``ARM_CENTRE_DEG +- dc/2`` (``d``, ``dc`` the swing and centre differences).
+
+    Examples
+    --------
+    >>> from walkfit.attributes import default_attributes
+    >>> swing = arm_swing(default_attributes(), Extensions(arm_swing_difference=10.0))
+    >>> [round(math.degrees(v), 6) for v in swing.left], [round(math.degrees(v), 6) for v in swing.right]
+    ([35.0, -6.0], [25.0, -6.0])
+    """
+    half_range, half_centre = extensions.arm_swing_difference / 2, extensions.arm_centre_difference / 2
+    swing, centre = attributes.arm_angle, ARM_CENTRE_DEG
+    return Sides((math.radians(swing + half_range), math.radians(centre + half_centre)),
+                 (math.radians(swing - half_range), math.radians(centre - half_centre)))
+
+
+def upper_arm_angles(phase: FramePhase, attributes: WalkAttributes,
+                     extensions: Extensions = NEUTRAL) -> Sides:
     """The upper arms' angles at a frame of the left step (rad from the vertical, forward +).
 
     ``WALK_MODEL.md`` ("Arm Waving Angle"), ``WALK_GENERATOR.md`` ("Arms"): each swings through A
-    about :data:`ARM_CENTRE_DEG`, opposite to the leg on its side, its phase anchored at the heel
-    strikes: the left arm is at its rearmost ``c - A/2`` at the left heel strike (K2 of the left
-    step) and at its foremost ``c + A/2`` at the right one, in between
-    ``c +- A (ease(arm_time, e) - 1/2)``; the right arm is its opposite.
+    about :data:`ARM_CENTRE_DEG` (:func:`arm_swing`), opposite to the leg on its side, its phase
+    anchored at the heel strikes (:func:`arm_clock`): the left arm is at its rearmost ``c - A/2``
+    at the left heel strike (K2 of the left step) and at its foremost ``c + A/2`` at the right
+    one, in between ``c +- A (ease(time, e) - 1/2)``; the right arm is its opposite.
 
     Examples
     --------
@@ -641,30 +861,88 @@ def upper_arm_angles(phase: FramePhase, attributes: WalkAttributes) -> Sides:
     >>> round(math.degrees(arms.left), 6), round(math.degrees(arms.right), 6)
     (-21.0, 9.0)
     """
-    swing = math.radians(attributes.arm_angle)
-    progress = float(ease(phase.arm_time, attributes.ease_exponent))
-    forward = 1.0 if phase.phase > 1 else -1.0     # the left arm swings forward from K2 on
-    centre = math.radians(ARM_CENTRE_DEG)
-    return Sides(centre + forward * swing * (progress - 0.5), centre - forward * swing * (progress - 0.5))
+    clock = arm_clock(phase, extensions)
+    progress = float(ease(clock.time, attributes.ease_exponent))
+    forward = 1.0 if clock.forward else -1.0     # the left arm swings forward from K2 on
+    (left_range, left_centre), (right_range, right_centre) = arm_swing(attributes, extensions)
+    return Sides(left_centre + forward * left_range * (progress - 0.5),
+                 right_centre - forward * right_range * (progress - 0.5))
 
 
-def forearm_angle(upper_arm: float, attributes: WalkAttributes) -> float:
+def forearm_angle(upper_arm: float, swing: tuple, extensions: Extensions = NEUTRAL) -> float:
     """The elbow rule: the forearm's angle, flexed forward of the upper arm's (rad).
 
     Flexion ``ELBOW_REST_DEG + ELBOW_GAIN * (upper-arm angle - (c - A/2))``: 15 degrees at the
-    rearmost, 0.5 degree more per degree the arm is ahead of it. ``WALK_GENERATOR.md``, "Elbow
-    flexion rule". The wrist continues the forearm.
+    rearmost, 0.5 degree more per degree the arm is ahead of it (the elbow flexion extension
+    searches the 15 and the 0.5). ``WALK_GENERATOR.md``, "Elbow flexion rule". The wrist
+    continues the forearm.
+
+    Parameters
+    ----------
+    upper_arm : float
+        The upper arm's angle (rad).
+    swing : (range, centre)
+        The arm's swing (:func:`arm_swing`), rad.
+    extensions : Extensions
 
     Examples
     --------
     >>> from walkfit.attributes import default_attributes
-    >>> a = default_attributes()
-    >>> rearmost = math.radians(ARM_CENTRE_DEG - a.arm_angle / 2)
-    >>> round(math.degrees(forearm_angle(rearmost, a) - rearmost), 6)
+    >>> swing = arm_swing(default_attributes()).left
+    >>> rearmost = swing[1] - swing[0] / 2
+    >>> round(math.degrees(forearm_angle(rearmost, swing) - rearmost), 6)
     15.0
     """
-    rearmost = math.radians(ARM_CENTRE_DEG - attributes.arm_angle / 2)
-    return upper_arm + math.radians(ELBOW_REST_DEG) + ELBOW_GAIN * (upper_arm - rearmost)
+    swing_range, centre = swing
+    rearmost = centre - swing_range / 2
+    return upper_arm + math.radians(extensions.elbow_rest) + extensions.elbow_gain * (upper_arm - rearmost)
+
+
+# ----------------------------------------------------------------------------------------------
+# The torso and the pelvis (extensions)
+# ----------------------------------------------------------------------------------------------
+
+def torso_angles(phase: FramePhase, extensions: Extensions = NEUTRAL) -> tuple:
+    """The torso's pitch (forward +) and roll (to the left +) about the root at a frame, in rad.
+
+    ``WALK_GENERATOR.md``, "Extensions": a constant lean plus waves on the step's clock
+    ``s = g / N``: the pitch twice a cycle, ``lean_forward + a cos(2 pi s) + b sin(2 pi s)``; the
+    roll once a cycle, ``lean_left + c cos(pi s) + d sin(pi s)`` (the right step's mirror image
+    carries the roll wave on through the cycle). The paper's torso is upright: (0, 0).
+
+    Examples
+    --------
+    >>> pf = PhaseFrames(26, 13, 26)
+    >>> torso_angles(frame_phase(3, pf))
+    (0.0, 0.0)
+    >>> lean = Extensions(torso_lean_forward=5.0)
+    >>> [round(math.degrees(a), 6) for a in torso_angles(frame_phase(0, pf), lean)]
+    [5.0, 0.0]
+    """
+    e, s = extensions, phase.step_time
+    pitch = (e.torso_lean_forward + e.torso_pitch_cos * math.cos(2 * math.pi * s)
+             + e.torso_pitch_sin * math.sin(2 * math.pi * s))
+    roll = (e.torso_lean_left + e.torso_roll_cos * math.cos(math.pi * s)
+            + e.torso_roll_sin * math.sin(math.pi * s))
+    return math.radians(pitch), math.radians(roll)
+
+
+def pelvis_sway(phase: FramePhase, extensions: Extensions = NEUTRAL) -> float:
+    """The root's sideways offset at a frame of the left step (m, to the left +).
+
+    ``WALK_GENERATOR.md``, "Extensions": ``a cos(pi s) + b sin(pi s)`` on the step's clock
+    ``s = g / N``, so the right step's mirror image continues the wave: once a cycle over each
+    foot. The paper's root never moves sideways: 0.
+
+    Examples
+    --------
+    >>> pf = PhaseFrames(26, 13, 26)
+    >>> pelvis_sway(frame_phase(0, pf), Extensions(pelvis_sway_cos=-0.02))
+    -0.02
+    """
+    s = phase.step_time
+    return (extensions.pelvis_sway_cos * math.cos(math.pi * s)
+            + extensions.pelvis_sway_sin * math.sin(math.pi * s))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -678,11 +956,18 @@ class Pose:
     Attributes
     ----------
     root : (z, y)
-        The root (HumanoidRoot), m; its x is 0. The torso and head stay upright above it.
+        The root (HumanoidRoot), m.
     thigh, shank, foot, upper_arm, forearm : Sides
         Segment angles (rad; see the module's conventions), left and right.
     clamped : Sides of bool
         Whether each leg's reach had to be clamped.
+    root_x : float
+        The root's sideways offset (m, left +; the pelvis sway extension, else 0).
+    torso : (pitch, roll)
+        The torso's rotation about the root (rad, forward and to the left +; the torso
+        extensions, else upright).
+    leg_tilt : Sides
+        Each leg's tilt about the forward axis through its hip (rad; :func:`leg_plane`, else 0).
     """
 
     root: tuple
@@ -692,15 +977,19 @@ class Pose:
     upper_arm: Sides
     forearm: Sides
     clamped: Sides
+    root_x: float = 0.0
+    torso: tuple = (0.0, 0.0)
+    leg_tilt: Sides = Sides(0.0, 0.0)
 
 
 def left_step_pose(phase: FramePhase, attributes: WalkAttributes, limbs: LimbLengths,
-                   phase_frames) -> Pose:
+                   phase_frames, extensions: Extensions = NEUTRAL) -> Pose:
     """The pose at a frame of the left step, in its coordinates (right ankle planted at z = 0).
 
     The rules in order: the hip (:func:`hip_position`), the ankle targets
-    (:func:`ankle_targets`), the legs (:func:`leg_ik`), the arms (:func:`upper_arm_angles`,
-    :func:`forearm_angle`). The root is ``pelvis_drop`` above the hips.
+    (:func:`ankle_targets`), the legs (:func:`leg_plane`, :func:`leg_ik`), the arms
+    (:func:`upper_arm_angles`, :func:`forearm_angle`), the torso (:func:`torso_angles`). The root
+    is ``pelvis_drop`` above the hips, :func:`pelvis_sway` to the side.
 
     Examples
     --------
@@ -710,24 +999,31 @@ def left_step_pose(phase: FramePhase, attributes: WalkAttributes, limbs: LimbLen
     >>> round(pose.root[1], 4), pose.clamped
     (0.9913, Sides(left=False, right=False))
     """
-    hip = hip_position(phase, attributes, limbs, phase_frames)
+    hip = hip_position(phase, attributes, limbs, phase_frames, extensions)
     targets = ankle_targets(phase, hip, attributes, limbs)
-    legs = Sides(*(leg_ik(hip, ankle, limbs) for ankle in targets.ankle))
-    upper = upper_arm_angles(phase, attributes)
+    sway = pelvis_sway(phase, extensions)
+    planes = Sides(leg_plane(hip, targets.ankle.left, -limbs.ankle_inset, sway),
+                   leg_plane(hip, targets.ankle.right, limbs.ankle_inset, sway))
+    legs = Sides(*(leg_ik(hip, plane.ankle, limbs) for plane in planes))
+    upper = upper_arm_angles(phase, attributes, extensions)
+    swing = arm_swing(attributes, extensions)
     return Pose(root=(hip[0], hip[1] + limbs.pelvis_drop),
                 thigh=Sides(legs.left.thigh, legs.right.thigh),
                 shank=Sides(legs.left.shank, legs.right.shank),
                 foot=Sides(-targets.foot_pitch.left, -targets.foot_pitch.right),
                 upper_arm=upper,
-                forearm=Sides(*(forearm_angle(angle, attributes) for angle in upper)),
-                clamped=Sides(legs.left.clamped, legs.right.clamped))
+                forearm=Sides(*(forearm_angle(angle, arm, extensions) for angle, arm in zip(upper, swing))),
+                clamped=Sides(legs.left.clamped, legs.right.clamped),
+                root_x=sway, torso=torso_angles(phase, extensions),
+                leg_tilt=Sides(planes.left.tilt, planes.right.tilt))
 
 
 def mirrored_pose(pose: Pose, step_length: float) -> Pose:
     """The right step's pose from the left step's: left and right swapped, S further on.
 
     ``WALK_MODEL.md``, "One gait cycle = two steps": the mirror ``x -> -x`` leaves every rotation
-    about x as it is and only swaps the sides.
+    about x as it is and only swaps the sides; it negates the sideways offsets and the rotations
+    about the forward axis (the root's sway, the torso's roll, the legs' tilts).
 
     Examples
     --------
@@ -737,13 +1033,20 @@ def mirrored_pose(pose: Pose, step_length: float) -> Pose:
     >>> mirrored_pose(pose, a.step_length).thigh == pose.thigh.swapped()
     True
     """
-    return replace(pose, root=(pose.root[0] + step_length, pose.root[1]),
+    pitch, roll = pose.torso
+    tilt = pose.leg_tilt.swapped()
+    return replace(pose, root=(pose.root[0] + step_length, pose.root[1]), root_x=-pose.root_x,
+                   torso=(pitch, -roll), leg_tilt=Sides(-tilt.left, -tilt.right),
                    **{name: getattr(pose, name).swapped()
                       for name in ("thigh", "shank", "foot", "upper_arm", "forearm", "clamped")})
 
 
-def frame_pose(frame, attributes: WalkAttributes, phase_frames, limbs: LimbLengths) -> Pose:
+def frame_pose(frame, attributes: WalkAttributes, phase_frames, limbs: LimbLengths,
+               extensions: Extensions = NEUTRAL) -> Pose:
     """The pose at any cycle frame: the left step's, mirrored in the right step.
+
+    The right step's left-step pose is computed with :meth:`Extensions.mirrored` (its one-sided
+    numbers negated), so that after the mirror each side keeps its own.
 
     Parameters
     ----------
@@ -752,6 +1055,8 @@ def frame_pose(frame, attributes: WalkAttributes, phase_frames, limbs: LimbLengt
     attributes : WalkAttributes
     phase_frames : PhaseFrames
     limbs : LimbLengths
+    extensions : Extensions, optional
+        Default: the paper's walk.
 
     Examples
     --------
@@ -761,8 +1066,10 @@ def frame_pose(frame, attributes: WalkAttributes, phase_frames, limbs: LimbLengt
     True
     """
     phase = frame_phase(frame, phase_frames)
-    pose = left_step_pose(phase, attributes, limbs, phase_frames)
-    return mirrored_pose(pose, attributes.step_length) if phase.right_step else pose
+    if not phase.right_step:
+        return left_step_pose(phase, attributes, limbs, phase_frames, extensions)
+    pose = left_step_pose(phase, attributes, limbs, phase_frames, extensions.mirrored())
+    return mirrored_pose(pose, attributes.step_length)
 
 
 def _rotation_x(angle: float) -> np.ndarray:
@@ -771,11 +1078,26 @@ def _rotation_x(angle: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
+def _rotation_z(angle: float) -> np.ndarray:
+    """The rotation by `angle` (rad) about +z (+x towards +y)."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+#: The joints that turn with the torso (:func:`torso_angles`): the root (whose rotation carries
+#: the torso, vl5, about it; the sacroiliac turns the pelvis back) and the torso's own joints.
+TORSO_JOINTS = ("HumanoidRoot", "vl5", "skullbase", "head_top")
+
+
 def global_rotations(pose: Pose) -> np.ndarray:
     """Each LOA1 joint's rotation in the world for the pose: shape (21, 3, 3).
 
-    ``Rx(-angle)`` of the segment the joint turns (:data:`SEGMENT_JOINTS`); the identity for the
-    root, the torso and the head (upright, ``WALK_MODEL.md``).
+    ``Rx(-angle)`` of the segment the joint turns (:data:`SEGMENT_JOINTS`), the hip and the knee
+    first tilted by their leg's tilt about the forward axis (``Rz(tilt) Rx(-angle)``); the torso
+    (:data:`TORSO_JOINTS`, the root among them) pitched forward, then rolled to the left
+    (``Rz(-roll) Rx(pitch)``), so the torso turns about the root; the identity for the sacroiliac
+    (the pelvis does not turn) and, in the paper's walk, for the torso. The arms swing in the
+    world's sagittal planes (their shoulders move with the torso).
 
     Examples
     --------
@@ -787,9 +1109,15 @@ def global_rotations(pose: Pose) -> np.ndarray:
     """
     rotations = np.broadcast_to(np.eye(3), (len(LOA1_JOINTS), 3, 3)).copy()
     for segment, joints in SEGMENT_JOINTS.items():
-        for side, angle in zip("lr", getattr(pose, segment)):
+        for side, angle, tilt in zip("lr", getattr(pose, segment), pose.leg_tilt):
+            rotation = _rotation_x(-angle)
+            if segment in ("thigh", "shank"):
+                rotation = _rotation_z(tilt) @ rotation
             for joint in joints:
-                rotations[LOA1_JOINTS.index(side + joint[1:])] = _rotation_x(-angle)
+                rotations[LOA1_JOINTS.index(side + joint[1:])] = rotation
+    pitch, roll = pose.torso
+    for joint in TORSO_JOINTS:
+        rotations[LOA1_JOINTS.index(joint)] = _rotation_z(-roll) @ _rotation_x(pitch)
     return rotations
 
 
@@ -817,8 +1145,8 @@ def joint_rotations(pose: Pose) -> np.ndarray:
 def pose_positions(pose: Pose, limbs: LimbLengths) -> np.ndarray:
     """The 21 LOA1 joint positions of a pose (m): forward kinematics of :func:`joint_rotations`.
 
-    On :func:`walkfit.skeleton.loa1_skeleton` of the limb lengths, the root at ``(0, *root)``
-    reversed into (x, y, z).
+    On :func:`walkfit.skeleton.loa1_skeleton` of the limb lengths, the root at
+    ``(root_x, root y, root z)``.
 
     Returns
     -------
@@ -832,7 +1160,7 @@ def pose_positions(pose: Pose, limbs: LimbLengths) -> np.ndarray:
     >>> round(float(pos[LOA1_JOINTS.index("r_ankle"), 1]), 6)
     0.08
     """
-    root = np.array([0.0, pose.root[1], pose.root[0]])
+    root = np.array([pose.root_x, pose.root[1], pose.root[0]])
     positions, _ = forward_kinematics(loa1_skeleton(limbs), joint_rotations(pose), root)
     return positions
 
@@ -862,7 +1190,8 @@ class ModelCycle:
     key_frames_clamped: bool
 
 
-def key_frames_clamped(attributes: WalkAttributes, phase_frames, limbs: LimbLengths) -> bool:
+def key_frames_clamped(attributes: WalkAttributes, phase_frames, limbs: LimbLengths,
+                       extensions: Extensions = NEUTRAL) -> bool:
     """Whether a reach is clamped at K1, K2 or K3 (of the left step; the right step mirrors it).
 
     ``WALK_GENERATOR.md``, "Unreachable attributes": a sampled evaluation's flag covers these
@@ -876,10 +1205,12 @@ def key_frames_clamped(attributes: WalkAttributes, phase_frames, limbs: LimbLeng
     False
     """
     n1, n2, _ = phase_frames
-    return any(any(frame_pose(k, attributes, phase_frames, limbs).clamped) for k in (0, n1, n1 + n2))
+    return any(any(frame_pose(k, attributes, phase_frames, limbs, extensions).clamped)
+               for k in (0, n1, n1 + n2))
 
 
-def walk_cycle(attributes: WalkAttributes, phase_frames, limbs: LimbLengths) -> ModelCycle:
+def walk_cycle(attributes: WalkAttributes, phase_frames, limbs: LimbLengths,
+               extensions: Extensions = NEUTRAL) -> ModelCycle:
     """All frames of one gait cycle, each posed by :func:`frame_pose` and :func:`pose_positions`.
 
     Parameters
@@ -887,6 +1218,8 @@ def walk_cycle(attributes: WalkAttributes, phase_frames, limbs: LimbLengths) -> 
     attributes : WalkAttributes
     phase_frames : PhaseFrames
     limbs : LimbLengths
+    extensions : Extensions, optional
+        Default: the paper's walk.
 
     Returns
     -------
@@ -902,8 +1235,10 @@ def walk_cycle(attributes: WalkAttributes, phase_frames, limbs: LimbLengths) -> 
     check_instance(attributes, "attributes", WalkAttributes)
     check_instance(phase_frames, "phase_frames", PhaseFrames)
     check_instance(limbs, "limbs", LimbLengths)
-    poses = [frame_pose(f, attributes, phase_frames, limbs) for f in range(phase_frames.cycle_frames)]
+    check_instance(extensions, "extensions", Extensions)
+    poses = [frame_pose(f, attributes, phase_frames, limbs, extensions)
+             for f in range(phase_frames.cycle_frames)]
     return ModelCycle(positions=np.stack([pose_positions(p, limbs) for p in poses]),
                       local_rotations=np.stack([joint_rotations(p) for p in poses]),
                       clamped=np.array([any(p.clamped) for p in poses]),
-                      key_frames_clamped=key_frames_clamped(attributes, phase_frames, limbs))
+                      key_frames_clamped=key_frames_clamped(attributes, phase_frames, limbs, extensions))

@@ -358,6 +358,16 @@ def _rotations_z(angles):
     return R
 
 
+#: The extensions that turn joints about other axes than x (the torso, the legs' tilts).
+_OFF_AXIS = ("torso_lean_forward", "torso_lean_left", "torso_pitch_cos", "torso_pitch_sin", "torso_roll_cos",
+             "torso_roll_sin", "pelvis_sway_cos", "pelvis_sway_sin")
+
+
+def _turns_only_about_x(extensions: Extensions) -> bool:
+    """Whether every joint turns about x alone (no torso turn, no sway): rotations as the paper's."""
+    return all(getattr(extensions, name) == 0.0 for name in _OFF_AXIS)
+
+
 def _cycle_input(attributes, extensions) -> tuple:
     """The attributes and extensions of generate_cycle's arguments, checked."""
     if isinstance(attributes, WalkAttributes):
@@ -419,7 +429,7 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0,
     poses = kernel.evaluate(kernel.vector_constants(vector[None, :], body, table), body, table,
                             want_angles=True)
     positions = _world_positions(poses, body, table)[0]
-    if poses.extension is None:
+    if _turns_only_about_x(extended):
         rotations = _local_rotations(poses.segment_angles, table)
     else:
         rotations = _extended_local_rotations(poses, extended.to_vector()[:, None], table)

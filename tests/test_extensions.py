@@ -1,0 +1,345 @@
+"""The extensions of the paper's walk (walkfit.extensions, walk_model's rules, the kernel's).
+
+* With every extension at its neutral value the walk is the paper's bit for bit: the kernel's
+  extended path against its paper path (single vectors, batches, batches mixing neutral and
+  extended rows, the root-relative form, full cycles with rotations), and the model's rules
+  against the paper's formulas.
+* The kernel equals the model within 1e-9 m for extended vectors over the whole box (Table 1's and
+  the extensions' ranges), single and batched, on three skeletons, the clamp flags too; a row has
+  the same bits whatever the batch it is in.
+* Each extension's effect, measured back from the generated walk (as the 13 attributes' are in
+  test_generator.py).
+* ModelSpec: names, bounds, steps and defaults from one place; the error contract.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from walkfit import walk_model as model
+from walkfit.attributes import NEIGHBOUR_STEPS, PhaseFrames, VECTOR_NAMES, WalkAttributes, bounds, default_attributes
+from walkfit.errors import InputError, InputTypeError
+from walkfit.extensions import (
+    COMPONENT_NAMES,
+    COMPONENTS,
+    EXTENDED_SIZE,
+    EXTENSIONS,
+    NEUTRAL_VALUES,
+    PAPER_MODEL,
+    ModelSpec,
+    split_vector,
+)
+from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
+from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths, loa1_skeleton
+from walkfit.walk_model import Extensions
+
+J = {name: i for i, name in enumerate(LOA1_JOINTS)}
+PF = PhaseFrames(20, 9, 23)
+N = PF.step_frames
+F = PF.cycle_frames
+A = default_attributes()
+LIMBS = LimbLengths.default()
+OTHER_LIMBS = LimbLengths(0.38, 0.36, 0.07, 0.12, 0.08, 0.06, 0.45, 0.11, 0.11, 0.17, 0.06, 0.27,
+                          0.23, knee_inset=0.04, ankle_inset=0.07, elbow_outset=0.05, wrist_outset=-0.02)
+SKELETONS = {"default": default_skeleton(), "other": loa1_skeleton(OTHER_LIMBS)}
+LOWER = np.array([c.lower for c in COMPONENTS])
+UPPER = np.array([c.upper for c in COMPONENTS])
+
+
+def extended(vector, extensions: Extensions) -> np.ndarray:
+    return np.concatenate([vector, extensions.to_vector()])
+
+
+def box_vectors(limbs, n, seed):
+    """Extended vectors over the whole box: natural walks with moderate extensions, then anything
+    in Table 1's box and the extensions' ranges."""
+    rng = np.random.default_rng(seed)
+    lo, hi = bounds(limbs.leg_length)
+    default = default_attributes(loa1_skeleton(limbs)).to_vector()
+    natural = np.clip(default + rng.normal(size=(n // 2, 14)) * (hi - lo) * 0.02, lo, hi)
+    mild = NEUTRAL_VALUES + (rng.uniform(LOWER, UPPER, size=(n // 2, len(COMPONENTS))) - NEUTRAL_VALUES) * 0.3
+    wild = rng.uniform(lo, hi, size=(n - n // 2, 14))
+    return np.concatenate([np.concatenate([natural, mild], axis=1),
+                           np.concatenate([wild, rng.uniform(LOWER, UPPER, size=(n - n // 2, len(COMPONENTS)))],
+                                          axis=1)])
+
+
+def model_cycle(vector, phase_frames, limbs):
+    paper, extensions = split_vector(vector)
+    return model.walk_cycle(WalkAttributes.from_vector(paper), phase_frames, limbs, extensions)
+
+
+# ---------------------------------------------------------------------------------------------
+# Neutral: the paper's walk, bit for bit
+# ---------------------------------------------------------------------------------------------
+
+def _paper_vectors(n=9, seed=3):
+    rng = np.random.default_rng(seed)
+    lo, hi = bounds(LIMBS.leg_length)
+    return np.concatenate([A.to_vector()[None], rng.uniform(lo, hi, size=(n - 1, 14))])
+
+
+def test_neutral_extensions_give_the_papers_walk_bit_for_bit_single_and_batched():
+    paper = _paper_vectors()
+    neutral = np.concatenate([paper, np.tile(NEUTRAL_VALUES, (len(paper), 1))], axis=1)
+    frames = [0, 3, PF.n1, PF.n1 + 2, PF.n1 + PF.n2, N + 1, F - 1]
+    for kwargs in ({}, {"frames": frames}, {"frames": frames, "joints": [0, 9, 14, 17]}):
+        want, want_flags = generate_positions(paper, PF, **kwargs)
+        got, got_flags = generate_positions(neutral, PF, **kwargs)
+        assert np.array_equal(got, want) and np.array_equal(got_flags, want_flags)
+        for v, w, want_v in zip(neutral, paper, want):
+            single, _ = generate_positions(v, PF, **kwargs)
+            assert np.array_equal(single, want_v)
+            assert np.array_equal(single, generate_positions(w, PF, **kwargs)[0])
+
+
+def test_neutral_rows_of_a_batch_with_extended_rows_are_the_papers_walk_bit_for_bit():
+    paper = _paper_vectors(6)
+    rows = np.concatenate([paper, np.tile(NEUTRAL_VALUES, (6, 1))], axis=1)
+    rows[1::2, 14:] = Extensions(arm_lag=0.1, crossing_lead=3.0, torso_lean_left=2.0,
+                                 pelvis_sway_cos=-0.02).to_vector()
+    frames = np.arange(0, F, 7)
+    joints = [0, 14, 16, 17, 19, 20, 4, 9, 6, 11]
+    got, _ = generate_positions(rows, PF, frames=frames, joints=joints)
+    want, _ = generate_positions(paper, PF, frames=frames, joints=joints)
+    assert np.array_equal(got[0::2], want[0::2])
+    assert not np.allclose(got[1::2], want[1::2])
+    xyz, _ = generate_root_relative(rows, PF, frames=frames, joints=joints[1:])
+    yz, _ = generate_root_relative(paper, PF, frames=frames, joints=joints[1:])
+    assert np.array_equal(xyz[1:, :, 0::2], yz[:, :, 0::2])
+
+
+def test_a_neutral_full_cycle_has_the_papers_rotations_and_positions():
+    for v in _paper_vectors(4):
+        paper = generate_cycle(v, PF)
+        for cycle in (generate_cycle(extended(v, Extensions()), PF),
+                      generate_cycle(v, PF, extensions=Extensions())):
+            assert np.array_equal(cycle.positions, paper.positions)
+            assert np.array_equal(cycle.local_rotations, paper.local_rotations)
+            assert cycle.extensions.is_neutral
+
+
+def test_the_models_rules_at_their_neutral_values_are_the_papers_formulas():
+    aF, aB = math.radians(A.forward_angle), math.radians(A.backward_angle)
+    for t in (0.0, 0.3, 0.999):
+        assert model.pendulum_angle(1, t, A) == t * aF
+        assert model.pendulum_angle(3, t, A) == -(1.0 - t) * aB
+    for frame in range(0, N, 5):
+        phase = model.frame_phase(frame, PF)
+        clock = model.arm_clock(phase)
+        assert clock == (phase.arm_time, phase.phase > 1)
+        assert model.torso_angles(phase) == (0.0, 0.0) and model.pelvis_sway(phase) == 0.0
+    assert model.leg_plane((0.1, 0.9), (0.3, 0.08), -0.05, 0.0) == (0.0, (0.3, 0.08))
+    swing = model.arm_swing(A)
+    assert swing.left == swing.right == (math.radians(A.arm_angle), math.radians(model.ARM_CENTRE_DEG))
+
+
+# ---------------------------------------------------------------------------------------------
+# The kernel equals the model
+# ---------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module", params=list(SKELETONS))
+def walks(request):
+    skeleton = SKELETONS[request.param]
+    limbs = limb_lengths(skeleton)
+    vectors = box_vectors(limbs, 16, seed=len(request.param))
+    cycles = [model_cycle(v, PF, limbs) for v in vectors]
+    clamped = [bool(c.clamped.any() or c.key_frames_clamped) for c in cycles]
+    assert 2 <= sum(clamped) <= len(clamped) - 2, "want both reachable and clamped vectors"
+    return skeleton, vectors, cycles
+
+
+def test_the_kernel_equals_the_model_with_extensions_single_and_batched(walks):
+    skeleton, vectors, cycles = walks
+    batch, flags = generate_positions(vectors, PF, skeleton)
+    for v, m, positions, flag in zip(vectors, cycles, batch, flags):
+        np.testing.assert_allclose(positions, m.positions, rtol=0, atol=1e-9)
+        single, single_flag = generate_positions(v, PF, skeleton)
+        assert np.array_equal(single, positions)            # the same bits whatever the batch
+        assert bool(flag) == bool(single_flag) == bool(m.clamped.any() or m.key_frames_clamped)
+
+
+def test_the_kernels_extended_cycle_and_rotations_equal_the_models(walks):
+    skeleton, vectors, cycles = walks
+    for v, m in zip(vectors, cycles):
+        c = generate_cycle(v, PF, skeleton)
+        np.testing.assert_allclose(c.positions, m.positions, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(c.local_rotations, m.local_rotations, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(c.unreachable, m.clamped)
+
+
+def test_the_extended_root_relative_form_equals_the_model_with_x(walks):
+    skeleton, vectors, cycles = walks
+    frames = [0, 5, PF.n1, PF.n1 + 4, PF.n1 + PF.n2, F - 1, 60, 5]
+    joints = ["head_top", "l_knee", "r_ankle", "l_toe", "r_elbow", "l_wrist"]
+    xyz, flags = generate_root_relative(vectors, PF, skeleton, frames=frames, joints=joints)
+    assert xyz.shape == (3, len(frames) * len(joints), len(vectors))
+    for b, m in enumerate(cycles):
+        relative = m.positions[frames][:, [J[j] for j in joints]] - m.positions[frames][:, [0]]
+        np.testing.assert_allclose(xyz[:, :, b], relative.transpose(2, 0, 1).reshape(3, -1), rtol=0, atol=1e-9)
+        assert flags[b] == bool(m.clamped[frames].any() or m.key_frames_clamped)
+
+
+@pytest.mark.data
+def test_the_kernel_equals_the_model_with_extensions_for_a_real_performer(cmu_dir):
+    from walkfit.mocap import load_reference
+
+    reference = load_reference(cmu_dir / "07_01.bvh")
+    limbs = limb_lengths(reference.skeleton)
+    vectors = box_vectors(limbs, 6, seed=7)
+    batch, flags = generate_positions(vectors, reference.phase_frames, reference.skeleton)
+    for b, v in enumerate(vectors):
+        m = model_cycle(v, reference.phase_frames, limbs)
+        np.testing.assert_allclose(batch[b], m.positions, rtol=0, atol=1e-9)
+        assert flags[b] == bool(m.clamped.any() or m.key_frames_clamped)
+
+
+# ---------------------------------------------------------------------------------------------
+# Each extension, measured back from the walk
+# ---------------------------------------------------------------------------------------------
+
+def cycle_of(**values):
+    return generate_cycle(A, PF, extensions=Extensions(**values))
+
+
+def sagittal_angle(v):
+    """Degrees of vectors (..., 3) from the downward vertical in the sagittal plane, forward +."""
+    return np.degrees(np.arctan2(v[..., 2], -v[..., 1]))
+
+
+def upper_arm_angle(positions, side):
+    return sagittal_angle(positions[:, J[f"{side}_elbow"]] - positions[:, J[f"{side}_shoulder"]])
+
+
+def test_the_arm_lag_moves_the_arms_extremes_behind_the_heel_strikes():
+    for lag in (0.1, -0.15):
+        c = cycle_of(arm_lag=lag)
+        left = upper_arm_angle(c.positions, "l")
+        rearmost = PF.n1 + lag * N                          # frames after the left heel strike
+        assert int(np.argmin(left)) == round(rearmost) % F
+        assert int(np.argmax(left)) == round(rearmost + N) % F
+        assert np.ptp(left) == pytest.approx(A.arm_angle, abs=0.2)
+
+
+def test_the_crossing_lead_puts_the_hip_ahead_of_the_stance_ankle_at_k1_and_keeps_the_foot_planted():
+    lead = 5.0
+    c = cycle_of(crossing_lead=lead)
+    ahead = c.positions[0, J["HumanoidRoot"], 2] - c.positions[0, J["r_ankle"], 2]
+    assert ahead == pytest.approx(model.stance_reach(LIMBS) * math.sin(math.radians(lead)), abs=1e-12)
+    stance = c.positions[:PF.n1 + 1, J["r_ankle"]]            # the right foot stands in phase 1
+    assert np.ptp(stance, axis=0).max() < 1e-12
+    assert not c.any_unreachable
+
+
+def test_the_torso_lean_tilts_the_head_about_the_root_to_the_same_side_in_both_steps():
+    c = cycle_of(torso_lean_forward=8.0, torso_lean_left=3.0)
+    head = c.positions[:, J["head_top"]] - c.positions[:, J["HumanoidRoot"]]
+    np.testing.assert_allclose(np.degrees(np.arctan2(head[:, 2], np.hypot(head[:, 1], head[:, 0]))), 8.0, atol=1e-9)
+    np.testing.assert_allclose(np.degrees(np.arctan2(head[:, 0], head[:, 1])), 3.0, atol=1e-9)
+    paper = generate_cycle(A, PF)
+    hips = [J["l_hip"], J["r_hip"]]
+    np.testing.assert_allclose(c.positions[:, hips], paper.positions[:, hips], atol=1e-12)   # the pelvis stays
+
+
+def test_the_arm_asymmetry_gives_each_arm_its_own_range_and_centre():
+    c = cycle_of(arm_swing_difference=20.0, arm_centre_difference=6.0)
+    left, right = upper_arm_angle(c.positions, "l"), upper_arm_angle(c.positions, "r")
+    assert np.ptp(left) == pytest.approx(A.arm_angle + 10.0, abs=0.2)
+    assert np.ptp(right) == pytest.approx(A.arm_angle - 10.0, abs=0.2)
+    centres = [(a.max() + a.min()) / 2 for a in (left, right)]
+    assert centres[0] - centres[1] == pytest.approx(6.0, abs=0.2)
+
+
+def test_the_pelvis_sway_moves_the_root_sideways_while_the_feet_keep_their_tracks():
+    a, b = -0.03, 0.01
+    c = cycle_of(pelvis_sway_cos=a, pelvis_sway_sin=b)
+    f = np.arange(F)
+    np.testing.assert_allclose(c.positions[:, 0, 0], a * np.cos(2 * np.pi * f / F) + b * np.sin(2 * np.pi * f / F),
+                               atol=1e-12)
+    paper = generate_cycle(A, PF)
+    for joint in ("l_ankle", "r_ankle", "l_toe", "r_toe"):        # every frame, stance and swing
+        np.testing.assert_allclose(c.positions[:, J[joint], 0], paper.positions[:, J[joint], 0], atol=1e-12)
+        np.testing.assert_allclose(c.positions[:, J[joint], 1:], paper.positions[:, J[joint], 1:], atol=1e-12)
+    for bone, length in (("knee", LIMBS.thigh), ("ankle", LIMBS.shank)):
+        parent = "hip" if bone == "knee" else "knee"
+        for side in "lr":
+            lengths = np.linalg.norm(c.positions[:, J[f"{side}_{bone}"]] - c.positions[:, J[f"{side}_{parent}"]], axis=1)
+            np.testing.assert_allclose(lengths, length, atol=1e-12)
+
+
+def test_the_elbow_flexion_has_its_rest_at_the_rearmost_and_its_gain_per_degree():
+    rest, gain = 25.0, 0.3
+    c = cycle_of(elbow_rest=rest, elbow_gain=gain)
+    p = c.positions
+    upper = upper_arm_angle(p, "l")
+    flexion = sagittal_angle(p[:, J["l_wrist"]] - p[:, J["l_elbow"]]) - upper
+    np.testing.assert_allclose(flexion, rest + gain * (upper - upper.min()), atol=1e-9)
+
+
+def test_the_torso_sway_pitches_twice_and_rolls_once_a_cycle():
+    pc, ps, rc, rs = 3.0, -2.0, 4.0, 1.5
+    c = cycle_of(torso_pitch_cos=pc, torso_pitch_sin=ps, torso_roll_cos=rc, torso_roll_sin=rs)
+    head = c.positions[:, J["head_top"]] - c.positions[:, J["HumanoidRoot"]]
+    w = 2 * np.pi * np.arange(F) / F
+    pitch = np.degrees(np.arctan2(head[:, 2], np.hypot(head[:, 1], head[:, 0])))
+    roll = np.degrees(np.arctan2(head[:, 0], head[:, 1]))
+    np.testing.assert_allclose(pitch, pc * np.cos(2 * w) + ps * np.sin(2 * w), atol=1e-9)
+    np.testing.assert_allclose(roll, rc * np.cos(w) + rs * np.sin(w), atol=1e-9)
+
+
+# ---------------------------------------------------------------------------------------------
+# The catalogue and ModelSpec
+# ---------------------------------------------------------------------------------------------
+
+def test_every_component_has_a_meaning_a_unit_a_range_a_step_and_its_neutral_inside_the_range():
+    assert COMPONENT_NAMES == tuple(f.name for f in dataclasses.fields(Extensions))
+    for c in COMPONENTS:
+        assert c.label and c.description and c.unit in ("deg", "m", "step", "")
+        assert c.lower <= c.neutral <= c.upper and c.step > 0
+    assert {e.name for e in EXTENSIONS} == {name for e in EXTENSIONS for name in [e.name]}
+    assert sum(len(e.components) for e in EXTENSIONS) == len(COMPONENTS)
+
+
+def test_a_model_spec_gives_names_bounds_steps_and_defaults_from_one_place():
+    spec = ModelSpec(["pelvis_sway", "arm_lag"])
+    assert spec.extensions == ("arm_lag", "pelvis_sway")           # the catalogue's order
+    assert spec.names == VECTOR_NAMES + ("arm_lag", "pelvis_sway_cos", "pelvis_sway_sin")
+    lower, upper = spec.bounds(LIMBS.leg_length)
+    paper_lower, paper_upper = bounds(LIMBS.leg_length)
+    assert np.array_equal(lower[:14], paper_lower) and np.array_equal(upper[:14], paper_upper)
+    assert lower[14:].tolist() == [-0.5, -0.1, -0.1] and upper[14:].tolist() == [0.5, 0.1, 0.1]
+    assert np.array_equal(spec.steps[:14], NEIGHBOUR_STEPS) and spec.steps[14:].tolist() == [0.02, 0.005, 0.005]
+    x = spec.default_vector()
+    assert x.shape == (spec.dim,) and np.array_equal(x[:14], A.to_vector()) and not x[14:].any()
+    x[14:] = [0.1, -0.02, 0.01]
+    full = spec.full_vector(x)
+    assert full.shape == (EXTENDED_SIZE,)
+    assert split_vector(full)[1] == Extensions(arm_lag=0.1, pelvis_sway_cos=-0.02, pelvis_sway_sin=0.01)
+    assert np.array_equal(spec.search_vector(full), x)
+    assert np.array_equal(PAPER_MODEL.full_vector(A.to_vector()), A.to_vector())
+    assert ModelSpec("all").extensions == tuple(e.name for e in EXTENSIONS)
+    assert ModelSpec(["arm_lag"]) == ModelSpec(("arm_lag",)) != PAPER_MODEL
+
+
+def test_bad_extension_input_names_the_parameter():
+    with pytest.raises(InputError, match="no_such"):
+        ModelSpec(["arm_lag", "no_such"])
+    with pytest.raises(InputTypeError, match="extensions"):
+        ModelSpec(3)
+    with pytest.raises(InputError, match="arm_lag = nan"):
+        Extensions(arm_lag=float("nan"))
+    with pytest.raises(InputTypeError, match="crossing_lead"):
+        Extensions(crossing_lead=True)
+    bad = extended(A.to_vector(), Extensions())
+    bad[14 + COMPONENT_NAMES.index("torso_lean_left")] = np.inf
+    with pytest.raises(InputError, match="torso_lean_left"):
+        generate_positions(bad, PF)
+    with pytest.raises(InputError, match="28"):
+        generate_positions(np.zeros(20), PF)
+    with pytest.raises(InputError, match="shape"):
+        ModelSpec(["arm_lag"]).full_vectors(np.zeros((2, 14)))
+    with pytest.raises(InputError, match="both"):
+        generate_cycle(extended(A.to_vector(), Extensions()), PF, extensions=Extensions())

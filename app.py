@@ -1,7 +1,8 @@
 """walkfit's Streamlit app: ``streamlit run app.py``.
 
-Seven pages, one per part of the paper (Liang & Li, "Enhancing Procedural Animation with Motion
-Capture Data"). Each page is a short script in ``app_pages/`` that calls into :mod:`walkfit`; the
+Eight pages: one per part of the paper (Liang & Li, "Enhancing Procedural Animation with Motion
+Capture Data") and one past it, on what its walk model misses. Each page is a short script in
+``app_pages/`` that calls into :mod:`walkfit`; the
 pieces they share (the reference-walk picker, cached loaders, link settings) are in :mod:`ui`.
 
 The folder is deliberately not called ``pages/``: Streamlit (1.68) still switches to its old
@@ -18,14 +19,18 @@ st.set_page_config(page_title="walkfit", page_icon=":material/directions_walk:",
 
 PAGES = [
     st.Page("app_pages/home.py", title="Home", icon=":material/home:", default=True),
-    st.Page("app_pages/attributes.py", title="Walk attributes", icon=":material/tune:", url_path="attributes"),
+    st.Page("app_pages/attributes.py", title="Walk attributes", icon=":material/tune:",
+            url_path="attributes"),
     st.Page("app_pages/ankle_path.py", title="Ankle path", icon=":material/gesture:", url_path="ankle-path"),
     st.Page("app_pages/mocap.py", title="Mocap and key frames", icon=":material/accessibility_new:",
             url_path="mocap"),
     st.Page("app_pages/schedules.py", title="Cooling schedules", icon=":material/thermostat:",
             url_path="schedules"),
     st.Page("app_pages/fit.py", title="Fit", icon=":material/model_training:", url_path="fit"),
-    st.Page("app_pages/experiments.py", title="Experiments", icon=":material/science:", url_path="experiments"),
+    st.Page("app_pages/misses.py", title="What the model misses", icon=":material/troubleshoot:",
+            url_path="misses"),
+    st.Page("app_pages/experiments.py", title="Experiments", icon=":material/science:",
+            url_path="experiments"),
 ]
 
 page = st.navigation(PAGES)

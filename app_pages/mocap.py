@@ -3,7 +3,7 @@ from dataclasses import replace
 
 import streamlit as st
 
-from ui import charts, params, reference
+from ui import charts, misses, params, reference
 from walkfit.errors import WalkfitError
 from walkfit.mocap.keyframes import CYCLE_KEYS, cycle_from_key_frames, foot_curves
 from walkfit.plotting import skeleton3d, walk2d
@@ -12,8 +12,10 @@ st.title("Mocap and key frames")
 st.markdown(
     "A motion-capture clip records a real walker's skeleton, which has other joints and "
     "proportions than the procedural walk's **LOA1** skeleton (H-Anim's simplest humanoid). walkfit "
-    "**retargets** the clip: it builds an LOA1 skeleton with the performer's limb lengths and "
-    "poses it to follow the recorded joints. It then finds the **key frames** of each step from "
+    "**retargets** the clip: it places each of LOA1's 21 joints at the recorded joint it stands "
+    "for (the midtarsal half-way between ankle and toe), and measures the performer's limb lengths "
+    "for the procedural walk's skeleton. It then "
+    "finds the **key frames** of each step from "
     "the feet: **K1** the legs cross (the swinging foot passes the standing one), **K2** the "
     "front heel strikes the ground, **K3** the rear toe leaves it. The frame counts between them, "
     "n1 (K1→K2), n2 (K2→K3) and n3 (K3→next K1), are copied into the procedural walk so that "
@@ -33,13 +35,21 @@ if ref.motion is not None:
                                   required=True, key="mocap_layout", **params.BOUND)
     fig3d = skeleton3d.skeleton_animation(
         [recorded, ref.positions], [ref.motion.skeleton.parents, parents], frame_rate=ref.frame_rate,
-        names=[f"recorded skeleton ({ref.motion.skeleton.n_joints} joints)", "retargeted LOA1 (21 joints)"],
+        names=[f"recorded skeleton ({ref.motion.skeleton.n_joints} joints)",
+               "LOA1 joints at the recorded positions (21 joints)"],
         colors=["#7f7f7f", skeleton3d.MOCAP_COLOUR], title="One gait cycle of the clip (as Fig. 7)",
         offsets=skeleton3d.side_by_side_offsets(2, 1.3, axis="z") if layout == "side by side" else None,
         uirevision=f"mocap-3d-{layout}")
-    st.caption("Grey: the recorded skeleton as captured; blue: the LOA1 skeleton built from the "
-               "performer's limb lengths and posed to follow it. Where they part, the LOA1 skeleton "
-               "cannot follow (it has fewer joints: no separate clavicles, one spine bone).")
+    gap = misses.target_gap(ref, ref.fingerprint)
+    st.caption("Grey: the recorded skeleton as captured; blue: LOA1's 21 joints at the positions of the "
+               "recorded joints they stand for, joined as LOA1's bones. These positions are what the fit "
+               "compares against. The LOA1 skeleton posed by inverse kinematics to follow the recording "
+               "(the paper's Fig. 6-7 pipeline; walkfit.mocap.retarget_to_loa1) lands within "
+               f"{max(gap.drop(['head', 'any joint'])):.1f} mm of them at the elbows, wrists, ankles "
+               "and toes "
+               f"and within {gap['head']:.1f} mm at the head top on this clip: its single neck bone cannot "
+               "follow the recorded neck exactly, so fitting against it would only add that error "
+               "(docs/RESULTS.md, \"What the fit compares against\").")
 else:
     fig3d = skeleton3d.skeleton_animation(ref.positions, parents, frame_rate=ref.frame_rate,
                                           names=[f"LOA1 reference {ref.name}"],

@@ -30,6 +30,7 @@ PAGES = {
     "mocap": ("Mocap and key frames", "Mocap and key frames", "3d"),
     "schedules": ("Cooling schedules", "Cooling schedules", "2d"),
     "fit": ("Fit the procedural walk", "Fit", None),
+    "misses": ("What the model misses", "What the model misses", "3d"),
     "experiments": ("Experiments", "Experiments", None),
 }
 #: A plotly chart holding a 3-D (gl3d) scene.

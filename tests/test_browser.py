@@ -17,6 +17,7 @@ import urllib.parse
 from pathlib import Path
 
 import pytest
+
 from browser_app import (
     CHART_3D,
     CHROMIUM,
@@ -37,7 +38,7 @@ REPO = Path(__file__).resolve().parents[1]
 ARTIFACTS = REPO / "artifacts"
 
 #: The walkers each page's first 3-D chart shows on opening, by colour (procedural red, mocap blue).
-WALKERS = {"": ("blue",), "attributes": ("red",), "mocap": ("blue",)}
+WALKERS = {"": ("blue",), "attributes": ("red",), "mocap": ("blue",), "misses": ("red", "blue")}
 #: Skeleton colours of walkfit.plotting.colours (procedural red, mocap blue), RGB.
 SKELETON_RGB = {"red": (0xD6, 0x27, 0x28), "blue": (0x1F, 0x77, 0xB4)}
 #: Issue 15: at 1400 x 1000 the 3-D walkers stand at least this share of their chart's height.

@@ -20,7 +20,14 @@ import numpy as np
 import pytest
 
 from walkfit import walk_model as model
-from walkfit.attributes import NEIGHBOUR_STEPS, PhaseFrames, VECTOR_NAMES, WalkAttributes, bounds, default_attributes
+from walkfit.attributes import (
+    NEIGHBOUR_STEPS,
+    VECTOR_NAMES,
+    PhaseFrames,
+    WalkAttributes,
+    bounds,
+    default_attributes,
+)
 from walkfit.errors import InputError, InputTypeError
 from walkfit.extensions import (
     COMPONENT_NAMES,
@@ -62,9 +69,8 @@ def box_vectors(limbs, n, seed):
     natural = np.clip(default + rng.normal(size=(n // 2, 14)) * (hi - lo) * 0.02, lo, hi)
     mild = NEUTRAL_VALUES + (rng.uniform(LOWER, UPPER, size=(n // 2, len(COMPONENTS))) - NEUTRAL_VALUES) * 0.3
     wild = rng.uniform(lo, hi, size=(n - n // 2, 14))
-    return np.concatenate([np.concatenate([natural, mild], axis=1),
-                           np.concatenate([wild, rng.uniform(LOWER, UPPER, size=(n - n // 2, len(COMPONENTS)))],
-                                          axis=1)])
+    anything = rng.uniform(LOWER, UPPER, size=(n - n // 2, len(COMPONENTS)))
+    return np.concatenate([np.concatenate([natural, mild], axis=1), np.concatenate([wild, anything], axis=1)])
 
 
 def model_cycle(vector, phase_frames, limbs):
@@ -179,7 +185,8 @@ def test_the_extended_root_relative_form_equals_the_model_with_x(walks):
     assert xyz.shape == (3, len(frames) * len(joints), len(vectors))
     for b, m in enumerate(cycles):
         relative = m.positions[frames][:, [J[j] for j in joints]] - m.positions[frames][:, [0]]
-        np.testing.assert_allclose(xyz[:, :, b], relative.transpose(2, 0, 1).reshape(3, -1), rtol=0, atol=1e-9)
+        want = relative.transpose(2, 0, 1).reshape(3, -1)
+        np.testing.assert_allclose(xyz[:, :, b], want, rtol=0, atol=1e-9)
         assert flags[b] == bool(m.clamped[frames].any() or m.key_frames_clamped)
 
 
@@ -237,11 +244,12 @@ def test_the_crossing_lead_puts_the_hip_ahead_of_the_stance_ankle_at_k1_and_keep
 def test_the_torso_lean_tilts_the_head_about_the_root_to_the_same_side_in_both_steps():
     c = cycle_of(torso_lean_forward=8.0, torso_lean_left=3.0)
     head = c.positions[:, J["head_top"]] - c.positions[:, J["HumanoidRoot"]]
-    np.testing.assert_allclose(np.degrees(np.arctan2(head[:, 2], np.hypot(head[:, 1], head[:, 0]))), 8.0, atol=1e-9)
+    forward = np.degrees(np.arctan2(head[:, 2], np.hypot(head[:, 1], head[:, 0])))
+    np.testing.assert_allclose(forward, 8.0, atol=1e-9)
     np.testing.assert_allclose(np.degrees(np.arctan2(head[:, 0], head[:, 1])), 3.0, atol=1e-9)
     paper = generate_cycle(A, PF)
     hips = [J["l_hip"], J["r_hip"]]
-    np.testing.assert_allclose(c.positions[:, hips], paper.positions[:, hips], atol=1e-12)   # the pelvis stays
+    np.testing.assert_allclose(c.positions[:, hips], paper.positions[:, hips], atol=1e-12)  # the pelvis stays
 
 
 def test_the_arm_asymmetry_gives_each_arm_its_own_range_and_centre():
@@ -257,8 +265,8 @@ def test_the_pelvis_sway_moves_the_root_sideways_while_the_feet_keep_their_track
     a, b = -0.03, 0.01
     c = cycle_of(pelvis_sway_cos=a, pelvis_sway_sin=b)
     f = np.arange(F)
-    np.testing.assert_allclose(c.positions[:, 0, 0], a * np.cos(2 * np.pi * f / F) + b * np.sin(2 * np.pi * f / F),
-                               atol=1e-12)
+    wave = a * np.cos(2 * np.pi * f / F) + b * np.sin(2 * np.pi * f / F)
+    np.testing.assert_allclose(c.positions[:, 0, 0], wave, atol=1e-12)
     paper = generate_cycle(A, PF)
     for joint in ("l_ankle", "r_ankle", "l_toe", "r_toe"):        # every frame, stance and swing
         np.testing.assert_allclose(c.positions[:, J[joint], 0], paper.positions[:, J[joint], 0], atol=1e-12)
@@ -266,7 +274,8 @@ def test_the_pelvis_sway_moves_the_root_sideways_while_the_feet_keep_their_track
     for bone, length in (("knee", LIMBS.thigh), ("ankle", LIMBS.shank)):
         parent = "hip" if bone == "knee" else "knee"
         for side in "lr":
-            lengths = np.linalg.norm(c.positions[:, J[f"{side}_{bone}"]] - c.positions[:, J[f"{side}_{parent}"]], axis=1)
+            bone_vectors = c.positions[:, J[f"{side}_{bone}"]] - c.positions[:, J[f"{side}_{parent}"]]
+            lengths = np.linalg.norm(bone_vectors, axis=1)
             np.testing.assert_allclose(lengths, length, atol=1e-12)
 
 
@@ -311,7 +320,8 @@ def test_a_model_spec_gives_names_bounds_steps_and_defaults_from_one_place():
     paper_lower, paper_upper = bounds(LIMBS.leg_length)
     assert np.array_equal(lower[:14], paper_lower) and np.array_equal(upper[:14], paper_upper)
     assert lower[14:].tolist() == [-0.5, -0.1, -0.1] and upper[14:].tolist() == [0.5, 0.1, 0.1]
-    assert np.array_equal(spec.steps[:14], NEIGHBOUR_STEPS) and spec.steps[14:].tolist() == [0.02, 0.005, 0.005]
+    assert np.array_equal(spec.steps[:14], NEIGHBOUR_STEPS)
+    assert spec.steps[14:].tolist() == [0.02, 0.005, 0.005]
     x = spec.default_vector()
     assert x.shape == (spec.dim,) and np.array_equal(x[:14], A.to_vector()) and not x[14:].any()
     x[14:] = [0.1, -0.02, 0.01]

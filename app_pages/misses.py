@@ -1,0 +1,74 @@
+"""What the model misses: the fit's residual diagnosed, and the extensions that bring it down."""
+import streamlit as st
+
+from ui import charts, misses, params, reference
+from walkfit.diagnosis import diagnose
+from walkfit.extensions import EXTENSIONS, PAPER_MODEL, ModelSpec
+from walkfit.generator import generate_positions
+from walkfit.plotting import diagnosis as figures
+from walkfit.plotting.skeleton3d import compare_walks
+
+st.title("What the model misses")
+st.markdown(
+    "No optimiser can fit the paper's walk better than its best fit: what is left is what the "
+    "**model** cannot do. Here is that residual, joint group by joint group and frame by frame, "
+    "each error split into a **constant offset** (the same at every frame: a joint held in the "
+    "wrong place, such as a head too far back because the torso cannot lean) and a **varying "
+    "part** (a motion of the wrong shape or timing). The two add in squares. Tick an "
+    "**extension** to give the model the rule it lacks: the walk is refitted and the objective "
+    "drops. The percentage beside each is what a first-order (Gauss–Newton) step predicts."
+)
+params.share_caption()
+reference.quick_picker("misses_reference")
+ref = reference.current_reference()
+st.caption(reference.summary(ref))
+
+paper_x, paper_source = misses.paper_fit(ref)
+paper = misses.model_fit(ref, paper_x, PAPER_MODEL)
+drops = misses.ranked_drops(ref, ref.fingerprint, tuple(paper_x), ())
+st.markdown(f"The paper's fit: objective **{paper[1]:.4g} m²**, from {paper_source}.")
+
+columns = st.columns(4)
+chosen = []
+for k, extension in enumerate(EXTENSIONS):
+    share = 100.0 * max(drops.get(extension.name, 0.0), 0.0) / paper[1]
+    if columns[k % 4].checkbox(f"{extension.label} (≈ {share:.0f} %)", key=f"ext_{extension.name}",
+                               help=extension.description, **params.BOUND):
+        chosen.append(extension.name)
+model = ModelSpec(chosen)
+x, fun = misses.model_fit(ref, paper_x, model)
+
+cols = st.columns(3)
+cols[0].metric("Objective, the paper's model", f"{paper[1]:.4g} m²")
+cols[1].metric("Objective, with the extensions ticked", f"{fun:.4g} m²",
+               f"{100 * (fun / paper[1] - 1):.1f} %", delta_color="inverse")
+stored = misses.stored_fit(ref, model)
+if stored is not None and not model.is_paper:
+    cols[2].metric("The serious search reaches", f"{stored[1]:.4g} m²",
+                   f"{100 * (stored[1] / paper[1] - 1):.1f} %", delta_color="inverse",
+                   help="scripts/ablation.py: multi-start annealing, polished and confirmed.")
+
+full = model.full_vector(x)
+diagnosis = diagnose(ref, full)
+tables = {"paper's model": diagnose(ref, paper_x).group_table()}
+if not model.is_paper:
+    tables["with the extensions"] = diagnosis.group_table()
+st.plotly_chart(figures.error_parts_figure(tables), key="misses_parts", width="stretch")
+st.caption("Each bar is one group's squared RMS error: the constant part squared (solid) under the "
+           "varying part squared (light); the label is the RMS in cm. Wrists and ankles weigh double "
+           "in the objective.")
+st.plotly_chart(figures.offsets_figure(diagnosis.joint_table()), key="misses_offsets", width="stretch")
+st.plotly_chart(figures.error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
+                key="misses_strip", width="stretch")
+
+positions, _ = generate_positions(full, ref.phase_frames, ref.skeleton)
+charts.skeleton_chart(compare_walks(positions, ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
+                                    names=("procedural walk", f"reference {ref.name}"),
+                                    title="Red: the fitted walk; blue: the reference",
+                                    uirevision="misses-skeletons"), key="misses_skeletons")
+
+rest = misses.ranked_drops(ref, ref.fingerprint, tuple(x), model.extensions)
+if len(rest):
+    st.plotly_chart(figures.drops_figure(rest, fun, title="What each extension not ticked would lower the "
+                                                          "objective by (first order)"),
+                    key="misses_drops", width="stretch")

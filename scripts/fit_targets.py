@@ -1,0 +1,89 @@
+"""What the fit compares against: the recorded joint positions, or the LOA1 skeleton posed by IK.
+
+The objective (``walkfit.fitting.WalkObjective``) compares the procedural walk with
+``ReferenceWalk.positions``: the recorded joints' positions copied onto the LOA1 joint names
+(``walkfit.mocap.loa1_positions``). The paper's Fig. 6-7 pipeline instead fits against the LOA1
+skeleton posed by inverse kinematics to follow the recording (``walkfit.mocap.retarget_to_loa1``).
+For every walking clip this script measures both targets side by side:
+
+* how far the IK-posed skeleton lies from the recorded positions at the objective's joints (the
+  largest distance over the cycle, per joint group, in mm);
+* the best objective found against each target by the same search (multi-start hill climbing +
+  simulated annealing, then a polishing hill climb), and each best vector scored against the other
+  target.
+
+Usage::
+
+    python scripts/fit_targets.py [--clips 07_01 ...] [--starts 8] [--iterations 4000] [--markdown]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from walkfit.clips import resolve_clip  # noqa: E402
+from walkfit.experiments.table2 import markdown_table  # noqa: E402
+from walkfit.fitting import GROUPS, WalkObjective, anneal_chains, hill_climb  # noqa: E402
+from walkfit.fitting.objective import GROUP_JOINTS  # noqa: E402
+from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
+from walkfit.mocap import retarget_to_loa1  # noqa: E402
+from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
+
+
+def best_fit(objective: WalkObjective, starts: int, iterations: int, seed: int) -> np.ndarray:
+    """The best vector of ``starts`` batched annealing chains, polished by hill climbing."""
+    ref = objective.reference
+    rng = np.random.default_rng(seed)
+    x0 = [objective.default_vector()] + [
+        random_hidden_vector(ref.skeleton, ref.phase_frames, spread=4.0, seed=rng) for _ in range(starts - 1)]
+    runs = anneal_chains(objective, np.array(x0), seeds=[seed * 1000 + k for k in range(starts)],
+                         iterations=iterations)
+    best = min(runs, key=lambda r: r.fun)
+    polish = hill_climb(objective, best.x, sweeps=10)
+    return polish.x if polish.fun < best.fun else best.x
+
+
+def compare(clip: str, starts: int, iterations: int, seed: int) -> dict:
+    copied = resolve_clip(clip)
+    posed = replace(copied, positions=retarget_to_loa1(copied.motion).positions)
+    distance = np.linalg.norm(posed.positions - copied.positions, axis=-1)       # (F, 21)
+    row = {"clip": clip}
+    for group in GROUPS:
+        joints = copied.skeleton.indices(GROUP_JOINTS[group])
+        row[f"{group}: max IK distance (mm)"] = 1000.0 * float(distance[:, joints].max())
+    f_copied, f_posed = WalkObjective(copied), WalkObjective(posed)
+    x_copied = best_fit(f_copied, starts, iterations, seed)
+    x_posed = best_fit(f_posed, starts, iterations, seed)
+    row.update({
+        "best vs recorded (m²)": f_copied(x_copied), "best vs IK pose (m²)": f_posed(x_posed),
+        "IK-pose best scored vs recorded (m²)": f_copied(x_posed),
+        "recorded best scored vs IK pose (m²)": f_posed(x_copied),
+    })
+    return row
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--clips", nargs="+", default=list(WALKING_TRIALS))
+    parser.add_argument("--starts", type=int, default=8, help="annealing chains per target (default 8)")
+    parser.add_argument("--iterations", type=int, default=4000, help="iterations per chain (default 4000)")
+    parser.add_argument("--seed", type=int, default=2026)
+    parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
+    args = parser.parse_args(argv)
+    if args.starts < 1 or args.iterations < 1:
+        parser.error("--starts and --iterations must be >= 1")
+    table = pd.DataFrame([compare(clip, args.starts, args.iterations, args.seed) for clip in args.clips])
+    print(markdown_table(table) if args.markdown else table.to_string(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

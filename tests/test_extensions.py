@@ -5,8 +5,8 @@
   extended rows, the root-relative form, full cycles with rotations), and the model's rules
   against the paper's formulas.
 * The kernel equals the model within 1e-9 m for extended vectors over the whole box (Table 1's and
-  the extensions' ranges), single and batched, on three skeletons, the clamp flags too; a row has
-  the same bits whatever the batch it is in.
+  the extensions' ranges), single and batched, on three skeletons, the clamp flags too: in
+  tests/test_walk_model.py, beside the paper's vectors.
 * Each extension's effect, measured back from the generated walk (as the 13 attributes' are in
   test_generator.py).
 * ModelSpec: names, bounds, steps and defaults from one place; the error contract.
@@ -24,7 +24,6 @@ from walkfit.attributes import (
     NEIGHBOUR_STEPS,
     VECTOR_NAMES,
     PhaseFrames,
-    WalkAttributes,
     bounds,
     default_attributes,
 )
@@ -40,7 +39,7 @@ from walkfit.extensions import (
     split_vector,
 )
 from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
-from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths, loa1_skeleton
+from walkfit.skeleton import LOA1_JOINTS, LimbLengths
 from walkfit.walk_model import Extensions
 
 J = {name: i for i, name in enumerate(LOA1_JOINTS)}
@@ -49,33 +48,8 @@ N = PF.step_frames
 F = PF.cycle_frames
 A = default_attributes()
 LIMBS = LimbLengths.default()
-OTHER_LIMBS = LimbLengths(0.38, 0.36, 0.07, 0.12, 0.08, 0.06, 0.45, 0.11, 0.11, 0.17, 0.06, 0.27,
-                          0.23, knee_inset=0.04, ankle_inset=0.07, elbow_outset=0.05, wrist_outset=-0.02)
-SKELETONS = {"default": default_skeleton(), "other": loa1_skeleton(OTHER_LIMBS)}
-LOWER = np.array([c.lower for c in COMPONENTS])
-UPPER = np.array([c.upper for c in COMPONENTS])
-
-
 def extended(vector, extensions: Extensions) -> np.ndarray:
     return np.concatenate([vector, extensions.to_vector()])
-
-
-def box_vectors(limbs, n, seed):
-    """Extended vectors over the whole box: natural walks with moderate extensions, then anything
-    in Table 1's box and the extensions' ranges."""
-    rng = np.random.default_rng(seed)
-    lo, hi = bounds(limbs.leg_length)
-    default = default_attributes(loa1_skeleton(limbs)).to_vector()
-    natural = np.clip(default + rng.normal(size=(n // 2, 14)) * (hi - lo) * 0.02, lo, hi)
-    mild = NEUTRAL_VALUES + (rng.uniform(LOWER, UPPER, size=(n // 2, len(COMPONENTS))) - NEUTRAL_VALUES) * 0.3
-    wild = rng.uniform(lo, hi, size=(n - n // 2, 14))
-    anything = rng.uniform(LOWER, UPPER, size=(n - n // 2, len(COMPONENTS)))
-    return np.concatenate([np.concatenate([natural, mild], axis=1), np.concatenate([wild, anything], axis=1)])
-
-
-def model_cycle(vector, phase_frames, limbs):
-    paper, extensions = split_vector(vector)
-    return model.walk_cycle(WalkAttributes.from_vector(paper), phase_frames, limbs, extensions)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -141,67 +115,6 @@ def test_the_models_rules_at_their_neutral_values_are_the_papers_formulas():
     assert model.leg_plane((0.1, 0.9), (0.3, 0.08), -0.05, 0.0) == (0.0, (0.3, 0.08))
     swing = model.arm_swing(A)
     assert swing.left == swing.right == (math.radians(A.arm_angle), math.radians(model.ARM_CENTRE_DEG))
-
-
-# ---------------------------------------------------------------------------------------------
-# The kernel equals the model
-# ---------------------------------------------------------------------------------------------
-
-@pytest.fixture(scope="module", params=list(SKELETONS))
-def walks(request):
-    skeleton = SKELETONS[request.param]
-    limbs = limb_lengths(skeleton)
-    vectors = box_vectors(limbs, 16, seed=len(request.param))
-    cycles = [model_cycle(v, PF, limbs) for v in vectors]
-    clamped = [bool(c.clamped.any() or c.key_frames_clamped) for c in cycles]
-    assert 2 <= sum(clamped) <= len(clamped) - 2, "want both reachable and clamped vectors"
-    return skeleton, vectors, cycles
-
-
-def test_the_kernel_equals_the_model_with_extensions_single_and_batched(walks):
-    skeleton, vectors, cycles = walks
-    batch, flags = generate_positions(vectors, PF, skeleton)
-    for v, m, positions, flag in zip(vectors, cycles, batch, flags):
-        np.testing.assert_allclose(positions, m.positions, rtol=0, atol=1e-9)
-        single, single_flag = generate_positions(v, PF, skeleton)
-        assert np.array_equal(single, positions)            # the same bits whatever the batch
-        assert bool(flag) == bool(single_flag) == bool(m.clamped.any() or m.key_frames_clamped)
-
-
-def test_the_kernels_extended_cycle_and_rotations_equal_the_models(walks):
-    skeleton, vectors, cycles = walks
-    for v, m in zip(vectors, cycles):
-        c = generate_cycle(v, PF, skeleton)
-        np.testing.assert_allclose(c.positions, m.positions, rtol=0, atol=1e-9)
-        np.testing.assert_allclose(c.local_rotations, m.local_rotations, rtol=0, atol=1e-9)
-        np.testing.assert_array_equal(c.unreachable, m.clamped)
-
-
-def test_the_extended_root_relative_form_equals_the_model_with_x(walks):
-    skeleton, vectors, cycles = walks
-    frames = [0, 5, PF.n1, PF.n1 + 4, PF.n1 + PF.n2, F - 1, 60, 5]
-    joints = ["head_top", "l_knee", "r_ankle", "l_toe", "r_elbow", "l_wrist"]
-    xyz, flags = generate_root_relative(vectors, PF, skeleton, frames=frames, joints=joints)
-    assert xyz.shape == (3, len(frames) * len(joints), len(vectors))
-    for b, m in enumerate(cycles):
-        relative = m.positions[frames][:, [J[j] for j in joints]] - m.positions[frames][:, [0]]
-        want = relative.transpose(2, 0, 1).reshape(3, -1)
-        np.testing.assert_allclose(xyz[:, :, b], want, rtol=0, atol=1e-9)
-        assert flags[b] == bool(m.clamped[frames].any() or m.key_frames_clamped)
-
-
-@pytest.mark.data
-def test_the_kernel_equals_the_model_with_extensions_for_a_real_performer(cmu_dir):
-    from walkfit.mocap import load_reference
-
-    reference = load_reference(cmu_dir / "07_01.bvh")
-    limbs = limb_lengths(reference.skeleton)
-    vectors = box_vectors(limbs, 6, seed=7)
-    batch, flags = generate_positions(vectors, reference.phase_frames, reference.skeleton)
-    for b, v in enumerate(vectors):
-        m = model_cycle(v, reference.phase_frames, limbs)
-        np.testing.assert_allclose(batch[b], m.positions, rtol=0, atol=1e-9)
-        assert flags[b] == bool(m.clamped.any() or m.key_frames_clamped)
 
 
 # ---------------------------------------------------------------------------------------------

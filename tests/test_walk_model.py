@@ -1,5 +1,6 @@
 """The readable reference model (walkfit.walk_model): each rule's geometry, and the fast kernel
-behind walkfit.generator equal to it.
+behind walkfit.generator equal to it, for the paper's vectors and for vectors with every extension
+(walkfit.extensions; their own geometry and neutral values: tests/test_extensions.py).
 
 Tolerances: 1e-9 m between kernel and model (they compute the same rules in different ways:
 Horner's rule against the Bernstein form, half-angle tangents against sin and cos, a planar
@@ -20,6 +21,7 @@ import pytest
 from walkfit import _walk_kernel, bezier, generator
 from walkfit import walk_model as model
 from walkfit.attributes import PhaseFrames, WalkAttributes, bounds, default_attributes
+from walkfit.extensions import COMPONENTS, NEUTRAL_VALUES, split_vector
 from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
 from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths, loa1_skeleton
 
@@ -34,17 +36,30 @@ CONSTANTS = ("KEY_REACH", "REACH_MARGIN", "ARM_CENTRE_DEG", "ELBOW_REST_DEG", "E
              "EASE_LIMITS")
 
 
-def box_vectors(limbs, n, seed):
-    """Vectors spread over the whole Table 1 box, plus natural ones near the default walk."""
+def box_vectors(limbs, n, seed, extended=False):
+    """Vectors spread over the whole Table 1 box, plus natural ones near the default walk; with
+    ``extended``, full extended vectors (the 14 components of walkfit.extensions after them: mild
+    values with the natural walks, anything in their ranges with the others)."""
     rng = np.random.default_rng(seed)
     lo, hi = bounds(limbs.leg_length)
     default = default_attributes(loa1_skeleton(limbs)).to_vector()
     natural = np.clip(default + rng.normal(size=(n // 2, 14)) * (hi - lo) * 0.02, lo, hi)
-    return np.concatenate([default[None], natural, rng.uniform(lo, hi, size=(n - n // 2, 14))])
+    vectors = np.concatenate([default[None], natural, rng.uniform(lo, hi, size=(n - n // 2, 14))])
+    if not extended:
+        return vectors
+    low = np.array([c.lower for c in COMPONENTS])
+    high = np.array([c.upper for c in COMPONENTS])
+    values = rng.uniform(low, high, size=(len(vectors), len(COMPONENTS)))
+    values[: n // 2 + 1] = NEUTRAL_VALUES + (values[: n // 2 + 1] - NEUTRAL_VALUES) * 0.3
+    return np.concatenate([vectors, values], axis=1)
 
 
 def model_cycles(vectors, phase_frames, limbs):
-    return [model.walk_cycle(WalkAttributes.from_vector(v), phase_frames, limbs) for v in vectors]
+    cycles = []
+    for v in vectors:
+        paper, extensions = split_vector(v)
+        cycles.append(model.walk_cycle(WalkAttributes.from_vector(paper), phase_frames, limbs, extensions))
+    return cycles
 
 
 # ---------------------------------------------------------------------------------------------
@@ -138,15 +153,18 @@ def test_the_model_poses_the_swing_with_the_bezier_and_ease_functions(monkeypatc
 # The kernel equals the model
 # ---------------------------------------------------------------------------------------------
 
-@pytest.fixture(scope="module", params=list(SKELETONS))
+@pytest.fixture(scope="module", params=[(name, kind) for name in SKELETONS for kind in ("paper", "extended")],
+                ids=lambda p: "-".join(p))
 def walks(request):
-    """Vectors over the box on one skeleton, with the model's cycles (some clamped, some not)."""
-    skeleton = SKELETONS[request.param]
+    """Vectors over the box on one skeleton (the paper's, or with every extension), with the
+    model's cycles (some clamped, some not)."""
+    name, kind = request.param
+    skeleton = SKELETONS[name]
     limbs = limb_lengths(skeleton)
-    vectors = box_vectors(limbs, 24, seed=len(request.param))
+    vectors = box_vectors(limbs, 24 if kind == "paper" else 16, seed=len(name), extended=kind == "extended")
     cycles = model_cycles(vectors, PF, limbs)
-    clamped = [bool(c.clamped.any()) for c in cycles]
-    assert 3 <= sum(clamped) <= len(clamped) - 3, "want both reachable and clamped vectors"
+    clamped = [bool(c.clamped.any() or c.key_frames_clamped) for c in cycles]
+    assert 2 <= sum(clamped) <= len(clamped) - 2, "want both reachable and clamped vectors"
     return skeleton, vectors, cycles
 
 
@@ -156,7 +174,7 @@ def test_the_kernel_equals_the_model_at_every_joint_and_frame_single_and_batched
     for v, m, positions, flag in zip(vectors, cycles, batch, flags):
         np.testing.assert_allclose(positions, m.positions, rtol=0, atol=1e-9)
         single, single_flag = generate_positions(v, PF, skeleton)
-        np.testing.assert_allclose(single, m.positions, rtol=0, atol=1e-9)
+        assert np.array_equal(single, positions)            # the same bits whatever the batch
         assert bool(flag) == bool(single_flag) == bool(m.clamped.any() or m.key_frames_clamped)
 
 
@@ -175,24 +193,31 @@ def test_sampled_frames_and_the_root_relative_form_equal_the_model(walks):
     joints = ["head_top", "l_knee", "r_ankle", "l_toe", "r_elbow", "l_wrist", "HumanoidRoot"]
     index = [J[j] for j in joints]
     pos, flags = generate_positions(vectors, PF, skeleton, frames=frames, joints=joints)
-    yz, rel_flags = generate_root_relative(vectors, PF, skeleton, frames=frames, joints=joints)
+    relative_form, rel_flags = generate_root_relative(vectors, PF, skeleton, frames=frames, joints=joints)
+    axes = slice(1, 3) if len(relative_form) == 2 else slice(0, 3)   # (y, z), or (x, y, z) when extended
     for b, m in enumerate(cycles):
         want = m.positions[frames][:, index]
         np.testing.assert_allclose(pos[b], want, rtol=0, atol=1e-9)
-        relative = (want - m.positions[frames][:, [0]])[..., 1:].transpose(2, 0, 1).reshape(2, -1)
-        np.testing.assert_allclose(yz[:, :, b], relative, rtol=0, atol=1e-9)
+        relative = (want - m.positions[frames][:, [0]])[..., axes].transpose(2, 0, 1)
+        relative = relative.reshape(len(relative_form), -1)
+        np.testing.assert_allclose(relative_form[:, :, b], relative, rtol=0, atol=1e-9)
         # the flag: a clamp in a sampled frame, or at a key frame whatever is sampled
         assert flags[b] == rel_flags[b] == bool(m.clamped[frames].any() or m.key_frames_clamped)
 
 
 @pytest.mark.data
-def test_the_kernel_equals_the_model_for_a_real_performer(cmu_dir):
+def test_the_kernel_equals_the_model_for_a_real_performer_with_and_without_extensions(cmu_dir):
     from walkfit.mocap import load_reference
 
     reference = load_reference(cmu_dir / "07_01.bvh")
     limbs = limb_lengths(reference.skeleton)
     assert limbs != LimbLengths.default()
     vectors = box_vectors(limbs, 6, seed=7)
+    batch, flags = generate_positions(vectors, reference.phase_frames, reference.skeleton)
+    for b, m in enumerate(model_cycles(vectors, reference.phase_frames, limbs)):
+        np.testing.assert_allclose(batch[b], m.positions, rtol=0, atol=1e-9)
+        assert flags[b] == bool(m.clamped.any() or m.key_frames_clamped)
+    vectors = box_vectors(limbs, 6, seed=8, extended=True)
     batch, flags = generate_positions(vectors, reference.phase_frames, reference.skeleton)
     for b, m in enumerate(model_cycles(vectors, reference.phase_frames, limbs)):
         np.testing.assert_allclose(batch[b], m.positions, rtol=0, atol=1e-9)

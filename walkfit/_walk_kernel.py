@@ -521,8 +521,9 @@ def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstant
     if V.shape[0] == 1:
         return _one_vector_constants(V, body, table)
     VT = np.ascontiguousarray(V.T)            # (14, B) or (14 + E, B)
-    extensions = VT[N_PAPER:] if VT.shape[0] > N_PAPER else None
-    VT = VT[:N_PAPER]
+    extensions = None
+    if VT.shape[0] > N_PAPER:
+        VT, extensions = VT[:N_PAPER], VT[N_PAPER:]
     leg_angles = VT[3:5] * _DEG               # (2, B)
     ease_exponent = np.minimum(np.maximum(VT[5], EASE_LIMITS[0]), EASE_LIMITS[1])
     key = key_frame_poses(VT[0], VT[1], leg_angles[0], leg_angles[1], body, table, np,
@@ -540,8 +541,9 @@ def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorCon
     (tests/test_generator.py checks).
     """
     values = V[0].tolist()
-    extensions = V[0, N_PAPER:, None].copy() if len(values) > N_PAPER else None
-    values = values[:N_PAPER]
+    extensions = None
+    if len(values) > N_PAPER:
+        values, extensions = values[:N_PAPER], V[0, N_PAPER:, None].copy()
     S, H, A, aF, aB, e = values[:6]
     A, aF, aB = A * _DEG, aF * _DEG, aB * _DEG
     e = np.array([min(max(e, EASE_LIMITS[0]), EASE_LIMITS[1])])   # an array, as in a batch

@@ -43,6 +43,7 @@ from walkfit.walk_model import (
     ELBOW_REST_DEG,
     KEY_REACH,
     REACH_MARGIN,
+    NEUTRAL,
     TORSO_JOINTS,
     Extensions,
     ease,
@@ -264,7 +265,7 @@ class WalkCycle:
     skeleton: Skeleton
     phase_frames: PhaseFrames
     attributes: WalkAttributes
-    extensions: Extensions = Extensions()
+    extensions: Extensions = NEUTRAL
 
     @property
     def n_frames(self) -> int:
@@ -369,7 +370,8 @@ def _turns_only_about_x(extensions: Extensions) -> bool:
 
 
 def _cycle_input(attributes, extensions) -> tuple:
-    """The attributes and extensions of generate_cycle's arguments, checked."""
+    """The attributes, the extensions (None: the paper's walk) and the kernel's input vector of
+    generate_cycle's arguments, checked."""
     if isinstance(attributes, WalkAttributes):
         attrs, values = attributes, None
     else:
@@ -382,8 +384,12 @@ def _cycle_input(attributes, extensions) -> tuple:
         if values is not None:
             raise InputError("generate_cycle: give the extensions either in a full extended vector "
                              "or as extensions=, not both")
-        values = check_instance(extensions, "extensions", Extensions).to_vector()
-    return attrs, Extensions() if values is None else Extensions.from_vector(values)
+        extensions = check_instance(extensions, "extensions", Extensions)
+    elif values is not None:
+        extensions = Extensions.from_vector(values)
+    if extensions is None:
+        return attrs, None, attrs.to_vector()
+    return attrs, extensions, np.concatenate([attrs.to_vector(), extensions.to_vector()])
 
 
 def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0,
@@ -417,19 +423,17 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0,
     >>> bool((lean.positions[:, 14, 2] > cycle.positions[:, 14, 2]).all())   # the head is ahead
     True
     """
-    attrs, extended = _cycle_input(attributes, extensions)
+    attrs, extended, vector = _cycle_input(attributes, extensions)
     frame_rate = check_scalar(frame_rate, "frame_rate", min_val=0, max_val=10000,
                               include_boundaries="right", unit="frames per second")
     pf = _check_phase_frames(phase_frames)
     skeleton = _check_skeleton(skeleton)
     body = _body_geometry(skeleton)
     table = kernel.frame_table(pf, None, None)
-    vector = attrs.to_vector() if extended.is_neutral and extensions is None else np.concatenate(
-        [attrs.to_vector(), extended.to_vector()])
     poses = kernel.evaluate(kernel.vector_constants(vector[None, :], body, table), body, table,
                             want_angles=True)
     positions = _world_positions(poses, body, table)[0]
-    if _turns_only_about_x(extended):
+    if extended is None or _turns_only_about_x(extended):
         rotations = _local_rotations(poses.segment_angles, table)
     else:
         rotations = _extended_local_rotations(poses, extended.to_vector()[:, None], table)
@@ -439,5 +443,5 @@ def generate_cycle(attributes, phase_frames, skeleton=None, frame_rate=120.0,
         positions=positions, local_rotations=rotations,
         root_positions=positions[:, 0, :].copy(), key_frames=pf.key_frames,
         unreachable=poses.clamped.any(0)[:, 0], frame_rate=frame_rate, skeleton=skeleton,
-        phase_frames=pf, attributes=attrs, extensions=extended,
+        phase_frames=pf, attributes=attrs, extensions=NEUTRAL if extended is None else extended,
     )

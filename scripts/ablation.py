@@ -2,7 +2,7 @@
 each extension alone, and by the paper's model plus all of them.
 
 For each clip (``walkfit.mocap.cmu.WALKING_TRIALS``, read from ``../shared/mocap/cmu``) and model,
-a multi-start search for the best objective (eq. 1-2, ``walkfit.fitting.extended.ExtendedObjective``):
+a multi-start search for the best objective (eq. 1-2, ``walkfit.fitting.WalkObjective`` with ``model=``):
 
 1. starts: the paper model's best vector for the clip (the first row's, every extension neutral),
    the default attributes, and random vectors within 3 neighbour steps of the paper's best; for
@@ -44,7 +44,7 @@ from walkfit.clips import resolve_clip  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
 from walkfit.extensions import EXTENSIONS, ModelSpec  # noqa: E402
 from walkfit.fitting import anneal_chains, hill_climb  # noqa: E402
-from walkfit.fitting.extended import ExtendedObjective  # noqa: E402
+from walkfit.fitting.objective import WalkObjective  # noqa: E402
 from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
 
 MODELS = ("paper",) + tuple(e.name for e in EXTENSIONS) + ("all",)
@@ -54,7 +54,7 @@ def model_of(name: str) -> ModelSpec:
     return ModelSpec() if name == "paper" else ModelSpec(name)
 
 
-def search(objective: ExtendedObjective, starts: np.ndarray, chains: int, iterations: int,
+def search(objective: WalkObjective, starts: np.ndarray, chains: int, iterations: int,
            confirm: int, seed: int):
     """The best vector of a multi-start search, and the confirmation's gain (see the docstring)."""
     rng = np.random.default_rng(seed)
@@ -88,7 +88,7 @@ def clip_rows(clip: str, models, args) -> tuple[list, dict]:
     alone = {}
     for name in ("paper",) + tuple(m for m in models if m != "paper"):
         model = model_of(name)
-        f = ExtendedObjective(reference, model)
+        f = WalkObjective(reference, model=model)
         start = f.default_vector()
         starts = [start]
         if paper_x is not None:

@@ -8,7 +8,6 @@ from walkfit.attributes import PhaseFrames
 from walkfit.diagnosis import AXES, diagnose, first_order_drops, rank_extensions, refit, target_gap
 from walkfit.extensions import ModelSpec
 from walkfit.fitting import synthetic_reference
-from walkfit.fitting.extended import ExtendedObjective
 from walkfit.fitting.objective import GROUPS, WalkObjective
 from walkfit.generator import generate_positions
 from walkfit.reference import ReferenceWalk
@@ -106,7 +105,7 @@ def test_ranking_a_fitted_extended_model_leaves_out_its_own_extensions():
     table = rank_extensions(ref, x, model, refit_each=True)
     assert "arm_lag" not in table.index and table.index[0] == "torso_lean"
     assert table.loc["torso_lean", "fitted drop (m²)"] == pytest.approx(fun, rel=0.05)
-    assert fun == pytest.approx(float(ExtendedObjective(ref, model)(x)))
+    assert fun == pytest.approx(float(WalkObjective(ref, model=model)(x)))
 
 
 def test_the_target_gap_of_a_walk_without_a_recording_is_empty():

@@ -20,7 +20,7 @@ from walkfit.diagnosis import first_order_drops, refit
 from walkfit.diagnosis import target_gap as walkfit_target_gap
 from walkfit.extensions import PAPER_MODEL, ModelSpec
 from walkfit.fitting import anneal
-from walkfit.fitting.extended import ExtendedObjective
+from walkfit.fitting.objective import WalkObjective
 from walkfit.reference import ReferenceWalk
 
 #: The serious search's best vectors (scripts/ablation.py).
@@ -59,7 +59,7 @@ def paper_fit(ref: ReferenceWalk):
         if stored is not None:
             _fits()[key] = (stored[0], "the stored best fit (scripts/ablation.py)")
         else:
-            objective = ExtendedObjective(ref)
+            objective = WalkObjective(ref)
             bar = st.progress(0.0, text="Fitting the paper's model (1000 iterations)…")
 
             def report(info):
@@ -81,7 +81,7 @@ def model_fit(ref: ReferenceWalk, paper_x, model: ModelSpec):
     if key not in _fits():
         if model.is_paper:
             x = np.asarray(paper_x, dtype=float)
-            _fits()[key] = (x, float(ExtendedObjective(ref)(x)))
+            _fits()[key] = (x, float(WalkObjective(ref)(x)))
         else:
             bar = st.progress(0.0, text="Refitting with the extensions…")
             count = [0]

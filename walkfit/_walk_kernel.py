@@ -419,6 +419,7 @@ class KeyFramePoses:
     lift_z: object
     lift_y: object
     reach_fails: object
+    reach_excess: object          # metres by which the key-frame reaches miss the IK's limits (0: none)
 
 
 def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp,
@@ -448,10 +449,16 @@ def key_frame_poses(S, H, aF, aB, body: BodyGeometry, table: FrameTable, xp,
         d3 = xp.hypot(z3 - lift_z, y3 + ah - lift_y)
         fails = ((d1 < body.reach_min) | (d1 > body.reach_max) | (d2 > body.reach_max)
                  | (d2 < body.reach_min) | (d3 > body.reach_max) | (d3 < body.reach_min))
+        excess = (_outside_reach(d1, body, xp) + _outside_reach(d2, body, xp)) + _outside_reach(d3, body, xp)
     else:
-        fails = extended_key_reach_fails(S, H, z2, z3, y2, y3, lift_z, lift_y, extension, body, xp)
+        fails, excess = extended_key_reach(S, H, z2, z3, y2, y3, lift_z, lift_y, extension, body, xp)
     return KeyFramePoses(z2, mz0 * scale, z3, mz1 * scale, y2 + ah, my0, y3 + ah, my1, pitch, lift_z,
-                         lift_y, fails)
+                         lift_y, fails, excess)
+
+
+def _outside_reach(distance, body: BodyGeometry, xp):
+    """How far (m) a hip-ankle distance lies outside the IK's limits [reach_min, reach_max]; 0 inside."""
+    return xp.maximum(distance - body.reach_max, 0.0) + xp.maximum(body.reach_min - distance, 0.0)
 
 
 #: Rows of the double-support array (5, n2, B) of :func:`double_support`: the root's z, the hip's
@@ -504,6 +511,7 @@ class VectorConstants:
     curve_input: np.ndarray       # (17, B) [vector, lift z, lift y, 1]: the input of curve_map
                                   # (for one vector (17, 2), its column twice: swing_coefficients)
     key_reach_fails: object       # (B,) bool
+    key_reach_excess: object      # (B,) m: KeyFramePoses.reach_excess
     extensions: np.ndarray | None = None   # (E, B) the extension values of an extended walk
 
     def columns(self, b0, b1) -> VectorConstants:
@@ -513,7 +521,7 @@ class VectorConstants:
                                self.leg_angles[:, b0:b1], self.ease_exponent[b0:b1],
                                None if dbl is None else dbl[:, :, b0:b1], self.lift_pitch[b0:b1],
                                self.curve_input[:, b0:b1], self.key_reach_fails[b0:b1],
-                               None if ext is None else ext[:, b0:b1])
+                               self.key_reach_excess[b0:b1], None if ext is None else ext[:, b0:b1])
 
 
 def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
@@ -530,7 +538,7 @@ def vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstant
                           None if extensions is None else key_frame_extension(extensions, table, np))
     curve_input = np.concatenate([VT, key.lift_z[None], key.lift_y[None], np.ones((1, V.shape[0]))])
     return VectorConstants(VT[0], VT[2] * _DEG, leg_angles, ease_exponent, double_support(key, body, table),
-                           key.lift_pitch, curve_input, key.reach_fails, extensions)
+                           key.lift_pitch, curve_input, key.reach_fails, key.reach_excess, extensions)
 
 
 def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorConstants:
@@ -552,7 +560,7 @@ def _one_vector_constants(V, body: BodyGeometry, table: FrameTable) -> VectorCon
     # the input column twice (see swing_coefficients), as np.concatenate([column, column], 1) lays it out
     curve_input = np.array(values + [key.lift_z, key.lift_y, 1.0]).repeat(2).reshape(17, 2)
     return VectorConstants(S, A, np.array([[aF], [aB]]), e, double_support(key, body, table),
-                           key.lift_pitch, curve_input, key.reach_fails, extensions)
+                           key.lift_pitch, curve_input, key.reach_fails, key.reach_excess, extensions)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -598,13 +606,16 @@ def plane_depth(down, ankle_offset, sway, xp):
     return xp.where(sway == 0.0, down, depth)
 
 
-def extended_key_reach_fails(S, H, z2, z3, y2, y3, lift_z, lift_y, extension: KeyFrameExtension,
-                             body: BodyGeometry, xp):
+def extended_key_reach(S, H, z2, z3, y2, y3, lift_z, lift_y, extension: KeyFrameExtension,
+                       body: BodyGeometry, xp):
     """The key-frame reach checks of an extended walk: each leg at K1, K2 and K3 of the left step.
 
     As the paper's (K1 swing ankle at the peak, K2 front foot, K3 rear foot at lift-off), with the
     hip at the crossing lead at K1 and each leg's reach measured in its tilted plane
-    (:func:`plane_depth`); the stance legs are checked too (the sway can stretch them).
+    (:func:`plane_depth`); the stance legs are checked too (the sway can stretch them). -> whether
+    a reach fails, and by how much (m) the reaches lie outside the limits (KeyFramePoses's
+    ``reach_fails`` and ``reach_excess``; with every extension neutral the paper's, to the bit:
+    the stance legs' reach is then the stance reach, inside the limits).
     """
     r, ah = body.stance_reach, body.ankle_height
     left, right = -body.limbs.ankle_inset, body.limbs.ankle_inset
@@ -613,11 +624,12 @@ def extended_key_reach_fails(S, H, z2, z3, y2, y3, lift_z, lift_y, extension: Ke
     legs = ((-z1, y1 - H, left, s1), (-z1, y1, right, s1),              # K1: swing (left), stance
             (S - z2, y2, left, s2), (-z2, y2, right, s2),               # K2: front, rear
             (z3 - lift_z, y3 + ah - lift_y, right, s3), (S - z3, y3, left, s3))   # K3: rear, front
-    fails = False
+    fails, excess = False, 0.0
     for forward, down, offset, sway in legs:
         reach = xp.hypot(forward, plane_depth(down, offset, sway, xp))
         fails = fails | (reach < body.reach_min) | (reach > body.reach_max)
-    return fails
+        excess = excess + _outside_reach(reach, body, xp)
+    return fails, excess
 
 
 @dataclass(frozen=True)
@@ -944,13 +956,16 @@ class Poses:
     yz: np.ndarray                # (2 (y, z), R rows, K, B) of table.rows
     clamped: np.ndarray           # (2 legs, K, B) the leg's reach was clamped at the frame
     unreachable: np.ndarray       # (B,) clamped in a requested frame, or a key-frame reach fails
+    reach_excess: np.ndarray | None   # (B,) m, when asked for: the clamped lengths summed over legs
+                                  # and requested frames, plus the key-frame reaches' misses; > 0
+                                  # exactly where unreachable
     step_length: object           # (B,) or a float
     segment_angles: np.ndarray | None   # (10, K, B) when asked for
     extension: ExtendedPoses | None = None   # what an extended walk adds
 
 
 def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
-             want_angles=False, relative=False) -> Poses:
+             want_angles=False, relative=False, reach_excess=False) -> Poses:
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
     With ``relative``, yz is relative to the root (row 0) instead, which then holds for the right
@@ -996,14 +1011,26 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
     unreachable = np.logical_or.reduce(clamped, axis=(0, 1)) | constants.key_reach_fails
+    excess = clamped_lengths(distance, reach) + constants.key_reach_excess if reach_excess else None
     extension = None if planes is None else ExtendedPoses(
         (rows @ lateral).reshape(const.shape[1], K, B), torso_moves(constants.extensions, body, table),
         planes.sway, np.stack([planes.cos, planes.sin]) if want_angles else None)
-    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable,
+    return Poses(yz.reshape(2, const.shape[1], K, B), clamped, unreachable, excess,
                  constants.step_length, angles if want_angles else None, extension)
 
 
-def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False):
+def clamped_lengths(distance, reach) -> np.ndarray:
+    """``sum |distance - reach|`` over legs and frames, (B,): how much the IK clamped, in metres.
+
+    Summed along contiguous rows of a (B, 2 K) copy, so that a row's sum has the same bits
+    whatever the batch it is in (as the objective's sums).
+    """
+    legs, K, B = distance.shape
+    gap = np.abs(distance - reach).reshape(legs * K, B)
+    return np.ascontiguousarray(gap.T).sum(axis=1)
+
+
+def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False, reach_excess=False):
     """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
     cache: several times faster than one big batch), the per-vector constants once for all.
 
@@ -1014,7 +1041,7 @@ def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False)
     for b0 in range(0, max(B, 1), BATCH_CHUNK):
         b1 = min(b0 + BATCH_CHUNK, B)
         yield b0, b1, evaluate(constants if b1 - b0 == B else constants.columns(b0, b1), body, table,
-                               relative=relative)
+                               relative=relative, reach_excess=reach_excess)
 
 
 def world_positions(yz, step_length, body: BodyGeometry, table: FrameTable, out=None):

@@ -219,12 +219,12 @@ def first_order_drops(reference: ReferenceWalk, vector, model=None, candidates=N
         Predicted drop (m², weighted as eq. 2) per candidate, largest first.
     """
     from walkfit.extensions import COMPONENT_NAMES, EXTENDED_NAMES, EXTENSION_BY_NAME, PAPER_MODEL, ModelSpec
-    from walkfit.fitting.extended import ExtendedObjective
+    from walkfit.fitting.objective import WalkObjective
 
     model = PAPER_MODEL if model is None else check_instance(model, "model", ModelSpec)
     if candidates is None:
         candidates = [e for e in EXTENSION_BY_NAME if e not in model.extensions]
-    objective = ExtendedObjective(reference, model)
+    objective = WalkObjective(reference, model=model)
     full = ModelSpec("all").full_vector(ModelSpec("all").search_vector(model.full_vector(vector)))
     steps = ModelSpec("all").steps * relative_step
     probes = np.repeat(full[None], 2 * len(full) + 1, axis=0)
@@ -280,7 +280,7 @@ def refit(reference: ReferenceWalk, vector, model=None, target=None, *, sweeps: 
     """
     from walkfit.extensions import PAPER_MODEL, ModelSpec
     from walkfit.fitting import hill_climb
-    from walkfit.fitting.extended import ExtendedObjective
+    from walkfit.fitting.objective import WalkObjective
 
     model = PAPER_MODEL if model is None else check_instance(model, "model", ModelSpec)
     if target is None:
@@ -288,7 +288,7 @@ def refit(reference: ReferenceWalk, vector, model=None, target=None, *, sweeps: 
     elif isinstance(target, str):
         target = ModelSpec(model.extensions + (target,))
     target = check_instance(target, "target", ModelSpec)
-    objective = ExtendedObjective(reference, target)
+    objective = WalkObjective(reference, model=target)
     x = target.search_vector(model.full_vector(vector))
     fun = float(objective(x))
     for divisor in (1.0, 4.0, 16.0):
@@ -322,10 +322,10 @@ def rank_extensions(reference: ReferenceWalk, vector, model=None, candidates=Non
         ``fitted drop (m²)`` and its share.
     """
     from walkfit.extensions import PAPER_MODEL
-    from walkfit.fitting.extended import ExtendedObjective
+    from walkfit.fitting.objective import WalkObjective
 
     model = PAPER_MODEL if model is None else model
-    current = float(ExtendedObjective(reference, model)(np.asarray(vector, dtype=float)))
+    current = float(WalkObjective(reference, model=model)(np.asarray(vector, dtype=float)))
     table = first_order_drops(reference, vector, model, candidates).to_frame()
     table["first-order share"] = table.iloc[:, 0] / current
     if refit_each:

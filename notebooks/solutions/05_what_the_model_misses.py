@@ -13,7 +13,7 @@ from walkfit.clips import default_clip_folders
 from walkfit.diagnosis import diagnose, first_order_drops, rank_extensions, refit
 from walkfit.extensions import ModelSpec
 from walkfit.fitting import anneal_chains, synthetic_reference
-from walkfit.fitting.extended import ExtendedObjective
+from walkfit.fitting.objective import WalkObjective
 from walkfit.generator import generate_positions
 from walkfit.mocap.samples import sample_folder
 from walkfit.reference import ReferenceWalk
@@ -25,7 +25,7 @@ pd.set_option("display.width", 120)
 
 def paper_fit(reference, chains=8, iterations=2500, seed=0):
     """The paper model's best vector of batched annealing chains, polished by hill climbing."""
-    f = ExtendedObjective(reference)
+    f = WalkObjective(reference)
     rng = np.random.default_rng(seed)
     x0 = f.default_vector()
     starts = [x0] + [np.clip(x0 + rng.uniform(-3, 3, x0.shape) * f.steps, f.lower, f.upper)

@@ -57,20 +57,29 @@ def default_steps() -> np.ndarray:
     return np.asarray(NEIGHBOUR_STEPS, dtype=float).copy()
 
 
-def resolve_steps(steps, dim: int) -> np.ndarray:
+def resolve_steps(steps, dim: int, objective=None) -> np.ndarray:
     """Neighbour ranges for a D-dimensional search, validated.
 
     Parameters
     ----------
     steps : array_like, shape (D,), or None
-        Neighbour ranges, each finite and > 0; None: Table 1's (D must then be 14).
+        Neighbour ranges, each finite and > 0; None: the objective's ``steps`` (a
+        :class:`~walkfit.fitting.objective.WalkObjective`'s: Table 1's, then its model's
+        components'), or for an objective without them Table 1's (D must then be 14).
     dim : int
         D, the length of the search vector.
+    objective : callable, optional
+        The searched objective.
 
     Returns
     -------
     ndarray, shape (D,)
     """
+    if steps is None:
+        steps = getattr(objective, "steps", None)
+    if steps is None and dim != len(default_steps()):
+        raise InputError(f"steps: give the {dim} neighbour ranges of a {dim}-number search "
+                         f"(the default, Table 1's, has {len(default_steps())})")
     s = default_steps() if steps is None else check_array(steps, "steps", shape=(dim,))
     if not np.all(s > 0):
         raise InputError(f"steps must all be > 0, got {s.tolist()}")

@@ -1,28 +1,32 @@
 """The ablation table: every walking clip fitted by the paper's model, by the paper's model plus
-each extension alone, and by the paper's model plus all of them.
+each extension alone, by the paper's model plus all of them, and plus the kept ones.
 
 For each clip (``walkfit.mocap.cmu.WALKING_TRIALS``, read from ``../shared/mocap/cmu``) and model,
-a multi-start search for the best objective (eq. 1-2, ``walkfit.fitting.WalkObjective`` with ``model=``):
+the best objective (eq. 1-2, ``walkfit.fitting.WalkObjective`` with ``model=``, the continuous
+reach) by the strongest method, confirmed by another:
 
-1. starts: the paper model's best vector for the clip (the first row's, every extension neutral),
-   the default attributes, and random vectors within 3 neighbour steps of the paper's best; for
-   the model with every extension also the components each extension found alone;
-2. ``--chains`` annealing chains of ``--iterations`` iterations from these starts, batched
-   (``anneal_chains``: hill climbing, then simulated annealing, power schedule, T0 = 400,
-   C = 2000, the 'mixed' neighbour, the model's neighbour steps);
-3. polishing hill climbs from the best vector with the steps divided by 4, then by 16;
-4. a confirmation: ``--confirm`` more annealing chains from the polished vector with other seeds
-   (the ``confirm gain`` column: how much lower they ended, 0 when they found nothing better).
+1. the least-squares fit (``walkfit.fitting.fit_least_squares``, restarts included) from
+   ``--starts`` starts of ``--evaluations`` evaluations each: the paper model's best vector for the
+   clip with every extension neutral (so no extended model ends above the paper's), the default
+   attributes, for the models with several extensions the components each found alone, then
+   random vectors (``random_hidden_vector`` for the 14, each component uniform within 4 neighbour
+   steps of its neutral value);
+2. the confirmation: ``--confirm`` annealing chains (``anneal_chains``, the paper's settings and the
+   model's neighbour steps) of ``--anneal-iterations`` iterations from the default vector; the
+   ``annealing above`` column is how far the best of them ended above the least-squares best
+   (negative: below it; its vector is then the best, polished by least squares).
 
 Prints one row per (clip, model): the best objective, its drop below the paper model's, the RMS
-error per joint group (cm, root relative, over the sampled frames), and writes the best vectors to
+error per joint group (cm, root relative, over the sampled frames); writes the best vectors to
 ``--json`` (default ``data/extended_fits.json``, with each clip's ``ReferenceWalk.fingerprint``;
-the app's "What the model misses" page and notebook 05 start from them).
+the app's "What the model misses" page starts from them; fits stored by an earlier run for the
+same clip are kept, and seed the starts of the models run now).
 
 Usage::
 
-    python scripts/ablation.py [--clips 07_01 ...] [--models paper arm_lag ... all]
-        [--chains 12] [--iterations 6000] [--confirm 4] [--seed 2026] [--markdown] [--json PATH]
+    python scripts/ablation.py [--clips 07_01 ...] [--models paper arm_lag ... all kept]
+        [--starts 8] [--evaluations 10000] [--confirm 2] [--anneal-iterations 20000]
+        [--seed 2026] [--markdown] [--json PATH]
 """
 from __future__ import annotations
 
@@ -42,79 +46,109 @@ sys.path.insert(0, str(REPO))
 
 from walkfit.clips import resolve_clip  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.extensions import EXTENSIONS, ModelSpec  # noqa: E402
-from walkfit.fitting import anneal_chains, hill_climb  # noqa: E402
-from walkfit.fitting.objective import WalkObjective  # noqa: E402
+from walkfit.extensions import EXTENSIONS, KEPT_EXTENSIONS, ModelSpec  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal_chains, fit_least_squares  # noqa: E402
+from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
 from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
 
-MODELS = ("paper",) + tuple(e.name for e in EXTENSIONS) + ("all",)
+#: The models of the table, by name: the paper's, each extension alone, all, the kept ones.
+MODELS = ("paper",) + tuple(e.name for e in EXTENSIONS) + ("all", "kept")
+#: Random starts lie within this many neighbour steps of the defaults (as scripts/best_known.py).
+START_SPREAD = 4.0
 
 
 def model_of(name: str) -> ModelSpec:
-    return ModelSpec() if name == "paper" else ModelSpec(name)
+    """The model of a row's name (:data:`MODELS`)."""
+    if name == "paper":
+        return ModelSpec()
+    return ModelSpec("all") if name == "all" else ModelSpec(KEPT_EXTENSIONS if name == "kept" else [name])
 
 
-def search(objective: WalkObjective, starts: np.ndarray, chains: int, iterations: int,
-           confirm: int, seed: int):
-    """The best vector of a multi-start search, and the confirmation's gain (see the docstring)."""
-    rng = np.random.default_rng(seed)
-    x_start = starts[0]
-    spread = [np.clip(x_start + rng.uniform(-3.0, 3.0, x_start.shape) * objective.steps,
-                      objective.lower, objective.upper) for _ in range(max(chains - len(starts), 0))]
-    x0 = np.concatenate([starts, np.array(spread).reshape(-1, objective.model.dim)])
-    runs = anneal_chains(objective, x0, seeds=[seed * 1000 + k for k in range(len(x0))],
-                         iterations=iterations, steps=objective.steps)
+def starts_for(f: WalkObjective, known: dict, n: int, rng) -> np.ndarray:
+    """The starts of a model's fits (the docstring's step 1): (n, dim), or more when known is."""
+    model = f.model
+    starts = []
+    if "paper" in known:
+        first = f.default_vector()
+        first[:14] = known["paper"]["x"]
+        starts.append(first)
+        if len(model.extensions) > 1:
+            combined = first.copy()
+            for name in model.extensions:
+                if name in known:
+                    for component in model_of(name).names[14:]:
+                        combined[model.names.index(component)] = known[name]["components"][component]
+            starts.append(combined)
+    starts.append(f.default_vector())
+    components = np.array([c.neutral for c in model.components])
+    steps = f.steps[14:]
+    while len(starts) < n:
+        x = np.concatenate([random_hidden_vector(f.skeleton, f.phase_frames, spread=START_SPREAD, seed=rng),
+                            components + rng.uniform(-START_SPREAD, START_SPREAD, components.shape) * steps])
+        starts.append(np.clip(x, f.lower, f.upper))
+    return np.array(starts)
+
+
+def search(f: WalkObjective, starts: np.ndarray, args, seed: int):
+    """The least-squares best of the starts, and the annealing confirmation (docstring's step 2)."""
+    runs = [fit_least_squares(f, x, max_nfev=args.evaluations, seed=seed + k) for k, x in enumerate(starts)]
     best = min(runs, key=lambda r: r.fun)
-    x, fun = best.x, best.fun
-    for divisor in (4.0, 16.0):
-        polish = hill_climb(objective, x, steps=objective.steps / divisor, sweeps=20)
-        if polish.fun < fun:
-            x, fun = polish.x, polish.fun
-    gain = 0.0
-    if confirm:
-        checks = anneal_chains(objective, x, seeds=[seed * 1000 + 500 + k for k in range(confirm)],
-                               iterations=iterations // 2, steps=objective.steps / 4)
-        check = min(checks, key=lambda r: r.fun)
-        if check.fun < fun:
-            gain = (fun - check.fun) / fun
-            x, fun = check.x, check.fun
-    return x, float(fun), gain
+    x, fun = best.x, float(best.fun)
+    above = float("nan")
+    if args.confirm:
+        chains = anneal_chains(f, f.default_vector(), seeds=[seed + 500 + k for k in range(args.confirm)],
+                               iterations=args.anneal_iterations)
+        annealed = min(chains, key=lambda r: r.fun)
+        above = (annealed.fun - fun) / fun
+        if annealed.fun < fun:
+            polished = fit_least_squares(f, annealed.x, max_nfev=args.evaluations, seed=seed + 900)
+            x, fun = (polished.x, float(polished.fun)) if polished.fun < annealed.fun else (annealed.x,
+                                                                                            annealed.fun)
+    assert f.reach_excess(x) == 0.0
+    return x, fun, above
 
 
-def clip_rows(clip: str, models, args) -> tuple[list, dict]:
+def stored_known(clip_entry: dict) -> dict:
+    """The fits an earlier run stored for a clip, as clip_rows keeps them (starts and the drop)."""
+    known = {}
+    for name, entry in clip_entry.items():
+        if name in MODELS:
+            vector = entry["vector"]
+            names = list(vector)
+            known[name] = {"x": np.array([vector[n] for n in names[:14]]), "fun": entry["objective"],
+                           "components": {n: vector[n] for n in names[14:]}}
+    return known
+
+
+def clip_rows(clip: str, models, args, stored_clip: dict) -> tuple[list, dict]:
+    """The table's rows of one clip and what to store of it; ``stored_clip`` an earlier run's."""
     reference = resolve_clip(clip)
-    rows, vectors = [], {"fingerprint": reference.fingerprint}
-    paper_x = paper_fun = None
-    alone = {}
-    for name in ("paper",) + tuple(m for m in models if m != "paper"):
+    stored = dict(stored_clip) if stored_clip.get("fingerprint") == reference.fingerprint else {}
+    stored["fingerprint"] = reference.fingerprint
+    known = stored_known(stored)
+    order = [m for m in MODELS if m in models or (m == "paper" and "paper" not in known)]
+    rows = []
+    for name in order:
         model = model_of(name)
         f = WalkObjective(reference, model=model)
-        start = f.default_vector()
-        starts = [start]
-        if paper_x is not None:
-            first = start.copy()
-            first[:14] = paper_x
-            starts.insert(0, first)
-            if name == "all":
-                combined = first.copy()
-                for component, value in alone.items():
-                    combined[model.names.index(component)] = value
-                starts.insert(1, combined)
+        index = MODELS.index(name)
+        rng = np.random.default_rng([args.seed, index])
         t = time.perf_counter()
-        x, fun, gain = search(f, np.array(starts), args.chains, args.iterations, args.confirm, args.seed)
-        if name == "paper":
-            paper_x, paper_fun = x[:14], fun
-        else:
-            alone.update({n: v for n, v in zip(model.names[14:], x[14:]) if name != "all"})
-        vectors[name] = {"objective": fun, "vector": dict(zip(model.names, map(float, x)))}
-        if name in models:
-            rms = f.rms_cm(x)
-            rows.append({"clip": clip, "model": name, "objective (m²)": fun,
-                         "drop below paper": f"{100 * (1 - fun / paper_fun):.1f} %",
-                         **{f"{g} (cm)": float(rms[g]) for g in rms.index},
-                         "confirm gain": f"{100 * gain:.2f} %", "seconds": time.perf_counter() - t})
-            print(pd.DataFrame(rows[-1:]).to_string(index=False, header=len(rows) == 1), flush=True)
-    return rows, vectors
+        starts = starts_for(f, known, args.starts, rng)
+        x, fun, above = search(f, starts, args, args.seed * 1000 + 100 * index)
+        known[name] = {"x": x[:14], "fun": fun, "components": dict(zip(model.names[14:], x[14:]))}
+        rms = f.rms_cm(x)
+        stored[name] = {"extensions": list(model.extensions), "objective": fun,
+                        "vector": dict(zip(model.names, map(float, x))),
+                        "rms_cm": {g: float(v) for g, v in rms.items()}, "annealing_above": above,
+                        "git_commit": git_commit()}
+        paper_fun = known["paper"]["fun"]
+        rows.append({"clip": clip, "model": name, "objective (m²)": fun,
+                     "drop below paper": f"{100 * (1 - fun / paper_fun):.1f} %",
+                     **{f"{g} (cm)": float(rms[g]) for g in rms.index},
+                     "annealing above": f"{100 * above:+.2f} %", "seconds": time.perf_counter() - t})
+        print(pd.DataFrame(rows[-1:]).to_string(index=False, header=len(rows) == 1), flush=True)
+    return rows, stored
 
 
 def git_commit() -> str:
@@ -129,28 +163,31 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--clips", nargs="+", default=list(WALKING_TRIALS))
     parser.add_argument("--models", nargs="+", default=list(MODELS), choices=MODELS)
-    parser.add_argument("--chains", type=int, default=12)
-    parser.add_argument("--iterations", type=int, default=6000)
-    parser.add_argument("--confirm", type=int, default=4, help="confirming annealing chains (0: none)")
+    parser.add_argument("--starts", type=int, default=8, help="least-squares starts per model")
+    parser.add_argument("--evaluations", type=int, default=10000, help="evaluations per start")
+    parser.add_argument("--confirm", type=int, default=2, help="confirming annealing chains (0: none)")
+    parser.add_argument("--anneal-iterations", type=int, default=20000)
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--markdown", action="store_true", help="print the table as Markdown at the end")
     parser.add_argument("--json", type=Path, default=REPO / "data" / "extended_fits.json",
                         help="where to write the best vectors (merged into what is there)")
     args = parser.parse_args(argv)
-    if args.chains < 1 or args.iterations < 2 or args.confirm < 0:
-        parser.error("--chains >= 1, --iterations >= 2 and --confirm >= 0")
-    rows, fits = [], {}
+    if args.starts < 1 or args.evaluations < 100 or args.confirm < 0 or args.anneal_iterations < 2:
+        parser.error("--starts >= 1, --evaluations >= 100, --confirm >= 0 and --anneal-iterations >= 2")
+    stored = json.loads(args.json.read_text()) if args.json.is_file() else {}
+    clips = stored.setdefault("clips", {})
+    commands = stored.setdefault("commands", [])
+    rows = []
     for clip in args.clips:
-        clip_table, vectors = clip_rows(clip, args.models, args)
+        clip_table, clips[clip] = clip_rows(clip, args.models, args, clips.get(clip, {}))
         rows += clip_table
-        fits[clip] = vectors
-    stored = json.loads(args.json.read_text()) if args.json.is_file() else {"clips": {}}
-    stored["clips"].update(fits)
-    arguments = argv if argv is not None else sys.argv[1:]
-    stored.update({"command": "python scripts/ablation.py " + " ".join(arguments),
-                   "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
-                   "git_commit": git_commit()})
-    args.json.write_text(json.dumps(stored, indent=1) + "\n")
+        arguments = argv if argv is not None else sys.argv[1:]
+        command = "python scripts/ablation.py " + " ".join(arguments)
+        if command not in commands:
+            commands.append(command)
+        stored.update({"date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                       "kept": list(KEPT_EXTENSIONS)})
+        args.json.write_text(json.dumps(stored, indent=1) + "\n")   # after every clip
     if args.markdown:
         print(markdown_table(pd.DataFrame(rows).drop(columns="seconds"), floatfmt=".3g"))
     return 0

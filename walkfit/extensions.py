@@ -317,3 +317,7 @@ class ModelSpec:
 
 #: The paper's model: the 14 attributes of Table 1.
 PAPER_MODEL = ModelSpec()
+
+#: The extensions that pay: chosen by the ablation (``scripts/ablation.py``, ``docs/RESULTS.md``,
+#: "What the model misses: the ablation"), which says why each other one was dropped.
+KEPT_EXTENSIONS: tuple = tuple(e.name for e in EXTENSIONS)

@@ -5,7 +5,7 @@ import time
 import streamlit as st
 
 from ui import charts, fit_views, params, reference
-from walkfit.attributes import VECTOR_NAMES
+from walkfit.extensions import ModelSpec
 from walkfit.fitting import SCHEDULES, anneal, calibrate_c, fit_least_squares
 from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
 from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
@@ -26,13 +26,21 @@ st.markdown(
     "annealing tries random neighbours while the temperature falls from **T0** to 0 along the "
     "**schedule**; **C** sets how readily it accepts a worse walk (see *Cooling schedules*). "
     "**Least squares** treats eq. (1)-(2) as the sum of squares it is: a trust-region method on the "
-    "residuals, a few hundred evaluations (its result is the best reachable walk it evaluated)."
+    "residuals, a few hundred evaluations (its result is the best reachable walk it evaluated). "
+    "The **model** is the paper's walk unless you add **extensions** (rules it lacks, such as a "
+    "torso lean or arms that lag behind the legs: see *What the model misses*); every method "
+    "then searches their numbers too."
 )
 params.share_caption()
 
 with st.form("fit_settings", border=True):
     method = st.segmented_control("Method", METHODS, default=METHODS[0], required=True,
                                   key="fit_method", **params.BOUND)
+    extensions = st.multiselect("Model: the paper's walk, plus the extensions", fit_views.EXTENSION_CHOICES,
+                                default=[], format_func=fit_views.model_label, key="fit_model",
+                                placeholder="none: the paper's model", **params.BOUND,
+                                help="Each extension adds numbers to the search vector; with none the "
+                                     "fit is the paper's (13 attributes, 14 numbers).")
     col1, col2, col3 = st.columns(3)
     schedule = col1.selectbox("Cooling schedule", SCHEDULES, index=SCHEDULES.index(DEFAULT_SCHEDULE),
                               key="schedule", **params.BOUND)
@@ -57,7 +65,8 @@ with st.form("fit_settings", border=True):
     run_clicked = st.form_submit_button("Run the fit", type="primary")
 
 if run_clicked:
-    objective = WalkObjective(ref)
+    model = ModelSpec(extensions)
+    objective = WalkObjective(ref, model=model)
     x0 = objective.default_vector()
     least_squares = method == METHODS[1]
     c = float("nan") if least_squares else (calibrate_c(objective, x0, t0=t0, target_acceptance=target,
@@ -79,22 +88,23 @@ if run_clicked:
                         local_search=local_search, seed=seed, neighbour=neighbour, callback=report)
     seconds = time.perf_counter() - start
     bar.empty()
-    search = fit_views.search_figure(result, ref)
+    search = fit_views.search_figure(result, ref, model)
     st.session_state[RESULT_KEY] = fit_views.FitRecord(result, ref.fingerprint, ref.name,
-                                                       float(c), seconds, search)
+                                                       float(c), seconds, search, model)
 
 record = st.session_state.get(RESULT_KEY)
 if record is None or record.reference_key != ref.fingerprint:
     st.info("Press **Run the fit** to start. A short run (100 iterations) takes a second or two.")
 else:
-    result = record.result
-    objective = WalkObjective(ref)
+    result, model = record.result, record.model
+    objective = WalkObjective(ref, model=model)
     default_x = objective.default_vector()
     how = (f"C = {record.c:.4g}; neighbour {result.settings['neighbour']}"
            if result.settings["method"] == "anneal" else "least squares")
     st.success(f"{result.message[:1].upper()}{result.message[1:]}. The objective fell from {result.fun0:.5g} "
                f"to {result.fun:.5g}; {result.nfev} evaluations in {record.seconds:.1f} s "
-               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); {how}.")
+               f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); {how}; "
+               f"model: {fit_views.model_description(model)}.")
     rms = objective.rms_cm(result.x)
     cols = st.columns(4)
     cols[0].metric("Objective f (best)", f"{result.fun:.4g}", f"{result.fun - result.fun0:.3g}",
@@ -110,10 +120,11 @@ else:
                "objective compares. On the right the marker moves along the objective curve in step.")
     charts.skeleton_chart(record.search, key="fit_search_chart")
     links = st.columns(3)
-    fitted = params.walk_query(result.x, reference.current_choice())
-    links[0].page_link("app_pages/attributes.py", label="Open the fitted walk in Walk attributes",
+    fitted = params.walk_query(result.x[:14], reference.current_choice())
+    what = "fitted walk" if model.is_paper else "fitted walk's 14 attributes"
+    links[0].page_link("app_pages/attributes.py", label=f"Open the {what} in Walk attributes",
                        icon=":material/tune:", query_params=fitted)
-    links[1].page_link("app_pages/ankle_path.py", label="Open the fitted walk in Ankle path",
+    links[1].page_link("app_pages/ankle_path.py", label=f"Open the {what} in Ankle path",
                        icon=":material/gesture:", query_params=fitted)
 
     st.subheader("Replay the search, one iteration at a time")
@@ -121,7 +132,7 @@ else:
     k = st.slider("The walk at iteration", min_value=-1, max_value=result.nit - 1,
                   value=result.nit - 1, key="replay",
                   help="-1 is the start (the default attributes).")
-    st.caption(fit_views.iteration_caption(result, k))
+    st.caption(fit_views.iteration_caption(result, k, model))
     st.plotly_chart(fitplots.objective_figure(trace["current"].to_numpy(), trace["best"].to_numpy(),
                                               trace["temperature"].to_numpy(),
                                               iteration=max(k, 0), local_search_end=result.n_local),
@@ -133,7 +144,8 @@ else:
                                        "only what the objective compares differs. Side by side: each on "
                                        "its own path.")
     title = f"Red: procedural walk at iteration {k}; blue: reference"
-    charts.skeleton_chart(fit_views.compare_figure(x_k, ref, layout, title=title), key="fit_skeletons_chart")
+    charts.skeleton_chart(fit_views.compare_figure(model.full_vector(x_k), ref, layout, title=title),
+                          key="fit_skeletons_chart")
 
     col_err, col_attr = st.columns(2)
     with col_err:
@@ -143,12 +155,14 @@ else:
             labels=(f"iteration {k}", "default attributes"), unit="RMS error (cm)"),
             key="fit_error_chart", width="stretch")
     with col_attr:
+        hidden = None if ref.hidden_vector is None else model.search_vector(ref.hidden_vector)
         st.plotly_chart(fitplots.attribute_comparison_figure(
-            VECTOR_NAMES, x_k, default_x, objective.lower, objective.upper, hidden=ref.hidden_vector,
-            units=fit_views.vector_units()), key="fit_attributes_chart", width="stretch")
+            model.names, x_k, default_x, objective.lower, objective.upper, hidden=hidden,
+            units=fit_views.vector_units(model)), key="fit_attributes_chart", width="stretch")
 
     col_bvh, col_json = st.columns(2)
-    col_bvh.download_button("Download the fitted walk (BVH)", lambda: fit_views.fitted_bvh(result.x, ref),
+    col_bvh.download_button("Download the fitted walk (BVH)",
+                            lambda: fit_views.fitted_bvh(result.x, ref, model),
                             file_name=f"walkfit_{ref.name}.bvh", mime="text/plain", key="download_bvh",
                             on_click="ignore")
     col_json.download_button("Download the result (JSON)",

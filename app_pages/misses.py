@@ -27,11 +27,15 @@ paper_x, paper_source = misses.paper_fit(ref)
 paper = misses.model_fit(ref, paper_x, PAPER_MODEL)
 drops = misses.ranked_drops(ref, ref.fingerprint, tuple(paper_x), ())
 st.markdown(f"The paper's fit: objective **{paper[1]:.4g} m²**, from {paper_source}.")
+exact = paper[1] < misses.EXACT_FIT
+if exact:
+    st.info("The paper's model fits this walk exactly (it is a synthetic walk made by the model): "
+            "nothing is missing. Choose a recorded clip above to see what the model cannot do.")
 
 columns = st.columns(4)
 chosen = []
 for k, extension in enumerate(EXTENSIONS):
-    share = 100.0 * max(drops.get(extension.name, 0.0), 0.0) / paper[1]
+    share = 0.0 if exact else 100.0 * max(drops.get(extension.name, 0.0), 0.0) / paper[1]
     if columns[k % 4].checkbox(f"{extension.label} (≈ {share:.0f} %)", key=f"ext_{extension.name}",
                                help=extension.description, **params.BOUND):
         chosen.append(extension.name)
@@ -46,7 +50,7 @@ stored = misses.stored_fit(ref, model)
 if stored is not None and not model.is_paper:
     cols[2].metric("The serious search reaches", f"{stored[1]:.4g} m²",
                    f"{100 * (stored[1] / paper[1] - 1):.1f} %", delta_color="inverse",
-                   help="scripts/ablation.py: multi-start annealing, polished and confirmed.")
+                   help="scripts/ablation.py: least squares from 8 starts, confirmed by annealing.")
 
 full = model.full_vector(x)
 diagnosis = diagnose(ref, full)

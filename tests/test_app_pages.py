@@ -583,6 +583,100 @@ def test_attribute_names_name_all_attribute_moves_and_reject_others():
             attribute_names([bad])
 
 
+def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extended_one():
+    from ui import fit_views
+    from walkfit.extensions import ModelSpec
+    from walkfit.fitting import WalkObjective, fit_least_squares
+    from walkfit.mocap import read_bvh
+
+    at = open_page("app_pages/fit.py")
+    assert at.multiselect(key="fit_model").value == []
+    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.slider(key="max_nfev").set_value(300)
+    at.multiselect(key="fit_model").set_value(["torso_lean", "arm_lag"])
+    at.number_input(key="seed").set_value(2)
+    at.button[0].click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    record = at.session_state["_wf_fit_result"]
+    model = ModelSpec(["arm_lag", "torso_lean"])
+    ref = at.session_state["_wf_reference"]
+    objective = WalkObjective(ref, model=model)
+    expected = fit_least_squares(objective, objective.default_vector(), max_nfev=300, seed=2)
+    assert record.model == model and record.result.x.shape == (17,)
+    assert record.result.fun == expected.fun
+    assert "Arm swing lag" in at.success[0].value and "Torso lean" in at.success[0].value
+    bars = figure(at, "fit_attributes_chart")
+    shown = np.asarray(trace(bars, "fitted")["x"], dtype=float)        # each number's place in its range
+    width = objective.upper - objective.lower
+    np.testing.assert_allclose(shown, (record.result.x - objective.lower) / width)
+    at.slider(key="replay").set_value(1).run()
+    assert not at.exception and any("trust region" in c.value for c in at.caption)
+    figure(at, "fit_skeletons_chart")
+    data = json.loads(json.dumps(fit_views.result_dict(record.result, ref, record)))
+    assert data["extensions"] == ["arm_lag", "torso_lean"] and list(data["x"]) == list(model.names)
+    motion = read_bvh(fit_views.fitted_bvh(record.result.x, ref, model), name="fitted.bvh")
+    assert motion.n_frames == ref.phase_frames.cycle_frames
+
+
+def test_fit_page_paper_model_run_matches_the_papers_objective():
+    from walkfit.fitting import WalkObjective, fit_least_squares
+
+    at = open_page("app_pages/fit.py", fit_method="Least squares (walkfit)", max_nfev="200", seed="4")
+    at.button[0].click().run()
+    record = at.session_state["_wf_fit_result"]
+    objective = WalkObjective(at.session_state["_wf_reference"])
+    assert record.model.is_paper and record.result.x.shape == (14,)
+    assert record.result.fun == fit_least_squares(objective, objective.default_vector(), max_nfev=200,
+                                                  seed=4).fun
+
+
+# ---------------------------------------------------------------------------------------------
+# What the model misses
+
+
+def test_misses_page_says_an_exact_fit_misses_nothing():
+    at = open_page("app_pages/misses.py")
+    assert at.session_state["_wf_reference"].source == "synthetic"
+    assert any("fits this walk exactly" in i.value for i in at.info)
+    assert all("(≈ 0 %)" in c.label for c in at.checkbox)
+
+
+@pytest.mark.data
+def test_misses_page_diagnoses_the_papers_fit_and_an_extension_refits_lower(cmu_dir, monkeypatch):
+    from walkfit.diagnosis import diagnose, refit
+    from walkfit.extensions import EXTENSIONS, ModelSpec
+    from walkfit.fitting import WalkObjective
+
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.query_params["ref"] = "cmu:08_07"
+    at.run()
+    at.switch_page("app_pages/misses.py").run()
+    assert not at.exception, [e.value for e in at.exception]
+    ref = at.session_state["_wf_reference"]
+    assert ref.name == "08_07" and not at.info
+    assert sorted(c.label.split(" (≈")[0] for c in at.checkbox) == sorted(e.label for e in EXTENSIONS)
+    fits = at.session_state["_wf_misses_fits"]
+    paper_x, paper_fun = fits[(ref.fingerprint, ())]
+    assert paper_fun == WalkObjective(ref)(paper_x)
+    parts = figure(at, "misses_parts")
+    table = diagnose(ref, paper_x).group_table()
+    np.testing.assert_allclose(np.asarray(trace(parts, "paper's model: constant")["y"], dtype=float),
+                               table["constant"] ** 2)
+    for key in ("misses_offsets", "misses_strip", "misses_skeletons", "misses_drops"):
+        figure(at, key)
+
+    at.checkbox(key="ext_torso_lean").check().run()
+    assert not at.exception, [e.value for e in at.exception]
+    model = ModelSpec(["torso_lean"])
+    x, fun = at.session_state["_wf_misses_fits"][(ref.fingerprint, model.extensions)]
+    assert fun < paper_fun and fun == WalkObjective(ref, model=model)(x)
+    assert (model, fun) == refit(ref, paper_x, target=model)[::2]
+    shown = [m.value for m in at.metric if m.label.startswith("Objective, with")]
+    assert shown == [f"{fun:.4g} m²"]
+    assert len(trace(figure(at, "misses_parts"), "with the extensions: varying")["y"]) == len(table)
+
+
 # ---------------------------------------------------------------------------------------------
 # Experiments
 

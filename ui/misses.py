@@ -3,10 +3,10 @@
 The page diagnoses the paper model's best fit of the reference walk and refits it with the
 extensions a reader ticks. The paper's fit is the stored one of ``data/extended_fits.json``
 (``scripts/ablation.py``'s serious search) when the reference is the clip it was made on (same
-:attr:`walkfit.reference.ReferenceWalk.fingerprint`), else a default fit run here (hill climbing +
-simulated annealing, 1000 iterations, with ``st.progress``, polished as the refits are). The refits are
-:func:`walkfit.diagnosis.refit` (hill climbing from the paper's fit, a second or two). Every fit
-is kept in this session's ``st.session_state``, keyed by the reference and the model.
+:attr:`walkfit.reference.ReferenceWalk.fingerprint`), else a fit run here (the least-squares fit
+from the default attributes, :func:`walkfit.diagnosis.refit`, with ``st.progress``). The refits
+are :func:`walkfit.diagnosis.refit` too (least squares from the paper's fit, a second at most).
+Every fit is kept in this session's ``st.session_state``, keyed by the reference and the model.
 """
 from __future__ import annotations
 
@@ -16,16 +16,17 @@ from pathlib import Path
 import numpy as np
 import streamlit as st
 
-from walkfit.diagnosis import first_order_drops, refit
+from walkfit.diagnosis import REFIT_EVALUATIONS, first_order_drops, refit
 from walkfit.diagnosis import target_gap as walkfit_target_gap
 from walkfit.extensions import PAPER_MODEL, ModelSpec
-from walkfit.fitting import anneal
 from walkfit.fitting.objective import WalkObjective
 from walkfit.reference import ReferenceWalk
 
 #: The serious search's best vectors (scripts/ablation.py).
 STORED_FITS = Path(__file__).resolve().parents[1] / "data" / "extended_fits.json"
 _STATE_KEY = "_wf_misses_fits"
+#: An objective below this (m²: RMS errors of a few micrometres) is an exact fit.
+EXACT_FIT = 1e-9
 
 
 @st.cache_data(show_spinner=False)
@@ -59,20 +60,23 @@ def paper_fit(ref: ReferenceWalk):
         if stored is not None:
             _fits()[key] = (stored[0], "the stored best fit (scripts/ablation.py)")
         else:
-            objective = WalkObjective(ref)
-            bar = st.progress(0.0, text="Fitting the paper's model (1000 iterations)…")
-
-            def report(info):
-                if info.iteration % 20 == 0:
-                    bar.progress(min((info.iteration + 1) / 1000, 1.0),
-                                 text=f"Fitting the paper's model: iteration {info.iteration + 1} of 1000")
-            result = anneal(objective, objective.default_vector(), seed=0, callback=report)
-            bar.progress(1.0, text="Polishing the fit (hill climbing)…")
-            _, x, _ = refit(ref, result.x)
+            bar = st.progress(0.0, text="Fitting the paper's model (least squares)…")
+            _, x, _ = refit(ref, WalkObjective(ref).default_vector(), callback=_progress(bar, "Fitting"))
             bar.empty()
-            _fits()[key] = (x, "a default fit run here (hill climbing + annealing, 1000 iterations, seed 0, "
-                               "then hill climbing with smaller steps)")
+            _fits()[key] = (x, f"a fit run here (least squares from the default attributes, "
+                               f"{REFIT_EVALUATIONS} evaluations, seed 0)")
     return _fits()[key]
+
+
+def _progress(bar, what: str):
+    """A fit's callback that moves ``bar`` (about one iteration per 15 evaluations)."""
+    total = REFIT_EVALUATIONS // 15
+
+    def report(info):
+        if info.iteration % 5 == 0:
+            bar.progress(min((info.iteration + 1) / total, 1.0),
+                         text=f"{what}: iteration {info.iteration + 1}, best f = {info.best_fun:.4g}")
+    return report
 
 
 def model_fit(ref: ReferenceWalk, paper_x, model: ModelSpec):
@@ -84,14 +88,7 @@ def model_fit(ref: ReferenceWalk, paper_x, model: ModelSpec):
             _fits()[key] = (x, float(WalkObjective(ref)(x)))
         else:
             bar = st.progress(0.0, text="Refitting with the extensions…")
-            count = [0]
-
-            def report(info):
-                count[0] += 1
-                if count[0] % 25 == 0:
-                    bar.progress(min(count[0] / 1500, 1.0),
-                                 text=f"Refitting: hill climbing, best f = {info.best_fun:.4g}")
-            _, x, fun = refit(ref, paper_x, PAPER_MODEL, model, callback=report)
+            _, x, fun = refit(ref, paper_x, PAPER_MODEL, model, callback=_progress(bar, "Refitting"))
             bar.empty()
             _fits()[key] = (x, fun)
     return _fits()[key]

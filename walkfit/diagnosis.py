@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from walkfit.fitting.objective import GROUP_JOINTS, GROUPS
+from walkfit.fitting.objective import GROUP_JOINTS, GROUPS, WalkObjective
 from walkfit.generator import generate_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.validation import check_instance
@@ -219,7 +219,6 @@ def first_order_drops(reference: ReferenceWalk, vector, model=None, candidates=N
         Predicted drop (m², weighted as eq. 2) per candidate, largest first.
     """
     from walkfit.extensions import COMPONENT_NAMES, EXTENDED_NAMES, EXTENSION_BY_NAME, PAPER_MODEL, ModelSpec
-    from walkfit.fitting.objective import WalkObjective
 
     model = PAPER_MODEL if model is None else check_instance(model, "model", ModelSpec)
     if candidates is None:
@@ -244,14 +243,19 @@ def first_order_drops(reference: ReferenceWalk, vector, model=None, candidates=N
     return pd.Series(drops, name="first-order drop (m²)").sort_values(ascending=False)
 
 
-def refit(reference: ReferenceWalk, vector, model=None, target=None, *, sweeps: int = 30,
-          callback=None):
-    """Fit a model from another model's fitted vector, by hill climbing (a few seconds at most).
+#: The evaluation budget of :func:`refit` (restarts included): a fraction of a second to a second.
+REFIT_EVALUATIONS: int = 3000
+
+
+def refit(reference: ReferenceWalk, vector, model=None, target=None, *,
+          max_nfev: int = REFIT_EVALUATIONS, seed=0, callback=None):
+    """Fit a model from another model's fitted vector, by least squares (a second at most).
 
     The start is ``vector`` (a search vector of ``model``) with every component ``target`` adds
-    neutral; hill climbing with the target's neighbour steps, then with a quarter and a sixteenth
-    of them (each until a sweep improves nothing, at most ``sweeps`` sweeps). Deterministic. The
-    app's "What the model misses" page refits with it; ``scripts/ablation.py`` searches harder.
+    neutral; the fit is :func:`walkfit.fitting.fit_least_squares` of the target's objective
+    (restarts included) within ``max_nfev`` evaluations, and never ends above its start. Reruns
+    with the same seed are identical. The app's "What the model misses" page refits with it;
+    ``scripts/ablation.py`` searches harder.
 
     Parameters
     ----------
@@ -261,9 +265,12 @@ def refit(reference: ReferenceWalk, vector, model=None, target=None, *, sweeps: 
         The model ``vector`` belongs to (default the paper's).
     target : ModelSpec or str, optional
         The model to fit (default ``model``); a str names an extension to add to ``model``.
-    sweeps : int
+    max_nfev : int
+        The fit's budget of evaluations.
+    seed : None, int or Generator
+        Randomness of the fit's restarts.
     callback : callable, optional
-        Passed on to :func:`walkfit.fitting.hill_climb` (returning True stops the climb).
+        Passed on to :func:`walkfit.fitting.fit_least_squares` (returning True stops the fit).
 
     Returns
     -------
@@ -279,8 +286,7 @@ def refit(reference: ReferenceWalk, vector, model=None, target=None, *, sweeps: 
     (('arm_lag',), (15,), 0.0)
     """
     from walkfit.extensions import PAPER_MODEL, ModelSpec
-    from walkfit.fitting import hill_climb
-    from walkfit.fitting.objective import WalkObjective
+    from walkfit.fitting import fit_least_squares
 
     model = PAPER_MODEL if model is None else check_instance(model, "model", ModelSpec)
     if target is None:
@@ -291,10 +297,9 @@ def refit(reference: ReferenceWalk, vector, model=None, target=None, *, sweeps: 
     objective = WalkObjective(reference, model=target)
     x = target.search_vector(model.full_vector(vector))
     fun = float(objective(x))
-    for divisor in (1.0, 4.0, 16.0):
-        climb = hill_climb(objective, x, steps=objective.steps / divisor, sweeps=sweeps, callback=callback)
-        if climb.fun < fun:
-            x, fun = climb.x, climb.fun
+    fit = fit_least_squares(objective, x, max_nfev=max_nfev, seed=seed, callback=callback)
+    if fit.fun < fun:
+        x, fun = fit.x, float(fit.fun)
     return target, x, fun
 
 
@@ -322,7 +327,6 @@ def rank_extensions(reference: ReferenceWalk, vector, model=None, candidates=Non
         ``fitted drop (m²)`` and its share.
     """
     from walkfit.extensions import PAPER_MODEL
-    from walkfit.fitting.objective import WalkObjective
 
     model = PAPER_MODEL if model is None else model
     current = float(WalkObjective(reference, model=model)(np.asarray(vector, dtype=float)))

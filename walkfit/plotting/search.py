@@ -19,6 +19,7 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from walkfit.errors import InputError
+from walkfit.extensions import ModelSpec
 from walkfit.fitting.result import FitResult
 from walkfit.generator import generate_positions
 from walkfit.plotting import scene3d
@@ -84,13 +85,14 @@ def best_so_far(result: FitResult, iterations) -> tuple[np.ndarray, np.ndarray]:
 
 
 def search_animation(result: FitResult, reference: ReferenceWalk, *, count=DEFAULT_SNAPSHOTS,
-                     pose_frame=None, title=None, uirevision="search") -> go.Figure:
+                     pose_frame=None, title=None, uirevision="search", model=None) -> go.Figure:
     """A run as an animation: the best walk so far over the reference, and the objective curve.
 
     Parameters
     ----------
     result : FitResult
-        A run against `reference` (attribute vectors of 14 components).
+        A run against `reference` (attribute vectors of 14 components, or search vectors of
+        `model`).
     reference : ReferenceWalk
         Its skeleton and phase frames pose the procedural walks; it is drawn in blue.
     count : int
@@ -100,6 +102,8 @@ def search_animation(result: FitResult, reference: ReferenceWalk, *, count=DEFAU
         strikes: the legs furthest apart, the arms at their extremes).
     title : str, optional
     uirevision : str
+    model : walkfit.extensions.ModelSpec, optional
+        The model the run searched (default the paper's).
 
     Returns
     -------
@@ -112,6 +116,8 @@ def search_animation(result: FitResult, reference: ReferenceWalk, *, count=DEFAU
     check_instance(reference, "reference", ReferenceWalk)
     iterations = snapshot_iterations(result.nit, count)
     vectors, values = best_so_far(result, iterations)
+    if model is not None:
+        vectors = check_instance(model, "model", ModelSpec).full_vectors(vectors)
     walks, _ = generate_positions(vectors, reference.phase_frames, reference.skeleton)
     frame = reference.key_frames.get("K2_left", 0) if pose_frame is None else pose_frame
     frame = check_integer(frame, "pose_frame", min_val=0, max_val=reference.n_frames - 1)

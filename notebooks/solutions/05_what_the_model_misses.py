@@ -12,7 +12,7 @@ import pandas as pd
 from walkfit.clips import default_clip_folders
 from walkfit.diagnosis import diagnose, first_order_drops, rank_extensions, refit
 from walkfit.extensions import ModelSpec
-from walkfit.fitting import anneal_chains, synthetic_reference
+from walkfit.fitting import fit_least_squares, synthetic_reference
 from walkfit.fitting.objective import WalkObjective
 from walkfit.generator import generate_positions
 from walkfit.mocap.samples import sample_folder
@@ -23,17 +23,11 @@ CLIP_DIR = sample_folder(*default_clip_folders())
 pd.set_option("display.width", 120)
 
 
-def paper_fit(reference, chains=8, iterations=2500, seed=0):
-    """The paper model's best vector of batched annealing chains, polished by hill climbing."""
+def paper_fit(reference, evaluations=5000, seed=0):
+    """The paper model's best vector: the least-squares fit from the default attributes, with restarts."""
     f = WalkObjective(reference)
-    rng = np.random.default_rng(seed)
-    x0 = f.default_vector()
-    starts = [x0] + [np.clip(x0 + rng.uniform(-3, 3, x0.shape) * f.steps, f.lower, f.upper)
-                     for _ in range(chains - 1)]
-    best = min(anneal_chains(f, np.array(starts), seeds=range(chains), iterations=iterations),
-               key=lambda r: r.fun)
-    _, x, fun = refit(reference, best.x)
-    return x, fun
+    best = fit_least_squares(f, f.default_vector(), max_nfev=evaluations, seed=seed)
+    return best.x, best.fun
 
 
 def sagittal_angle(v):

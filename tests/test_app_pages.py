@@ -35,6 +35,17 @@ def open_page(page: str | None = None, **query) -> AppTest:
     return at
 
 
+def open_clip_page(page: str, clip: str, cmu_dir, monkeypatch) -> AppTest:
+    """Run the app on a CMU clip of ``cmu_dir`` (``?ref=cmu:CLIP``), then switch to ``page``."""
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    at.query_params["ref"] = f"cmu:{clip}"
+    at.run()
+    at.switch_page(page).run()
+    assert not at.exception, [e.value for e in at.exception]
+    return at
+
+
 def _decode(value):
     """Plotly's JSON with ``{'dtype', 'bdata'[, 'shape']}`` arrays turned into numpy arrays."""
     if isinstance(value, dict):
@@ -647,12 +658,7 @@ def test_misses_page_diagnoses_the_papers_fit_and_an_extension_refits_lower(cmu_
     from walkfit.extensions import EXTENSIONS, ModelSpec
     from walkfit.fitting import WalkObjective
 
-    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
-    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
-    at.query_params["ref"] = "cmu:08_07"
-    at.run()
-    at.switch_page("app_pages/misses.py").run()
-    assert not at.exception, [e.value for e in at.exception]
+    at = open_clip_page("app_pages/misses.py", "08_07", cmu_dir, monkeypatch)
     ref = at.session_state["_wf_reference"]
     assert ref.name == "08_07" and not at.info
     assert sorted(c.label.split(" (≈")[0] for c in at.checkbox) == sorted(e.label for e in EXTENSIONS)
@@ -734,12 +740,7 @@ def test_experiments_page_grid_refuses_bad_numbers():
 
 @pytest.mark.data
 def test_mocap_page_overlays_recorded_and_retargeted_skeletons(cmu_dir, monkeypatch):
-    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
-    at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
-    at.query_params["ref"] = "cmu:07_01"
-    at.run()
-    at.switch_page("app_pages/mocap.py").run()
-    assert not at.exception, [e.value for e in at.exception]
+    at = open_clip_page("app_pages/mocap.py", "07_01", cmu_dir, monkeypatch)
     ref = at.session_state["_wf_reference"]
     names = [t.get("name") for t in figure(at, "mocap_3d")["data"]]
     assert any(n and n.startswith("recorded skeleton") for n in names)

@@ -8,13 +8,14 @@ For every walking clip this script measures both targets side by side:
 
 * how far the IK-posed skeleton lies from the recorded positions at the objective's joints (the
   largest distance over the cycle, per joint group, in mm);
-* the best objective found against each target by the same search (multi-start hill climbing +
-  simulated annealing, then a polishing hill climb), and each best vector scored against the other
-  target.
+* the best objective found against each target by the same search (the least-squares fit,
+  ``walkfit.fitting.fit_least_squares`` with restarts, from ``--starts`` starts: the default
+  attributes and random vectors within 4 neighbour ranges of them), and each best vector scored
+  against the other target.
 
 Usage::
 
-    python scripts/fit_targets.py [--clips 07_01 ...] [--starts 8] [--iterations 4000] [--markdown]
+    python scripts/fit_targets.py [--clips 07_01 ...] [--starts 8] [--evaluations 10000] [--markdown]
 """
 from __future__ import annotations
 
@@ -31,27 +32,25 @@ sys.path.insert(0, str(REPO))
 
 from walkfit.clips import resolve_clip  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.fitting import GROUPS, WalkObjective, anneal_chains, hill_climb  # noqa: E402
+from walkfit.fitting import GROUPS, WalkObjective, fit_least_squares  # noqa: E402
 from walkfit.fitting.objective import GROUP_JOINTS  # noqa: E402
 from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
 from walkfit.mocap import retarget_to_loa1  # noqa: E402
 from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
 
 
-def best_fit(objective: WalkObjective, starts: int, iterations: int, seed: int) -> np.ndarray:
-    """The best vector of ``starts`` batched annealing chains, polished by hill climbing."""
+def best_fit(objective: WalkObjective, starts: int, evaluations: int, seed: int) -> np.ndarray:
+    """The best reachable vector of least-squares fits from ``starts`` starts."""
     ref = objective.reference
     rng = np.random.default_rng(seed)
     x0 = [objective.default_vector()] + [
         random_hidden_vector(ref.skeleton, ref.phase_frames, spread=4.0, seed=rng) for _ in range(starts - 1)]
-    runs = anneal_chains(objective, np.array(x0), seeds=[seed * 1000 + k for k in range(starts)],
-                         iterations=iterations)
-    best = min(runs, key=lambda r: r.fun)
-    polish = hill_climb(objective, best.x, sweeps=10)
-    return polish.x if polish.fun < best.fun else best.x
+    runs = [fit_least_squares(objective, x, max_nfev=evaluations, seed=seed * 1000 + k)
+            for k, x in enumerate(x0)]
+    return min(runs, key=lambda r: r.fun).x
 
 
-def compare(clip: str, starts: int, iterations: int, seed: int) -> dict:
+def compare(clip: str, starts: int, evaluations: int, seed: int) -> dict:
     copied = resolve_clip(clip)
     posed = replace(copied, positions=retarget_to_loa1(copied.motion).positions)
     distance = np.linalg.norm(posed.positions - copied.positions, axis=-1)       # (F, 21)
@@ -60,8 +59,8 @@ def compare(clip: str, starts: int, iterations: int, seed: int) -> dict:
         joints = copied.skeleton.indices(GROUP_JOINTS[group])
         row[f"{group}: max IK distance (mm)"] = 1000.0 * float(distance[:, joints].max())
     f_copied, f_posed = WalkObjective(copied), WalkObjective(posed)
-    x_copied = best_fit(f_copied, starts, iterations, seed)
-    x_posed = best_fit(f_posed, starts, iterations, seed)
+    x_copied = best_fit(f_copied, starts, evaluations, seed)
+    x_posed = best_fit(f_posed, starts, evaluations, seed)
     row.update({
         "best vs recorded (m²)": f_copied(x_copied), "best vs IK pose (m²)": f_posed(x_posed),
         "IK-pose best scored vs recorded (m²)": f_copied(x_posed),
@@ -73,14 +72,15 @@ def compare(clip: str, starts: int, iterations: int, seed: int) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--clips", nargs="+", default=list(WALKING_TRIALS))
-    parser.add_argument("--starts", type=int, default=8, help="annealing chains per target (default 8)")
-    parser.add_argument("--iterations", type=int, default=4000, help="iterations per chain (default 4000)")
+    parser.add_argument("--starts", type=int, default=8, help="least-squares starts per target (default 8)")
+    parser.add_argument("--evaluations", type=int, default=10000,
+                        help="evaluations per start, restarts included (default 10000)")
     parser.add_argument("--seed", type=int, default=2026)
     parser.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = parser.parse_args(argv)
-    if args.starts < 1 or args.iterations < 1:
-        parser.error("--starts and --iterations must be >= 1")
-    table = pd.DataFrame([compare(clip, args.starts, args.iterations, args.seed) for clip in args.clips])
+    if args.starts < 1 or args.evaluations < 100:
+        parser.error("--starts must be >= 1 and --evaluations >= 100")
+    table = pd.DataFrame([compare(clip, args.starts, args.evaluations, args.seed) for clip in args.clips])
     print(markdown_table(table) if args.markdown else table.to_string(index=False))
     return 0
 

@@ -22,11 +22,15 @@ error per joint group (cm, root relative, over the sampled frames); writes the b
 the app's "What the model misses" page starts from them; fits stored by an earlier run for the
 same clip are kept, and seed the starts of the models run now).
 
+``--report`` runs nothing: it prints the stored fits of ``--json`` as the Markdown tables of
+``docs/RESULTS.md`` (the ablation, with each row's command, and the targets of issue 13).
+
 Usage::
 
     python scripts/ablation.py [--clips 07_01 ...] [--models paper arm_lag ... all kept]
         [--starts 8] [--evaluations 10000] [--confirm 2] [--anneal-iterations 20000]
         [--seed 2026] [--markdown] [--json PATH]
+    python scripts/ablation.py --report [--json PATH]
 """
 from __future__ import annotations
 
@@ -52,7 +56,8 @@ from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
 from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
 
 #: The models of the table, by name: the paper's, each extension alone, all, the kept ones.
-MODELS = ("paper",) + tuple(e.name for e in EXTENSIONS) + ("all", "kept")
+EXTENSION_NAMES = tuple(e.name for e in EXTENSIONS)
+MODELS = ("paper",) + EXTENSION_NAMES + ("all", "kept")
 #: Random starts lie within this many neighbour steps of the defaults (as scripts/best_known.py).
 START_SPREAD = 4.0
 
@@ -151,6 +156,50 @@ def clip_rows(clip: str, models, args, stored_clip: dict) -> tuple[list, dict]:
     return rows, stored
 
 
+#: Issue 13's targets: the drop of the kept model below the paper's on every clip, the wrists'
+#: and ankles' RMS on the normal walks, the all-joint RMS on the exaggerated stride.
+TARGET_DROP = 0.40
+TARGET_LIMB_CM, LIMB_CLIPS = 4.0, ("07_01", "07_05", "07_12")
+TARGET_ALL_CM, STRIDE_CLIP = 6.0, "08_07"
+
+
+def report(stored: dict) -> str:
+    """The stored fits as Markdown: the ablation with each row's command, then the targets."""
+    rows, targets = [], []
+    for clip, entries in stored["clips"].items():
+        paper = entries["paper"]["objective"]
+        for name in [m for m in MODELS if m in entries]:
+            entry = entries[name]
+            run = "paper" if name == "paper" else f"paper {name}" if name in EXTENSION_NAMES else (
+                "paper " + " ".join(EXTENSION_NAMES) + " all" if name == "all" else
+                "paper " + " ".join(entry["extensions"]) + " kept")
+            rows.append({"clip": clip, "model": name, "objective (m²)": f"{entry['objective']:.4f}",
+                         "drop below paper": f"{100 * (1 - entry['objective'] / paper):.1f} %",
+                         **{f"{g} (cm)": f"{v:.1f}" for g, v in entry["rms_cm"].items()},
+                         "annealing above": f"{100 * entry['annealing_above']:+.2f} %",
+                         "run (--clips CLIP --models ...)": f"`{run}`"})
+        kept = entries.get("kept")
+        if kept is None and set(KEPT_EXTENSIONS) == set(EXTENSION_NAMES):
+            kept = entries.get("all")                  # every extension kept: the same model
+        if kept is not None:
+            rms = kept["rms_cm"]
+            drop = 1 - kept["objective"] / paper
+            checks = [f"drop {100 * drop:.1f} % ({'met' if drop >= TARGET_DROP else 'missed'})"]
+            if clip in LIMB_CLIPS:
+                limbs = max(rms["wrists"], rms["ankles"])
+                checks.append(f"wrists {rms['wrists']:.1f} cm, ankles {rms['ankles']:.1f} cm "
+                              f"({'met' if limbs <= TARGET_LIMB_CM else 'missed'})")
+            if clip == STRIDE_CLIP:
+                checks.append(f"all joints {rms['all']:.1f} cm "
+                              f"({'met' if rms['all'] <= TARGET_ALL_CM else 'missed'})")
+            targets.append({"clip": clip, "kept extensions": ", ".join(kept["extensions"]),
+                            "targets": "; ".join(checks)})
+    out = markdown_table(pd.DataFrame(rows))
+    if targets:
+        out += "\n\n" + markdown_table(pd.DataFrame(targets))
+    return out
+
+
 def git_commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True, text=True,
@@ -171,7 +220,12 @@ def main(argv=None) -> int:
     parser.add_argument("--markdown", action="store_true", help="print the table as Markdown at the end")
     parser.add_argument("--json", type=Path, default=REPO / "data" / "extended_fits.json",
                         help="where to write the best vectors (merged into what is there)")
+    parser.add_argument("--report", action="store_true",
+                        help="print the stored fits as Markdown; run nothing")
     args = parser.parse_args(argv)
+    if args.report:
+        print(report(json.loads(args.json.read_text())))
+        return 0
     if args.starts < 1 or args.evaluations < 100 or args.confirm < 0 or args.anneal_iterations < 2:
         parser.error("--starts >= 1, --evaluations >= 100, --confirm >= 0 and --anneal-iterations >= 2")
     stored = json.loads(args.json.read_text()) if args.json.is_file() else {}

@@ -23,14 +23,18 @@ the app's "What the model misses" page starts from them; fits stored by an earli
 same clip are kept, and seed the starts of the models run now).
 
 ``--report`` runs nothing: it prints the stored fits of ``--json`` as the Markdown tables of
-``docs/RESULTS.md`` (the ablation, with each row's command, and the targets of issue 13).
+``docs/RESULTS.md`` (the ablation, with each row's command, and the targets of issue 13); with
+``--diagnose`` also what is left of the kept model's fit of each of ``--clips``: per joint group,
+the RMS over every frame of the cycle split into its constant and varying parts
+(``walkfit.diagnosis.diagnose``), and what each candidate rule not in the model would still lower
+the objective by to first order (``walkfit.diagnosis.first_order_drops``).
 
 Usage::
 
     python scripts/ablation.py [--clips 07_01 ...] [--models paper arm_lag ... all kept]
         [--starts 8] [--evaluations 10000] [--confirm 2] [--anneal-iterations 20000]
         [--seed 2026] [--markdown] [--json PATH]
-    python scripts/ablation.py --report [--json PATH]
+    python scripts/ablation.py --report [--diagnose] [--clips 08_07 ...] [--json PATH]
 """
 from __future__ import annotations
 
@@ -49,6 +53,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from walkfit.clips import resolve_clip  # noqa: E402
+from walkfit.diagnosis import AXES, diagnose, first_order_drops  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
 from walkfit.extensions import EXTENSIONS, KEPT_EXTENSIONS, ModelSpec  # noqa: E402
 from walkfit.fitting import WalkObjective, anneal_chains, fit_least_squares  # noqa: E402
@@ -163,8 +168,16 @@ TARGET_LIMB_CM, LIMB_CLIPS = 4.0, ("07_01", "07_05", "07_12")
 TARGET_ALL_CM, STRIDE_CLIP = 6.0, "08_07"
 
 
+def every_frame_rms(clip: str, entry: dict) -> pd.Series:
+    """The RMS per group (cm) of a stored fit over every frame of the cycle (the diagnosis's)."""
+    model = ModelSpec(entry["extensions"])
+    x = np.array([entry["vector"][n] for n in model.names])
+    return diagnose(resolve_clip(clip), model.full_vector(x)).group_table()["rms"]
+
+
 def report(stored: dict) -> str:
-    """The stored fits as Markdown: the ablation with each row's command, then the targets."""
+    """The stored fits as Markdown: the ablation with each row's command, then the targets (RMS on
+    the objective's sampled frames, and over every frame of the cycle)."""
     rows, targets = [], []
     for clip, entries in stored["clips"].items():
         paper = entries["paper"]["objective"]
@@ -185,18 +198,45 @@ def report(stored: dict) -> str:
             rms = kept["rms_cm"]
             drop = 1 - kept["objective"] / paper
             checks = [f"drop {100 * drop:.1f} % ({'met' if drop >= TARGET_DROP else 'missed'})"]
+            if clip in LIMB_CLIPS or clip == STRIDE_CLIP:
+                every = every_frame_rms(clip, kept)
             if clip in LIMB_CLIPS:
                 limbs = max(rms["wrists"], rms["ankles"])
                 checks.append(f"wrists {rms['wrists']:.1f} cm, ankles {rms['ankles']:.1f} cm "
-                              f"({'met' if limbs <= TARGET_LIMB_CM else 'missed'})")
+                              f"({'met' if limbs <= TARGET_LIMB_CM else 'missed'}; every frame "
+                              f"{every['wrists']:.1f}, {every['ankles']:.1f})")
             if clip == STRIDE_CLIP:
                 checks.append(f"all joints {rms['all']:.1f} cm "
-                              f"({'met' if rms['all'] <= TARGET_ALL_CM else 'missed'})")
+                              f"({'met' if rms['all'] <= TARGET_ALL_CM else 'missed'}; every frame "
+                              f"{every['all']:.1f})")
             targets.append({"clip": clip, "kept extensions": ", ".join(kept["extensions"]),
                             "targets": "; ".join(checks)})
     out = markdown_table(pd.DataFrame(rows))
     if targets:
         out += "\n\n" + markdown_table(pd.DataFrame(targets))
+    return out
+
+
+def left_over(stored: dict, clips) -> str:
+    """What the kept model's fits of ``clips`` still miss (see the docstring), as Markdown."""
+    parts, drops = [], []
+    for clip in clips:
+        entry = stored["clips"][clip].get("kept") or stored["clips"][clip]["all"]
+        model = ModelSpec(entry["extensions"])
+        reference = resolve_clip(clip)
+        x = np.array([entry["vector"][n] for n in model.names])
+        table = diagnose(reference, model.full_vector(x)).group_table()
+        for group, row in table.iterrows():
+            parts.append({"clip": clip, "group": group, "rms (cm)": row["rms"],
+                          "constant (cm)": row["constant"], "varying (cm)": row["varying"],
+                          **{f"constant {axis} (cm)": row[f"constant {axis}"] for axis in AXES}})
+        if len(model.extensions) < len(EXTENSIONS):
+            for name, drop in first_order_drops(reference, x, model).items():
+                drops.append({"clip": clip, "candidate": name, "first-order drop (m²)": drop,
+                              "share of the objective": f"{100 * drop / entry['objective']:.1f} %"})
+    out = markdown_table(pd.DataFrame(parts), floatfmt=".1f")
+    if drops:
+        out += "\n\n" + markdown_table(pd.DataFrame(drops), floatfmt=".4f")
     return out
 
 
@@ -222,9 +262,14 @@ def main(argv=None) -> int:
                         help="where to write the best vectors (merged into what is there)")
     parser.add_argument("--report", action="store_true",
                         help="print the stored fits as Markdown; run nothing")
+    parser.add_argument("--diagnose", action="store_true",
+                        help="with --report: what the kept model's fits of --clips still miss")
     args = parser.parse_args(argv)
     if args.report:
-        print(report(json.loads(args.json.read_text())))
+        stored = json.loads(args.json.read_text())
+        print(report(stored))
+        if args.diagnose:
+            print("\n" + left_over(stored, args.clips))
         return 0
     if args.starts < 1 or args.evaluations < 100 or args.confirm < 0 or args.anneal_iterations < 2:
         parser.error("--starts >= 1, --evaluations >= 100, --confirm >= 0 and --anneal-iterations >= 2")

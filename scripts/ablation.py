@@ -62,7 +62,9 @@ from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
 
 #: The models of the table, by name: the paper's, each extension alone, all, the kept ones.
 EXTENSION_NAMES = tuple(e.name for e in EXTENSIONS)
-MODELS = ("paper",) + EXTENSION_NAMES + ("all", "kept")
+#: Every extension but one ("all_but_<name>"): what that one adds to the others.
+LEAVE_ONE_OUT = tuple(f"all_but_{name}" for name in EXTENSION_NAMES)
+MODELS = ("paper",) + EXTENSION_NAMES + ("all", "kept") + LEAVE_ONE_OUT
 #: Random starts lie within this many neighbour steps of the defaults (as scripts/best_known.py).
 START_SPREAD = 4.0
 
@@ -71,6 +73,8 @@ def model_of(name: str) -> ModelSpec:
     """The model of a row's name (:data:`MODELS`)."""
     if name == "paper":
         return ModelSpec()
+    if name.startswith("all_but_"):
+        return ModelSpec([e for e in EXTENSION_NAMES if e != name[len("all_but_"):]])
     return ModelSpec("all") if name == "all" else ModelSpec(KEPT_EXTENSIONS if name == "kept" else [name])
 
 
@@ -89,6 +93,13 @@ def starts_for(f: WalkObjective, known: dict, n: int, rng) -> np.ndarray:
                     for component in model_of(name).names[14:]:
                         combined[model.names.index(component)] = known[name]["components"][component]
             starts.append(combined)
+        if len(model.extensions) > 1 and "all" in known:   # the full model's fit, the rest neutral
+            reduced = f.default_vector()
+            reduced[:14] = known["all"]["x"]
+            for component, value in known["all"]["components"].items():
+                if component in model.names:
+                    reduced[model.names.index(component)] = value
+            starts.append(reduced)
     starts.append(f.default_vector())
     components = np.array([c.neutral for c in model.components])
     steps = f.steps[14:]
@@ -178,14 +189,16 @@ def every_frame_rms(clip: str, entry: dict) -> pd.Series:
 def report(stored: dict) -> str:
     """The stored fits as Markdown: the ablation with each row's command, then the targets (RMS on
     the objective's sampled frames, and over every frame of the cycle)."""
-    rows, targets = [], []
+    rows, targets, left_out = [], [], {}
     for clip, entries in stored["clips"].items():
         paper = entries["paper"]["objective"]
+        for name in [m for m in LEAVE_ONE_OUT if m in entries and "all" in entries]:
+            rise = entries[name]["objective"] / entries["all"]["objective"] - 1
+            left_out.setdefault(name[len("all_but_"):], {})[clip] = f"{100 * rise:+.1f} %"
         for name in [m for m in MODELS if m in entries]:
             entry = entries[name]
             run = "paper" if name == "paper" else f"paper {name}" if name in EXTENSION_NAMES else (
-                "paper " + " ".join(EXTENSION_NAMES) + " all" if name == "all" else
-                "paper " + " ".join(entry["extensions"]) + " kept")
+                " ".join(("paper", *EXTENSION_NAMES, "all")) + ("" if name == "all" else f" {name}"))
             rows.append({"clip": clip, "model": name, "objective (m²)": f"{entry['objective']:.4f}",
                          "drop below paper": f"{100 * (1 - entry['objective'] / paper):.1f} %",
                          **{f"{g} (cm)": f"{v:.1f}" for g, v in entry["rms_cm"].items()},
@@ -212,6 +225,8 @@ def report(stored: dict) -> str:
             targets.append({"clip": clip, "kept extensions": ", ".join(kept["extensions"]),
                             "targets": "; ".join(checks)})
     out = markdown_table(pd.DataFrame(rows))
+    if left_out:   # how much higher the best objective ends without each extension, of all
+        out += "\n\n" + markdown_table(pd.DataFrame(left_out).T.rename_axis("left out").reset_index())
     if targets:
         out += "\n\n" + markdown_table(pd.DataFrame(targets))
     return out

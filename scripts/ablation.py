@@ -215,13 +215,13 @@ def report(stored: dict) -> str:
                 every = every_frame_rms(clip, kept)
             if clip in LIMB_CLIPS:
                 limbs = max(rms["wrists"], rms["ankles"])
-                checks.append(f"wrists {rms['wrists']:.1f} cm, ankles {rms['ankles']:.1f} cm "
+                checks.append(f"wrists {rms['wrists']:.2f} cm, ankles {rms['ankles']:.2f} cm "
                               f"({'met' if limbs <= TARGET_LIMB_CM else 'missed'}; every frame "
-                              f"{every['wrists']:.1f}, {every['ankles']:.1f})")
+                              f"{every['wrists']:.2f}, {every['ankles']:.2f})")
             if clip == STRIDE_CLIP:
-                checks.append(f"all joints {rms['all']:.1f} cm "
+                checks.append(f"all joints {rms['all']:.2f} cm "
                               f"({'met' if rms['all'] <= TARGET_ALL_CM else 'missed'}; every frame "
-                              f"{every['all']:.1f})")
+                              f"{every['all']:.2f})")
             targets.append({"clip": clip, "kept extensions": ", ".join(kept["extensions"]),
                             "targets": "; ".join(checks)})
     out = markdown_table(pd.DataFrame(rows))

@@ -224,7 +224,12 @@ def report(stored: dict) -> str:
                               f"{every['all']:.2f})")
             targets.append({"clip": clip, "kept extensions": ", ".join(kept["extensions"]),
                             "targets": "; ".join(checks)})
-    out = markdown_table(pd.DataFrame(rows))
+    table = pd.DataFrame(rows)
+    drops = table.pivot(index="clip", columns="model", values="drop below paper")
+    drops = drops[[m for m in MODELS if m in drops.columns and m != "paper" and m not in LEAVE_ONE_OUT]]
+    drops.insert(0, "paper (m²)", table[table["model"] == "paper"].set_index("clip")["objective (m²)"])
+    out = "Drop of the best objective below the paper model's:\n\n" + markdown_table(drops.reset_index())
+    out += "\n\n" + markdown_table(table)
     if left_out:   # how much higher the best objective ends without each extension, of all
         out += "\n\n" + markdown_table(pd.DataFrame(left_out).T.rename_axis("left out").reset_index())
     if targets:

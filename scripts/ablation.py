@@ -162,7 +162,7 @@ def clip_rows(clip: str, models, args, stored_clip: dict) -> tuple[list, dict]:
         stored[name] = {"extensions": list(model.extensions), "objective": fun,
                         "vector": dict(zip(model.names, map(float, x))),
                         "rms_cm": {g: float(v) for g, v in rms.items()}, "annealing_above": above,
-                        "git_commit": git_commit()}
+                        "git_commit": args.commit}
         paper_fun = known["paper"]["fun"]
         rows.append({"clip": clip, "model": name, "objective (m²)": fun,
                      "drop below paper": f"{100 * (1 - fun / paper_fun):.1f} %",
@@ -293,6 +293,7 @@ def main(argv=None) -> int:
         return 0
     if args.starts < 1 or args.evaluations < 100 or args.confirm < 0 or args.anneal_iterations < 2:
         parser.error("--starts >= 1, --evaluations >= 100, --confirm >= 0 and --anneal-iterations >= 2")
+    args.commit = git_commit()       # the code that runs: read once, at the start
     stored = json.loads(args.json.read_text()) if args.json.is_file() else {}
     clips = stored.setdefault("clips", {})
     commands = stored.setdefault("commands", [])

@@ -318,6 +318,8 @@ class ModelSpec:
 #: The paper's model: the 14 attributes of Table 1.
 PAPER_MODEL = ModelSpec()
 
-#: The extensions that pay: chosen by the ablation (``scripts/ablation.py``, ``docs/RESULTS.md``,
-#: "What the model misses: the ablation"), which says why each other one was dropped.
+#: The extensions that pay: all seven. Left out of the full model, each raises the best objective
+#: by 10 % or more on at least two of the eight walking clips (the ablation, ``scripts/ablation.py``;
+#: ``docs/RESULTS.md``, "What the model misses: the ablation", which also names the candidate rules
+#: that did not pay).
 KEPT_EXTENSIONS: tuple = tuple(e.name for e in EXTENSIONS)

@@ -195,10 +195,10 @@ def report(stored: dict) -> str:
         for name in [m for m in LEAVE_ONE_OUT if m in entries and "all" in entries]:
             rise = entries[name]["objective"] / entries["all"]["objective"] - 1
             left_out.setdefault(name[len("all_but_"):], {})[clip] = f"{100 * rise:+.1f} %"
-        for name in [m for m in MODELS if m in entries]:
+        for name in [m for m in MODELS if m in entries and m not in LEAVE_ONE_OUT]:
             entry = entries[name]
             run = "paper" if name == "paper" else f"paper {name}" if name in EXTENSION_NAMES else (
-                " ".join(("paper", *EXTENSION_NAMES, "all")) + ("" if name == "all" else f" {name}"))
+                " ".join(("paper", *EXTENSION_NAMES, "all")) + ("" if name == "all" else " kept"))
             rows.append({"clip": clip, "model": name, "objective (m²)": f"{entry['objective']:.4f}",
                          "drop below paper": f"{100 * (1 - entry['objective'] / paper):.1f} %",
                          **{f"{g} (cm)": f"{v:.1f}" for g, v in entry["rms_cm"].items()},
@@ -226,7 +226,7 @@ def report(stored: dict) -> str:
                             "targets": "; ".join(checks)})
     table = pd.DataFrame(rows)
     drops = table.pivot(index="clip", columns="model", values="drop below paper")
-    drops = drops[[m for m in MODELS if m in drops.columns and m != "paper" and m not in LEAVE_ONE_OUT]]
+    drops = drops[[m for m in MODELS if m in drops.columns and m != "paper"]]
     drops.insert(0, "paper (m²)", table[table["model"] == "paper"].set_index("clip")["objective (m²)"])
     out = "Drop of the best objective below the paper model's:\n\n" + markdown_table(drops.reset_index())
     out += "\n\n" + markdown_table(table)

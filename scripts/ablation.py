@@ -25,9 +25,9 @@ same clip are kept, and seed the starts of the models run now).
 ``--report`` runs nothing: it prints the stored fits of ``--json`` as the Markdown tables of
 ``docs/RESULTS.md`` (the ablation, with each row's command, and the targets of issue 13); with
 ``--diagnose`` also what is left of the kept model's fit of each of ``--clips``: per joint group,
-the RMS over every frame of the cycle split into its constant and varying parts
-(``walkfit.diagnosis.diagnose``), and what each candidate rule not in the model would still lower
-the objective by to first order (``walkfit.diagnosis.first_order_drops``).
+the RMS over every frame of the cycle split into its constant and varying parts, the signed mean
+error of each joint (``walkfit.diagnosis.diagnose``), and what each candidate rule not in the
+model would still lower the objective by to first order (``walkfit.diagnosis.first_order_drops``).
 
 Usage::
 
@@ -239,13 +239,17 @@ def report(stored: dict) -> str:
 
 def left_over(stored: dict, clips) -> str:
     """What the kept model's fits of ``clips`` still miss (see the docstring), as Markdown."""
-    parts, drops = [], []
+    parts, means, drops = [], [], []
     for clip in clips:
         entry = stored["clips"][clip].get("kept") or stored["clips"][clip]["all"]
         model = ModelSpec(entry["extensions"])
         reference = resolve_clip(clip)
         x = np.array([entry["vector"][n] for n in model.names])
-        table = diagnose(reference, model.full_vector(x)).group_table()
+        diagnosis = diagnose(reference, model.full_vector(x))
+        table = diagnosis.group_table()
+        for joint, row in diagnosis.joint_table().iterrows():
+            means.append({"clip": clip, "joint": joint,
+                          **{f"mean {axis} (cm)": row[f"mean {axis}"] for axis in AXES}})
         for group, row in table.iterrows():
             parts.append({"clip": clip, "group": group, "rms (cm)": row["rms"],
                           "constant (cm)": row["constant"], "varying (cm)": row["varying"],
@@ -255,6 +259,8 @@ def left_over(stored: dict, clips) -> str:
                 drops.append({"clip": clip, "candidate": name, "first-order drop (m²)": drop,
                               "share of the objective": f"{100 * drop / entry['objective']:.1f} %"})
     out = markdown_table(pd.DataFrame(parts), floatfmt=".1f")
+    out += "\n\nSigned mean error per joint (generated minus recorded):\n\n"
+    out += markdown_table(pd.DataFrame(means), floatfmt=".1f")
     if drops:
         out += "\n\n" + markdown_table(pd.DataFrame(drops), floatfmt=".4f")
     return out

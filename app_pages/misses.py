@@ -6,7 +6,7 @@ from walkfit.diagnosis import diagnose
 from walkfit.extensions import EXTENSIONS, PAPER_MODEL, ModelSpec
 from walkfit.generator import generate_positions
 from walkfit.plotting import diagnosis as figures
-from walkfit.plotting.skeleton3d import compare_walks
+from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS, compare_walks
 
 st.title("What the model misses")
 st.markdown(
@@ -66,10 +66,14 @@ st.plotly_chart(figures.error_strip_figure(diagnosis.distances(), key_frames=ref
                 key="misses_strip", width="stretch")
 
 positions, _ = generate_positions(full, ref.phase_frames, ref.skeleton)
+layout = st.segmented_control("Compare the walks", COMPARE_LAYOUTS, default="side by side", required=True,
+                              key="misses_compare", **params.BOUND,
+                              help="Overlay: the fitted walk on the reference's root path, so only what "
+                                   "the objective compares differs. Side by side: each on its own path.")
 charts.skeleton_chart(compare_walks(positions, ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
-                                    names=("procedural walk", f"reference {ref.name}"),
+                                    layout=layout, names=("procedural walk", f"reference {ref.name}"),
                                     title="Red: the fitted walk; blue: the reference",
-                                    uirevision="misses-skeletons"), key="misses_skeletons")
+                                    uirevision=f"misses-skeletons-{layout}"), key="misses_skeletons")
 
 rest = misses.ranked_drops(ref, ref.fingerprint, tuple(x), model.extensions)
 if len(rest):

@@ -192,11 +192,12 @@ class AnnealSettings:
                 "seed": int(seed) if isinstance(seed, numbers.Integral) else None}
 
 
-def local_search_settings(iterations: int, dim: int, *, steps=None,
+def local_search_settings(iterations: int, dim: int, *, steps=None, objective=None,
                           local_search_max_iterations: int | None = None,
                           max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
                           local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> ClimbSettings:
-    """The local search's settings within a budget of ``iterations`` (validated).
+    """The local search's settings within a budget of ``iterations`` (validated); the steps
+    default to the objective's (:func:`walkfit.fitting.neighbours.resolve_steps`).
 
     Examples
     --------
@@ -210,7 +211,7 @@ def local_search_settings(iterations: int, dim: int, *, steps=None,
         cap = check_integer(local_search_max_iterations, "local_search_max_iterations", min_val=0,
                             max_val=iterations - 1)
     return ClimbSettings(
-        steps=tuple(resolve_steps(steps, dim).tolist()),
+        steps=tuple(resolve_steps(steps, dim, objective).tolist()),
         max_steps_per_attribute=check_integer(max_steps_per_attribute, "max_steps_per_attribute",
                                               min_val=1),
         max_iterations=cap,
@@ -542,7 +543,8 @@ def local_search(objective, x0, *, iterations: int = DEFAULT_ITERATIONS, steps=N
     """
     x = check_start(x0)
     settings = local_search_settings(
-        iterations, x.shape[0], steps=steps, local_search_max_iterations=local_search_max_iterations,
+        iterations, x.shape[0], steps=steps, objective=objective,
+        local_search_max_iterations=local_search_max_iterations,
         max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
     fx = float(evaluate(objective, x[None, :])[0])
     return climb(objective, x, fx, settings)
@@ -655,7 +657,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     local_search : bool, default True
         Run hill climbing first, inside the budget.
     steps : array_like, shape (D,), optional
-        Neighbour ranges; default Table 1's.
+        Neighbour ranges; default the objective's (as :func:`~walkfit.fitting.hill_climb`).
     local_search_max_iterations : int, optional
         Cap on hill-climbing iterations, in ``[0, iterations - 1]``; default ``iterations // 2``.
     max_steps_per_attribute : int, default 2
@@ -693,7 +695,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     starts, seeds = check_chains(x0, seeds)
     settings = check_settings(
         starts.shape[1], schedule=schedule, t0=t0, c=c, iterations=iterations,
-        local_search=local_search, neighbour=neighbour, steps=steps,
+        local_search=local_search, neighbour=neighbour, steps=steps, objective=objective,
         local_search_max_iterations=local_search_max_iterations,
         max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
     check_callable(callback, "callback", allow_none=True)

@@ -61,7 +61,7 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = DEFAULT_
     n_samples : int, default 256
         Random neighbour moves sampled, >= 8 (:data:`MIN_SAMPLES`).
     steps : array_like, shape (D,), optional
-        Neighbour ranges; default Table 1's.
+        Neighbour ranges; default the objective's (as :func:`~walkfit.fitting.hill_climb`).
     seed : int, Generator or None, default 0
         Seed of the sampled moves (fixed by default: deterministic).
     neighbour : {'mixed', 'one-attribute'}, default 'mixed'
@@ -83,7 +83,7 @@ def calibrate_c(objective, x0, *, t0: float, target_acceptance: float = DEFAULT_
     t0 = check_positive(t0, "t0")
     target_acceptance = check_target_acceptance(target_acceptance)
     n_samples = check_integer(n_samples, "n_samples", min_val=MIN_SAMPLES)
-    steps = resolve_steps(steps, x.shape[0])
+    steps = resolve_steps(steps, x.shape[0], objective)
     _, moves, _ = draw_moves(as_rng(seed), n_samples, steps, check_neighbour(neighbour))
     values, feasible = evaluate_reach(objective, np.concatenate([x[None, :], x[None, :] + moves]))
     start_value, candidate_values = values[0], values[1:]

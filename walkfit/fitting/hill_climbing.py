@@ -333,7 +333,9 @@ def hill_climb(objective, x0, *, steps=None,
     x0 : array_like, shape (D,)
         Start vector.
     steps : array_like, shape (D,), optional
-        Neighbour ranges; default Table 1's (``walkfit.attributes.NEIGHBOUR_STEPS``, D = 14).
+        Neighbour ranges; default the objective's ``steps`` (a
+        :class:`~walkfit.fitting.WalkObjective`'s: Table 1's, then its model's components'), else
+        Table 1's (``walkfit.attributes.NEIGHBOUR_STEPS``, D = 14).
     max_steps_per_attribute : int, default 20
         Cap of iterations per attribute, >= 1.
     max_iterations : int, default 10000
@@ -358,7 +360,7 @@ def hill_climb(objective, x0, *, steps=None,
     """
     x = check_start(x0)
     settings = ClimbSettings(
-        steps=tuple(resolve_steps(steps, x.shape[0]).tolist()),
+        steps=tuple(resolve_steps(steps, x.shape[0], objective).tolist()),
         max_steps_per_attribute=check_integer(max_steps_per_attribute, "max_steps_per_attribute",
                                               min_val=1),
         max_iterations=check_integer(max_iterations, "max_iterations", min_val=0),

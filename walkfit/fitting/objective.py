@@ -29,11 +29,20 @@ metres, is the vector's *reach excess* ``e(A)`` (0 exactly when it is reachable,
     the cliff: an unreachable vector gets ``PENALTY + min(f, PENALTY)``, so it loses against every
     reachable one by its value alone.
 
-Outside Table 1's box (:func:`walkfit.attributes.bounds` for the reference's leg length) the
-objective is ``PENALTY * (2 + dist)`` in both, ``dist`` the sum over components of the distance
-outside the range divided by the range's width; the generator is not run for such vectors. With
-``PENALTY = 1e6`` m^2, far above any real fit (a few m^2 at most), an out-of-range vector never
-beats an in-range one, and with ``reach='penalty'`` an unreachable one never beats a reachable one.
+**The model.** By default the vector is the paper's 14 attributes. With ``model`` (a
+:class:`walkfit.extensions.ModelSpec`) it is the paper's 14 followed by the chosen extensions'
+components (:mod:`walkfit.extensions`); the box and the neighbour steps are then the model's
+(Table 1's, then the components' ranges and steps), and, since extended walks move joints
+sideways (a torso roll, the pelvis sway), the x coordinates are compared frame by frame too (in
+the paper's walk each joint keeps its rest x, so their term is one constant). Every search of
+:mod:`walkfit.fitting` works on either: they take the box and the steps from the objective.
+
+Outside the box (Table 1's, :func:`walkfit.attributes.bounds` for the reference's leg length, or
+the model's) the objective is ``PENALTY * (2 + dist)`` in both, ``dist`` the sum over components
+of the distance outside the range divided by the range's width; the generator is not run for
+such vectors. With ``PENALTY = 1e6`` m^2, far above any real fit (a few m^2 at most), an
+out-of-range vector never beats an in-range one, and with ``reach='penalty'`` an unreachable one
+never beats a reachable one.
 """
 from __future__ import annotations
 
@@ -42,8 +51,8 @@ import math
 import numpy as np
 import pandas as pd
 
-from walkfit.attributes import NEIGHBOUR_STEPS, bounds, default_attributes
 from walkfit.errors import InputError
+from walkfit.extensions import PAPER_MODEL, ModelSpec
 from walkfit.generator import generate_positions, root_relative_chunks
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import limb_lengths
@@ -111,9 +120,12 @@ class WalkObjective:
         s in eq. (1), >= 1.
     reach : {'continuous', 'penalty'}, default 'continuous'
         How a clamped reach enters the objective (the module docstring).
+    model : ModelSpec, optional
+        The walk model whose search vectors ``x`` are (default the paper's: the 14 attributes).
 
     Attributes
     ----------
+    model : ModelSpec
     nfev : int
         Candidates evaluated by ``__call__`` so far (a batch of B counts B; out-of-box candidates
         count too). :meth:`breakdown` and :meth:`rms_cm` do not count.
@@ -122,12 +134,13 @@ class WalkObjective:
     frames : ndarray of int, shape (K,)
         The sampled frames ``0, s, 2s, ... < n``.
     lower, upper : ndarray, shape (D,)
-        Table 1's box for the reference's leg length (D = 14 attributes).
+        The box: Table 1's for the reference's leg length (D = 14 attributes), then the model's
+        components' ranges (D = ``model.dim``).
     steps : ndarray, shape (D,)
-        The neighbour ranges (:data:`walkfit.attributes.NEIGHBOUR_STEPS`): the natural scale of
-        each attribute, which the searches use.
+        The neighbour ranges (:data:`walkfit.attributes.NEIGHBOUR_STEPS`, then the components'
+        steps): the natural scale of each number, which the searches use.
     n_dims : int
-        D, the length of an attribute vector.
+        D, the length of a search vector.
     n_residuals : int
         M, the length of :meth:`residuals`.
     reach_weight : float
@@ -145,11 +158,18 @@ class WalkObjective:
     >>> r = f.residuals(f.default_vector())
     >>> r.shape == (f.n_residuals,), bool(np.isclose(np.sum(r ** 2), f(f.default_vector())))
     (True, True)
+
+    With an extension, at its neutral value the walk is the paper's:
+
+    >>> g = WalkObjective(ref, model=ModelSpec(["arm_lag"]))
+    >>> g(np.append(ref.hidden_vector, 0.0)), g.n_dims
+    (0.0, 15)
     """
 
     def __init__(self, reference, weights=None, sampling_period: int = DEFAULT_SAMPLING_PERIOD,
-                 reach: str = REACH_MODES[0]):
+                 reach: str = REACH_MODES[0], model: ModelSpec | None = None):
         check_instance(reference, "reference", ReferenceWalk)
+        self.model = PAPER_MODEL if model is None else check_instance(model, "model", ModelSpec)
         sampling_period = check_integer(sampling_period, "sampling_period (frames)", min_val=1)
         self.reach = check_option(reach, "reach", REACH_MODES)
         self.reference = reference
@@ -158,8 +178,8 @@ class WalkObjective:
         self.sampling_period = int(sampling_period)
         self.weights = _weights(weights)
         self.leg_length = limb_lengths(self.skeleton).leg_length
-        self.lower, self.upper = bounds(self.leg_length)
-        self.steps = np.array(NEIGHBOUR_STEPS, dtype=float)
+        self.lower, self.upper = self.model.bounds(self.leg_length)
+        self.steps = np.array(self.model.steps, dtype=float)
         self.reach_weight = REACH_WEIGHT
         self.n_dims = int(self.lower.shape[0])
         self.penalty = PENALTY
@@ -179,23 +199,27 @@ class WalkObjective:
         # the weight of every coordinate, laid out like the target: (K, 9, 3)
         self._w_coords = np.ascontiguousarray(
             np.broadcast_to(self._w[None, :, None], self._target.shape))
-        # the fast path (_weighted_sums): heights and forward coordinates from the generator,
-        # relative to the root, laid out (B, 2 (y, z), K * 9) with (frame, joint) order inside;
-        # the x coordinates relative to the root are the same for every vector (each joint keeps
-        # its rest x), so their weighted squares are one constant
+        # the fast path (_weighted_sums): the generator's coordinates relative to the root, laid
+        # out (B, C, K * 9) with (frame, joint) order inside. The paper's walk gives the heights
+        # and forward coordinates (C = 2: y, z); its x coordinates relative to the root are the
+        # same for every vector (each joint keeps its rest x), so their weighted squares are one
+        # constant. An extended walk gives all three (C = 3: x, y, z) and no constant.
         K = len(self.frames)
         self._rel_joints_key = self._joints_key[1:]
-        self._target_yz = np.ascontiguousarray(self._target[..., 1:].transpose(2, 0, 1)
-                                               .reshape(2, K * len(names)))
-        self._w_yz = np.ascontiguousarray(self._w_coords[..., 1:].transpose(2, 0, 1)
-                                          .reshape(2, K * len(names)))
-        pos, _ = self._positions(self.default_vector()[None])
-        dx = pos[0, :, 1:, 0] - pos[0, :, :1, 0] - self._target[..., 0]
-        self._x_term = float(np.sum(self._w_coords[..., 0] * dx * dx))
+        compared = slice(1, None) if self.model.is_paper else slice(None)
+        self._target_rel = np.ascontiguousarray(self._target[..., compared].transpose(2, 0, 1)
+                                                .reshape(-1, K * len(names)))
+        self._w_rel = np.ascontiguousarray(self._w_coords[..., compared].transpose(2, 0, 1)
+                                           .reshape(-1, K * len(names)))
+        self._x_term = 0.0
+        if self.model.is_paper:
+            pos, _ = self._positions(self.default_vector()[None])
+            dx = pos[0, :, 1:, 0] - pos[0, :, :1, 0] - self._target[..., 0]
+            self._x_term = float(np.sum(self._w_coords[..., 0] * dx * dx))
         self._width = self.upper - self.lower
         self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
-        self._sqrt_w_yz = np.sqrt(self._w_yz).ravel()            # (2 K 9,) for the residuals
-        self.n_residuals = int(self._sqrt_w_yz.size) + 2         # + the x constant + the reach
+        self._sqrt_w_rel = np.sqrt(self._w_rel).ravel()          # (C K 9,) for the residuals
+        self.n_residuals = int(self._sqrt_w_rel.size) + 2        # + the x constant + the reach
         self.nfev = 0
 
     # -- evaluation ------------------------------------------------------------------------
@@ -204,16 +228,24 @@ class WalkObjective:
         single = X.ndim == 1
         X = np.atleast_2d(X)
         if X.ndim != 2 or X.shape[1] != self.n_dims:
-            raise InputError(f"x must have shape ({self.n_dims},) or (B, {self.n_dims}), "
+            model = "" if self.model.is_paper else f" for {self.model!r}"
+            raise InputError(f"x must have shape ({self.n_dims},) or (B, {self.n_dims}){model}, "
                              f"got {np.shape(x)}")
         return X, single
 
+    def _box_name(self) -> str:
+        return "Table 1's attribute box" if self.model.is_paper else f"the attribute box of {self.model!r}"
+
+    def _generator_vectors(self, X):
+        """Search vectors (B, D) as the generator's: the paper's 14 as they are, else full extended."""
+        return X if self.model.is_paper else self.model.full_vectors(X)
+
     def box_distance(self, x) -> np.ndarray:
-        """Normalised distance outside Table 1's box, 0 inside.
+        """Normalised distance outside the box (:attr:`lower`, :attr:`upper`), 0 inside.
 
         Parameters
         ----------
-        x : array_like, shape (14,) or (B, 14)
+        x : array_like, shape (D,) or (B, D)
 
         Returns
         -------
@@ -239,32 +271,32 @@ class WalkObjective:
         (the generator's one-vector path computes what a batch row does, in the same order);
         :func:`anneal_chains` relies on it.
         """
-        return generate_positions(X, self.phase_frames, self.skeleton,
+        return generate_positions(self._generator_vectors(X), self.phase_frames, self.skeleton,
                                   frames=self._frames_key, joints=self._joints_key)
 
     def _chunks(self, X):
         """The generator's root-relative chunks of X (rows in the box), with the reach excess."""
-        return root_relative_chunks(X, self.phase_frames, self.skeleton, frames=self._frames_key,
-                                    joints=self._rel_joints_key, reach_excess=True)
+        return root_relative_chunks(self._generator_vectors(X), self.phase_frames, self.skeleton,
+                                    frames=self._frames_key, joints=self._rel_joints_key, reach_excess=True)
 
     def _chunk_differences(self, yz):
-        """A chunk's generated minus target coordinates, a fresh C-ordered (B, 2, K * 9) array.
+        """A chunk's generated minus target coordinates, a fresh C-ordered (B, C, K * 9) array.
 
         The C order is given explicitly: numpy would lay the output out like the transposed
         input, and row sums would then run in another order (pairwise only along contiguous rows).
         """
-        diff = np.empty((yz.shape[2], 2, yz.shape[1]))
-        np.subtract(yz.transpose(2, 0, 1), self._target_yz, out=diff)
+        diff = np.empty((yz.shape[2], yz.shape[0], yz.shape[1]))
+        np.subtract(yz.transpose(2, 0, 1), self._target_rel, out=diff)
         return diff
 
     def _weighted_sums(self, X):
         """Eq. (1) on the clamped poses of rows of X in the box: (B,), unreachable (B,), excess (B,).
 
-        The generator's root-relative heights and forward coordinates
+        The generator's root-relative heights and forward coordinates (and x, extended)
         (:func:`walkfit.generator.root_relative_chunks`: chunks of at most
         :data:`walkfit.generator.BATCH_CHUNK` rows, batch axis last), each summed while it is in
         cache: minus the target (:meth:`_chunk_differences`), squared and weighted in place and
-        summed along each row of its (B, K * 18) view, plus the constant of the x coordinates.
+        summed along each row of its (B, C K 9) view, plus the constant of the x coordinates.
         The same elements in the same memory order whatever B, so a row's sum does not depend
         on the batch it is in.
         """
@@ -275,13 +307,13 @@ class WalkObjective:
             unreachable[b0:b1], excess[b0:b1] = bad, clamped
             diff = self._chunk_differences(yz)
             diff *= diff
-            diff *= self._w_yz
+            diff *= self._w_rel
             out[b0:b1] = diff.reshape(b1 - b0, -1).sum(axis=1)
         out += self._x_term
         return out, unreachable, excess
 
     def _values(self, X):
-        """Objective for a batch (B, 14) -> (B,), and the reach excess (B,), without counting.
+        """Objective for a batch (B, D) -> (B,), and the reach excess (B,), without counting.
 
         The excess is NaN for rows outside the box (the generator is not run for them).
         """
@@ -365,7 +397,7 @@ class WalkObjective:
         Parameters
         ----------
         x : array_like, shape (D,) or (B, D)
-            Inside Table 1's box.
+            Inside the box.
 
         Returns
         -------
@@ -381,14 +413,15 @@ class WalkObjective:
         ``sum r^2`` is the continuous objective (``reach='continuous'``) to rounding, and so the
         objective of either kind wherever ``x`` is reachable: ``r`` holds ``sqrt(w_g)`` times
         each sampled joint's root-relative height and forward coordinate minus the target's
-        (``2 K 9`` entries, (coordinate, frame, joint) order), then ``sqrt`` of the x coordinates'
-        constant term, then ``sqrt(REACH_WEIGHT)`` times the reach excess (the last entry: 0
-        exactly where ``x`` is reachable).
+        (``2 K 9`` entries, (coordinate, frame, joint) order; ``3 K 9`` with the x coordinates
+        for an extended model), then ``sqrt`` of the x coordinates' constant term (0 extended),
+        then ``sqrt(REACH_WEIGHT)`` times the reach excess (the last entry: 0 exactly where ``x``
+        is reachable).
 
         Parameters
         ----------
         x : array_like, shape (D,) or (B, D)
-            Inside Table 1's box.
+            Inside the box.
         with_values : bool, default False
             Also return the objective's values and reach excesses (from the same generator run,
             with the bits :meth:`evaluate_reach` gives).
@@ -406,10 +439,10 @@ class WalkObjective:
         excess, unreachable = np.empty(n), np.empty(n, dtype=bool)
         for b0, b1, yz, unreachable[b0:b1], excess[b0:b1] in self._chunks(X):
             diff = self._chunk_differences(yz).reshape(b1 - b0, -1)
-            np.multiply(diff, self._sqrt_w_yz, out=out[b0:b1, :-2])
+            np.multiply(diff, self._sqrt_w_rel, out=out[b0:b1, :-2])
             if with_values:   # the arithmetic of _weighted_sums, in its order
                 diff *= diff
-                diff *= self._w_yz.reshape(-1)
+                diff *= self._w_rel.reshape(-1)
                 values[b0:b1] = diff.sum(axis=1)
         out[:, -2] = math.sqrt(self._x_term)
         np.multiply(excess, math.sqrt(self.reach_weight), out=out[:, -1])
@@ -422,12 +455,12 @@ class WalkObjective:
         return (r, float(values[0]), float(excess[0])) if single else (r, values, excess)
 
     def _in_box(self, x):
-        """A batch of vectors inside Table 1's box, else an InputError naming the first outside."""
+        """A batch of vectors inside the box, else an InputError naming the first outside."""
         X, single = self._as_batch(x)
         outside = ~((X >= self.lower) & (X <= self.upper)).all(axis=1)
         if outside.any():
             b = int(np.flatnonzero(outside)[0])
-            raise InputError(f"x[{b}] is outside Table 1's attribute box; bounds are "
+            raise InputError(f"x[{b}] is outside {self._box_name()}; bounds are "
                              f"{self.lower.tolist()} .. {self.upper.tolist()}")
         return X, single
 
@@ -435,9 +468,9 @@ class WalkObjective:
     def _single_squared(self, x):
         X, single = self._as_batch(x)
         if not single:
-            raise InputError(f"x must have shape (14,), got {np.shape(x)}")
+            raise InputError(f"x must have shape ({self.n_dims},), got {np.shape(x)}")
         if self.box_distance(X)[0] > 0:
-            raise InputError("x is outside Table 1's attribute box: no breakdown; "
+            raise InputError(f"x is outside {self._box_name()}: no breakdown; "
                              f"bounds are {self.lower.tolist()} .. {self.upper.tolist()}")
         sq, _ = self._squared(X)
         return sq[0]  # (K, 9)
@@ -447,8 +480,8 @@ class WalkObjective:
 
         Parameters
         ----------
-        x : array_like, shape (14,)
-            Inside Table 1's box.
+        x : array_like, shape (D,)
+            Inside the box.
 
         Returns
         -------
@@ -465,7 +498,7 @@ class WalkObjective:
 
         Parameters
         ----------
-        x : array_like, shape (14,)
+        x : array_like, shape (D,)
 
         Returns
         -------
@@ -479,9 +512,10 @@ class WalkObjective:
         return pd.Series(vals, name="rms_cm")
 
     def default_vector(self) -> np.ndarray:
-        """The default attributes for the reference's skeleton, shape (14,)."""
-        return default_attributes(self.skeleton).to_vector()
+        """The default attributes for the reference's skeleton, every component neutral, shape (D,)."""
+        return self.model.default_vector(self.skeleton)
 
     def __repr__(self) -> str:
+        model = "" if self.model.is_paper else f", model={self.model!r}"
         return (f"WalkObjective({self.reference.name!r}, sampling_period={self.sampling_period}, "
-                f"reach={self.reach!r}, frames={len(self.frames)}, nfev={self.nfev})")
+                f"reach={self.reach!r}{model}, frames={len(self.frames)}, nfev={self.nfev})")

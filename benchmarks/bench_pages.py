@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-PAGES = ("home", "attributes", "ankle_path", "mocap", "schedules", "fit", "experiments")
+PAGES = ("home", "attributes", "ankle_path", "mocap", "schedules", "fit", "misses", "experiments")
 PLAY_SECONDS = 2.0
 
 

@@ -73,7 +73,7 @@ with tab_race:
                                key="race_clips", **params.BOUND)
         st.plotly_chart(fitplots.race_figure(curves if x_column == "evaluations" else timed, x=x_column,
                                              clips=shown), key="race_stored_chart", width="stretch")
-        st.caption(stored_results.measured(race_settings, lead="Stored:")
+        st.caption(stored_results.race_measured(race_settings)
                    + f" {race_settings['seeds']} seeds, budgets up to {race_settings['max_budget']:,} "
                    "evaluations.")
 

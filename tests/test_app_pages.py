@@ -849,10 +849,10 @@ def test_measured_names_each_sitting_of_a_race_once_with_its_methods():
 
     first = {"command": "walkfit race --jobs 2 --out data/race", "git_commit": "a" * 40, "date": "d1"}
     second = {"command": "walkfit race --update --methods m3", "git_commit": "b" * 40, "date": "d2"}
-    record = {"sittings": {"m1": first, "m2": dict(first), "m3": second}}
-    text = stored_results.measured(record, lead="Stored:")
+    record = {"methods": ["m1", "m2", "m3"], "sittings": {"m1": first, "m2": dict(first), "m3": second}}
+    text = stored_results.race_measured(record, lead="Stored:")
     assert text.count("walkfit race --jobs 2") == 1 and text.count("--update") == 1
     assert "(m1, m2)" in text and "(m3)" in text
-    single = stored_results.measured({"sittings": {"m1": first, "m2": first}}, lead="Stored:")
+    single = stored_results.race_measured({"methods": ["m1", "m2"], **first}, lead="Stored:")
     assert single == f"Stored: `{first['command']}` at commit `{'a' * 12}`, d1."
     assert stored_results.measured(first) == f"Measured by `{first['command']}` at commit `{'a' * 12}`, d1."

@@ -85,20 +85,20 @@ def race_curves(folder=None, best_known=None):
 
 
 def measured(record: dict, lead: str = "Measured by") -> str:
-    """'Measured by `command` at commit abc123, date.' for a stored result's record.
-
-    A race's record names a sitting per method (``sittings``, :func:`walkfit.experiments.race.
-    method_sittings`); each sitting is then named once, with the methods measured in it.
-    """
-    if "sittings" in record and "command" not in record:
-        methods_of = {}
-        for method, sitting in record["sittings"].items():
-            methods_of.setdefault(_sitting_text(sitting), []).append(method)
-        if len(methods_of) == 1:
-            return f"{lead} {next(iter(methods_of))}."
-        return f"{lead} " + "; ".join(f"{text} ({', '.join(methods)})"
-                                      for text, methods in methods_of.items()) + "."
+    """'Measured by `command` at commit abc123, date.' for a stored result's record."""
     return f"{lead} {_sitting_text(record)}."
+
+
+def race_measured(settings: dict, lead: str = "Stored:") -> str:
+    """:func:`measured` for a race: each sitting (:func:`walkfit.experiments.race.method_sittings`)
+    named once, with the methods measured in it when there is more than one."""
+    methods_of = {}
+    for method, sitting in race.method_sittings(settings).items():
+        methods_of.setdefault(_sitting_text(sitting), []).append(method)
+    if len(methods_of) == 1:
+        return f"{lead} {next(iter(methods_of))}."
+    return f"{lead} " + "; ".join(f"{text} ({', '.join(methods)})"
+                                  for text, methods in methods_of.items()) + "."
 
 
 def _sitting_text(record: dict) -> str:

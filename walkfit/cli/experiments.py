@@ -313,12 +313,11 @@ def _race_result(args):
 def run_race_command(args) -> int:
     """``walkfit race``."""
     from walkfit.experiments.race import (
-        anytime_curves,
         best_known_values,
         budget_table,
+        race_tables,
         speed_ratios,
         stored_best_known,
-        time_to_target,
         walkfit_against_peers,
         write_race_tables,
     )
@@ -331,14 +330,15 @@ def run_race_command(args) -> int:
         print(f"walkfit race: error: {exc}", file=sys.stderr)
         return 2
     best_known = best_known_values(result, stored_best_known(args.best_known))
-    paths = write_race_tables(result, args.out, best_known)
-    at_budgets = (100 * budget_table(anytime_curves(result, best_known))).reset_index()
+    tables = race_tables(result, best_known)
+    paths = write_race_tables(result, args.out, best_known, tables)
+    curves, targets = tables["curves"], tables["targets"]
+    at_budgets = (100 * budget_table(curves)).reset_index()
     at_budgets.columns = [str(c) for c in at_budgets.columns]
     print("median excess over the best known (%), by budget:\n"
           + markdown_table(at_budgets, floatfmt=".3g"))
     print("\nwalkfit's best method against the best tuned peer, median over seeds:\n"
-          + markdown_table(walkfit_against_peers(anytime_curves(result, best_known)), ".6g"))
-    targets = time_to_target(result, best_known)
+          + markdown_table(walkfit_against_peers(curves), ".6g"))
     print("\ntime to 1 % and 0.1 % of the best known (median over seeds):\n"
           + markdown_table(targets))
     print("\nwalkfit's fastest method against the fastest peer, to 1 %:\n"

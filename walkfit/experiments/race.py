@@ -493,14 +493,24 @@ def stored_best_known(path) -> dict:
     return {clip: float(entry["best_objective"]) for clip, entry in data.get("clips", {}).items()}
 
 
-def write_race_tables(result: RaceResult, folder, best_known: dict) -> dict:
-    """The race's derived tables (CSV) and figures (HTML) in ``folder``; their paths."""
+def race_tables(result: RaceResult, best_known: dict) -> dict:
+    """The race's derived tables: ``curves`` (:func:`anytime_curves`), ``time_curves`` and
+    ``targets`` (:func:`time_to_target`), each a DataFrame."""
+    return {"curves": anytime_curves(result, best_known),
+            "time_curves": time_curves(result, best_known),
+            "targets": time_to_target(result, best_known)}
+
+
+def write_race_tables(result: RaceResult, folder, best_known: dict, tables: dict | None = None) -> dict:
+    """The race's derived tables (CSV) and figures (HTML) in ``folder``; their paths.
+
+    ``tables``: :func:`race_tables` of the same race and best known, when the caller has them.
+    """
     from walkfit.plotting.fitting import race_figure
 
     folder = Path(folder)
-    curves = anytime_curves(result, best_known)
-    timed = time_curves(result, best_known)
-    targets = time_to_target(result, best_known)
+    tables = race_tables(result, best_known) if tables is None else tables
+    curves, timed, targets = tables["curves"], tables["time_curves"], tables["targets"]
     paths = {name: folder / f"{name}.csv" for name in ("curves", "time_curves", "targets",
                                                         "best_known")}
     curves.to_csv(paths["curves"], index=False)

@@ -59,7 +59,7 @@ import pandas as pd
 from scipy import optimize
 
 from walkfit.errors import InputError
-from walkfit.fitting.evaluation import BestFeasible
+from walkfit.fitting.evaluation import BestFeasible, check_in_box
 from walkfit.validation import as_rng, check_callable, check_integer, check_option
 
 __all__ = [
@@ -399,16 +399,6 @@ _RUNNERS = {
 }
 
 
-def _check_start(objective, x0):
-    x0 = np.asarray(x0, dtype=float)
-    lower, upper = np.asarray(objective.lower), np.asarray(objective.upper)
-    if x0.shape != lower.shape:
-        raise InputError(f"x0 must have shape {lower.shape}, got {x0.shape}")
-    if not np.all((x0 >= lower) & (x0 <= upper)):
-        raise InputError("x0 must lie inside the objective's box [lower, upper]")
-    return x0
-
-
 def run_peer(name, objective, x0, *, budget, seed=None) -> PeerResult:
     """Run one peer on a walk objective with a hard evaluation budget.
 
@@ -442,7 +432,7 @@ def run_peer(name, objective, x0, *, budget, seed=None) -> PeerResult:
     if name not in available_peers():
         raise InputError(f"peer {name!r} needs the optional package {OPTIONAL_PACKAGE[name]!r}, "
                          "which is not installed")
-    x0 = _check_start(objective, x0)
+    x0 = check_in_box(objective, np.asarray(x0, dtype=float))
     run_seed = int(as_rng(seed).integers(1, 2**31 - 1))
     f = RecordedObjective(objective, budget,
                           origin=None if name in ATTRIBUTE_UNIT_PEERS else x0)
@@ -475,7 +465,6 @@ def _run_peer_task(task: _PeerTask) -> dict:
 
     objective = make_objective(task.reference, task.objective_factory)
     x0 = start_vector(task.reference)
-    before = int(objective.nfev)
     r = run_peer(task.optimiser, objective, x0, budget=task.budget, seed=task.seed)
     return {
         "clip": task.reference.name,
@@ -485,7 +474,7 @@ def _run_peer_task(task: _PeerTask) -> dict:
         "budget": task.budget,
         "fun": r.fun,
         "reachable": r.reachable,
-        "nfev": int(objective.nfev) - before,
+        "nfev": r.nfev,
         "wall": r.wall,
         "stopped_by_budget": r.stopped_by_budget,
         "message": r.message,

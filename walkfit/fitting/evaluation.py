@@ -65,6 +65,24 @@ def check_start(x0, name: str = "x0") -> np.ndarray:
     return x
 
 
+def check_in_box(objective, x, name: str = "x0") -> np.ndarray:
+    """``x`` (an array) when it has the objective's shape (D,) and lies in its box
+    ``[objective.lower, objective.upper]``; else an InputError naming ``name``.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> check_in_box(SimpleNamespace(lower=[0.0], upper=[1.0]), np.array([0.5]))
+    array([0.5])
+    """
+    lower, upper = np.asarray(objective.lower, float), np.asarray(objective.upper, float)
+    if x.shape != lower.shape:
+        raise InputError(f"{name} must have shape {lower.shape}, got {x.shape}")
+    if not np.all((x >= lower) & (x <= upper)):
+        raise InputError(f"{name} must lie inside the objective's box [lower, upper]")
+    return x
+
+
 def penalty_level(objective) -> float:
     """The value from which ``objective``'s results are penalties (its ``penalty``; else inf).
 

@@ -39,7 +39,7 @@ import numpy as np
 from scipy import optimize
 
 from walkfit.errors import InputError
-from walkfit.fitting.evaluation import BestFeasible, check_start, penalty_level
+from walkfit.fitting.evaluation import BestFeasible, check_in_box, check_start, penalty_level
 from walkfit.fitting.result import FitResult, IterationInfo, make_trace
 from walkfit.validation import as_rng, check_callable, check_integer, check_positive, check_scalar
 
@@ -342,12 +342,8 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
     >>> r.nfev == f.nfev <= 400, r.fun < 1e-6, bool(np.abs(r.x - ref.hidden_vector).max() < 1e-3)
     (True, True, True)
     """
-    x = check_start(x0)
+    x = check_in_box(objective, check_start(x0))
     lower, upper = np.asarray(objective.lower, float), np.asarray(objective.upper, float)
-    if x.shape != lower.shape:
-        raise InputError(f"x0 must have shape {lower.shape}, got {x.shape}")
-    if not np.all((x >= lower) & (x <= upper)):
-        raise InputError("x0 must lie inside the objective's box [lower, upper]")
     settings = check_least_squares_settings(max_nfev=max_nfev, reach_weights=reach_weights,
                                             diff_step=diff_step, restarts=restarts,
                                             restart_spread=restart_spread)

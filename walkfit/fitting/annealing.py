@@ -363,8 +363,6 @@ class ChainStates:
 
     Attributes
     ----------
-    start_x, start_values
-        Where each chain started annealing.
     x, values
         Current vector and value per chain.
     current_record, delta_record : ndarray, shape (n_iterations, K)
@@ -379,7 +377,6 @@ class ChainStates:
     """
 
     def __init__(self, x: np.ndarray, values: np.ndarray, n_iterations: int, best: BestFeasible):
-        self.start_x, self.start_values = x.copy(), values.copy()
         self.x, self.values = x.copy(), values.copy()
         self.best_so_far = best
         n_chains, dim = x.shape
@@ -389,12 +386,12 @@ class ChainStates:
         self.accepted_record = np.zeros((n_iterations, n_chains), dtype=bool)
         self.x_record = np.zeros((n_iterations, n_chains, dim))
 
-    def accept(self, t: int, candidates, candidate_values, thresholds, running=None,
-               feasible=None) -> np.ndarray:
+    def accept(self, t: int, candidates, candidate_values, thresholds, running,
+               feasible) -> np.ndarray:
         """Iteration ``t``'s acceptance test (``dE < threshold``), the moves made and recorded.
 
         ``running`` (bool, (K,)) leaves the other chains where they are; None: all run.
-        ``feasible`` (bool, (K,)): which candidates are feasible, for the best (None: all).
+        ``feasible`` (bool, (K,)): which candidates are feasible, for the best.
         """
         delta = np.subtract(candidate_values, self.values, out=self.delta_record[t])
         accepted = np.less(delta, thresholds, out=self.accepted_record[t])
@@ -404,8 +401,6 @@ class ChainStates:
         np.copyto(self.values, candidate_values, where=accepted)
         self.current_record[t] = self.values
         self.x_record[t] = self.x
-        if feasible is None:
-            feasible = np.ones(len(candidate_values), dtype=bool)
         self.best_so_far.update(candidates, candidate_values, feasible, where=running)
         self.best_record[t] = self.best_so_far.values
         return accepted
@@ -588,7 +583,7 @@ def _start_and_climb(objective, starts: np.ndarray, settings: AnnealSettings, ca
 
 
 def _local_columns(record: ClimbRecord) -> dict:
-    """The trace columns of a local search (best = current: a climb never goes up)."""
+    """The trace columns of a local search (its record's current and best reachable values)."""
     h = record.nit
     return {"current": record.current, "best": record.best, "temperature": np.full(h, np.nan),
             "delta": record.delta, "accepted": record.accepted, "dimension": record.dimension,

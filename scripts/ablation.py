@@ -41,7 +41,6 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -54,6 +53,7 @@ sys.path.insert(0, str(REPO))
 
 from walkfit.clips import resolve_clip  # noqa: E402
 from walkfit.diagnosis import AXES, diagnose, first_order_drops  # noqa: E402
+from walkfit.experiments.stored import git_commit  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
 from walkfit.extensions import EXTENSIONS, KEPT_EXTENSIONS, ModelSpec  # noqa: E402
 from walkfit.fitting import WalkObjective, anneal_chains, fit_least_squares  # noqa: E402
@@ -266,14 +266,6 @@ def left_over(stored: dict, clips) -> str:
     return out
 
 
-def git_commit() -> str:
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True, text=True,
-                              check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--clips", nargs="+", default=list(WALKING_TRIALS))
@@ -299,7 +291,7 @@ def main(argv=None) -> int:
         return 0
     if args.starts < 1 or args.evaluations < 100 or args.confirm < 0 or args.anneal_iterations < 2:
         parser.error("--starts >= 1, --evaluations >= 100, --confirm >= 0 and --anneal-iterations >= 2")
-    args.commit = git_commit()       # the code that runs: read once, at the start
+    args.commit = git_commit() or "unknown"   # the code that runs: read once, at the start
     stored = json.loads(args.json.read_text()) if args.json.is_file() else {}
     clips = stored.setdefault("clips", {})
     commands = stored.setdefault("commands", [])

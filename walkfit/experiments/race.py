@@ -27,7 +27,6 @@ place of theirs in a stored race; ``race.json`` then records each method's sitti
 from __future__ import annotations
 
 import json
-import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -36,6 +35,7 @@ import pandas as pd
 
 from walkfit.errors import InputError
 from walkfit.experiments.peers import BUDGET_AWARE, available_peers, run_peer
+from walkfit.experiments.stored import git_commit
 from walkfit.validation import check_integer, check_option
 
 __all__ = ["RACE_BUDGETS", "TARGETS", "RaceResult", "walking_clips", "run_race", "replace_methods",
@@ -179,20 +179,6 @@ class RaceResult:
                              "run 'walkfit race --out FOLDER' first")
         return cls(pd.read_csv(folder / "runs.csv"), pd.read_csv(folder / "events.csv"),
                    json.loads((folder / "race.json").read_text(encoding="utf-8")))
-
-
-def git_commit() -> str | None:
-    """The commit of the working tree walkfit runs from (None outside a git checkout)."""
-    here = Path(__file__).resolve().parent
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
-                             text=True, timeout=10)
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "."], cwd=here.parent,
-                               capture_output=True, text=True, timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return None
-    commit = out.stdout.strip() or None
-    return None if commit is None else commit + ("+uncommitted" if dirty else "")
 
 
 def _budgets_of(method: str, max_budget: int, budgets) -> list[int]:

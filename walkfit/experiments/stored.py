@@ -3,12 +3,13 @@
 ``walkfit table2 --out``, ``walkfit compare --out`` and ``walkfit t0c --out`` write their tables
 with :func:`write_results` and the app's Experiments page reads them back with
 :func:`read_results`. The record holds the settings, the git commit of the code that ran
-(:func:`walkfit.experiments.race.git_commit`), the command and the date. A missing or damaged file
+(:func:`git_commit`), the command and the date. A missing or damaged file
 raises :class:`walkfit.errors.InputError` naming the file, so a caller can say which one and go on.
 """
 from __future__ import annotations
 
 import json
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +25,20 @@ T0C_COLUMNS = ("clip", "schedule", "t0", "c", "run", "start_value", "final_value
 #: Columns a stored optimiser comparison (``walkfit compare --out``) must have, per table.
 COMPARISON_COLUMNS = {"table.csv": ("clip", "optimiser"), "runs.csv": ("clip", "optimiser", "fun")}
 
+
+
+def git_commit() -> str | None:
+    """The commit of the working tree walkfit runs from (None outside a git checkout)."""
+    here = Path(__file__).resolve().parent
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
+                             text=True, timeout=10)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "."], cwd=here.parent,
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    commit = out.stdout.strip() or None
+    return None if commit is None else commit + ("+uncommitted" if dirty else "")
 
 def json_ready(value):
     """``value`` with tuples as lists and numpy scalars as Python numbers (for ``json.dumps``).
@@ -47,7 +62,6 @@ def write_results(folder, tables: dict, record_name: str, record: dict) -> dict:
 
     The record gains ``git_commit`` (the code that ran). Returns ``name -> path`` for every file.
     """
-    from walkfit.experiments.race import git_commit
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

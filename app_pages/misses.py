@@ -54,7 +54,8 @@ if stored is not None and not model.is_paper:
 
 full = model.full_vector(x)
 diagnosis = diagnose(ref, full)
-tables = {"paper's model": diagnose(ref, paper_x).group_table()}
+paper_diagnosis = diagnosis if model.is_paper else diagnose(ref, paper_x)  # the paper's: x is paper_x
+tables = {"paper's model": paper_diagnosis.group_table()}
 if not model.is_paper:
     tables["with the extensions"] = diagnosis.group_table()
 st.plotly_chart(figures.error_parts_figure(tables), key="misses_parts", width="stretch")

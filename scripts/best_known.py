@@ -32,7 +32,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from walkfit.attributes import VECTOR_NAMES  # noqa: E402
-from walkfit.clips import locate_clip, resolve_clip  # noqa: E402
+from walkfit.clips import load_clip, locate_clip  # noqa: E402
 from walkfit.experiments.race import walking_clips  # noqa: E402
 from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
 from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
@@ -45,7 +45,7 @@ def search(clip: str, cmu_dir: Path, starts: int, evaluations: int, seed: int) -
     location = locate_clip(clip, folders=[cmu_dir])
     if location.path is None:
         raise SystemExit(f"best_known.py: clip {clip!r} is not a file in {cmu_dir}")
-    ref = resolve_clip(clip, folders=[cmu_dir])
+    ref = load_clip(location)
     f = WalkObjective(ref)
     x_default = f.default_vector()
     rng = np.random.default_rng(seed)

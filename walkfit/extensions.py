@@ -38,7 +38,7 @@ import numpy as np
 
 from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES, bounds, default_attributes
 from walkfit.errors import InputError, InputTypeError
-from walkfit.walk_model import ELBOW_GAIN, ELBOW_REST_DEG, Extensions
+from walkfit.walk_model import ELBOW_GAIN, ELBOW_REST_DEG, NEUTRAL, Extensions
 
 # ---------------------------------------------------------------------------------------------
 # The components and the extensions
@@ -74,11 +74,6 @@ class Component:
     upper: float
     step: float
     description: str
-
-    @property
-    def one_sided(self) -> bool:
-        """Whether the number is about one side of the body (:attr:`Extensions.ONE_SIDED`)."""
-        return self.name in Extensions.ONE_SIDED
 
 
 @dataclass(frozen=True)
@@ -184,10 +179,6 @@ assert tuple(f.name for f in fields(Extensions)) == COMPONENT_NAMES, "Extensions
 assert Extensions().to_vector().tolist() == NEUTRAL_VALUES.tolist(), "Extensions' defaults must be neutral"
 
 
-#: The paper's walk: every extension neutral.
-PAPER_EXTENSIONS = Extensions()
-
-
 def split_vector(vector):
     """A paper (14,) or full extended (14 + E,) vector as ``(paper 14-vector, Extensions)``.
 
@@ -199,7 +190,7 @@ def split_vector(vector):
     """
     values = np.asarray(vector, dtype=float)
     if values.shape == (len(VECTOR_NAMES),):
-        return values, PAPER_EXTENSIONS
+        return values, NEUTRAL
     if values.shape == (EXTENDED_SIZE,):
         return values[:len(VECTOR_NAMES)], Extensions.from_vector(values[len(VECTOR_NAMES):])
     raise InputError(f"an attribute vector must have shape ({len(VECTOR_NAMES)},) (the paper's walk) "

@@ -41,6 +41,8 @@ _c_value = number(float, above=0, keywords=("auto",))
 
 
 def _add_common(p):
+    from walkfit.fitting.objective import REACH_MODES
+
     p.add_argument("--clips", nargs="+", metavar="CLIP",
                    help="clip names, files, folders or synthetic[:K] "
                         "(default: 07_01 07_05 07_12 08_07)")
@@ -53,7 +55,7 @@ def _add_common(p):
     p.add_argument("--markdown", metavar="PATH", help="write the table as Markdown")
     p.add_argument("--quiet", action="store_true",
                    help="no progress bar (there is none either when stderr is not a terminal)")
-    p.add_argument("--reach", choices=("continuous", "penalty"), default="continuous",
+    p.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
                    help="how a clamped reach enters the objective: 'continuous' (default: the "
                         "clamped pose plus a penalty growing from 0 with the clamped length) or "
                         "'penalty' (the cliff: 1e6 + f)")
@@ -120,6 +122,8 @@ def register(subparsers) -> None:
 
 
 def _register_t0c(subparsers, schedules, neighbours) -> None:
+    from walkfit.fitting.objective import REACH_MODES
+
     g = subparsers.add_parser(
         "t0c", help="the T0 x C grid of the paper's Fig. 11",
         description="Anneal one clip over a grid of start temperatures T0 and constants C, a few "
@@ -139,7 +143,7 @@ def _register_t0c(subparsers, schedules, neighbours) -> None:
     g.add_argument("--neighbour", choices=neighbours, default=None,
                    help="simulated annealing's random neighbour (default: anneal's, 'mixed')")
     g.add_argument("--seed", type=int, default=0, help="master seed (default 0)")
-    g.add_argument("--reach", choices=("continuous", "penalty"), default="continuous",
+    g.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
                    help="how a clamped reach enters the objective (default continuous)")
     g.add_argument("--quiet", action="store_true",
                    help="no progress bar (there is none either when stderr is not a terminal)")

@@ -29,7 +29,7 @@ import pandas as pd
 import plotly.graph_objects as go
 
 from walkfit.errors import InputError, InputTypeError
-from walkfit.experiments.table2 import PAPER_TABLE2_SCHEDULES, derive_seed
+from walkfit.experiments.table2 import PAPER_TABLE2_SCHEDULES, annealing_options, derive_seed
 from walkfit.fitting.annealing import DEFAULT_ITERATIONS, DEFAULT_SCHEDULE
 from walkfit.fitting.convergence import DEFAULT_WINDOW
 from walkfit.fitting.schedules import SCHEDULES
@@ -312,14 +312,6 @@ def _schedule_rank(name) -> int:
 # Runs
 
 
-def _fit_options(t0, c, neighbour=None):
-    """``anneal``'s options that are set: ``t0`` and ``c`` as floats, the neighbour's name."""
-    options = {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
-    if neighbour is not None:
-        options["neighbour"] = neighbour
-    return options
-
-
 def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedule=DEFAULT_SCHEDULE,
                          t0=None, c=None, local_search=False, seed=0) -> dict:
     """Fig. 8's runs: one annealing run per iteration count.
@@ -351,7 +343,7 @@ def iteration_count_runs(objective, x0, counts=(200, 500, 700, 1000), *, schedul
         n = check_integer(n, "counts", min_val=2)
         out[f"{n} iterations"] = anneal(objective, x0, schedule=schedule, iterations=n,
                                         local_search=local_search,
-                                        seed=derive_seed(seed, "fig8", n), **_fit_options(t0, c))
+                                        seed=derive_seed(seed, "fig8", n), **annealing_options(t0, c))
     return out
 
 
@@ -383,7 +375,7 @@ def c_runs(objective, x0, cs, *, iterations=DEFAULT_ITERATIONS, schedule=DEFAULT
         c = check_positive(c, "cs")
         out[f"C = {c:g}"] = anneal(objective, x0, schedule=schedule, iterations=iterations,
                                    local_search=local_search, seed=derive_seed(seed, "fig9", f"{c:g}"),
-                                   **_fit_options(t0, c, neighbour))
+                                   **annealing_options(t0, c, neighbour))
     return out
 
 
@@ -413,7 +405,7 @@ def local_search_runs(objective, x0, *, iterations=DEFAULT_ITERATIONS, schedule=
     return {
         label: anneal(objective, x0, schedule=schedule, iterations=iterations,
                       local_search=with_local_search, seed=run_seed,
-                      **_fit_options(t0, c, neighbour))
+                      **annealing_options(t0, c, neighbour))
         for label, with_local_search in (("with local search", True),
                                          ("without local search", False))
     }
@@ -465,7 +457,7 @@ def t0_c_grid(objective, x0, t0s, cs, *, runs=3, iterations=DEFAULT_ITERATIONS,
             seeds = [derive_seed(seed, "t0c", f"{t0:g}", f"{c:g}", k) for k in range(runs)]
             results = anneal_chains(objective, x0, seeds=seeds, schedule=schedule,
                                     iterations=iterations, local_search=local_search,
-                                    **_fit_options(t0, c, neighbour))
+                                    **annealing_options(t0, c, neighbour))
             for k, (run_seed, r) in enumerate(zip(seeds, results)):
                 cur = r.trace["current"].to_numpy(dtype=float)
                 to_converge, val = convergence_point(cur, window)

@@ -554,8 +554,8 @@ class Table2Result:
         if cell.empty:
             raise InputError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
         settings = self.settings
-        options = _run_options(settings.get("t0"), settings["c_by_clip"].get(clip),
-                               settings["neighbour"])
+        options = annealing_options(settings.get("t0"), settings["c_by_clip"].get(clip),
+                                    settings["neighbour"])
         task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
                          tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
                          settings["iterations"], options, settings["window"], settings["tol"],
@@ -571,12 +571,17 @@ _RUN_COLUMNS = ("clip", "local_search", "schedule", "run", "seed", "iterations_t
                 "converged_value")
 
 
-def _run_options(t0, c, neighbour) -> dict:
-    """The options every run of a clip passes to annealing: ``t0`` and ``c`` when set, the neighbour."""
-    options = {"t0": float(t0)} if t0 is not None else {}
-    if c is not None:
-        options["c"] = float(c)
-    options["neighbour"] = neighbour
+def annealing_options(t0, c, neighbour=None) -> dict:
+    """``anneal``'s options that are set: ``t0`` and ``c`` as floats, the neighbour's name.
+
+    Examples
+    --------
+    >>> annealing_options(400, None, "mixed")
+    {'t0': 400.0, 'neighbour': 'mixed'}
+    """
+    options = {k: float(v) for k, v in (("t0", t0), ("c", c)) if v is not None}
+    if neighbour is not None:
+        options["neighbour"] = neighbour
     return options
 
 
@@ -631,7 +636,7 @@ def _grid_tasks(references, settings: dict, chains_per_task, objective_factory):
             c = calibrated_c(ref, settings["t0"], settings["target_acceptance"], objective_factory,
                              settings["neighbour"])
         c_by_clip[ref.name] = c
-        options = _run_options(settings["t0"], c, settings["neighbour"])
+        options = annealing_options(settings["t0"], c, settings["neighbour"])
         for with_local_search in settings["local_search"]:
             for schedule in settings["schedules"]:
                 seeds = cell_seeds(settings["seed"], ref.name, with_local_search, schedule, runs)

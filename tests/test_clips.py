@@ -21,7 +21,7 @@ from walkfit.clips import (
 )
 from walkfit.errors import DownloadError, InputError, MocapFormatError, WalkfitError
 from walkfit.fitting import synthetic_reference
-from walkfit.mocap import load_reference
+from walkfit.mocap import load_reference, samples
 from walkfit.uploads import MAX_UPLOAD_MB, classify_upload
 
 
@@ -131,14 +131,28 @@ def test_walks_are_named_once(clip_folder):
     assert resolve_clips([ready, "synthetic"])[0] is ready
 
 
-def test_default_clip_folders_are_the_environment_or_the_shared_folder(monkeypatch, tmp_path):
+def test_default_clip_folders_are_the_environment_or_the_shared_folder_then_the_shipped_clips(
+        monkeypatch, tmp_path):
+    shipped = samples.shipped_clip_folder()
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path / "mine"))
-    assert default_clip_folders() == (tmp_path / "mine",)
+    assert default_clip_folders() == (tmp_path / "mine", shipped)
     monkeypatch.delenv("WALKFIT_MOCAP_DIR")
     monkeypatch.setattr(clips, "SHARED_CLIP_FOLDER", tmp_path)
-    assert default_clip_folders() == (tmp_path,)
+    assert default_clip_folders() == (tmp_path, shipped)
     monkeypatch.setattr(clips, "SHARED_CLIP_FOLDER", tmp_path / "absent")
-    assert default_clip_folders() == ()
+    assert default_clip_folders() == (shipped,)
+
+
+def test_the_paper_styles_are_found_offline_in_the_shipped_clips(monkeypatch, tmp_path):
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.delenv("WALKFIT_MOCAP_DIR", raising=False)
+    monkeypatch.setattr(clips, "SHARED_CLIP_FOLDER", tmp_path / "absent")
+    for trial in ("07_01", "07_05", "07_12", "08_07"):
+        location = locate_clip(trial)          # download=False: found without the network
+        assert location.path == samples.shipped_clip_folder() / f"{trial}.bvh"
+    with pytest.raises(InputError, match="downloading is not allowed"):
+        locate_clip("08_01")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -74,3 +74,55 @@ def test_metadata_requires_what_pyproject_lists(metadata):
     assert required == project["dependencies"]
     extras = set(metadata["metadata"].get_all("Provides-Extra"))
     assert extras == {"app", "experiments", "notebooks", "test"}
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory):
+    """A wheel built from a copy of the checkout (pyproject.toml, README and walkfit/)."""
+    work = tmp_path_factory.mktemp("wheel")
+    shutil.copy(REPO / "pyproject.toml", work)
+    shutil.copy(REPO / "README.md", work)
+    shutil.copytree(REPO / "walkfit", work / "walkfit", ignore=shutil.ignore_patterns("__pycache__"))
+    code = ("from setuptools import build_meta; "
+            f"print(build_meta.build_wheel({str(work / 'dist')!r}))")
+    done = subprocess.run([sys.executable, "-c", code], cwd=work, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return work / "dist" / done.stdout.strip().splitlines()[-1]
+
+
+def test_the_wheel_ships_the_four_sample_clips_byte_for_byte(wheel):
+    import hashlib
+    import zipfile
+
+    from walkfit.mocap import samples
+
+    with zipfile.ZipFile(wheel) as archive:
+        names = set(archive.namelist())
+        for file in samples.SHIPPED_CLIPS:
+            data = archive.read(f"walkfit/mocap/sample_clips/{file.name}")
+            assert hashlib.sha256(data).hexdigest() == file.sha256
+        assert "walkfit/mocap/sample_clips/README.md" in names
+    assert not any(name.startswith(("tests/", "data/", "app_pages/")) for name in names)
+
+
+@pytest.mark.slow
+def test_an_installed_wheel_fits_07_01_offline_with_no_folder_set(wheel, tmp_path):
+    """``pip install`` of the wheel into a fresh environment (the dependencies from this one), then
+    ``walkfit inspect 07_01`` from an empty folder, with an empty cache and no mocap folder set."""
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    python = venv / "bin" / "python"
+    subprocess.run([python, "-m", "pip", "install", "--quiet", "--no-deps", "--no-index",
+                    "--disable-pip-version-check", str(wheel)], check=True)
+    env = {"PATH": f"{venv / 'bin'}:/usr/bin:/bin", "HOME": str(tmp_path),
+           "WALKFIT_CACHE_DIR": str(tmp_path / "cache"),
+           # no network: a download attempt would fail at once
+           "WALKFIT_CMU_URL": "http://127.0.0.1:9/", "WALKFIT_SAMPLES_URL": "http://127.0.0.1:9"}
+    run = subprocess.run([python, "-P", "-m", "walkfit", "inspect", "07_01", "--json"], cwd=tmp_path,
+                         env=env, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    where = subprocess.run([python, "-P", "-c", "import walkfit; print(walkfit.__file__)"],
+                           cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
+    assert str(venv) in where.stdout          # the installed copy ran, not the checkout
+    import json
+    assert json.loads(run.stdout)["clip"].endswith("site-packages/walkfit/mocap/sample_clips/07_01.bvh")

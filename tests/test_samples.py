@@ -51,6 +51,22 @@ def test_clip_folder_holds_the_registry_files_byte_for_byte(cmu_dir):
         assert (len(data), sha256(data)) == (file.size, file.sha256), file.name
 
 
+def test_shipped_clips_are_the_registry_files_byte_for_byte_with_their_credits():
+    folder = samples.shipped_clip_folder()
+    assert sorted(p.name for p in folder.glob("*.bvh")) == [f.name for f in samples.SHIPPED_CLIPS]
+    for file in samples.SHIPPED_CLIPS:
+        data = (folder / file.name).read_bytes()
+        assert (len(data), sha256(data)) == (file.size, file.sha256), file.name
+    credits = (folder / "README.md").read_text(encoding="utf-8")
+    assert "mocap.cs.cmu.edu" in credits and "NSF EIA-0196217" in credits
+    assert samples.COMMITS[samples.SHIPPED_CLIPS[0].repository] in credits
+    assert sum(f.size for f in samples.SHIPPED_CLIPS) < 1.1e6
+
+
+def test_the_default_clip_is_shipped():
+    assert f"{samples.DEFAULT_CLIP}.bvh" in {f.name for f in samples.SHIPPED_CLIPS}
+
+
 class Mirror:
     """A raw-file server for a registry of two small files written by the test."""
 

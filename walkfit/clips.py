@@ -73,9 +73,12 @@ def default_clip_folders() -> tuple[Path, ...]:
     """Where clip names are looked up when a caller names no folders.
 
     ``$WALKFIT_MOCAP_DIR`` when it is set (even when it is not a folder: a name then names
-    nothing, and the error says where it looked); else :data:`SHARED_CLIP_FOLDER` when it is a
-    folder, and the sample clips in walkfit's cache when all of them are there
-    (:func:`walkfit.mocap.samples.cached_samples`; ``walkfit samples`` downloads them).
+    nothing there, and the error says where it looked); else :data:`SHARED_CLIP_FOLDER` when it
+    is a folder, and the sample clips in walkfit's cache when all of them are there
+    (:func:`walkfit.mocap.samples.cached_samples`; ``walkfit samples`` downloads them). Last,
+    always, the sample clips shipped in the package
+    (:func:`walkfit.mocap.samples.shipped_clip_folder`: 07_01, 07_05, 07_12, 08_07), so those four
+    trials are found offline whatever else is set.
 
     Returns
     -------
@@ -83,16 +86,18 @@ def default_clip_folders() -> tuple[Path, ...]:
 
     Examples
     --------
-    >>> all(isinstance(folder, Path) for folder in default_clip_folders())
+    >>> default_clip_folders()[-1] == samples.shipped_clip_folder()
     True
     """
     env = cmu.mocap_dir()
     if env is not None:
-        return (env,)
-    folders = [SHARED_CLIP_FOLDER] if SHARED_CLIP_FOLDER.is_dir() else []
-    downloaded = samples.cached_samples()
-    if downloaded is not None:
-        folders.append(downloaded)
+        folders = [env]
+    else:
+        folders = [SHARED_CLIP_FOLDER] if SHARED_CLIP_FOLDER.is_dir() else []
+        downloaded = samples.cached_samples()
+        if downloaded is not None:
+            folders.append(downloaded)
+    folders.append(samples.shipped_clip_folder())
     return tuple(folders)
 
 

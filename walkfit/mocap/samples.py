@@ -2,11 +2,16 @@
 
 Seventeen files of the CMU Graphics Lab Motion Capture Database (mocap.cs.cmu.edu; the database
 was created with funding from NSF EIA-0196217): cgspeed BVH conversions and native ASF/AMC files
-of the normal, slow, brisk, exaggerated-stride and stylised walks. No copy of them is part of
-walkfit; each is fetched from a public GitHub repository at a fixed commit and checked against its
-sha256, so the download gives exactly the files the tests were written against, byte for byte.
-The registry (:data:`SAMPLE_FILES`) names for each file its repository, commit and path; a test
+of the normal, slow, brisk, exaggerated-stride and stylised walks. The registry
+(:data:`SAMPLE_FILES`) names for each file its repository, commit, path, size and sha256; a test
 checks it against the folder of clips kept beside the repository and its README.
+
+Four of them ship inside the package (:data:`SHIPPED_CLIPS`, in :func:`shipped_clip_folder`): the
+BVH files of the paper's four styles, 07_01 (walk), 07_05 (slow), 07_12 (brisk) and 08_07
+(exaggerated stride), byte for byte, so that ``walkfit fit 07_01`` and the app work offline from a
+plain ``pip install``. The others are fetched from their repository at the fixed commit and
+checked against their sha256, so the download gives exactly the files the tests were written
+against.
 
 :func:`fetch_samples` downloads them once (through pooch, :mod:`walkfit.downloads`) into
 ``{cache}/samples/`` (:func:`walkfit.downloads.default_cache_dir`); later calls find them there
@@ -16,6 +21,10 @@ Examples
 --------
 >>> [f.name for f in SAMPLE_FILES[:3]]
 ['07_01.bvh', '07_05.bvh', '07_05.amc']
+>>> [f.name for f in SHIPPED_CLIPS]
+['07_01.bvh', '07_05.bvh', '07_12.bvh', '08_07.bvh']
+>>> (shipped_clip_folder() / "07_01.bvh").is_file()
+True
 >>> sample_url(SAMPLE_FILES[0], RAW_URL)
 'https://raw.githubusercontent.com/chrystianosaraujo/motion-viewer/6d7ca60c300f123528be0fd0939cf7a584a13f65/data/07/07_01.bvh'
 """
@@ -113,6 +122,23 @@ SAMPLE_FILES: tuple[SampleFile, ...] = (
     SampleFile("131.asf", "jingtaoh/Mocap-Interpolation", "131-dance.asf", 6934,
                "0dee16ca41ae3d9363a53b05096e96ae00132ab9a9b7aaa002f986318a4e4dfd"),
 )
+
+
+#: The sample files shipped in the package (:func:`shipped_clip_folder`): the BVH files of the
+#: paper's four walking styles, 1.07 MB in all.
+SHIPPED_CLIPS: tuple[SampleFile, ...] = tuple(
+    f for f in SAMPLE_FILES if f.name in ("07_01.bvh", "07_05.bvh", "07_12.bvh", "08_07.bvh"))
+
+#: The trial the app and the examples open by default: a normal walk, shipped in the package.
+DEFAULT_CLIP = "07_01"
+
+
+def shipped_clip_folder() -> Path:
+    """The package's folder of sample clips (:data:`SHIPPED_CLIPS`, and their credits README.md).
+
+    Always there: the files are package data, installed with walkfit.
+    """
+    return Path(__file__).resolve().parent / "sample_clips"
 
 
 def samples_url() -> str:

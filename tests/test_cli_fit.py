@@ -74,7 +74,7 @@ def test_fit_text_report(capsys):
     code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "60", "--no-local-search")
     assert code == 0
     for text in ("objective (m^2): before", "RMS error per joint group (cm)", "step_length",
-                 "peak2_y", "iterations/s", "local_search=False", "(0 local search)",
+                 "peak2_y", "iterations/s", "local_search=False", "(0 local search, 60 simulated annealing)",
                  "neighbour=mixed"):
         assert text in out
 
@@ -172,3 +172,68 @@ def test_fit_quiet_and_non_terminal_runs_draw_no_bar(capsys):
     assert code == 0 and "it/s" not in err and "fit:" not in err
     code, _, err = run(capsys, "fit", "synthetic", "--iterations", "50")   # stderr is captured
     assert code == 0 and "fit:" not in err
+
+
+def test_fit_extended_model_matches_the_library_and_reports_every_component(capsys):
+    from walkfit.extensions import ModelSpec
+    from walkfit.fitting import fit_least_squares
+
+    code, out, _ = run(capsys, "fit", "synthetic:3", "--method", "least-squares", "--max-nfev", "300",
+                       "--model", "torso_lean,arm_lag", "--json")
+    assert code == 0
+    rep = json.loads(out)
+    model = ModelSpec(["arm_lag", "torso_lean"])
+    assert rep["model"] == "arm_lag,torso_lean" and rep["extensions"] == list(model.extensions)
+    assert list(rep["attributes"]) == list(model.names)
+    f = WalkObjective(synthetic_reference(seed=3), model=model)
+    r = fit_least_squares(f, f.default_vector(), max_nfev=300, seed=0)
+    assert [rep["attributes"][n]["fitted"] for n in model.names] == r.x.tolist()
+    assert rep["objective_after"] == r.fun
+
+
+def test_fit_model_names_are_checked(capsys):
+    with pytest.raises(SystemExit):
+        main(["fit", "synthetic", "--model", "arm_lag,wings"])
+    err = capsys.readouterr().err
+    assert "--model" in err and "'wings'" in err and "arm_lag" in err
+
+
+@pytest.mark.slow
+def test_fit_07_01_with_every_extension_ends_below_the_paper_model(capsys):
+    """The shipped 07_01 clip: the extended model's least-squares fit is lower than the paper's."""
+    runs = {}
+    for model in ("paper", "all"):
+        code, out, _ = run(capsys, "fit", "07_01", "--method", "least-squares", "--model", model, "--json")
+        assert code == 0
+        runs[model] = json.loads(out)
+    assert runs["all"]["objective_after"] < runs["paper"]["objective_after"]
+    assert runs["all"]["objective_before"] == pytest.approx(runs["paper"]["objective_before"])
+    assert len(runs["all"]["attributes"]) > len(runs["paper"]["attributes"]) == len(VECTOR_NAMES)
+
+
+def test_fit_summary_says_one_thing_about_convergence(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "400")
+    lines = [line for line in out.splitlines() if "settle" in line or "converge" in line]
+    assert code == 0 and len(lines) == 1
+    rep = json.loads(run(capsys, "fit", "synthetic", "--iterations", "400", "--json")[1])
+    assert lines[0].startswith("settled" if rep["converged"] else "did not settle")
+    assert str(rep["paper_iterations_to_converge"]) in lines[0]
+
+
+def test_least_squares_summary_counts_evaluations_once(capsys):
+    code, out, _ = run(capsys, "fit", "synthetic", "--method", "least-squares")
+    rep = json.loads(run(capsys, "fit", "synthetic", "--method", "least-squares", "--json")[1])
+    run_line = next(line for line in out.splitlines() if line.startswith("run:"))
+    assert code == 0 and run_line.count("evaluations") == 1 and f"{rep['nfev']} evaluations" in run_line
+    assert "start(s)" not in run_line and "start" in run_line
+
+
+def test_a_closed_pipe_ends_the_command_without_a_traceback(tmp_path):
+    import subprocess
+    import sys
+
+    for _ in range(5):
+        command = f"'{sys.executable}' -m walkfit fit synthetic --iterations 300 --json | head -1"
+        done = subprocess.run(command, shell=True, capture_output=True, text=True, cwd=tmp_path, timeout=120)
+        assert done.stdout.strip() == "{"
+        assert "Traceback" not in done.stderr and "Error" not in done.stderr, done.stderr

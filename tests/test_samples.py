@@ -163,6 +163,32 @@ def test_samples_command_prints_the_folder(mirror, tmp_path, monkeypatch, capsys
     assert [line.split("\t")[0] for line in listed] == list(mirror.files)
 
 
+def _samples_command(tmp_path, url):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "WALKFIT_SAMPLES_URL": url}
+    return subprocess.run([sys.executable, "-m", "walkfit", "samples", "--quiet", "--cache-dir",
+                           str(tmp_path / "cache")], env=env, capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_samples_quiet_prints_only_the_folder(mirror, tmp_path, monkeypatch, capfd):
+    """At the file descriptors, so that pooch's own log handler would be seen too."""
+    monkeypatch.setenv("WALKFIT_SAMPLES_URL", mirror.url)
+    assert main(["samples", "--quiet", "--cache-dir", str(tmp_path / "cache")]) == 0
+    out, err = capfd.readouterr()
+    assert (out, err) == (f"{tmp_path / 'cache' / 'samples'}\n", "")
+    assert len(mirror.requests) == len(mirror.files)
+
+
+def test_samples_offline_prints_nothing_on_stdout_and_fails(tmp_path):
+    done = _samples_command(tmp_path, "http://127.0.0.1:9")      # nothing listens on port 9
+    assert done.returncode != 0 and done.stdout == ""
+    assert "walkfit: error:" in done.stderr and "Traceback" not in done.stderr
+
+
 def test_unknown_sample_names_and_bad_urls_are_refused(tmp_path):
     with pytest.raises(InputError, match="no such sample file"):
         samples.fetch_samples(["07_01.bvh", "99_99.bvh"], cache_dir=tmp_path)

@@ -19,7 +19,9 @@ What is specific to CMU's site (trial ids, the ASF/AMC pairing) is in
 """
 from __future__ import annotations
 
+import contextlib
 import errno
+import logging
 import os
 import re
 import socket
@@ -154,7 +156,8 @@ def fetch_file(url: str, dest, *, sha256=None, timeout=DEFAULT_TIMEOUT, retries=
                            urls={dest.name: url}, retry_if_failed=retries)
     checked = _CheckContent(url, check)
     try:
-        fetcher.fetch(dest.name, downloader=_Downloader(timeout, bar, missing), processor=checked)
+        with _pooch_silent():
+            fetcher.fetch(dest.name, downloader=_Downloader(timeout, bar, missing), processor=checked)
     except requests.RequestException as exc:
         raise DownloadError(f"download of {url} failed after {retries + 1} attempt(s): "
                             f"{_describe(exc, timeout)}") from exc
@@ -164,6 +167,21 @@ def fetch_file(url: str, dest, *, sha256=None, timeout=DEFAULT_TIMEOUT, retries=
     except OSError as exc:
         raise DownloadError(f"cannot write {dest}: {exc.strerror or exc}") from exc
     return checked.downloaded
+
+
+@contextlib.contextmanager
+def _pooch_silent():
+    """pooch's own log lines ("Downloading file ... to ...") off: walkfit's callers report a
+    download through the progress callback, and a ``--quiet`` command must print nothing."""
+    import pooch
+
+    logger = pooch.get_logger()
+    level = logger.level
+    logger.setLevel(logging.WARNING)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
 
 
 class _Downloader:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from walkfit import __version__
@@ -33,11 +34,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run the CLI; returns the exit code (2 for a walkfit error such as a bad file)."""
+    """Run the CLI; returns the exit code (2 for a walkfit error such as a bad file).
+
+    When the reader of standard output goes away (``walkfit fit 07_01 --json | head -1``), the
+    command stops quietly with the exit code 141 of a shell's SIGPIPE, without a traceback.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return code
     except WalkfitError as exc:
         print(f"walkfit: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # Python flushes stdout again at exit; point it at /dev/null so that flush cannot fail.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141

@@ -8,7 +8,9 @@ repository). It prints the objective
 before and after, the RMS error per joint group in cm, the iterations to converge, the fitted
 attributes and the run's iterations per second (``--json`` for one JSON document instead).
 ``--method least-squares`` fits by :func:`walkfit.fitting.fit_least_squares` instead of the paper's
-annealing; a long fit shows a tqdm progress bar on a terminal (``--quiet``: none).
+annealing; ``--model`` fits the walk model with extensions (:class:`walkfit.extensions.ModelSpec`:
+``paper``, ``all``, or names such as ``arm_lag,torso_lean``). A long fit shows a tqdm progress bar
+on a terminal; ``--quiet`` prints nothing on stderr but errors.
 
 ``bench`` prints objective evaluations per second (single vector, batch of 1024) and simulated
 annealing iterations per second (single chain) on a synthetic target.
@@ -26,7 +28,7 @@ import pandas as pd
 from walkfit.cli.arguments import number
 
 
-def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0):
+def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0, quiet: bool = False):
     """The reference walk named by ``spec``: :func:`walkfit.clips.resolve_clip`, downloads allowed.
 
     Parameters
@@ -36,6 +38,8 @@ def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0):
         trial id, a file, or a clip in the clip folders.
     noise, sway : float
         For synthetic targets: position noise (m) and torso sway (deg).
+    quiet : bool
+        Say nothing on stderr when the clip downloads.
 
     Returns
     -------
@@ -49,7 +53,7 @@ def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0):
     from walkfit.clips import resolve_clip
 
     return resolve_clip(spec, noise=noise, sway=sway, download=True,
-                        progress=_download_notice(spec))
+                        progress=None if quiet else _download_notice(spec))
 
 
 def _download_notice(spec):
@@ -109,19 +113,18 @@ def _run_fit(args, objective, x0):
 
 
 def _fit_report(args, ref, objective, x0, f_before, result, c, wall) -> dict:
-    from walkfit.attributes import VECTOR_NAMES
-
     conv = result.convergence()
     paper_conv = result.convergence(truncate=True)
     rms = pd.DataFrame({"before": objective.rms_cm(x0), "after": objective.rms_cm(result.x)})
-    table = pd.DataFrame({"default": x0, "fitted": result.x}, index=pd.Index(VECTOR_NAMES,
-                                                                          name="attribute"))
-    if ref.hidden_vector is not None:
+    names = objective.model.names
+    table = pd.DataFrame({"default": x0, "fitted": result.x}, index=pd.Index(names, name="attribute"))
+    if ref.hidden_vector is not None and len(ref.hidden_vector) == len(names):
         table["hidden"] = ref.hidden_vector
     anneal = args.method == "anneal"
     return {
         "target": ref.name, "source": ref.source, "frames": int(ref.n_frames),
         "phase_frames": list(ref.phase_frames), "sampled_frames": int(len(objective.frames)),
+        "model": model_name(objective.model), "extensions": list(objective.model.extensions),
         "method": args.method, "reach": args.reach,
         "schedule": args.schedule if anneal else None, "t0": args.t0 if anneal else None,
         "c": c, "calibrated": anneal and args.calibrate is not None,
@@ -137,8 +140,7 @@ def _fit_report(args, ref, objective, x0, f_before, result, c, wall) -> dict:
         "paper_iterations_to_converge": paper_conv.iteration,
         "paper_converged_value": paper_conv.value,
         "rms_cm": {k: {g: float(v) for g, v in rms[k].items()} for k in rms},
-        "attributes": {name: {col: float(table.loc[name, col]) for col in table}
-                       for name in VECTOR_NAMES},
+        "attributes": {name: {col: float(table.loc[name, col]) for col in table} for name in names},
         "seconds": wall, "iterations_per_second": result.nit / wall,
         "bvh": args.save_bvh,
         "_rms": rms, "_table": table, "_conv": conv, "_paper_conv": paper_conv,
@@ -160,18 +162,14 @@ def _print_fit_report(args, ref, objective, report) -> None:
         else:
             print(f"settings: method=least-squares max_nfev={args.max_nfev} seed={args.seed} "
                   f"reach={args.reach}")
+        print(f"model: {model_description(report['extensions'])}")
         print(f"objective (m^2): before {f_before:.6g}  after {fun:.6g}  "
               f"({100 * fun / f_before:.2f} % of before)")
-        print(f"run: {report['nit']} iterations ({report['local_search_iterations']} local "
-              f"search), {report['nfev']} evaluations; {report['message']}")
         if args.method == "anneal":
-            if conv.converged:
-                print(f"converged at iteration {conv.iteration} (value {conv.value:.6g}, "
-                      "window 200, relative tolerance 0.2 %)")
-            else:
-                print(f"{conv.message} (window 200, relative tolerance 0.2 %)")
-            print(f"paper's reading (the window may run past the end, as in Table 2): converged "
-                  f"at iteration {paper_conv.iteration} (value {paper_conv.value:.6g})")
+            print(f"run: {report['nfev']} evaluations; {report['message']}")
+            print(convergence_text(conv, paper_conv, report['nit']))
+        else:
+            print(f"run: {report['nfev']} evaluations in {report['message']}")
         print("\nRMS error per joint group (cm):")
         print(rms.to_string())
         print("\nattributes:")
@@ -182,21 +180,81 @@ def _print_fit_report(args, ref, objective, report) -> None:
               f"({report['seconds']:.3f} s)")
 
 
+def convergence_text(conv, paper_conv, iterations: int) -> str:
+    """One plain sentence on when a run settled (the paper's test: 200 iterations within 0.2 %).
+
+    `conv` and `paper_conv` are the run's convergence with the window inside the run and with the
+    window allowed past the end (:meth:`walkfit.fitting.FitResult.convergence`), `iterations` the
+    run's length. A run that settles less than 200 iterations before its end has no full window
+    and has not settled; the paper's Table 2 counts it all the same, and the sentence says where.
+
+    Examples
+    --------
+    >>> from walkfit.fitting import convergence
+    >>> curve = [3.0, 2.0] + [1.0] * 300
+    >>> print(convergence_text(convergence(curve), convergence(curve, truncate=True), len(curve)))
+    settled at iteration 2: the objective stayed within 0.2 % of 1 for the next 200 iterations
+    >>> curve = [4.0 - 0.01 * i for i in range(200)] + [2.0] * 100
+    >>> print(convergence_text(convergence(curve), convergence(curve, truncate=True), len(curve)))
+    did not settle: no 200 iterations in a row stayed within 0.2 % (the paper's Table 2 would count
+    iteration 200, value 2, where it stays within 0.2 % for the 100 iterations left)
+    """
+    if conv.converged:
+        return (f"settled at iteration {conv.iteration}: the objective stayed within 0.2 % of "
+                f"{conv.value:.6g} for the next 200 iterations")
+    if paper_conv.converged:
+        return (f"did not settle: no 200 iterations in a row stayed within 0.2 % (the paper's "
+                f"Table 2 would count iteration {paper_conv.iteration}, value {paper_conv.value:.6g}, "
+                f"where it stays within 0.2 % for the {iterations - paper_conv.iteration} "
+                "iterations left)")
+    return "did not settle: no 200 iterations in a row stayed within 0.2 %"
+
+
+def model_name(model) -> str:
+    """``'paper'``, ``'all'`` or the extensions' names joined by commas (what ``--model`` takes)."""
+    from walkfit.extensions import EXTENSIONS
+
+    if model.is_paper:
+        return "paper"
+    return "all" if len(model.extensions) == len(EXTENSIONS) else ",".join(model.extensions)
+
+
+def model_description(extensions) -> str:
+    """The model in words, for the report."""
+    if not extensions:
+        return "the paper's walk (13 attributes)"
+    return f"the paper's walk with {len(extensions)} extension(s): {', '.join(extensions)}"
+
+
+def parse_model(text: str):
+    """``--model``'s argparse type: ``'paper'``, ``'all'`` or ``NAME[,NAME...]`` as a ModelSpec."""
+    from walkfit.errors import InputError
+    from walkfit.extensions import ModelSpec
+
+    if text == "paper":
+        return ModelSpec()
+    names = "all" if text == "all" else [n.strip() for n in text.split(",") if n.strip()]
+    try:
+        return ModelSpec(names)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(f"{exc}; or 'paper' or 'all'") from None
+
+
 def _fit(args) -> int:
     from walkfit.fitting import WalkObjective
 
-    ref = load_target(args.target, noise=args.noise, sway=args.sway)
-    objective = WalkObjective(ref, sampling_period=args.sampling_period, reach=args.reach)
+    ref = load_target(args.target, noise=args.noise, sway=args.sway, quiet=args.quiet)
+    objective = WalkObjective(ref, sampling_period=args.sampling_period, reach=args.reach,
+                              model=args.model)
     x0 = objective.default_vector()
     f_before = objective(x0)
     objective.nfev = 0
     result, c, wall = _run_fit(args, objective, x0)
     if args.save_bvh:
-        from walkfit.attributes import WalkAttributes
         from walkfit.generator import generate_cycle
         from walkfit.mocap import write_bvh
 
-        cycle = generate_cycle(WalkAttributes.from_vector(result.x), ref.phase_frames,
+        cycle = generate_cycle(objective.model.full_vector(result.x), ref.phase_frames,
                                ref.skeleton, frame_rate=ref.frame_rate)
         write_bvh(cycle, args.save_bvh)
     report = _fit_report(args, ref, objective, x0, f_before, result, c, wall)
@@ -286,6 +344,7 @@ def _positive(kind):
 
 def register(subparsers) -> None:
     """Add the ``fit`` and ``bench`` subcommands."""
+    from walkfit.extensions import EXTENSIONS
     from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
     from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
     from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
@@ -306,6 +365,10 @@ def register(subparsers) -> None:
                         "walkfit's least-squares fit (scipy's trust region on the residuals)")
     p.add_argument("--max-nfev", type=number(int, at_least=2), default=DEFAULT_MAX_NFEV,
                    help=f"least squares: evaluations, Jacobians included (default {DEFAULT_MAX_NFEV})")
+    p.add_argument("--model", type=parse_model, default="paper", metavar="paper|all|NAME[,NAME...]",
+                   help="the walk model: 'paper' (the paper's 13 attributes, default), 'all' (with "
+                        "every extension) or the paper's walk with the named extensions: "
+                        + ", ".join(e.name for e in EXTENSIONS))
     p.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
                    help="how a clamped reach enters the objective: 'continuous' (default) or "
                         "'penalty' (the cliff)")

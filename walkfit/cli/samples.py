@@ -1,8 +1,10 @@
 """``walkfit samples``: download the sample CMU clips into the cache, or list them.
 
-The seventeen files of :mod:`walkfit.mocap.samples` (4.7 MB) are fetched once into
-``{cache}/samples/`` and checked by sha256; the command prints the folder, which can then be used
-as ``$WALKFIT_MOCAP_DIR`` (``export WALKFIT_MOCAP_DIR=$(walkfit samples --quiet)``).
+The seventeen files of :mod:`walkfit.mocap.samples` (4.7 MB; four of them also ship in the
+package) are fetched once into ``{cache}/samples/`` and checked by sha256; the command prints the
+folder and nothing else on stdout, which can then be used as ``$WALKFIT_MOCAP_DIR``
+(``folder=$(walkfit samples --quiet) && export WALKFIT_MOCAP_DIR="$folder"``). When a file cannot
+be fetched (offline) it prints nothing on stdout, says why on stderr and exits with 2.
 ``--list`` prints each file with its source instead, and fetches nothing.
 """
 from __future__ import annotations
@@ -23,7 +25,8 @@ def register(subparsers) -> None:
     p.add_argument("--cache-dir", metavar="DIR",
                    help="cache folder (default $WALKFIT_CACHE_DIR or ~/.cache/walkfit)")
     p.add_argument("--quiet", action="store_true",
-                   help="no progress bar (there is none either when stderr is not a terminal)")
+                   help="print the folder only: no progress bar (there is none either when stderr is "
+                        "not a terminal)")
     p.set_defaults(func=run_samples_command)
 
 

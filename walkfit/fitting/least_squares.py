@@ -264,6 +264,17 @@ def _one_start(problem: ResidualProblem, settings: LeastSquaresSettings, reserve
     return note
 
 
+def _starts_message(notes) -> str:
+    """How the starts ended, in words: ``'1 start, converged'``, ``'4 starts, all converged'``,
+    ``'3 starts: 2 converged, 1 budget spent'``."""
+    counts = {note: notes.count(note) for note in dict.fromkeys(notes)}
+    starts = f"{len(notes)} start{'s' if len(notes) != 1 else ''}"
+    if len(counts) == 1:
+        (note, _), = counts.items()
+        return f"{starts}, {note}" if len(notes) == 1 else f"{starts}, all {note}"
+    return f"{starts}: " + ", ".join(f"{n} {note}" for note, n in counts.items())
+
+
 def check_least_squares_settings(*, max_nfev, reach_weights, diff_step, restarts,
                                  restart_spread) -> LeastSquaresSettings:
     """The settings of :func:`fit_least_squares`, validated."""
@@ -370,8 +381,6 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
             break
         problem.start_at(start, R[0], values[0])
         problem.reach_gradient = None
-    counts = {note: notes.count(note) for note in dict.fromkeys(notes)}
-    message = (f"{len(notes)} start(s), {problem.used} evaluations: "
-               + ", ".join(f"{n} {note}" for note, n in counts.items()))
+    message = _starts_message(notes)
     return _result(problem, trace, x, fun0, settings, seed, message,
                    ended_normally=not problem.stopped_by_callback)

@@ -1,4 +1,4 @@
-"""Acclaim ASF (skeleton) and AMC (motion) readers, as used by the CMU database.
+"""Acclaim ASF (skeleton) and AMC (motion) readers and a writer, as used by the CMU database.
 
 Acclaim convention: each bone has a rest ``direction`` (unit vector, world frame of the rest
 pose) and ``length``, and an ``axis`` (three angles and their order) giving the bone's local
@@ -14,19 +14,22 @@ joint ``<bone>_end``. Joint 0 is ``root``. Lengths are converted with ``metres =
 * 0.0254`` (Acclaim lengths divided by ``:units length`` are inches; CMU: x 0.0254/0.45).
 
 Errors in either file raise :class:`walkfit.errors.MocapFormatError` naming file and line.
+:func:`write_asf_amc` writes a motion (a cgspeed BVH of a CMU trial with CMU's bone names) as
+an ASF and an AMC that these readers read back as the same motion.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from walkfit.errors import MocapFormatError
+from walkfit.errors import InputError, MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
 from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
-from walkfit.validation import check_positive
+from walkfit.validation import check_instance, check_option, check_positive
 
 #: CMU's capture rate; AMC files store none.
 CMU_FRAME_RATE = 120.0
@@ -586,3 +589,186 @@ def _amc_motion(asf, layout, data, degrees, frame_rate, where):
         rotations[:, b + 1] = c @ m @ c.T
     src = f"file:{where}" if not where.startswith("<") else where
     return Motion(skeleton, root_pos, rotations, frame_rate, src)
+
+
+# --- writing ------------------------------------------------------------------------------------
+
+#: The cgspeed BVH joint names of the CMU conversions and the CMU ASF bone each joint starts
+#: (``Hips`` is the root). Each BVH joint sits at its bone's start, like the joints of
+#: :meth:`AsfSkeleton.skeleton`; the conversions give ``thorax`` and ``lwrist``/``rwrist`` zero
+#: length (``Neck``, ``LeftShoulder``, ``LeftFingerBase``, ... have ``OFFSET 0 0 0``).
+CGSPEED_BONES = {
+    "Hips": "root",
+    "LHipJoint": "lhipjoint", "LeftUpLeg": "lfemur", "LeftLeg": "ltibia", "LeftFoot": "lfoot",
+    "LeftToeBase": "ltoes",
+    "RHipJoint": "rhipjoint", "RightUpLeg": "rfemur", "RightLeg": "rtibia", "RightFoot": "rfoot",
+    "RightToeBase": "rtoes",
+    "LowerBack": "lowerback", "Spine": "upperback", "Spine1": "thorax", "Neck": "lowerneck",
+    "Neck1": "upperneck", "Head": "head",
+    "LeftShoulder": "lclavicle", "LeftArm": "lhumerus", "LeftForeArm": "lradius",
+    "LeftHand": "lwrist", "LeftFingerBase": "lhand", "LeftHandIndex1": "lfingers", "LThumb": "lthumb",
+    "RightShoulder": "rclavicle", "RightArm": "rhumerus", "RightForeArm": "rradius",
+    "RightHand": "rwrist", "RightFingerBase": "rhand", "RightHandIndex1": "rfingers", "RThumb": "rthumb",
+}
+
+#: The ``axis`` of CMU's bones (degrees, order XYZ) where it is not ``0 0 0``: the VICON skeleton
+#: of CMU's ASF files (these values are those of subject 07's ``07.asf``, rounded to whole degrees).
+CMU_BONE_AXES = {
+    "lfemur": (0, 0, 20), "ltibia": (0, 0, 20), "lfoot": (-90, 0, 20), "ltoes": (-90, 0, 20),
+    "rfemur": (0, 0, -20), "rtibia": (0, 0, -20), "rfoot": (-90, 0, -20), "rtoes": (-90, 0, -20),
+    "lhumerus": (180, -30, -90), "lradius": (180, -30, -90), "lwrist": (0, 90, 90),
+    "lhand": (0, 90, 90), "lfingers": (0, 90, 90), "lthumb": (-90, 45, 0),
+    "rhumerus": (180, 30, 90), "rradius": (180, 30, 90), "rwrist": (0, -90, -90),
+    "rhand": (0, -90, -90), "rfingers": (0, -90, -90), "rthumb": (-90, -45, 0),
+}
+
+#: CMU's ``:units length``: file units per inch (metres = value * 0.0254 / 0.45).
+CMU_LENGTH_UNIT = 0.45
+
+#: A rotation that differs from the identity by less than this in every entry, in every frame,
+#: is written as a bone without dofs.
+_STILL = 1e-12
+
+
+def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=None,
+                  name: str = "walkfit", newline: str = "\n") -> AsfSkeleton:
+    """Write a motion as an Acclaim ASF skeleton and AMC motion that :func:`read_asf` and
+    :func:`read_amc` read back as the same motion.
+
+    Each joint but the root and the leaves starts a bone; a leaf is the end of its parent's bone
+    (as :meth:`AsfSkeleton.skeleton` makes ``<bone>_end``). A bone's vector is the offset of its
+    children, which must agree; the root's children must start at the root. A bone gets the dofs
+    ``rx ry rz`` when it turns in some frame, none when it never does; its AMC values are the
+    Euler angles of ``M = C^-1 @ L @ C`` (``L`` the joint's local rotation, ``C`` the bone's axis
+    frame). Lengths are in CMU's units (:data:`CMU_LENGTH_UNIT`), angles in degrees. The AMC
+    frames are numbered from 1; read back at the motion's frame rate, the joints named by
+    `bone_names` are where the motion's joints are, to rounding (about 1e-9 m).
+
+    Parameters
+    ----------
+    motion : Motion
+        J joints, joint 0 the root; no per-frame joint offsets (``translations``).
+    asf_path, amc_path : str or os.PathLike
+        The files to write.
+    bone_names : mapping of str to str, optional
+        The bone name of each joint (default :data:`CGSPEED_BONES`, so a cgspeed BVH of a CMU
+        trial gets CMU's bone names); joints not in it keep their names.
+    axes : mapping of str to (float, float, float), optional
+        Each bone's ``axis`` angles in degrees, order XYZ, by bone name (default
+        :data:`CMU_BONE_AXES`); bones not in it get ``0 0 0``.
+    name : str
+        The ASF's ``:name``.
+    newline : str
+        Line ending of both files, ``'\\n'`` or ``'\\r\\n'`` (CMU's own files have CRLF).
+
+    Returns
+    -------
+    AsfSkeleton
+        The skeleton written (as :func:`read_asf` reads the file).
+
+    Raises
+    ------
+    InputError
+        For a motion the Acclaim format cannot hold (a joint whose children start at different
+        points, a child of the root away from it, per-frame offsets, two joints of one bone
+        name) or a bad `newline`.
+    """
+    check_instance(motion, "motion", Motion)
+    check_option(newline, "newline", ("\n", "\r\n"))
+    if motion.translations is not None:
+        raise InputError(f"motion {motion.source!r} has per-frame joint offsets, which ASF/AMC "
+                         "cannot hold")
+    names = CGSPEED_BONES if bone_names is None else dict(bone_names)
+    axes = CMU_BONE_AXES if axes is None else dict(axes)
+    asf, bone_joints = _asf_of_motion(motion, names, axes, name)
+    asf_lines = _asf_lines(asf)
+    amc_lines = _amc_lines(motion, asf, bone_joints)
+    for path, lines in ((asf_path, asf_lines), (amc_path, amc_lines)):
+        with open(path, "w", encoding="utf-8", newline=newline) as out:
+            out.write("\n".join(lines) + "\n")
+    return read_asf(asf_path)
+
+
+def _asf_of_motion(motion: Motion, bone_names, axes, name) -> tuple[AsfSkeleton, list]:
+    """The skeleton of `motion` as bones, and the motion's joint of each bone."""
+    sk = motion.skeleton
+    children = [[] for _ in range(sk.n_joints)]
+    for j in range(1, sk.n_joints):
+        children[sk.parents[j]].append(j)
+    for c in children[0]:
+        if np.abs(sk.offsets[c]).max() > _STILL:
+            raise InputError(f"joint {sk.names[c]!r} of {motion.source!r} is away from the root: "
+                             "ASF bones on the root start at it")
+    bone_joints = [j for j in range(1, sk.n_joints) if children[j]]
+    bones = tuple(bone_names.get(sk.names[j], sk.names[j]) for j in bone_joints)
+    if len(set(bones)) != len(bones) or "root" in bones:
+        raise InputError(f"bone names {bones} of {motion.source!r} repeat or use 'root'")
+    index = {j: b for b, j in enumerate(bone_joints)}
+    vectors = np.zeros((len(bones), 3))
+    for b, j in enumerate(bone_joints):
+        ends = sk.offsets[children[j]]
+        if np.abs(ends - ends[0]).max() > _STILL:
+            raise InputError(f"the children of joint {sk.names[j]!r} of {motion.source!r} start at "
+                             "different points: an ASF bone has one end")
+        vectors[b] = ends[0]
+    still = np.abs(motion.local_rotations - np.eye(3)).max(axis=(0, 2, 3)) <= _STILL
+    asf = AsfSkeleton(
+        name=name, bones=bones,
+        parents=np.array([index.get(sk.parents[j], -1) for j in bone_joints], dtype=int),
+        vectors=vectors,
+        axes=np.array([_axis_matrix(axes.get(bone, (0, 0, 0)), "XYZ", True) for bone in bones]),
+        dofs=tuple(() if still[j] else _ROT_DOFS for j in bone_joints),
+        root_order=("tx", "ty", "tz") + _ROT_DOFS, root_axis=np.eye(3), root_position=np.zeros(3),
+        degrees=True, scale=0.0254 / CMU_LENGTH_UNIT, source=motion.source)
+    return asf, bone_joints
+
+
+def _numbers(values) -> str:
+    return " ".join(f"{v + 0.0:.10g}" for v in values)  # + 0.0: no "-0"
+
+
+def _xyz_degrees(matrices) -> np.ndarray:
+    """Angles (..., 3) in degrees whose ``rx ry rz`` dofs give `matrices` (..., 3, 3)."""
+    matrices = np.asarray(matrices)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # gimbal lock: the angles still give the matrix
+        angles = Rotation.from_matrix(matrices.reshape(-1, 3, 3)).as_euler("xyz", degrees=True)
+    return angles.reshape(matrices.shape[:-2] + (3,))
+
+
+def _asf_lines(asf: AsfSkeleton) -> list:
+    units = 0.0254 / asf.scale
+    lines = [":version 1.10", f":name {asf.name}", ":units", "  mass 1.0", f"  length {units:.10g}",
+             "  angle deg", ":documentation", f"  written by walkfit from {asf.source}", ":root",
+             f"  order {' '.join(d.upper() for d in asf.root_order)}", "  axis XYZ",
+             f"  position {_numbers(asf.root_position / asf.scale)}",
+             f"  orientation {_numbers(_xyz_degrees(asf.root_axis))}", ":bonedata"]
+    for b, bone in enumerate(asf.bones):
+        length = np.linalg.norm(asf.vectors[b])
+        direction = asf.vectors[b] / length if length > 0 else np.zeros(3)
+        lines += ["  begin", f"    id {b + 1}", f"    name {bone}", f"    direction {_numbers(direction)}",
+                  f"    length {length / asf.scale:.10g}",
+                  f"    axis {_numbers(_xyz_degrees(asf.axes[b]))} XYZ"]
+        if asf.dofs[b]:
+            lines.append(f"    dof {' '.join(asf.dofs[b])}")
+        lines.append("  end")
+    lines += [":hierarchy", "  begin"]
+    for parent, parent_name in [(-1, "root")] + list(enumerate(asf.bones)):
+        kids = [asf.bones[b] for b in np.flatnonzero(asf.parents == parent)]
+        if kids:
+            lines.append(f"    {parent_name} {' '.join(kids)}")
+    return lines + ["  end"]
+
+
+def _amc_lines(motion: Motion, asf: AsfSkeleton, bone_joints) -> list:
+    rotations = motion.local_rotations
+    root = np.hstack([motion.root_positions / asf.scale, _xyz_degrees(rotations[:, 0])])
+    moving = [b for b in range(len(asf.bones)) if asf.dofs[b]]
+    c = asf.axes[moving]
+    m = np.swapaxes(c, -1, -2) @ rotations[:, [bone_joints[b] for b in moving]] @ c
+    angles = _xyz_degrees(m)
+    lines = [":FULLY-SPECIFIED", ":DEGREES"]
+    for f in range(motion.n_frames):
+        lines += [str(f + 1), f"root {_numbers(root[f])}"]
+        lines += [f"{asf.bones[b]} {_numbers(angles[f, k])}" for k, b in enumerate(moving)]
+    return lines

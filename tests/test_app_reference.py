@@ -12,7 +12,9 @@ from streamlit.testing.v1 import AppTest
 
 from test_app_pages import APP, TIMEOUT, open_page
 from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
+from test_mocap_clips import available
 from ui import reference
+from walkfit.mocap import samples
 from walkfit.uploads import MAX_UPLOAD_MB
 
 REF, CHOICE = reference.REFERENCE_KEY, reference.CHOICE_KEY
@@ -111,12 +113,13 @@ def test_style_button_loads_the_trial_from_the_local_folder_and_shares_it(local_
 def test_local_folder_lists_clips_and_loads_one(local_clips):
     at = open_page()
     options = at.selectbox(key="picker_clip").options
-    assert any(o.startswith("08_01") and "[amc]" in o for o in options)
-    index = next(i for i, o in enumerate(options) if o.startswith("08_01") and "[amc]" in o)
+    trial = available("08_01.amc", "08_07.amc")[:-4]
+    assert any(o.startswith(trial) and "[amc]" in o for o in options)
+    index = next(i for i, o in enumerate(options) if o.startswith(trial) and "[amc]" in o)
     at.selectbox(key="picker_clip").set_value(index)
     at.button(key="picker_use_local").click().run()
     assert not at.error, [e.value for e in at.error]
-    assert at.session_state[REF].name == "08_01"
+    assert at.session_state[REF].name == trial
     assert at.session_state[CHOICE].startswith("file:")
 
 
@@ -139,6 +142,8 @@ def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkey
     monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("WALKFIT_CMU_URL", mirror)
     at = open_page()
+    # nor among the clips shipped in the package (07_05.bvh is one)
+    monkeypatch.setattr(samples, "shipped_clip_folder", lambda: empty)
     at.text_input(key="picker_trial").set_value("07_05")
     next(b for b in at.button if b.label == "Load trial").click().run()
     assert not at.exception and not at.error, [e.value for e in at.error]

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from test_mocap_clips import clip
+from test_mocap_clips import available, clip
 from walkfit.attributes import PhaseFrames, default_attributes
 from walkfit.generator import generate_cycle
 from walkfit.mocap import (
@@ -20,7 +20,7 @@ from walkfit.mocap import (
 from walkfit.skeleton import LOA1_JOINTS, Skeleton, default_skeleton
 
 
-@pytest.mark.parametrize("name", ["07_01.bvh", "08_01.amc"])
+@pytest.mark.parametrize("name", ["07_01.bvh", available("08_01.amc", "08_07.amc")])
 def test_mocap_round_trip(cmu_dir, tmp_path, name):
     motion = clip(str(cmu_dir), name)
     path = write_bvh(motion, tmp_path / "out.bvh")

@@ -6,6 +6,7 @@ import json
 import re
 import shutil
 
+from test_mocap_clips import available
 from walkfit.cli import inspect as inspect_cli
 from walkfit.cli import main
 
@@ -39,7 +40,7 @@ def test_registered_and_json(cmu_dir, capsys):
 
 
 def test_text_report_of_an_amc(cmu_dir, capsys):
-    code, out, _ = run(capsys, "inspect", str(cmu_dir / "35_01.amc"))
+    code, out, _ = run(capsys, "inspect", str(cmu_dir / available("35_01.amc", "07_05.amc")))
     assert code == 0
     for words in ("frames", "120 fps", "legs cross (K1)", "heel strike (K2)", "toe off", "cycle",
                   "n1 =", "step length", "step height", "walking speed"):
@@ -47,10 +48,11 @@ def test_text_report_of_an_amc(cmu_dir, capsys):
 
 
 def test_amc_needs_its_asf(cmu_dir, tmp_path, capsys):
-    shutil.copy(cmu_dir / "08_01.amc", tmp_path / "08_01.amc")
-    code, _, err = run(capsys, "inspect", str(tmp_path / "08_01.amc"))
-    assert code == 2 and "ASF" in err and "08_01.amc" in err
-    code, out, _ = run(capsys, "inspect", str(tmp_path / "08_01.amc"), "--asf", str(cmu_dir / "08.asf"))
+    amc = available("08_01.amc", "08_07.amc")
+    shutil.copy(cmu_dir / amc, tmp_path / amc)
+    code, _, err = run(capsys, "inspect", str(tmp_path / amc))
+    assert code == 2 and "ASF" in err and amc in err
+    code, out, _ = run(capsys, "inspect", str(tmp_path / amc), "--asf", str(cmu_dir / "08.asf"))
     assert code == 0 and "walking speed" in out
 
 

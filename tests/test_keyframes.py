@@ -7,7 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from test_mocap_clips import STYLISED_CLIPS, WALKING_CLIPS, clip
+from conftest import clip_files
+from test_mocap_clips import (
+    PAIRED_TRIALS,
+    STYLISED_CLIPS,
+    STYLISED_MISSING,
+    WALKING_CLIPS,
+    available,
+    clip,
+)
 from walkfit.attributes import PhaseFrames
 from walkfit.errors import GaitDetectionError
 from walkfit.mocap import CYCLE_KEYS, cut_cycle, detect_gait_events, loa1_positions, normalise_heading
@@ -51,14 +59,14 @@ def test_cycle_of_every_walking_clip_is_plausible(cmu_dir, name):
     assert t[cyc.key_frames["K3_right"], ra, 2] > t[cyc.key_frames["K3_right"], la, 2]
 
 
-@pytest.mark.parametrize("trial", ["07_05", "08_01"])
+@pytest.mark.parametrize("trial", [trial for trial, _ in PAIRED_TRIALS])
 def test_bvh_and_amc_copies_give_the_same_cycle(cmu_dir, trial):
     a = cut_cycle(events_of(cmu_dir, f"{trial}.bvh")[1])
     b = cut_cycle(events_of(cmu_dir, f"{trial}.amc")[1])
     assert a.key_frames == b.key_frames and a.phase_frames == b.phase_frames
 
 
-@pytest.mark.parametrize("name", sorted(HAND["clips"]))
+@pytest.mark.parametrize("name", sorted(set(HAND["clips"]) & set(clip_files())))
 def test_detection_matches_frames_marked_by_hand(cmu_dir, name):
     marks = HAND["clips"][name]
     cyc = cut_cycle(events_of(cmu_dir, name)[1])
@@ -67,7 +75,7 @@ def test_detection_matches_frames_marked_by_hand(cmu_dir, name):
         assert abs(found[key] - frame) <= 3, (key, found[key], frame)
 
 
-@pytest.mark.parametrize("name", STYLISED_CLIPS)
+@pytest.mark.parametrize("name", STYLISED_CLIPS or STYLISED_MISSING)
 def test_stylised_clips_are_not_regular_walks(cmu_dir, name):
     """131_* (Michael Jackson styled) are read, but their best cycle fails a walk's checks."""
     _, ev = events_of(cmu_dir, name)
@@ -108,7 +116,7 @@ def test_bad_overrides(cmu_dir, overrides, error, words):
 
 
 def test_cycle_choice(cmu_dir):
-    _, ev = events_of(cmu_dir, "08_04.bvh")
+    _, ev = events_of(cmu_dir, available("08_04.bvh", "07_05.bvh"))
     first = cut_cycle(ev, cycle=0)
     assert first.start == min(c for c in ev.crossings["left"] if c >= first.start)
     with pytest.raises(ValueError, match="cycle"):
@@ -127,7 +135,7 @@ def test_a_clip_that_does_not_walk(cmu_dir):
 
 
 def test_measured_gait(cmu_dir):
-    t, ev = events_of(cmu_dir, "35_01.amc")
+    t, ev = events_of(cmu_dir, available("35_01.amc", "07_05.amc"))
     cyc = cut_cycle(ev)
     gait = measure_gait(t, cyc)
     root = t[:, 0]

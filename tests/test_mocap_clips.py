@@ -11,13 +11,23 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import clip_files
 from walkfit.mocap import load_motion, read_bvh
+from walkfit.mocap.samples import SHIPPED_CLIPS
 
-#: Walking clips (both formats); the stylised 131_* are not walking clips (docs/KEY_FRAMES.md).
-WALKING_CLIPS = ("07_01.bvh", "07_05.bvh", "07_12.bvh", "08_01.bvh", "08_04.bvh", "08_07.bvh",
-                 "02_01.amc", "07_05.amc", "08_01.amc", "35_01.amc")
-STYLISED_CLIPS = ("131_01.amc", "131_02.amc")
+#: The stylised trials (Michael Jackson styled) are not walking clips (docs/KEY_FRAMES.md).
+STYLISED_TRIALS = ("131_01", "131_02")
+_CLIPS = [n for n in clip_files() if n.endswith(".bvh")] + [n for n in clip_files() if n.endswith(".amc")]
+#: The clips of the test folder (conftest.clip_files), BVH first: the walking ones and the stylised.
+WALKING_CLIPS = tuple(n for n in _CLIPS if n[:-4] not in STYLISED_TRIALS)
+STYLISED_CLIPS = tuple(n for n in _CLIPS if n[:-4] in STYLISED_TRIALS)
+#: The parameter of a test over the stylised clips when the folder has none (offline).
+STYLISED_MISSING = [pytest.param(None, marks=pytest.mark.skip(
+    reason="needs the stylised clips 131_01/131_02: not shipped (../shared or the download has them)"))]
 BVH_CLIPS = tuple(c for c in WALKING_CLIPS if c.endswith(".bvh"))
+#: The trials of the folder with a BVH and an AMC, and the subject (ASF) of each.
+PAIRED_TRIALS = tuple((n[:-4], n.split("_")[0]) for n in WALKING_CLIPS
+                      if n.endswith(".amc") and f"{n[:-4]}.bvh" in _CLIPS)
 
 
 @functools.cache
@@ -31,6 +41,17 @@ def frames_header(path: Path) -> int:
     """The number on a BVH's ``Frames:`` line, read independently of walkfit."""
     match = re.search(r"^Frames:\s*(\d+)", path.read_text(), re.M)
     return int(match.group(1))
+
+
+def available(name: str, stand_in: str) -> str:
+    """`name` when the test folder holds it (with ../shared or the sample files: always), else
+    `stand_in`, a clip of the offline folder, for tests where the trial does not matter."""
+    return name if name in clip_files() else stand_in
+
+
+def test_every_clip_means_at_least_the_shipped_ones_and_two_bvh_amc_pairs():
+    assert {f.name for f in SHIPPED_CLIPS} <= set(BVH_CLIPS)
+    assert len(PAIRED_TRIALS) >= 2 and len({subject for _, subject in PAIRED_TRIALS}) >= 2
 
 
 @pytest.mark.parametrize("name", BVH_CLIPS)

@@ -1,7 +1,7 @@
 """Mutated real files: reading either succeeds or raises MocapFormatError, never anything else.
 
 Each example deletes, duplicates or swaps lines and corrupts tokens of a short real clip (the
-hierarchy and the first frames of 07_12.bvh; 08.asf with the first frames of 08_01.amc). A
+hierarchy and the first frames of 07_12.bvh; 08.asf with the first frames of its AMC). A
 deadline per example catches hangs.
 """
 from __future__ import annotations
@@ -11,6 +11,7 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
+from test_mocap_clips import available
 from walkfit.errors import MocapFormatError
 from walkfit.mocap import read_amc, read_asf, read_bvh
 
@@ -64,7 +65,7 @@ def short_bvh(cmu_dir):
 @pytest.fixture(scope="module")
 def short_amc(cmu_dir):
     asf = (cmu_dir / "08.asf").read_text().splitlines()
-    amc = (cmu_dir / "08_01.amc").read_text().splitlines()
+    amc = (cmu_dir / available("08_01.amc", "08_07.amc")).read_text().splitlines()
     return asf, amc[: amc.index("5")]
 
 

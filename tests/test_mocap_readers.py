@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from test_mocap_clips import WALKING_CLIPS, clip
+from test_mocap_clips import PAIRED_TRIALS, WALKING_CLIPS, available, clip
 from walkfit.errors import MocapFormatError
 from walkfit.mocap import load_motion, read_amc, read_asf, read_bvh
 
@@ -57,7 +57,7 @@ def tiny_lines():
 
 # --- real clips --------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("trial,subject", [("07_05", "07"), ("08_01", "08")])
+@pytest.mark.parametrize("trial,subject", PAIRED_TRIALS)
 def test_bvh_and_amc_of_one_trial_agree(cmu_dir, trial, subject):
     bvh = clip(str(cmu_dir), f"{trial}.bvh", raw=True)
     amc = clip(str(cmu_dir), f"{trial}.amc")
@@ -118,13 +118,14 @@ def test_text_bytes_and_path_read_the_same(cmu_dir):
 
 
 def test_crlf_and_lf_asf_amc_read_the_same(cmu_dir):
-    amc = (cmu_dir / "08_01.amc").read_bytes()
+    amc_name = available("08_01.amc", "08_07.amc")
+    amc = (cmu_dir / amc_name).read_bytes()
     asf = (cmu_dir / "08.asf").read_bytes()
     assert b"\r\n" in amc
-    a = read_amc(amc, read_asf(asf), name="08_01.amc")
+    a = read_amc(amc, read_asf(asf), name=amc_name)
     b = read_amc(amc.replace(b"\r\n", b"\n"), read_asf(asf.replace(b"\r\n", b"\n")))
     assert np.array_equal(a.local_rotations, b.local_rotations)
-    assert np.allclose(a.positions(), clip(str(cmu_dir), "08_01.amc").positions())
+    assert np.allclose(a.positions(), clip(str(cmu_dir), amc_name).positions())
 
 
 # --- conventions, on files written here ------------------------------------------------------
@@ -251,7 +252,7 @@ def asf_08(cmu_dir):
 @pytest.fixture(scope="module")
 def amc_head(cmu_dir):
     """The first 3 frames of 08_01.amc (LF line endings) as lines."""
-    lines = (cmu_dir / "08_01.amc").read_text().replace("\r\n", "\n").splitlines()
+    lines = (cmu_dir / available("08_01.amc", "08_07.amc")).read_text().replace("\r\n", "\n").splitlines()
     third = lines.index("4")
     return lines[:third]
 

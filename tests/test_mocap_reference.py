@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from test_mocap_clips import clip
+from test_mocap_clips import available, clip
 from walkfit.errors import GaitDetectionError, MocapFormatError
 from walkfit.mocap import (
     cut_cycle,
@@ -86,10 +86,11 @@ def test_uploads_are_named(cmu_dir):
 
 def test_amc_finds_its_asf_and_a_missing_one_is_reported(cmu_dir, tmp_path):
     assert find_asf(cmu_dir / "07_05.amc") == cmu_dir / "07.asf"
-    ref = load_reference(cmu_dir / "02_01.amc")
-    assert ref.name == "02_01" and ref.positions.shape[1:] == (21, 3)
-    lonely = tmp_path / "02_01.amc"
-    lonely.write_bytes((cmu_dir / "02_01.amc").read_bytes())
+    amc = available("02_01.amc", "08_07.amc")
+    ref = load_reference(cmu_dir / amc)
+    assert ref.name == amc[:-4] and ref.positions.shape[1:] == (21, 3)
+    lonely = tmp_path / amc
+    lonely.write_bytes((cmu_dir / amc).read_bytes())
     with pytest.raises(MocapFormatError, match="ASF"):
         load_reference(lonely)
     with pytest.raises(MocapFormatError, match="unknown motion file type"):
@@ -97,7 +98,7 @@ def test_amc_finds_its_asf_and_a_missing_one_is_reported(cmu_dir, tmp_path):
 
 
 def test_too_short_a_clip_has_no_cycle(cmu_dir):
-    m = clip(str(cmu_dir), "08_01.amc").frames(0, 80)
+    m = clip(str(cmu_dir), available("08_01.amc", "08_07.amc")).frames(0, 80)
     with pytest.raises(GaitDetectionError):
         reference_from_motion(m, "short")
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from test_mocap_clips import STYLISED_CLIPS, WALKING_CLIPS, clip
+from test_mocap_clips import STYLISED_CLIPS, STYLISED_MISSING, WALKING_CLIPS, available, clip
 from walkfit.errors import MocapFormatError
 from walkfit.mocap import (
     Motion,
@@ -38,7 +38,7 @@ def turned(motion, degrees, shift):
 
 # --- heading ----------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name", ["07_01.bvh", "35_01.amc"])
+@pytest.mark.parametrize("name", ["07_01.bvh", available("35_01.amc", "07_05.amc")])
 def test_heading_walks_along_z_from_the_origin(cmu_dir, name):
     m = normalise_heading(clip(str(cmu_dir), name))
     root = m.root_positions
@@ -51,7 +51,7 @@ def test_heading_walks_along_z_from_the_origin(cmu_dir, name):
 
 
 def test_heading_does_not_depend_on_where_the_clip_was_captured(cmu_dir):
-    m = clip(str(cmu_dir), "08_01.amc")
+    m = clip(str(cmu_dir), available("08_01.amc", "08_07.amc"))
     a = normalise_heading(m).positions()
     b = normalise_heading(turned(m, 137.0, np.array([3.0, 0.2, -5.0]))).positions()
     assert np.abs(a - b).max() < 1e-9
@@ -60,8 +60,8 @@ def test_heading_does_not_depend_on_where_the_clip_was_captured(cmu_dir):
 # --- correspondences and positions ------------------------------------------------------------
 
 def test_correspondences_on_both_formats(cmu_dir):
-    bvh = clip(str(cmu_dir), "08_01.bvh").skeleton
-    amc = clip(str(cmu_dir), "08_01.amc").skeleton
+    bvh = clip(str(cmu_dir), available("08_01.bvh", "08_07.bvh")).skeleton
+    amc = clip(str(cmu_dir), available("08_01.amc", "08_07.amc")).skeleton
     ib, ia = find_correspondence(bvh), find_correspondence(amc)
     assert bvh.names[ib["l_knee"]] == "LeftLeg" and amc.names[ia["l_knee"]] == "ltibia"
     assert bvh.names[ib["head_top"]] == "Head_End" and amc.names[ia["head_top"]] == "head_end"
@@ -99,14 +99,14 @@ def test_limb_joints_land_within_a_millimetre(cmu_dir, name):
     assert r.residual[:, LOA1_JOINTS.index("head_top")].mean() <= 0.002
 
 
-@pytest.mark.parametrize("name", STYLISED_CLIPS)
+@pytest.mark.parametrize("name", STYLISED_CLIPS or STYLISED_MISSING)
 def test_stylised_clips_legs_exact_arms_close(cmu_dir, name):
     res = retargeted(cmu_dir, name).max_residual()
     assert max(res[j] for j in LIMB_JOINTS) <= 0.001
     assert max(res[j] for j in ARMS) <= 0.005  # the clavicles move in these dances
 
 
-@pytest.mark.parametrize("name", ["07_01.bvh", "02_01.amc"])
+@pytest.mark.parametrize("name", ["07_01.bvh", available("02_01.amc", "07_05.amc")])
 def test_retargeted_is_consistent_forward_kinematics(cmu_dir, name):
     r = retargeted(cmu_dir, name)
     pos, _ = forward_kinematics(r.skeleton, r.local_rotations, r.root_positions)
@@ -123,7 +123,7 @@ def test_retargeted_is_consistent_forward_kinematics(cmu_dir, name):
 
 
 def test_measured_limbs_match_the_skeleton(cmu_dir):
-    m = clip(str(cmu_dir), "08_01.amc")
+    m = clip(str(cmu_dir), available("08_01.amc", "08_07.amc"))
     limbs = measure_limbs(loa1_positions(normalise_heading(m)))
     sk = m.skeleton
     thigh = np.mean([sk.bone_lengths()[sk.index(b)] for b in ("ltibia", "rtibia")])
@@ -178,7 +178,7 @@ def test_kabsch_and_minimal_rotation_recover_rotations():
 
 
 def test_walking_on_the_spot_turns_by_the_facing_direction(cmu_dir):
-    m = turned(clip(str(cmu_dir), "35_01.amc"), 90.0, np.zeros(3))
+    m = turned(clip(str(cmu_dir), available("35_01.amc", "07_05.amc")), 90.0, np.zeros(3))
     root = m.root_positions.copy()
     root[:, [0, 2]] = root[:1, [0, 2]]  # a treadmill: the root does not travel
     still = Motion(m.skeleton, root, m.local_rotations, m.frame_rate)

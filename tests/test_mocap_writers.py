@@ -35,6 +35,21 @@ def test_a_written_clip_reads_back_as_the_same_motion(tmp_path, name):
     assert dofs["lhipjoint"] == () and dofs["lfemur"] == ("rx", "ry", "rz")
 
 
+@pytest.mark.parametrize("name", [f.name for f in SHIPPED_CLIPS])
+def test_the_bvh_rounding_left_out_gives_cmus_dofs_and_the_same_motion(tmp_path, name):
+    """In CMU's axes the knee of a cgspeed BVH turns about x alone, to the file's 1e-5 degrees."""
+    bvh = read_bvh(shipped_clip_folder() / name)
+    written = write_asf_amc(bvh, tmp_path / "s.asf", tmp_path / "t.amc", dof_tolerance=1e-4)
+    dofs = dict(zip(written.bones, written.dofs))
+    assert (dofs["ltibia"], dofs["lfoot"], dofs["lwrist"], dofs["lfemur"]) == (
+        ("rx",), ("rx", "rz"), ("ry",), ("rx", "ry", "rz"))
+    amc = read_amc(tmp_path / "t.amc", tmp_path / "s.asf", frame_rate=bvh.frame_rate)
+    same = amc.skeleton.indices([acclaim_name(j) for j in bvh.skeleton.names])
+    assert np.abs(amc.positions()[:, same] - bvh.positions()).max() < 1e-6
+    with pytest.raises(InputError, match="dof_tolerance"):
+        write_asf_amc(bvh, tmp_path / "s.asf", tmp_path / "t.amc", dof_tolerance=-1.0)
+
+
 def test_crlf_files_read_the_same_as_lf(tmp_path):
     bvh = read_bvh(shipped_clip_folder() / "08_07.bvh").frames(1, 20)
     write_asf_amc(bvh, tmp_path / "a.asf", tmp_path / "a.amc")

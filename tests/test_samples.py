@@ -12,6 +12,7 @@ import threading
 
 import pytest
 
+from conftest import converted_files
 from walkfit.cli import main
 from walkfit.errors import DownloadError, InputError
 from walkfit.mocap import samples
@@ -46,7 +47,8 @@ def test_registry_matches_the_readme_beside_the_clips(shared_cmu_dir):
 
 
 def test_clip_folder_holds_the_registry_files_byte_for_byte(cmu_dir):
-    for file in samples.SAMPLE_FILES:
+    """A folder of real clips holds every sample file; the offline folder the shipped ones."""
+    for file in samples.SHIPPED_CLIPS if converted_files() else samples.SAMPLE_FILES:
         data = (cmu_dir / file.name).read_bytes()
         assert (len(data), sha256(data)) == (file.size, file.sha256), file.name
 

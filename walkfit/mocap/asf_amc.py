@@ -29,7 +29,7 @@ from walkfit.errors import InputError, MocapFormatError
 from walkfit.mocap.motion import Motion, read_text_source
 from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
-from walkfit.validation import check_instance, check_option, check_positive
+from walkfit.validation import check_instance, check_option, check_positive, check_scalar
 
 #: CMU's capture rate; AMC files store none.
 CMU_FRAME_RATE = 120.0
@@ -625,24 +625,24 @@ CMU_BONE_AXES = {
 #: CMU's ``:units length``: file units per inch (metres = value * 0.0254 / 0.45).
 CMU_LENGTH_UNIT = 0.45
 
-#: A rotation that differs from the identity by less than this in every entry, in every frame,
-#: is written as a bone without dofs.
+#: Offsets that agree to this (metres) are one point.
 _STILL = 1e-12
 
 
 def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=None,
-                  name: str = "walkfit", newline: str = "\n") -> AsfSkeleton:
+                  dof_tolerance: float = 1e-9, name: str = "walkfit", newline: str = "\n") -> AsfSkeleton:
     """Write a motion as an Acclaim ASF skeleton and AMC motion that :func:`read_asf` and
     :func:`read_amc` read back as the same motion.
 
     Each joint but the root and the leaves starts a bone; a leaf is the end of its parent's bone
     (as :meth:`AsfSkeleton.skeleton` makes ``<bone>_end``). A bone's vector is the offset of its
-    children, which must agree; the root's children must start at the root. A bone gets the dofs
-    ``rx ry rz`` when it turns in some frame, none when it never does; its AMC values are the
-    Euler angles of ``M = C^-1 @ L @ C`` (``L`` the joint's local rotation, ``C`` the bone's axis
-    frame). Lengths are in CMU's units (:data:`CMU_LENGTH_UNIT`), angles in degrees. The AMC
-    frames are numbered from 1; read back at the motion's frame rate, the joints named by
-    `bone_names` are where the motion's joints are, to rounding (about 1e-9 m).
+    children, which must agree; the root's children must start at the root. A bone's AMC values
+    are the Euler angles ``rx ry rz`` of ``M = C^-1 @ L @ C`` (``L`` the joint's local rotation,
+    ``C`` the bone's axis frame); its dofs are those whose angle leaves ``±dof_tolerance`` in
+    some frame (in CMU's axes a cgspeed BVH's knee turns about x alone: ``dof rx``). Lengths are
+    in CMU's units (:data:`CMU_LENGTH_UNIT`), angles in degrees. The AMC frames are numbered
+    from 1; read back at the motion's frame rate, the joints named by `bone_names` are where the
+    motion's joints are, to rounding (about 1e-9 m) and the angles left out.
 
     Parameters
     ----------
@@ -656,6 +656,10 @@ def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=N
     axes : mapping of str to (float, float, float), optional
         Each bone's ``axis`` angles in degrees, order XYZ, by bone name (default
         :data:`CMU_BONE_AXES`); bones not in it get ``0 0 0``.
+    dof_tolerance : float
+        Degrees (>= 0): a dof whose angle never leaves ``±dof_tolerance`` is left out. The
+        default drops only the angles that are zero to rounding; the cgspeed BVH files, rounded
+        to 1e-5 degree, give CMU's own dofs with ``1e-4``.
     name : str
         The ASF's ``:name``.
     newline : str
@@ -675,12 +679,13 @@ def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=N
     """
     check_instance(motion, "motion", Motion)
     check_option(newline, "newline", ("\n", "\r\n"))
+    dof_tolerance = check_scalar(dof_tolerance, "dof_tolerance", min_val=0.0)
     if motion.translations is not None:
         raise InputError(f"motion {motion.source!r} has per-frame joint offsets, which ASF/AMC "
                          "cannot hold")
     names = CGSPEED_BONES if bone_names is None else dict(bone_names)
     axes = CMU_BONE_AXES if axes is None else dict(axes)
-    asf, bone_joints = _asf_of_motion(motion, names, axes, name)
+    asf, bone_joints = _asf_of_motion(motion, names, axes, name, dof_tolerance)
     asf_lines = _asf_lines(asf)
     amc_lines = _amc_lines(motion, asf, bone_joints)
     for path, lines in ((asf_path, asf_lines), (amc_path, amc_lines)):
@@ -689,7 +694,7 @@ def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=N
     return read_asf(asf_path)
 
 
-def _asf_of_motion(motion: Motion, bone_names, axes, name) -> tuple[AsfSkeleton, list]:
+def _asf_of_motion(motion: Motion, bone_names, axes, name, dof_tolerance) -> tuple[AsfSkeleton, list]:
     """The skeleton of `motion` as bones, and the motion's joint of each bone."""
     sk = motion.skeleton
     children = [[] for _ in range(sk.n_joints)]
@@ -711,13 +716,14 @@ def _asf_of_motion(motion: Motion, bone_names, axes, name) -> tuple[AsfSkeleton,
             raise InputError(f"the children of joint {sk.names[j]!r} of {motion.source!r} start at "
                              "different points: an ASF bone has one end")
         vectors[b] = ends[0]
-    still = np.abs(motion.local_rotations - np.eye(3)).max(axis=(0, 2, 3)) <= _STILL
+    frames = np.array([_axis_matrix(axes.get(bone, (0, 0, 0)), "XYZ", True) for bone in bones])
+    angles = _xyz_degrees(np.swapaxes(frames, -1, -2) @ motion.local_rotations[:, bone_joints] @ frames)
+    turns = np.abs(angles).max(axis=0) > dof_tolerance          # (B, 3): which dofs move
     asf = AsfSkeleton(
         name=name, bones=bones,
         parents=np.array([index.get(sk.parents[j], -1) for j in bone_joints], dtype=int),
-        vectors=vectors,
-        axes=np.array([_axis_matrix(axes.get(bone, (0, 0, 0)), "XYZ", True) for bone in bones]),
-        dofs=tuple(() if still[j] else _ROT_DOFS for j in bone_joints),
+        vectors=vectors, axes=frames,
+        dofs=tuple(tuple(d for d, t in zip(_ROT_DOFS, turns[b]) if t) for b in range(len(bones))),
         root_order=("tx", "ty", "tz") + _ROT_DOFS, root_axis=np.eye(3), root_position=np.zeros(3),
         degrees=True, scale=0.0254 / CMU_LENGTH_UNIT, source=motion.source)
     return asf, bone_joints
@@ -765,10 +771,10 @@ def _amc_lines(motion: Motion, asf: AsfSkeleton, bone_joints) -> list:
     root = np.hstack([motion.root_positions / asf.scale, _xyz_degrees(rotations[:, 0])])
     moving = [b for b in range(len(asf.bones)) if asf.dofs[b]]
     c = asf.axes[moving]
-    m = np.swapaxes(c, -1, -2) @ rotations[:, [bone_joints[b] for b in moving]] @ c
-    angles = _xyz_degrees(m)
+    angles = _xyz_degrees(np.swapaxes(c, -1, -2) @ rotations[:, [bone_joints[b] for b in moving]] @ c)
+    kept = [[_ROT_DOFS.index(d) for d in asf.dofs[b]] for b in moving]
     lines = [":FULLY-SPECIFIED", ":DEGREES"]
     for f in range(motion.n_frames):
         lines += [str(f + 1), f"root {_numbers(root[f])}"]
-        lines += [f"{asf.bones[b]} {_numbers(angles[f, k])}" for k, b in enumerate(moving)]
+        lines += [f"{asf.bones[b]} {_numbers(angles[f, k, kept[k]])}" for k, b in enumerate(moving)]
     return lines

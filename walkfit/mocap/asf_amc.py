@@ -675,7 +675,7 @@ def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=N
     InputError
         For a motion the Acclaim format cannot hold (a joint whose children start at different
         points, a child of the root away from it, per-frame offsets, two joints of one bone
-        name) or a bad `newline`.
+        name) or a bad `newline` or `dof_tolerance`.
     """
     check_instance(motion, "motion", Motion)
     check_option(newline, "newline", ("\n", "\r\n"))
@@ -685,17 +685,18 @@ def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=N
                          "cannot hold")
     names = CGSPEED_BONES if bone_names is None else dict(bone_names)
     axes = CMU_BONE_AXES if axes is None else dict(axes)
-    asf, bone_joints = _asf_of_motion(motion, names, axes, name, dof_tolerance)
+    asf, angles = _asf_of_motion(motion, names, axes, name, dof_tolerance)
     asf_lines = _asf_lines(asf)
-    amc_lines = _amc_lines(motion, asf, bone_joints)
+    amc_lines = _amc_lines(motion, asf, angles)
     for path, lines in ((asf_path, asf_lines), (amc_path, amc_lines)):
         with open(path, "w", encoding="utf-8", newline=newline) as out:
             out.write("\n".join(lines) + "\n")
     return read_asf(asf_path)
 
 
-def _asf_of_motion(motion: Motion, bone_names, axes, name, dof_tolerance) -> tuple[AsfSkeleton, list]:
-    """The skeleton of `motion` as bones, and the motion's joint of each bone."""
+def _asf_of_motion(motion: Motion, bone_names, axes, name, dof_tolerance) -> tuple[AsfSkeleton,
+                                                                                  np.ndarray]:
+    """The skeleton of `motion` as bones, and each bone's ``rx ry rz`` angles, shape (F, B, 3)."""
     sk = motion.skeleton
     children = [[] for _ in range(sk.n_joints)]
     for j in range(1, sk.n_joints):
@@ -726,7 +727,7 @@ def _asf_of_motion(motion: Motion, bone_names, axes, name, dof_tolerance) -> tup
         dofs=tuple(tuple(d for d, t in zip(_ROT_DOFS, turns[b]) if t) for b in range(len(bones))),
         root_order=("tx", "ty", "tz") + _ROT_DOFS, root_axis=np.eye(3), root_position=np.zeros(3),
         degrees=True, scale=0.0254 / CMU_LENGTH_UNIT, source=motion.source)
-    return asf, bone_joints
+    return asf, angles
 
 
 def _numbers(values) -> str:
@@ -766,15 +767,12 @@ def _asf_lines(asf: AsfSkeleton) -> list:
     return lines + ["  end"]
 
 
-def _amc_lines(motion: Motion, asf: AsfSkeleton, bone_joints) -> list:
-    rotations = motion.local_rotations
-    root = np.hstack([motion.root_positions / asf.scale, _xyz_degrees(rotations[:, 0])])
-    moving = [b for b in range(len(asf.bones)) if asf.dofs[b]]
-    c = asf.axes[moving]
-    angles = _xyz_degrees(np.swapaxes(c, -1, -2) @ rotations[:, [bone_joints[b] for b in moving]] @ c)
-    kept = [[_ROT_DOFS.index(d) for d in asf.dofs[b]] for b in moving]
+def _amc_lines(motion: Motion, asf: AsfSkeleton, angles) -> list:
+    """The AMC lines: per frame its number, the root's values, each bone's dof angles (F, B, 3)."""
+    root = np.hstack([motion.root_positions / asf.scale, _xyz_degrees(motion.local_rotations[:, 0])])
+    kept = [(bone, [_ROT_DOFS.index(d) for d in dofs]) for bone, dofs in zip(asf.bones, asf.dofs)]
     lines = [":FULLY-SPECIFIED", ":DEGREES"]
     for f in range(motion.n_frames):
         lines += [str(f + 1), f"root {_numbers(root[f])}"]
-        lines += [f"{asf.bones[b]} {_numbers(angles[f, k, kept[k]])}" for k, b in enumerate(moving)]
+        lines += [f"{bone} {_numbers(angles[f, b, dofs])}" for b, (bone, dofs) in enumerate(kept) if dofs]
     return lines

@@ -43,17 +43,21 @@ shares = table["double support"]
 print(f"   its share of the cycle goes from {shares.min():.0%} to {shares.max():.0%}.")
 
 print("2. 07_05 from BVH and from ASF/AMC")
-from_bvh = reference_from_motion(load_motion(CLIP_DIR / "07_05.bvh"), "07_05 bvh")
-from_amc = reference_from_motion(load_motion(CLIP_DIR / "07_05.amc"), "07_05 amc")
-print(f"   phase frames: BVH {tuple(from_bvh.phase_frames)}, AMC {tuple(from_amc.phase_frames)}")
-a = loa1_positions(normalise_heading(load_motion(CLIP_DIR / "07_05.bvh")))
-b = loa1_positions(normalise_heading(load_motion(CLIP_DIR / "07_05.amc")))
-gap = np.abs(a - b).max(axis=(0, 2)) * 1000              # per LOA1 joint, mm
-print(f"   largest LOA1 position difference, legs: {gap[:12].max():.3f} mm, "
-      f"upper body: {gap[12:].max():.1f} mm")
-print("   The legs (which the key frames are read from) agree, so the phase frames agree. The upper body")
-print("   joints come from differently named joints in the two skeletons (BVH Neck/Head/LeftArm vs ASF")
-print("   lowerneck/head/lhumerus ends), so they need not be the same points.")
+if not (CLIP_DIR / "07_05.amc").is_file():
+    print("   07_05.amc and 07.asf are not in", CLIP_DIR, "(the clips shipped with walkfit are BVH only;")
+    print("   `walkfit samples` downloads the ASF/AMC files): skipped")
+else:
+    from_bvh = reference_from_motion(load_motion(CLIP_DIR / "07_05.bvh"), "07_05 bvh")
+    from_amc = reference_from_motion(load_motion(CLIP_DIR / "07_05.amc"), "07_05 amc")
+    print(f"   phase frames: BVH {tuple(from_bvh.phase_frames)}, AMC {tuple(from_amc.phase_frames)}")
+    a = loa1_positions(normalise_heading(load_motion(CLIP_DIR / "07_05.bvh")))
+    b = loa1_positions(normalise_heading(load_motion(CLIP_DIR / "07_05.amc")))
+    gap = np.abs(a - b).max(axis=(0, 2)) * 1000              # per LOA1 joint, mm
+    print(f"   largest LOA1 position difference, legs: {gap[:12].max():.3f} mm, "
+          f"upper body: {gap[12:].max():.1f} mm")
+    print("   The legs (which the key frames are read from) agree, so the phase frames agree. The upper body")
+    print("   joints come from differently named joints in the two skeletons (BVH Neck/Head/LeftArm vs ASF")
+    print("   lowerneck/head/lhumerus ends), so they need not be the same points.")
 
 print("3. 07_01: first complete cycle vs the middle one")
 motion = load_motion(CLIP_DIR / "07_01.bvh")
@@ -62,7 +66,7 @@ middle = reference_from_motion(motion, "07_01")
 print(f"   first {tuple(first.phase_frames)}, middle {tuple(middle.phase_frames)}")
 
 print("4. Leg length L of subjects 07 and 08")
-for clip in ("07_01", "08_01"):
+for clip in ("07_01", "08_07"):
     limbs = retarget_to_loa1(normalise_heading(load_motion(CLIP_DIR / f"{clip}.bvh"))).limbs
     print(f"   {clip}: L = {limbs.leg_length:.3f} m")
 print("   L scales Table 1's box (step length and height in [0, 2L], control points in [-2L, 2L]) and")

@@ -26,7 +26,7 @@ walkfit_make_venv() {
     rm -rf .venv
     "$python" -m venv --without-pip .venv >/dev/null 2>&1 || return 1
     for wheel in /usr/share/python-wheels/pip-*.whl; do
-        [ -f "$wheel" ] && .venv/bin/python "$wheel/pip" install --quiet pip && return 0
+        [ -f "$wheel" ] && .venv/bin/python "$wheel/pip" install --quiet --no-index "$wheel" && return 0
     done
     "$python" -m pip --python .venv/bin/python install --quiet pip >/dev/null 2>&1 && return 0
     rm -rf .venv

@@ -93,3 +93,28 @@ def test_readme_links_point_at_files_that_exist():
         assert (REPO / path).exists(), path
     for image in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README):
         assert (REPO / image).is_file(), image
+
+
+def test_venv_without_ensurepip_gets_pip_from_debians_wheel(tmp_path):
+    """Debian's python3-pip without python3-venv: ``python3 -m venv`` fails for want of ensurepip;
+    scripts/venv.sh then makes the environment without pip and installs Debian's pip wheel."""
+    import shutil
+    import subprocess
+    import sys
+
+    import pytest
+
+    wheels = sorted(Path("/usr/share/python-wheels").glob("pip-*.whl"))
+    if not wheels:
+        pytest.skip("needs Debian's pip wheel (/usr/share/python-wheels, package python3-pip-whl)")
+    fake = tmp_path / "bin" / "python3"
+    fake.parent.mkdir()
+    fake.write_text(f'#!/bin/sh\nif [ "$1 $2 $3" = "-m venv .venv" ]; then echo "ensurepip is not '
+                    f'available" >&2; exit 1; fi\nexec {sys.executable} "$@"\n')
+    fake.chmod(0o755)
+    shutil.copy(REPO / "scripts" / "venv.sh", tmp_path)
+    done = subprocess.run(["bash", "-c", f". ./venv.sh && walkfit_make_venv {fake} && "
+                           ".venv/bin/python -m pip --version"], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("pip ") and str(tmp_path / ".venv") in done.stdout

@@ -52,7 +52,8 @@ from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_le
 from walkfit.validation import check_bool, check_instance, check_integer
 from walkfit.walk_model import lift_off
 
-__all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "walk_many_steps"]
+__all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "directed_walk", "directed_walk_checks",
+           "performer_recordings", "walk_many_steps"]
 
 #: The joints of a foot that must stay above the ground (per side: ankle, midtarsal, toe base).
 FOOT_JOINTS = tuple(LOA1_JOINTS.index(f"{side}_{joint}") for side in "lr"
@@ -362,3 +363,76 @@ def check_walk(walk: ManyStepWalk) -> WalkChecks:
                       lowest_foot_joint=LOA1_JOINTS[FOOT_JOINTS[lowest[1]]],
                       peak_turn_deg=peak_turn, max_turn_deg=turn, backward_cm=100.0 * max(backward, 0.0), loops=loops,
                       root_backward_cm=100.0 * max(root_back, 0.0), swings=swings)
+
+
+def directed_walk(adapted, cycles=4, clean: bool = True) -> ManyStepWalk:
+    """The walk of many steps of a directed walk (:func:`walkfit.adaptation.adapt_walk`).
+
+    Parameters
+    ----------
+    adapted : walkfit.adaptation.AdaptedWalk
+    cycles : int
+    clean : bool, default True
+        As for :func:`walk_many_steps`.
+
+    Returns
+    -------
+    ManyStepWalk
+    """
+    from walkfit.adaptation import AdaptedWalk
+
+    adapted = check_instance(adapted, "adapted", AdaptedWalk)
+    return walk_many_steps(adapted.full_vector, adapted.phase_frames, adapted.skeleton,
+                           adapted.frame_rate, cycles=cycles, clean=clean)
+
+
+def directed_walk_checks(adapted, target=None, cycles=4) -> dict:
+    """:func:`check_walk` of a directed walk, as it is and with its swing cleaned, and what the
+    cleaning costs against a target recording.
+
+    Parameters
+    ----------
+    adapted : walkfit.adaptation.AdaptedWalk
+        Adapted on the target's skeleton when `target` is given
+        (:func:`walkfit.adaptation.adapted_objective`).
+    target : ReferenceWalk, optional
+        A recording to measure the objective (eq. 1-2) against.
+    cycles : int
+
+    Returns
+    -------
+    dict
+        ``'as fitted'`` and ``'cleaned'``: each :meth:`WalkChecks.as_dict`, plus ``'objective'``
+        against `target` when given.
+    """
+    from walkfit.adaptation import adapted_objective
+
+    objective = None if target is None else adapted_objective(adapted, target)
+    out = {}
+    for label, clean in (("as fitted", False), ("cleaned", True)):
+        walk = directed_walk(adapted, cycles, clean)
+        row = check_walk(walk).as_dict()
+        if objective is not None:
+            vector = np.array(adapted.vector, dtype=float)
+            vector[:14] = walk.attributes.to_vector()
+            row["objective"] = float(objective(vector))
+        out[label] = row
+    return out
+
+
+def performer_recordings(name: str) -> tuple:
+    """The CMU walking trials (:data:`walkfit.mocap.cmu.WALKING_TRIALS`) of the performer of the
+    trial `name`, in order (`name` among them when it is one).
+
+    Examples
+    --------
+    >>> performer_recordings("07_05")
+    ('07_01', '07_05', '07_12')
+    >>> performer_recordings("my_walk")
+    ()
+    """
+    from walkfit.adaptation import performer_of
+    from walkfit.mocap.cmu import WALKING_TRIALS
+
+    performer = performer_of(name)
+    return tuple(trial for trial in WALKING_TRIALS if performer_of(trial) == performer)

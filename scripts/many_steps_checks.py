@@ -1,0 +1,87 @@
+"""Can the directed walks be walked? Sliding, ground and swing-path checks of item 4 (issue 21).
+
+For every ordered pair of recordings of one performer among the CMU walking clips (07_01, 07_05,
+07_12; 08_01, 08_04, 08_07): the source is fitted by least squares (the paper's model, 1500
+evaluations, or all seven extensions, 3000), directed to the target's speed on the target's
+skeleton (:func:`walkfit.adaptation.adapt_walk`), and walked for ``--cycles`` cycles
+(:func:`walkfit.many_steps.directed_walk`), once as adapted and once with its swing cleaned
+(:func:`walkfit.many_steps.clean_swing`). Prints :func:`walkfit.many_steps.check_walk`'s
+measurements of both, and the objective (eq. 1-2) of each against the target recording:
+
+* slide: the stance foot's largest horizontal speed over its stance frames (cm/s);
+* lowest: the lowest ankle, midtarsal or toe base (cm; negative is below the ground);
+* peak turn: the swing ankle's turn at the peak, where its two curves meet (degrees);
+* max turn: its largest turn from one frame to the next (degrees);
+* back: its largest step backwards (cm); loops: where its path crosses itself.
+
+Usage::
+
+    python scripts/many_steps_checks.py [--model paper|all|both] [--cycles 4]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from walkfit.adaptation import WalkRequest, adapt_walk, walk_gait  # noqa: E402
+from walkfit.clips import resolve_clip  # noqa: E402
+from walkfit.extensions import ModelSpec  # noqa: E402
+from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
+from walkfit.many_steps import directed_walk_checks, performer_recordings  # noqa: E402
+
+#: The models and the least-squares budget each is fitted with (issue 21's measurement).
+MODELS = {"paper": (ModelSpec(), 1500), "all": (ModelSpec("all"), 3000)}
+COLUMNS = {"stance_slide_cm_s": "slide", "lowest_foot_cm": "lowest", "peak_turn_deg": "peak turn",
+           "max_turn_deg": "max turn", "backward_cm": "back", "loops": "loops", "objective": "f"}
+
+
+def checks_table(models, cycles: int) -> pd.DataFrame:
+    """One row per (model, source, target, version): the measurements named in COLUMNS."""
+    clips = [name for performer in ("07_01", "08_01") for name in performer_recordings(performer)]
+    refs = {name: resolve_clip(name) for name in clips}
+    rows = []
+    for model_name in models:
+        model, budget = MODELS[model_name]
+        for source in clips:
+            objective = WalkObjective(refs[source], model=model)
+            fitted = fit_least_squares(objective, objective.default_vector(), max_nfev=budget, seed=0).x
+            for target in performer_recordings(source):
+                if target == source:
+                    continue
+                request = WalkRequest(walk_gait(refs[target]).speed)
+                adapted = adapt_walk(fitted, request, refs[source], model=model,
+                                     skeleton=refs[target].skeleton)
+                for version, row in directed_walk_checks(adapted, refs[target], cycles).items():
+                    rows.append({"model": model_name, "pair": f"{source} -> {target}",
+                                 "speed": request.speed, "walk": version,
+                                 **{COLUMNS[k]: v for k, v in row.items() if k in COLUMNS}})
+    return pd.DataFrame(rows)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--model", choices=("paper", "all", "both"), default="both")
+    parser.add_argument("--cycles", type=int, default=4, help="gait cycles walked (default 4)")
+    args = parser.parse_args(argv)
+    models = list(MODELS) if args.model == "both" else [args.model]
+    table = checks_table(models, args.cycles)
+    with pd.option_context("display.width", 160, "display.max_rows", 200,
+                           "display.float_format", "{:.3g}".format):
+        print(table.to_string(index=False))
+        print("\nworst over the pairs:")
+        worst = table.groupby(["model", "walk"]).agg(
+            slide=("slide", "max"), lowest=("lowest", "min"), peak_turn=("peak turn", "max"),
+            max_turn=("max turn", "max"), back=("back", "max"), loops=("loops", "sum"),
+            f_median=("f", "median"))
+        print(worst.to_string())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

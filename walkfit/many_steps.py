@@ -173,7 +173,8 @@ def clean_swing(attributes, limbs: LimbLengths | None = None) -> WalkAttributes:
     out = _longest(float(np.linalg.norm(attrs.peak2_cp)), direction,        # peak + Peak CP 2
                    ((None, _forward_room(step, -land_cp[0])), (-height, None)))
     cleaned = replace(attrs, lift_cp=lift_cp, land_cp=land_cp,
-                      peak1_cp=tuple((-into * direction).tolist()), peak2_cp=tuple((out * direction).tolist()))
+                      peak1_cp=tuple((-into * direction).tolist()),
+                      peak2_cp=tuple((out * direction).tolist()))
     return attrs if _same_curves(cleaned, attrs) else cleaned
 
 
@@ -361,7 +362,8 @@ def check_walk(walk: ManyStepWalk) -> WalkChecks:
     return WalkChecks(stance_slide_cm_s=100.0 * slide * walk.frame_rate,
                       lowest_foot_cm=100.0 * float(feet[lowest]),
                       lowest_foot_joint=LOA1_JOINTS[FOOT_JOINTS[lowest[1]]],
-                      peak_turn_deg=peak_turn, max_turn_deg=turn, backward_cm=100.0 * max(backward, 0.0), loops=loops,
+                      peak_turn_deg=peak_turn, max_turn_deg=turn,
+                      backward_cm=100.0 * max(backward, 0.0), loops=loops,
                       root_backward_cm=100.0 * max(root_back, 0.0), swings=swings)
 
 

@@ -345,7 +345,9 @@ class AdaptedWalk:
         Whether the rule's walk needed a clamp somewhere and was replaced by the nearest
         reachable walk (:func:`_reachable`).
     moved : pandas.DataFrame
-        Index: the components that changed; columns ``before``, ``after``.
+        Index: the components that changed; columns ``before`` (the fitted vector's), ``rule``
+        (moved by the rule) and ``after`` (the adapted vector's: the rule's, or the reach
+        repair's where ``repaired``).
     """
 
     vector: np.ndarray
@@ -514,12 +516,13 @@ def adapt_walk(vector, request: WalkRequest, source, *, model: ModelSpec | None 
                                  gait.phase_frames)
     size = leg / gait.leg_length
 
-    adapted = _scaled(x, model.names, k, size, reach)
-    adapted, repaired = _reachable(adapted, model, phase_frames, skeleton, gait.frame_rate,
+    by_rule = _scaled(x, model.names, k, size, reach)
+    adapted, repaired = _reachable(by_rule, model, phase_frames, skeleton, gait.frame_rate,
                                    repair_evaluations)
-    changed = [i for i in range(model.dim) if not math.isclose(adapted[i], x[i], rel_tol=1e-12,
-                                                               abs_tol=1e-12)]
-    moved = pd.DataFrame({"before": x[changed], "after": adapted[changed]},
+    changed = [i for i in range(model.dim)
+               if not (math.isclose(adapted[i], x[i], rel_tol=1e-12, abs_tol=1e-12)
+                       and math.isclose(by_rule[i], x[i], rel_tol=1e-12, abs_tol=1e-12))]
+    moved = pd.DataFrame({"before": x[changed], "rule": by_rule[changed], "after": adapted[changed]},
                          index=pd.Index([model.names[i] for i in changed], name="component"))
     return AdaptedWalk(adapted, model, phase_frames, skeleton, gait.frame_rate, request, gait,
                        float(step), float(k), repaired, moved)
@@ -593,7 +596,9 @@ def resampled_recording(reference: ReferenceWalk, phase_frames, step_length: flo
         slope = root_track[-1] - root_track[-2]
         per_frame[beyond] = root_track[-1] + (where[beyond] - (F - 1))[:, None] * slope
     travel = per_frame - start
-    travel[:, 2] *= step_length / (gait.step_length * G / F)
+    # resampled, the root covers a recorded frame's travel every G / F frames: per step of
+    # G / 2 frames, F / 2 recorded frames' travel
+    travel[:, 2] *= step_length / (gait.speed / reference.frame_rate * F / 2)
     return out + (start + travel)[:, None, :]
 
 

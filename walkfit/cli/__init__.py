@@ -15,7 +15,7 @@ from walkfit import __version__
 from walkfit.errors import WalkfitError
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
-COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "experiments", "samples")
+COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "adapt", "experiments", "samples")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -115,6 +115,8 @@ class PairComparison:
     table : pandas.DataFrame
         Index :data:`CANDIDATES`; columns ``objective`` (m^2) and the RMS per joint group (cm,
         :data:`walkfit.fitting.GROUPS` and ``'all'``).
+    floor_vector : ndarray
+        The target's fitted search vector (d).
     """
 
     source: str
@@ -123,6 +125,7 @@ class PairComparison:
     request_kind: str
     adapted: object
     table: pd.DataFrame
+    floor_vector: np.ndarray = None
 
     @property
     def ratio_to_floor(self) -> float:
@@ -195,7 +198,7 @@ def compare_pair(source: ReferenceWalk, target: ReferenceWalk, model: ModelSpec 
     rows[CANDIDATES[4]] = _scored(floor, target_fit.x)
     table = pd.DataFrame.from_dict(rows, orient="index").loc[list(CANDIDATES)]
     table.index.name = "candidate"
-    return PairComparison(source.name, target.name, model, kind, adapted, table)
+    return PairComparison(source.name, target.name, model, kind, adapted, table, target_fit.x)
 
 
 def _scored(objective: WalkObjective, x) -> dict:
@@ -262,6 +265,93 @@ def adaptation_table(references, models=MODELS, *, requests=REQUESTS,
     return pd.DataFrame(rows), details
 
 
+def rule_data(references) -> pd.DataFrame:
+    """The gaits the rule is measured on: per clip, its speed and step in leg lengths and timing.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the clip; columns ``performer``, ``speed`` (m/s), ``leg_length`` (m),
+        ``froude_speed``, ``step_length`` (m per step), ``relative_step`` (leg lengths),
+        ``cadence`` (steps/min), ``double_support`` (share of a step).
+    """
+    rows = {}
+    for ref in references:
+        g = walk_gait(ref)
+        rows[g.name] = {"performer": g.performer, "speed": g.speed, "leg_length": g.leg_length,
+                        "froude_speed": g.froude_speed, "step_length": g.step_length,
+                        "relative_step": g.relative_step, "cadence": g.cadence,
+                        "double_support": g.double_support}
+    table = pd.DataFrame.from_dict(rows, orient="index")
+    table.index.name = "clip"
+    return table
+
+
+def rule_check(references) -> pd.DataFrame:
+    """The gait rule checked leave-one-performer-out on every ordered same-performer pair.
+
+    For each pair of :data:`SPEED_CLIPS` among ``references``, the rule measured without the
+    pair's performer predicts the target's step and cadence from the source's gait and the
+    target's speed; the table gives them next to the measured ones.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``source``, ``target``, ``stride_exponent`` (of the rule used), ``step``,
+        ``predicted step`` (m), ``step error %``, ``cadence``, ``predicted cadence``
+        (steps/min), ``cadence error %``, ``double support``, ``predicted double support``,
+        and ``carried cadence error %`` (the source's cadence kept).
+    """
+    gaits = [walk_gait(r) for r in references if r.name in SPEED_CLIPS]
+    rules = {p: fit_gait_rule(gaits, exclude_performer=p) for p in {g.performer for g in gaits}}
+    rows = []
+    for s in gaits:
+        for t in gaits:
+            if s is t or s.performer != t.performer:
+                continue
+            rule = rules[s.performer]
+            step = rule.step_length(s, t.speed, t.leg_length)
+            cadence = 60.0 * t.speed / step
+            rows.append({"source": s.name, "target": t.name,
+                         "stride_exponent": rule.stride_exponent,
+                         "step": t.step_length, "predicted step": step,
+                         "step error %": 100 * (step / t.step_length - 1),
+                         "cadence": t.cadence, "predicted cadence": cadence,
+                         "cadence error %": 100 * (cadence / t.cadence - 1),
+                         "double support": t.double_support,
+                         "predicted double support": rule.double_support(s, t.speed, t.leg_length),
+                         "carried cadence error %": 100 * (s.cadence / t.cadence - 1)})
+    return pd.DataFrame(rows)
+
+
+def style_diagnosis(pair: PairComparison, target: ReferenceWalk) -> pd.DataFrame:
+    """What the adapted walk misses against the target, next to what the floor misses.
+
+    :func:`walkfit.diagnosis.diagnose` of both: per joint group, the RMS split into a constant
+    offset and a varying part (cm). Where the adapted walk's error is much above the floor's,
+    the target's walk differs from the source's in a way the rule does not carry.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the groups and ``'all'``; columns ``adapted rms``, ``adapted constant``,
+        ``adapted varying``, ``floor rms``, ``floor constant``, ``floor varying`` (cm).
+    """
+    from dataclasses import replace
+
+    from walkfit.diagnosis import diagnose
+
+    check_instance(pair, "pair", PairComparison)
+    ad = pair.adapted
+    adapted = diagnose(replace(target, phase_frames=ad.phase_frames), ad.full_vector).group_table()
+    floor_x = pair.floor_vector
+    floor = diagnose(target, pair.model.full_vector(floor_x)).group_table()
+    columns = ["rms", "constant", "varying"]
+    out = pd.concat([adapted[columns].add_prefix("adapted "), floor[columns].add_prefix("floor ")],
+                    axis=1)
+    return out
+
+
 __all__ = ["CANDIDATES", "FIT_EVALUATIONS", "MODELS", "REQUESTS", "SAME_PERFORMER_CLIPS", "SPEED_CLIPS",
            "PairComparison", "adaptation_table", "compare_pair", "fit_evaluations", "fit_walk",
-           "leave_one_out_rules", "request_for"]
+           "leave_one_out_rules", "request_for", "rule_check", "rule_data", "style_diagnosis"]

@@ -14,10 +14,10 @@ import walkfit
 REPO = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((REPO / "notebooks").glob("*.ipynb"))
 EXPECTED = ["01_walk_model", "02_mocap_and_key_frames", "03_annealing", "04_reproduce_table2",
-            "05_what_the_model_misses"]
+            "05_what_the_model_misses", "06_direct_the_walk"]
 
 
-def test_the_five_tutorials_are_there():
+def test_the_six_tutorials_are_there():
     assert [p.stem for p in NOTEBOOKS] == EXPECTED
 
 

@@ -1,12 +1,15 @@
 """Can the directed walks be walked? Sliding, ground and swing-path checks of item 4 (issue 21).
 
-For every ordered pair of recordings of one performer among the CMU walking clips (07_01, 07_05,
-07_12; 08_01, 08_04, 08_07): the source is fitted by least squares (the paper's model, 1500
-evaluations, or all seven extensions, 3000), directed to the target's speed on the target's
-skeleton (:func:`walkfit.adaptation.adapt_walk`), and walked for ``--cycles`` cycles
-(:func:`walkfit.many_steps.directed_walk`), once as adapted and once with its swing cleaned
-(:func:`walkfit.many_steps.clean_swing`). Prints :func:`walkfit.many_steps.check_walk`'s
-measurements of both, and the objective (eq. 1-2) of each against the target recording:
+First each clip's own fitted walk (the paper's model, fitted by least squares as below and by the
+paper's simulated annealing with ``walkfit fit``'s defaults, seed 0), walked at its own speed on
+its own skeleton. Then, for every ordered pair of recordings of one performer among the CMU
+walking clips (07_01, 07_05, 07_12; 08_01, 08_04, 08_07): the source is fitted by least squares
+(the paper's model, 1500 evaluations, or all seven extensions, 3000), directed to the target's
+speed on the target's skeleton (:func:`walkfit.adaptation.adapt_walk`), and walked for
+``--cycles`` cycles (:func:`walkfit.many_steps.directed_walk`). Each walk is walked once as it is
+and once with its swing cleaned (:func:`walkfit.many_steps.clean_swing`). Prints
+:func:`walkfit.many_steps.check_walk`'s measurements of both, and the objective (eq. 1-2) of
+each against the clip or the target:
 
 * slide: the stance foot's largest horizontal speed over its stance frames (cm/s);
 * lowest: the lowest ankle, midtarsal or toe base (cm; negative is below the ground);
@@ -32,8 +35,8 @@ sys.path.insert(0, str(REPO))
 from walkfit.adaptation import WalkRequest, adapt_walk, walk_gait  # noqa: E402
 from walkfit.clips import resolve_clip  # noqa: E402
 from walkfit.extensions import ModelSpec  # noqa: E402
-from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
-from walkfit.many_steps import directed_walk_checks, performer_recordings  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal, fit_least_squares  # noqa: E402
+from walkfit.many_steps import cleaning_checks, directed_walk_checks, performer_recordings  # noqa: E402
 
 #: The models and the least-squares budget each is fitted with (issue 21's measurement).
 MODELS = {"paper": (ModelSpec(), 1500), "all": (ModelSpec("all"), 3000)}
@@ -41,10 +44,33 @@ COLUMNS = {"stance_slide_cm_s": "slide", "lowest_foot_cm": "lowest", "peak_turn_
            "max_turn_deg": "max turn", "backward_cm": "back", "loops": "loops", "objective": "f"}
 
 
-def checks_table(models, cycles: int) -> pd.DataFrame:
+CLIPS = tuple(name for performer in ("07_01", "08_01") for name in performer_recordings(performer))
+
+
+def _row(row: dict) -> dict:
+    return {COLUMNS[k]: v for k, v in row.items() if k in COLUMNS}
+
+
+def own_fits_table(refs, cycles: int) -> pd.DataFrame:
+    """One row per (clip, fit, version): each clip's fitted walk (the paper's model) on its clip."""
+    model, budget = MODELS["paper"]
+    rows = []
+    for name, ref in refs.items():
+        objective = WalkObjective(ref, model=model)
+        x0 = objective.default_vector()
+        fits = {"least squares": fit_least_squares(objective, x0, max_nfev=budget, seed=0).x,
+                "annealing": anneal(objective, x0, seed=0).x}
+        for fit, x in fits.items():
+            checks = cleaning_checks(x, model, ref.phase_frames, ref.skeleton, ref.frame_rate, cycles,
+                                     objective)
+            rows.extend({"clip": name, "fit": fit, "walk": version, **_row(row)}
+                        for version, row in checks.items())
+    return pd.DataFrame(rows)
+
+
+def checks_table(refs, models, cycles: int) -> pd.DataFrame:
     """One row per (model, source, target, version): the measurements named in COLUMNS."""
-    clips = [name for performer in ("07_01", "08_01") for name in performer_recordings(performer)]
-    refs = {name: resolve_clip(name) for name in clips}
+    clips = list(refs)
     rows = []
     for model_name in models:
         model, budget = MODELS[model_name]
@@ -59,8 +85,7 @@ def checks_table(models, cycles: int) -> pd.DataFrame:
                                      skeleton=refs[target].skeleton)
                 for version, row in directed_walk_checks(adapted, refs[target], cycles).items():
                     rows.append({"model": model_name, "pair": f"{source} -> {target}",
-                                 "speed": request.speed, "walk": version,
-                                 **{COLUMNS[k]: v for k, v in row.items() if k in COLUMNS}})
+                                 "speed": request.speed, "walk": version, **_row(row)})
     return pd.DataFrame(rows)
 
 
@@ -70,9 +95,14 @@ def main(argv=None) -> int:
     parser.add_argument("--cycles", type=int, default=4, help="gait cycles walked (default 4)")
     args = parser.parse_args(argv)
     models = list(MODELS) if args.model == "both" else [args.model]
-    table = checks_table(models, args.cycles)
+    refs = {name: resolve_clip(name) for name in CLIPS}
+    own = own_fits_table(refs, args.cycles)
+    table = checks_table(refs, models, args.cycles)
     with pd.option_context("display.width", 160, "display.max_rows", 200,
                            "display.float_format", "{:.3g}".format):
+        print("each clip's fitted walk on its own clip (the paper's model):")
+        print(own.to_string(index=False))
+        print("\nthe directed walks, source -> target's speed, on the target's skeleton:")
         print(table.to_string(index=False))
         print("\nworst over the pairs:")
         worst = table.groupby(["model", "walk"]).agg(

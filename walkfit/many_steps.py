@@ -52,8 +52,8 @@ from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_le
 from walkfit.validation import check_bool, check_instance, check_integer
 from walkfit.walk_model import lift_off
 
-__all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "directed_walk", "directed_walk_checks",
-           "performer_recordings", "walk_many_steps"]
+__all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "cleaning_checks", "directed_walk",
+           "directed_walk_checks", "performer_recordings", "walk_many_steps"]
 
 #: The joints of a foot that must stay above the ground (per side: ankle, midtarsal, toe base).
 FOOT_JOINTS = tuple(LOA1_JOINTS.index(f"{side}_{joint}") for side in "lr"
@@ -388,9 +388,43 @@ def directed_walk(adapted, cycles=4, clean: bool = True) -> ManyStepWalk:
                            adapted.frame_rate, cycles=cycles, clean=clean)
 
 
+def cleaning_checks(vector, model, phase_frames, skeleton, frame_rate, cycles=4, objective=None) -> dict:
+    """:func:`check_walk` of a walk of many steps as it is and with its swing cleaned, and the
+    objective of each.
+
+    Parameters
+    ----------
+    vector : array_like, shape (model.dim,)
+        A search vector of `model` (the paper's 14 attributes first).
+    model : walkfit.extensions.ModelSpec
+    phase_frames, skeleton, frame_rate
+        As for :func:`walk_many_steps`.
+    cycles : int
+    objective : walkfit.fitting.WalkObjective, optional
+        Of `model`: evaluated at both vectors when given.
+
+    Returns
+    -------
+    dict
+        ``'as fitted'`` and ``'cleaned'``: each :meth:`WalkChecks.as_dict`, plus ``'objective'``
+        when `objective` is given.
+    """
+    vector = np.array(vector, dtype=float)
+    out = {}
+    for label, clean in (("as fitted", False), ("cleaned", True)):
+        walk = walk_many_steps(model.full_vector(vector), phase_frames, skeleton, frame_rate,
+                               cycles=cycles, clean=clean)
+        row = check_walk(walk).as_dict()
+        if objective is not None:
+            walked = vector.copy()
+            walked[:14] = walk.attributes.to_vector()
+            row["objective"] = float(objective(walked))
+        out[label] = row
+    return out
+
+
 def directed_walk_checks(adapted, target=None, cycles=4) -> dict:
-    """:func:`check_walk` of a directed walk, as it is and with its swing cleaned, and what the
-    cleaning costs against a target recording.
+    """:func:`cleaning_checks` of a directed walk, against a target recording when given.
 
     Parameters
     ----------
@@ -404,22 +438,13 @@ def directed_walk_checks(adapted, target=None, cycles=4) -> dict:
     Returns
     -------
     dict
-        ``'as fitted'`` and ``'cleaned'``: each :meth:`WalkChecks.as_dict`, plus ``'objective'``
-        against `target` when given.
+        As for :func:`cleaning_checks`.
     """
     from walkfit.adaptation import adapted_objective
 
     objective = None if target is None else adapted_objective(adapted, target)
-    out = {}
-    for label, clean in (("as fitted", False), ("cleaned", True)):
-        walk = directed_walk(adapted, cycles, clean)
-        row = check_walk(walk).as_dict()
-        if objective is not None:
-            vector = np.array(adapted.vector, dtype=float)
-            vector[:14] = walk.attributes.to_vector()
-            row["objective"] = float(objective(vector))
-        out[label] = row
-    return out
+    return cleaning_checks(adapted.vector, adapted.model, adapted.phase_frames, adapted.skeleton,
+                           adapted.frame_rate, cycles, objective)
 
 
 def performer_recordings(name: str) -> tuple:

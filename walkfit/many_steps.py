@@ -49,11 +49,12 @@ import numpy as np
 from walkfit.attributes import WalkAttributes
 from walkfit.generator import WalkCycle, _cycle_input, generate_cycle
 from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths
-from walkfit.validation import check_bool, check_instance, check_integer
+from walkfit.validation import check_array, check_bool, check_instance, check_integer
 from walkfit.walk_model import lift_off
 
 __all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "cleaning_checks", "directed_walk",
-           "directed_walk_checks", "performer_recordings", "walk_many_steps"]
+           "directed_walk_checks", "nearest_recording", "performer_recordings", "repeated_cycle",
+           "walk_many_steps"]
 
 #: The joints of a foot that must stay above the ground (per side: ankle, midtarsal, toe base).
 FOOT_JOINTS = tuple(LOA1_JOINTS.index(f"{side}_{joint}") for side in "lr"
@@ -463,3 +464,53 @@ def performer_recordings(name: str) -> tuple:
 
     performer = performer_of(name)
     return tuple(trial for trial in WALKING_TRIALS if performer_of(trial) == performer)
+
+
+def repeated_cycle(positions, cycles) -> np.ndarray:
+    """A recorded gait cycle walked ``cycles`` times: each repeat moved on by the cycle's travel.
+
+    The travel of a cycle of F frames is the root's displacement from its first frame to its last
+    times ``F / (F - 1)`` (the next cycle starts one frame after the last), across the ground.
+
+    Parameters
+    ----------
+    positions : array_like, shape (F, J, 3)
+        One gait cycle, root first (a :class:`~walkfit.reference.ReferenceWalk`'s positions).
+    cycles : int
+
+    Returns
+    -------
+    ndarray, shape (cycles * F, J, 3)
+
+    Examples
+    --------
+    >>> cycle = np.zeros((4, 1, 3))
+    >>> cycle[:, 0, 2] = [0.0, 0.1, 0.2, 0.3]
+    >>> repeated_cycle(cycle, 2)[:, 0, 2].round(3).tolist()
+    [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
+    """
+    pos = check_array(positions, "positions", shape=("F", "J", 3))
+    cycles = check_integer(cycles, "cycles", min_val=1, max_val=1000)
+    frames = len(pos)
+    travel = (pos[-1, 0] - pos[0, 0]) * frames / max(frames - 1, 1)
+    travel[1] = 0.0
+    return (pos[None] + np.arange(cycles)[:, None, None, None] * travel).reshape(-1, *pos.shape[1:])
+
+
+def nearest_recording(speed: float, references):
+    """The reference walk whose speed (:func:`walkfit.adaptation.walk_gait`) is nearest `speed`.
+
+    Parameters
+    ----------
+    speed : float
+        m/s.
+    references : iterable of ReferenceWalk
+
+    Returns
+    -------
+    ReferenceWalk or None
+        None when `references` is empty.
+    """
+    from walkfit.adaptation import walk_gait
+
+    return min(references, key=lambda ref: abs(walk_gait(ref).speed - speed), default=None)

@@ -49,11 +49,12 @@ import numpy as np
 from walkfit.attributes import WalkAttributes
 from walkfit.generator import WalkCycle, _cycle_input, generate_cycle
 from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths
-from walkfit.validation import check_bool, check_instance, check_integer
+from walkfit.validation import check_array, check_bool, check_instance, check_integer
 from walkfit.walk_model import lift_off
 
-__all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "directed_walk", "directed_walk_checks",
-           "performer_recordings", "walk_many_steps"]
+__all__ = ["ManyStepWalk", "WalkChecks", "check_walk", "clean_swing", "cleaning_checks", "directed_walk",
+           "directed_walk_checks", "nearest_recording", "performer_recordings", "repeated_cycle",
+           "walk_many_steps"]
 
 #: The joints of a foot that must stay above the ground (per side: ankle, midtarsal, toe base).
 FOOT_JOINTS = tuple(LOA1_JOINTS.index(f"{side}_{joint}") for side in "lr"
@@ -388,9 +389,43 @@ def directed_walk(adapted, cycles=4, clean: bool = True) -> ManyStepWalk:
                            adapted.frame_rate, cycles=cycles, clean=clean)
 
 
+def cleaning_checks(vector, model, phase_frames, skeleton, frame_rate, cycles=4, objective=None) -> dict:
+    """:func:`check_walk` of a walk of many steps as it is and with its swing cleaned, and the
+    objective of each.
+
+    Parameters
+    ----------
+    vector : array_like, shape (model.dim,)
+        A search vector of `model` (the paper's 14 attributes first).
+    model : walkfit.extensions.ModelSpec
+    phase_frames, skeleton, frame_rate
+        As for :func:`walk_many_steps`.
+    cycles : int
+    objective : walkfit.fitting.WalkObjective, optional
+        Of `model`: evaluated at both vectors when given.
+
+    Returns
+    -------
+    dict
+        ``'as fitted'`` and ``'cleaned'``: each :meth:`WalkChecks.as_dict`, plus ``'objective'``
+        when `objective` is given.
+    """
+    vector = np.array(vector, dtype=float)
+    out = {}
+    for label, clean in (("as fitted", False), ("cleaned", True)):
+        walk = walk_many_steps(model.full_vector(vector), phase_frames, skeleton, frame_rate,
+                               cycles=cycles, clean=clean)
+        row = check_walk(walk).as_dict()
+        if objective is not None:
+            walked = vector.copy()
+            walked[:14] = walk.attributes.to_vector()
+            row["objective"] = float(objective(walked))
+        out[label] = row
+    return out
+
+
 def directed_walk_checks(adapted, target=None, cycles=4) -> dict:
-    """:func:`check_walk` of a directed walk, as it is and with its swing cleaned, and what the
-    cleaning costs against a target recording.
+    """:func:`cleaning_checks` of a directed walk, against a target recording when given.
 
     Parameters
     ----------
@@ -404,22 +439,13 @@ def directed_walk_checks(adapted, target=None, cycles=4) -> dict:
     Returns
     -------
     dict
-        ``'as fitted'`` and ``'cleaned'``: each :meth:`WalkChecks.as_dict`, plus ``'objective'``
-        against `target` when given.
+        As for :func:`cleaning_checks`.
     """
     from walkfit.adaptation import adapted_objective
 
     objective = None if target is None else adapted_objective(adapted, target)
-    out = {}
-    for label, clean in (("as fitted", False), ("cleaned", True)):
-        walk = directed_walk(adapted, cycles, clean)
-        row = check_walk(walk).as_dict()
-        if objective is not None:
-            vector = np.array(adapted.vector, dtype=float)
-            vector[:14] = walk.attributes.to_vector()
-            row["objective"] = float(objective(vector))
-        out[label] = row
-    return out
+    return cleaning_checks(adapted.vector, adapted.model, adapted.phase_frames, adapted.skeleton,
+                           adapted.frame_rate, cycles, objective)
 
 
 def performer_recordings(name: str) -> tuple:
@@ -438,3 +464,53 @@ def performer_recordings(name: str) -> tuple:
 
     performer = performer_of(name)
     return tuple(trial for trial in WALKING_TRIALS if performer_of(trial) == performer)
+
+
+def repeated_cycle(positions, cycles) -> np.ndarray:
+    """A recorded gait cycle walked ``cycles`` times: each repeat moved on by the cycle's travel.
+
+    The travel of a cycle of F frames is the root's displacement from its first frame to its last
+    times ``F / (F - 1)`` (the next cycle starts one frame after the last), across the ground.
+
+    Parameters
+    ----------
+    positions : array_like, shape (F, J, 3)
+        One gait cycle, root first (a :class:`~walkfit.reference.ReferenceWalk`'s positions).
+    cycles : int
+
+    Returns
+    -------
+    ndarray, shape (cycles * F, J, 3)
+
+    Examples
+    --------
+    >>> cycle = np.zeros((4, 1, 3))
+    >>> cycle[:, 0, 2] = [0.0, 0.1, 0.2, 0.3]
+    >>> repeated_cycle(cycle, 2)[:, 0, 2].round(3).tolist()
+    [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]
+    """
+    pos = check_array(positions, "positions", shape=("F", "J", 3))
+    cycles = check_integer(cycles, "cycles", min_val=1, max_val=1000)
+    frames = len(pos)
+    travel = (pos[-1, 0] - pos[0, 0]) * frames / max(frames - 1, 1)
+    travel[1] = 0.0
+    return (pos[None] + np.arange(cycles)[:, None, None, None] * travel).reshape(-1, *pos.shape[1:])
+
+
+def nearest_recording(speed: float, references):
+    """The reference walk whose speed (:func:`walkfit.adaptation.walk_gait`) is nearest `speed`.
+
+    Parameters
+    ----------
+    speed : float
+        m/s.
+    references : iterable of ReferenceWalk
+
+    Returns
+    -------
+    ReferenceWalk or None
+        None when `references` is empty.
+    """
+    from walkfit.adaptation import walk_gait
+
+    return min(references, key=lambda ref: abs(walk_gait(ref).speed - speed), default=None)

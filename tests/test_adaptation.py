@@ -283,3 +283,22 @@ def test_a_pair_comparison_reports_every_candidate_as_its_own_objective(clips):
     assert pair.table.loc[CANDIDATES[3], "objective"] == pytest.approx(carried)
     assert pair.ratio_to_floor == pytest.approx(
         pair.table.loc["adapted", "objective"] / floor.fun)
+
+
+def test_exact_speed_makes_the_generated_walk_move_at_the_requested_speed(synthetic):
+    g = walk_gait(synthetic)
+    request = WalkRequest(g.speed * 1.2)
+    kept = adapt_walk(synthetic.hidden_vector, request, synthetic, repair_evaluations=0)
+    exact = adapt_walk(synthetic.hidden_vector, request, synthetic, repair_evaluations=0,
+                       exact_speed=True)
+    # whole frames round the step's duration: the speed is exact to a frame's share of a step
+    assert exact.speed == pytest.approx(request.speed, rel=1 / exact.phase_frames.step_frames)
+    ratio = synthetic.hidden_vector[0] / g.step_length
+    assert kept.speed == pytest.approx(request.speed * ratio, rel=1 / kept.phase_frames.step_frames)
+
+
+def test_a_request_beyond_the_models_range_is_refused_naming_the_attribute(synthetic):
+    g = walk_gait(synthetic)
+    with pytest.raises(InputError, match="step_length = .* outside its range"):
+        adapt_walk(synthetic.hidden_vector, WalkRequest(1.0, step_length=1.95), synthetic)
+    assert g.leg_length < 1.0

@@ -56,7 +56,7 @@ from walkfit.fitting.objective import DEFAULT_WEIGHTS, GROUP_JOINTS, GROUPS, Wal
 from walkfit.generator import generate_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import Skeleton, limb_lengths
-from walkfit.validation import check_array, check_instance, check_integer, check_scalar
+from walkfit.validation import check_array, check_bool, check_instance, check_integer, check_scalar
 from walkfit.walk_model import stance_reach
 
 #: Standard gravity (m/s^2), for Froude-normalised speeds.
@@ -374,7 +374,9 @@ class AdaptedWalk:
 
     @property
     def speed(self) -> float:
-        """The generated walk's speed (m/s): its step length attribute per step duration."""
+        """The generated walk's speed (m/s): its step length attribute per step duration (the
+        request's speed times the source fit's ratio of that attribute to its travel per step,
+        unless ``adapt_walk(..., exact_speed=True)``)."""
         return float(self.full_vector[0]) * self.frame_rate / self.phase_frames.step_frames
 
     def positions(self, frames=None) -> np.ndarray:
@@ -457,7 +459,7 @@ def _reachable(vector, model, phase_frames, skeleton, frame_rate, evaluations):
 
 def adapt_walk(vector, request: WalkRequest, source, *, model: ModelSpec | None = None,
                rule: GaitRule | None = None, skeleton: Skeleton | None = None,
-               repair_evaluations: int = REPAIR_EVALUATIONS) -> AdaptedWalk:
+               repair_evaluations: int = REPAIR_EVALUATIONS, exact_speed: bool = False) -> AdaptedWalk:
     """The fitted walk ``vector`` of ``source`` directed to ``request`` by the gait rule.
 
     Parameters
@@ -475,6 +477,15 @@ def adapt_walk(vector, request: WalkRequest, source, *, model: ModelSpec | None 
         The skeleton the walk is put on (default the source's; lengths scale with its leg length).
     repair_evaluations : int, default REPAIR_EVALUATIONS
         Budget of the reach repair (0: none; the walk may then need clamps).
+    exact_speed : bool, default False
+        The generated walk's root advances ``step_length`` (the attribute) per step, and a fit
+        sets that attribute to the ankles' distance at heel strike, which in a recording is
+        shorter than the distance travelled per step (the rear heel has already risen): the
+        fitted 07_01 has 0.667 m against 0.738 m travelled, so by default the directed walk keeps
+        that ratio and walks about 10 % slower than asked (:attr:`AdaptedWalk.speed`). True sets
+        the step length attribute to the requested travel per step (the forward lengths and leg
+        angles follow it), so the walk of many steps moves at the requested speed, at the cost of
+        the fit's proportions.
 
     Returns
     -------
@@ -511,12 +522,22 @@ def adapt_walk(vector, request: WalkRequest, source, *, model: ModelSpec | None 
     else:
         step = rule.step_length(gait, request.speed, leg)
     k = (step / leg) / gait.relative_step
+    if check_bool(exact_speed, "exact_speed"):
+        k = step / (float(x[0]) * leg / gait.leg_length)
     step_frames = gait.frame_rate * step / request.speed
     phase_frames = _phase_frames(step_frames, rule.double_support(gait, request.speed, leg),
                                  gait.phase_frames)
     size = leg / gait.leg_length
 
     by_rule = _scaled(x, model.names, k, size, reach)
+    lower, upper = model.bounds(leg)
+    outside = np.flatnonzero((by_rule < lower) | (by_rule > upper))
+    if outside.size:
+        i = int(outside[0])
+        raise InputError(
+            f"adapt_walk: the request ({request.speed:g} m/s, {step:.3g} m per step) asks for "
+            f"{model.names[i]} = {by_rule[i]:.4g}, outside its range [{lower[i]:.4g}, {upper[i]:.4g}] "
+            f"for a leg length of {leg:.3g} m; ask for a shorter step or a lower speed")
     adapted, repaired = _reachable(by_rule, model, phase_frames, skeleton, gait.frame_rate,
                                    repair_evaluations)
     changed = [i for i in range(model.dim)

@@ -51,6 +51,22 @@ def test_clip_folder_holds_the_registry_files_byte_for_byte(cmu_dir):
         assert (len(data), sha256(data)) == (file.size, file.sha256), file.name
 
 
+def test_shipped_clips_are_the_registry_files_byte_for_byte_with_their_credits():
+    folder = samples.shipped_clip_folder()
+    assert sorted(p.name for p in folder.glob("*.bvh")) == [f.name for f in samples.SHIPPED_CLIPS]
+    for file in samples.SHIPPED_CLIPS:
+        data = (folder / file.name).read_bytes()
+        assert (len(data), sha256(data)) == (file.size, file.sha256), file.name
+    credits = (folder / "README.md").read_text(encoding="utf-8")
+    assert "mocap.cs.cmu.edu" in credits and "NSF EIA-0196217" in credits
+    assert samples.COMMITS[samples.SHIPPED_CLIPS[0].repository] in credits
+    assert sum(f.size for f in samples.SHIPPED_CLIPS) < 1.1e6
+
+
+def test_the_default_clip_is_shipped():
+    assert f"{samples.DEFAULT_CLIP}.bvh" in {f.name for f in samples.SHIPPED_CLIPS}
+
+
 class Mirror:
     """A raw-file server for a registry of two small files written by the test."""
 
@@ -145,6 +161,32 @@ def test_samples_command_prints_the_folder(mirror, tmp_path, monkeypatch, capsys
     assert main(["samples", "--list"]) == 0
     listed = capsys.readouterr().out.splitlines()
     assert [line.split("\t")[0] for line in listed] == list(mirror.files)
+
+
+def _samples_command(tmp_path, url):
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "WALKFIT_SAMPLES_URL": url}
+    return subprocess.run([sys.executable, "-m", "walkfit", "samples", "--quiet", "--cache-dir",
+                           str(tmp_path / "cache")], env=env, capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_samples_quiet_prints_only_the_folder(mirror, tmp_path, monkeypatch, capfd):
+    """At the file descriptors, so that pooch's own log handler would be seen too."""
+    monkeypatch.setenv("WALKFIT_SAMPLES_URL", mirror.url)
+    assert main(["samples", "--quiet", "--cache-dir", str(tmp_path / "cache")]) == 0
+    out, err = capfd.readouterr()
+    assert (out, err) == (f"{tmp_path / 'cache' / 'samples'}\n", "")
+    assert len(mirror.requests) == len(mirror.files)
+
+
+def test_samples_offline_prints_nothing_on_stdout_and_fails(tmp_path):
+    done = _samples_command(tmp_path, "http://127.0.0.1:9")      # nothing listens on port 9
+    assert done.returncode != 0 and done.stdout == ""
+    assert "walkfit: error:" in done.stderr and "Traceback" not in done.stderr
 
 
 def test_unknown_sample_names_and_bad_urls_are_refused(tmp_path):

@@ -10,7 +10,7 @@ from walkfit.adaptation import DEFAULT_RULE, WalkRequest, adapt_walk, walk_gait
 from walkfit.cli import main
 from walkfit.clips import resolve_clip
 from walkfit.experiments.adaptation import CANDIDATES, compare_pair, fit_walk, leave_one_out_rules
-from walkfit.extensions import parse_model
+from walkfit.extensions import ModelSpec
 from walkfit.mocap import load_motion
 
 
@@ -43,8 +43,9 @@ def test_adapt_refuses_step_length_and_cadence_together(capsys):
 
 
 def test_adapt_refuses_an_unknown_model_naming_it(capsys):
-    code, _, err = run(capsys, "adapt", "synthetic:1", "--speed", "1.2", "--model", "wings")
-    assert code == 2 and "wings" in err
+    with pytest.raises(SystemExit) as exit_info:
+        main(["adapt", "synthetic:1", "--speed", "1.2", "--model", "wings"])
+    assert exit_info.value.code == 2 and "wings" in capsys.readouterr().err
 
 
 def test_adapt_json_is_the_library_adaptation(capsys):
@@ -55,7 +56,7 @@ def test_adapt_json_is_the_library_adaptation(capsys):
     from walkfit.fitting import synthetic_reference
 
     ref = synthetic_reference(seed=1)
-    model = parse_model("arm_lag")
+    model = ModelSpec(["arm_lag"])
     fit = fit_walk(ref, model, evaluations=60, seed=0)
     ad = adapt_walk(fit.x, WalkRequest(1.5, cadence=118), ref, model=model, rule=DEFAULT_RULE)
     assert rep["source_objective"] == fit.fun
@@ -83,7 +84,7 @@ def test_adapt_to_a_target_gives_the_table_numbers(capsys, clip_folder):
     assert code == 0
     rep = json.loads(out)
     source, target = (resolve_clip(n, folders=[clip_folder]) for n in ("08_04", "08_01"))
-    model = parse_model("all")
+    model = ModelSpec("all")
     kinds = [c["request"]["kind"] for c in rep["comparisons"]]
     assert kinds == ["speed", "speed+step"]
     refs = [resolve_clip(n, folders=[clip_folder]) for n in ("07_01", "07_05", "07_12", "08_01", "08_04")]

@@ -262,7 +262,7 @@ class ModelSpec:
 
     @property
     def name(self) -> str:
-        """``'paper'``, ``'all'`` or the extensions' names joined by commas (:func:`parse_model`)."""
+        """``'paper'``, ``'all'`` or the extensions' names joined by commas (what ``--model`` takes)."""
         if self.is_paper:
             return "paper"
         if len(self.extensions) == len(EXTENSIONS):
@@ -318,27 +318,6 @@ class ModelSpec:
 #: The paper's model: the 14 attributes of Table 1.
 PAPER_MODEL = ModelSpec()
 
-
-def parse_model(text: str) -> ModelSpec:
-    """The model a name gives: ``'paper'``, ``'all'`` or extension names joined by commas.
-
-    Examples
-    --------
-    >>> parse_model("paper").is_paper, parse_model("all").dim, parse_model("torso_lean,arm_lag").name
-    (True, 28, 'arm_lag,torso_lean')
-    >>> try:
-    ...     parse_model("arms,torso_lean")
-    ... except InputError as error:
-    ...     print(str(error)[:48])
-    extensions: unknown extension(s) ['arms']; known
-    """
-    if not isinstance(text, str) or not text.strip():
-        raise InputTypeError(f"model must be 'paper', 'all' or extension names joined by commas, "
-                             f"got {text!r}")
-    text = text.strip()
-    if text == "paper":
-        return PAPER_MODEL
-    return ModelSpec("all" if text == "all" else [part.strip() for part in text.split(",")])
 
 #: The extensions that pay: all seven. Left out of the full model, each raises the best objective
 #: by 10 % or more on at least two of the eight walking clips (the ablation, ``scripts/ablation.py``;

@@ -92,13 +92,12 @@ def _adapt(args) -> int:
     from walkfit.cli.fit import load_target
     from walkfit.errors import InputError
     from walkfit.experiments.adaptation import REQUESTS, compare_pair, fit_walk
-    from walkfit.extensions import parse_model
 
     if args.speed is None and args.to is None:
         raise InputError("adapt: give --speed V (m/s), or --to TARGET to take the target's speed")
     if args.speed is None and (args.step_length is not None or args.cadence is not None):
         raise InputError("adapt: --step-length and --cadence need --speed")
-    model = parse_model(args.model)
+    model = args.model
     source = load_target(args.source)
     target = load_target(args.to) if args.to is not None else None
     source_fit = fit_walk(source, model, evaluations=args.evaluations, seed=args.seed)
@@ -144,6 +143,7 @@ def _adapt(args) -> int:
 def register(subparsers) -> None:
     """Add the ``adapt`` subcommand."""
     from walkfit.adaptation import CADENCE_RANGE, SPEED_RANGE, STEP_RANGE
+    from walkfit.cli.fit import parse_model
 
     p = subparsers.add_parser(
         "adapt", help="direct a fitted walk to a new speed and stride",
@@ -162,7 +162,7 @@ def register(subparsers) -> None:
     stride.add_argument("--cadence", type=number(float, above=0), default=None,
                         help=f"steps per minute, in [{CADENCE_RANGE[0]:g}, {CADENCE_RANGE[1]:g}] "
                              "(default: the gait rule's)")
-    p.add_argument("--model", default="paper",
+    p.add_argument("--model", type=parse_model, default="paper", metavar="paper|all|NAME[,NAME...]",
                    help="'paper' (default), 'all' (every extension) or extension names joined by "
                         "commas")
     p.add_argument("--to", metavar="TARGET", default=None,

@@ -27,6 +27,8 @@ PAGES = [
     st.Page("app_pages/schedules.py", title="Cooling schedules", icon=":material/thermostat:",
             url_path="schedules"),
     st.Page("app_pages/fit.py", title="Fit", icon=":material/model_training:", url_path="fit"),
+    st.Page("app_pages/direct.py", title="Direct the walk", icon=":material/directions_run:",
+            url_path="direct"),
     st.Page("app_pages/misses.py", title="What the model misses", icon=":material/troubleshoot:",
             url_path="misses"),
     st.Page("app_pages/experiments.py", title="Experiments", icon=":material/science:",

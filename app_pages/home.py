@@ -88,5 +88,7 @@ st.page_link("app_pages/mocap.py", label="Mocap and key frames: from a clip to a
 st.page_link("app_pages/schedules.py", label="Cooling schedules: how annealing decides",
              icon=":material/thermostat:")
 st.page_link("app_pages/fit.py", label="Fit: run the search and watch it", icon=":material/model_training:")
+st.page_link("app_pages/direct.py", label="Direct the walk: the fitted walk at a new speed and stride",
+             icon=":material/directions_run:")
 st.page_link("app_pages/experiments.py", label="Experiments: the paper's Table 2 and more",
              icon=":material/science:")

@@ -1,0 +1,116 @@
+"""The "Direct the walk" page under ``streamlit.testing.v1.AppTest``: it directs the fitted walk
+to the sliders' speed and stride, walks it for the cycles asked, beside the performer's recording
+at the nearest speed, and takes its fitted walk from each of its sources."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from test_app_pages import figure, open_clip_page, open_page
+from walkfit.adaptation import WalkRequest, adapt_walk, adapted_objective, walk_gait
+from walkfit.fitting import WalkObjective, fit_least_squares
+from walkfit.many_steps import directed_walk
+from walkfit.mocap import load_reference, read_bvh
+from walkfit.plotting.skeleton3d import sample_frames
+
+PAGE = "app_pages/direct.py"
+
+
+def _metrics(at) -> dict:
+    return {m.label: m.value for m in at.metric}
+
+
+def _expected_walk(cmu_dir, clip, speed, cycles, step_length=None):
+    """The walk the page should show: the fit it runs here (least squares, 500 evaluations), directed."""
+    from ui.direct import HERE_EVALUATIONS
+
+    ref = load_reference(cmu_dir / f"{clip}.bvh")
+    objective = WalkObjective(ref)
+    x = fit_least_squares(objective, objective.default_vector(), max_nfev=HERE_EVALUATIONS, seed=0).x
+    adapted = adapt_walk(x, WalkRequest(speed, step_length=step_length), ref, repair_evaluations=0)
+    return adapted, directed_walk(adapted, cycles)
+
+
+def _red_forward(fig, frame) -> np.ndarray:
+    """The directed walker's joints' forward coordinate (plot x) at an animation frame."""
+    return np.asarray(fig["frames"][frame]["data"][1]["x"], dtype=float)
+
+
+@pytest.mark.data
+def test_direct_page_walks_the_fit_at_the_speed_asked_beside_the_nearest_recording(cmu_dir, monkeypatch):
+    at = open_clip_page(PAGE, "07_01", cmu_dir, monkeypatch)
+    assert at.title[0].value == "Direct the walk"
+    speed = at.slider(key="direct_speed")
+    ref = load_reference(cmu_dir / "07_01.bvh")
+    assert speed.value == pytest.approx(round(walk_gait(ref).speed * 20) / 20)
+    speed.set_value(1.8).run()
+    assert not at.exception, [e.value for e in at.exception]
+    adapted, walk = _expected_walk(cmu_dir, "07_01", 1.8, 4)
+    fig = figure(at, "direct_chart")
+    idx, _ = sample_frames(walk.n_frames, walk.frame_rate, 30.0)
+    assert len(fig["frames"]) == len(idx)
+    for k in (0, len(idx) // 2, len(idx) - 1):
+        np.testing.assert_allclose(_red_forward(fig, k), walk.positions[idx[k], :, 2], atol=1e-4)
+    names = [t.get("name") for t in fig["data"]]
+    # 07_12 walks at 1.96 m/s, the performer's recording nearest 1.8 (07_01: 1.36, 07_05: 1.0)
+    assert "directed walk" in names and "recording 07_12" in names
+    target = load_reference(cmu_dir / "07_12.bvh")
+    shown = adapted.vector.copy()
+    shown[:14] = walk.attributes.to_vector()
+    rms = adapted_objective(adapted, target).rms_cm(shown)["all"]
+    assert _metrics(at)["Error against 07_12 (1.96 m/s)"] == f"{rms:.1f} cm"
+    assert _metrics(at)["Step length"] == f"{adapted.step_length:.2f} m"
+
+
+@pytest.mark.data
+def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
+    at = open_clip_page(PAGE, "08_01", cmu_dir, monkeypatch)
+    assert at.slider(key="direct_step").disabled
+    at.toggle(key="direct_own_stride").set_value(True).run()
+    at.slider(key="direct_step").set_value(0.9).run()
+    at.slider(key="direct_cycles").set_value(2).run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert _metrics(at)["Step length"] == "0.90 m"
+    speed = at.slider(key="direct_speed").value
+    adapted, walk = _expected_walk(cmu_dir, "08_01", speed, 2, step_length=0.9)
+    assert adapted.step_length == 0.9 and walk.cycles == 2
+    fig = figure(at, "direct_chart")
+    idx, _ = sample_frames(walk.n_frames, walk.frame_rate, 30.0)
+    assert len(fig["frames"]) == len(idx)
+    np.testing.assert_allclose(_red_forward(fig, len(idx) - 1), walk.positions[idx[-1], :, 2], atol=1e-4)
+    labels = [d.proto.label for d in at.get("download_button")]
+    assert labels == ["Download the walk (BVH, 2 cycles)"]
+    from ui.direct import bvh_text
+
+    assert read_bvh(bvh_text(walk), name="walk.bvh").n_frames == walk.n_frames
+
+
+def test_direct_page_without_a_recording_of_the_performer():
+    at = open_page(PAGE)                      # the synthetic walk: no recording to compare with
+    assert not at.exception, [e.value for e in at.exception]
+    assert any("no other recording" in c.value for c in at.caption)
+    fig = figure(at, "direct_chart")
+    assert [t.get("name") for t in fig["data"]].count("directed walk") == 1
+    assert "recording" not in " ".join(str(t.get("name")) for t in fig["data"])
+
+
+@pytest.mark.data
+def test_direct_page_sources_the_fit_page_run_and_the_stored_fit(cmu_dir, monkeypatch):
+    at = open_clip_page(PAGE, "07_05", cmu_dir, monkeypatch)
+    at.segmented_control(key="direct_source").set_value("the Fit page's last run").run()
+    assert any("no such fit" in i.value for i in at.info)
+    at.switch_page("app_pages/fit.py").run()
+    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.slider(key="max_nfev").set_value(100)
+    at.button[0].click().run()
+    record = at.session_state["_wf_fit_result"]
+    at.switch_page(PAGE).run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert any("the Fit page's run" in c.value and f"{record.result.fun:.4g}" in c.value for c in at.caption)
+    at.segmented_control(key="direct_source").set_value("the stored best fit").run()
+    from ui.misses import stored_fit
+    from walkfit.extensions import PAPER_MODEL
+
+    stored = stored_fit(at.session_state["_wf_reference"], PAPER_MODEL)
+    assert stored is not None
+    assert any(f"stored best fit (objective {stored[1]:.4g})" in c.value for c in at.caption)

@@ -302,3 +302,18 @@ def test_a_request_beyond_the_models_range_is_refused_naming_the_attribute(synth
     with pytest.raises(InputError, match="step_length = .* outside its range"):
         adapt_walk(synthetic.hidden_vector, WalkRequest(1.0, step_length=1.95), synthetic)
     assert g.leg_length < 1.0
+
+
+@pytest.mark.slow
+def test_the_results_pages_table_is_what_compare_pair_measures(clips):
+    """docs/RESULTS.md, "Directing the walk": a row of the extended model's speed+step table."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "RESULTS.md").read_text(encoding="utf-8")
+    section = text.split("#### model: all; request: speed+step", 1)[1]
+    row = next(line for line in section.splitlines() if line.startswith("| 08_04 | 08_01 |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    pair = compare_pair(clips["08_04"], clips["08_01"], ALL, request="speed+step")
+    measured = [f"{pair.table.loc[name, 'objective']:.3f}" for name in CANDIDATES]
+    assert cells[2:7] == measured
+    assert cells[7] == f"{pair.ratio_to_floor:.3f}"

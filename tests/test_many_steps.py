@@ -14,6 +14,7 @@ import bvhio
 import numpy as np
 import pytest
 
+from conftest import clip_files
 from walkfit.adaptation import WalkRequest, adapt_walk, walk_gait
 from walkfit.attributes import PhaseFrames, default_attributes
 from walkfit.bezier import ankle_path_control_points, cubic_bezier
@@ -164,8 +165,9 @@ def _adapted(folder, source, target):
                       skeleton=target_ref.skeleton), target_ref
 
 
+# the pairs of the clip folder's BVH (offline: the shipped ones, so subject 08 has none)
 PAIRS = [(s, t) for first in ("07_01", "08_01") for s in performer_recordings(first)
-         for t in performer_recordings(first) if s != t]
+         for t in performer_recordings(first) if s != t and {f"{s}.bvh", f"{t}.bvh"} <= set(clip_files())]
 
 
 @pytest.mark.data

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from test_app_pages import figure, open_clip_page, open_page
-from test_mocap_clips import available
 from walkfit.adaptation import WalkRequest, adapt_walk, adapted_objective, walk_gait
 from walkfit.fitting import WalkObjective, fit_least_squares
 from walkfit.many_steps import directed_walk
@@ -65,8 +64,7 @@ def test_direct_page_walks_the_fit_at_the_speed_asked_beside_the_nearest_recordi
 
 @pytest.mark.data
 def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
-    clip = available("08_01.bvh", "08_07.bvh")[:-4]
-    at = open_clip_page(PAGE, clip, cmu_dir, monkeypatch)
+    at = open_clip_page(PAGE, "08_01", cmu_dir, monkeypatch)
     assert at.slider(key="direct_step").disabled
     at.toggle(key="direct_own_stride").set_value(True).run()
     at.slider(key="direct_step").set_value(0.9).run()
@@ -74,7 +72,7 @@ def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
     assert not at.exception, [e.value for e in at.exception]
     assert _metrics(at)["Step length"] == "0.90 m"
     speed = at.slider(key="direct_speed").value
-    adapted, walk = _expected_walk(cmu_dir, clip, speed, 2, step_length=0.9)
+    adapted, walk = _expected_walk(cmu_dir, "08_01", speed, 2, step_length=0.9)
     assert adapted.step_length == 0.9 and walk.cycles == 2
     fig = figure(at, "direct_chart")
     idx, _ = sample_frames(walk.n_frames, walk.frame_rate, 30.0)

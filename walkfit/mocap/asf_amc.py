@@ -23,7 +23,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from walkfit.errors import MocapFormatError
-from walkfit.mocap.motion import Motion, read_text_source
+from walkfit.mocap.motion import Motion, first_lines, read_text_source
 from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
 from walkfit.validation import check_positive
@@ -167,7 +167,7 @@ def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
     (('shin',), (('rx',),), -0.254)
     """
     fixed_scale = scale_option(scale)
-    text, where = read_text_source(source, name)
+    text, where = read_text_source(source, name, sniff=sniff_asf)
     lines = text.splitlines()
     asf = _read_asf_sections(lines, where)
     _check_asf_complete(asf, len(lines))
@@ -184,6 +184,32 @@ def read_asf(source, name=None, scale="auto") -> AsfSkeleton:
         root_axis=root_axis, root_position=np.asarray(asf.root.get("position", [0, 0, 0])) * metres,
         degrees=asf.degrees, scale=metres, source=where,
     )
+
+
+def sniff_asf(prefix: str):
+    """Whether a file's first bytes can start an ASF file: its first line that is not a ``#``
+    comment is a ``:`` keyword (``:version``, ``:name``, ``:units`` ...).
+
+    Returns
+    -------
+    tuple of (int, str) or None
+        The line and the reason it cannot, or None.
+
+    Examples
+    --------
+    >>> sniff_asf("# a comment\\n:version 1.10\\n") is None
+    True
+    >>> sniff_asf("hello\\n")
+    (1, "not an ASF file: expected a ':' keyword such as ':version' or ':units', got 'hello'")
+    """
+    for number, line in first_lines(prefix):
+        if line.startswith("#"):
+            continue
+        if not line.startswith(":"):
+            return number, (f"not an ASF file: expected a ':' keyword such as ':version' or "
+                            f"':units', got {line[:30]!r}")
+        return None
+    return None
 
 
 @dataclass
@@ -447,7 +473,7 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
     frame_rate = check_positive(frame_rate, "frame_rate")
     if not isinstance(asf, AsfSkeleton):
         asf = read_asf(asf)
-    text, where = read_text_source(source, name)
+    text, where = read_text_source(source, name, sniff=sniff_amc)
     lines = text.splitlines()
     layout = _amc_layout(asf)
     frames = _AmcFrames(asf, layout, where)
@@ -455,6 +481,31 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
         frames.read_line(raw.strip(), lineno)
     data = frames.finish(len(lines))
     return _amc_motion(asf, layout, data, frames.degrees, frame_rate, where)
+
+
+def sniff_amc(prefix: str):
+    """Whether a file's first bytes can start an AMC file: after ``#`` comments and ``:`` headers,
+    a frame number.
+
+    Returns
+    -------
+    tuple of (int, str) or None
+        The line and the reason it cannot, or None.
+
+    Examples
+    --------
+    >>> sniff_amc("#!OML:ASF x.ASF\\n:FULLY-SPECIFIED\\n:DEGREES\\n1\\nroot 0 0 0\\n") is None
+    True
+    >>> sniff_amc("#!OML:ASF x.ASF\\nhello world\\n")
+    (2, "not an AMC file: expected a frame number, got 'hello world'")
+    """
+    for number, line in first_lines(prefix):
+        if line.startswith(("#", ":")):
+            continue
+        if not is_count(line.split()[0]):
+            return number, f"not an AMC file: expected a frame number, got {line[:30]!r}"
+        return None
+    return None
 
 
 def _amc_layout(asf: AsfSkeleton) -> dict:

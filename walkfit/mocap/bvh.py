@@ -24,7 +24,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from walkfit.errors import MocapFormatError
-from walkfit.mocap.motion import Motion, read_text_source
+from walkfit.mocap.motion import Motion, first_lines, read_text_source
 from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
 
@@ -142,7 +142,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     [-1.0, 1.0, 0.0]
     """
     scale_value = scale_option(scale)
-    text, where = read_text_source(source, name)
+    text, where = read_text_source(source, name, sniff=sniff_bvh)
     lines = text.splitlines()
     names, parents, offsets, channels, motion_line = _parse_hierarchy(lines, where)
     n_channels = sum(len(c) for c in channels)
@@ -165,6 +165,28 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     src = f"file:{where}" if not where.startswith("<") else where
     return Motion(skeleton, root_positions, rotations, frame_rate_from_time(frame_time), src, extra)
 
+
+
+def sniff_bvh(prefix: str):
+    """Whether a file's first bytes can start a BVH file: its first word is ``HIERARCHY``.
+
+    Returns
+    -------
+    tuple of (int, str) or None
+        The line and the reason it cannot, or None (blank prefixes pass: the reader names them).
+
+    Examples
+    --------
+    >>> sniff_bvh("HIERARCHY\\nROOT Hips\\n") is None
+    True
+    >>> sniff_bvh("\\nhello world\\n")
+    (2, "expected 'HIERARCHY' at the start of a BVH file, got 'hello'")
+    """
+    for number, line in first_lines(prefix, limit=1):
+        word = line.split()[0]
+        if word.upper() != "HIERARCHY":
+            return number, f"expected 'HIERARCHY' at the start of a BVH file, got {word[:30]!r}"
+    return None
 
 
 def _apply_channels(data: np.ndarray, channels, offsets: np.ndarray):

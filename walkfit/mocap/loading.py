@@ -63,7 +63,7 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         head = source[:64]
         if isinstance(head, (bytes, bytearray)):
             head = head.decode("utf-8", "replace")
-        suffix = ".bvh" if head.lstrip().upper().startswith("HIERARCHY") else ".amc"
+        suffix = ".bvh" if head.lstrip("\ufeff \t\r\n").upper().startswith("HIERARCHY") else ".amc"
         guessed = True
     where = label if is_path else f"<upload {name}>" if name else "<text>"
     if suffix == ".bvh":

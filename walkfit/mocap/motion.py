@@ -120,7 +120,43 @@ class Motion:
                       self.source, tr)
 
 
-def read_text_source(source, name=None) -> tuple[str, str]:
+#: How much of a file :func:`read_text_source` reads to tell whether it is the expected format.
+SNIFF_BYTES = 4096
+_BOM = "\ufeff"
+
+
+def _sniff(prefix, sniff, where) -> None:
+    """Refuse content whose first bytes (or characters) ``sniff`` says are not its format."""
+    if sniff is None:
+        return
+    if isinstance(prefix, bytes):
+        if b"\x00" in prefix:
+            raise MocapFormatError(where, None, "binary data (NUL bytes): not a text motion file")
+        prefix = prefix.decode("utf-8", errors="replace")
+    refusal = sniff(prefix.removeprefix(_BOM))
+    if refusal is not None:
+        raise MocapFormatError(where, *refusal)
+
+
+def first_lines(prefix: str, limit: int = 64):
+    """The non-blank lines of a file's prefix as (1-based line, stripped text), at most
+    ``limit`` (the sniffers read only their first words, which a cut-off last line keeps).
+
+    Examples
+    --------
+    >>> list(first_lines("a\\n\\n b \\nc", limit=2))
+    [(1, 'a'), (3, 'b')]
+    """
+    found = 0
+    for number, line in enumerate(prefix.splitlines(), start=1):
+        if line.strip():
+            yield number, line.strip()
+            found += 1
+            if found >= limit:
+                return
+
+
+def read_text_source(source, name=None, sniff=None) -> tuple[str, str]:
     """The text of a path-or-text reader argument, and the name to use in error messages.
 
     Parameters
@@ -131,18 +167,24 @@ def read_text_source(source, name=None) -> tuple[str, str]:
     name : str or None
         The display name of content given as text (e.g. an uploaded file's name); errors then
         say ``'<upload NAME>'``. Ignored for paths, which are named by themselves.
+    sniff : callable or None
+        ``sniff(prefix) -> (line, reason) or None``: given the first :data:`SNIFF_BYTES` of the
+        content (decoded, byte-order mark removed), the line and the reason it is not this
+        format, or None. A file is refused on that reason after reading only its prefix, so junk
+        costs no memory.
 
     Returns
     -------
     text : str
-        The content, decoded as UTF-8 (undecodable bytes replaced).
+        The content, decoded as UTF-8 (undecodable bytes replaced), without a leading UTF-8
+        byte-order mark (some Windows tools write one).
     where : str
         The path, ``'<upload NAME>'`` or ``'<text>'``.
 
     Raises
     ------
     MocapFormatError
-        When the file cannot be read, is empty or holds binary data (NUL bytes).
+        When the file cannot be read, is empty, holds binary data (NUL bytes) or fails ``sniff``.
     InputTypeError
         When ``source`` is neither a path, bytes nor text.
 
@@ -154,14 +196,19 @@ def read_text_source(source, name=None) -> tuple[str, str]:
     if isinstance(source, (bytes, bytearray, memoryview)):
         data = bytes(source)
         where = f"<upload {name}>" if name else "<text>"
+        _sniff(data[:SNIFF_BYTES], sniff, where)
     elif isinstance(source, str) and ("\n" in source or "\r" in source):
         data = None
-        text = source
+        text = source.removeprefix(_BOM)
         where = f"<upload {name}>" if name else "<text>"
+        _sniff(text[:SNIFF_BYTES], sniff, where)
     elif isinstance(source, (str, Path)) or hasattr(source, "__fspath__"):
         where = str(source)
         try:
-            data = Path(source).read_bytes()
+            with open(source, "rb") as handle:
+                _sniff(handle.read(SNIFF_BYTES), sniff, where)
+                handle.seek(0)
+                data = handle.read()
         except OSError as exc:
             raise MocapFormatError(where, None, f"cannot read the file: {exc.strerror or exc}") from exc
     else:
@@ -169,7 +216,7 @@ def read_text_source(source, name=None) -> tuple[str, str]:
     if data is not None:
         if b"\x00" in data:
             raise MocapFormatError(where, None, "binary data (NUL bytes): not a text motion file")
-        text = data.decode("utf-8", errors="replace")
+        text = data.decode("utf-8", errors="replace").removeprefix(_BOM)
     if not text.strip():
         raise MocapFormatError(where, None, "the file is empty")
     return text, where

@@ -6,8 +6,11 @@ The contract follows scikit-learn's (``sklearn.utils.check_scalar``):
 * a parameter of the right type but a wrong **value** (out of range, an unknown option, a bad
   shape, a name that resolves to nothing) raises :class:`InputError`, which is a ``ValueError``;
 * a file that cannot be read raises :class:`MocapFormatError` (an :class:`InputError` with the
-  file and line), a clip without a full walking cycle :class:`GaitDetectionError`, a failed
-  download :class:`DownloadError`.
+  file and line), a clip without a full walking cycle :class:`GaitDetectionError`, a clip that
+  reads but is no human walk (its body, speed, units or frame rate outside human ranges, or a
+  run) :class:`ImplausibleClipError`, a failed download :class:`DownloadError`;
+* input that is accepted but suspicious (an AMC read with another subject's ASF) gives a
+  :class:`SkeletonMismatchWarning`, which the command line and the app show.
 
 All of them are :class:`WalkfitError`, so the app and the command line catch that one class and
 show its message; code that expects the standard library's types (``except ValueError``) keeps
@@ -55,6 +58,14 @@ class MocapFormatError(InputError):
 
 class GaitDetectionError(InputError):
     """Gait key frames could not be found in a clip (e.g. it holds no full walking cycle)."""
+
+
+class ImplausibleClipError(InputError):
+    """A clip reads, but is not a human walk (:mod:`walkfit.mocap.plausibility` names the quantity)."""
+
+
+class SkeletonMismatchWarning(UserWarning):
+    """A motion is read with a skeleton that seems to be another subject's."""
 
 
 class DownloadError(WalkfitError):

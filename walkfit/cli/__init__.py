@@ -10,9 +10,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
 
 from walkfit import __version__
-from walkfit.errors import WalkfitError
+from walkfit.errors import SkeletonMismatchWarning, WalkfitError
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
 COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "experiments", "samples")
@@ -37,7 +38,18 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", SkeletonMismatchWarning)
+            warnings.showwarning = _show_warning
+            return int(args.func(args) or 0)
     except WalkfitError as exc:
         print(f"walkfit: error: {exc}", file=sys.stderr)
         return 2
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """walkfit's own warnings as one line, ``walkfit: warning: ...``; others as Python shows them."""
+    if issubclass(category, SkeletonMismatchWarning):
+        print(f"walkfit: warning: {message}", file=sys.stderr)
+    else:
+        sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))

@@ -480,6 +480,7 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
     for lineno, raw in enumerate(lines, start=1):
         frames.read_line(raw.strip(), lineno)
     data = frames.finish(len(lines))
+    _check_angles(asf, layout, data, frames.degrees, where)
     return _amc_motion(asf, layout, data, frames.degrees, frame_rate, where)
 
 
@@ -602,6 +603,23 @@ class _AmcFrames:
                 self.where, lineno, f"frame {self.frame_no} (line {self.frame_line}) has no line for "
                 f"bone(s) {', '.join(missing[:5])}{' ...' if len(missing) > 5 else ''}")
         self.rows.append(self.current)
+
+
+def _check_angles(asf, layout, data, degrees, where) -> None:
+    """Rotation dofs within :mod:`~walkfit.mocap.plausibility`'s ``'channel angle'`` range."""
+    from walkfit.mocap.plausibility import HUMAN_RANGES
+
+    limit = HUMAN_RANGES["channel angle"].high * (1.0 if degrees else np.pi / 180)
+    dofs = {"root": asf.root_order, **{b: asf.dofs[k] for k, b in enumerate(asf.bones)}}
+    for bone, (start, count) in layout.items():
+        rot = [start + k for k, d in enumerate(dofs[bone]) if d in _ROT_DOFS]
+        big = np.abs(data[:, rot]) > limit
+        if big.any():
+            frame, k = np.argwhere(big)[0]
+            raise MocapFormatError(
+                where, None, f"frame {frame + 1}: bone {bone!r} has a rotation of "
+                f"{data[frame, rot[k]]:g}; rotation dofs must stay within +-{limit:g} "
+                f"{'degrees' if degrees else 'radians'}")
 
 
 def _dof_rotation(values, dofs, degrees):

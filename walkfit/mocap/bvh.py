@@ -152,6 +152,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     parents = np.asarray(parents, dtype=int)
     if scale_value is None:
         scale_value = guess_scale(offsets, parents)
+    _check_angles(data, channels, motion_line, where)
     rotations, translations, moved = _apply_channels(data, channels, offsets)
     translations *= scale_value
     root_positions = translations[:, 0].copy()
@@ -165,6 +166,23 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     src = f"file:{where}" if not where.startswith("<") else where
     return Motion(skeleton, root_positions, rotations, frame_rate_from_time(frame_time), src, extra)
 
+
+
+def _check_angles(data, channels, motion_line, where) -> None:
+    """Rotation channels within :mod:`~walkfit.mocap.plausibility`'s ``'channel angle'`` range."""
+    from walkfit.mocap.plausibility import HUMAN_RANGES
+
+    rot = np.array([kind == "rot" for chans in channels for kind, _ in chans], dtype=bool)
+    if not rot.any():
+        return
+    limit = HUMAN_RANGES["channel angle"].high
+    big = np.abs(data[:, rot]) > limit
+    if big.any():
+        frame, k = np.argwhere(big)[0]
+        value = data[frame, np.flatnonzero(rot)[k]]
+        raise MocapFormatError(
+            where, motion_line + 4 + frame, f"frame {frame + 1} has a rotation of {value:g} "
+            f"degrees; rotation channels must stay within +-{limit:g} degrees")
 
 
 def sniff_bvh(prefix: str):

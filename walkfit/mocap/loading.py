@@ -19,6 +19,10 @@ from walkfit.mocap.cmu import find_asf
 from walkfit.mocap.heading import normalise_heading, yaw_to_forward
 from walkfit.mocap.keyframes import GaitCycle, GaitEvents, cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
+from walkfit.mocap.plausibility import (
+    check_asf_units, check_gait, check_motion_body, check_walk_body, measure_gait,
+    warn_if_other_subject,
+)
 from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions
 from walkfit.reference import ReferenceWalk
 from walkfit.skeleton import loa1_skeleton
@@ -85,6 +89,8 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
                     where, None, "an AMC clip needs its ASF skeleton: none found beside it "
                     "(looked for <subject>.asf, e.g. 07.asf for 07_05.amc); pass asf=")
         skeleton = asf if not isinstance(asf, (str, Path, bytes, bytearray)) else read_asf(asf)
+        check_asf_units(skeleton)
+        warn_if_other_subject(label or where, skeleton)
         return read_amc(source, skeleton, name=name, frame_rate=frame_rate)
     if suffix == ".asf":
         raise MocapFormatError(where, None, "an ASF file holds a skeleton, not a motion: load its .amc")
@@ -114,7 +120,8 @@ class ClipGait(NamedTuple):
 
 
 def clip_gait(motion: Motion, overrides=None, cycle=None) -> ClipGait:
-    """Normalise a clip's heading, take its LOA1 positions, detect its gait events, cut a cycle.
+    """Normalise a clip's heading, take its LOA1 positions, detect its gait events, cut a cycle;
+    refuse a clip that is no human walk (:mod:`walkfit.mocap.plausibility`) on the way.
 
     Parameters
     ----------
@@ -126,12 +133,24 @@ def clip_gait(motion: Motion, overrides=None, cycle=None) -> ClipGait:
     Returns
     -------
     ClipGait
+
+    Raises
+    ------
+    ImplausibleClipError
+        A body, frame rate, speed, step or units outside human ranges, or a run.
+    GaitDetectionError
+        No complete gait cycle.
     """
+    check_motion_body(motion)
     walked = normalise_heading(motion)
     every = walked.positions()
     targets = loa1_positions(walked, every)
+    where = walked.source.removeprefix("file:")
+    check_walk_body(targets, where)
     events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
-    return ClipGait(walked, targets, events, cut_cycle(events, overrides, cycle))
+    cut = cut_cycle(events, overrides, cycle)
+    check_gait(measure_gait(targets, events.walking_speed, cut.start, cut.stop), where)
+    return ClipGait(walked, targets, events, cut)
 
 
 def reference_from_motion(motion: Motion, name: str, source=None, overrides=None,

@@ -8,9 +8,11 @@ The contract follows scikit-learn's (``sklearn.utils.check_scalar``):
 * a file that cannot be read raises :class:`MocapFormatError` (an :class:`InputError` with the
   file and line), a clip without a full walking cycle :class:`GaitDetectionError`, a clip that
   reads but is no human walk (its body, speed, units or frame rate outside human ranges, or a
-  run) :class:`ImplausibleClipError`, a failed download :class:`DownloadError`;
-* input that is accepted but suspicious (an AMC read with another subject's ASF) gives a
-  :class:`SkeletonMismatchWarning`, which the command line and the app show.
+  run) :class:`ImplausibleClipError`, a destination that cannot be written :class:`OutputError`,
+  a failed download :class:`DownloadError`;
+* input that is accepted but suspicious gives a :class:`WalkfitWarning`, which the command line
+  and the app show: an AMC read with another subject's ASF a :class:`SkeletonMismatchWarning`,
+  settings that make a search meaningless a :class:`SearchWarning`.
 
 All of them are :class:`WalkfitError`, so the app and the command line catch that one class and
 show its message; code that expects the standard library's types (``except ValueError``) keeps
@@ -64,8 +66,20 @@ class ImplausibleClipError(InputError):
     """A clip reads, but is not a human walk (:mod:`walkfit.mocap.plausibility` names the quantity)."""
 
 
-class SkeletonMismatchWarning(UserWarning):
+class WalkfitWarning(UserWarning):
+    """Base class of walkfit's warnings: input that is accepted but suspicious."""
+
+
+class SkeletonMismatchWarning(WalkfitWarning):
     """A motion is read with a skeleton that seems to be another subject's."""
+
+
+class SearchWarning(WalkfitWarning):
+    """A search's settings make it meaningless (every move accepted, too few frames sampled)."""
+
+
+class OutputError(WalkfitError):
+    """A result cannot be written where it was asked to go (names the file and the reason)."""
 
 
 class DownloadError(WalkfitError):

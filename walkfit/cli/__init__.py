@@ -13,7 +13,7 @@ import sys
 import warnings
 
 from walkfit import __version__
-from walkfit.errors import SkeletonMismatchWarning, WalkfitError
+from walkfit.errors import WalkfitError, WalkfitWarning
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
 COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "experiments", "samples")
@@ -39,7 +39,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("always", SkeletonMismatchWarning)
+            warnings.simplefilter("always", WalkfitWarning)
             warnings.showwarning = _show_warning
             return int(args.func(args) or 0)
     except WalkfitError as exc:
@@ -49,7 +49,7 @@ def main(argv=None) -> int:
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
     """walkfit's own warnings as one line, ``walkfit: warning: ...``; others as Python shows them."""
-    if issubclass(category, SkeletonMismatchWarning):
+    if issubclass(category, WalkfitWarning):
         print(f"walkfit: warning: {message}", file=sys.stderr)
     else:
         sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))

@@ -24,6 +24,14 @@ import numpy as np
 import pandas as pd
 
 from walkfit.cli.arguments import number
+from walkfit.destinations import check_destination
+from walkfit.errors import OutputError
+from walkfit.validation import check_integer, check_scalar
+
+#: Bounds of ``bench``: a measurement of at most 10 minutes (there are three), a batch whose
+#: evaluation peaks near 0.2 GB (65,536 vectors: docs/INPUTS.md).
+MAX_BENCH_SECONDS: float = 600.0
+MAX_BENCH_BATCH: int = 65_536
 
 
 def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0):
@@ -176,8 +184,8 @@ def _print_fit_report(args, ref, objective, report) -> None:
         print(rms.to_string())
         print("\nattributes:")
         print(table.to_string())
-        if args.save_bvh:
-            print(f"\nwrote {args.save_bvh}")
+        if report["bvh"]:
+            print(f"\nwrote {report['bvh']}")
         print(f"\nspeed: {report['iterations_per_second']:,.0f} iterations/s "
               f"({report['seconds']:.3f} s)")
 
@@ -185,12 +193,15 @@ def _print_fit_report(args, ref, objective, report) -> None:
 def _fit(args) -> int:
     from walkfit.fitting import WalkObjective
 
+    if args.save_bvh:
+        check_destination(args.save_bvh, "--save-bvh")
     ref = load_target(args.target, noise=args.noise, sway=args.sway)
     objective = WalkObjective(ref, sampling_period=args.sampling_period, reach=args.reach)
     x0 = objective.default_vector()
     f_before = objective(x0)
     objective.nfev = 0
     result, c, wall = _run_fit(args, objective, x0)
+    unwritten = None
     if args.save_bvh:
         from walkfit.attributes import WalkAttributes
         from walkfit.generator import generate_cycle
@@ -198,13 +209,22 @@ def _fit(args) -> int:
 
         cycle = generate_cycle(WalkAttributes.from_vector(result.x), ref.phase_frames,
                                ref.skeleton, frame_rate=ref.frame_rate)
-        write_bvh(cycle, args.save_bvh)
+        try:
+            write_bvh(cycle, args.save_bvh)
+        except OutputError as exc:   # found after the fit: print the result all the same
+            unwritten = exc
     report = _fit_report(args, ref, objective, x0, f_before, result, c, wall)
+    if unwritten is not None:
+        report["bvh"] = None
     if args.json:
         json.dump({k: v for k, v in report.items() if not k.startswith("_")}, sys.stdout, indent=2)
         print()
-        return 0
-    _print_fit_report(args, ref, objective, report)
+    else:
+        _print_fit_report(args, ref, objective, report)
+    if unwritten is not None:
+        print(f"walkfit: error: {unwritten}; the fit's result is printed above, the BVH is not "
+              "written", file=sys.stderr)
+        return 2
     return 0
 
 
@@ -214,9 +234,9 @@ def measure(seconds: float = 1.0, batch: int = 1024, seed: int = 0) -> dict:
     Parameters
     ----------
     seconds : float
-        Rough time spent on each measurement.
+        Rough time spent on each measurement, in ``(0, MAX_BENCH_SECONDS]``.
     batch : int
-        Batch size of the batched measurement.
+        Batch size of the batched measurement, in ``[1, MAX_BENCH_BATCH]``.
     seed : int
         Seed of the synthetic target and of the moves.
 
@@ -228,6 +248,9 @@ def measure(seconds: float = 1.0, batch: int = 1024, seed: int = 0) -> dict:
     """
     from walkfit.fitting import WalkObjective, anneal, synthetic_reference
 
+    seconds = check_scalar(seconds, "seconds", min_val=0, max_val=MAX_BENCH_SECONDS,
+                           include_boundaries="right", unit="s")
+    batch = check_integer(batch, "batch", min_val=1, max_val=MAX_BENCH_BATCH)
     ref = synthetic_reference(seed=seed)
     f = WalkObjective(ref)
     rng = np.random.default_rng(seed)
@@ -286,8 +309,14 @@ def _positive(kind):
 
 def register(subparsers) -> None:
     """Add the ``fit`` and ``bench`` subcommands."""
-    from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
-    from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
+    from walkfit.fitting.annealing import (
+        DEFAULT_C,
+        DEFAULT_ITERATIONS,
+        DEFAULT_SCHEDULE,
+        DEFAULT_T0,
+        MAX_ITERATIONS,
+    )
+    from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV, MAX_NFEV
     from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
     from walkfit.fitting.objective import REACH_MODES
     from walkfit.fitting.schedules import SCHEDULES
@@ -304,8 +333,10 @@ def register(subparsers) -> None:
     p.add_argument("--method", choices=("anneal", "least-squares"), default="anneal",
                    help="the paper's hill climbing and simulated annealing (default), or "
                         "walkfit's least-squares fit (scipy's trust region on the residuals)")
-    p.add_argument("--max-nfev", type=number(int, at_least=2), default=DEFAULT_MAX_NFEV,
-                   help=f"least squares: evaluations, Jacobians included (default {DEFAULT_MAX_NFEV})")
+    p.add_argument("--max-nfev", type=number(int, at_least=2, at_most=MAX_NFEV),
+                   default=DEFAULT_MAX_NFEV,
+                   help=f"least squares: evaluations, Jacobians included, at most {MAX_NFEV} "
+                        f"(default {DEFAULT_MAX_NFEV})")
     p.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
                    help="how a clamped reach enters the objective: 'continuous' (default) or "
                         "'penalty' (the cliff)")
@@ -318,8 +349,10 @@ def register(subparsers) -> None:
     p.add_argument("--calibrate", type=_probability, nargs="?", const=0.5, default=None,
                    metavar="P", help="calibrate C so that a median uphill move at the start is "
                                      "accepted with probability P (default 0.5); overrides --c")
-    p.add_argument("--iterations", type=_positive(int), default=DEFAULT_ITERATIONS,
-                   help=f"total iterations, local search included (default {DEFAULT_ITERATIONS})")
+    p.add_argument("--iterations", type=number(int, above=0, at_most=MAX_ITERATIONS),
+                   default=DEFAULT_ITERATIONS,
+                   help=f"total iterations, local search included, at most {MAX_ITERATIONS} (the "
+                        f"trace keeps every one; default {DEFAULT_ITERATIONS})")
     p.add_argument("--local-search", action=argparse.BooleanOptionalAction, default=True,
                    help="hill climbing before annealing (default on)")
     p.add_argument("--neighbour", choices=NEIGHBOURS, default=DEFAULT_NEIGHBOUR,
@@ -335,7 +368,8 @@ def register(subparsers) -> None:
                    help="synthetic targets: torso sway amplitude, deg (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON document")
     p.add_argument("--save-bvh", metavar="PATH", default=None,
-                   help="write the fitted walk cycle as BVH")
+                   help="write the fitted walk cycle as BVH (the destination is checked before "
+                        "the fit; a failed write still prints the result)")
     p.add_argument("--quiet", action="store_true",
                    help="no progress bar (there is none either when stderr is not a terminal)")
     p.set_defaults(func=_fit)
@@ -344,8 +378,10 @@ def register(subparsers) -> None:
                               description="Objective evaluations per second (single, batched) "
                                           "and SA iterations per second, on a synthetic walk.")
     b.add_argument("--json", action="store_true", help="print one JSON document")
-    b.add_argument("--seconds", type=_positive(float), default=1.0,
-                   help="time per measurement, s (default 1)")
-    b.add_argument("--batch", type=_positive(int), default=1024,
-                   help="batch size of the batched measurement (default 1024)")
+    b.add_argument("--seconds", type=number(float, above=0, at_most=MAX_BENCH_SECONDS),
+                   default=1.0, help=f"time per measurement, s, at most {MAX_BENCH_SECONDS:g} "
+                                     "(default 1)")
+    b.add_argument("--batch", type=number(int, above=0, at_most=MAX_BENCH_BATCH), default=1024,
+                   help=f"batch size of the batched measurement, at most {MAX_BENCH_BATCH} "
+                        "(default 1024)")
     b.set_defaults(func=_bench)

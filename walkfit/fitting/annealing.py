@@ -44,11 +44,12 @@ The search in named parts, as scipy's ``optimize/_dual_annealing.py`` splits its
 from __future__ import annotations
 
 import numbers
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from walkfit.errors import InputError, InputTypeError
+from walkfit.errors import InputError, InputTypeError, SearchWarning
 from walkfit.fitting.evaluation import BestFeasible, check_start, evaluate, evaluate_reach, penalty_level
 from walkfit.fitting.hill_climbing import ClimbRecord, ClimbSettings, climb
 from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour, draw_moves, resolve_steps
@@ -71,6 +72,11 @@ DEFAULT_T0: float = 400.0
 DEFAULT_C: float = 2000.0
 DEFAULT_ITERATIONS: int = 1000
 DEFAULT_SCHEDULE: str = "power"
+#: Largest budget of iterations of one chain. A run keeps every iteration (the trace's columns,
+#: the current vector, the move and the draws: about 360 bytes per iteration and chain), so
+#: 1,000,000 iterations peak near 0.5 GB (docs/INPUTS.md measures it) and 10,000,000 would need
+#: about 3.6 GB: more than one user's share of a classroom or CI machine.
+MAX_ITERATIONS: int = 1_000_000
 #: Cap on the local search's passes over the attributes (it stops after a pass that improves nothing).
 DEFAULT_LOCAL_SEARCH_SWEEPS: int = 100
 #: The local search's cap of iterations per attribute and pass. Small caps with repeated passes
@@ -104,7 +110,8 @@ def acceptance_thresholds(temperatures, uniforms, c: float) -> np.ndarray:
     with np.errstate(divide="ignore"):
         neg_log_u = -np.log(uniforms)
     hot = temperatures > 0.0
-    return np.where(hot, neg_log_u * np.where(hot, temperatures, 1.0) / c, 0.0)
+    with np.errstate(over="ignore"):   # T / c beyond the float range: every move is accepted
+        return np.where(hot, neg_log_u * np.where(hot, temperatures, 1.0) / c, 0.0)
 
 
 def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
@@ -204,7 +211,7 @@ def local_search_settings(iterations: int, dim: int, *, steps=None, objective=No
     >>> local_search_settings(1000, 2, steps=[0.1, 0.1]).max_iterations
     500
     """
-    iterations = check_integer(iterations, "iterations", min_val=1)
+    iterations = check_integer(iterations, "iterations", min_val=1, max_val=MAX_ITERATIONS)
     if local_search_max_iterations is None:
         cap = iterations // 2
     else:
@@ -224,7 +231,7 @@ def check_settings(dim: int, *, schedule, t0, c, iterations, local_search, neigh
     return AnnealSettings(
         schedule=check_option(schedule, "schedule", SCHEDULES),
         t0=check_positive(t0, "t0"), c=check_positive(c, "c"),
-        iterations=check_integer(iterations, "iterations", min_val=1),
+        iterations=check_integer(iterations, "iterations", min_val=1, max_val=MAX_ITERATIONS),
         local_search=check_bool(local_search, "local_search"),
         neighbour=check_neighbour(neighbour),
         climb=local_search_settings(iterations, dim, **local))
@@ -622,6 +629,50 @@ def chain_result(record: ClimbRecord, sa_columns: dict, *, best_x: np.ndarray, b
 # The searches
 
 
+#: :func:`warn_if_every_move_accepted` warns when a chain accepted more than this fraction of
+#: its uphill moves. t0 = 400, C = 2000 accept 28-64 % by schedule, t0 = 1e308 97.6-100 %
+#: (1000 iterations on the synthetic walk, seed 0: docs/INPUTS.md).
+BLIND_FRACTION: float = 0.95
+#: ... and when it made at least this many uphill moves (fewer tell nothing).
+BLIND_MIN_UPHILL: int = 20
+
+
+def uphill_acceptance(states: ChainStates, done: np.ndarray) -> np.ndarray:
+    """The fraction of each chain's uphill SA moves (``dE > 0``) it accepted; NaN for a chain
+    with fewer than :data:`BLIND_MIN_UPHILL` of them."""
+    out = np.full(len(done), np.nan)
+    for k, n in enumerate(done):
+        uphill = states.delta_record[:n, k] > 0
+        if uphill.sum() >= BLIND_MIN_UPHILL:
+            out[k] = states.accepted_record[:n, k][uphill].mean()
+    return out
+
+
+def warn_if_every_move_accepted(states: ChainStates, done: np.ndarray,
+                                settings: AnnealSettings) -> bool:
+    """Warn (:class:`~walkfit.errors.SearchWarning`) when ``t0`` and ``c`` accepted every move.
+
+    When every chain accepted more than :data:`BLIND_FRACTION` of its uphill moves
+    (:func:`uphill_acceptance`), annealing was a random walk: t0 far too large for c, or c far
+    too small; the result is the best vector the walk happened to pass.
+
+    Returns
+    -------
+    bool
+        Whether it warned.
+    """
+    fractions = uphill_acceptance(states, done)
+    if np.all(np.isnan(fractions)) or np.nanmin(fractions) <= BLIND_FRACTION:
+        return False
+    warnings.warn(SearchWarning(
+        f"t0 = {settings.t0:g} with c = {settings.c:g}: the annealing accepted "
+        f"{100 * np.nanmin(fractions):.1f} % of its uphill moves (more than "
+        f"{100 * BLIND_FRACTION:g} %): it accepted almost every move and searched at random "
+        f"(defaults: t0 = {DEFAULT_T0:g}, c = {DEFAULT_C:g})"),
+        stacklevel=3)
+    return True
+
+
 def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
                   t0: float = DEFAULT_T0, c: float = DEFAULT_C,
                   iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
@@ -648,7 +699,8 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     c : float, default 2000
         Probability-suppress constant C, > 0 (see :func:`~walkfit.fitting.calibrate_c` for our units).
     iterations : int, default 1000
-        Total budget of iterations per chain (local search included), >= 1.
+        Total budget of iterations per chain (local search included), in
+        ``[1, MAX_ITERATIONS]`` (:data:`MAX_ITERATIONS`: the trace's memory).
     local_search : bool, default True
         Run hill climbing first, inside the budget.
     steps : array_like, shape (D,), optional
@@ -707,6 +759,7 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     states = ChainStates(np.array([record.x for record in climbs]),
                          np.array([record.fun for record in climbs]), plan.n_iterations, best)
     done, stopped = run_lockstep(objective, states, plan, callback, n_local)
+    warn_if_every_move_accepted(states, done, settings)
 
     results = []
     for k, record in enumerate(climbs):

@@ -45,6 +45,9 @@ from walkfit.validation import as_rng, check_callable, check_integer, check_posi
 
 #: Default budget of objective evaluations (Jacobians included).
 DEFAULT_MAX_NFEV: int = 500
+#: Largest budget of evaluations: 1,000,000 evaluations of the objective take about 10 minutes
+#: batched on one core (``python -m walkfit bench``), the trace keeps one row per iteration.
+MAX_NFEV: int = 1_000_000
 #: The reach weights of the continuation stages (m^2 of objective per m^2 of clamped length).
 REACH_WEIGHTS: tuple[float, ...] = (1e2, 1e4, 1e6)
 #: Finite-difference step, in neighbour ranges of each attribute.
@@ -273,7 +276,7 @@ def check_least_squares_settings(*, max_nfev, reach_weights, diff_step, restarts
     from walkfit.validation import check_bool
 
     return LeastSquaresSettings(
-        max_nfev=check_integer(max_nfev, "max_nfev", min_val=2),
+        max_nfev=check_integer(max_nfev, "max_nfev", min_val=2, max_val=MAX_NFEV),
         reach_weights=weights, diff_step=check_positive(diff_step, "diff_step"),
         restarts=check_bool(restarts, "restarts"),
         restart_spread=check_scalar(restart_spread, "restart_spread", min_val=0))
@@ -311,7 +314,9 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
     x0 : array_like, shape (D,)
         Start, inside ``[objective.lower, objective.upper]``.
     max_nfev : int, default 500
-        Budget of objective evaluations, Jacobians and the back-off included, >= 2.
+        Budget of objective evaluations, Jacobians and the back-off included, in
+        ``[D + 2, MAX_NFEV]``: one step takes the start, D evaluations of the Jacobian and the
+        trial (:data:`MAX_NFEV`).
     seed : None, int or Generator
         Randomness of the restarts (:func:`walkfit.validation.as_rng`); the first start has none.
     callback : callable, optional
@@ -347,6 +352,10 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
     settings = check_least_squares_settings(max_nfev=max_nfev, reach_weights=reach_weights,
                                             diff_step=diff_step, restarts=restarts,
                                             restart_spread=restart_spread)
+    if settings.max_nfev < x.size + 2:
+        raise InputError(f"max_nfev = {settings.max_nfev} is too small for one step: a step takes "
+                         f"{x.size + 2} evaluations (the start, {x.size} for the Jacobian, the "
+                         "trial)")
     check_callable(callback, "callback", allow_none=True)
     rng = as_rng(seed)
     trace = _Trace()

@@ -47,11 +47,12 @@ never beats a reachable one.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pandas as pd
 
-from walkfit.errors import InputError
+from walkfit.errors import InputError, SearchWarning
 from walkfit.extensions import PAPER_MODEL, ModelSpec
 from walkfit.generator import generate_positions, root_relative_chunks
 from walkfit.reference import ReferenceWalk
@@ -74,6 +75,9 @@ DEFAULT_WEIGHTS: dict = {"head": 1.0, "elbows": 1.0, "wrists": 2.0, "ankles": 2.
 PENALTY: float = 1e6
 #: Default sampling period, frames.
 DEFAULT_SAMPLING_PERIOD: int = 12
+#: Fewest sampled frames of a cycle that make a fit meaningful: fewer, and a
+#: :class:`~walkfit.errors.SearchWarning` says so (a walk is not told from one or two poses).
+MIN_SAMPLED_FRAMES: int = 3
 #: How the reach enters the objective (see the module docstring): the first is the default.
 REACH_MODES: tuple[str, ...] = ("continuous", "penalty")
 #: Weight of the squared reach excess in the continuous objective (m^2 of objective per m^2 of
@@ -117,7 +121,8 @@ class WalkObjective:
         Weights by group (``'head', 'elbows', 'wrists', 'ankles', 'feet'``), each >= 0; a dict
         may give only some (the rest keep :data:`DEFAULT_WEIGHTS`).
     sampling_period : int, default 12
-        s in eq. (1), >= 1.
+        s in eq. (1), >= 1; a period that samples fewer than :data:`MIN_SAMPLED_FRAMES` frames
+        of the cycle gives a :class:`~walkfit.errors.SearchWarning`.
     reach : {'continuous', 'penalty'}, default 'continuous'
         How a clamped reach enters the objective (the module docstring).
     model : ModelSpec, optional
@@ -185,6 +190,12 @@ class WalkObjective:
         self.penalty = PENALTY
         n = min(self.phase_frames.cycle_frames, reference.n_frames)
         self.frames = np.arange(0, n, self.sampling_period)
+        if len(self.frames) < MIN_SAMPLED_FRAMES:
+            warnings.warn(SearchWarning(
+                f"sampling_period = {self.sampling_period} samples {len(self.frames)} frame(s) of "
+                f"{reference.name}'s {n}-frame cycle; eq. (1) compares a walk at "
+                f">= {MIN_SAMPLED_FRAMES} frames with a sampling period of at most "
+                f"{max(1, (n - 1) // (MIN_SAMPLED_FRAMES - 1))}"), stacklevel=2)
         names = [j for g in GROUPS for j in GROUP_JOINTS[g]]
         self.joint_names = tuple(names)
         self._group_of = np.array([g for g in GROUPS for _ in GROUP_JOINTS[g]])

@@ -63,7 +63,10 @@ def temperature_schedule(name: str, t0: float, n: int) -> np.ndarray:
     i = np.arange(n, dtype=float)
     u = i / (n - 1)
     if name == "linear":
-        t = t0 - i * t0 / (n - 1)
+        with np.errstate(over="ignore", invalid="ignore"):
+            t = t0 - i * t0 / (n - 1)
+        if not np.all(np.isfinite(t)):     # i * t0 overflows for t0 near the float maximum
+            t = t0 * (1.0 - u)
     elif name == "cos":
         t = 0.5 * t0 * (1.0 + np.cos(i * np.pi / (n - 1)))
     elif name == "power":

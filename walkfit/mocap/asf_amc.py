@@ -611,7 +611,7 @@ def _check_angles(asf, layout, data, degrees, where) -> None:
 
     limit = HUMAN_RANGES["channel angle"].high * (1.0 if degrees else np.pi / 180)
     dofs = {"root": asf.root_order, **{b: asf.dofs[k] for k, b in enumerate(asf.bones)}}
-    for bone, (start, count) in layout.items():
+    for bone, (start, _) in layout.items():
         rot = [start + k for k, d in enumerate(dofs[bone]) if d in _ROT_DOFS]
         big = np.abs(data[:, rot]) > limit
         if big.any():

@@ -10,11 +10,11 @@ survives. No reference pose is added: frame k of the file is frame k of the moti
 from __future__ import annotations
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from walkfit.destinations import write_atomic
 from walkfit.errors import InputError, InputTypeError
 from walkfit.skeleton import Skeleton
 from walkfit.validation import check_array, check_positive
@@ -149,6 +149,9 @@ def write_bvh(motion, path=None, *, skeleton=None, local_rotations=None, root_po
         When ``motion`` lacks the needed attributes.
     InputError
         For inconsistent arrays.
+    OutputError
+        When ``path`` cannot be written (:func:`walkfit.destinations.write_atomic`: nothing is
+        left behind).
     """
     translations = None
     if motion is not None:
@@ -167,8 +170,4 @@ def write_bvh(motion, path=None, *, skeleton=None, local_rotations=None, root_po
     text = bvh_text(skeleton, local_rotations, root_positions, frame_rate, translations)
     if path is None:
         return text
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-    return path
+    return write_atomic(path, text, "path")

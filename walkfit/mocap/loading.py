@@ -20,7 +20,11 @@ from walkfit.mocap.heading import normalise_heading, yaw_to_forward
 from walkfit.mocap.keyframes import GaitCycle, GaitEvents, cut_cycle, detect_gait_events
 from walkfit.mocap.motion import Motion
 from walkfit.mocap.plausibility import (
-    check_asf_units, check_gait, check_motion_body, check_walk_body, measure_gait,
+    check_asf_units,
+    check_gait,
+    check_motion_body,
+    check_walk_body,
+    measure_gait,
     warn_if_other_subject,
 )
 from walkfit.mocap.retarget import loa1_positions, measure_limbs, toe_tip_positions

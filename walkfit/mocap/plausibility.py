@@ -96,7 +96,8 @@ def check_range(quantity: str, value: float, where: str, hint: str = "") -> floa
     >>> check_range("walking speed", 54.0, "07_01.bvh")
     Traceback (most recent call last):
     ...
-    walkfit.errors.ImplausibleClipError: 07_01.bvh: walking speed 54 m/s is outside the human range [0.05, 3] m/s (maximum walking speed up to 2.53 m/s [Bohannon]; CMU: 0.30-2.01 m/s)
+    walkfit.errors.ImplausibleClipError: 07_01.bvh: walking speed 54 m/s is outside the human
+    range [0.05, 3] m/s (maximum walking speed up to 2.53 m/s [Bohannon]; CMU: 0.30-2.01 m/s)
     """
     r = HUMAN_RANGES[quantity]
     if not (np.isfinite(value) and r.low <= value <= r.high):
@@ -261,7 +262,8 @@ def warn_if_other_subject(amc_name: str, asf) -> bool:
     ...     warn_if_other_subject("08_01.amc", "07.asf"), warn_if_other_subject("07_05.amc", "07.asf")
     (True, False)
     >>> print(caught[0].message)
-    08_01.amc is a trial of subject 8 but its skeleton 07.asf is subject 7's: step lengths and speeds will be those of the wrong body
+    08_01.amc is a trial of subject 8 but its skeleton 07.asf is subject 7's: step lengths and
+    speeds will be those of the wrong body
     """
     asf_name = _name(getattr(asf, "source", asf))
     amc_name = _name(amc_name)

@@ -32,6 +32,7 @@ from walkfit.reference import ReferenceWalk
 REFERENCE_KEY = "_wf_reference"
 CHOICE_KEY = "_wf_reference_choice"
 ERROR_KEY = "_wf_reference_error"
+WARNING_KEY = "_wf_reference_warnings"
 UPLOAD_DONE_KEY = "_wf_upload_done"
 FOLDERS_KEY = "_wf_clip_folders"
 
@@ -101,10 +102,11 @@ def current_choice() -> str | None:
 
 
 def set_reference(ref: ReferenceWalk, choice: str | None) -> None:
-    """Make ``ref`` this session's reference walk and clear any earlier error."""
+    """Make ``ref`` this session's reference walk and clear any earlier error or warning."""
     st.session_state[REFERENCE_KEY] = ref
     st.session_state[CHOICE_KEY] = choice
     st.session_state.pop(ERROR_KEY, None)
+    st.session_state.pop(WARNING_KEY, None)
 
 
 def choose(choice: str, progress=None) -> bool:
@@ -143,12 +145,14 @@ def accept_upload(files: Sequence[tuple[str, bytes]]) -> bool:
     """
     previous = current_reference()
     try:
-        ref = loaders.clip_from_upload(*uploads.classify_upload(files))
+        upload = uploads.classify_upload(files)
+        ref = loaders.clip_from_upload(*upload)
     except WalkfitError as err:
         st.session_state[ERROR_KEY] = (f"Upload refused: {err}. The reference walk stays "
                                        f"{previous.name!r}.")
         return False
     set_reference(ref, None)
+    st.session_state[WARNING_KEY] = uploads.upload_warnings(upload[0], upload[2])
     return True
 
 
@@ -165,10 +169,13 @@ def handle_uploader(uploaded) -> None:
 
 
 def show_error() -> None:
-    """Show the last refusal (bad upload, failed download), if any, as ``st.error``."""
+    """Show the last refusal (bad upload, failed download), if any, as ``st.error``, and the
+    current upload's warnings (:func:`walkfit.uploads.upload_warnings`) as ``st.warning``."""
     message = st.session_state.get(ERROR_KEY)
     if message:
         st.error(message, icon=":material/error:")
+    for warning in st.session_state.get(WARNING_KEY, ()):
+        st.warning(warning, icon=":material/warning:")
 
 
 def share_in_url() -> None:

@@ -17,10 +17,11 @@ walkfit.errors.MocapFormatError: walk.txt: wrong format: expected a .bvh file, o
 """
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
-from walkfit.errors import MocapFormatError
+from walkfit.errors import MocapFormatError, WalkfitWarning
 from walkfit.reference import ReferenceWalk
 
 #: Largest accepted upload, megabytes (the app's file uploader has the same limit).
@@ -102,3 +103,25 @@ def reference_from_upload(name: str, data: bytes, asf_name: str | None = None,
     asf = None if asf_data is None else read_asf(asf_data, name=asf_name)  # its errors name the ASF
     motion = load_motion(data, asf=asf, name=name)
     return reference_from_motion(motion, Path(name).stem, source=f"upload:{name}")
+
+
+def upload_warnings(name: str, asf_name: str | None = None) -> list[str]:
+    """What is suspicious about an accepted upload, as messages for the app to show.
+
+    Reading an upload is cached, and a cache hit replays no warning, so the app asks here: an
+    AMC with another subject's ASF (:func:`walkfit.mocap.plausibility.warn_if_other_subject`).
+
+    Examples
+    --------
+    >>> upload_warnings("08_01.amc", "07.asf")[0].split(":")[0]
+    "08_01.amc is a trial of subject 8 but its skeleton 07.asf is subject 7's"
+    >>> upload_warnings("07_05.amc", "07.asf"), upload_warnings("07_01.bvh")
+    ([], [])
+    """
+    from walkfit.mocap.plausibility import warn_if_other_subject
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", WalkfitWarning)
+        if asf_name is not None:
+            warn_if_other_subject(name, asf_name)
+    return [str(w.message) for w in caught if issubclass(w.category, WalkfitWarning)]

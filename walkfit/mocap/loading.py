@@ -24,6 +24,7 @@ from walkfit.mocap.plausibility import (
     check_gait,
     check_motion_body,
     check_walk_body,
+    check_walking,
     measure_gait,
     warn_if_other_subject,
 )
@@ -151,6 +152,7 @@ def clip_gait(motion: Motion, overrides=None, cycle=None) -> ClipGait:
     targets = loa1_positions(walked, every)
     where = walked.source.removeprefix("file:")
     check_walk_body(targets, where)
+    check_walking(targets, where)
     events = detect_gait_events(targets, walked.frame_rate, toe_tip_positions(walked, every))
     cut = cut_cycle(events, overrides, cycle)
     check_gait(measure_gait(targets, events.walking_speed, cut.start, cut.stop), where)

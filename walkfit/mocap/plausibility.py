@@ -3,8 +3,9 @@
 A clip that reads without a format error can still be wrong: a spiked channel, a wrong unit, a
 root sent to 1e300 m, a run. :func:`check_motion_body` (on the clip as read: finite positions near
 the root, a frame rate of a capture system), :func:`check_walk_body` (after the heading is
-normalised and the floor put at y = 0: stature, leg length), :func:`check_gait` (after the gait
-events are found: speed, step length, step height, and walking rather than running) and
+normalised and the floor put at y = 0: stature, leg length), :func:`check_walking` (a walk,
+not a run, by the feet's contact with the ground), :func:`check_gait` (after the gait events are
+found: speed, step length, step height) and
 :func:`check_asf_units` (an ASF's ``:units length`` against the size of its skeleton) raise
 :class:`~walkfit.errors.ImplausibleClipError` naming the file and the measured quantity.
 :func:`warn_if_other_subject` warns when an AMC is read with another subject's ASF.
@@ -161,23 +162,55 @@ def check_walk_body(targets: np.ndarray, where: str) -> None:
     check_range("leg length", float(np.mean(legs)), where, " (are the file's units right?)")
 
 
+def _feet_and_floor(targets: np.ndarray):
+    """Each foot's lowest point per frame (F, 2), and the floor: their 5th percentile."""
+    feet = np.stack([targets[:, _FEET[s], 1].min(axis=1) for s in "lr"], axis=1)
+    return feet, float(np.percentile(feet.min(axis=1), 5))
+
+
+def foot_contact(targets: np.ndarray) -> np.ndarray:
+    """Which foot is on the ground at each frame, shape (F, 2) (left, right).
+
+    A foot is on the ground when its lowest point (ankle, mid-foot or toe, so no single End
+    Site decides) is within :data:`CONTACT_HEIGHT_M` of the floor, the floor being the 5th
+    percentile of the lowest foot point per frame.
+
+    Parameters
+    ----------
+    targets : ndarray, shape (F, 21, 3)
+        LOA1 positions, +Y up.
+    """
+    feet, floor = _feet_and_floor(targets)
+    return feet - floor < CONTACT_HEIGHT_M
+
+
+def check_walking(targets: np.ndarray, where: str) -> None:
+    """A walk, not a run: no flight phase and a duty factor above one half (:func:`foot_contact`).
+
+    Checked before the gait events are sought, so a run is named a run even when no walking
+    cycle can be cut from it.
+
+    Raises
+    ------
+    ImplausibleClipError
+    """
+    on_ground = foot_contact(targets)
+    run = " (a run, not a walk?)"
+    check_range("flight fraction", float(np.mean(~on_ground.any(axis=1))), where, run)
+    check_range("duty factor", float(on_ground.mean()), where, run)
+
+
 class GaitMeasures(NamedTuple):
-    """What :func:`measure_gait` finds: speed, step length and height, duty factor, flight."""
+    """What :func:`measure_gait` finds."""
 
     walking_speed: float
     step_length: float
     step_height: float
-    duty_factor: float
-    flight_fraction: float
 
 
 def measure_gait(targets: np.ndarray, walking_speed: float, cycle_start: int,
                  cycle_stop: int) -> GaitMeasures:
-    """A clip's gait measures from LOA1 positions with the floor at y = 0.
-
-    A foot is on the ground when its lowest point (ankle, mid-foot, toe: not one End Site) is
-    within :data:`CONTACT_HEIGHT_M` of the floor, the floor being the 5th percentile of the lowest
-    foot point per frame.
+    """A clip's speed and steps from LOA1 positions with the floor at y = 0.
 
     Parameters
     ----------
@@ -185,28 +218,23 @@ def measure_gait(targets: np.ndarray, walking_speed: float, cycle_start: int,
     walking_speed : float
         The gait detection's speed (m/s).
     cycle_start, cycle_stop : int
-        The cut cycle's frames (the step length is half the root's travel over it).
+        The cut cycle's frames: the step length is half the root's travel over it, the step
+        height the 99th percentile of the ankles' height above the floor.
     """
-    feet = np.stack([targets[:, _FEET[s], 1].min(axis=1) for s in "lr"], axis=1)
-    floor = float(np.percentile(feet.min(axis=1), 5))
-    on_ground = feet - floor < CONTACT_HEIGHT_M
+    feet, floor = _feet_and_floor(targets)
     travel = targets[cycle_stop - 1, 0] - targets[cycle_start, 0]
     step_height = float(np.percentile(targets[:, [_J["l_ankle"], _J["r_ankle"]], 1], 99) - floor)
     return GaitMeasures(float(walking_speed), float(np.hypot(travel[0], travel[2]) / 2),
-                        step_height, float(on_ground.mean()),
-                        float(np.mean(~on_ground.any(axis=1))))
+                        step_height)
 
 
 def check_gait(measures: GaitMeasures, where: str) -> None:
-    """A walk, not a run, at a human speed, step length and step height.
+    """A human walking speed, step length and step height.
 
     Raises
     ------
     ImplausibleClipError
     """
-    run = " (a run, not a walk?)"
-    check_range("flight fraction", measures.flight_fraction, where, run)
-    check_range("duty factor", measures.duty_factor, where, run)
     check_range("walking speed", measures.walking_speed, where)
     check_range("step length", measures.step_length, where)
     check_range("step height", measures.step_height, where)

@@ -103,3 +103,67 @@ def test_mutated_asf_amc(short_amc, ops, target):
     except MocapFormatError:
         return
     check_motion(motion)
+
+
+# -- whole clips, mutated, through the whole reading pipeline ----------------------------------
+
+def _fuzz_script():
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    if "fuzz_inputs" not in sys.modules:
+        path = Path(__file__).resolve().parents[1] / "scripts" / "fuzz_inputs.py"
+        spec = importlib.util.spec_from_file_location("fuzz_inputs", path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["fuzz_inputs"] = module    # its dataclass looks its module up
+        spec.loader.exec_module(module)
+    return sys.modules["fuzz_inputs"]
+
+
+@pytest.fixture(scope="module")
+def fuzz_outcomes(cmu_dir):
+    """Every case of one round of scripts/fuzz_inputs.py's seeded corpus, with its outcome."""
+    from walkfit.mocap import load_reference
+
+    fuzz = _fuzz_script()
+    originals = {}
+    outcomes = []
+    for case in fuzz.corpus(cmu_dir, seed=0, rounds=1):
+        outcome, _, ref = fuzz.run_case(case)
+        if case.name not in originals:
+            originals[case.name] = load_reference(cmu_dir / case.name)
+        outcomes.append((case, outcome, ref, originals[case.name]))
+    return outcomes
+
+
+def test_every_mutated_clip_is_a_clear_refusal_or_a_plausible_walk(fuzz_outcomes):
+    from walkfit.mocap.plausibility import HUMAN_RANGES
+
+    kinds = {case.mutation for case, *_ in fuzz_outcomes}
+    assert kinds >= {"truncation", "spike", "units", "bom", "line endings",
+                     "other subject's skeleton"}
+    for case, outcome, ref, _ in fuzz_outcomes:
+        assert outcome.startswith(("walk", "refused: ")), (case.mutation, case.name, outcome)
+        if ref is not None:   # a walk: finite, a human body
+            assert np.all(np.isfinite(ref.positions))
+            stature = float(np.median(ref.positions[:, ref.skeleton.index("head_top"), 1]))
+            r = HUMAN_RANGES["stature"]
+            assert r.low <= stature + 0.2 and stature <= r.high, (case.mutation, case.name)
+
+
+def test_lossless_mutations_read_as_the_clip_itself(fuzz_outcomes):
+    lossless = [(case, outcome, ref, original) for case, outcome, ref, original in fuzz_outcomes
+                if case.mutation in ("bom", "line endings")]
+    assert len(lossless) == 16
+    for case, outcome, ref, original in lossless:
+        assert outcome == "walk", (case.mutation, case.name, outcome)
+        np.testing.assert_array_equal(ref.positions, original.positions)
+
+
+def test_an_amc_with_another_subjects_skeleton_warns_or_is_refused(fuzz_outcomes):
+    swapped = [outcome for case, outcome, *_ in fuzz_outcomes
+               if case.mutation == "other subject's skeleton"]
+    assert swapped and all(o in ("walk, warned", "refused: ImplausibleClipError",
+                                 "refused: MocapFormatError") for o in swapped)
+    assert "walk, warned" in swapped

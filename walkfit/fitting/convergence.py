@@ -103,7 +103,9 @@ def convergence(values, window: int = DEFAULT_WINDOW, tol: float | None = None,
         limit = np.full(start.shape, tol)
     else:
         limit = (DEFAULT_RTOL if rtol is None else rtol) * np.abs(start)
-    ok = np.all(np.abs(windows - start[:, None]) <= limit[:, None], axis=1)
+    # Every value within ``limit`` of the window's first <=> its largest and smallest are (exact:
+    # rounding is monotone); reducing the strided view holds no (N, window) array.
+    ok = (windows.max(axis=1) - start <= limit) & (start - windows.min(axis=1) <= limit)
     hits = np.flatnonzero(ok)
     if hits.size == 0:
         return Convergence(False, None, None,

@@ -139,7 +139,8 @@ def check_motion_body(motion, positions=None) -> None:
             raise ImplausibleClipError(
                 f"{where}: joint {motion.skeleton.names[joint]!r} at frame {frame} is not finite "
                 "(a channel value too large for its unit?)")
-        far = np.linalg.norm(pos - root[:, None], axis=-1)
+        d = pos - root[:, None]
+        far = np.hypot(np.hypot(d[..., 0], d[..., 1]), d[..., 2])   # no overflow near 1e308
         frame, joint = np.unravel_index(int(np.argmax(far)), far.shape)
         check_range("joint distance from the root", float(far[frame, joint]), where,
                     f"; joint {motion.skeleton.names[joint]!r} at frame {frame}")

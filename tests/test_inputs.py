@@ -458,3 +458,12 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypat
     with pytest.raises(OutputError, match="walk.bvh: No space left on device"):
         write_atomic(path, "new\n")
     assert [p.name for p in tmp_path.iterdir()] == ["walk.bvh"] and path.read_text() == "old\n"
+
+
+@pytest.mark.parametrize("command", [["table2", "--clips", "synthetic", "--runs", "2", "--iterations", "50"],
+                                     ["compare", "--clips", "synthetic", "--budget", "300"]])
+def test_experiment_outputs_are_checked_before_the_runs(tmp_path, capsys, command):
+    target = tmp_path / "missing" / "table.csv"
+    code, out, err = _cli(command + ["--csv", str(target)], capsys)
+    assert code == 2 and "--csv: cannot write" in err and "does not exist" in err
+    assert not out and list(tmp_path.iterdir()) == []

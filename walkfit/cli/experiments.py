@@ -200,13 +200,14 @@ def _register_race(subparsers, peers) -> None:
 
 
 def _write(args, table, markdown_text, runs):
+    from walkfit.destinations import write_atomic
+
     if args.csv:
-        table.to_csv(args.csv, index=False)
+        write_atomic(args.csv, table.to_csv(index=False), "--csv")
     if args.markdown:
-        with open(args.markdown, "w", encoding="utf-8") as fh:
-            fh.write(markdown_text + "\n")
+        write_atomic(args.markdown, markdown_text + "\n", "--markdown")
     if getattr(args, "runs_csv", None):
-        runs.to_csv(args.runs_csv, index=False)
+        write_atomic(args.runs_csv, runs.to_csv(index=False), "--runs-csv")
 
 
 def objective_factory(args):
@@ -216,9 +217,23 @@ def objective_factory(args):
     return functools.partial(WalkObjective, reach=args.reach)
 
 
+def check_output_files(args) -> None:
+    """The file options a command writes after its runs (``--csv``, ``--markdown``,
+    ``--runs-csv``, ``--beside-paper``), checked before the runs
+    (:func:`walkfit.destinations.check_destination`), so no result is lost to a bad path."""
+    from walkfit.destinations import check_destination
+
+    for option in ("csv", "markdown", "runs_csv", "beside_paper"):
+        path = getattr(args, option, None)
+        if path:
+            check_destination(path, f"--{option.replace('_', '-')}")
+
+
 def run_table2_command(args) -> int:
     """``walkfit table2``."""
     from walkfit.experiments.table2 import run_table2
+
+    check_output_files(args)
 
     local_search = {"both": (True, False), "yes": (True,), "no": (False,)}[args.local_search]
     try:
@@ -240,11 +255,11 @@ def run_table2_command(args) -> int:
         result.write(args.out, **_record(args))
     print(text)
     if args.beside_paper:
+        from walkfit.destinations import write_atomic
         from walkfit.experiments.table2 import beside_paper, markdown_table
 
         side = markdown_table(beside_paper(result.table))
-        with open(args.beside_paper, "w", encoding="utf-8") as fh:
-            fh.write(side + "\n")
+        write_atomic(args.beside_paper, side + "\n", "--beside-paper")
         print("\nbeside the paper's Table 2:\n" + side)
     n_runs = len(result.runs)
     cs = result.runs.groupby("clip", sort=False)[["t0", "c"]].first()
@@ -262,6 +277,7 @@ def run_compare_command(args) -> int:
     from walkfit.experiments.peers import compare_peers, summarise_peers
     from walkfit.experiments.table2 import markdown_table
 
+    check_output_files(args)
     start = time.perf_counter()
     try:
         with TerminalProgress("compare", unit="run", quiet=args.quiet) as progress:

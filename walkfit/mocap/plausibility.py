@@ -65,13 +65,13 @@ HUMAN_RANGES: dict[str, HumanRange] = {
                           "head top above the floor while walking; adults 1.0-2.5 m [NCD-RisC]; "
                           "CMU: 1.36-1.62 m (cgspeed BVH lack the thorax, about 0.12 m)"),
     "leg length": HumanRange(0.45, 1.25, "m",
-                             "hip to ankle, 0.491 x stature [Winter] of 1.0-2.5 m; CMU: 0.79-0.87 m"),
+                             "hip to ankle, 0.491 x stature [Winter] of 1.0-2.5 m; CMU: 0.80-0.87 m"),
     "walking speed": HumanRange(0.05, 3.0, "m/s",
                                 "maximum walking speed up to 2.53 m/s [Bohannon]; CMU: 0.30-2.01 m/s"),
     "step length": HumanRange(0.05, 1.5, "m",
-                              "half the root's travel over a gait cycle; CMU: 0.14-1.18 m"),
+                              "half the root's travel over a gait cycle; CMU: 0.13-1.09 m"),
     "step height": HumanRange(0.02, 0.7, "m",
-                              "highest ankle above the floor (99th percentile); CMU: 0.20-0.48 m"),
+                              "highest ankle above the floor (99th percentile); CMU: 0.19-0.47 m"),
     "duty factor": HumanRange(0.5, 1.0, "",
                               "fraction of the clip each foot is on the ground: above 0.5 in a "
                               "walk, below in a run [Alexander]; CMU: 0.67-0.90"),

@@ -73,9 +73,10 @@ DEFAULT_C: float = 2000.0
 DEFAULT_ITERATIONS: int = 1000
 DEFAULT_SCHEDULE: str = "power"
 #: Largest budget of iterations of one chain. A run keeps every iteration (the trace's columns,
-#: the current vector, the move and the draws: about 360 bytes per iteration and chain), so
-#: 1,000,000 iterations peak near 0.5 GB (docs/INPUTS.md measures it) and 10,000,000 would need
-#: about 3.6 GB: more than one user's share of a classroom or CI machine.
+#: the current vector, the move, and the draws and records they are built from): about 0.7 KB
+#: per iteration and chain (``benchmarks/bench_trace_memory.py``, docs/INPUTS.md), so 1,000,000
+#: iterations stay near 0.85 GB and 10,000,000 would need about 7 GB, more than one user's share
+#: of a classroom or CI machine.
 MAX_ITERATIONS: int = 1_000_000
 #: Cap on the local search's passes over the attributes (it stops after a pass that improves nothing).
 DEFAULT_LOCAL_SEARCH_SWEEPS: int = 100

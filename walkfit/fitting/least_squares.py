@@ -45,8 +45,9 @@ from walkfit.validation import as_rng, check_callable, check_integer, check_posi
 
 #: Default budget of objective evaluations (Jacobians included).
 DEFAULT_MAX_NFEV: int = 500
-#: Largest budget of evaluations: 1,000,000 evaluations of the objective take about 10 minutes
-#: batched on one core (``python -m walkfit bench``), the trace keeps one row per iteration.
+#: Largest budget of evaluations: at the 2,000-3,300 single-vector evaluations per second that
+#: ``python -m walkfit bench`` measures on the 2-core development machine, 1,000,000 take 5 to 8
+#: minutes; the trace keeps one row per iteration.
 MAX_NFEV: int = 1_000_000
 #: The reach weights of the continuation stages (m^2 of objective per m^2 of clamped length).
 REACH_WEIGHTS: tuple[float, ...] = (1e2, 1e4, 1e6)

@@ -467,3 +467,22 @@ def test_experiment_outputs_are_checked_before_the_runs(tmp_path, capsys, comman
     code, out, err = _cli(command + ["--csv", str(target)], capsys)
     assert code == 2 and "--csv: cannot write" in err and "does not exist" in err
     assert not out and list(tmp_path.iterdir()) == []
+
+
+def test_a_real_hierarchy_followed_by_junk_is_refused_within_three_times_its_size(cmu_dir, tmp_path):
+    import tracemalloc
+
+    head = (cmu_dir / "07_01.bvh").read_text().split("MOTION")[0].encode()
+    header = head + b"MOTION\nFrames: 100000\nFrame Time: 0.0083333\n"
+    path = tmp_path / "header_then_junk.bvh"
+    path.write_bytes(header + b"x" + _junk(5_000_000))
+    read_bvh(cmu_dir / "07_12.bvh")       # imports and first calls outside the measurement
+    tracemalloc.start()
+    try:
+        with pytest.raises(MocapFormatError, match="value 'x.*' is not a number") as err:
+            read_bvh(path)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert err.value.line == header.count(b"\n") + 1      # the first frame's line
+    assert peak < 3 * path.stat().st_size

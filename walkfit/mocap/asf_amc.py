@@ -486,7 +486,7 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
 
 def sniff_amc(prefix: str):
     """Whether a file's first bytes can start an AMC file: after ``#`` comments and ``:`` headers,
-    a frame number.
+    a frame number, then a bone's name and numbers.
 
     Returns
     -------
@@ -500,13 +500,30 @@ def sniff_amc(prefix: str):
     >>> sniff_amc("#!OML:ASF x.ASF\\nhello world\\n")
     (2, "not an AMC file: expected a frame number, got 'hello world'")
     """
+    frame_seen = False
     for number, line in first_lines(prefix):
-        if line.startswith(("#", ":")):
+        if line.startswith(("#", ":")) and not frame_seen:
             continue
-        if not is_count(line.split()[0]):
-            return number, f"not an AMC file: expected a frame number, got {line[:30]!r}"
+        parts = line.split()
+        if not frame_seen:
+            if not is_count(parts[0]):
+                return number, f"not an AMC file: expected a frame number, got {line[:30]!r}"
+            frame_seen = True
+            continue
+        # the frame's first line: a bone and its numbers (a cut-off last line may end anywhere)
+        if len(parts) < 2 or not all(_is_number(p) for p in parts[1:-1]):
+            return number, (f"not an AMC file: expected a bone and its values after the frame "
+                            f"number, got {line[:30]!r}")
         return None
     return None
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
 
 
 def _amc_layout(asf: AsfSkeleton) -> dict:

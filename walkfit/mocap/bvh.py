@@ -20,11 +20,13 @@ used to preallocate.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from walkfit.errors import MocapFormatError
-from walkfit.mocap.motion import Motion, first_lines, read_text_source
+from walkfit.mocap.motion import SNIFF_BYTES, Motion, first_lines, read_text_source
 from walkfit.mocap.tokens import finite_number, is_count, scale_option
 from walkfit.skeleton import Skeleton
 
@@ -143,6 +145,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     """
     scale_value = scale_option(scale)
     text, where = read_text_source(source, name, sniff=sniff_bvh)
+    _sniff_first_frame(text, where)
     lines = text.splitlines()
     names, parents, offsets, channels, motion_line = _parse_hierarchy(lines, where)
     n_channels = sum(len(c) for c in channels)
@@ -183,6 +186,33 @@ def _check_angles(data, channels, motion_line, where) -> None:
         raise MocapFormatError(
             where, motion_line + 4 + frame, f"frame {frame + 1} has a rotation of {value:g} "
             f"degrees; rotation channels must stay within +-{limit:g} degrees")
+
+
+_MOTION_LINE = re.compile(r"^[ \t]*MOTION[ \t\r]*$", re.MULTILINE | re.IGNORECASE)
+
+
+def _sniff_first_frame(text: str, where: str) -> None:
+    """Refuse a file whose first motion frame holds no numbers before splitting it into lines.
+
+    A real hierarchy followed by junk passes :func:`sniff_bvh`; reading the :data:`SNIFF_BYTES`
+    after ``MOTION`` (its two header lines, then the first frame) refuses it without holding
+    every line of the junk.
+    """
+    found = _MOTION_LINE.search(text)
+    if found is None:
+        return
+    window = text[found.end(): found.end() + SNIFF_BYTES]
+    lines = window.splitlines()[1:]        # [0]: the rest of the MOTION line
+    if not window.endswith(("\n", "\r")):
+        lines = lines[:-1]                  # cut off by the window
+    numbered = [(k, line.split()) for k, line in enumerate(lines) if line.strip()]
+    if len(numbered) < 3:
+        return
+    k, parts = numbered[2]
+    bad = next((p for p in parts if not _is_float(p)), None)
+    if bad is not None:
+        line = text.count("\n", 0, found.start()) + 2 + k
+        raise MocapFormatError(where, line, f"value {bad[:30]!r} is not a number")
 
 
 def sniff_bvh(prefix: str):

@@ -11,9 +11,10 @@ import argparse
 import importlib
 import os
 import sys
+import warnings
 
 from walkfit import __version__
-from walkfit.errors import WalkfitError
+from walkfit.errors import WalkfitError, WalkfitWarning
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
 COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "adapt", "experiments", "samples")
@@ -42,7 +43,10 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        code = int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", WalkfitWarning)
+            warnings.showwarning = _show_warning
+            code = int(args.func(args) or 0)
         sys.stdout.flush()
         return code
     except WalkfitError as exc:
@@ -53,3 +57,11 @@ def main(argv=None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 141
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """walkfit's own warnings as one line, ``walkfit: warning: ...``; others as Python shows them."""
+    if issubclass(category, WalkfitWarning):
+        print(f"walkfit: warning: {message}", file=sys.stderr)
+    else:
+        sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))

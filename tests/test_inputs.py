@@ -7,7 +7,8 @@ import warnings
 import numpy as np
 import pytest
 
-from conftest import find_cmu_dir
+from conftest import clip_files
+from test_mocap_clips import available
 from walkfit.errors import ImplausibleClipError, MocapFormatError, SkeletonMismatchWarning, WalkfitError
 from walkfit.mocap import load_motion, load_reference, read_amc, read_asf, read_bvh
 from walkfit.mocap.loading import clip_gait
@@ -17,8 +18,12 @@ from walkfit.mocap.plausibility import HUMAN_RANGES, foot_contact, measure_gait
 BOM = "\ufeff".encode()
 
 
+#: An AMC of subject 08 (CRLF, as CMU's): 08_01, or offline the conversion of 08_07.bvh.
+AMC_08 = available("08_01.amc", "08_07.amc")
+
+
 def _head_amc(cmu_dir, frames=4):
-    amc = (cmu_dir / "08_01.amc").read_text().splitlines()
+    amc = (cmu_dir / AMC_08).read_text().splitlines()
     return "\n".join(amc[: amc.index(str(frames + 1))]) + "\n"
 
 
@@ -43,7 +48,7 @@ def test_a_byte_order_mark_is_read_in_an_asf_file(cmu_dir):
 def test_a_byte_order_mark_is_read_in_an_amc_file(cmu_dir, tmp_path, as_path):
     asf = read_asf(cmu_dir / "08.asf")
     text = _head_amc(cmu_dir)
-    source = tmp_path / "08_01.amc" if as_path else BOM + text.encode()
+    source = tmp_path / AMC_08 if as_path else BOM + text.encode()
     if as_path:
         source.write_bytes(BOM + text.encode())
     with_bom, plain = read_amc(source, asf, name="bom.amc"), read_amc(text.encode(), asf)
@@ -143,9 +148,8 @@ def _set_channel(lines, frame, column, value):
     return lines
 
 
-#: Every walk of the local CMU folder (the four sample clips when there is none).
-CMU_WALKS = sorted(p.name for p in find_cmu_dir().glob("*") if p.suffix in (".bvh", ".amc")) \
-    if find_cmu_dir() else ["07_01.bvh", "07_05.bvh", "07_12.bvh", "08_07.bvh"]
+#: Every walk of the tests' CMU folder (conftest.clip_files).
+CMU_WALKS = [name for name in clip_files() if name.endswith((".bvh", ".amc"))]
 
 
 @pytest.mark.parametrize("name", CMU_WALKS)
@@ -258,20 +262,20 @@ def test_a_frame_rate_outside_capture_rates_is_refused(cmu_dir):
 
 
 def test_an_amc_read_with_another_subjects_asf_warns_and_its_own_does_not(cmu_dir):
-    with pytest.warns(SkeletonMismatchWarning, match="08_01.amc is a trial of subject 8 .* 07.asf"):
-        load_motion(cmu_dir / "08_01.amc", asf=cmu_dir / "07.asf")
+    with pytest.warns(SkeletonMismatchWarning, match=f"{AMC_08} is a trial of subject 8 .* 07.asf"):
+        load_motion(cmu_dir / AMC_08, asf=cmu_dir / "07.asf")
     with warnings.catch_warnings():
         warnings.simplefilter("error", SkeletonMismatchWarning)
         load_motion(cmu_dir / "07_05.amc", asf=cmu_dir / "07.asf")
-        load_motion(cmu_dir / "08_01.amc")
+        load_motion(cmu_dir / AMC_08)
 
 
 def test_the_cli_shows_the_mismatch_as_one_warning_line(cmu_dir, capsys):
     from walkfit.cli import main
 
-    assert main(["inspect", str(cmu_dir / "08_01.amc"), "--asf", str(cmu_dir / "07.asf")]) == 0
+    assert main(["inspect", str(cmu_dir / AMC_08), "--asf", str(cmu_dir / "07.asf")]) == 0
     err = capsys.readouterr().err
-    assert "walkfit: warning: 08_01.amc is a trial of subject 8" in err
+    assert f"walkfit: warning: {AMC_08} is a trial of subject 8" in err
     assert "warnings.warn" not in err
 
 
@@ -282,7 +286,7 @@ def test_the_app_shows_the_mismatch_as_a_warning(cmu_dir):
 
     at = open_page()
     upload(at, ("07.asf", (cmu_dir / "07.asf").read_bytes()),
-           ("08_01.amc", (cmu_dir / "08_01.amc").read_bytes()))
+           (AMC_08, (cmu_dir / AMC_08).read_bytes()))
     assert not at.error, [e.value for e in at.error]
     assert any("subject 8" in w.value and "07.asf" in w.value for w in at.warning)
     upload(at, ("07.asf", (cmu_dir / "07.asf").read_bytes()),

@@ -43,6 +43,8 @@ def directed_walk():
                          disabled=not own_stride, **params.BOUND)
         cycles = st.slider("Gait cycles (two steps each)", 1, 8, value=4, key="direct_cycles", **params.BOUND)
         view = direct.directed_view(ref, fitted, speed, step if own_stride else None, cycles, recordings)
+        st.metric("Speed walked", f"{view.speed:.2f} m/s", f"{view.speed - speed:+.2f} m/s from the asked",
+                  delta_color="off", help="The walk's root moves one step length per step.")
         st.metric("Step length", f"{view.step_length:.2f} m")
         st.metric("Steps per minute", f"{view.cadence:.0f}")
         if view.error is None:

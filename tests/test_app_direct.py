@@ -59,7 +59,8 @@ def test_direct_page_walks_the_fit_at_the_speed_asked_beside_the_nearest_recordi
     shown[:14] = walk.attributes.to_vector()
     rms = adapted_objective(adapted, target).rms_cm(shown)["all"]
     assert _metrics(at)["Error against 07_12 (1.96 m/s)"] == f"{rms:.1f} cm"
-    assert _metrics(at)["Step length"] == f"{adapted.step_length:.2f} m"
+    assert _metrics(at)["Step length"] == f"{walk.attributes.step_length:.2f} m"
+    assert _metrics(at)["Speed walked"] == f"{walk.speed:.2f} m/s"
 
 
 @pytest.mark.data
@@ -70,10 +71,10 @@ def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
     at.slider(key="direct_step").set_value(0.9).run()
     at.slider(key="direct_cycles").set_value(2).run()
     assert not at.exception, [e.value for e in at.exception]
-    assert _metrics(at)["Step length"] == "0.90 m"
     speed = at.slider(key="direct_speed").value
     adapted, walk = _expected_walk(cmu_dir, "08_01", speed, 2, step_length=0.9)
     assert adapted.step_length == 0.9 and walk.cycles == 2
+    assert _metrics(at)["Step length"] == f"{walk.attributes.step_length:.2f} m"
     fig = figure(at, "direct_chart")
     idx, _ = sample_frames(walk.n_frames, walk.frame_rate, 30.0)
     assert len(fig["frames"]) == len(idx)

@@ -107,7 +107,8 @@ class DirectedView:
     walk : ManyStepWalk
         The directed walk.
     speed, step_length, cadence : float
-        The walk's (m/s, m, steps per minute).
+        The walk's: its root's speed (m/s), its step length attribute (m, what the root moves a
+        step) and its steps per minute.
     clamped_frames : int
         Frames of a cycle where a leg is stretched to its reach (the walk is not repaired here).
     recording : str or None
@@ -166,13 +167,14 @@ def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensi
                                   target_fps=PLAYBACK_FPS, names=names,
                                   colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR][:len(motions)],
                                   offsets=side_by_side_offsets(len(motions), SPACING),
-                                  title=f"{walk.speed:.2f} m/s, {adapted.step_length:.2f} m a step "
-                                        f"(press ▶ Play)", uirevision="direct-walk")
+                                  title=f"The directed walk at {walk.speed:.2f} m/s, "
+                                        f"{walk.attributes.step_length:.2f} m a step",
+                                  uirevision="direct-walk")
     clamped = int(walk.unreachable[:walk.cycle_frames].sum())
     if target is None:
-        return DirectedView(figure, walk, walk.speed, adapted.step_length, adapted.cadence, clamped,
+        return DirectedView(figure, walk, walk.speed, walk.attributes.step_length, adapted.cadence, clamped,
                             None, None, None)
-    return DirectedView(figure, walk, walk.speed, adapted.step_length, adapted.cadence, clamped,
+    return DirectedView(figure, walk, walk.speed, walk.attributes.step_length, adapted.cadence, clamped,
                         target.name, walk_gait(target).speed, error)
 
 

@@ -8,18 +8,15 @@ st.title("Direct the walk")
 reference.quick_picker("direct_reference")
 ref = reference.current_reference()
 st.markdown(
-    "A fit gives the walk of one recording at one speed. Here it walks at the speed and the stride "
-    "you choose: the performer's style stays, the timing and the stride change by a rule measured on "
-    "real walkers. Beside it walks the performer's own recording at the nearest speed, when there is "
-    "one, with the error between the two."
+    "A fit gives the walk of one recording at one speed. Here it walks at the speed and stride you "
+    "choose: the performer's style stays, the timing and stride change by a rule measured on real "
+    "walkers. Beside it (blue) walks the performer's own recording at the nearest speed, if there is one."
 )
 
 col_source, col_model = st.columns(2)
-source = col_source.segmented_control("The fitted walk", direct.SOURCES, default=direct.SOURCES[2],
-                                      required=True, key="direct_source", **params.BOUND)
-model_label = col_model.segmented_control("Model (stored fit and fit here)", list(direct.MODELS),
-                                          default=list(direct.MODELS)[0], required=True,
-                                          key="direct_model", **params.BOUND)
+source = col_source.selectbox("The fitted walk", direct.SOURCES, index=2, key="direct_source", **params.BOUND)
+model_label = col_model.selectbox("Model (of a stored fit or a fit here)", list(direct.MODELS),
+                                  key="direct_model", **params.BOUND)
 fitted = direct.fitted_walk(ref, source, model_label)
 if fitted is None:
     st.info("There is no such fit of this walk: run one on the **Fit** page, or choose another.")
@@ -45,8 +42,7 @@ def directed_walk():
         view = direct.directed_view(ref, fitted, speed, step if own_stride else None, cycles, recordings)
         st.metric("Speed walked", f"{view.speed:.2f} m/s", f"{view.speed - speed:+.2f} m/s from the asked",
                   delta_color="off", help="The walk's root moves one step length per step.")
-        st.metric("Step length", f"{view.step_length:.2f} m")
-        st.metric("Steps per minute", f"{view.cadence:.0f}")
+        st.caption(f"{view.step_length:.2f} m a step, {view.cadence:.0f} steps a minute.")
         if view.error is None:
             st.caption("The performer has no other recording here to compare with.")
         else:

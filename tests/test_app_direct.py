@@ -31,6 +31,10 @@ def _expected_walk(cmu_dir, clip, speed, cycles, step_length=None):
     return adapted, directed_walk(adapted, cycles)
 
 
+def _step_caption(walk, adapted) -> str:
+    return f"{walk.attributes.step_length:.2f} m a step, {adapted.cadence:.0f} steps a minute."
+
+
 def _red_forward(fig, frame) -> np.ndarray:
     """The directed walker's joints' forward coordinate (plot x) at an animation frame."""
     return np.asarray(fig["frames"][frame]["data"][1]["x"], dtype=float)
@@ -59,7 +63,7 @@ def test_direct_page_walks_the_fit_at_the_speed_asked_beside_the_nearest_recordi
     shown[:14] = walk.attributes.to_vector()
     rms = adapted_objective(adapted, target).rms_cm(shown)["all"]
     assert _metrics(at)["Error against 07_12 (1.96 m/s)"] == f"{rms:.1f} cm"
-    assert _metrics(at)["Step length"] == f"{walk.attributes.step_length:.2f} m"
+    assert _step_caption(walk, adapted) in [c.value for c in at.caption]
     assert _metrics(at)["Speed walked"] == f"{walk.speed:.2f} m/s"
 
 
@@ -74,7 +78,7 @@ def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
     speed = at.slider(key="direct_speed").value
     adapted, walk = _expected_walk(cmu_dir, "08_01", speed, 2, step_length=0.9)
     assert adapted.step_length == 0.9 and walk.cycles == 2
-    assert _metrics(at)["Step length"] == f"{walk.attributes.step_length:.2f} m"
+    assert _step_caption(walk, adapted) in [c.value for c in at.caption]
     fig = figure(at, "direct_chart")
     idx, _ = sample_frames(walk.n_frames, walk.frame_rate, 30.0)
     assert len(fig["frames"]) == len(idx)
@@ -98,7 +102,7 @@ def test_direct_page_without_a_recording_of_the_performer():
 @pytest.mark.data
 def test_direct_page_sources_the_fit_page_run_and_the_stored_fit(cmu_dir, monkeypatch):
     at = open_clip_page(PAGE, "07_05", cmu_dir, monkeypatch)
-    at.segmented_control(key="direct_source").set_value("the Fit page's last run").run()
+    at.selectbox(key="direct_source").set_value("the Fit page's last run").run()
     assert any("no such fit" in i.value for i in at.info)
     at.switch_page("app_pages/fit.py").run()
     at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
@@ -108,7 +112,7 @@ def test_direct_page_sources_the_fit_page_run_and_the_stored_fit(cmu_dir, monkey
     at.switch_page(PAGE).run()
     assert not at.exception, [e.value for e in at.exception]
     assert any("the Fit page's run" in c.value and f"{record.result.fun:.4g}" in c.value for c in at.caption)
-    at.segmented_control(key="direct_source").set_value("the stored best fit").run()
+    at.selectbox(key="direct_source").set_value("the stored best fit").run()
     from ui.misses import stored_fit
     from walkfit.extensions import PAPER_MODEL
 

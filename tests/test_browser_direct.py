@@ -24,6 +24,9 @@ from test_browser import (  # noqa: F401  (fixtures)
 pytestmark = [pytest.mark.browser, pytest.mark.data]
 
 TITLE = "el => el._fullLayout.title.text"
+#: Whether the 3-D chart shows a title other than the one given (the chart may be between draws).
+NEW_TITLE = """([selector, old]) => { const el = document.querySelector(selector);
+  return Boolean(el && el._fullLayout && el._fullLayout.title && el._fullLayout.title.text !== old); }"""
 
 
 def test_direct_page_walks_beside_the_recording_and_follows_the_speed(app_url, page, cmu_dir):  # noqa: F811
@@ -43,8 +46,7 @@ def test_direct_page_walks_beside_the_recording_and_follows_the_speed(app_url, p
         before = chart.evaluate(TITLE)
         start = time.monotonic()
         slider.press("ArrowRight")
-        page.wait_for_function(f"t => ({TITLE})(document.querySelector('{CHART_3D}')) !== t", arg=before,
-                               timeout=120000)
+        page.wait_for_function(NEW_TITLE, arg=[CHART_3D, before], timeout=120000)
         seconds.append(time.monotonic() - start)
         wait_idle(page, timeout_ms=120000)
         after = chart.evaluate(TITLE)

@@ -45,6 +45,8 @@ HERE_EVALUATIONS = 500
 SPACING = 0.9
 #: Playback rate of the animation (frames per second).
 PLAYBACK_FPS = 30.0
+#: The chart's height (px): the sliders and the walkers on one screen at 1280 x 720.
+CHART_HEIGHT = 470
 
 
 @dataclass(frozen=True)
@@ -170,6 +172,7 @@ def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensi
                                   title=f"The directed walk at {walk.speed:.2f} m/s, "
                                         f"{walk.attributes.step_length:.2f} m a step",
                                   uirevision="direct-walk")
+    figure.update_layout(height=CHART_HEIGHT)
     clamped = int(walk.unreachable[:walk.cycle_frames].sum())
     if target is None:
         return DirectedView(figure, walk, walk.speed, walk.attributes.step_length, adapted.cadence, clamped,

@@ -3,6 +3,7 @@ import streamlit as st
 
 from ui import charts, direct, params, reference
 from walkfit.adaptation import SPEED_RANGE, STEP_RANGE, walk_gait
+from walkfit.errors import WalkfitError
 
 st.title("Direct the walk")
 reference.quick_picker("direct_reference")
@@ -38,8 +39,18 @@ def directed_walk():
                                help="Off: the stride that the performer's rule gives at this speed.")
         step = st.slider("Stride: step length (m)", *STEP_RANGE, value=0.7, step=0.02, key="direct_step",
                          disabled=not own_stride, **params.BOUND)
+        exact = st.toggle("Walk at exactly the speed asked", key="direct_exact", **params.BOUND,
+                          help="Off: the step keeps the fit's proportions, and the walk moves about 10 % "
+                               "slower than asked (a fitted step is the feet's distance at heel strike, "
+                               "shorter than the distance travelled). On: the step is the distance "
+                               "travelled.")
         cycles = st.slider("Gait cycles (two steps each)", 1, 8, value=4, key="direct_cycles", **params.BOUND)
-        view = direct.directed_view(ref, fitted, speed, step if own_stride else None, cycles, recordings)
+        try:
+            view = direct.directed_view(ref, fitted, speed, step if own_stride else None, cycles, recordings,
+                                        exact)
+        except WalkfitError as err:
+            st.warning(f"This walk cannot be directed there: {err}")
+            return
         st.metric("Speed walked", f"{view.speed:.2f} m/s", f"{view.speed - speed:+.2f} m/s from the asked",
                   delta_color="off", help="The walk's root moves one step length per step.")
         st.caption(f"{view.step_length:.2f} m a step, {view.cadence:.0f} steps a minute.")

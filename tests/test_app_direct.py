@@ -8,6 +8,7 @@ import pytest
 
 from test_app_pages import figure, open_clip_page, open_page
 from walkfit.adaptation import WalkRequest, adapt_walk, adapted_objective, walk_gait
+from walkfit.errors import WalkfitError
 from walkfit.fitting import WalkObjective, fit_least_squares
 from walkfit.many_steps import directed_walk
 from walkfit.mocap import load_reference, read_bvh
@@ -20,14 +21,15 @@ def _metrics(at) -> dict:
     return {m.label: m.value for m in at.metric}
 
 
-def _expected_walk(cmu_dir, clip, speed, cycles, step_length=None):
+def _expected_walk(cmu_dir, clip, speed, cycles, step_length=None, exact_speed=False):
     """The walk the page should show: the fit it runs here (least squares, 500 evaluations), directed."""
     from ui.direct import HERE_EVALUATIONS
 
     ref = load_reference(cmu_dir / f"{clip}.bvh")
     objective = WalkObjective(ref)
     x = fit_least_squares(objective, objective.default_vector(), max_nfev=HERE_EVALUATIONS, seed=0).x
-    adapted = adapt_walk(x, WalkRequest(speed, step_length=step_length), ref, repair_evaluations=0)
+    adapted = adapt_walk(x, WalkRequest(speed, step_length=step_length), ref, repair_evaluations=0,
+                         exact_speed=exact_speed)
     return adapted, directed_walk(adapted, cycles)
 
 
@@ -119,3 +121,23 @@ def test_direct_page_sources_the_fit_page_run_and_the_stored_fit(cmu_dir, monkey
     stored = stored_fit(at.session_state["_wf_reference"], PAPER_MODEL)
     assert stored is not None
     assert any(f"stored best fit (objective {stored[1]:.4g})" in c.value for c in at.caption)
+
+
+
+@pytest.mark.data
+def test_direct_page_exact_speed_and_a_request_the_model_cannot_walk(cmu_dir, monkeypatch):
+    at = open_clip_page(PAGE, "07_01", cmu_dir, monkeypatch)
+    at.toggle(key="direct_exact").set_value(True).run()
+    at.slider(key="direct_speed").set_value(1.6).run()
+    assert not at.exception, [e.value for e in at.exception]
+    _, walk = _expected_walk(cmu_dir, "07_01", 1.6, 4, exact_speed=True)
+    assert _metrics(at)["Speed walked"] == f"{walk.speed:.2f} m/s"
+    assert abs(walk.speed - 1.6) < abs(_expected_walk(cmu_dir, "07_01", 1.6, 4)[1].speed - 1.6)
+    # a long stride at the top speed asks the model for more than Table 1 allows: a clear message
+    with pytest.raises(WalkfitError) as refused:
+        _expected_walk(cmu_dir, "07_01", 3.0, 4, step_length=2.0, exact_speed=True)
+    at.toggle(key="direct_own_stride").set_value(True).run()
+    at.slider(key="direct_step").set_value(2.0).run()
+    at.slider(key="direct_speed").set_value(3.0).run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert [w.value for w in at.warning] == [f"This walk cannot be directed there: {refused.value}"]

@@ -133,11 +133,18 @@ class DirectedView:
 
 
 def directed_view(ref: ReferenceWalk, fitted: FittedWalk, speed: float, step_length: float | None,
-                  cycles: int, performer: tuple) -> DirectedView:
+                  cycles: int, performer: tuple, exact_speed: bool = False) -> DirectedView:
     """The fitted walk directed to ``speed`` (and ``step_length``, else the rule's), ``cycles``
-    cycles, beside the recording of ``performer`` (:func:`recordings`) at the nearest speed."""
+    cycles, beside the recording of ``performer`` (:func:`recordings`) at the nearest speed.
+
+    Raises
+    ------
+    walkfit.errors.WalkfitError
+        A request the model cannot walk (:func:`walkfit.adaptation.adapt_walk` names the attribute).
+    """
     return _directed_view(ref, ref.fingerprint, tuple(fitted.vector.tolist()), fitted.model.extensions,
-                          speed, step_length, cycles, performer, tuple(r.fingerprint for r in performer))
+                          speed, step_length, cycles, performer, tuple(r.fingerprint for r in performer),
+                          exact_speed)
 
 
 def speed_default(ref: ReferenceWalk) -> float:
@@ -148,11 +155,11 @@ def speed_default(ref: ReferenceWalk) -> float:
 @st.cache_data(max_entries=64, show_spinner=False)
 def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensions, speed: float,
                    step_length: float | None, cycles: int, _recordings: tuple,
-                   recording_keys: tuple) -> DirectedView:
+                   recording_keys: tuple, exact_speed: bool) -> DirectedView:
     del fingerprint, recording_keys  # cache keys only
     model = ModelSpec(extensions)
     adapted = adapt_walk(np.array(vector), WalkRequest(speed, step_length=step_length), _ref, model=model,
-                         repair_evaluations=0)
+                         repair_evaluations=0, exact_speed=exact_speed)
     walk = directed_walk(adapted, cycles)
     target = nearest_recording(speed, _recordings)
     motions, names = [walk.positions], ["directed walk"]

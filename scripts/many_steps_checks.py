@@ -17,6 +17,8 @@ each against the clip or the target:
 * max turn: its largest turn from one frame to the next (degrees);
 * back: its largest step backwards (cm); loops: where its path crosses itself.
 
+Last, the seconds the Direct page's fit on the spot takes (least squares, ``--here-evaluations``).
+
 Usage::
 
     python scripts/many_steps_checks.py [--model paper|all|both] [--cycles 4]
@@ -24,7 +26,9 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -68,6 +72,26 @@ def own_fits_table(refs, cycles: int) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def fit_seconds_table(refs, evaluations: int) -> pd.DataFrame:
+    """Seconds of the Direct page's fit on the spot (least squares, `evaluations`) per clip and
+    model, with one BLAS thread (as the page runs it) and with the BLAS library's own threads."""
+    from threadpoolctl import threadpool_limits
+
+    rows = []
+    for name, ref in refs.items():
+        for model_name, (model, _) in MODELS.items():
+            objective = WalkObjective(ref, model=model)
+            row = {"clip": name, "model": model_name}
+            for label, limit in (("one thread (s)", 1), ("BLAS threads (s)", None)):
+                with threadpool_limits(limits=limit):
+                    start = time.perf_counter()
+                    result = fit_least_squares(objective, objective.default_vector(), max_nfev=evaluations,
+                                               seed=0)
+                    row[label] = time.perf_counter() - start
+            rows.append({**row, "f": result.fun})
+    return pd.DataFrame(rows)
+
+
 def checks_table(refs, models, cycles: int) -> pd.DataFrame:
     """One row per (model, source, target, version): the measurements named in COLUMNS."""
     clips = list(refs)
@@ -93,6 +117,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--model", choices=("paper", "all", "both"), default="both")
     parser.add_argument("--cycles", type=int, default=4, help="gait cycles walked (default 4)")
+    parser.add_argument("--here-evaluations", type=int, default=500,
+                        help="evaluations of the Direct page's fit on the spot, timed (default 500)")
     args = parser.parse_args(argv)
     models = list(MODELS) if args.model == "both" else [args.model]
     refs = {name: resolve_clip(name) for name in CLIPS}
@@ -104,6 +130,10 @@ def main(argv=None) -> int:
         print(own.to_string(index=False))
         print("\nthe directed walks, source -> target's speed, on the target's skeleton:")
         print(table.to_string(index=False))
+        seconds = fit_seconds_table(refs, args.here_evaluations)
+        print(f"\nthe Direct page's fit on the spot: least squares, {args.here_evaluations} evaluations "
+              f"(seconds; load average {os.getloadavg()[0]:.1f}):")
+        print(seconds.to_string(index=False))
         print("\nworst over the pairs:")
         worst = table.groupby(["model", "walk"]).agg(
             slide=("slide", "max"), lowest=("lowest", "min"), peak_turn=("peak turn", "max"),

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import streamlit as st
+from threadpoolctl import threadpool_limits
 
 from ui import misses, reference
 from walkfit.adaptation import SPEED_RANGE, WalkRequest, adapt_walk, adapted_objective, walk_gait
@@ -63,7 +64,10 @@ def _fit_here(_ref: ReferenceWalk, fingerprint: str, extensions) -> tuple:
     del fingerprint  # cache key only
     objective = WalkObjective(_ref, model=ModelSpec(extensions))
     start = time.perf_counter()
-    result = fit_least_squares(objective, objective.default_vector(), max_nfev=HERE_EVALUATIONS, seed=0)
+    # one BLAS thread: the fit's small SVDs are many times slower when OpenBLAS's threads compete
+    # for a busy machine's cores (scripts/many_steps_checks.py times both)
+    with threadpool_limits(limits=1):
+        result = fit_least_squares(objective, objective.default_vector(), max_nfev=HERE_EVALUATIONS, seed=0)
     return result.x, result.fun, time.perf_counter() - start
 
 

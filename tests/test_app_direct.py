@@ -3,6 +3,8 @@ to the sliders' speed and stride, walks it for the cycles asked, beside the perf
 at the nearest speed, and takes its fitted walk from each of its sources."""
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -59,7 +61,7 @@ def test_direct_page_walks_the_fit_at_the_speed_asked_beside_the_nearest_recordi
         np.testing.assert_allclose(_red_forward(fig, k), walk.positions[idx[k], :, 2], atol=1e-4)
     names = [t.get("name") for t in fig["data"]]
     # 07_12 walks at 1.96 m/s, the performer's recording nearest 1.8 (07_01: 1.36, 07_05: 1.0)
-    assert "directed walk" in names and "recording 07_12" in names
+    assert f"directed walk, {walk.speed:.2f} m/s" in names and "recording 07_12, 1.96 m/s" in names
     target = load_reference(cmu_dir / "07_12.bvh")
     shown = adapted.vector.copy()
     shown[:14] = walk.attributes.to_vector()
@@ -97,7 +99,8 @@ def test_direct_page_without_a_recording_of_the_performer():
     assert not at.exception, [e.value for e in at.exception]
     assert any("no other recording" in c.value for c in at.caption)
     fig = figure(at, "direct_chart")
-    assert [t.get("name") for t in fig["data"]].count("directed walk") == 1
+    walker = re.compile(r"directed walk, \d+\.\d\d m/s")
+    assert sum(bool(walker.fullmatch(str(t.get("name")))) for t in fig["data"]) == 1
     assert "recording" not in " ".join(str(t.get("name")) for t in fig["data"])
 
 

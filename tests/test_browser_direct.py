@@ -23,10 +23,13 @@ from test_browser import (  # noqa: F401  (fixtures)
 
 pytestmark = [pytest.mark.browser, pytest.mark.data]
 
-TITLE = "el => el._fullLayout.title.text"
-#: Whether the 3-D chart shows a title other than the one given (the chart may be between draws).
-NEW_TITLE = """([selector, old]) => { const el = document.querySelector(selector);
-  return Boolean(el && el._fullLayout && el._fullLayout.title && el._fullLayout.title.text !== old); }"""
+#: The directed walker's legend name (it says the speed walked).
+WALKER = "el => el.data.map(t => t.name).find(n => n && /^directed walk, [0-9.]+ m\\/s$/.test(n))"
+#: Whether the 3-D chart's walker has a name other than the one given (the chart may be between draws).
+NEW_WALKER = """([selector, old]) => { const el = document.querySelector(selector);
+  if (!el || !el.data) return false;
+  const name = el.data.map(t => t.name).find(n => n && /^directed walk, [0-9.]+ m\\/s$/.test(n));
+  return Boolean(name && name !== old); }"""
 
 
 def test_direct_page_walks_beside_the_recording_and_follows_the_speed(app_url, page, cmu_dir):  # noqa: F811
@@ -43,13 +46,13 @@ def test_direct_page_walks_beside_the_recording_and_follows_the_speed(app_url, p
         has_text="Speed").get_by_role("slider")
     seconds = []
     for _ in range(3):
-        before = chart.evaluate(TITLE)
+        before = chart.evaluate(WALKER)
         start = time.monotonic()
         slider.press("ArrowRight")
-        page.wait_for_function(NEW_TITLE, arg=[CHART_3D, before], timeout=120000)
+        page.wait_for_function(NEW_WALKER, arg=[CHART_3D, before], timeout=120000)
         seconds.append(time.monotonic() - start)
         wait_idle(page, timeout_ms=120000)
-        after = chart.evaluate(TITLE)
+        after = chart.evaluate(WALKER)
         assert after != before and "m/s" in after
     _no_exception(page, "direct after the speed slider")
     MEASURES.setdefault("direct page: seconds from a speed press to the new picture", {})["07_01"] = [

@@ -166,7 +166,7 @@ def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensi
                          repair_evaluations=0, exact_speed=exact_speed)
     walk = directed_walk(adapted, cycles)
     target = nearest_recording(speed, _recordings)
-    motions, names = [walk.positions], ["directed walk"]
+    motions, names = [walk.positions], [f"directed walk, {walk.speed:.2f} m/s"]
     error = None
     if target is not None:
         shown = np.array(adapted.vector)
@@ -175,13 +175,11 @@ def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensi
         error = {"objective": float(objective(shown)), "rms_cm": float(objective.rms_cm(shown)["all"]),
                  "unchanged": float(WalkObjective(target, model=model)(np.array(vector)))}
         motions.append(repeated_cycle(target.positions, cycles))
-        names.append(f"recording {target.name}")
+        names.append(f"recording {target.name}, {walk_gait(target).speed:.2f} m/s")
     figure = walk_steps_animation(motions, walk.skeleton.parents, frame_rate=walk.frame_rate,
                                   target_fps=PLAYBACK_FPS, names=names,
                                   colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR][:len(motions)],
                                   offsets=side_by_side_offsets(len(motions), SPACING),
-                                  title=f"The directed walk at {walk.speed:.2f} m/s, "
-                                        f"{walk.attributes.step_length:.2f} m a step",
                                   uirevision="direct-walk")
     figure.update_layout(height=CHART_HEIGHT)
     clamped = int(walk.unreachable[:walk.cycle_frames].sum())

@@ -13,7 +13,7 @@ so; ``AppTest`` runs every rerun that way.
 """
 import streamlit as st
 
-from ui import reference
+from ui import presentation, reference
 
 st.set_page_config(page_title="walkfit", page_icon=":material/directions_walk:", layout="wide")
 
@@ -34,6 +34,8 @@ PAGES = [
 ]
 
 page = st.navigation(PAGES)
+presentation.toggle()   # before the page, so the page is laid out in this run's mode
+presentation.style()
 sidebar = st.sidebar.empty()  # filled after the page, so it shows a reference chosen on this run
 page.run()
 with sidebar.container():

@@ -694,13 +694,18 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         local_search_max_iterations=local_search_max_iterations,
         max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
     check_callable(callback, "callback", allow_none=True)
-    rngs = [as_rng(seed, f"seeds[{k}]") for k, seed in enumerate(seeds)]
-
     climbs = _start_and_climb(objective, starts, settings, callback, local_search_result)
+    return _run_chains(objective, climbs, seeds, [settings] * len(seeds), callback)
+
+
+def _run_chains(objective, climbs: list, seeds: list, settings: list, callback) -> list[FitResult]:
+    """Chains in lock step after their local searches ``climbs``, chain k with ``settings[k]``
+    (the settings differ at most in the schedule: one C serves them all)."""
+    rngs = [as_rng(seed, f"seeds[{k}]") for k, seed in enumerate(seeds)]
     n_local = np.array([record.nit for record in climbs], dtype=np.int64)
-    lengths = [0 if record.stopped else settings.iterations - record.nit for record in climbs]
+    lengths = [0 if record.stopped else s.iterations - record.nit for record, s in zip(climbs, settings)]
     plan = LockstepPlan.from_draws(
-        [draw_chain(rng, m, settings) for rng, m in zip(rngs, lengths)], settings.c)
+        [draw_chain(rng, m, s) for rng, m, s in zip(rngs, lengths, settings)], settings[0].c)
     best = BestFeasible(np.array([record.best_x for record in climbs]),
                         np.array([record.best_fun for record in climbs]),
                         np.array([record.best_feasible for record in climbs]))
@@ -720,9 +725,58 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         best_x, best_value, feasible = states.best(k)
         results.append(chain_result(
             record, _sa_columns(k, states, plan.chains[k], n_sa),
-            best_x=best_x, best_value=best_value, message=message, settings=settings,
+            best_x=best_x, best_value=best_value, message=message, settings=settings[k],
             seed=seeds[k], penalty=penalty_level(objective), feasible=feasible))
     return results
+
+
+def anneal_schedules(objective, x0, *, schedules=SCHEDULES, seed=None, t0: float = DEFAULT_T0,
+                     c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS,
+                     local_search: bool = True, steps=None, neighbour: str = DEFAULT_NEIGHBOUR,
+                     callback=None) -> dict[str, FitResult]:
+    """One annealing run per cooling schedule, from the same start with the same seed, as batched chains.
+
+    The paper's Table 2 for one seed: every schedule's chain draws its moves and uniforms from
+    ``default_rng(seed)`` (so the runs differ only in their temperatures), starts from the same
+    ``x0`` and, with ``local_search``, after the same hill climb (it has no randomness). The chains
+    run in lock step as in :func:`anneal_chains`: one objective call per iteration for all of
+    them. The run of schedule ``s`` equals ``anneal(..., schedule=s, seed=seed)``.
+
+    Parameters
+    ----------
+    objective, x0, t0, c, iterations, local_search, steps, neighbour
+        As :func:`anneal_chains` (``x0`` of shape (D,)).
+    schedules : sequence of str, default all four
+        Distinct names of :data:`walkfit.fitting.schedules.SCHEDULES`.
+    seed : int, Generator or None
+        The one seed of every chain (a Generator is used as its state is, once per chain: pass an
+        int for chains that share their draws).
+    callback : callable, optional
+        As :func:`anneal_chains`; ``info.chain`` is the schedule's position in ``schedules``
+        (the hill climb, run once for all of them, reports as chain 0).
+
+    Returns
+    -------
+    dict of str to FitResult
+        Schedule name -> its run, in the order of ``schedules``.
+
+    Examples
+    --------
+    >>> f = lambda X: np.sum(X ** 2, axis=1)
+    >>> runs = anneal_schedules(f, [1.0, -1.0], seed=3, t0=1.0, c=10.0, iterations=200, steps=[0.2, 0.2])
+    >>> list(runs), all(r.fun < 0.05 for r in runs.values())
+    (['linear', 'cos', 'power', 'tanh'], True)
+    """
+    names = [check_option(name, "schedules", SCHEDULES) for name in schedules]
+    if not names or len(set(names)) != len(names):
+        raise InputError(f"schedules must name distinct cooling schedules, got {list(schedules)!r}")
+    starts, seeds = check_chains(x0, [seed] * len(names))
+    settings = [check_settings(starts.shape[1], schedule=name, t0=t0, c=c, iterations=iterations,
+                               local_search=local_search, neighbour=neighbour, steps=steps,
+                               objective=objective) for name in names]
+    check_callable(callback, "callback", allow_none=True)
+    climbs = _start_and_climb(objective, starts[:1], settings[0], callback, None) * len(names)
+    return dict(zip(names, _run_chains(objective, climbs, seeds, settings, callback)))
 
 
 def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAULT_T0,

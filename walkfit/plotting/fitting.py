@@ -176,11 +176,12 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
         temps = _as_curve("temperature", temperature)
         if temps.shape != cur.shape:
             raise InputError(f"temperature must have the shape of current {cur.shape}, got {temps.shape}")
-        fig.add_trace(go.Scatter(x=x, y=temps, mode="lines", name="temperature", yaxis="y2",
-                                 line=dict(color="#7f7f7f", width=1, dash="dash")))
-        top = float(np.nanmax(temps)) if np.any(np.isfinite(temps)) else 1.0
-        fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
-                                      showgrid=False, range=[0.0, 1.05 * max(top, 1e-12)]))
+        if np.any(np.isfinite(temps)):
+            fig.add_trace(go.Scatter(x=x, y=temps, mode="lines", name="temperature", yaxis="y2",
+                                     line=dict(color="#7f7f7f", width=1, dash="dash")))
+            top = float(np.nanmax(temps))
+            fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
+                                          showgrid=False, range=[0.0, 1.05 * max(top, 1e-12)]))
     if local_search_end is not None:
         end = int(local_search_end)
         if not 0 <= end <= cur.size:
@@ -195,8 +196,113 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
         fig.add_vline(x=k, line=dict(color="#17becf", width=2))
     fig.update_layout(title="Objective f (metres², weighted) per iteration", xaxis_title="iteration",
                       yaxis_title="objective f", uirevision=uirevision,
+                      yaxis_range=robust_range([best_arr], [cur]),
                       legend=dict(orientation="h", y=1.02, yanchor="bottom"),
                       margin=dict(l=50, r=60, t=60, b=40))
+    return fig
+
+
+#: Share of a wandering curve's values (the current objective) that :func:`robust_range` keeps
+#: inside the y axis; the rest, a few trial steps far uphill, run off the top.
+ROBUST_SHARE = 0.98
+
+
+def robust_range(kept, wandering=()) -> list[float]:
+    """A y range that holds every value of the curves ``kept`` and most of ``wandering``.
+
+    The least-squares fit's trial steps (and SA's rare far-uphill walks) put a few values of the
+    current objective tens of times above the rest; an axis stretched to hold them flattens the
+    curve that matters. The range holds all of ``kept`` (e.g. the best so far) and the
+    :data:`ROBUST_SHARE` quantile of ``wandering``, with a 5 % margin; NaN and infinite values
+    are left out.
+
+    Examples
+    --------
+    >>> robust_range([[1.0, 0.5]], [[1.0, 86.0] + [0.6] * 98])
+    [0.475, 1.025]
+    """
+    def finite(curves):
+        values = [np.asarray(c, dtype=float).ravel() for c in curves]
+        values = np.concatenate(values) if values else np.zeros(0)
+        return values[np.isfinite(values)]
+
+    sure, loose = finite(kept), finite(wandering)
+    if sure.size == 0 and loose.size == 0:
+        return [0.0, 1.0]
+    low = min(sure.min() if sure.size else np.inf, loose.min() if loose.size else np.inf)
+    high = max(sure.max() if sure.size else -np.inf,
+               np.quantile(loose, ROBUST_SHARE) if loose.size else -np.inf)
+    pad = 0.05 * max(high - low, abs(high) * 1e-6, 1e-12)
+    return [float(low - pad), float(high + pad)]
+
+
+def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> go.Figure:
+    """Several runs' objective curves overlaid, each labelled; optionally their temperatures.
+
+    Parameters
+    ----------
+    curves : mapping of str to array_like, each of shape (n_k,)
+        Run label -> its objective per iteration (the current objective of an annealing run,
+        the best so far of a least-squares fit). Drawn in :data:`SERIES_COLOURS` order.
+    temperatures : mapping of str to array_like, optional
+        Run label -> temperature per iteration (NaN where there is none), dashed in the run's
+        colour on a second y axis "temperature T". Labels must be among ``curves``'.
+    marks : mapping of str to int or None, optional
+        Run label -> an iteration to mark on its curve (e.g. where it converged); None marks none.
+    uirevision : str
+        Kept in ``layout.uirevision``.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+        One line per run named by its label, then (with ``temperatures``) one named
+        ``label + ' · T'`` per run, then (with ``marks``) one marker trace named
+        ``label + ' · converged'`` per marked run. The y range is :func:`robust_range` of the curves.
+
+    Examples
+    --------
+    >>> fig = runs_figure({"linear": [3.0, 2.0, 1.0], "cos": [3.0, 1.5, 1.2]},
+    ...                   temperatures={"linear": [2.0, 1.0, 0.0], "cos": [2.0, 1.5, 0.0]},
+    ...                   marks={"linear": 2, "cos": None})
+    >>> [t.name for t in fig.data]
+    ['linear', 'cos', 'linear · T', 'cos · T', 'linear · converged']
+    >>> fig.layout.yaxis2.title.text
+    'temperature T'
+    """
+    lines = _check_mapping("curves", curves)
+    colour = {name: _SCHEDULE_COLOURS[i % len(_SCHEDULE_COLOURS)] for i, name in enumerate(lines)}
+    fig = go.Figure()
+    for name, values in lines.items():
+        fig.add_trace(go.Scatter(x=np.arange(values.size), y=values, mode="lines", name=name,
+                                 line=dict(color=colour[name], width=2)))
+    temps = {} if temperatures is None else _check_mapping("temperatures", temperatures)
+    for name, values in temps.items():
+        if name not in lines:
+            raise InputError(f"temperatures[{name!r}] names no curve; curves are {list(lines)}")
+        fig.add_trace(go.Scatter(x=np.arange(values.size), y=values, mode="lines", name=f"{name} · T",
+                                 yaxis="y2", line=dict(color=colour[name], width=1, dash="dash")))
+    if temps:
+        top = max(float(np.nanmax(v)) if np.isfinite(v).any() else 0.0 for v in temps.values())
+        fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
+                                      showgrid=False, range=[0.0, 1.05 * max(top, 1e-12)]))
+    for name, k in ({} if marks is None else dict(marks)).items():
+        if k is None:
+            continue
+        if name not in lines:
+            raise InputError(f"marks[{name!r}] names no curve; curves are {list(lines)}")
+        k = int(k)
+        if not 0 <= k < lines[name].size:
+            raise InputError(f"marks[{name!r}] must be in [0, {lines[name].size - 1}], got {k}")
+        fig.add_trace(go.Scatter(x=[k], y=[lines[name][k]], mode="markers", name=f"{name} · converged",
+                                 marker=dict(color=colour[name], size=12, symbol="diamond",
+                                             line=dict(color="black", width=1)),
+                                 hovertemplate=f"{name}: converged at iteration %{{x}}, "
+                                               "f = %{y:.5g}<extra></extra>"))
+    fig.update_layout(title="Objective f per iteration, run by run", xaxis_title="iteration",
+                      yaxis_title="objective f", uirevision=uirevision,
+                      yaxis_range=robust_range([], lines.values()),
+                      legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0),
+                      margin=dict(l=50, r=60 if temps else 20, t=80, b=40))
     return fig
 
 
@@ -387,7 +493,8 @@ def race_figure(curves, *, x="evaluations", clips=None, uirevision="race") -> go
     -------
     plotly.graph_objects.Figure
         One panel per clip; per method the median over seeds (line) and the quartiles (band),
-        both axes logarithmic; excesses below :data:`RACE_FLOOR` are drawn at it.
+        both axes of every panel logarithmic with powers-of-ten ticks; excesses below
+        :data:`RACE_FLOOR` are drawn at it. The legend sits above the panels.
     """
     from plotly.subplots import make_subplots
 
@@ -415,10 +522,18 @@ def race_figure(curves, *, x="evaluations", clips=None, uirevision="race") -> go
                                      line={"color": colour, "width": 2}, marker={"size": 4},
                                      legendgroup=method, showlegend=i == 0),
                           row=row, col=col)
-    fig.update_xaxes(type="log", title_text="evaluations" if x == "evaluations" else "wall time (s)",
-                     row=rows)
-    fig.update_yaxes(type="log", title_text="best / best known - 1", col=1)
+    # every panel on the same log axes, ticks as powers of ten (not SI prefixes such as "100µ")
+    fig.update_xaxes(type="log", exponentformat="power")
+    fig.update_xaxes(title_text="evaluations" if x == "evaluations" else "wall time (s)", row=rows)
+    fig.update_yaxes(type="log", exponentformat="power")
+    fig.update_yaxes(title_text="best / best known - 1", col=1)
     against = "evaluations" if x == "evaluations" else "wall time"
-    fig.update_layout(title=f"Best reachable objective against {against} (median and quartiles over seeds)",
-                      height=300 * rows + 120, uirevision=uirevision, legend={"orientation": "h"})
+    # the legend above the panels, clear of the x axis titles below them
+    fig.update_layout(title={"text": f"Best reachable objective against {against} (median and quartiles "
+                                     "over seeds)", "y": 1.0, "yanchor": "top", "yref": "container",
+                             "pad": {"t": 10}},
+                      height=300 * rows + 170, uirevision=uirevision,
+                      legend={"orientation": "h", "x": 0, "xanchor": "left", "y": 1.04,
+                              "yanchor": "bottom"},
+                      margin={"t": 130, "b": 60})
     return fig

@@ -421,12 +421,16 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     at = open_page("app_pages/fit.py")
     assert at.selectbox(key="schedule").value == "power"
     assert at.number_input(key="fit_t0").value == 400.0
-    assert at.checkbox(key="local").value and not at.checkbox(key="calibrate").value
+    # walkfit's settings: C calibrated for acceptance APP_TARGET (docs/FITTING.md)
+    assert at.checkbox(key="local").value and at.checkbox(key="calibrate").value
+    assert at.number_input(key="p_start").value == 0.05
     assert at.number_input(key="fit_c").value == 2000.0
-    assert not at.get("plotly_chart"), "results shown before any run"
-    at.slider(key="iterations").set_value(60)
+    charts = at.get("plotly_chart")
+    assert [c.proto.id for c in charts] and len(charts) == 1, "results shown before any run"
+    assert figure(at, "fit_runs_chart")["data"] == [], "a curve drawn before any run"
+    at.number_input(key="iterations").set_value(60)
     at.number_input(key="seed").set_value(3)
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     result = at.session_state["_wf_fit_result"].result
     assert result.nit == 60 and result.fun <= result.fun0
@@ -452,12 +456,75 @@ def test_fit_page_completes_a_short_run_and_replays_it():
         figure(at, key)
     downloads = [d.proto.label for d in at.get("download_button")]
     assert any("BVH" in label for label in downloads) and any("JSON" in label for label in downloads)
-    at.slider(key="replay").set_value(-1).run()
+    at.slider(key="replay_1").set_value(-1).run()
     assert not at.exception
     start = figure(at, "fit_attributes_chart")
     x0 = np.asarray(trace(start, "fitted")["x"], dtype=float)
     default = np.asarray(trace(start, "default")["x"], dtype=float)
     np.testing.assert_allclose(x0, default)  # iteration -1 is the start: the default attributes
+
+
+def test_fit_page_keeps_the_sessions_runs_overlaid_and_removes_or_replays_any():
+    at = open_page("app_pages/fit.py", iterations="40", seed="1", calibrate="false")
+    at.button(key="fit_run").click().run()
+    at.selectbox(key="schedule").set_value("linear")
+    at.number_input(key="seed").set_value(2)
+    at.button(key="fit_run").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    book = at.session_state["_wf_fit_runs"]
+    first, second = book.runs
+    assert (first.result.settings["schedule"], second.result.settings["schedule"]) == ("power", "linear")
+    curves = {tr["name"]: np.asarray(tr["y"], dtype=float) for tr in figure(at, "fit_runs_chart")["data"]}
+    assert list(curves) == [first.label, second.label]
+    assert "linear" in second.label and "seed 2" in second.label and "C 2000" in second.label
+    np.testing.assert_allclose(curves[second.label], second.result.trace["current"])
+    assert at.session_state["_wf_fit_result"].number == second.number       # the latest is shown
+    at.selectbox(key=f"fit_shown_{second.number}").set_value(first.number).run()   # replay the first
+    assert at.session_state["_wf_fit_result"].number == first.number
+    assert first.label in at.success[0].value
+    np.testing.assert_allclose(np.asarray(trace(figure(at, "fit_objective_chart"), "best")["y"], dtype=float),
+                               first.result.trace["best"])
+    at.button(key="fit_remove").click().run()
+    assert [r.number for r in at.session_state["_wf_fit_runs"].runs] == [second.number]
+    assert [tr["name"] for tr in figure(at, "fit_runs_chart")["data"]] == [second.label]
+    at.button(key="fit_clear").click().run()
+    assert figure(at, "fit_runs_chart")["data"] == [] and at.session_state["_wf_fit_result"] is None
+
+
+def test_fit_page_compares_the_four_schedules_from_one_start_and_seed():
+    from walkfit.fitting import SCHEDULES, anneal, calibrate_c
+    from walkfit.fitting.objective import WalkObjective
+
+    at = open_page("app_pages/fit.py", iterations="300", seed="5")
+    at.button(key="fit_compare_schedules").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    group = at.session_state["_wf_fit_runs"].runs
+    assert [r.result.settings["schedule"] for r in group] == list(SCHEDULES)
+    f = WalkObjective(at.session_state["_wf_reference"])
+    c = calibrate_c(f, f.default_vector(), t0=400.0, target_acceptance=0.05)
+    fig = figure(at, "fit_runs_chart")
+    names = [tr["name"] for tr in fig["data"]]
+    assert names[:4] == list(SCHEDULES) and names[4:8] == [f"{s} · T" for s in SCHEDULES]
+    table = at.dataframe[0].value         # the only table on the page
+    assert list(table["schedule"]) == list(SCHEDULES)
+    assert all("_" not in column for column in table.columns)
+    for tr, (schedule, row) in zip(fig["data"][:4], zip(SCHEDULES, table.itertuples(index=False))):
+        alone = anneal(f, f.default_vector(), schedule=schedule, iterations=300, seed=5, c=c)
+        np.testing.assert_array_equal(np.asarray(tr["y"], dtype=float), alone.trace["current"])
+        assert row[3] == alone.fun
+    marked = {tr["name"]: tr["x"][0] for tr in fig["data"][8:]}
+    for schedule, k in zip(SCHEDULES, table["iterations to converge"]):
+        if np.isfinite(k):
+            assert marked[f"{schedule} · converged"] == k
+
+
+def test_fit_page_paper_settings_are_one_click_away():
+    at = open_page("app_pages/fit.py")
+    at.button(key="paper_settings").click().run()
+    assert not at.checkbox(key="calibrate").value
+    assert at.number_input(key="fit_c").value == 2000.0 and at.number_input(key="fit_t0").value == 400.0
+    at.button(key="app_settings").click().run()
+    assert at.checkbox(key="calibrate").value and at.number_input(key="p_start").value == 0.05
 
 
 def test_fit_page_method_selector_runs_the_least_squares_fit():
@@ -468,14 +535,14 @@ def test_fit_page_method_selector_runs_the_least_squares_fit():
     at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
     at.slider(key="max_nfev").set_value(200)
     at.number_input(key="seed").set_value(2)
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     result = at.session_state["_wf_fit_result"].result
     assert result.settings["method"] == "least_squares" and result.nfev <= 200
     objective = WalkObjective(at.session_state["_wf_reference"])
     expected = fit_least_squares(objective, objective.default_vector(), max_nfev=200, seed=2)
     assert result.fun == expected.fun and "least squares" in at.success[0].value
-    at.slider(key="replay").set_value(1).run()
+    at.slider(key="replay_1").set_value(1).run()
     assert not at.exception and any("trust region" in c.value for c in at.caption)
 
 
@@ -483,7 +550,7 @@ def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
     from walkfit.fitting import synthetic_reference
 
     at = open_page("app_pages/fit.py", iterations="20", seed="1")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert at.session_state["_wf_fit_result"].result.nit == 20
     at.session_state["_wf_reference"] = synthetic_reference(seed=0)   # read again: a new object
     at.run()
@@ -498,7 +565,7 @@ def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):
     from walkfit.mocap import read_bvh
 
     at = open_page("app_pages/fit.py", iterations="30", seed="2")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     record = at.session_state["_wf_fit_result"]
     ref = at.session_state["_wf_reference"]
     motion = read_bvh(fit_views.fitted_bvh(record.result.x, ref), name="fitted.bvh")
@@ -515,7 +582,7 @@ def test_fit_page_calibrates_c():
     from walkfit.fitting.objective import WalkObjective
 
     at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.3", fit_t0="100")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception
     ref = at.session_state["_wf_reference"]
     objective = WalkObjective(ref)
@@ -528,7 +595,7 @@ def test_fit_page_same_seed_same_result():
     results = []
     for _ in range(2):
         at = open_page("app_pages/fit.py", iterations="40", seed="11", local="false")
-        at.button[0].click().run()
+        at.button(key="fit_run").click().run()
         results.append(at.session_state["_wf_fit_result"].result)
     assert results[0].n_local == 0
     np.testing.assert_array_equal(results[0].x, results[1].x)
@@ -539,9 +606,9 @@ def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
     from walkfit.fitting import anneal
     from walkfit.fitting.objective import WalkObjective
 
-    at = open_page("app_pages/fit.py", iterations="80", seed="4")
+    at = open_page("app_pages/fit.py", iterations="80", seed="4", calibrate="false")
     assert at.selectbox(key="neighbour").value == "mixed"
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     mixed = at.session_state["_wf_fit_result"].result
     assert mixed.settings["neighbour"] == "mixed" and "neighbour mixed" in at.success[0].value
     dims = mixed.trace["dimension"].to_numpy()
@@ -552,13 +619,13 @@ def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
     assert data["settings"]["neighbour"] == "mixed"
     assert [a == "all" for a in data["trace"]["attribute"]] == list(dims == -1)
     assert data["trace"]["attribute"][int(np.flatnonzero(dims >= 0)[0])] in VECTOR_NAMES
-    at.slider(key="replay").set_value(int(every[0])).run()
+    at.slider(key="replay_1").set_value(int(every[0])).run()
     assert not at.exception, [e.value for e in at.exception]
     assert any(f"Iteration {every[0]}: annealing tried a neighbour moving {fit_views.ALL_LABEL}" in c.value
                for c in at.caption)
 
     at.selectbox(key="neighbour").set_value("one-attribute")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     one = at.session_state["_wf_fit_result"].result
     ref = at.session_state["_wf_reference"]
@@ -574,9 +641,10 @@ def test_fit_page_calibrates_c_with_the_chosen_neighbour():
     from walkfit.fitting import calibrate_c
     from walkfit.fitting.objective import WalkObjective
 
-    at = open_page("app_pages/fit.py", iterations="20", calibrate="true", neighbour="one-attribute")
+    at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.5",
+                   neighbour="one-attribute")
     assert at.selectbox(key="neighbour").value == "one-attribute"
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception
     f = WalkObjective(at.session_state["_wf_reference"])
     one = calibrate_c(f, f.default_vector(), t0=400.0, neighbour="one-attribute")
@@ -606,7 +674,7 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
     at.slider(key="max_nfev").set_value(300)
     at.multiselect(key="fit_model").set_value(["torso_lean", "arm_lag"])
     at.number_input(key="seed").set_value(2)
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     record = at.session_state["_wf_fit_result"]
     model = ModelSpec(["arm_lag", "torso_lean"])
@@ -620,7 +688,7 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
     shown = np.asarray(trace(bars, "fitted")["x"], dtype=float)        # each number's place in its range
     width = objective.upper - objective.lower
     np.testing.assert_allclose(shown, (record.result.x - objective.lower) / width)
-    at.slider(key="replay").set_value(1).run()
+    at.slider(key="replay_1").set_value(1).run()
     assert not at.exception and any("trust region" in c.value for c in at.caption)
     figure(at, "fit_skeletons_chart")
     data = json.loads(json.dumps(fit_views.result_dict(record.result, ref, record)))
@@ -633,7 +701,7 @@ def test_fit_page_paper_model_run_matches_the_papers_objective():
     from walkfit.fitting import WalkObjective, fit_least_squares
 
     at = open_page("app_pages/fit.py", fit_method="Least squares (walkfit)", max_nfev="200", seed="4")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     record = at.session_state["_wf_fit_result"]
     objective = WalkObjective(at.session_state["_wf_reference"])
     assert record.model.is_paper and record.result.x.shape == (14,)
@@ -828,8 +896,8 @@ def test_fit_page_chooses_its_clip(cmu_dir, monkeypatch):
     assert not at.exception, [e.value for e in at.exception]
     assert at.session_state["_wf_reference"].name == "07_12"
     assert at.query_params.get("ref") == "cmu:07_12"
-    at.slider(key="iterations").set_value(20)
-    at.button[0].click().run()
+    at.number_input(key="iterations").set_value(20)
+    at.button(key="fit_run").click().run()
     assert at.session_state["_wf_fit_result"].reference_name == "07_12"
     assert at.selectbox(key="fit_reference").value == "cmu:07_12"
 

@@ -1,17 +1,20 @@
-"""What the Fit page shows of a run: the record it keeps, the walks compared, the downloads.
+"""What the Fit page shows of its runs: the records it keeps, their curves, the walks compared, the downloads.
 
-A run's :class:`FitRecord` lives in this browser session's ``st.session_state`` only; nothing
-of a search is cached across sessions.
+The session's runs (:class:`FitRecord`, numbered in the order they ran) live in this browser
+session's ``st.session_state`` only, in a :class:`RunBook`; nothing of a search is cached across
+sessions.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 import plotly.graph_objects as go
 
 from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES
 from walkfit.extensions import EXTENSION_BY_NAME, EXTENSIONS, PAPER_MODEL, ModelSpec
+from walkfit.fitting.convergence import DEFAULT_WINDOW, convergence
 from walkfit.fitting.neighbours import ALL_ATTRIBUTES
 from walkfit.fitting.result import FitResult
 from walkfit.generator import generate_cycle, generate_positions
@@ -35,10 +38,14 @@ class FitRecord:
         The C used (given or calibrated).
     seconds : float
         Wall-clock time of the run.
-    search : plotly.graph_objects.Figure
-        The run as an animation (:func:`walkfit.plotting.search_animation`), made once.
+    search : plotly.graph_objects.Figure or None
+        The run as an animation (:func:`walkfit.plotting.search_animation`), once made.
     model : ModelSpec
         The walk model the run searched (the paper's by default).
+    number : int
+        The run's number in the session (1, 2, ...), which its label shows.
+    group : int or None
+        Runs made together by "compare the four schedules" share a group number.
     """
 
     result: FitResult
@@ -46,8 +53,162 @@ class FitRecord:
     reference_name: str
     c: float
     seconds: float
-    search: go.Figure
+    search: go.Figure | None = None
     model: ModelSpec = PAPER_MODEL
+    number: int = 1
+    group: int | None = None
+
+    @property
+    def is_annealing(self) -> bool:
+        """Whether the run is simulated annealing (else the least-squares fit)."""
+        return self.result.settings["method"] == "anneal"
+
+    @property
+    def label(self) -> str:
+        """How charts and lists name the run: its number, method and settings in words.
+
+        Examples: ``'#3 annealing, power, T0 400, C 2000, seed 0'``,
+        ``'#4 least squares, seed 0, + torso lean'``.
+        """
+        settings = self.result.settings
+        seed = settings.get("seed")
+        parts = ([f"annealing, {settings['schedule']}", f"T0 {settings['t0']:g}", f"C {self.c:.4g}"]
+                 if self.is_annealing else ["least squares"])
+        parts.append(f"seed {seed}" if seed is not None else "unseeded")
+        if not self.model.is_paper:
+            parts.append("+ " + ", ".join(model_label(name) for name in self.model.extensions))
+        return f"#{self.number} " + ", ".join(parts)
+
+    def curve(self) -> np.ndarray:
+        """The objective curve the runs chart draws: the current objective per iteration of an
+        annealing run (the paper's curves), the best so far of a least-squares fit (whose
+        current values include its trial steps)."""
+        column = "current" if self.is_annealing else "best"
+        return self.result.trace[column].to_numpy(dtype=float)
+
+
+#: The most runs a session keeps; the oldest goes first.
+MAX_RUNS = 16
+
+
+class RunBook:
+    """The session's runs, in the order they ran, and the one the page shows in detail.
+
+    Examples
+    --------
+    >>> book = RunBook()
+    >>> book.next_number, book.shown is None
+    (1, True)
+    """
+
+    def __init__(self):
+        self.runs: list[FitRecord] = []
+        self.shown_number: int | None = None
+        self._next = 1
+        self._next_group = 1
+
+    @property
+    def next_number(self) -> int:
+        """The number the next run gets."""
+        return self._next
+
+    def new_group(self) -> int:
+        """A fresh group number for runs made together."""
+        self._next_group += 1
+        return self._next_group - 1
+
+    def add(self, record: FitRecord) -> FitRecord:
+        """Keep ``record`` (numbered by :attr:`next_number`), show it, drop the oldest beyond
+        :data:`MAX_RUNS`; returns it as kept."""
+        from dataclasses import replace
+
+        record = replace(record, number=self._next)
+        self._next += 1
+        self.runs = [*self.runs, record][-MAX_RUNS:]
+        self.shown_number = record.number
+        return record
+
+    def of_reference(self, reference_key: str) -> list[FitRecord]:
+        """The runs made against the reference walk with this fingerprint."""
+        return [r for r in self.runs if r.reference_key == reference_key]
+
+    def get(self, number: int) -> FitRecord:
+        """The run numbered ``number``."""
+        for record in self.runs:
+            if record.number == number:
+                return record
+        raise KeyError(f"no run #{number} in this session")
+
+    def remove(self, number: int) -> None:
+        """Forget run ``number`` (the one shown becomes the latest left)."""
+        self.runs = [r for r in self.runs if r.number != number]
+        if self.shown_number == number:
+            self.shown_number = self.runs[-1].number if self.runs else None
+
+    def clear(self) -> None:
+        """Forget every run."""
+        self.runs, self.shown_number = [], None
+
+    @property
+    def shown(self) -> FitRecord | None:
+        """The run shown in detail, or None."""
+        return None if self.shown_number is None else self.get(self.shown_number)
+
+    def set_search(self, number: int, figure) -> None:
+        """Keep run ``number``'s search animation, once made (only the shown run's is kept)."""
+        from dataclasses import replace
+
+        self.runs = [replace(r, search=figure) if r.number == number else replace(r, search=None)
+                     for r in self.runs]
+
+    def last_group(self, reference_key: str) -> list[FitRecord]:
+        """The runs of the latest "compare the four schedules" on that reference walk (may be empty)."""
+        groups = [r.group for r in self.of_reference(reference_key) if r.group is not None]
+        return [] if not groups else [r for r in self.of_reference(reference_key) if r.group == groups[-1]]
+
+
+#: Column headers of the runs table (plain words).
+RUNS_COLUMNS = ("run", "method", "schedule", "T0", "C", "seed", "model", "best f", "iterations",
+                "seconds")
+
+
+def runs_table(records) -> pd.DataFrame:
+    """The runs in a table with plain-word headers :data:`RUNS_COLUMNS`, one row per run."""
+    rows = []
+    for r in records:
+        settings = r.result.settings
+        rows.append((f"#{r.number}", "annealing" if r.is_annealing else "least squares",
+                     settings.get("schedule", "") if r.is_annealing else "",
+                     settings["t0"] if r.is_annealing else None, r.c if r.is_annealing else None,
+                     settings.get("seed"), model_description(r.model), r.result.fun, r.result.nit,
+                     round(r.seconds, 2)))
+    return pd.DataFrame(rows, columns=list(RUNS_COLUMNS))
+
+
+#: Column headers of the schedules' comparison (plain words; the paper's Table 2 for one seed).
+SCHEDULE_COLUMNS = ("schedule", "iterations to converge", "converged value", "best value",
+                    "after hill climbing", "annealing gain")
+
+
+def convergence_iteration(record: FitRecord, window: int = DEFAULT_WINDOW):
+    """Where the run's objective curve converged (paper, section 6, with the window allowed to
+    run past the end as in its Table 2), or None."""
+    out = convergence(record.result.trace["current"].to_numpy(dtype=float), window=window, truncate=True)
+    return out.iteration if out.converged else None
+
+
+def schedules_table(records, window: int = DEFAULT_WINDOW) -> pd.DataFrame:
+    """The paper's Table 2 for one seed: per schedule the iterations to converge, the converged
+    value, the best value, the best after the hill climb and annealing's gain over it (%)."""
+    rows = []
+    for r in records:
+        res = r.result
+        curve = res.trace["current"].to_numpy(dtype=float)
+        k = convergence_iteration(r, window)
+        climbed = float(res.trace["best"].iloc[res.n_local - 1]) if res.n_local else res.fun0
+        rows.append((res.settings["schedule"], k, None if k is None else float(curve[k]), res.fun,
+                     climbed, round(100.0 * (1.0 - res.fun / climbed), 3)))
+    return pd.DataFrame(rows, columns=list(SCHEDULE_COLUMNS))
 
 
 def model_label(name: str) -> str:
@@ -174,7 +335,7 @@ def compare_figure(x, ref: ReferenceWalk, layout: str, *, phase_frames=None, tit
                          uirevision=f"fit-skeletons-{layout}")
 
 
-def search_figure(result: FitResult, ref: ReferenceWalk, model: ModelSpec = PAPER_MODEL):
+def search_figure(result: FitResult, ref: ReferenceWalk, model: ModelSpec = PAPER_MODEL) -> go.Figure:
     """The run as an animation of the best walk so far (:func:`walkfit.plotting.search_animation`)."""
     return search_animation(result, ref, title="The search: the best walk so far (red) over the "
                                                 "reference (blue), at K2", model=model)

@@ -243,7 +243,8 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
     ----------
     curves : mapping of str to array_like, each of shape (n_k,)
         Run label -> its objective per iteration (the current objective of an annealing run,
-        the best so far of a least-squares fit). Drawn in :data:`SERIES_COLOURS` order.
+        the best so far of a least-squares fit). Drawn in :data:`SERIES_COLOURS` order. An empty
+        mapping gives the empty axes, marked "no run yet".
     temperatures : mapping of str to array_like, optional
         Run label -> temperature per iteration (NaN where there is none), dashed in the run's
         colour on a second y axis "temperature T". Labels must be among ``curves``'.
@@ -269,7 +270,7 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
     >>> fig.layout.yaxis2.title.text
     'temperature T'
     """
-    lines = _check_mapping("curves", curves)
+    lines = {} if isinstance(curves, Mapping) and not curves else _check_mapping("curves", curves)
     colour = {name: _SCHEDULE_COLOURS[i % len(_SCHEDULE_COLOURS)] for i, name in enumerate(lines)}
     fig = go.Figure()
     for name, values in lines.items():
@@ -298,6 +299,9 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
                                              line=dict(color="black", width=1)),
                                  hovertemplate=f"{name}: converged at iteration %{{x}}, "
                                                "f = %{y:.5g}<extra></extra>"))
+    if not lines:
+        fig.add_annotation(text="no run yet", showarrow=False, xref="paper", yref="paper", x=0.5, y=0.5,
+                           font=dict(size=16, color=MUTED_COLOUR))
     fig.update_layout(title="Objective f per iteration, run by run", xaxis_title="iteration",
                       yaxis_title="objective f", uirevision=uirevision,
                       yaxis_range=robust_range([], lines.values()),

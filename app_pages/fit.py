@@ -16,6 +16,7 @@ from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS
 RESULT_KEY = "_wf_fit_result"   # the run shown in detail (a FitRecord)
 BOOK_KEY = "_wf_fit_runs"       # the session's runs (a RunBook)
 METHODS = ("Simulated annealing (the paper)", "Least squares (walkfit)")
+SHORT_METHODS = dict(zip(METHODS, ("Annealing (the paper)", "Least squares")))
 #: The app's annealing settings: C calibrated so that the median uphill neighbour of the start
 #: is accepted with probability 0.05 at T0, which gives annealing a gain after hill climbing on
 #: every walking clip (docs/FITTING.md, "Annealing settings of the app").
@@ -35,7 +36,7 @@ def use_settings(values):
 st.title("Fit the procedural walk to the reference")
 book = st.session_state.setdefault(BOOK_KEY, fit_views.RunBook())
 ref = reference.current_reference()
-controls, picture = st.columns([2, 3], gap="medium")
+controls, picture = st.columns([5, 7], gap="medium")
 
 
 @st.fragment
@@ -43,7 +44,7 @@ def settings_and_run():
     """The settings and the Run buttons; a run reruns only this part (the sidebar stays), then the page."""
     with st.form("fit_settings", border=True):
         method = st.segmented_control("Method", METHODS, default=METHODS[0], required=True,
-                                      key="fit_method", **params.BOUND)
+                                      format_func=SHORT_METHODS.get, key="fit_method", **params.BOUND)
         col1, col2 = st.columns(2)
         schedule = col1.selectbox("Cooling schedule", SCHEDULES, index=SCHEDULES.index(DEFAULT_SCHEDULE),
                                   key="schedule", **params.BOUND)
@@ -52,14 +53,19 @@ def settings_and_run():
                                        help="The whole budget, hill climbing included.")
         t0 = col1.number_input("Start temperature T0", min_value=0.01, max_value=1e6, value=DEFAULT_T0,
                                step=50.0, key="fit_t0", **params.BOUND)
-        c_value = col2.number_input("C (when not calibrated)", min_value=0.01, max_value=1e9,
-                                    value=DEFAULT_C, step=100.0, key="fit_c", **params.BOUND)
-        calibrate = col1.checkbox("Calibrate C", value=True, key="calibrate", **params.BOUND,
+        c_value = col2.number_input("C", min_value=0.01, max_value=1e9, value=DEFAULT_C, step=100.0,
+                                    key="fit_c", **params.BOUND,
+                                    help="How readily a worse walk is accepted (lower: more readily); "
+                                         "used when C is not calibrated.")
+        col3, col4 = st.columns(2, vertical_alignment="bottom")
+        target = col4.number_input("…for acceptance p", min_value=0.01, max_value=0.95,
+                                   value=APP_TARGET, step=0.05, key="p_start", **params.BOUND,
+                                   help="The probability with which the calibrated C accepts a typical "
+                                        "worse neighbour of the start at T = T0.")
+        calibrate = col3.checkbox("Calibrate C", value=True, key="calibrate", **params.BOUND,
                                   help="Choose C so that a typical worse neighbour of the start is "
-                                       "accepted with the probability beside at T = T0.")
-        target = col2.number_input("…accepted at T0 with probability", min_value=0.01, max_value=0.95,
-                                   value=APP_TARGET, step=0.05, key="p_start", **params.BOUND)
-        with st.expander("More settings: model, local search, neighbour, seed"):
+                                       "accepted with the probability p beside at T = T0.")
+        with st.expander("More settings (model, seed…)"):
             extensions = st.multiselect("Model: the paper's walk, plus the extensions",
                                         fit_views.EXTENSION_CHOICES, default=[],
                                         format_func=fit_views.model_label, key="fit_model",
@@ -72,10 +78,9 @@ def settings_and_run():
             max_nfev = st.slider("Evaluations (least squares)", min_value=50, max_value=5000,
                                  value=DEFAULT_MAX_NFEV, step=50, key="max_nfev", **params.BOUND)
             seed = params.seed_input("seed")
-        run_col, compare_col = st.columns(2)
-        run_clicked = run_col.form_submit_button("Run the fit", type="primary", width="stretch",
+        run_clicked = st.form_submit_button("Run the fit", type="primary", width="stretch",
                                              key="fit_run")
-        compare_clicked = compare_col.form_submit_button("Compare the four schedules", width="stretch",
+        compare_clicked = st.form_submit_button("Compare the four schedules", width="stretch",
                                                          key="fit_compare_schedules",
                                                          help="Annealing with each cooling schedule, "
                                                               "from the same start and seed.")
@@ -128,7 +133,6 @@ def settings_and_run():
 
 
 with controls:
-    reference.quick_picker("fit_reference")
     settings_and_run()
 
 runs = book.of_reference(ref.fingerprint)
@@ -138,6 +142,7 @@ record = book.shown
 st.session_state[RESULT_KEY] = record
 
 with picture:
+    reference.quick_picker("fit_reference")
     group = book.last_group(ref.fingerprint)
     view = VIEWS[0]
     if group:
@@ -150,7 +155,8 @@ with picture:
                                    temperatures={name: r.result.trace["temperature"].to_numpy()
                                                  for name, r in by_schedule.items()},
                                    marks={name: fit_views.convergence_iteration(r)
-                                          for name, r in by_schedule.items()}, uirevision="fit-compare")
+                                          for name, r in by_schedule.items()},
+                                   local_search_end=group[0].result.n_local, uirevision="fit-compare")
         fig.update_layout(title=f"The four schedules from one start, {group[0].label.split(', ', 2)[-1]}",
                           height=420)
     else:
@@ -160,31 +166,33 @@ with picture:
     if view == VIEWS[1]:
         st.dataframe(fit_views.schedules_table(group), hide_index=True, width="stretch",
                      key="fit_schedules_table")
-        st.caption("The paper's Table 2 for one seed: each schedule's run converges where the next 200 "
-                   "values stay within 0.2 % of its value (the diamond); annealing gain is how much lower "
-                   "the best is than after hill climbing.")
+        st.caption(f"The paper's Table 2 for one seed: each schedule's run converges where the next 200 "
+                   f"values stay within 0.2 % of its value (the diamond). All four climb the same hill "
+                   f"first, to f = {fit_views.after_climb(group[0].result):.5g}; annealing gain is how "
+                   f"much lower each run's best is.")
     if not runs:
         st.info("Press **Run the fit** to start. A run of 1000 iterations takes a second or two; "
                 "**Compare the four schedules** runs all four at once.")
     else:
         labels = {r.number: r.label for r in runs}
-        pick, drop, clear = st.columns([4, 1, 1], vertical_alignment="bottom")
+        pick, drop, clear = st.columns([5, 2, 2], vertical_alignment="bottom")
         shown = pick.selectbox("Run shown below", list(labels), index=list(labels).index(record.number),
                                format_func=labels.get, key=f"fit_shown_{record.number}")
         if shown != record.number:
             book.shown_number = shown
             st.rerun()
-        if drop.button("Remove", key="fit_remove", help="Forget the run shown."):
+        if drop.button("Remove", key="fit_remove", help="Forget the run shown.", width="stretch"):
             book.remove(record.number)
             st.rerun()
-        if clear.button("Clear", key="fit_clear", help="Forget every run."):
+        if clear.button("Clear all", key="fit_clear", help="Forget every run.", width="stretch"):
             book.clear()
             st.rerun()
         result = record.result
         how = (f"C = {record.c:.4g}; neighbour {result.settings['neighbour']}"
                if record.is_annealing else "least squares")
         st.success(f"{record.label}: {result.message}. The objective fell from {result.fun0:.5g} to "
-                   f"{result.fun:.5g}; {result.nfev} evaluations in {record.seconds:.1f} s; {how}; "
+                   f"{result.fun:.5g}; {result.nfev} evaluations in {record.seconds:.1f} s "
+                   f"({result.nit / max(record.seconds, 1e-9):.0f} iterations/s); {how}; "
                    f"model: {fit_views.model_description(record.model)}.")
 
 with st.expander("How the search works"):

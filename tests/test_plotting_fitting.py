@@ -134,3 +134,92 @@ def test_peers_figure_one_box_per_clip_with_its_runs():
     assert list(fig.data[1].x) == ["powell", "cma_es"]
     with pytest.raises(ValueError, match="column 'fun'"):
         pf.peers_figure(runs.drop(columns="fun"))
+
+
+def _least_squares_run(cmu_dir):
+    from walkfit.fitting import WalkObjective, fit_least_squares
+    from walkfit.mocap import load_reference
+
+    objective = WalkObjective(load_reference(cmu_dir / "07_01.bvh"))
+    return fit_least_squares(objective, objective.default_vector(), max_nfev=300, seed=0)
+
+
+def test_objective_figure_of_a_least_squares_fit_fits_its_curve_and_has_no_temperature(cmu_dir):
+    result = _least_squares_run(cmu_dir)
+    trace = result.trace
+    current, best = trace["current"].to_numpy(), trace["best"].to_numpy()
+    fig = pf.objective_figure(current, best, trace["temperature"].to_numpy(), local_search_end=result.n_local)
+    low, high = fig.layout.yaxis.range
+    assert low <= best.min() and high >= best.max()             # the whole best-so-far curve shows
+    span = best.max() - best.min()
+    assert current.max() > best.max() + span        # the fit's trial steps go far uphill...
+    assert high <= best.max() + (pf.HEADROOM + 0.1) * span   # ...and do not stretch the axis
+    # a trial step far uphill (the fit's own, or one made here) runs off the top
+    spiked = current.copy()
+    spiked[len(spiked) // 2] = 100 * best.max()
+    spiked_range = pf.objective_figure(spiked, best).layout.yaxis.range
+    assert spiked_range[1] < 2 * best.max()
+    assert "temperature" not in [t.name for t in fig.data]
+    assert "yaxis2" not in fig.layout.to_plotly_json()            # no temperature axis
+
+
+def test_objective_figure_keeps_a_temperature_axis_for_annealing():
+    fig = pf.objective_figure([3.0, 2.0, 2.5, 1.0], temperature=[np.nan, 2.0, 1.0, 0.0])
+    assert fig.layout.yaxis2.title.text == "temperature T"
+    assert [t.name for t in fig.data] == ["current", "best", "temperature"]
+
+
+def test_robust_range_holds_the_kept_curves_and_most_of_the_wandering_one():
+    rng = np.random.default_rng(4)
+    wandering = rng.uniform(0.45, 1.0, 500)
+    wandering[[10, 200]] = [86.0, 40.0]
+    low, high = pf.robust_range([np.minimum.accumulate(wandering)], [wandering])
+    assert low < wandering.min() and high < 1.1
+    assert np.mean((wandering >= low) & (wandering <= high)) >= pf.ROBUST_SHARE
+    assert pf.robust_range([[np.nan]]) == [0.0, 1.0]
+
+
+def test_runs_figure_labels_each_run_and_marks_convergence():
+    curves = {"#1 power": np.linspace(3, 1, 50), "#2 linear": np.linspace(3, 1.5, 80)}
+    temps = {"#1 power": np.linspace(400, 0, 50), "#2 linear": np.r_[np.full(10, np.nan), np.linspace(400, 0, 70)]}
+    fig = pf.runs_figure(curves, temperatures=temps, marks={"#1 power": 30, "#2 linear": None},
+                         local_search_end=10)
+    names = [t.name for t in fig.data]
+    assert names == ["#1 power", "#2 linear", "#1 power · T", "#2 linear · T", "#1 power · converged"]
+    for trace, values in zip(fig.data, [*curves.values(), *temps.values()]):
+        np.testing.assert_allclose(trace.y, values)
+    assert fig.data[0].line.color == fig.data[2].line.color == fig.data[4].marker.color
+    assert fig.data[4].x == (30,) and fig.data[4].y == (curves["#1 power"][30],)
+    assert fig.layout.yaxis2.title.text == "temperature T"
+    low, high = fig.layout.yaxis.range          # fitted to the iterations after the climb
+    assert high < 3.0 and low < 1.0
+    empty = pf.runs_figure({})
+    assert empty.data == () and empty.layout.annotations[0].text == "no run yet"
+    with pytest.raises(ValueError, match="marks"):
+        pf.runs_figure(curves, marks={"#3": 1})
+    with pytest.raises(ValueError, match="marks"):
+        pf.runs_figure(curves, marks={"#1 power": 50})
+
+
+def _race_curves(clips):
+    import pandas as pd
+
+    rows = []
+    for c, clip in enumerate(clips):
+        for method in ("walkfit_least_squares", "nelder_mead"):
+            for e in (100, 300, 1000):
+                excess = (10.0 ** -(c + 1)) * 300 / e
+                rows.append((clip, method, e, excess, excess / 2, excess * 2))
+    return pd.DataFrame(rows, columns=["clip", "method", "evaluations", "median_excess", "q25_excess",
+                                       "q75_excess"])
+
+
+def test_race_figure_every_panel_log_with_power_ticks_and_the_legend_clear_of_the_axes():
+    fig = pf.race_figure(_race_curves(["02_01", "07_01", "07_05"]))
+    yaxes = [fig.layout[name] for name in fig.layout if name.startswith("yaxis")]
+    xaxes = [fig.layout[name] for name in fig.layout if name.startswith("xaxis")]
+    assert len(yaxes) == 4 and all(axis.type == "log" for axis in yaxes + xaxes)
+    assert all(axis.exponentformat == "power" for axis in yaxes + xaxes)   # never "100µ"
+    # the legend sits above the panels, so it cannot cover the x axes' "evaluations" titles below
+    assert fig.layout.legend.yanchor == "bottom" and fig.layout.legend.y >= 1.0
+    assert [t.name for t in fig.data if t.showlegend is not False] == ["walkfit_least_squares", "nelder_mead"]

@@ -187,7 +187,7 @@ def runs_table(records) -> pd.DataFrame:
 
 #: Column headers of the schedules' comparison (plain words; the paper's Table 2 for one seed).
 SCHEDULE_COLUMNS = ("schedule", "iterations to converge", "converged value", "best value",
-                    "after hill climbing", "annealing gain")
+                    "annealing gain (%)")
 
 
 def convergence_iteration(record: FitRecord, window: int = DEFAULT_WINDOW):
@@ -197,17 +197,21 @@ def convergence_iteration(record: FitRecord, window: int = DEFAULT_WINDOW):
     return out.iteration if out.converged else None
 
 
+def after_climb(result: FitResult) -> float:
+    """The best objective when the hill climb ended (the start's when there was none)."""
+    return float(result.trace["best"].iloc[result.n_local - 1]) if result.n_local else float(result.fun0)
+
+
 def schedules_table(records, window: int = DEFAULT_WINDOW) -> pd.DataFrame:
     """The paper's Table 2 for one seed: per schedule the iterations to converge, the converged
-    value, the best value, the best after the hill climb and annealing's gain over it (%)."""
+    value, the best value and annealing's gain over the best after the hill climb (%)."""
     rows = []
     for r in records:
         res = r.result
         curve = res.trace["current"].to_numpy(dtype=float)
         k = convergence_iteration(r, window)
-        climbed = float(res.trace["best"].iloc[res.n_local - 1]) if res.n_local else res.fun0
         rows.append((res.settings["schedule"], k, None if k is None else float(curve[k]), res.fun,
-                     climbed, round(100.0 * (1.0 - res.fun / climbed), 3)))
+                     round(100.0 * (1.0 - res.fun / after_climb(res)), 3)))
     return pd.DataFrame(rows, columns=list(SCHEDULE_COLUMNS))
 
 

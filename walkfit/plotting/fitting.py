@@ -205,6 +205,9 @@ def objective_figure(current, best=None, temperature=None, *, iteration=None, lo
 #: Share of a wandering curve's values (the current objective) that :func:`robust_range` keeps
 #: inside the y axis; the rest, a few trial steps far uphill, run off the top.
 ROBUST_SHARE = 0.98
+#: How far above the kept curves (as a share of their span) :func:`robust_range` lets a wandering
+#: curve stretch the axis.
+HEADROOM = 0.5
 
 
 def robust_range(kept, wandering=()) -> list[float]:
@@ -213,13 +216,15 @@ def robust_range(kept, wandering=()) -> list[float]:
     The least-squares fit's trial steps (and SA's rare far-uphill walks) put a few values of the
     current objective tens of times above the rest; an axis stretched to hold them flattens the
     curve that matters. The range holds all of ``kept`` (e.g. the best so far) and the
-    :data:`ROBUST_SHARE` quantile of ``wandering``, with a 5 % margin; NaN and infinite values
-    are left out.
+    :data:`ROBUST_SHARE` quantile of ``wandering``, but reaches at most :data:`HEADROOM` times
+    the span of ``kept`` above it; a 5 % margin is added. NaN and infinite values are left out.
 
     Examples
     --------
     >>> robust_range([[1.0, 0.5]], [[1.0, 86.0] + [0.6] * 98])
     [0.475, 1.025]
+    >>> robust_range([[1.0, 0.5]], [[4.9, 1.9, 0.6, 0.5]])
+    [0.4625, 1.2875]
     """
     def finite(curves):
         values = [np.asarray(c, dtype=float).ravel() for c in curves]
@@ -232,11 +237,14 @@ def robust_range(kept, wandering=()) -> list[float]:
     low = min(sure.min() if sure.size else np.inf, loose.min() if loose.size else np.inf)
     high = max(sure.max() if sure.size else -np.inf,
                np.quantile(loose, ROBUST_SHARE) if loose.size else -np.inf)
+    if sure.size:
+        high = min(high, sure.max() + HEADROOM * (sure.max() - sure.min()))
     pad = 0.05 * max(high - low, abs(high) * 1e-6, 1e-12)
     return [float(low - pad), float(high + pad)]
 
 
-def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> go.Figure:
+def runs_figure(curves, *, temperatures=None, marks=None, local_search_end=None,
+                uirevision="runs") -> go.Figure:
     """Several runs' objective curves overlaid, each labelled; optionally their temperatures.
 
     Parameters
@@ -250,6 +258,9 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
         colour on a second y axis "temperature T". Labels must be among ``curves``'.
     marks : mapping of str to int or None, optional
         Run label -> an iteration to mark on its curve (e.g. where it converged); None marks none.
+    local_search_end : int, optional
+        Where the runs' shared hill climb ended: shaded, and the y range fitted to the
+        iterations after it (annealing's part, which the climb's fall would flatten).
     uirevision : str
         Kept in ``layout.uirevision``.
 
@@ -258,7 +269,8 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
     plotly.graph_objects.Figure
         One line per run named by its label, then (with ``temperatures``) one named
         ``label + ' · T'`` per run, then (with ``marks``) one marker trace named
-        ``label + ' · converged'`` per marked run. The y range is :func:`robust_range` of the curves.
+        ``label + ' · converged'`` per marked run (the legend lists the runs only). The y range is
+        :func:`robust_range` of the curves (after ``local_search_end``).
 
     Examples
     --------
@@ -281,7 +293,8 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
         if name not in lines:
             raise InputError(f"temperatures[{name!r}] names no curve; curves are {list(lines)}")
         fig.add_trace(go.Scatter(x=np.arange(values.size), y=values, mode="lines", name=f"{name} · T",
-                                 yaxis="y2", line=dict(color=colour[name], width=1, dash="dash")))
+                                 yaxis="y2", line=dict(color=colour[name], width=1, dash="dash"),
+                                 showlegend=False, hovertemplate=f"{name}: T = %{{y:.4g}}<extra></extra>"))
     if temps:
         top = max(float(np.nanmax(v)) if np.isfinite(v).any() else 0.0 for v in temps.values())
         fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
@@ -296,15 +309,24 @@ def runs_figure(curves, *, temperatures=None, marks=None, uirevision="runs") -> 
             raise InputError(f"marks[{name!r}] must be in [0, {lines[name].size - 1}], got {k}")
         fig.add_trace(go.Scatter(x=[k], y=[lines[name][k]], mode="markers", name=f"{name} · converged",
                                  marker=dict(color=colour[name], size=12, symbol="diamond",
-                                             line=dict(color="black", width=1)),
+                                             line=dict(color="black", width=1)), showlegend=False,
                                  hovertemplate=f"{name}: converged at iteration %{{x}}, "
                                                "f = %{y:.5g}<extra></extra>"))
+    start = 0
+    if local_search_end is not None:
+        start = int(local_search_end)
+        longest = max((v.size for v in lines.values()), default=0)
+        if not 0 <= start < max(longest, 1):
+            raise InputError(f"local_search_end must be in [0, {max(longest - 1, 0)}], got {local_search_end!r}")
+        if start > 0:
+            fig.add_vrect(x0=0, x1=start, fillcolor="#bcbd22", opacity=0.15, line_width=0,
+                          annotation_text="hill climbing", annotation_position="top left")
     if not lines:
         fig.add_annotation(text="no run yet", showarrow=False, xref="paper", yref="paper", x=0.5, y=0.5,
                            font=dict(size=16, color=MUTED_COLOUR))
     fig.update_layout(title="Objective f per iteration, run by run", xaxis_title="iteration",
                       yaxis_title="objective f", uirevision=uirevision,
-                      yaxis_range=robust_range([], lines.values()),
+                      yaxis_range=robust_range([], [v[start:] for v in lines.values()]),
                       legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0),
                       margin=dict(l=50, r=60 if temps else 20, t=80, b=40))
     return fig

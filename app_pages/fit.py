@@ -1,4 +1,4 @@
-"""Fit: run hill climbing + simulated annealing (or the least-squares fit) on the reference walk, run after run."""
+"""Fit: hill climbing + simulated annealing (or least squares) on the reference walk, run after run."""
 import json
 import time
 
@@ -123,8 +123,8 @@ def settings_and_run():
         group = None
     seconds = (time.perf_counter() - start) / len(results)
     for result in results:
-        record = book.add(fit_views.FitRecord(result, ref.fingerprint, ref.name, float(c), seconds,
-                                              model=model, group=group))
+        book.add(fit_views.FitRecord(result, ref.fingerprint, ref.name, float(c), seconds,
+                                     model=model, group=group))
     if compare_clicked:
         book.shown_number = book.last_group(ref.fingerprint)[SCHEDULES.index(schedule)].number
     st.session_state[RESULT_KEY] = book.shown

@@ -1,4 +1,4 @@
-"""How much simulated annealing improves after hill climbing, per clip and annealing setting (docs/FITTING.md).
+"""How much simulated annealing improves after hill climbing, per clip and setting of C (docs/FITTING.md).
 
 For every walking clip of a folder (default ``../shared/mocap/cmu``) and each candidate setting
 of C, the four cooling schedules run from the default attributes with seeds 0..N-1

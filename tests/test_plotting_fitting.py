@@ -181,7 +181,8 @@ def test_robust_range_holds_the_kept_curves_and_most_of_the_wandering_one():
 
 def test_runs_figure_labels_each_run_and_marks_convergence():
     curves = {"#1 power": np.linspace(3, 1, 50), "#2 linear": np.linspace(3, 1.5, 80)}
-    temps = {"#1 power": np.linspace(400, 0, 50), "#2 linear": np.r_[np.full(10, np.nan), np.linspace(400, 0, 70)]}
+    temps = {"#1 power": np.linspace(400, 0, 50),
+             "#2 linear": np.r_[np.full(10, np.nan), np.linspace(400, 0, 70)]}
     fig = pf.runs_figure(curves, temperatures=temps, marks={"#1 power": 30, "#2 linear": None},
                          local_search_end=10)
     names = [t.name for t in fig.data]

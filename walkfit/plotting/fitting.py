@@ -317,7 +317,8 @@ def runs_figure(curves, *, temperatures=None, marks=None, local_search_end=None,
         start = int(local_search_end)
         longest = max((v.size for v in lines.values()), default=0)
         if not 0 <= start < max(longest, 1):
-            raise InputError(f"local_search_end must be in [0, {max(longest - 1, 0)}], got {local_search_end!r}")
+            raise InputError(f"local_search_end must be in [0, {max(longest - 1, 0)}], "
+                             f"got {local_search_end!r}")
         if start > 0:
             fig.add_vrect(x0=0, x1=start, fillcolor="#bcbd22", opacity=0.15, line_width=0,
                           annotation_text="hill climbing", annotation_position="top left")

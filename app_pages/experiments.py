@@ -11,6 +11,9 @@ from walkfit.mocap.cmu import DEFAULT_STYLES
 from walkfit.plotting import fitting as fitplots
 
 TABLE2_KEY, GRID_KEY, RACE_KEY = "_wf_table2", "_wf_t0c", "_wf_race"
+#: The short race's budgets: a method that takes its budget up front (the paper's annealing, whose
+#: schedule spans its budget) runs once per budget, so these are the points of its curve.
+SHORT_RACE_BUDGETS = (100, 150, 200, 300, 450, 700, 1000, 1500, 2000, 3000)
 
 st.title("Experiments")
 st.markdown(
@@ -36,9 +39,10 @@ with tab_table2:
         st.caption(stored_results.measured(settings) + f" Neighbour {settings['neighbour']}, C "
                    f"{'calibrated per clip' if settings['c'] == 'auto' else settings['c']}, "
                    f"{settings['runs']} runs of {settings['iterations']} iterations per cell; "
-                   "*converged_window_inside* counts the runs that converge with the whole 200-iteration "
-                   "window inside the run.")
-        st.dataframe(stored_table2.table, hide_index=True, width="stretch", key="stored_table2")
+                   "*window inside* counts the runs that converge with the whole 200-iteration "
+                   "window inside the run; *sd* is the standard deviation over the runs.")
+        st.dataframe(stored_results.plain_table(stored_table2.table), hide_index=True, width="stretch",
+                     key="stored_table2")
 with tab_grid:
     stored_grid = stored_results.show("T0 × C grid", stored_results.t0c_grid)
     if stored_grid is not None:
@@ -53,7 +57,8 @@ with tab_peers:
     stored_peers = stored_results.show("optimiser comparison", stored_results.comparison)
     if stored_peers is not None:
         peers_table, peers_runs, peers_record = stored_peers
-        st.dataframe(peers_table, hide_index=True, width="stretch", key="stored_peers")
+        st.dataframe(stored_results.plain_table(peers_table), hide_index=True, width="stretch",
+                     key="stored_peers")
         st.plotly_chart(fitplots.peers_figure(peers_runs), key="stored_peers_chart", width="stretch")
         st.caption(stored_results.measured(peers_record) + f" {peers_record['settings']['seeds']} seeds, "
                    f"{peers_record['settings']['budget']} evaluations per run. The short race below runs "
@@ -131,7 +136,7 @@ if table2 is not None:
     st.caption(f"{len(table2.runs)} runs in {table2.wall:.1f} s with the "
                f"{table2.settings['neighbour']} neighbour; C calibrated per clip so that a "
                "typical worse neighbour is accepted with probability 0.5 at the start.")
-    st.dataframe(table2.table, hide_index=True, width="stretch")
+    st.dataframe(stored_results.plain_table(table2.table), hide_index=True, width="stretch")
     value = st.radio("Box plot of", ["iterations_to_converge", "converged_value", "best_value"],
                      horizontal=True, key="t2_box")
     st.plotly_chart(table2_boxes(table2.runs, value), key="table2_boxes", width="stretch")
@@ -184,7 +189,8 @@ if go_race and methods:
     bar, progress = progress_bar("Race runs")
     try:
         st.session_state[RACE_KEY] = race.run_race([ref], methods=methods, seeds=race_seeds,
-                                                   max_budget=max_budget, progress=progress)
+                                                   max_budget=max_budget, budgets=SHORT_RACE_BUDGETS,
+                                                   progress=progress)
     except WalkfitError as err:
         st.error(str(err))
     bar.empty()
@@ -193,6 +199,11 @@ if short is not None:
     best = race.best_known_values(short)
     frame = race.anytime_curves(short, best) if x_column == "evaluations" else race.time_curves(short, best)
     st.plotly_chart(fitplots.race_figure(frame, x=x_column), key="race_short_chart", width="stretch")
-    st.dataframe(race.time_to_target(short, best), hide_index=True, width="stretch")
-    st.caption(f"{len(short.runs)} runs on {ref.name!r}; the best known here is the best of these runs "
-               f"({min(best.values()):.5g}).")
+    st.dataframe(stored_results.plain_table(race.time_to_target(short, best)), hide_index=True,
+                 width="stretch")
+    n_methods, n_seeds = len(short.settings["methods"]), short.settings["seeds"]
+    st.caption(f"{n_methods} method{'s' * (n_methods != 1)} × {n_seeds} seed{'s' * (n_seeds != 1)} "
+               f"on {ref.name!r} (a method that takes its budget up front runs once per budget: "
+               f"{len(short.runs)} runs in all); the best known here is the best of these runs "
+               f"({min(best.values()):.5g}). *target* is the excess over it; *not reached*: fewer than "
+               "half the seeds got there.")

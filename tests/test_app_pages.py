@@ -757,6 +757,8 @@ def test_misses_page_diagnoses_the_papers_fit_and_an_extension_refits_lower(cmu_
 
 @pytest.mark.slow
 def test_experiments_page_runs_a_small_table2_grid_and_peers():
+    from ui import stored_results
+
     at = open_page("app_pages/experiments.py")
     assert at.multiselect(key="t2_clips").value == [next(o for o in at.multiselect(key="t2_clips").options
                                                          if o.startswith("current"))]
@@ -772,8 +774,10 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     assert (result.runs["neighbour"] == "one-attribute").all()
     assert any("one-attribute neighbour" in c.value for c in at.caption)
     shown = [d.value for d in at.dataframe]
-    table = next(t for t in shown if t.reset_index(drop=True).equals(result.table))
-    assert len(table) == 2 and set(table["local_search"]) == {True, False}
+    assert all("_" not in str(column) for t in shown for column in t.columns), "snake_case headers"
+    table = next(t for t in shown
+                 if t.reset_index(drop=True).equals(stored_results.plain_table(result.table)))
+    assert len(table) == 2 and set(table["local search"]) == {True, False}
     assert (table["runs"] == 2).all()
     boxes = figure(at, "table2_boxes")
     assert sorted(t["name"] for t in boxes["data"]) == ["LS no, power", "LS yes, power"]
@@ -789,6 +793,13 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     drawn = figure(at, "race_short_chart")
     assert {t["name"] for t in drawn["data"] if t.get("showlegend", True) is not False} >= {
         "walkfit_least_squares", "walkfit_sa_paper"}
+    paper_sa = next(t for t in drawn["data"]
+                    if t.get("name") == "walkfit_sa_paper" and "markers" in t["mode"])
+    assert len(paper_sa["x"]) >= 4, "the paper's annealing drawn from too few budgets"
+    targets = next(d.value for d in at.dataframe if "target" in d.value.columns)
+    assert not targets.isin([np.inf]).any().any()
+    assert all("inf" not in str(v).lower() for v in targets.to_numpy().ravel())
+    assert any("2 methods × 1 seed " in c.value for c in at.caption)
 
 
 def test_experiments_page_draws_the_stored_race():
@@ -800,6 +811,7 @@ def test_experiments_page_draws_the_stored_race():
 
 
 def test_experiments_page_shows_the_stored_results_without_pressing_anything():
+    from ui import stored_results
     from walkfit.experiments.stored import read_comparison, read_t0c_grid
     from walkfit.experiments.table2 import Table2Result
 
@@ -808,9 +820,12 @@ def test_experiments_page_shows_the_stored_results_without_pressing_anything():
     assert not at.warning, [w.value for w in at.warning]
     table2 = Table2Result.read(data / "table2")
     shown = [d.value.reset_index(drop=True) for d in at.dataframe]
-    assert any(t.equals(table2.table) for t in shown), "the stored Table 2 is not on the page"
+    assert all("_" not in str(column) for t in shown for column in t.columns), "snake_case headers"
+    assert any(t.equals(stored_results.plain_table(table2.table)) for t in shown), \
+        "the stored Table 2 is not on the page"
     peers_table, _, peers_record = read_comparison(data / "compare")
-    assert any(t.equals(peers_table) for t in shown), "the stored comparison is not on the page"
+    assert any(t.equals(stored_results.plain_table(peers_table)) for t in shown), \
+        "the stored comparison is not on the page"
     captions = "\n".join(c.value for c in at.caption)
     for record in (table2.settings, peers_record, read_t0c_grid(data / "t0c")[1]):
         assert record["git_commit"][:12] in captions and record["date"] in captions

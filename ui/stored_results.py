@@ -10,8 +10,10 @@ again; a missing or damaged file raises :class:`walkfit.errors.WalkfitError` nam
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
+import pandas as pd
 import streamlit as st
 
 from walkfit.errors import WalkfitError
@@ -106,6 +108,42 @@ def _sitting_text(record: dict) -> str:
     return (f"`{record.get('command', 'unknown command')}` at commit `{commit[:12]}`"
             f"{' (with uncommitted changes)' if commit.endswith('+uncommitted') else ''}, "
             f"{record.get('date', 'date unknown')}")
+
+
+#: Plain-word headers of the experiments' tables (code names, on the left, stay in the CSV files).
+HEADERS = {
+    "local_search": "local search", "iters_mean": "iterations to converge", "iters_std": "iterations sd",
+    "value_mean": "converged value", "value_std": "value sd", "unconverged": "not converged",
+    "best_mean": "best value", "nfev_mean": "evaluations", "converged_window_inside": "window inside",
+    "fun_mean": "mean f", "fun_std": "f sd", "fun_median": "median f", "fun_best": "best f",
+    "nfev_max": "most evaluations", "wall_mean": "seconds", "wall": "seconds",
+    "reached": "seeds reaching it", "runs": "runs",
+}
+#: What a table shows where a target was not reached (an infinite median).
+NOT_REACHED = "not reached"
+
+
+def plain_table(table: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
+    """``table`` as the page shows it: plain-word headers (:data:`HEADERS`, else the code name's
+    underscores as spaces) and floats to ``digits`` significant digits; an infinite value
+    (a target not reached) reads :data:`NOT_REACHED`.
+
+    Examples
+    --------
+    >>> plain_table(pd.DataFrame({"fun_best": [0.4452917], "evaluations": [float("inf")]}))
+       best f  evaluations
+    0  0.4453  not reached
+    """
+    out = table.copy()
+    for column in out.columns:
+        if pd.api.types.is_float_dtype(out[column]):
+            values = out[column]
+            rounded = values.map(lambda v: v if not math.isfinite(v) or v == 0
+                                 else round(v, digits - 1 - math.floor(math.log10(abs(v)))))
+            if values.map(math.isinf).any():
+                rounded = rounded.map(lambda v: NOT_REACHED if math.isinf(v) else f"{v:g}")
+            out[column] = rounded
+    return out.rename(columns=lambda name: HEADERS.get(name, str(name).replace("_", " ")))
 
 
 def show(what: str, loader, *args):

@@ -78,11 +78,14 @@ class Entry:
     chart : index of the plotly chart (in the page's main block, in page order) that must show
         new data after each press.
     name : the row's label (default: the url and the control).
+    setup : clicks made once after the page opens, before the chart is waited for (e.g. a
+        button's text, ``Click(("Run the fit",))``), each followed by waiting until the app is idle.
     """
     url: str
     control: Slider | Click
     chart: int = 0
     name: str | None = None
+    setup: tuple[Click, ...] = ()
 
     @property
     def label(self) -> str:
@@ -192,6 +195,9 @@ def measure(entries, presses: int, app_dir: Path) -> list[dict]:
         for entry in entries:
             tab = browser.new_page(viewport=VIEWPORT)
             tab.goto(f"{url}/{entry.url}")
+            for step in entry.setup:
+                wait_idle(tab, timeout_ms=120000)
+                step.operate(tab, 0)
             tab.locator('[data-testid="stMain"] .js-plotly-plot').nth(entry.chart).wait_for(timeout=120000)
             wait_idle(tab, timeout_ms=120000)
             tab.evaluate(MONITOR)

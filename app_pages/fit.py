@@ -142,13 +142,15 @@ record = book.shown
 st.session_state[RESULT_KEY] = record
 
 with picture:
-    reference.quick_picker("fit_reference")
+    pick_col, view_col = st.columns(2, vertical_alignment="bottom")
+    with pick_col:
+        reference.quick_picker("fit_reference")
     group = book.last_group(ref.fingerprint)
     view = VIEWS[0]
     if group:
         st.session_state.setdefault("fit_view", VIEWS[0])
-        view = st.segmented_control("Show", VIEWS, required=True, key="fit_view",
-                                    label_visibility="collapsed")
+        view = view_col.segmented_control("Show", VIEWS, required=True, key="fit_view",
+                                          label_visibility="collapsed")
     if view == VIEWS[1]:
         by_schedule = {r.result.settings["schedule"]: r for r in group}
         fig = fitplots.runs_figure({name: r.curve() for name, r in by_schedule.items()},

@@ -30,16 +30,22 @@ from walkfit.plotting.skeleton3d import (
     on_root_path,
     play_buttons,
     pose_traces,
+    segment_coordinates,
     time_slider,
     to_plot_axes,
 )
 from walkfit.reference import ReferenceWalk
 from walkfit.validation import check_instance, check_integer
 
-#: Snapshots of a run an animation shows by default: a few dozen.
-DEFAULT_SNAPSHOTS = 36
-#: Milliseconds each snapshot is shown while playing.
-SNAPSHOT_MS = 300
+#: Snapshots of a run an animation shows by default: enough for the marker to glide along the
+#: objective curve (and the walk to change at each improvement) over about six seconds of play.
+DEFAULT_SNAPSHOTS = 120
+#: Milliseconds each snapshot is shown while playing (20 frames per second).
+SNAPSHOT_MS = 50
+#: Points per ankle or wrist path of the best walk (the paths are resampled to this many).
+TRAIL_POINTS = 40
+#: Pixels left of the slider, where the Play / Pause buttons sit.
+SLIDER_LEFT_PX = 175
 #: Height of the figure, pixels.
 FIGURE_HEIGHT = 560
 
@@ -127,6 +133,7 @@ def search_animation(result: FitResult, reference: ReferenceWalk, *, count=DEFAU
             for walk in walks]
     fig = make_subplots(rows=1, cols=2, column_widths=[0.55, 0.45], horizontal_spacing=0.06,
                         specs=[[{"type": "scene"}, {"type": "xy"}]])
+    reds = [(pose, _resampled(trails)) for pose, trails in reds]
     everything = np.concatenate([blue[0], blue[1].reshape(-1, 3), *[r[0] for r in reds],
                                  *[r[1].reshape(-1, 3) for r in reds]])
     bounds = scene3d.scene_bounds(everything)
@@ -138,9 +145,6 @@ def search_animation(result: FitResult, reference: ReferenceWalk, *, count=DEFAU
         fig.add_trace(trace, row=1, col=1)
     moving = list(range(len(fig.data) - 3, len(fig.data))) + [len(fig.data) + 2]
     _add_objective(fig, result, iterations, values)
-    fig.frames = [go.Frame(data=[*_walker_traces(*red, bones, PROCEDURAL_COLOUR, "best walk so far"),
-                                 go.Scatter(x=[max(k, 0)], y=[v])], traces=moving, name=str(n))
-                  for n, (red, k, v) in enumerate(zip(reds, iterations, values))]
     labels = [("start (default attributes)" if k < 0 else f"{k}") + f" · best f = {v:.4g}"
               for k, v in zip(iterations, values)]
     fig.update_layout(scene=scene3d.scene_layout(bounds, uirevision), uirevision=uirevision,
@@ -149,6 +153,16 @@ def search_animation(result: FitResult, reference: ReferenceWalk, *, count=DEFAU
                       legend={"x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.7)"},
                       updatemenus=[play_buttons(SNAPSHOT_MS)],
                       sliders=[time_slider(iterations, prefix="iteration ", suffix="", labels=labels)])
+    # the slider (and its current value, written above its left end) starts right of the Play /
+    # Pause buttons, whatever the figure's width
+    fig.layout.sliders[0].update(x=0.0, len=1.0, pad={"l": SLIDER_LEFT_PX, "t": 10, "b": 0})
+    # the frames carry coordinates only, as plain dicts: plotly validates nothing per frame
+    fig._validate = False
+    fig.frames = [{"name": str(n), "traces": moving,
+                   "data": [*_walker_coordinates(*red, bones),
+                            {"type": "scatter", "x": [int(max(k, 0))], "y": [float(v)]}]}
+                  for n, (red, k, v) in enumerate(zip(reds, iterations, values))]
+    fig._validate = True
     return fig
 
 
@@ -159,6 +173,27 @@ def _walker(positions, reference_positions, frame) -> tuple[np.ndarray, np.ndarr
     relative = positions - root[np.minimum(np.arange(len(positions)), len(root) - 1)] + root[frame]
     trails = np.stack([relative[:, j] for j in LOA1_TRAILS])
     return to_plot_axes(positions[min(frame, len(positions) - 1)]), to_plot_axes(trails)
+
+
+def _resampled(trails, points=TRAIL_POINTS) -> np.ndarray:
+    """Paths ``(T, F, 3)`` at ``points`` evenly spaced frames each (the last included)."""
+    rows = np.unique(np.rint(np.linspace(0, trails.shape[1] - 1, min(points, trails.shape[1]))).astype(int))
+    return trails[:, rows]
+
+
+def _coordinates(x, y, z) -> dict:
+    return {"type": "scatter3d", "x": x, "y": y, "z": z}
+
+
+def _walker_coordinates(pose, trails, bones) -> list[dict]:
+    """The coordinates of :func:`_walker_traces`' three traces, for a frame."""
+    joints = np.round(pose, 4)
+    paths = np.round(trails, 4)
+    gaps = np.full((len(paths), 1), None, dtype=object)
+    trail_xyz = [np.concatenate([paths[:, :, d].astype(object), gaps], axis=1).ravel().tolist()
+                 for d in range(3)]
+    return [_coordinates(*(c.tolist() for c in segment_coordinates(pose, bones))),
+            _coordinates(*(joints[:, d].tolist() for d in range(3))), _coordinates(*trail_xyz)]
 
 
 def _walker_traces(pose, trails, bones, colour, name) -> list:

@@ -100,6 +100,14 @@ ENTRIES = [
     Entry("schedules?ref=cmu:07_01", Slider("Start temperature T0"), name="Schedules: T0"),
     Entry("misses?ref=cmu:07_01", Click(("overlay", "side by side")), chart=3,
           name="What the model misses: compare"),
+    # Fit: after a run, the charts in page order are the runs chart (0), the search animation (1),
+    # the objective with the replay's iteration (2), the walks compared (3), errors, attributes
+    Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Slider("The walk at iteration"), chart=2,
+          name="Fit: replay slider", setup=(Click(("Run the fit",)),)),
+    Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Click(("overlay", "side by side")), chart=3,
+          name="Fit: compare the walks", setup=(Click(("Run the fit",)),)),
+    Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Click(("every run", "the four schedules")), chart=0,
+          name="Fit: every run / the four schedules", setup=(Click(("Compare the four schedules",)),)),
 ]
 
 #: The in-page monitor: the time of the last key press or mouse press, of every chart's last new

@@ -28,6 +28,7 @@ n = col_n.slider("Iterations n", min_value=10, max_value=3000, value=1000, step=
                  help="The schedule reaches T = 0 at iteration n − 1.", **params.BOUND)
 temps = {name: temperature_schedule(name, t0, n) for name in SCHEDULES}
 st.plotly_chart(fitplots.schedules_figure(temps), key="schedules_chart", width="stretch")
+st.page_link("app_pages/fit.py", label="Their effect on a fit: Compare the four schedules on the Fit page", icon=":material/compare_arrows:")  # noqa: E501
 st.markdown(
     "* **linear**: T falls by the same amount every iteration.\n"
     "* **cos**: half a cosine wave: slow at the start and the end, fastest in the middle.\n"

@@ -307,6 +307,13 @@ def test_mocap_page_key_frames_give_phase_frames():
 # Cooling schedules
 
 
+def test_schedules_page_links_to_the_four_schedules_on_the_fit_page():
+    at = open_page("app_pages/schedules.py")
+    links = [p.proto for p in at.get("page_link")]
+    assert any(p.page == "fit" and "Compare the four schedules" in p.label for p in links), \
+        [(p.page, p.label) for p in links]
+
+
 def test_schedules_page_curves_follow_t0_and_n():
     at = open_page("app_pages/schedules.py", t0="250", n="200")
     fig = figure(at, "schedules_chart")

@@ -267,3 +267,31 @@ def test_a_shared_local_search_must_be_the_one_the_chains_would_run(kwargs, matc
         anneal_chains(bumpy, args.pop("x0"), seeds=[1, 2], local_search_result=record, **args)
     with pytest.raises(InputTypeError, match="local_search_result"):
         anneal_chains(bumpy, [1.7, -1.2], seeds=[1], local_search_result={"x": 1}, steps=[0.2, 0.2])
+
+
+def test_anneal_schedules_equals_one_run_per_schedule_and_batches_them():
+    from walkfit.fitting import WalkObjective, anneal_schedules, synthetic_reference
+
+    objective = WalkObjective(synthetic_reference(seed=3))
+    x0 = objective.default_vector()
+    counted = Counted(objective)
+    runs = anneal_schedules(counted, x0, seed=7, c=5000.0, iterations=160)
+    assert list(runs) == list(SCHEDULES)
+    for schedule, run in runs.items():
+        alone = anneal(objective, x0, schedule=schedule, seed=7, c=5000.0, iterations=160)
+        np.testing.assert_array_equal(run.trace["current"], alone.trace["current"])
+        np.testing.assert_array_equal(run.x, alone.x)
+        assert run.fun == alone.fun and run.nfev == alone.nfev and run.settings == alone.settings
+    first = runs[SCHEDULES[0]]
+    assert all(r.n_local == first.n_local for r in runs.values())     # one climb, shared
+    assert not np.array_equal(runs["linear"].trace["current"], runs["power"].trace["current"])
+    # the start and the climb evaluated once, then every iteration's four candidates in one call
+    m = first.nit - first.n_local
+    assert counted.nfev == first.nfev + 3 * m
+    calls = []
+    anneal_schedules(lambda X: calls.append(len(X)) or objective(X), x0, seed=7, c=5000.0, iterations=160)
+    assert calls[-m:] == [len(SCHEDULES)] * m
+    with pytest.raises(InputError, match="distinct"):
+        anneal_schedules(objective, x0, schedules=["cos", "cos"], seed=1)
+    with pytest.raises(InputError, match="schedules"):
+        anneal_schedules(objective, x0, schedules=["warm"], seed=1)

@@ -15,8 +15,8 @@ from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS
 
 RESULT_KEY = "_wf_fit_result"   # the run shown in detail (a FitRecord)
 BOOK_KEY = "_wf_fit_runs"       # the session's runs (a RunBook)
-METHODS = ("Simulated annealing (the paper)", "Least squares (walkfit)")
-SHORT_METHODS = dict(zip(METHODS, ("Annealing (the paper)", "Least squares")))
+#: The methods, as the Method control and the link (``?fit_method=``) name them.
+METHODS = ("Simulated annealing", "Least squares")
 #: The app's annealing settings: C calibrated so that the median uphill neighbour of the start
 #: is accepted with probability 0.05 at T0, which gives annealing a gain after hill climbing on
 #: every walking clip (docs/FITTING.md, "Annealing settings of the app").
@@ -44,7 +44,9 @@ def settings_and_run():
     """The settings and the Run buttons; a run reruns only this part (the sidebar stays), then the page."""
     with st.form("fit_settings", border=True):
         method = st.segmented_control("Method", METHODS, default=METHODS[0], required=True,
-                                      format_func=SHORT_METHODS.get, key="fit_method", **params.BOUND)
+                                      key="fit_method", **params.BOUND,
+                                      help="Simulated annealing after hill climbing is the paper's "
+                                           "search; least squares is walkfit's.")
         col1, col2 = st.columns(2)
         schedule = col1.selectbox("Cooling schedule", SCHEDULES, index=SCHEDULES.index(DEFAULT_SCHEDULE),
                                   key="schedule", **params.BOUND)

@@ -43,9 +43,11 @@ SETTLE_SECONDS = 0.6
 
 @dataclasses.dataclass(frozen=True)
 class Slider:
-    """A slider found by its label text (or the nth slider of the page); pressed with → and ←."""
+    """A slider found by its label text (or the nth slider of the page); pressed with → and ← in
+    turn (``keys``: ← first for a slider that starts at its right end)."""
     label: str | None = None
     nth: int = 0
+    keys: tuple[str, str] = ("ArrowRight", "ArrowLeft")
 
     def locate(self, tab):
         sliders = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]')
@@ -54,7 +56,7 @@ class Slider:
         return sliders.nth(self.nth).get_by_role("slider")
 
     def operate(self, tab, k: int) -> None:
-        self.locate(tab).press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
+        self.locate(tab).press(self.keys[k % 2])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -102,7 +104,8 @@ ENTRIES = [
           name="What the model misses: compare"),
     # Fit: after a run, the charts in page order are the runs chart (0), the search animation (1),
     # the objective with the replay's iteration (2), the walks compared (3), errors, attributes
-    Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Slider("The walk at iteration"), chart=2,
+    Entry("fit?ref=cmu:07_01&iterations=300&seed=0",
+          Slider("The walk at iteration", keys=("ArrowLeft", "ArrowRight")), chart=2,
           name="Fit: replay slider", setup=(Click(("Run the fit",)),)),
     Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Click(("overlay", "side by side")), chart=3,
           name="Fit: compare the walks", setup=(Click(("Run the fit",)),)),

@@ -539,7 +539,7 @@ def test_fit_page_method_selector_runs_the_least_squares_fit():
 
     at = open_page("app_pages/fit.py")
     assert at.segmented_control(key="fit_method").value.startswith("Simulated annealing")
-    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.segmented_control(key="fit_method").set_value("Least squares")
     at.slider(key="max_nfev").set_value(200)
     at.number_input(key="seed").set_value(2)
     at.button(key="fit_run").click().run()
@@ -677,7 +677,7 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
 
     at = open_page("app_pages/fit.py")
     assert at.multiselect(key="fit_model").value == []
-    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.segmented_control(key="fit_method").set_value("Least squares")
     at.slider(key="max_nfev").set_value(300)
     at.multiselect(key="fit_model").set_value(["torso_lean", "arm_lag"])
     at.number_input(key="seed").set_value(2)
@@ -707,7 +707,7 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
 def test_fit_page_paper_model_run_matches_the_papers_objective():
     from walkfit.fitting import WalkObjective, fit_least_squares
 
-    at = open_page("app_pages/fit.py", fit_method="Least squares (walkfit)", max_nfev="200", seed="4")
+    at = open_page("app_pages/fit.py", fit_method="Least squares", max_nfev="200", seed="4")
     at.button(key="fit_run").click().run()
     record = at.session_state["_wf_fit_result"]
     objective = WalkObjective(at.session_state["_wf_reference"])

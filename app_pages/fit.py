@@ -143,16 +143,14 @@ if book.shown is not None and book.shown.reference_key != ref.fingerprint:
 record = book.shown
 st.session_state[RESULT_KEY] = record
 
-with picture:
-    pick_col, view_col = st.columns(2, vertical_alignment="bottom")
-    with pick_col:
-        reference.quick_picker("fit_reference")
-    group = book.last_group(ref.fingerprint)
+@st.fragment
+def runs_view(runs, group):
+    """The objective chart of the session's runs, or of the last four schedules with their table
+    (switching between them reruns only this part)."""
     view = VIEWS[0]
     if group:
         st.session_state.setdefault("fit_view", VIEWS[0])
-        view = view_col.segmented_control("Show", VIEWS, required=True, key="fit_view",
-                                          label_visibility="collapsed")
+        view = st.session_state["fit_view"]
     if view == VIEWS[1]:
         by_schedule = {r.result.settings["schedule"]: r for r in group}
         fig = fitplots.runs_figure({name: r.curve() for name, r in by_schedule.items()},
@@ -167,6 +165,8 @@ with picture:
         fig = fitplots.runs_figure({r.label: r.curve() for r in runs}, uirevision="fit-runs")
         fig.update_layout(height=420)
     st.plotly_chart(presentation.scaled(fig), key="fit_runs_chart", width="stretch")
+    if group:
+        st.segmented_control("Show", VIEWS, required=True, key="fit_view", label_visibility="collapsed")
     if view == VIEWS[1]:
         st.dataframe(fit_views.schedules_table(group), hide_index=True, width="stretch",
                      key="fit_schedules_table")
@@ -174,6 +174,11 @@ with picture:
                    f"values stay within 0.2 % of its value (the diamond). All four climb the same hill "
                    f"first, to f = {fit_views.after_climb(group[0].result):.5g}; annealing gain is how "
                    f"much lower each run's best is.")
+
+
+with picture:
+    reference.quick_picker("fit_reference")
+    runs_view(runs, book.last_group(ref.fingerprint))
     if not runs:
         st.info("Press **Run the fit** to start. A run of 1000 iterations takes a second or two; "
                 "**Compare the four schedules** runs all four at once.")

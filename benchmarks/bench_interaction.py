@@ -4,7 +4,7 @@
 
 For every entry of :data:`ENTRIES`, headless Chromium (Debian's ``/usr/bin/chromium``, software
 WebGL, a 1400 x 1000 window, ``tests/browser_app.py``) opens the entry's page and operates its
-control ``--presses`` times (a slider: → and ← in turn; a click control: its options in turn).
+control ``--presses`` times (a slider: →, each press a value not drawn before; a click control: its options in turn).
 Each press is timed from the key press (or the mouse button going down) in the page until the
 entry's chart shows new data and the app is idle: the last moment at which any plotly chart of the
 page took new data or Streamlit's running indicator was shown, read from a monitor that checks
@@ -43,7 +43,8 @@ SETTLE_SECONDS = 0.6
 
 @dataclasses.dataclass(frozen=True)
 class Slider:
-    """A slider found by its label text (or the nth slider of the page); pressed with → and ←."""
+    """A slider found by its label text (or the nth slider of the page); pressed with →, so every
+    press asks for a value not drawn before (no cache of earlier values helps)."""
     label: str | None = None
     nth: int = 0
 
@@ -54,7 +55,7 @@ class Slider:
         return sliders.nth(self.nth).get_by_role("slider")
 
     def operate(self, tab, k: int) -> None:
-        self.locate(tab).press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
+        self.locate(tab).press("ArrowRight")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -18,14 +18,19 @@ from streamlit.testing.v1 import AppTest
 
 from walkfit.attributes import VECTOR_NAMES, default_attributes
 from walkfit.fitting.schedules import temperature_schedule
+from walkfit.mocap import samples
 
 APP = Path(__file__).resolve().parents[1] / "app.py"
 TIMEOUT = 120
 
 
-def open_page(page: str | None = None, **query) -> AppTest:
-    """Run the app (Home), then switch to ``page`` (e.g. 'pages/fit.py') with link parameters."""
+def open_page(page: str | None = None, ref: str | None = "synthetic", **query) -> AppTest:
+    """Run the app (Home) from a link with ``?ref=`` `ref` (the synthetic walk unless told; None:
+    no ``ref``, the app's default walk), then switch to ``page`` (e.g. 'app_pages/fit.py') with
+    link parameters."""
     at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    if ref is not None:
+        at.query_params["ref"] = ref
     at.run()
     assert not at.exception, [e.value for e in at.exception]
     if page is not None:
@@ -112,8 +117,35 @@ def test_reference_choice_from_the_link_and_bad_link_falls_back():
     at.query_params["ref"] = "nonsense:1"
     at.run()
     assert not at.exception
-    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert at.session_state["_wf_reference_choice"] == f"cmu:{samples.DEFAULT_CLIP}"
     assert any("could not be opened" in e.value for e in at.error)
+
+
+def test_the_app_opens_on_the_shipped_cmu_walk_and_synthetic_is_one_click_away(monkeypatch, tmp_path):
+    """No ``?ref=`` and no clip folder: the app opens on 07_01 from the package's sample clips."""
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))     # an empty folder: only the package's clips
+    at = open_page(ref=None)
+    ref = at.session_state["_wf_reference"]
+    assert at.session_state["_wf_reference_choice"] == f"cmu:{samples.DEFAULT_CLIP}"
+    assert ref.name == samples.DEFAULT_CLIP and ref.source == f"cmu:{samples.DEFAULT_CLIP}"
+    assert at.query_params.get("ref") == f"cmu:{samples.DEFAULT_CLIP}"
+    at.switch_page("app_pages/attributes.py").run()
+    picker = at.selectbox(key="attributes_reference")
+    assert "synthetic" in picker.options
+    picker.set_value("synthetic").run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert at.session_state["_wf_reference"].source == "synthetic"
+
+
+def test_without_the_shipped_clip_the_app_opens_on_the_synthetic_walk(monkeypatch, tmp_path):
+    from walkfit import clips
+
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(clips, "default_clip_folders", lambda: [tmp_path])   # no sample clips either
+    at = open_page(ref=None)
+    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert at.session_state["_wf_reference"].source == "synthetic"
 
 
 def test_sessions_are_independent():

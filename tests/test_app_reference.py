@@ -13,6 +13,7 @@ from streamlit.testing.v1 import AppTest
 from test_app_pages import APP, TIMEOUT, open_page
 from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
 from ui import reference
+from walkfit.mocap import samples
 from walkfit.uploads import MAX_UPLOAD_MB
 
 REF, CHOICE = reference.REFERENCE_KEY, reference.CHOICE_KEY
@@ -173,6 +174,6 @@ def test_a_link_cannot_open_files_outside_the_clip_folders(tmp_path):
         at.query_params["ref"] = ref
         at.run()
         assert not at.exception
-        assert at.session_state[CHOICE] == "synthetic"
+        assert at.session_state[CHOICE] == f"cmu:{samples.DEFAULT_CLIP}"   # the default walk
         message = " ".join(e.value for e in at.error)
         assert "could not be opened" in message and "not for you" not in message

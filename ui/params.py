@@ -87,7 +87,8 @@ ATTRIBUTE_STEP = {"m": 0.01, "deg": 1.0, "": 0.05}
 _UNIT = {comp: attr.unit for attr in ATTRIBUTES for comp in attr.components}
 
 
-def attribute_slider(name: str, lower, upper, default, label: str | None = None) -> float:
+def attribute_slider(name: str, lower, upper, default, label: str | None = None,
+                     help: str | None = None) -> float:
     """A slider of one attribute-vector component, kept in the link under the component's name.
 
     Every page that shows a walk names its controls after :data:`walkfit.attributes.VECTOR_NAMES`,
@@ -103,6 +104,8 @@ def attribute_slider(name: str, lower, upper, default, label: str | None = None)
         The default walk's vector.
     label : str, optional
         Default: the name with spaces.
+    help : str, optional
+        The tooltip of the slider.
 
     Returns
     -------
@@ -111,7 +114,7 @@ def attribute_slider(name: str, lower, upper, default, label: str | None = None)
     i = VECTOR_NAMES.index(name)
     return st.slider(name.replace("_", " ") if label is None else label, min_value=float(lower[i]),
                      max_value=float(upper[i]), value=float(default[i]), step=ATTRIBUTE_STEP[_UNIT[name]],
-                     key=name, **BOUND)
+                     key=name, help=help, **BOUND)
 
 
 def walk_query(vector, choice: str | None) -> dict[str, str]:

@@ -4,7 +4,7 @@ A toggle in the sidebar (:func:`toggle`, kept in the link as ``?present=1``) swi
 
 * the "In the code" captions (:func:`in_the_code`) and the long explanations (:func:`explain`)
   fold into closed expanders, so the screen holds the controls and the pictures;
-* the fonts grow (:func:`style`, a style sheet for the whole page) and so do the charts
+* the fonts grow (:func:`style`, the style sheet of every page) and so do the charts
   (:func:`scaled`: plotly figures' fonts and heights by :data:`SCALE`).
 
 Pages write their text through these functions in both modes, so switching the mode never
@@ -39,16 +39,22 @@ def toggle() -> bool:
 
     Call it before the page runs (``app.py`` does), so every page sees the mode of this run.
     """
-    on = st.sidebar.toggle("Presentation mode", value=is_on(), key=QUERY_KEY, bind="query-params",
+    on = st.sidebar.toggle("Presentation mode", value=False, key=QUERY_KEY, bind="query-params",
                            help="For a projector: larger walkers and fonts, the code notes and long "
                                 "explanations folded away. The mode is kept in the page's link.")
     return bool(on)
 
 
+#: Pixels above a page's title (Streamlit's own is 6rem): the first screen holds more of the page.
+TOP_PADDING = 48
+
+
 def style() -> None:
-    """In presentation mode, a style sheet that makes the page's fonts :data:`SCALE` times larger."""
+    """The page's style sheet: a smaller top margin; in presentation mode fonts :data:`SCALE` times larger."""
+    css = f'[data-testid="stMainBlockContainer"] {{ padding-top: {TOP_PADDING}px !important; }}'
     if is_on():
-        st.html(f"<style>html {{ font-size: {16 * SCALE:.0f}px; }}</style>")
+        css += f" html {{ font-size: {16 * SCALE:.0f}px; }}"
+    st.html(f"<style>{css}</style>")
 
 
 def in_the_code(text: str) -> None:

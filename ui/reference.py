@@ -4,11 +4,15 @@ Every page fits or compares against one :class:`walkfit.reference.ReferenceWalk`
 ``st.session_state`` (so each browser session has its own). It is chosen by a *choice* string,
 a clip name of :mod:`walkfit.clips` (the same names as ``python -m walkfit fit``), which also
 goes into the page's link as ``?ref=...`` so a shared link opens the same walk: ``synthetic`` or
-``synthetic:<seed>`` (the offline default), ``cmu:<trial>`` (from the local clip folder, the
+``synthetic:<seed>``, ``cmu:<trial>`` (from the local clip folder, the
 download cache, else downloaded from CMU's site or ``$WALKFIT_CMU_URL``), ``file:<path>``. Files
 and folders named by path can only be opened inside the clip folders
 (:func:`walkfit.clips.default_clip_folders`) or a folder chosen on the Home page in this session:
 a link cannot make the server open any other file.
+
+A session opens on :func:`default_choice`: the real CMU walk 07_01 from the sample clips the
+package ships (:data:`walkfit.mocap.samples.DEFAULT_CLIP`), found offline; the synthetic walk
+only when that clip cannot be read.
 
 An upload (BVH, or ASF + AMC) goes through :func:`accept_upload`, the same code path the page's
 ``st.file_uploader`` uses and tests can call with bytes (:func:`walkfit.uploads.classify_upload`
@@ -25,7 +29,7 @@ import streamlit as st
 from ui import loaders
 from walkfit import clips, uploads
 from walkfit.errors import WalkfitError
-from walkfit.mocap import cmu
+from walkfit.mocap import cmu, samples
 from walkfit.reference import ReferenceWalk
 
 #: session_state keys (all prefixed, so they cannot clash with a page's widget keys).
@@ -37,6 +41,8 @@ FOLDERS_KEY = "_wf_clip_folders"
 
 #: The query parameter that carries the choice in a shared link.
 QUERY_KEY = "ref"
+#: The walk a session falls back to when no clip can be opened (made by walkfit, no file needed).
+SYNTHETIC_CHOICE = "synthetic"
 
 
 def clip_folders() -> list[Path]:
@@ -69,8 +75,20 @@ def load_choice(choice: str, progress: Callable[[int, int | None], None] | None 
     return loaders.reference(location)
 
 
+def default_choice() -> str:
+    """The choice a session opens on: ``cmu:07_01`` (:data:`walkfit.mocap.samples.DEFAULT_CLIP`,
+    shipped with the package) when it can be located offline, else ``'synthetic'``."""
+    choice = f"cmu:{samples.DEFAULT_CLIP}"
+    try:
+        clips.locate_clip(choice, download=False, confine_to=clip_folders())
+    except WalkfitError:
+        return SYNTHETIC_CHOICE
+    return choice
+
+
 def current_reference() -> ReferenceWalk:
-    """This session's reference walk; on a session's first run, the link's ``?ref=`` or the default.
+    """This session's reference walk; on a session's first run, the link's ``?ref=`` or
+    :func:`default_choice`.
 
     Returns
     -------
@@ -85,10 +103,14 @@ def current_reference() -> ReferenceWalk:
                 ref = load_choice(choice)
             except WalkfitError as err:
                 state[ERROR_KEY] = (f"The link's reference walk could not be opened ({err}); using "
-                                    "the synthetic target.")
+                                    "the default walk.")
         if ref is None:
-            choice = "synthetic"
-            ref = load_choice(choice)
+            choice = default_choice()
+            try:
+                ref = load_choice(choice)
+            except WalkfitError:           # the shipped clip is there but cannot be read
+                choice = SYNTHETIC_CHOICE
+                ref = load_choice(choice)
         state[REFERENCE_KEY] = ref
         state[CHOICE_KEY] = choice
     return state[REFERENCE_KEY]

@@ -19,7 +19,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import plotly.graph_objects as go
 
 from walkfit.errors import InputError
 from walkfit.plotting.colours import GRID_COLOUR, GROUND_COLOUR, lighter
@@ -213,13 +212,17 @@ def check_joint_lists(values, name, n_motions, n_joints, pairs=False) -> list:
     return out
 
 
-def ground_traces(x_range, y_range, step=GROUND_STEP) -> list:
-    """The ground (plot z = 0) under `x_range` x `y_range`: a plane and grid lines every `step` m."""
+def ground_traces(x_range, y_range, step=GROUND_STEP) -> list[dict]:
+    """The ground (plot z = 0) under `x_range` x `y_range`: a plane and grid lines every `step` m.
+
+    Like every trace of this module, a plotly trace dict (``type`` and properties, plain lists):
+    ``go.Figure`` takes them as they are, and a page can send them unvalidated (``as_dict``).
+    """
     (x0, x1), (y0, y1) = x_range, y_range
-    plane = go.Mesh3d(x=[x0, x1, x1, x0], y=[y0, y0, y1, y1], z=[-0.002] * 4, i=[0, 0], j=[1, 2],
-                      k=[2, 3], color=GROUND_COLOUR, opacity=1.0, hoverinfo="skip", name="ground",
-                      showlegend=False, flatshading=True, lighting={"ambient": 1.0, "diffuse": 0.0,
-                                                                    "specular": 0.0})
+    plane = dict(type="mesh3d", x=[x0, x1, x1, x0], y=[y0, y0, y1, y1], z=[-0.002] * 4, i=[0, 0],
+                 j=[1, 2], k=[2, 3], color=GROUND_COLOUR, opacity=1.0, hoverinfo="skip", name="ground",
+                 showlegend=False, flatshading=True, lighting={"ambient": 1.0, "diffuse": 0.0,
+                                                               "specular": 0.0})
     xs, ys = [], []
     for x in np.arange(np.ceil(x0 / step), np.floor(x1 / step) + 1) * step:
         xs += [float(x), float(x), None]
@@ -228,27 +231,27 @@ def ground_traces(x_range, y_range, step=GROUND_STEP) -> list:
         xs += [float(x0), float(x1), None]
         ys += [float(y), float(y), None]
     zs = [None if v is None else 0.0 for v in xs]
-    grid = go.Scatter3d(x=xs, y=ys, z=zs, mode="lines", name="ground grid", hoverinfo="skip",
-                        line={"color": GRID_COLOUR, "width": 2}, showlegend=False)
+    grid = dict(type="scatter3d", x=xs, y=ys, z=zs, mode="lines", name="ground grid", hoverinfo="skip",
+                line={"color": GRID_COLOUR, "width": 2}, showlegend=False)
     return [plane, grid]
 
 
-def paths_trace(paths, colour, name, width, legendgroup) -> go.Scatter3d:
+def paths_trace(paths, colour, name, width, legendgroup) -> dict:
     """One line trace through each of `paths` (each ``(N, 3)``, plot axes), ``None`` between them."""
     xs, ys, zs = [], [], []
     for path in paths:
         for coords, out in zip(np.round(np.asarray(path, dtype=float), 4).T, (xs, ys, zs)):
             out += [*coords.tolist(), None]
-    return go.Scatter3d(x=xs, y=ys, z=zs, mode="lines", name=name, legendgroup=legendgroup,
-                        showlegend=False, hoverinfo="skip", line={"color": colour, "width": width})
+    return dict(type="scatter3d", x=xs, y=ys, z=zs, mode="lines", name=name, legendgroup=legendgroup,
+                showlegend=False, hoverinfo="skip", line={"color": colour, "width": width})
 
 
-def footprint_trace(prints, colour, name) -> go.Scatter3d:
+def footprint_trace(prints, colour, name) -> dict:
     """The footprints (heel-to-toe segments) of one walker, in a lighter shade of its colour."""
     return paths_trace(prints, lighter(colour, FOOTPRINT_LIGHTNESS), f"{name} footprints", 14, name)
 
 
-def trail_trace(paths, colour, name) -> go.Scatter3d:
+def trail_trace(paths, colour, name) -> dict:
     """Paths of joints (each ``(N, 3)``) in a lighter shade of their walker's `colour`."""
     return paths_trace(paths, lighter(colour, TRAIL_LIGHTNESS), f"{name} trails", 3, name)
 

@@ -224,32 +224,42 @@ def on_root_path(positions, root_path) -> np.ndarray:
     return pos - pos[:, :1] + target[:, None]
 
 
-def pose_traces(points_plot, bones, color, name, joint_names=None) -> list:
-    """Bones (one line trace) and joints (one marker trace) of one pose, ``points_plot (J, 3)``."""
-    bx, by, bz = segment_coordinates(points_plot, bones)
+def pose_traces(points_plot, bones, color, name, joint_names=None) -> list[dict]:
+    """Bones (one line trace) and joints (one marker trace) of one pose, ``points_plot (J, 3)``
+    (plotly trace dicts, as :func:`walkfit.plotting.scene3d.ground_traces`)."""
+    bx, by, bz = (c.tolist() for c in segment_coordinates(points_plot, bones))
     joints = np.round(points_plot, 4)
-    bone_trace = go.Scatter3d(x=bx, y=by, z=bz, mode="lines", name=name, legendgroup=name,
-                              line={"color": color, "width": 7}, hoverinfo="skip")
-    joint_trace = go.Scatter3d(x=joints[:, 0], y=joints[:, 1], z=joints[:, 2],
-                               mode="markers", name=f"{name} joints", legendgroup=name,
-                               showlegend=False, marker={"color": color, "size": 3.5},
-                               text=None if joint_names is None else list(joint_names),
-                               hovertemplate=None if joint_names is None else "%{text}<extra></extra>")
+    bone_trace = dict(type="scatter3d", x=bx, y=by, z=bz, mode="lines", name=name, legendgroup=name,
+                      line={"color": color, "width": 7}, hoverinfo="skip")
+    joint_trace = dict(type="scatter3d", x=joints[:, 0].tolist(), y=joints[:, 1].tolist(),
+                       z=joints[:, 2].tolist(), mode="markers", name=f"{name} joints", legendgroup=name,
+                       showlegend=False, marker={"color": color, "size": 3.5})
+    if joint_names is not None:
+        joint_trace.update(text=list(joint_names), hovertemplate="%{text}<extra></extra>")
     return [bone_trace, joint_trace]
 
 
-def _pose_frame_traces(points_plot, bones) -> list:
+def _pose_frame_traces(points_plot, bones) -> list[dict]:
     """The coordinates-only traces a frame sends for one pose (bones, joints)."""
-    bx, by, bz = segment_coordinates(points_plot, bones)
+    bx, by, bz = (c.tolist() for c in segment_coordinates(points_plot, bones))
     joints = np.round(points_plot, 4)
-    return [go.Scatter3d(x=bx, y=by, z=bz), go.Scatter3d(x=joints[:, 0], y=joints[:, 1], z=joints[:, 2])]
+    return [dict(type="scatter3d", x=bx, y=by, z=bz),
+            dict(type="scatter3d", x=joints[:, 0].tolist(), y=joints[:, 1].tolist(), z=joints[:, 2].tolist())]
 
 
-def _figure_layout(fig, scene, title, uirevision):
-    fig.update_layout(scene=scene, uirevision=uirevision, title=title, height=scene3d.CHART_HEIGHT,
-                      margin={"l": 0, "r": 0, "t": 40 if title else 10, "b": 0},
-                      legend={"x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.7)"})
-    return fig
+def _figure_layout(scene, title, uirevision) -> dict:
+    """The layout of a skeleton figure around its `scene`."""
+    layout = {"scene": scene, "uirevision": uirevision, "height": scene3d.CHART_HEIGHT,
+              "margin": {"l": 0, "r": 0, "t": 40 if title else 10, "b": 0},
+              "legend": {"x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.7)"}}
+    if title is not None:
+        layout["title"] = {"text": title}
+    return layout
+
+
+def _figure(spec: dict, as_dict: bool):
+    """`spec` as the caller asked: the dict itself, or a (validated) ``go.Figure``."""
+    return spec if as_dict else go.Figure(spec)
 
 
 def skeleton_pose(positions, parents, *, color=MOCAP_COLOUR, name="skeleton", joint_names=None,
@@ -290,8 +300,8 @@ def skeleton_pose(positions, parents, *, color=MOCAP_COLOUR, name="skeleton", jo
     plot = to_plot_axes(points)
     bounds = scene3d.scene_bounds(plot)
     ground = scene3d.ground_traces(*scene3d.ground_extent(plot, bounds[0]))
-    fig = go.Figure([*ground, *pose_traces(plot, bones, color, name, joint_names)])
-    return _figure_layout(fig, scene3d.scene_layout(bounds, uirevision), title, uirevision)
+    return go.Figure({"data": [*ground, *pose_traces(plot, bones, color, name, joint_names)],
+                      "layout": _figure_layout(scene3d.scene_layout(bounds, uirevision), title, uirevision)})
 
 
 def _check_motions(motions, parents):
@@ -331,7 +341,7 @@ def _check_offsets(offsets, m) -> np.ndarray:
 
 def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=None, colors=None,
                        offsets=None, title=None, joint_names=None, camera="follow", trails=None,
-                       feet="auto", uirevision="skeleton-animation") -> go.Figure:
+                       feet="auto", uirevision="skeleton-animation", as_dict=False) -> go.Figure | dict:
     """One or more skeletons walking, as a 3-D plotly animation with play/pause and a slider.
 
     Frames are sampled to about `target_fps` (:func:`sample_frames`); a motion shorter than the
@@ -372,10 +382,14 @@ def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=N
         :data:`walkfit.skeleton.LOA1_PARENTS`), none for others.
     uirevision : str
         Kept in the layout and scene so the camera survives reruns.
+    as_dict : bool
+        Return the figure as plotly's dict (``data``, ``layout``, ``frames``), built without
+        plotly's validation (many times faster; ``go.Figure(d)`` of it is the figure returned
+        otherwise), for an app that redraws it at every change.
 
     Returns
     -------
-    plotly.graph_objects.Figure
+    plotly.graph_objects.Figure, or dict with `as_dict`
         ``data``: ground plane, ground grid, per motion its footprints and trails (when asked
         for), then per motion a bones trace (J - 1 segments) and a joints trace; ``frames``: one
         per sampled time, updating the bones and joints (and, following, the forward range);
@@ -415,11 +429,11 @@ def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=N
     first = []
     for i, plot in enumerate(plots):
         first += pose_traces(plot[0], bones[i], colors[i], names[i], joint_names if i == 0 else None)
-    fig = go.Figure(data=[*world, *first])
-    fig.frames = _frames(plots, bones, idx, windows if camera == "follow" else None, len(world))
-    _figure_layout(fig, scene3d.scene_layout(bounds, uirevision), title, uirevision)
-    fig.update_layout(updatemenus=[play_buttons(1000.0 / fps)], sliders=[time_slider(idx / frame_rate)])
-    return fig
+    layout = _figure_layout(scene3d.scene_layout(bounds, uirevision), title, uirevision)
+    layout.update(updatemenus=[play_buttons(1000.0 / fps)], sliders=[time_slider(idx / frame_rate)])
+    spec = {"data": [*world, *first], "layout": layout,
+            "frames": _frames(plots, bones, idx, windows if camera == "follow" else None, len(world))}
+    return _figure(spec, as_dict)
 
 
 def _is_loa1(bones) -> bool:
@@ -450,14 +464,16 @@ def _frames(plots, bones, idx, windows, first_trace) -> list:
         for plot, bone in zip(plots, bones):
             data += _pose_frame_traces(plot[min(k, len(plot) - 1)], bone)
         window = None if windows is None else np.round(windows[n], 4).tolist()
-        layout = None if window is None else {"scene": {"xaxis": {"range": window}}}
-        frames.append(go.Frame(data=data, traces=traces, name=str(n), layout=layout))
+        frame = {"data": data, "traces": traces, "name": str(n)}
+        if window is not None:
+            frame["layout"] = {"scene": {"xaxis": {"range": window}}}
+        frames.append(frame)
     return frames
 
 
 def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay",
                   names=("procedural walk", "motion capture"), trails=True, title=None,
-                  joint_names=None, uirevision="compare-walks") -> go.Figure:
+                  joint_names=None, uirevision="compare-walks", as_dict=False) -> go.Figure | dict:
     """The procedural walk (red) and a motion-capture walk (blue) of LOA1 skeletons, animated.
 
     Parameters
@@ -477,10 +493,12 @@ def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay",
     title : str, optional
     joint_names : sequence of str, optional
     uirevision : str
+    as_dict : bool
+        As :func:`skeleton_animation`'s.
 
     Returns
     -------
-    plotly.graph_objects.Figure
+    plotly.graph_objects.Figure, or dict with `as_dict`
         :func:`skeleton_animation` of the two walks, with their footprints.
     """
     check_option(layout, "layout", COMPARE_LAYOUTS)
@@ -493,7 +511,7 @@ def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay",
     return skeleton_animation([procedural, mocap], parents, frame_rate=frame_rate, names=list(names),
                               colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR], offsets=offsets, title=title,
                               joint_names=joint_names, trails=LOA1_TRAILS if trails else None,
-                              uirevision=uirevision)
+                              uirevision=uirevision, as_dict=as_dict)
 
 
 def play_buttons(frame_ms) -> dict:

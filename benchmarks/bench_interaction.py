@@ -4,7 +4,8 @@
 
 For every entry of :data:`ENTRIES`, headless Chromium (Debian's ``/usr/bin/chromium``, software
 WebGL, a 1400 x 1000 window, ``tests/browser_app.py``) opens the entry's page and operates its
-control ``--presses`` times (a slider: →, each press a value not drawn before; a click control: its options in turn).
+control ``--presses`` times (a slider: →, each press a value not drawn before; a click control:
+its options in turn).
 Each press is timed from the key press (or the mouse button going down) in the page until the
 entry's chart shows new data and the app is idle: the last moment at which any plotly chart of the
 page took new data or Streamlit's running indicator was shown, read from a monitor that checks
@@ -202,7 +203,7 @@ def measure(entries, presses: int, app_dir: Path) -> list[dict]:
             tab.locator('[data-testid="stMain"] .js-plotly-plot').nth(entry.chart).wait_for(timeout=120000)
             wait_idle(tab, timeout_ms=120000)
             tab.evaluate(MONITOR)
-            entry.control.operate(tab, 0)   # a first press warms the caches of the pressed values
+            entry.control.operate(tab, 0)   # a first, untimed press
             _answered(tab, entry.chart)
             times, before = [], None
             for k in range(1, presses + 1):

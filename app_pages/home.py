@@ -1,7 +1,7 @@
 """Home: what the paper does, the pipeline as a picture, and the reference-walk picker."""
 import streamlit as st
 
-from ui import charts, reference
+from ui import charts, presentation, reference
 from walkfit.plotting import skeleton3d
 
 st.title("walkfit: fitting a procedural walk to motion capture")
@@ -13,7 +13,8 @@ st.markdown(
     "computer choose them: it searches for the attributes whose animation comes closest to a "
     "real walk recorded by **motion capture** (mocap)."
 )
-st.markdown(
+walker = st.container()   # filled once the picker below has run: it shows the walk chosen now
+presentation.explain(
     "The search has two stages. **Hill climbing** changes one attribute at a time while that makes "
     "the walk closer. **Simulated annealing** then tries random small changes and sometimes accepts "
     "a worse walk, less and less often as the *temperature* cools, so that it can climb out of a "
@@ -50,8 +51,8 @@ st.graphviz_chart(
     """,
     width="stretch",
 )
-st.markdown(
-    "**In the code**, each step is one part of the `walkfit` library, to read beside the paper "
+presentation.in_the_code(
+    "In the code, each step is one part of the `walkfit` library, to read beside the paper "
     "(`docs/ARCHITECTURE.md` lists every concept's file and function):\n\n"
     "* a clip by name: `walkfit.clips.resolve_clip`; reading it: `walkfit.mocap.load_motion`;\n"
     "* retargeting to LOA1: `walkfit.mocap.retarget.retarget_to_loa1`;\n"
@@ -68,15 +69,13 @@ st.markdown(
 )
 
 reference.render_picker()
-ref = reference.current_reference()
-charts.skeleton_chart(skeleton3d.skeleton_animation(ref.positions, ref.skeleton.parents,
-                                                    frame_rate=ref.frame_rate,
-                                                    names=[f"reference walk {ref.name}"],
-                                                    colors=[skeleton3d.MOCAP_COLOUR],
-                                                    joint_names=ref.skeleton.names,
-                                                    title="The reference walk: one gait cycle (press ▶ Play)",
-                                                    uirevision="home-3d"),
-                      key="home_3d")
+with walker:
+    ref = reference.current_reference()
+    charts.skeleton_chart(skeleton3d.skeleton_animation(
+        ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate, names=[f"reference walk {ref.name}"],
+        colors=[skeleton3d.MOCAP_COLOUR], joint_names=ref.skeleton.names,
+        title="The reference walk: one gait cycle (press ▶ Play)", uirevision="home-3d", as_dict=True),
+        key="home_3d")
 
 st.subheader("The pages")
 st.page_link("app_pages/attributes.py", label="Walk attributes: what each of the 13 numbers does",
@@ -88,5 +87,7 @@ st.page_link("app_pages/mocap.py", label="Mocap and key frames: from a clip to a
 st.page_link("app_pages/schedules.py", label="Cooling schedules: how annealing decides",
              icon=":material/thermostat:")
 st.page_link("app_pages/fit.py", label="Fit: run the search and watch it", icon=":material/model_training:")
+st.page_link("app_pages/misses.py", label="What the model misses: the fit's residual and the extensions "
+             "that bring it down", icon=":material/troubleshoot:")
 st.page_link("app_pages/experiments.py", label="Experiments: the paper's Table 2 and more",
              icon=":material/science:")

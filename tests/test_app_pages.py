@@ -131,7 +131,7 @@ def test_the_app_opens_on_the_shipped_cmu_walk_and_synthetic_is_one_click_away(m
     assert at.query_params.get("ref") == f"cmu:{samples.DEFAULT_CLIP}"
     at.switch_page("app_pages/attributes.py").run()
     picker = at.selectbox(key="attributes_reference")
-    assert "synthetic" in picker.options
+    assert "synthetic target" in picker.options          # the choice shown in plain words
     picker.set_value("synthetic").run()
     assert not at.exception, [e.value for e in at.exception]
     assert at.session_state["_wf_reference"].source == "synthetic"

@@ -1,7 +1,7 @@
 """Cooling schedules: the four schedules, the acceptance probability, and annealing step by step."""
 import streamlit as st
 
-from ui import annealing_steps, params, reference
+from ui import annealing_steps, params, presentation, reference
 from walkfit.fitting.annealing import DEFAULT_SCHEDULE
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
 from walkfit.plotting import fitting as fitplots
@@ -15,7 +15,7 @@ st.markdown(
     "almost never when T is near 0 (the search settles). The *cooling schedule* is the shape of "
     "that fall."
 )
-st.caption("In the code: `walkfit.fitting.schedules.temperature_schedule` (the paper's eq. 3-5 and "
+presentation.in_the_code("`walkfit.fitting.schedules.temperature_schedule` (the paper's eq. 3-5 and "
            "walkfit's tanh), `walkfit.fitting.annealing.acceptance_probability` (the probability) and "
            "`walkfit.fitting.annealing.anneal` (the search, the paper's Fig. 3).")
 params.share_caption()
@@ -58,7 +58,7 @@ st.markdown(f"With the linear schedule, a neighbour {delta_e:g} worse is accepte
             f"**{p_start:.3f}** at the start and **{p_mid:.3f}** halfway (iteration {mid}).")
 
 st.subheader("Annealing, one decision at a time")
-st.markdown(
+presentation.explain(
     "Here the search runs on the current reference walk, starting from the default attributes, "
     "with the schedule chosen below and the T0, n and C above. Each iteration makes one decision:\n\n"
     "1. **A randomly selected neighbour**, of one of two kinds. Every attribute has a "
@@ -76,8 +76,10 @@ st.markdown(
     "2. **ΔE** = f(neighbour) − f(current): how much worse (positive) or better (negative) it is.\n"
     "3. **The probability** of moving there: 1 if it is better, else exp(−C·ΔE / T).\n"
     "4. **The random draw**: a number u uniform between 0 and 1; the move is **accepted** when "
-    "u is below the probability.\n\n"
-    "In the code: `walkfit.fitting.neighbours.draw_moves` draws the neighbours (and the draws u) of "
+    "u is below the probability.",
+    label="How one decision is made")
+presentation.in_the_code(
+    "`walkfit.fitting.neighbours.draw_moves` draws the neighbours (and the draws u) of "
     "a run from its seed, `walkfit.fitting.annealing.lockstep_iteration` makes one decision, and the "
     "table below is `walkfit.fitting.decisions.decision_table` of the run's result."
 )
@@ -104,4 +106,8 @@ st.markdown(
        f"The probability is exp(−{c:g} × {row['ΔE']:.4g} / {row['T']:.4g}) = {row['probability']:.4f}. ")
     + f"The random draw is u = {row['u']:.4f}: {verdict}."
 )
-st.dataframe(run.table.iloc[max(0, k - 7):k + 1], hide_index=True, width="stretch")
+shown = run.table.iloc[max(0, k - 7):k + 1].copy()
+shown["attribute"] = shown["attribute"].map(presentation.plain)
+for column in ("from", "to", "step"):   # an all-attribute move has no single from/to/step
+    shown[column] = [f"{v:.4g}" if v == v else "—" for v in shown[column]]
+st.dataframe(shown, hide_index=True, width="stretch")

@@ -888,3 +888,16 @@ def test_measured_names_each_sitting_of_a_race_once_with_its_methods():
     single = stored_results.race_measured({"methods": ["m1", "m2"], **first}, lead="Stored:")
     assert single == f"Stored: `{first['command']}` at commit `{'a' * 12}`, d1."
     assert stored_results.measured(first) == f"Measured by `{first['command']}` at commit `{'a' * 12}`, d1."
+
+
+def test_schedules_decision_table_says_no_single_attribute_in_plain_words():
+    """An all-attribute move has no from/to/step: the table shows a dash, not None; names are words."""
+    at = open_page("app_pages/schedules.py", step="7")
+    assert not at.exception, [e.value for e in at.exception]
+    table = at.dataframe[0].value
+    assert (table["attribute"].str.startswith("all")).any(), "no all-attribute move to check"
+    for column in ("from", "to", "step"):
+        cells = table[column].tolist()
+        assert all(isinstance(c, str) and c not in ("None", "nan", "") for c in cells), cells
+        assert all(c == "—" for c, a in zip(cells, table["attribute"]) if a.startswith("all"))
+    assert not table["attribute"].str.contains("_").any(), table["attribute"].tolist()

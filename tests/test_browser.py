@@ -233,7 +233,7 @@ def test_every_page_renders(app_url, page):
     finally upload a corrupt file on Home."""
     ARTIFACTS.mkdir(exist_ok=True)
     start = time.monotonic()
-    page.goto(app_url)
+    page.goto(f"{app_url}/?ref=synthetic")
     heading(page, PAGES[""][0]).wait_for(timeout=60000)
     page.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=60000)
     wait_idle(page)
@@ -269,7 +269,7 @@ def test_fit_page_runs_a_short_fit_plays_it_and_opens_the_fitted_walk(app_url, p
     """A short fit: its search animation plays, the walks compared stand tall and play, and
     "Open the fitted walk in Ankle path" draws the fitted curves over the reference's ankles."""
     ARTIFACTS.mkdir(exist_ok=True)
-    page.goto(f"{app_url}/fit?iterations=60&seed=3")
+    page.goto(f"{app_url}/fit?iterations=60&seed=3&ref=synthetic")
     heading(page, PAGES["fit"][0]).wait_for(timeout=60000)
     wait_idle(page)
     page.get_by_role("button", name="Run the fit").click()
@@ -400,3 +400,99 @@ def test_a_long_run_does_not_block_another_session(app_url, browser):
     finally:
         first.context.close()
         second.context.close()
+
+
+#: The window of a classroom laptop: a control and the picture it changes fit in its first screen.
+SMALL_VIEWPORT = {"width": 1280, "height": 720}
+
+
+def _inside_first_screen(box, height=SMALL_VIEWPORT["height"]) -> bool:
+    return box is not None and box["y"] >= 0 and box["y"] + box["height"] <= height
+
+
+def test_controls_and_their_pictures_share_the_first_screen(app_url, browser):
+    """At 1280 x 720, Walk attributes shows its first attribute slider and the whole 3-D walker
+    (its colour's pixels, head to feet, inside the window), and Ankle path its first slider and
+    its chart's plotting area, without scrolling."""
+    tab = browser.new_context(viewport=SMALL_VIEWPORT).new_page()
+    try:
+        tab.goto(f"{app_url}/attributes")
+        heading(tab, PAGES["attributes"][0]).wait_for(timeout=60000)
+        tab.locator(CHART_3D).first.locator("canvas").first.wait_for(state="visible", timeout=60000)
+        wait_idle(tab)
+        tab.wait_for_timeout(800)
+        slider = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]').first
+        assert _inside_first_screen(slider.bounding_box()), slider.bounding_box()
+        chart = tab.locator(CHART_3D).first
+        scene = chart.locator('div[id^="scene"]').first.bounding_box()
+        shot = tab.screenshot(path=str(ARTIFACTS / "first_screen_attributes.png"))
+        heights = walker_heights(shot, columns=(scene["x"], scene["x"] + scene["width"]))
+        assert heights.get("red", 0) >= 0.3, f"the walker is not on the first screen ({heights})"
+        import numpy as np
+        mask = _colour_mask(shot, SKELETON_RGB["red"])
+        mask[:, :int(scene["x"])] = False
+        rows = np.flatnonzero(mask.sum(axis=1) >= 2)
+        assert rows[-1] < SMALL_VIEWPORT["height"] - 5, "the walker's feet are below the first screen"
+
+        tab.goto(f"{app_url}/ankle-path")
+        heading(tab, PAGES["ankle-path"][0]).wait_for(timeout=60000)
+        tab.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=60000)
+        wait_idle(tab)
+        slider = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]').first
+        plot_area = tab.locator(".js-plotly-plot").first.locator(".nsewdrag").first.bounding_box()
+        assert _inside_first_screen(slider.bounding_box()), slider.bounding_box()
+        assert _inside_first_screen(plot_area), plot_area
+    finally:
+        tab.context.close()
+
+
+#: Text of Walk attributes' "In the code" note.
+CODE_NOTE = "walkfit.walk_model.leg_ik"
+
+
+def test_presentation_mode_hides_the_code_notes_and_stays_in_the_link(app_url, browser):
+    tab = browser.new_context(viewport=SMALL_VIEWPORT).new_page()
+    try:
+        for present in (False, True):
+            tab.goto(f"{app_url}/attributes" + ("?present=true" if present else ""))
+            heading(tab, PAGES["attributes"][0]).wait_for(timeout=60000)
+            tab.locator(CHART_3D).first.wait_for(state="visible", timeout=60000)
+            wait_idle(tab)
+            note = tab.locator('[data-testid="stMain"]').get_by_text(CODE_NOTE, exact=False)
+            if present:   # folded: an "In the code" expander, its text not shown
+                expander = tab.locator('[data-testid="stExpander"]', has_text="In the code")
+                assert expander.count() >= 1, "no 'In the code' expander in presentation mode"
+                assert note.count() == 0 or not note.first.is_visible(), "the code note is shown"
+            else:
+                assert note.count() >= 1 and note.first.is_visible(), "the code note is not shown"
+            query = urllib.parse.parse_qs(urllib.parse.urlparse(tab.url).query)
+            assert (query.get("present") == ["true"]) == present, tab.url
+        # the toggle switches it off again, and the note shows
+        tab.locator('[data-testid="stSidebar"]').get_by_text("Presentation mode").click()
+        wait_idle(tab)
+        assert tab.locator('[data-testid="stMain"]').get_by_text(CODE_NOTE, exact=False).first.is_visible()
+        assert "present" not in urllib.parse.parse_qs(urllib.parse.urlparse(tab.url).query), tab.url
+    finally:
+        tab.context.close()
+
+
+def test_screenshots_of_every_page_in_both_modes(app_url, browser):
+    """Every page at 1280 x 720, normal and presentation mode, into artifacts/ (to be looked at);
+    each runs without an exception."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    tab = browser.new_context(viewport=SMALL_VIEWPORT).new_page()
+    try:
+        for present in (False, True):
+            for path, (title, _, shows) in PAGES.items():
+                tab.goto(f"{app_url}/{path}" + ("?present=true" if present else ""))
+                heading(tab, title).wait_for(timeout=60000)
+                if shows is not None:
+                    tab.locator(".js-plotly-plot").first.wait_for(state="visible", timeout=60000)
+                wait_idle(tab)
+                tab.wait_for_timeout(500)
+                name = path or "home"
+                _no_exception(tab, f"{name} (presentation {present})")
+                mode = "presentation" if present else "normal"
+                tab.screenshot(path=str(ARTIFACTS / f"screen_{name}_{mode}.png"))
+    finally:
+        tab.context.close()

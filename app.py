@@ -36,8 +36,12 @@ PAGES = [
 page = st.navigation(PAGES)
 presentation.toggle()   # before the page, so the page is laid out in this run's mode
 presentation.style()
-sidebar = st.sidebar.empty()  # filled after the page, so it shows a reference chosen on this run
-page.run()
-with sidebar.container():
+sidebar = st.sidebar.empty()
+with sidebar.container():   # shown while the page runs (a fit can take a while) ...
     reference.render_sidebar()
+shown = reference.current_reference()
+page.run()
+if reference.current_reference() is not shown:   # ... and again when the page chose another walk
+    with sidebar.container():
+        reference.render_sidebar()
 reference.share_in_url()

@@ -36,7 +36,8 @@ columns = st.columns(4)
 chosen = []
 for k, extension in enumerate(EXTENSIONS):
     share = 0.0 if exact else 100.0 * max(drops.get(extension.name, 0.0), 0.0) / paper[1]
-    if columns[k % 4].checkbox(f"{extension.label} (≈ {share:.0f} %)", key=f"ext_{extension.name}",
+    label = extension.label if exact else f"{extension.label} (≈ {share:.0f} %)"
+    if columns[k % 4].checkbox(label, key=f"ext_{extension.name}",
                                help=extension.description, **params.BOUND):
         chosen.append(extension.name)
 model = ModelSpec(chosen)
@@ -45,11 +46,11 @@ x, fun = misses.model_fit(ref, paper_x, model)
 cols = st.columns(3)
 cols[0].metric("Objective, the paper's model", f"{paper[1]:.4g} m²")
 cols[1].metric("Objective, with the extensions ticked", f"{fun:.4g} m²",
-               f"{100 * (fun / paper[1] - 1):.1f} %", delta_color="inverse")
+               misses.change_text(fun, paper[1], exact), delta_color="inverse")
 stored = misses.stored_fit(ref, model)
 if stored is not None and not model.is_paper:
     cols[2].metric("The serious search reaches", f"{stored[1]:.4g} m²",
-                   f"{100 * (stored[1] / paper[1] - 1):.1f} %", delta_color="inverse",
+                   misses.change_text(stored[1], paper[1], exact), delta_color="inverse",
                    help="scripts/ablation.py: least squares from 8 starts, confirmed by annealing.")
 
 full = model.full_vector(x)
@@ -58,13 +59,17 @@ paper_diagnosis = diagnosis if model.is_paper else diagnose(ref, paper_x)  # the
 tables = {"paper's model": paper_diagnosis.group_table()}
 if not model.is_paper:
     tables["with the extensions"] = diagnosis.group_table()
-st.plotly_chart(figures.error_parts_figure(tables), key="misses_parts", width="stretch")
-st.caption("Each bar is one group's squared RMS error: the constant part squared (solid) under the "
-           "varying part squared (light); the label is the RMS in cm. Wrists and ankles weigh double "
-           "in the objective.")
-st.plotly_chart(figures.offsets_figure(diagnosis.joint_table()), key="misses_offsets", width="stretch")
-st.plotly_chart(figures.error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
-                key="misses_strip", width="stretch")
+if exact:
+    st.success("Nothing left to explain: every joint of the fitted walk is where the reference's is "
+               "(RMS error below a micrometre), so there is no residual to split or rank.")
+else:
+    st.plotly_chart(figures.error_parts_figure(tables), key="misses_parts", width="stretch")
+    st.caption("Each bar is one group's squared RMS error: the constant part squared (solid) under the "
+               "varying part squared (light); the label is the RMS in cm. Wrists and ankles weigh double "
+               "in the objective.")
+    st.plotly_chart(figures.offsets_figure(diagnosis.joint_table()), key="misses_offsets", width="stretch")
+    st.plotly_chart(figures.error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
+                    key="misses_strip", width="stretch")
 
 positions, _ = generate_positions(full, ref.phase_frames, ref.skeleton)
 layout = st.segmented_control("Compare the walks", COMPARE_LAYOUTS, default="side by side", required=True,
@@ -77,7 +82,7 @@ charts.skeleton_chart(compare_walks(positions, ref.positions, ref.skeleton.paren
                                     uirevision=f"misses-skeletons-{layout}"), key="misses_skeletons")
 
 rest = misses.ranked_drops(ref, ref.fingerprint, tuple(x), model.extensions)
-if len(rest):
+if len(rest) and not exact:
     st.plotly_chart(figures.drops_figure(rest, fun, title="What each extension not ticked would lower the "
                                                           "objective by (first order)"),
                     key="misses_drops", width="stretch")

@@ -681,7 +681,17 @@ def test_misses_page_says_an_exact_fit_misses_nothing():
     at = open_page("app_pages/misses.py")
     assert at.session_state["_wf_reference"].source == "synthetic"
     assert any("fits this walk exactly" in i.value for i in at.info)
-    assert all("(≈ 0 %)" in c.label for c in at.checkbox)
+    assert any("Nothing left to explain" in m.value for m in at.success)
+    # no share, no ranking, no residual charts of rounding noise, no red arrow of 0.0 %
+    assert not any("%" in c.label for c in at.checkbox), [c.label for c in at.checkbox]
+    keys = {c.proto.id for c in at.get("plotly_chart")}
+    for key in ("misses_drops", "misses_parts", "misses_offsets", "misses_strip"):
+        assert not any(key in k for k in keys), f"{key} is drawn for an exact fit"
+    assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]
+    at.checkbox(key="ext_crossing_lead").check().run()      # ticking an extension keeps it so
+    assert not at.exception, [e.value for e in at.exception]
+    assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]
+    assert any("Nothing left to explain" in m.value for m in at.success)
 
 
 @pytest.mark.data

@@ -27,6 +27,22 @@ STORED_FITS = Path(__file__).resolve().parents[1] / "data" / "extended_fits.json
 _STATE_KEY = "_wf_misses_fits"
 #: An objective below this (m²: RMS errors of a few micrometres) is an exact fit.
 EXACT_FIT = 1e-9
+#: A change of the objective smaller than this share of it is shown as no change.
+NO_CHANGE = 1e-3
+
+
+def change_text(fun: float, paper_fun: float, exact: bool) -> str | None:
+    """The change from the paper's objective as a metric's delta (``'-12.3 %'``), or None (no
+    arrow) for an exact fit or a change below :data:`NO_CHANGE` of the objective.
+
+    Examples
+    --------
+    >>> change_text(0.5, 1.0, False), change_text(1.0 + 1e-6, 1.0, False), change_text(0.0, 1e-30, True)
+    ('-50.0 %', None, None)
+    """
+    if exact or paper_fun <= 0 or abs(fun / paper_fun - 1) < NO_CHANGE:
+        return None
+    return f"{100 * (fun / paper_fun - 1):.1f} %"
 
 
 @st.cache_data(show_spinner=False)

@@ -181,6 +181,45 @@ def _floor(browser, before: list[str], after: list[str], repeats: int) -> float:
     return statistics.median(times) / 1000
 
 
+#: Seconds the walk plays while its frames are counted.
+PLAY_SECONDS = 3.0
+#: Bare plotly.js playing a figure's frames as its Play button does, counting the frames drawn.
+BARE_PLAY = """async ([fig, seconds]) => {
+  const div = document.createElement('div'); div.style.width = fig.width + 'px';
+  document.body.appendChild(div);
+  await Plotly.react(div, {data: fig.data, layout: fig.layout, frames: fig.frames});
+  let drawn = 0; div.on('plotly_animatingframe', () => { drawn += 1; });
+  const play = fig.layout.updatemenus[0].buttons[0].args[1];
+  Plotly.animate(div, null, play);
+  await new Promise(r => setTimeout(r, seconds * 1000));
+  return drawn / seconds; }"""
+
+
+def playback(browser, url: str) -> dict:
+    """Frames drawn per second while Walk attributes' 3-D walk plays, and bare plotly.js's for the
+    same figure in the same browser."""
+    import plotly
+
+    from browser_app import CHART_3D, play_and_count
+
+    tab = browser.new_page(viewport=VIEWPORT)
+    tab.goto(f"{url}/attributes?ref=cmu:07_01")
+    chart = tab.locator(CHART_3D).first
+    chart.locator("canvas").first.wait_for(state="visible", timeout=120000)
+    wait_idle(tab, timeout_ms=120000)
+    app_fps = play_and_count(tab, chart, PLAY_SECONDS) / PLAY_SECONDS
+    chart.get_by_text("Pause").first.click()
+    fig = tab.evaluate(FIGURES)[0]
+    tab.close()
+    bare = browser.new_page(viewport=VIEWPORT)
+    bare.set_content("<html><body style='margin:0'></body></html>")
+    bare.add_script_tag(path=str(Path(plotly.__file__).parent / "package_data" / "plotly.min.js"))
+    import json
+    bare_fps = bare.evaluate(BARE_PLAY, [json.loads(fig), PLAY_SECONDS])
+    bare.close()
+    return {"app": app_fps, "bare": bare_fps}
+
+
 def measure(entries, presses: int, app_dir: Path) -> list[dict]:
     from playwright.sync_api import sync_playwright
 
@@ -216,8 +255,9 @@ def measure(entries, presses: int, app_dir: Path) -> list[dict]:
             rows.append({"entry": entry.label, "median": statistics.median(times), "max": max(times),
                          "floor": floor, "times": times})
             print(f"  {entry.label}: " + ", ".join(f"{t:.2f}" for t in times), file=sys.stderr)
+        fps = playback(browser, url)
         browser.close()
-    return rows
+    return rows, fps
 
 
 def table(rows) -> str:
@@ -257,8 +297,10 @@ def main(argv=None) -> int:
         parser.error(f"needs Debian's Chromium at {CHROMIUM}")
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {_load()} at the start, "
           f"{args.presses} presses per control, window {VIEWPORT['width']} x {VIEWPORT['height']}")
-    rows = measure(entries, args.presses, args.app_dir.resolve())
+    rows, fps = measure(entries, args.presses, args.app_dir.resolve())
     print(table(rows))
+    print(f"Walk attributes, the 3-D walk playing: {fps['app']:.1f} frames drawn per second; bare "
+          f"plotly.js, the same figure: {fps['bare']:.1f} (ratio {fps['bare'] / max(fps['app'], 1e-9):.2f})")
     print(f"load average {_load()} at the end")
     return 0
 

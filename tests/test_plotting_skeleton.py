@@ -622,3 +622,29 @@ def test_animation_plays_in_chromium_camera_kept_window_following(tmp_path):
     assert np.allclose(after["z"], before["z"])
     assert np.allclose(before["x"], fig.layout.scene.xaxis.range, atol=1e-4)
     assert np.allclose(after["x"], fig.frames[after["active"]].layout.scene.xaxis.range, atol=1e-4)
+
+
+def test_3d_axis_titles_cannot_overlap_the_forward_tick_labels():
+    """Plotly draws a 3-D axis title over its tick labels under the side camera: the forward axis
+    has none and reads in metres on its ticks; no axis title is a code name ("z: ...")."""
+    walk = np.zeros((4, 2, 3))
+    walk[:, 1, 1] = 1.0
+    walk[:, :, 2] = np.linspace(0, 1, 4)[:, None]
+    for fig in (skeleton_animation(walk, [-1, 0], frame_rate=30),
+                go.Figure(skeleton_animation(walk, [-1, 0], frame_rate=30, as_dict=True))):
+        scene = fig.layout.scene
+        assert not scene.xaxis.title.text and scene.xaxis.ticksuffix == " m"
+        for axis in (scene.xaxis, scene.yaxis, scene.zaxis):
+            assert ":" not in (axis.title.text or ""), axis.title.text
+
+
+def test_as_dict_is_the_figure_unvalidated():
+    """``as_dict=True`` gives the dict whose go.Figure is the figure returned otherwise."""
+    walk = np.zeros((40, 2, 3))
+    walk[:, 1, 1] = 1.0
+    walk[:, :, 2] = np.linspace(0, 1, 40)[:, None]
+    for build in (skeleton_animation, ):
+        fig = build([walk, walk + 0.1], [-1, 0], frame_rate=60, names=["a", "b"], title="t")
+        spec = build([walk, walk + 0.1], [-1, 0], frame_rate=60, names=["a", "b"], title="t", as_dict=True)
+        assert isinstance(spec, dict) and set(spec) == {"data", "layout", "frames"}
+        assert go.Figure(spec).to_plotly_json() == fig.to_plotly_json()

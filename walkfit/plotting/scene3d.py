@@ -265,17 +265,27 @@ def joint_paths(plot, joints, max_points=120) -> list[np.ndarray]:
 
 def scene_layout(bounds, uirevision) -> dict:
     """The scene: axis ranges ``bounds (3, 2)`` drawn at equal scale, the box's height
-    :data:`BOX_HEIGHT`, seen orthographically from :data:`VIEW_DIRECTION`."""
+    :data:`BOX_HEIGHT`, seen orthographically from :data:`VIEW_DIRECTION`; the forward axis has
+    no title (it would overlap its tick labels), its ticks read in metres.
+
+    Examples
+    --------
+    >>> scene = scene_layout(np.array([[0.0, 2.0], [-0.3, 0.3], [0.0, 1.8]]), "u")
+    >>> scene["xaxis"]["title"]["text"], scene["xaxis"]["ticksuffix"], scene["zaxis"]["title"]["text"]
+    ('', ' m', 'up (m)')
+    """
     span = bounds[:, 1] - bounds[:, 0]
     ratio = span / span[2] * BOX_HEIGHT
     eye = VIEW_DIRECTION / np.linalg.norm(VIEW_DIRECTION) * 2.0
     axis = {"showbackground": False, "zeroline": False, "showspikes": False}
     return {
-        "xaxis": {**axis, "range": bounds[0].tolist(), "title": {"text": "z: forward (m)"},
+        # plotly puts a 3-D axis title on top of its tick labels under this camera: the forward
+        # axis says its unit on the ticks instead, and the direction is the walk's own
+        "xaxis": {**axis, "range": bounds[0].tolist(), "title": {"text": ""}, "ticksuffix": " m",
                   "showgrid": False},
         "yaxis": {**axis, "range": bounds[1].tolist(), "title": {"text": ""}, "showgrid": False,
                   "showticklabels": False},
-        "zaxis": {**axis, "range": bounds[2].tolist(), "title": {"text": "y: up (m)"},
+        "zaxis": {**axis, "range": bounds[2].tolist(), "title": {"text": "up (m)"},
                   "gridcolor": "#e6e6e6", "dtick": 0.5},
         "aspectmode": "manual",
         "aspectratio": {"x": float(ratio[0]), "y": float(ratio[1]), "z": float(ratio[2])},

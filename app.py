@@ -40,6 +40,7 @@ sidebar = st.sidebar.empty()
 with sidebar.container():   # shown while the page runs (a fit can take a while) ...
     reference.render_sidebar()
 shown = reference.current_reference()
+reference.share_in_url()   # early: a page's own link settings, set while it runs, are not overwritten
 page.run()
 if reference.current_reference() is not shown:   # ... and again when the page chose another walk
     with sidebar.container():

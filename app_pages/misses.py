@@ -1,7 +1,7 @@
 """What the model misses: the fit's residual diagnosed, and the extensions that bring it down."""
 import streamlit as st
 
-from ui import charts, misses, params, reference
+from ui import charts, misses, params, presentation, reference
 from walkfit.diagnosis import diagnose
 from walkfit.extensions import EXTENSIONS, PAPER_MODEL, ModelSpec
 from walkfit.generator import generate_positions
@@ -9,17 +9,20 @@ from walkfit.plotting import diagnosis as figures
 from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS, compare_walks
 
 st.title("What the model misses")
-st.markdown(
+st.caption("What is left after the paper's best fit is what the walk model cannot do; tick an "
+           "extension to give it the rule it lacks.")
+presentation.explain(
     "No optimiser can fit the paper's walk better than its best fit: what is left is what the "
     "**model** cannot do. Here is that residual, joint group by joint group and frame by frame, "
     "each error split into a **constant offset** (the same at every frame: a joint held in the "
     "wrong place, such as a head too far back because the torso cannot lean) and a **varying "
     "part** (a motion of the wrong shape or timing). The two add in squares. Tick an "
     "**extension** to give the model the rule it lacks: the walk is refitted and the objective "
-    "drops. The percentage beside each is what a first-order (Gauss–Newton) step predicts."
-)
+    "drops. The percentage beside each is what a first-order (Gauss–Newton) step predicts.",
+    label="How to read this page")
 params.share_caption()
-reference.quick_picker("misses_reference")
+with st.columns(3)[0]:
+    reference.quick_picker("misses_reference")
 ref = reference.current_reference()
 st.caption(reference.summary(ref))
 
@@ -63,13 +66,13 @@ if exact:
     st.success("Nothing left to explain: every joint of the fitted walk is where the reference's is "
                "(RMS error below a micrometre), so there is no residual to split or rank.")
 else:
-    st.plotly_chart(figures.error_parts_figure(tables), key="misses_parts", width="stretch")
+    charts.show(figures.error_parts_figure(tables), key="misses_parts")
     st.caption("Each bar is one group's squared RMS error: the constant part squared (solid) under the "
                "varying part squared (light); the label is the RMS in cm. Wrists and ankles weigh double "
                "in the objective.")
-    st.plotly_chart(figures.offsets_figure(diagnosis.joint_table()), key="misses_offsets", width="stretch")
-    st.plotly_chart(figures.error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
-                    key="misses_strip", width="stretch")
+    charts.show(figures.offsets_figure(diagnosis.joint_table()), key="misses_offsets")
+    charts.show(figures.error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
+                    key="misses_strip")
 
 positions, _ = generate_positions(full, ref.phase_frames, ref.skeleton)
 layout = st.segmented_control("Compare the walks", COMPARE_LAYOUTS, default="side by side", required=True,
@@ -79,10 +82,11 @@ layout = st.segmented_control("Compare the walks", COMPARE_LAYOUTS, default="sid
 charts.skeleton_chart(compare_walks(positions, ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
                                     layout=layout, names=("procedural walk", f"reference {ref.name}"),
                                     title="Red: the fitted walk; blue: the reference",
-                                    uirevision=f"misses-skeletons-{layout}"), key="misses_skeletons")
+                                    uirevision=f"misses-skeletons-{layout}", as_dict=True),
+                      key="misses_skeletons")
 
 rest = misses.ranked_drops(ref, ref.fingerprint, tuple(x), model.extensions)
 if len(rest) and not exact:
-    st.plotly_chart(figures.drops_figure(rest, fun, title="What each extension not ticked would lower the "
+    charts.show(figures.drops_figure(rest, fun, title="What each extension not ticked would lower the "
                                                           "objective by (first order)"),
-                    key="misses_drops", width="stretch")
+                    key="misses_drops")

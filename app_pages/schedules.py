@@ -1,7 +1,7 @@
 """Cooling schedules: the four schedules, the acceptance probability, and annealing step by step."""
 import streamlit as st
 
-from ui import annealing_steps, params, presentation, reference
+from ui import annealing_steps, charts, params, presentation, reference
 from walkfit.fitting.annealing import DEFAULT_SCHEDULE
 from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
 from walkfit.plotting import fitting as fitplots
@@ -27,7 +27,7 @@ t0 = col_t0.slider("Start temperature T0", min_value=1.0, max_value=1000.0, valu
 n = col_n.slider("Iterations n", min_value=10, max_value=3000, value=1000, step=10, key="n",
                  help="The schedule reaches T = 0 at iteration n − 1.", **params.BOUND)
 temps = {name: temperature_schedule(name, t0, n) for name in SCHEDULES}
-st.plotly_chart(fitplots.schedules_figure(temps), key="schedules_chart", width="stretch")
+charts.show(fitplots.schedules_figure(temps), key="schedules_chart")
 st.markdown(
     "* **linear**: T falls by the same amount every iteration.\n"
     "* **cos**: half a cosine wave: slow at the start and the end, fastest in the middle.\n"
@@ -50,7 +50,7 @@ delta_e = col_de.number_input("ΔE: how much worse the neighbour is", min_value=
                               value=0.1, step=0.01, format="%.4f", key="delta_e", **params.BOUND)
 c = col_c.number_input("C (probability suppress)", min_value=0.01, max_value=1e7, value=2000.0,
                        step=100.0, key="c", **params.BOUND)
-st.plotly_chart(fitplots.acceptance_figure(temps, delta_e, c), key="acceptance_chart", width="stretch")
+charts.show(fitplots.acceptance_figure(temps, delta_e, c), key="acceptance_chart")
 mid = n // 2
 p_start = float(fitplots.acceptance_probability(delta_e, c, temps["linear"][1] if n > 1 else 0.0))
 p_mid = float(fitplots.acceptance_probability(delta_e, c, temps["linear"][mid]))
@@ -110,4 +110,4 @@ shown = run.table.iloc[max(0, k - 7):k + 1].copy()
 shown["attribute"] = shown["attribute"].map(presentation.plain)
 for column in ("from", "to", "step"):   # an all-attribute move has no single from/to/step
     shown[column] = [f"{v:.4g}" if v == v else "—" for v in shown[column]]
-st.dataframe(shown, hide_index=True, width="stretch")
+st.dataframe(shown, hide_index=True)

@@ -4,7 +4,8 @@
 
 For every entry of :data:`ENTRIES`, headless Chromium (Debian's ``/usr/bin/chromium``, software
 WebGL, a 1400 x 1000 window, ``tests/browser_app.py``) opens the entry's page and operates its
-control ``--presses`` times (a slider: → and ← in turn; a click control: its options in turn).
+control ``--presses`` times (a slider: →, each press a value not drawn before; a click control:
+its options in turn).
 Each press is timed from the key press (or the mouse button going down) in the page until the
 entry's chart shows new data and the app is idle: the last moment at which any plotly chart of the
 page took new data or Streamlit's running indicator was shown, read from a monitor that checks
@@ -43,11 +44,12 @@ SETTLE_SECONDS = 0.6
 
 @dataclasses.dataclass(frozen=True)
 class Slider:
-    """A slider found by its label text (or the nth slider of the page); pressed with → and ← in
-    turn (``keys``: ← first for a slider that starts at its right end)."""
+    """A slider found by its label text (or the nth slider of the page); pressed with → (``key``:
+    ← for a slider that starts at its right end), so every press asks for a value not drawn before
+    (no cache of earlier values helps)."""
     label: str | None = None
     nth: int = 0
-    keys: tuple[str, str] = ("ArrowRight", "ArrowLeft")
+    key: str = "ArrowRight"
 
     def locate(self, tab):
         sliders = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]')
@@ -56,7 +58,7 @@ class Slider:
         return sliders.nth(self.nth).get_by_role("slider")
 
     def operate(self, tab, k: int) -> None:
-        self.locate(tab).press(self.keys[k % 2])
+        self.locate(tab).press(self.key)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -105,7 +107,7 @@ ENTRIES = [
     # Fit: after a run, the charts in page order are the runs chart (0), the search animation (1),
     # the objective with the replay's iteration (2), the walks compared (3), errors, attributes
     Entry("fit?ref=cmu:07_01&iterations=300&seed=0",
-          Slider("The walk at iteration", keys=("ArrowLeft", "ArrowRight")), chart=2,
+          Slider("The walk at iteration", key="ArrowLeft"), chart=2,
           name="Fit: replay slider", setup=(Click(("Run the fit",)),)),
     Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Click(("overlay", "side by side")), chart=3,
           name="Fit: compare the walks", setup=(Click(("Run the fit",)),)),
@@ -190,6 +192,45 @@ def _floor(browser, before: list[str], after: list[str], repeats: int) -> float:
     return statistics.median(times) / 1000
 
 
+#: Seconds the walk plays while its frames are counted.
+PLAY_SECONDS = 3.0
+#: Bare plotly.js playing a figure's frames as its Play button does, counting the frames drawn.
+BARE_PLAY = """async ([fig, seconds]) => {
+  const div = document.createElement('div'); div.style.width = fig.width + 'px';
+  document.body.appendChild(div);
+  await Plotly.react(div, {data: fig.data, layout: fig.layout, frames: fig.frames});
+  let drawn = 0; div.on('plotly_animatingframe', () => { drawn += 1; });
+  const play = fig.layout.updatemenus[0].buttons[0].args[1];
+  Plotly.animate(div, null, play);
+  await new Promise(r => setTimeout(r, seconds * 1000));
+  return drawn / seconds; }"""
+
+
+def playback(browser, url: str) -> dict:
+    """Frames drawn per second while Walk attributes' 3-D walk plays, and bare plotly.js's for the
+    same figure in the same browser."""
+    import plotly
+
+    from browser_app import CHART_3D, play_and_count
+
+    tab = browser.new_page(viewport=VIEWPORT)
+    tab.goto(f"{url}/attributes?ref=cmu:07_01")
+    chart = tab.locator(CHART_3D).first
+    chart.locator("canvas").first.wait_for(state="visible", timeout=120000)
+    wait_idle(tab, timeout_ms=120000)
+    app_fps = play_and_count(tab, chart, PLAY_SECONDS) / PLAY_SECONDS
+    chart.get_by_text("Pause").first.click()
+    fig = tab.evaluate(FIGURES)[0]
+    tab.close()
+    bare = browser.new_page(viewport=VIEWPORT)
+    bare.set_content("<html><body style='margin:0'></body></html>")
+    bare.add_script_tag(path=str(Path(plotly.__file__).parent / "package_data" / "plotly.min.js"))
+    import json
+    bare_fps = bare.evaluate(BARE_PLAY, [json.loads(fig), PLAY_SECONDS])
+    bare.close()
+    return {"app": app_fps, "bare": bare_fps}
+
+
 def measure(entries, presses: int, app_dir: Path) -> list[dict]:
     from playwright.sync_api import sync_playwright
 
@@ -212,7 +253,7 @@ def measure(entries, presses: int, app_dir: Path) -> list[dict]:
             tab.locator('[data-testid="stMain"] .js-plotly-plot').nth(entry.chart).wait_for(timeout=120000)
             wait_idle(tab, timeout_ms=120000)
             tab.evaluate(MONITOR)
-            entry.control.operate(tab, 0)   # a first press warms the caches of the pressed values
+            entry.control.operate(tab, 0)   # a first, untimed press
             _answered(tab, entry.chart)
             times, before = [], None
             for k in range(1, presses + 1):
@@ -225,8 +266,9 @@ def measure(entries, presses: int, app_dir: Path) -> list[dict]:
             rows.append({"entry": entry.label, "median": statistics.median(times), "max": max(times),
                          "floor": floor, "times": times})
             print(f"  {entry.label}: " + ", ".join(f"{t:.2f}" for t in times), file=sys.stderr)
+        fps = playback(browser, url)
         browser.close()
-    return rows
+    return rows, fps
 
 
 def table(rows) -> str:
@@ -266,8 +308,10 @@ def main(argv=None) -> int:
         parser.error(f"needs Debian's Chromium at {CHROMIUM}")
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {_load()} at the start, "
           f"{args.presses} presses per control, window {VIEWPORT['width']} x {VIEWPORT['height']}")
-    rows = measure(entries, args.presses, args.app_dir.resolve())
+    rows, fps = measure(entries, args.presses, args.app_dir.resolve())
     print(table(rows))
+    print(f"Walk attributes, the 3-D walk playing: {fps['app']:.1f} frames drawn per second; bare "
+          f"plotly.js, the same figure: {fps['bare']:.1f} (ratio {fps['bare'] / max(fps['app'], 1e-9):.2f})")
     print(f"load average {_load()} at the end")
     return 0
 

@@ -18,14 +18,19 @@ from streamlit.testing.v1 import AppTest
 
 from walkfit.attributes import VECTOR_NAMES, default_attributes
 from walkfit.fitting.schedules import temperature_schedule
+from walkfit.mocap import samples
 
 APP = Path(__file__).resolve().parents[1] / "app.py"
 TIMEOUT = 120
 
 
-def open_page(page: str | None = None, **query) -> AppTest:
-    """Run the app (Home), then switch to ``page`` (e.g. 'pages/fit.py') with link parameters."""
+def open_page(page: str | None = None, ref: str | None = "synthetic", **query) -> AppTest:
+    """Run the app (Home) from a link with ``?ref=`` `ref` (the synthetic walk unless told; None:
+    no ``ref``, the app's default walk), then switch to ``page`` (e.g. 'app_pages/fit.py') with
+    link parameters."""
     at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    if ref is not None:
+        at.query_params["ref"] = ref
     at.run()
     assert not at.exception, [e.value for e in at.exception]
     if page is not None:
@@ -112,8 +117,35 @@ def test_reference_choice_from_the_link_and_bad_link_falls_back():
     at.query_params["ref"] = "nonsense:1"
     at.run()
     assert not at.exception
-    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert at.session_state["_wf_reference_choice"] == f"cmu:{samples.DEFAULT_CLIP}"
     assert any("could not be opened" in e.value for e in at.error)
+
+
+def test_the_app_opens_on_the_shipped_cmu_walk_and_synthetic_is_one_click_away(monkeypatch, tmp_path):
+    """No ``?ref=`` and no clip folder: the app opens on 07_01 from the package's sample clips."""
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))     # an empty folder: only the package's clips
+    at = open_page(ref=None)
+    ref = at.session_state["_wf_reference"]
+    assert at.session_state["_wf_reference_choice"] == f"cmu:{samples.DEFAULT_CLIP}"
+    assert ref.name == samples.DEFAULT_CLIP and ref.source == f"cmu:{samples.DEFAULT_CLIP}"
+    assert at.query_params.get("ref") == f"cmu:{samples.DEFAULT_CLIP}"
+    at.switch_page("app_pages/attributes.py").run()
+    picker = at.selectbox(key="attributes_reference")
+    assert "synthetic target" in picker.options          # the choice shown in plain words
+    picker.set_value("synthetic").run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert at.session_state["_wf_reference"].source == "synthetic"
+
+
+def test_without_the_shipped_clip_the_app_opens_on_the_synthetic_walk(monkeypatch, tmp_path):
+    from walkfit import clips
+
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(clips, "default_clip_folders", lambda: [tmp_path])   # no sample clips either
+    at = open_page(ref=None)
+    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert at.session_state["_wf_reference"].source == "synthetic"
 
 
 def test_sessions_are_independent():
@@ -724,7 +756,17 @@ def test_misses_page_says_an_exact_fit_misses_nothing():
     at = open_page("app_pages/misses.py")
     assert at.session_state["_wf_reference"].source == "synthetic"
     assert any("fits this walk exactly" in i.value for i in at.info)
-    assert all("(≈ 0 %)" in c.label for c in at.checkbox)
+    assert any("Nothing left to explain" in m.value for m in at.success)
+    # no share, no ranking, no residual charts of rounding noise, no red arrow of 0.0 %
+    assert not any("%" in c.label for c in at.checkbox), [c.label for c in at.checkbox]
+    keys = {c.proto.id for c in at.get("plotly_chart")}
+    for key in ("misses_drops", "misses_parts", "misses_offsets", "misses_strip"):
+        assert not any(key in k for k in keys), f"{key} is drawn for an exact fit"
+    assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]
+    at.checkbox(key="ext_crossing_lead").check().run()      # ticking an extension keeps it so
+    assert not at.exception, [e.value for e in at.exception]
+    assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]
+    assert any("Nothing left to explain" in m.value for m in at.success)
 
 
 @pytest.mark.data
@@ -946,3 +988,16 @@ def test_measured_names_each_sitting_of_a_race_once_with_its_methods():
     single = stored_results.race_measured({"methods": ["m1", "m2"], **first}, lead="Stored:")
     assert single == f"Stored: `{first['command']}` at commit `{'a' * 12}`, d1."
     assert stored_results.measured(first) == f"Measured by `{first['command']}` at commit `{'a' * 12}`, d1."
+
+
+def test_schedules_decision_table_says_no_single_attribute_in_plain_words():
+    """An all-attribute move has no from/to/step: the table shows a dash, not None; names are words."""
+    at = open_page("app_pages/schedules.py", step="7")
+    assert not at.exception, [e.value for e in at.exception]
+    table = at.dataframe[0].value
+    assert (table["attribute"].str.startswith("all")).any(), "no all-attribute move to check"
+    for column in ("from", "to", "step"):
+        cells = table[column].tolist()
+        assert all(isinstance(c, str) and c not in ("None", "nan", "") for c in cells), cells
+        assert all(c == "—" for c, a in zip(cells, table["attribute"]) if a.startswith("all"))
+    assert not table["attribute"].str.contains("_").any(), table["attribute"].tolist()

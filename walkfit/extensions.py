@@ -260,6 +260,15 @@ class ModelSpec:
         """Whether this is the paper's model (no extension)."""
         return not self.extensions
 
+    @property
+    def name(self) -> str:
+        """``'paper'``, ``'all'`` or the extensions' names joined by commas (what ``--model`` takes)."""
+        if self.is_paper:
+            return "paper"
+        if len(self.extensions) == len(EXTENSIONS):
+            return "all"
+        return ",".join(self.extensions)
+
     def bounds(self, leg_length) -> tuple:
         """Lower and upper bounds of the search vector, each (dim,): Table 1's, then the components'."""
         lower, upper = bounds(leg_length)
@@ -308,6 +317,7 @@ class ModelSpec:
 
 #: The paper's model: the 14 attributes of Table 1.
 PAPER_MODEL = ModelSpec()
+
 
 #: The extensions that pay: all seven. Left out of the full model, each raises the best objective
 #: by 10 % or more on at least two of the eight walking clips (the ablation, ``scripts/ablation.py``;

@@ -313,7 +313,7 @@ def vector_units(model: ModelSpec = PAPER_MODEL) -> list[str]:
     return [unit[name] for name in model.names]
 
 
-def compare_figure(x, ref: ReferenceWalk, layout: str, *, phase_frames=None, title=None):
+def compare_figure(x, ref: ReferenceWalk, layout: str, *, phase_frames=None, title=None) -> dict:
     """The procedural walk of ``x`` (red) with the reference walk (blue), animated at ~30 fps.
 
     Parameters
@@ -330,13 +330,15 @@ def compare_figure(x, ref: ReferenceWalk, layout: str, *, phase_frames=None, tit
 
     Returns
     -------
-    plotly.graph_objects.Figure
+    dict
+        The figure as a plain dict (``as_dict=True``: built unvalidated, for
+        :func:`ui.charts.skeleton_chart`).
     """
     frames = ref.phase_frames if phase_frames is None else phase_frames
     positions, _ = generate_positions(np.asarray(x, dtype=float), frames, ref.skeleton)
     return compare_walks(positions, ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate,
                          layout=layout, names=("procedural walk", f"reference {ref.name}"), title=title,
-                         uirevision=f"fit-skeletons-{layout}")
+                         uirevision=f"fit-skeletons-{layout}", as_dict=True)
 
 
 def search_figure(result: FitResult, ref: ReferenceWalk, model: ModelSpec = PAPER_MODEL) -> go.Figure:

@@ -18,14 +18,19 @@ from streamlit.testing.v1 import AppTest
 
 from walkfit.attributes import VECTOR_NAMES, default_attributes
 from walkfit.fitting.schedules import temperature_schedule
+from walkfit.mocap import samples
 
 APP = Path(__file__).resolve().parents[1] / "app.py"
 TIMEOUT = 120
 
 
-def open_page(page: str | None = None, **query) -> AppTest:
-    """Run the app (Home), then switch to ``page`` (e.g. 'pages/fit.py') with link parameters."""
+def open_page(page: str | None = None, ref: str | None = "synthetic", **query) -> AppTest:
+    """Run the app (Home) from a link with ``?ref=`` `ref` (the synthetic walk unless told; None:
+    no ``ref``, the app's default walk), then switch to ``page`` (e.g. 'app_pages/fit.py') with
+    link parameters."""
     at = AppTest.from_file(str(APP), default_timeout=TIMEOUT)
+    if ref is not None:
+        at.query_params["ref"] = ref
     at.run()
     assert not at.exception, [e.value for e in at.exception]
     if page is not None:
@@ -112,8 +117,35 @@ def test_reference_choice_from_the_link_and_bad_link_falls_back():
     at.query_params["ref"] = "nonsense:1"
     at.run()
     assert not at.exception
-    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert at.session_state["_wf_reference_choice"] == f"cmu:{samples.DEFAULT_CLIP}"
     assert any("could not be opened" in e.value for e in at.error)
+
+
+def test_the_app_opens_on_the_shipped_cmu_walk_and_synthetic_is_one_click_away(monkeypatch, tmp_path):
+    """No ``?ref=`` and no clip folder: the app opens on 07_01 from the package's sample clips."""
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))     # an empty folder: only the package's clips
+    at = open_page(ref=None)
+    ref = at.session_state["_wf_reference"]
+    assert at.session_state["_wf_reference_choice"] == f"cmu:{samples.DEFAULT_CLIP}"
+    assert ref.name == samples.DEFAULT_CLIP and ref.source == f"cmu:{samples.DEFAULT_CLIP}"
+    assert at.query_params.get("ref") == f"cmu:{samples.DEFAULT_CLIP}"
+    at.switch_page("app_pages/attributes.py").run()
+    picker = at.selectbox(key="attributes_reference")
+    assert "synthetic target" in picker.options          # the choice shown in plain words
+    picker.set_value("synthetic").run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert at.session_state["_wf_reference"].source == "synthetic"
+
+
+def test_without_the_shipped_clip_the_app_opens_on_the_synthetic_walk(monkeypatch, tmp_path):
+    from walkfit import clips
+
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))
+    monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(clips, "default_clip_folders", lambda: [tmp_path])   # no sample clips either
+    at = open_page(ref=None)
+    assert at.session_state["_wf_reference_choice"] == "synthetic"
+    assert at.session_state["_wf_reference"].source == "synthetic"
 
 
 def test_sessions_are_independent():
@@ -307,6 +339,13 @@ def test_mocap_page_key_frames_give_phase_frames():
 # Cooling schedules
 
 
+def test_schedules_page_links_to_the_four_schedules_on_the_fit_page():
+    at = open_page("app_pages/schedules.py")
+    links = [p.proto for p in at.get("page_link")]
+    assert any(p.page == "fit" and "Compare the four schedules" in p.label for p in links), \
+        [(p.page, p.label) for p in links]
+
+
 def test_schedules_page_curves_follow_t0_and_n():
     at = open_page("app_pages/schedules.py", t0="250", n="200")
     fig = figure(at, "schedules_chart")
@@ -421,12 +460,16 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     at = open_page("app_pages/fit.py")
     assert at.selectbox(key="schedule").value == "power"
     assert at.number_input(key="fit_t0").value == 400.0
-    assert at.checkbox(key="local").value and not at.checkbox(key="calibrate").value
+    # walkfit's settings: C calibrated for acceptance APP_TARGET (docs/FITTING.md)
+    assert at.checkbox(key="local").value and at.checkbox(key="calibrate").value
+    assert at.number_input(key="p_start").value == 0.05
     assert at.number_input(key="fit_c").value == 2000.0
-    assert not at.get("plotly_chart"), "results shown before any run"
-    at.slider(key="iterations").set_value(60)
+    charts = at.get("plotly_chart")
+    assert [c.proto.id for c in charts] and len(charts) == 1, "results shown before any run"
+    assert figure(at, "fit_runs_chart")["data"] == [], "a curve drawn before any run"
+    at.number_input(key="iterations").set_value(60)
     at.number_input(key="seed").set_value(3)
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     result = at.session_state["_wf_fit_result"].result
     assert result.nit == 60 and result.fun <= result.fun0
@@ -452,7 +495,7 @@ def test_fit_page_completes_a_short_run_and_replays_it():
         figure(at, key)
     downloads = [d.proto.label for d in at.get("download_button")]
     assert any("BVH" in label for label in downloads) and any("JSON" in label for label in downloads)
-    at.slider(key="replay").set_value(-1).run()
+    at.slider(key="replay_1").set_value(-1).run()
     assert not at.exception
     start = figure(at, "fit_attributes_chart")
     x0 = np.asarray(trace(start, "fitted")["x"], dtype=float)
@@ -460,22 +503,85 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     np.testing.assert_allclose(x0, default)  # iteration -1 is the start: the default attributes
 
 
+def test_fit_page_keeps_the_sessions_runs_overlaid_and_removes_or_replays_any():
+    at = open_page("app_pages/fit.py", iterations="40", seed="1", calibrate="false")
+    at.button(key="fit_run").click().run()
+    at.selectbox(key="schedule").set_value("linear")
+    at.number_input(key="seed").set_value(2)
+    at.button(key="fit_run").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    book = at.session_state["_wf_fit_runs"]
+    first, second = book.runs
+    assert (first.result.settings["schedule"], second.result.settings["schedule"]) == ("power", "linear")
+    curves = {tr["name"]: np.asarray(tr["y"], dtype=float) for tr in figure(at, "fit_runs_chart")["data"]}
+    assert list(curves) == [first.label, second.label]
+    assert "linear" in second.label and "seed 2" in second.label and "C 2000" in second.label
+    np.testing.assert_allclose(curves[second.label], second.result.trace["current"])
+    assert at.session_state["_wf_fit_result"].number == second.number       # the latest is shown
+    at.selectbox(key=f"fit_shown_{second.number}").set_value(first.number).run()   # replay the first
+    assert at.session_state["_wf_fit_result"].number == first.number
+    assert first.label in at.success[0].value
+    np.testing.assert_allclose(np.asarray(trace(figure(at, "fit_objective_chart"), "best")["y"], dtype=float),
+                               first.result.trace["best"])
+    at.button(key="fit_remove").click().run()
+    assert [r.number for r in at.session_state["_wf_fit_runs"].runs] == [second.number]
+    assert [tr["name"] for tr in figure(at, "fit_runs_chart")["data"]] == [second.label]
+    at.button(key="fit_clear").click().run()
+    assert figure(at, "fit_runs_chart")["data"] == [] and at.session_state["_wf_fit_result"] is None
+
+
+def test_fit_page_compares_the_four_schedules_from_one_start_and_seed():
+    from walkfit.fitting import SCHEDULES, anneal, calibrate_c
+    from walkfit.fitting.objective import WalkObjective
+
+    at = open_page("app_pages/fit.py", iterations="300", seed="5")
+    at.button(key="fit_compare_schedules").click().run()
+    assert not at.exception, [e.value for e in at.exception]
+    group = at.session_state["_wf_fit_runs"].runs
+    assert [r.result.settings["schedule"] for r in group] == list(SCHEDULES)
+    f = WalkObjective(at.session_state["_wf_reference"])
+    c = calibrate_c(f, f.default_vector(), t0=400.0, target_acceptance=0.05)
+    fig = figure(at, "fit_runs_chart")
+    names = [tr["name"] for tr in fig["data"]]
+    assert names[:4] == list(SCHEDULES) and names[4:8] == [f"{s} · T" for s in SCHEDULES]
+    table = at.dataframe[0].value         # the only table on the page
+    assert list(table["schedule"]) == list(SCHEDULES)
+    assert all("_" not in column for column in table.columns)
+    for tr, (schedule, row) in zip(fig["data"][:4], zip(SCHEDULES, table.itertuples(index=False))):
+        alone = anneal(f, f.default_vector(), schedule=schedule, iterations=300, seed=5, c=c)
+        np.testing.assert_array_equal(np.asarray(tr["y"], dtype=float), alone.trace["current"])
+        assert row[3] == alone.fun
+    marked = {tr["name"]: tr["x"][0] for tr in fig["data"][8:]}
+    for schedule, k in zip(SCHEDULES, table["iterations to converge"]):
+        if np.isfinite(k):
+            assert marked[f"{schedule} · converged"] == k
+
+
+def test_fit_page_paper_settings_are_one_click_away():
+    at = open_page("app_pages/fit.py")
+    at.button(key="paper_settings").click().run()
+    assert not at.checkbox(key="calibrate").value
+    assert at.number_input(key="fit_c").value == 2000.0 and at.number_input(key="fit_t0").value == 400.0
+    at.button(key="app_settings").click().run()
+    assert at.checkbox(key="calibrate").value and at.number_input(key="p_start").value == 0.05
+
+
 def test_fit_page_method_selector_runs_the_least_squares_fit():
     from walkfit.fitting import WalkObjective, fit_least_squares
 
     at = open_page("app_pages/fit.py")
     assert at.segmented_control(key="fit_method").value.startswith("Simulated annealing")
-    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.segmented_control(key="fit_method").set_value("Least squares")
     at.slider(key="max_nfev").set_value(200)
     at.number_input(key="seed").set_value(2)
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     result = at.session_state["_wf_fit_result"].result
     assert result.settings["method"] == "least_squares" and result.nfev <= 200
     objective = WalkObjective(at.session_state["_wf_reference"])
     expected = fit_least_squares(objective, objective.default_vector(), max_nfev=200, seed=2)
     assert result.fun == expected.fun and "least squares" in at.success[0].value
-    at.slider(key="replay").set_value(1).run()
+    at.slider(key="replay_1").set_value(1).run()
     assert not at.exception and any("trust region" in c.value for c in at.caption)
 
 
@@ -483,7 +589,7 @@ def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
     from walkfit.fitting import synthetic_reference
 
     at = open_page("app_pages/fit.py", iterations="20", seed="1")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert at.session_state["_wf_fit_result"].result.nit == 20
     at.session_state["_wf_reference"] = synthetic_reference(seed=0)   # read again: a new object
     at.run()
@@ -498,7 +604,7 @@ def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):
     from walkfit.mocap import read_bvh
 
     at = open_page("app_pages/fit.py", iterations="30", seed="2")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     record = at.session_state["_wf_fit_result"]
     ref = at.session_state["_wf_reference"]
     motion = read_bvh(fit_views.fitted_bvh(record.result.x, ref), name="fitted.bvh")
@@ -515,7 +621,7 @@ def test_fit_page_calibrates_c():
     from walkfit.fitting.objective import WalkObjective
 
     at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.3", fit_t0="100")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception
     ref = at.session_state["_wf_reference"]
     objective = WalkObjective(ref)
@@ -528,7 +634,7 @@ def test_fit_page_same_seed_same_result():
     results = []
     for _ in range(2):
         at = open_page("app_pages/fit.py", iterations="40", seed="11", local="false")
-        at.button[0].click().run()
+        at.button(key="fit_run").click().run()
         results.append(at.session_state["_wf_fit_result"].result)
     assert results[0].n_local == 0
     np.testing.assert_array_equal(results[0].x, results[1].x)
@@ -539,9 +645,9 @@ def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
     from walkfit.fitting import anneal
     from walkfit.fitting.objective import WalkObjective
 
-    at = open_page("app_pages/fit.py", iterations="80", seed="4")
+    at = open_page("app_pages/fit.py", iterations="80", seed="4", calibrate="false")
     assert at.selectbox(key="neighbour").value == "mixed"
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     mixed = at.session_state["_wf_fit_result"].result
     assert mixed.settings["neighbour"] == "mixed" and "neighbour mixed" in at.success[0].value
     dims = mixed.trace["dimension"].to_numpy()
@@ -552,13 +658,13 @@ def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
     assert data["settings"]["neighbour"] == "mixed"
     assert [a == "all" for a in data["trace"]["attribute"]] == list(dims == -1)
     assert data["trace"]["attribute"][int(np.flatnonzero(dims >= 0)[0])] in VECTOR_NAMES
-    at.slider(key="replay").set_value(int(every[0])).run()
+    at.slider(key="replay_1").set_value(int(every[0])).run()
     assert not at.exception, [e.value for e in at.exception]
     assert any(f"Iteration {every[0]}: annealing tried a neighbour moving {fit_views.ALL_LABEL}" in c.value
                for c in at.caption)
 
     at.selectbox(key="neighbour").set_value("one-attribute")
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     one = at.session_state["_wf_fit_result"].result
     ref = at.session_state["_wf_reference"]
@@ -574,9 +680,10 @@ def test_fit_page_calibrates_c_with_the_chosen_neighbour():
     from walkfit.fitting import calibrate_c
     from walkfit.fitting.objective import WalkObjective
 
-    at = open_page("app_pages/fit.py", iterations="20", calibrate="true", neighbour="one-attribute")
+    at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.5",
+                   neighbour="one-attribute")
     assert at.selectbox(key="neighbour").value == "one-attribute"
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception
     f = WalkObjective(at.session_state["_wf_reference"])
     one = calibrate_c(f, f.default_vector(), t0=400.0, neighbour="one-attribute")
@@ -602,11 +709,11 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
 
     at = open_page("app_pages/fit.py")
     assert at.multiselect(key="fit_model").value == []
-    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.segmented_control(key="fit_method").set_value("Least squares")
     at.slider(key="max_nfev").set_value(300)
     at.multiselect(key="fit_model").set_value(["torso_lean", "arm_lag"])
     at.number_input(key="seed").set_value(2)
-    at.button[0].click().run()
+    at.button(key="fit_run").click().run()
     assert not at.exception, [e.value for e in at.exception]
     record = at.session_state["_wf_fit_result"]
     model = ModelSpec(["arm_lag", "torso_lean"])
@@ -620,7 +727,7 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
     shown = np.asarray(trace(bars, "fitted")["x"], dtype=float)        # each number's place in its range
     width = objective.upper - objective.lower
     np.testing.assert_allclose(shown, (record.result.x - objective.lower) / width)
-    at.slider(key="replay").set_value(1).run()
+    at.slider(key="replay_1").set_value(1).run()
     assert not at.exception and any("trust region" in c.value for c in at.caption)
     figure(at, "fit_skeletons_chart")
     data = json.loads(json.dumps(fit_views.result_dict(record.result, ref, record)))
@@ -632,8 +739,8 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
 def test_fit_page_paper_model_run_matches_the_papers_objective():
     from walkfit.fitting import WalkObjective, fit_least_squares
 
-    at = open_page("app_pages/fit.py", fit_method="Least squares (walkfit)", max_nfev="200", seed="4")
-    at.button[0].click().run()
+    at = open_page("app_pages/fit.py", fit_method="Least squares", max_nfev="200", seed="4")
+    at.button(key="fit_run").click().run()
     record = at.session_state["_wf_fit_result"]
     objective = WalkObjective(at.session_state["_wf_reference"])
     assert record.model.is_paper and record.result.x.shape == (14,)
@@ -649,7 +756,17 @@ def test_misses_page_says_an_exact_fit_misses_nothing():
     at = open_page("app_pages/misses.py")
     assert at.session_state["_wf_reference"].source == "synthetic"
     assert any("fits this walk exactly" in i.value for i in at.info)
-    assert all("(≈ 0 %)" in c.label for c in at.checkbox)
+    assert any("Nothing left to explain" in m.value for m in at.success)
+    # no share, no ranking, no residual charts of rounding noise, no red arrow of 0.0 %
+    assert not any("%" in c.label for c in at.checkbox), [c.label for c in at.checkbox]
+    keys = {c.proto.id for c in at.get("plotly_chart")}
+    for key in ("misses_drops", "misses_parts", "misses_offsets", "misses_strip"):
+        assert not any(key in k for k in keys), f"{key} is drawn for an exact fit"
+    assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]
+    at.checkbox(key="ext_crossing_lead").check().run()      # ticking an extension keeps it so
+    assert not at.exception, [e.value for e in at.exception]
+    assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]
+    assert any("Nothing left to explain" in m.value for m in at.success)
 
 
 @pytest.mark.data
@@ -689,6 +806,8 @@ def test_misses_page_diagnoses_the_papers_fit_and_an_extension_refits_lower(cmu_
 
 @pytest.mark.slow
 def test_experiments_page_runs_a_small_table2_grid_and_peers():
+    from ui import stored_results
+
     at = open_page("app_pages/experiments.py")
     assert at.multiselect(key="t2_clips").value == [next(o for o in at.multiselect(key="t2_clips").options
                                                          if o.startswith("current"))]
@@ -704,8 +823,10 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     assert (result.runs["neighbour"] == "one-attribute").all()
     assert any("one-attribute neighbour" in c.value for c in at.caption)
     shown = [d.value for d in at.dataframe]
-    table = next(t for t in shown if t.reset_index(drop=True).equals(result.table))
-    assert len(table) == 2 and set(table["local_search"]) == {True, False}
+    assert all("_" not in str(column) for t in shown for column in t.columns), "snake_case headers"
+    table = next(t for t in shown
+                 if t.reset_index(drop=True).equals(stored_results.plain_table(result.table)))
+    assert len(table) == 2 and set(table["local search"]) == {True, False}
     assert (table["runs"] == 2).all()
     boxes = figure(at, "table2_boxes")
     assert sorted(t["name"] for t in boxes["data"]) == ["LS no, power", "LS yes, power"]
@@ -721,6 +842,13 @@ def test_experiments_page_runs_a_small_table2_grid_and_peers():
     drawn = figure(at, "race_short_chart")
     assert {t["name"] for t in drawn["data"] if t.get("showlegend", True) is not False} >= {
         "walkfit_least_squares", "walkfit_sa_paper"}
+    paper_sa = next(t for t in drawn["data"]
+                    if t.get("name") == "walkfit_sa_paper" and "markers" in t["mode"])
+    assert len(paper_sa["x"]) >= 4, "the paper's annealing drawn from too few budgets"
+    targets = next(d.value for d in at.dataframe if "target" in d.value.columns)
+    assert not targets.isin([np.inf]).any().any()
+    assert all("inf" not in str(v).lower() for v in targets.to_numpy().ravel())
+    assert any("2 methods × 1 seed " in c.value for c in at.caption)
 
 
 def test_experiments_page_draws_the_stored_race():
@@ -732,6 +860,7 @@ def test_experiments_page_draws_the_stored_race():
 
 
 def test_experiments_page_shows_the_stored_results_without_pressing_anything():
+    from ui import stored_results
     from walkfit.experiments.stored import read_comparison, read_t0c_grid
     from walkfit.experiments.table2 import Table2Result
 
@@ -740,9 +869,12 @@ def test_experiments_page_shows_the_stored_results_without_pressing_anything():
     assert not at.warning, [w.value for w in at.warning]
     table2 = Table2Result.read(data / "table2")
     shown = [d.value.reset_index(drop=True) for d in at.dataframe]
-    assert any(t.equals(table2.table) for t in shown), "the stored Table 2 is not on the page"
+    assert all("_" not in str(column) for t in shown for column in t.columns), "snake_case headers"
+    assert any(t.equals(stored_results.plain_table(table2.table)) for t in shown), \
+        "the stored Table 2 is not on the page"
     peers_table, _, peers_record = read_comparison(data / "compare")
-    assert any(t.equals(peers_table) for t in shown), "the stored comparison is not on the page"
+    assert any(t.equals(stored_results.plain_table(peers_table)) for t in shown), \
+        "the stored comparison is not on the page"
     captions = "\n".join(c.value for c in at.caption)
     for record in (table2.settings, peers_record, read_t0c_grid(data / "t0c")[1]):
         assert record["git_commit"][:12] in captions and record["date"] in captions
@@ -828,8 +960,8 @@ def test_fit_page_chooses_its_clip(cmu_dir, monkeypatch):
     assert not at.exception, [e.value for e in at.exception]
     assert at.session_state["_wf_reference"].name == "07_12"
     assert at.query_params.get("ref") == "cmu:07_12"
-    at.slider(key="iterations").set_value(20)
-    at.button[0].click().run()
+    at.number_input(key="iterations").set_value(20)
+    at.button(key="fit_run").click().run()
     assert at.session_state["_wf_fit_result"].reference_name == "07_12"
     assert at.selectbox(key="fit_reference").value == "cmu:07_12"
 
@@ -856,3 +988,16 @@ def test_measured_names_each_sitting_of_a_race_once_with_its_methods():
     single = stored_results.race_measured({"methods": ["m1", "m2"], **first}, lead="Stored:")
     assert single == f"Stored: `{first['command']}` at commit `{'a' * 12}`, d1."
     assert stored_results.measured(first) == f"Measured by `{first['command']}` at commit `{'a' * 12}`, d1."
+
+
+def test_schedules_decision_table_says_no_single_attribute_in_plain_words():
+    """An all-attribute move has no from/to/step: the table shows a dash, not None; names are words."""
+    at = open_page("app_pages/schedules.py", step="7")
+    assert not at.exception, [e.value for e in at.exception]
+    table = at.dataframe[0].value
+    assert (table["attribute"].str.startswith("all")).any(), "no all-attribute move to check"
+    for column in ("from", "to", "step"):
+        cells = table[column].tolist()
+        assert all(isinstance(c, str) and c not in ("None", "nan", "") for c in cells), cells
+        assert all(c == "—" for c, a in zip(cells, table["attribute"]) if a.startswith("all"))
+    assert not table["attribute"].str.contains("_").any(), table["attribute"].tolist()

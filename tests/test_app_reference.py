@@ -178,6 +178,6 @@ def test_a_link_cannot_open_files_outside_the_clip_folders(tmp_path):
         at.query_params["ref"] = ref
         at.run()
         assert not at.exception
-        assert at.session_state[CHOICE] == "synthetic"
+        assert at.session_state[CHOICE] == f"cmu:{samples.DEFAULT_CLIP}"   # the default walk
         message = " ".join(e.value for e in at.error)
         assert "could not be opened" in message and "not for you" not in message

@@ -43,7 +43,21 @@ ALL = ModelSpec("all")
 
 @pytest.fixture(scope="module")
 def clips(cmu_dir):
-    return {name: resolve_clip(name, folders=[cmu_dir]) for name in SPEED_CLIPS}
+    """The speed clips at hand: all six with ../shared, subject 07's three offline (the shipped
+    clips hold no speed series of subject 08)."""
+    held = {p.stem for p in cmu_dir.glob("*.bvh")} | {p.stem for p in cmu_dir.glob("*.amc")}
+    found = {name: resolve_clip(name, folders=[cmu_dir]) for name in SPEED_CLIPS if name in held}
+    assert {"07_01", "07_05", "07_12"} <= set(found)
+    return found
+
+
+def every_speed_clip(clips):
+    """All of :data:`SPEED_CLIPS`, or a skip naming the missing ones (two performers are needed to
+    leave one out)."""
+    missing = [name for name in SPEED_CLIPS if name not in clips]
+    if missing:
+        pytest.skip(f"needs {', '.join(missing)} (../shared/mocap/cmu or `walkfit samples`)")
+    return clips
 
 
 @pytest.fixture(scope="module")
@@ -122,6 +136,7 @@ def test_leaving_a_performer_out_changes_the_walks_the_rule_is_measured_on():
 
 
 def test_the_default_rule_is_the_rule_measured_on_the_cmu_speed_clips(clips):
+    clips = every_speed_clip(clips)
     measured = fit_gait_rule([walk_gait(r) for r in clips.values()])
     assert measured.stride_exponent == pytest.approx(DEFAULT_RULE.stride_exponent, abs=5e-4)
     assert measured.double_support_slope == pytest.approx(DEFAULT_RULE.double_support_slope, abs=5e-4)
@@ -135,6 +150,7 @@ def test_the_rule_predicts_the_same_step_at_the_source_speed(clips):
 
 
 def test_the_leave_one_out_check_uses_rules_without_the_pairs_performer(clips):
+    clips = every_speed_clip(clips)
     check = rule_check(clips.values())
     rules = leave_one_out_rules(clips.values())
     assert len(check) == 8
@@ -247,7 +263,7 @@ def test_the_resampled_recording_is_the_recording_at_its_own_timing(clips):
 
 
 def test_the_resampled_recording_has_the_requested_frames_and_travel(clips):
-    ref = clips["08_01"]
+    ref = clips["07_12"]
     pf = PhaseFrames(30, 20, 30)
     out = resampled_recording(ref, pf, 0.9)
     assert out.shape == (pf.cycle_frames, 21, 3)
@@ -311,9 +327,9 @@ def test_the_results_pages_table_is_what_compare_pair_measures(clips):
 
     text = (Path(__file__).resolve().parents[1] / "docs" / "RESULTS.md").read_text(encoding="utf-8")
     section = text.split("#### model: all; request: speed+step", 1)[1]
-    row = next(line for line in section.splitlines() if line.startswith("| 08_04 | 08_01 |"))
+    row = next(line for line in section.splitlines() if line.startswith("| 07_12 | 07_01 |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
-    pair = compare_pair(clips["08_04"], clips["08_01"], ALL, request="speed+step")
+    pair = compare_pair(clips["07_12"], clips["07_01"], ALL, request="speed+step")
     measured = [f"{pair.table.loc[name, 'objective']:.3f}" for name in CANDIDATES]
     assert cells[2:7] == measured
     assert cells[7] == f"{pair.ratio_to_floor:.3f}"

@@ -73,14 +73,14 @@ def test_direct_page_walks_the_fit_at_the_speed_asked_beside_the_nearest_recordi
 
 @pytest.mark.data
 def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
-    at = open_clip_page(PAGE, "08_01", cmu_dir, monkeypatch)
+    at = open_clip_page(PAGE, "07_05", cmu_dir, monkeypatch)
     assert at.slider(key="direct_step").disabled
     at.toggle(key="direct_own_stride").set_value(True).run()
     at.slider(key="direct_step").set_value(0.9).run()
     at.slider(key="direct_cycles").set_value(2).run()
     assert not at.exception, [e.value for e in at.exception]
     speed = at.slider(key="direct_speed").value
-    adapted, walk = _expected_walk(cmu_dir, "08_01", speed, 2, step_length=0.9)
+    adapted, walk = _expected_walk(cmu_dir, "07_05", speed, 2, step_length=0.9)
     assert adapted.step_length == 0.9 and walk.cycles == 2
     assert _step_caption(walk, adapted) in [c.value for c in at.caption]
     fig = figure(at, "direct_chart")

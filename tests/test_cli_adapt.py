@@ -80,15 +80,24 @@ def test_adapt_writes_the_requested_cycles_as_bvh(capsys, tmp_path):
 
 @pytest.mark.slow
 def test_adapt_to_a_target_gives_the_table_numbers(capsys, clip_folder):
-    code, out, _ = run(capsys, "adapt", "08_04", "--to", "08_01", "--model", "all", "--json")
+    """The speed request takes the rule measured without the source's performer when every speed
+    clip is at hand (../shared), else the default rule, and says which."""
+    from walkfit.adaptation import DEFAULT_RULE
+    from walkfit.experiments.adaptation import SPEED_CLIPS
+
+    code, out, _ = run(capsys, "adapt", "07_12", "--to", "07_01", "--model", "all", "--json")
     assert code == 0
     rep = json.loads(out)
-    source, target = (resolve_clip(n, folders=[clip_folder]) for n in ("08_04", "08_01"))
+    source, target = (resolve_clip(n, folders=[clip_folder]) for n in ("07_12", "07_01"))
     model = ModelSpec("all")
     kinds = [c["request"]["kind"] for c in rep["comparisons"]]
     assert kinds == ["speed", "speed+step"]
-    refs = [resolve_clip(n, folders=[clip_folder]) for n in ("07_01", "07_05", "07_12", "08_01", "08_04")]
-    rule = leave_one_out_rules(refs)["08"]
+    held = {p.stem for p in clip_folder.iterdir()}
+    if set(SPEED_CLIPS) <= held:
+        rule = leave_one_out_rules([resolve_clip(n, folders=[clip_folder]) for n in SPEED_CLIPS])["07"]
+    else:
+        rule = DEFAULT_RULE
+    assert ("without performer 07" in json.dumps(rep)) == (rule is not DEFAULT_RULE)
     pair = compare_pair(source, target, model, request="speed", rule=rule)
     for name in CANDIDATES:
         assert rep["comparisons"][0]["candidates"][name]["objective"] == pytest.approx(

@@ -191,7 +191,7 @@ def test_a_huge_offset_and_a_root_sent_away_are_refused(cmu_dir, tmp_path):
 
 
 @pytest.mark.parametrize("length,stature", [("0.0045", "stature 1[0-9][0-9] m"),
-                                            ("1", "stature 0.6[0-9] m")])
+                                            ("1", r"stature 0\.6[0-9]* m")])
 def test_asf_units_are_checked_against_the_body_size(cmu_dir, tmp_path, length, stature):
     asf = (cmu_dir / "07.asf").read_text()
     assert "length 0.45" in asf

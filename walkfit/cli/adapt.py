@@ -36,16 +36,26 @@ def _request(args, target_gait):
 
 def _leave_out_rule(source, target):
     """The rule measured without the source's performer, when it is one of the speed clips'
-    (the table's rule for the request of speed alone); else the default rule."""
+    (the table's rule for the request of speed alone) and those clips are at hand in the clip
+    folders (nothing is downloaded for it); else the default rule, saying why."""
     from walkfit.adaptation import DEFAULT_RULE, performer_of
-    from walkfit.cli.fit import load_target
+    from walkfit.clips import resolve_clip
+    from walkfit.errors import WalkfitError
     from walkfit.experiments.adaptation import SPEED_CLIPS, leave_one_out_rules
 
     performer = performer_of(source.name)
     if performer not in {performer_of(c) for c in SPEED_CLIPS}:
         return DEFAULT_RULE, "the default rule (the source's performer is not in the rule's data)"
     known = {source.name: source, target.name: target}
-    refs = [known[c] if c in known else load_target(c) for c in SPEED_CLIPS]
+    refs, missing = [], []
+    for clip in SPEED_CLIPS:
+        try:
+            refs.append(known[clip] if clip in known else resolve_clip(clip))
+        except WalkfitError:
+            missing.append(clip)
+    if missing:
+        return DEFAULT_RULE, (f"the default rule, measured on every speed clip ({', '.join(missing)} "
+                              f"not at hand, so performer {performer} cannot be left out)")
     return leave_one_out_rules(refs)[performer], f"the rule measured without performer {performer}"
 
 

@@ -143,9 +143,8 @@ def walk_steps_animation(motions, parents, *, frame_rate, target_fps=30.0, names
             prints = scene3d.foot_contacts(plot, skeleton3d.LOA1_FEET, frame_rate)
             world.append(scene3d.footprint_trace(prints, colour, name))
         poses += skeleton3d.pose_traces(plot[0], bone, colour, name)
-    figure = go.Figure(data=[*world, *poses])
-    skeleton3d._figure_layout(figure, scene3d.scene_layout(bounds, uirevision), title, uirevision)
-    figure = figure.to_dict()
+    layout = skeleton3d._figure_layout(scene3d.scene_layout(bounds, uirevision), title, uirevision)
+    figure = go.Figure(data=[*world, *poses], layout=layout).to_dict()
     figure["layout"]["updatemenus"] = [skeleton3d.play_buttons(1000.0 / fps)]
     figure["layout"]["sliders"] = [skeleton3d.time_slider(idx / frame_rate)]
     figure["frames"] = _frames(plots, [bone_walk(parents)] * m, idx, windows, len(world))

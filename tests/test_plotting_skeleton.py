@@ -649,16 +649,3 @@ def test_as_dict_is_the_figure_unvalidated():
         assert isinstance(spec, dict) and set(spec) == {"data", "layout", "frames"}
         assert go.Figure(spec).to_plotly_json() == fig.to_plotly_json()
 
-
-def test_angle_labels_sit_beside_their_arcs_not_on_the_bones():
-    """A label between an angle's rays lies on the bones: add_angle puts it beside the arc, with
-    a leader, its text running away from the rays."""
-    from walkfit.plotting.walk2d import ANGLE_LABEL_OFFSET
-
-    for a, expected_side in (((0.3, 0.1), 1), ((-0.3, 0.1), -1)):
-        fig = add_angle(go.Figure(), (0.0, 0.9), a, label="forward angle")
-        note = fig.layout.annotations[-1]
-        assert note.showarrow and note.ay == 0 and note.ax == expected_side * ANGLE_LABEL_OFFSET
-        assert note.xanchor == ("left" if expected_side > 0 else "right")
-        # the arrow's head is on the arc (radius 0.15 about the vertex)
-        assert abs(np.hypot(note.x - 0.0, note.y - 0.9) - 0.15) < 1e-9

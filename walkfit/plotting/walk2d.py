@@ -195,9 +195,6 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure
     return fig
 
 
-#: Pixels from an angle's arc to its label, beside the skeleton (:func:`add_angle`).
-ANGLE_LABEL_OFFSET = 70
-
 #: The angle at a vertex between two rays, in the side view (:func:`walkfit.measures.sagittal_angle`).
 angle_between = sagittal_angle
 
@@ -247,13 +244,8 @@ def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black")
                              hoverinfo="skip"))
     mid = t0 + sweep / 2
     text = f"{angle:.1f}°" if label is None else f"{label} = {angle:.1f}°"
-    # the label sits beside the arc, off the bones (between the rays it would lie on them), with
-    # a leader to the arc: on the side the angle opens to, its text running away from the rays
-    side = 1.0 if np.cos(mid) >= 0 else -1.0
-    fig.add_annotation(x=v[0] + radius * np.cos(mid), y=v[1] + radius * np.sin(mid), text=text,
-                       showarrow=True, arrowhead=0, arrowwidth=1, arrowcolor=color,
-                       ax=side * ANGLE_LABEL_OFFSET, ay=0, xanchor="left" if side > 0 else "right",
-                       font={"color": color})
+    fig.add_annotation(x=v[0] + 1.4 * radius * np.cos(mid), y=v[1] + 1.4 * radius * np.sin(mid),
+                       text=text, showarrow=False, font={"color": color})
     return fig
 
 

@@ -3,23 +3,21 @@ import streamlit as st
 
 from ui import charts, direct, params, reference
 from walkfit.adaptation import SPEED_RANGE, STEP_RANGE, walk_gait
+from walkfit.errors import WalkfitError
 
 st.title("Direct the walk")
 reference.quick_picker("direct_reference")
 ref = reference.current_reference()
 st.markdown(
-    "A fit gives the walk of one recording at one speed. Here it walks at the speed and the stride "
-    "you choose: the performer's style stays, the timing and the stride change by a rule measured on "
-    "real walkers. Beside it walks the performer's own recording at the nearest speed, when there is "
-    "one, with the error between the two."
+    "A fit gives the walk of one recording at one speed. Here it walks at the speed and stride you "
+    "choose: the performer's style stays, the timing and stride change by a rule measured on real "
+    "walkers. Beside it (blue) walks the performer's own recording at the nearest speed, if there is one."
 )
 
 col_source, col_model = st.columns(2)
-source = col_source.segmented_control("The fitted walk", direct.SOURCES, default=direct.SOURCES[2],
-                                      required=True, key="direct_source", **params.BOUND)
-model_label = col_model.segmented_control("Model (stored fit and fit here)", list(direct.MODELS),
-                                          default=list(direct.MODELS)[0], required=True,
-                                          key="direct_model", **params.BOUND)
+source = col_source.selectbox("The fitted walk", direct.SOURCES, index=2, key="direct_source", **params.BOUND)
+model_label = col_model.selectbox("Model (of a stored fit or a fit here)", list(direct.MODELS),
+                                  key="direct_model", **params.BOUND)
 fitted = direct.fitted_walk(ref, source, model_label)
 if fitted is None:
     st.info("There is no such fit of this walk: run one on the **Fit** page, or choose another.")
@@ -41,10 +39,21 @@ def directed_walk():
                                help="Off: the stride that the performer's rule gives at this speed.")
         step = st.slider("Stride: step length (m)", *STEP_RANGE, value=0.7, step=0.02, key="direct_step",
                          disabled=not own_stride, **params.BOUND)
+        exact = st.toggle("Walk at exactly the speed asked", key="direct_exact", **params.BOUND,
+                          help="Off: the step keeps the fit's proportions, and the walk moves about 10 % "
+                               "slower than asked (a fitted step is the feet's distance at heel strike, "
+                               "shorter than the distance travelled). On: the step is the distance "
+                               "travelled.")
         cycles = st.slider("Gait cycles (two steps each)", 1, 8, value=4, key="direct_cycles", **params.BOUND)
-        view = direct.directed_view(ref, fitted, speed, step if own_stride else None, cycles, recordings)
-        st.metric("Step length", f"{view.step_length:.2f} m")
-        st.metric("Steps per minute", f"{view.cadence:.0f}")
+        try:
+            view = direct.directed_view(ref, fitted, speed, step if own_stride else None, cycles, recordings,
+                                        exact)
+        except WalkfitError as err:
+            st.warning(f"This walk cannot be directed there: {err}")
+            return
+        st.metric("Speed walked", f"{view.speed:.2f} m/s", f"{view.speed - speed:+.2f} m/s from the asked",
+                  delta_color="off", help="The walk's root moves one step length per step.")
+        st.caption(f"{view.step_length:.2f} m a step, {view.cadence:.0f} steps a minute.")
         if view.error is None:
             st.caption("The performer has no other recording here to compare with.")
         else:

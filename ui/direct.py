@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import streamlit as st
+from threadpoolctl import threadpool_limits
 
 from ui import misses, reference
 from walkfit.adaptation import SPEED_RANGE, WalkRequest, adapt_walk, adapted_objective, walk_gait
@@ -45,6 +46,8 @@ HERE_EVALUATIONS = 500
 SPACING = 0.9
 #: Playback rate of the animation (frames per second).
 PLAYBACK_FPS = 30.0
+#: The chart's height (px): the sliders and the walkers on one screen at 1280 x 720.
+CHART_HEIGHT = 470
 
 
 @dataclass(frozen=True)
@@ -61,7 +64,10 @@ def _fit_here(_ref: ReferenceWalk, fingerprint: str, extensions) -> tuple:
     del fingerprint  # cache key only
     objective = WalkObjective(_ref, model=ModelSpec(extensions))
     start = time.perf_counter()
-    result = fit_least_squares(objective, objective.default_vector(), max_nfev=HERE_EVALUATIONS, seed=0)
+    # one BLAS thread: the fit's small SVDs are many times slower when OpenBLAS's threads compete
+    # for a busy machine's cores (scripts/many_steps_checks.py times both)
+    with threadpool_limits(limits=1):
+        result = fit_least_squares(objective, objective.default_vector(), max_nfev=HERE_EVALUATIONS, seed=0)
     return result.x, result.fun, time.perf_counter() - start
 
 
@@ -107,7 +113,8 @@ class DirectedView:
     walk : ManyStepWalk
         The directed walk.
     speed, step_length, cadence : float
-        The walk's (m/s, m, steps per minute).
+        The walk's: its root's speed (m/s), its step length attribute (m, what the root moves a
+        step) and its steps per minute.
     clamped_frames : int
         Frames of a cycle where a leg is stretched to its reach (the walk is not repaired here).
     recording : str or None
@@ -130,11 +137,18 @@ class DirectedView:
 
 
 def directed_view(ref: ReferenceWalk, fitted: FittedWalk, speed: float, step_length: float | None,
-                  cycles: int, performer: tuple) -> DirectedView:
+                  cycles: int, performer: tuple, exact_speed: bool = False) -> DirectedView:
     """The fitted walk directed to ``speed`` (and ``step_length``, else the rule's), ``cycles``
-    cycles, beside the recording of ``performer`` (:func:`recordings`) at the nearest speed."""
+    cycles, beside the recording of ``performer`` (:func:`recordings`) at the nearest speed.
+
+    Raises
+    ------
+    walkfit.errors.WalkfitError
+        A request the model cannot walk (:func:`walkfit.adaptation.adapt_walk` names the attribute).
+    """
     return _directed_view(ref, ref.fingerprint, tuple(fitted.vector.tolist()), fitted.model.extensions,
-                          speed, step_length, cycles, performer, tuple(r.fingerprint for r in performer))
+                          speed, step_length, cycles, performer, tuple(r.fingerprint for r in performer),
+                          exact_speed)
 
 
 def speed_default(ref: ReferenceWalk) -> float:
@@ -145,14 +159,14 @@ def speed_default(ref: ReferenceWalk) -> float:
 @st.cache_data(max_entries=64, show_spinner=False)
 def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensions, speed: float,
                    step_length: float | None, cycles: int, _recordings: tuple,
-                   recording_keys: tuple) -> DirectedView:
+                   recording_keys: tuple, exact_speed: bool) -> DirectedView:
     del fingerprint, recording_keys  # cache keys only
     model = ModelSpec(extensions)
     adapted = adapt_walk(np.array(vector), WalkRequest(speed, step_length=step_length), _ref, model=model,
-                         repair_evaluations=0)
+                         repair_evaluations=0, exact_speed=exact_speed)
     walk = directed_walk(adapted, cycles)
     target = nearest_recording(speed, _recordings)
-    motions, names = [walk.positions], ["directed walk"]
+    motions, names = [walk.positions], [f"directed walk, {walk.speed:.2f} m/s"]
     error = None
     if target is not None:
         shown = np.array(adapted.vector)
@@ -161,18 +175,18 @@ def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensi
         error = {"objective": float(objective(shown)), "rms_cm": float(objective.rms_cm(shown)["all"]),
                  "unchanged": float(WalkObjective(target, model=model)(np.array(vector)))}
         motions.append(repeated_cycle(target.positions, cycles))
-        names.append(f"recording {target.name}")
+        names.append(f"recording {target.name}, {walk_gait(target).speed:.2f} m/s")
     figure = walk_steps_animation(motions, walk.skeleton.parents, frame_rate=walk.frame_rate,
                                   target_fps=PLAYBACK_FPS, names=names,
                                   colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR][:len(motions)],
                                   offsets=side_by_side_offsets(len(motions), SPACING),
-                                  title=f"{walk.speed:.2f} m/s, {adapted.step_length:.2f} m a step "
-                                        f"(press ▶ Play)", uirevision="direct-walk")
+                                  uirevision="direct-walk")
+    figure.update_layout(height=CHART_HEIGHT)
     clamped = int(walk.unreachable[:walk.cycle_frames].sum())
     if target is None:
-        return DirectedView(figure, walk, walk.speed, adapted.step_length, adapted.cadence, clamped,
+        return DirectedView(figure, walk, walk.speed, walk.attributes.step_length, adapted.cadence, clamped,
                             None, None, None)
-    return DirectedView(figure, walk, walk.speed, adapted.step_length, adapted.cadence, clamped,
+    return DirectedView(figure, walk, walk.speed, walk.attributes.step_length, adapted.cadence, clamped,
                         target.name, walk_gait(target).speed, error)
 
 

@@ -139,6 +139,8 @@ def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkey
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
     monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("WALKFIT_CMU_URL", mirror)
+    from walkfit import clips
+    monkeypatch.setattr(clips, "default_clip_folders", lambda: (empty,))   # 07_05 ships: hide the package's
     at = open_page()
     at.text_input(key="picker_trial").set_value("07_05")
     next(b for b in at.button if b.label == "Load trial").click().run()

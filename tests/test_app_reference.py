@@ -141,6 +141,8 @@ def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkey
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
     monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("WALKFIT_CMU_URL", mirror)
+    from walkfit import clips
+    monkeypatch.setattr(clips, "default_clip_folders", lambda: (empty,))   # 07_05 ships: hide the package's
     at = open_page()
     # nor among the clips shipped in the package (07_05.bvh is one)
     monkeypatch.setattr(samples, "shipped_clip_folder", lambda: empty)

@@ -110,7 +110,7 @@ def test_direct_page_sources_the_fit_page_run_and_the_stored_fit(cmu_dir, monkey
     at.selectbox(key="direct_source").set_value("the Fit page's last run").run()
     assert any("no such fit" in i.value for i in at.info)
     at.switch_page("app_pages/fit.py").run()
-    at.segmented_control(key="fit_method").set_value("Least squares (walkfit)")
+    at.segmented_control(key="fit_method").set_value("Least squares")
     at.slider(key="max_nfev").set_value(100)
     at.button[0].click().run()
     record = at.session_state["_wf_fit_result"]

@@ -765,7 +765,7 @@ def _run_chains(objective, climbs: list, seeds: list, settings: list, callback) 
     states = ChainStates(np.array([record.x for record in climbs]),
                          np.array([record.fun for record in climbs]), plan.n_iterations, best)
     done, stopped = run_lockstep(objective, states, plan, callback, n_local)
-    warn_if_every_move_accepted(states, done, settings)
+    warn_if_every_move_accepted(states, done, settings[0])   # one t0 and C serve every chain
 
     results = []
     for k, record in enumerate(climbs):

@@ -358,14 +358,16 @@ def test_cmu_style_one_click_and_fig7(app_url, page, cmu_dir):
 
 def _long_table2_link(app_url) -> str:
     """The Experiments page set for a Table 2 run of a minute or more: the largest runs and
-    iterations, every schedule, and, when the CMU clips are here, the four styles as well."""
+    iterations, every schedule, and, when the CMU clips are here, the four styles as well. The
+    current reference walk is the synthetic one, so that it is none of the four styles (the app
+    opens on 07_01, and Table 2 refuses a clip named twice)."""
     from walkfit.mocap.cmu import DEFAULT_STYLES
 
     clips = ["current reference walk"]
     if find_cmu_dir() is not None:
         clips += [f"{trial} ({style})" for style, trial in DEFAULT_STYLES.items()]
-    query = {"t2_runs": 10, "t2_iterations": 1500, "t2_schedules": ["cos", "power", "linear", "tanh"],
-             "t2_clips": clips}
+    query = {"ref": "synthetic", "t2_runs": 10, "t2_iterations": 1500,
+             "t2_schedules": ["cos", "power", "linear", "tanh"], "t2_clips": clips}
     return f"{app_url}/experiments?{urllib.parse.urlencode(query, doseq=True)}"
 
 

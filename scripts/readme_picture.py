@@ -1,9 +1,9 @@
-"""The README's picture: the Fit page after a run on 07_01, at 1280 x 720, in headless Chromium.
+"""The README's picture: the Fit page after a run on 07_01, at 1280 x 1750, in headless Chromium.
 
     python scripts/readme_picture.py [--out docs/images/fit.png]
 
 Starts ``streamlit run app.py`` on a free port, opens ``/fit?ref=cmu:07_01``, presses *Run the fit*, waits
-until the run is drawn and the app is idle, and saves a screenshot of the first screen. Needs the
+until the run is drawn and the app is idle, and saves a screenshot of the window (the settings, the objective curve and the walks compared). Needs the
 test extra (Playwright) and Debian's Chromium (``/usr/bin/chromium``), as the browser tests do.
 """
 from __future__ import annotations
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
         wait_healthy(url, proc)
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-            tab = browser.new_page(viewport={"width": 1280, "height": 720})
+            tab = browser.new_page(viewport={"width": 1280, "height": 1750})
             tab.goto(f"{url}/fit?ref=cmu:07_01")
             wait_idle(tab)
             tab.get_by_role("button", name="Run the fit", exact=True).first.click()

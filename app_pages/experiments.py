@@ -94,10 +94,13 @@ def progress_bar(label):
 
 
 def chosen_references(labels):
-    """The reference walks of the chosen clip labels (the four styles through the picker's loader)."""
+    """The reference walks of the chosen clip labels (the four styles through the picker's loader),
+    each walk once: a style that is the current reference walk too is not run twice."""
     refs = []
     for label in labels:
-        refs.append(ref if label == CURRENT else reference.load_choice(f"cmu:{label.split()[0]}"))
+        walk = ref if label == CURRENT else reference.load_choice(f"cmu:{label.split()[0]}")
+        if all(walk.name != other.name for other in refs):
+            refs.append(walk)
     return refs
 
 

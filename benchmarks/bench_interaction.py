@@ -113,6 +113,9 @@ ENTRIES = [
           name="Fit: compare the walks", setup=(Click(("Run the fit",)),)),
     Entry("fit?ref=cmu:07_01&iterations=300&seed=0", Click(("every run", "the four schedules")), chart=0,
           name="Fit: every run / the four schedules", setup=(Click(("Compare the four schedules",)),)),
+    # Direct the walk: the walk fitted on the spot (least squares), then directed
+    Entry("direct?ref=cmu:07_01", Slider("Speed (m/s)"), name="Direct the walk: speed"),
+    Entry("direct?ref=cmu:07_01", Slider("Gait cycles (two steps each)"), name="Direct the walk: cycles"),
 ]
 
 #: The in-page monitor: the time of the last key press or mouse press, of every chart's last new

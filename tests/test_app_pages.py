@@ -911,6 +911,18 @@ def test_experiments_page_explains_a_damaged_stored_file_and_still_runs(tmp_path
     assert "table.csv" in "\n".join(w.value for w in at.warning)
 
 
+def test_experiments_page_runs_a_style_that_is_also_the_current_walk_once(cmu_dir, monkeypatch):
+    at = open_clip_page("app_pages/experiments.py", "07_01", cmu_dir, monkeypatch)
+    style = next(o for o in at.multiselect(key="t2_clips").options if o.startswith("07_01"))
+    at.multiselect(key="t2_clips").set_value(["current reference walk", style])
+    at.multiselect(key="t2_schedules").set_value(["power"])
+    at.slider(key="t2_runs").set_value(2)
+    at.slider(key="t2_iterations").set_value(50)
+    next(b for b in at.button if b.label == "Run Table 2").click().run()
+    assert not at.exception and not at.error, [e.value for e in at.error]
+    assert set(at.session_state["_wf_table2"].runs["clip"]) == {"07_01"}
+
+
 def test_experiments_page_grid_refuses_bad_numbers():
     at = open_page("app_pages/experiments.py")
     at.text_input(key="grid_t0").set_value("10, lots")

@@ -2,9 +2,10 @@
 
     python scripts/readme_picture.py [--out docs/images/fit.png]
 
-Starts ``streamlit run app.py`` on a free port, opens ``/fit?ref=cmu:07_01``, presses *Run the fit*, waits
-until the run is drawn and the app is idle, and saves a screenshot of the window (the settings, the objective curve and the walks compared). Needs the
-test extra (Playwright) and Debian's Chromium (``/usr/bin/chromium``), as the browser tests do.
+Starts ``streamlit run app.py`` on a free port, opens ``/fit?ref=cmu:07_01``, presses *Run the
+fit*, waits until the run is drawn and the app is idle, and saves a screenshot of the window: the
+settings, the objective curve and the walks compared. Needs the test extra (Playwright) and
+Debian's Chromium (``/usr/bin/chromium``), as the browser tests do.
 """
 from __future__ import annotations
 

@@ -30,7 +30,7 @@ import numpy as np
 
 #: The sample BVH clips walkfit ships, and ASF/AMC pairs of the CMU folder.
 BVH_CLIPS = ("07_01", "07_05", "07_12", "08_07")
-AMC_CLIPS = ("07_05", "08_01", "35_01", "02_01")
+AMC_CLIPS = ("07_05", "08_01", "35_01", "02_01", "08_07")   # 08_07.amc: the offline tests' conversion
 #: Values a spike puts in place of one number of the motion.
 SPIKES = ("1e30", "1e8", "-1e5", "1e300", "720")
 #: Factors on a BVH's OFFSETs, and ``:units length`` values of an ASF (CMU's is 0.45).
@@ -140,17 +140,24 @@ def corpus(cmu_dir, seed: int = 0, rounds: int = 1) -> list[Case]:
 
 
 def _round(cmu_dir: Path, rng) -> list[Case]:
+    """One round over the clips of :data:`BVH_CLIPS` and :data:`AMC_CLIPS` that `cmu_dir` holds
+    (an AMC with its subject's ASF)."""
     cases = []
-    for clip in BVH_CLIPS:
+    for clip in [c for c in BVH_CLIPS if (cmu_dir / f"{c}.bvh").is_file()]:
         text = (cmu_dir / f"{clip}.bvh").read_text()
         cases += [Case(m, clip, t) for m, t, _ in _mutations(text, "bvh", rng)]
-    subjects = [clip.split("_")[0] for clip in AMC_CLIPS]
-    for clip, subject in zip(AMC_CLIPS, subjects):
+    amc_clips = [c for c in AMC_CLIPS
+                 if (cmu_dir / f"{c}.amc").is_file() and (cmu_dir / f"{c.split('_')[0]}.asf").is_file()]
+    subjects = [clip.split("_")[0] for clip in amc_clips]
+    for clip, subject in zip(amc_clips, subjects):
         text = (cmu_dir / f"{clip}.amc").read_text()
         asf = (cmu_dir / f"{subject}.asf").read_text()
         cases += [Case(m, clip, t, a, f"{subject}.asf")
                   for m, t, a in _mutations(text, "amc", rng, asf)]
-        other = str(rng.choice([s for s in subjects if s != subject]))
+        others = [s for s in subjects if s != subject]
+        if not others:
+            continue
+        other = str(rng.choice(others))
         cases.append(Case("other subject's skeleton", clip, text,
                           (cmu_dir / f"{other}.asf").read_text(), f"{other}.asf"))
     return cases

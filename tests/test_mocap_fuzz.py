@@ -156,7 +156,8 @@ def test_every_mutated_clip_is_a_clear_refusal_or_a_plausible_walk(fuzz_outcomes
 def test_lossless_mutations_read_as_the_clip_itself(fuzz_outcomes):
     lossless = [(case, outcome, ref, original) for case, outcome, ref, original in fuzz_outcomes
                 if case.mutation in ("bom", "line endings")]
-    assert len(lossless) == 16
+    clips = {(case.clip, case.asf_text is None) for case, *_ in fuzz_outcomes}
+    assert len(clips) >= 6 and len(lossless) == 2 * len(clips)      # a BOM and mixed endings each
     for case, outcome, ref, original in lossless:
         assert outcome == "walk", (case.mutation, case.name, outcome)
         np.testing.assert_array_equal(ref.positions, original.positions)

@@ -109,9 +109,17 @@ def test_the_wheel_ships_the_four_sample_clips_byte_for_byte(wheel):
 def test_an_installed_wheel_fits_07_01_offline_with_no_folder_set(wheel, tmp_path):
     """``pip install`` of the wheel into a fresh environment (the dependencies from this one), then
     ``walkfit inspect 07_01`` from an empty folder, with an empty cache and no mocap folder set."""
+    import sysconfig
+
     venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
     python = venv / "bin" / "python"
+    # the dependencies: this environment's site-packages on the path (a .pth line, so its own .pth
+    # files, this checkout's editable walkfit among them, are not run)
+    inner = subprocess.run([python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                           capture_output=True, text=True, check=True).stdout.strip()
+    outer = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    (Path(inner) / "outer_environment.pth").write_text("\n".join(sorted(outer)) + "\n")
     subprocess.run([python, "-m", "pip", "install", "--quiet", "--no-deps", "--no-index",
                     "--disable-pip-version-check", str(wheel)], check=True)
     env = {"PATH": f"{venv / 'bin'}:/usr/bin:/bin", "HOME": str(tmp_path),

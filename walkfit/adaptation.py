@@ -21,7 +21,7 @@ What moves in the vector, and why (``docs/RESULTS.md``, "Directing the walk"):
 * the leg angles ``forward_angle`` and ``backward_angle`` change so that the other leg keeps the
   reach it had at K2 and K3 (:func:`_kept_reach_angle`): a longer step puts the hip further ahead
   of the rear foot. Copying a longer step alone leaves the legs at their old angles with the feet
-  further apart, and the front leg can no longer reach (the walk's reach rule,
+  further apart, and the front leg cannot reach (the walk's reach rule,
   ``docs/WALK_GENERATOR.md``, "Unreachable attributes"). The extension ``crossing_lead`` (the hip's
   lead at K1) keeps its share of the step: its sine scales by ``k``;
 * where the walk so made still needs a leg clamped at some frame (a fitted vector often lies at

@@ -25,8 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
+from walkfit.clips import SHARED_CLIP_FOLDER
+
 REPO = Path(__file__).resolve().parents[1]
-CMU = REPO.parent / "shared" / "mocap" / "cmu"
+CMU = SHARED_CLIP_FOLDER
 
 
 def junk(size: int, seed: int = 0) -> bytes:

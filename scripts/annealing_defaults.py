@@ -28,7 +28,7 @@ import pandas as pd
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from walkfit.clips import resolve_clips  # noqa: E402
+from walkfit.clips import SHARED_CLIP_FOLDER, resolve_clips  # noqa: E402
 from walkfit.experiments.table2 import markdown_table  # noqa: E402
 from walkfit.fitting import WalkObjective, anneal_schedules, calibrate_c  # noqa: E402
 from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0  # noqa: E402
@@ -45,7 +45,7 @@ def annealing_gain(result) -> float:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     parser.add_argument("--seeds", type=int, default=4, help="seeds 0..N-1 (default 4)")
     parser.add_argument("--targets", type=float, nargs="+", default=[0.5, 0.2, 0.05],
                         help="acceptance probabilities to calibrate C for (default 0.5 0.2 0.05)")

@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from walkfit.clips import SHARED_CLIP_FOLDER
+
 #: The sample BVH clips walkfit ships, and ASF/AMC pairs of the CMU folder.
 BVH_CLIPS = ("07_01", "07_05", "07_12", "08_07")
 AMC_CLIPS = ("07_05", "08_01", "35_01", "02_01", "08_07")   # 08_07.amc: the offline tests' conversion
@@ -206,7 +208,7 @@ def main(argv=None) -> int:
     import pandas as pd
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    default_dir = Path(__file__).resolve().parents[1].parent / "shared" / "mocap" / "cmu"
+    default_dir = SHARED_CLIP_FOLDER
     parser.add_argument("--cmu-dir", type=Path, default=default_dir)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--rounds", type=int, default=4, help="rounds of mutations (default 4)")

@@ -18,8 +18,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+from walkfit.clips import SHARED_CLIP_FOLDER
+
 REPO = Path(__file__).resolve().parents[1]
-CMU = REPO.parent / "shared" / "mocap" / "cmu"
+CMU = SHARED_CLIP_FOLDER
 BOM = b"\xef\xbb\xbf"
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from walkfit.clips import SHARED_CLIP_FOLDER
 from walkfit.mocap.heading import normalise_heading
 from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
 from walkfit.mocap.loading import load_motion
@@ -50,7 +51,7 @@ def measures(path: Path) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cmu-dir", type=Path,
-                        default=Path(__file__).resolve().parents[1].parent / "shared" / "mocap" / "cmu")
+                        default=SHARED_CLIP_FOLDER)
     args = parser.parse_args(argv)
     clips = sorted(p for p in args.cmu_dir.iterdir() if p.suffix in (".bvh", ".amc"))
     table = pd.DataFrame([measures(p) for p in clips]).set_index("clip")

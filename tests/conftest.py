@@ -21,13 +21,14 @@ from pathlib import Path
 
 import pytest
 
+from walkfit.clips import SHARED_CLIP_FOLDER
 from walkfit.errors import DownloadError
 from walkfit.mocap import read_bvh, reference_frame_count, samples
 from walkfit.mocap.asf_amc import write_asf_amc
 from walkfit.mocap.cmu import INDEX_FILENAME
 
 REPO = Path(__file__).resolve().parents[1]
-SHARED_CMU_DIR = REPO.parent / "shared" / "mocap" / "cmu"
+SHARED_CMU_DIR = SHARED_CLIP_FOLDER
 
 #: walkfit's cache as the session starts (tests that point $WALKFIT_CACHE_DIR elsewhere for
 #: themselves do not move the downloaded clips).

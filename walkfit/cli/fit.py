@@ -132,7 +132,7 @@ def _fit_report(args, ref, objective, x0, f_before, result, c, wall) -> dict:
     return {
         "target": ref.name, "source": ref.source, "frames": int(ref.n_frames),
         "phase_frames": list(ref.phase_frames), "sampled_frames": int(len(objective.frames)),
-        "model": model_name(objective.model), "extensions": list(objective.model.extensions),
+        "model": objective.model.name, "extensions": list(objective.model.extensions),
         "method": args.method, "reach": args.reach,
         "schedule": args.schedule if anneal else None, "t0": args.t0 if anneal else None,
         "c": c, "calibrated": anneal and args.calibrate is not None,
@@ -216,15 +216,6 @@ def convergence_text(conv, paper_conv, iterations: int) -> str:
                 f"where it stays within 0.2 % for the {iterations - paper_conv.iteration} "
                 "iterations left)")
     return "did not settle: no 200 iterations in a row stayed within 0.2 %"
-
-
-def model_name(model) -> str:
-    """``'paper'``, ``'all'`` or the extensions' names joined by commas (what ``--model`` takes)."""
-    from walkfit.extensions import EXTENSIONS
-
-    if model.is_paper:
-        return "paper"
-    return "all" if len(model.extensions) == len(EXTENSIONS) else ",".join(model.extensions)
 
 
 def model_description(extensions) -> str:

@@ -7,13 +7,12 @@ curves; the search animation's Play / Pause buttons leave the slider's label rea
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
-from browser_app import CHART_3D, CHROMIUM, CHROMIUM_ARGS, heading, running_app, wait_idle
-from conftest import find_cmu_dir
+from browser_app import CHART_3D, heading, wait_idle
+from test_browser import app_url, browser  # noqa: F401  (fixtures: one app and one Chromium per module)
 
 pytestmark = pytest.mark.browser
 
@@ -26,35 +25,16 @@ SCHEDULES = ["linear", "cos", "power", "tanh"]
 RUNS_CHART = '[data-testid="stMain"] .js-plotly-plot'
 
 
-@pytest.fixture(scope="module")
-def app_url(tmp_path_factory):
-    if not CHROMIUM.is_file():
-        pytest.skip("browser test needs Debian's Chromium at /usr/bin/chromium (apt-get install chromium)")
-    env = dict(os.environ, PYTHONPATH=str(REPO))
-    clips = find_cmu_dir()
-    if clips is not None:
-        env["WALKFIT_MOCAP_DIR"] = str(clips)
-    try:
-        with running_app(REPO, env, tmp_path_factory.mktemp("streamlit") / "log") as url:
-            yield url
-    except RuntimeError as err:
-        pytest.fail(str(err))
-
-
 @pytest.fixture()
-def laptop(app_url):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
-        tab = browser.new_context(viewport=LAPTOP).new_page()
-        errors = []
-        tab.on("pageerror", lambda exc: errors.append(str(exc)))
-        tab.js_errors = errors
-        try:
-            yield tab
-        finally:
-            browser.close()
+def laptop(browser):  # noqa: F811
+    """A tab of test_browser's Chromium at 1280 x 720, with its page errors collected."""
+    context = browser.new_context(viewport=LAPTOP)
+    tab = context.new_page()
+    errors = []
+    tab.on("pageerror", lambda exc: errors.append(str(exc)))
+    tab.js_errors = errors
+    yield tab
+    context.close()
 
 
 def _open_fit(tab, url, query):
@@ -75,7 +55,7 @@ def _on_first_screen(tab, locator, name):
     assert box["x"] >= 0 and box["x"] + box["width"] <= LAPTOP["width"], f"{name} is off the side: {box}"
 
 
-def test_fit_page_run_button_and_objective_chart_share_the_first_screen(app_url, laptop):
+def test_fit_page_run_button_and_objective_chart_share_the_first_screen(app_url, laptop):  # noqa: F811
     _open_fit(laptop, app_url, "ref=cmu:07_01&iterations=2000&seed=1")
     run = laptop.get_by_role("button", name="Run the fit")
     chart = laptop.locator(RUNS_CHART).first
@@ -98,7 +78,7 @@ def test_fit_page_run_button_and_objective_chart_share_the_first_screen(app_url,
     assert not laptop.js_errors, laptop.js_errors
 
 
-def test_compare_the_four_schedules_draws_four_labelled_curves(app_url, laptop):
+def test_compare_the_four_schedules_draws_four_labelled_curves(app_url, laptop):  # noqa: F811
     _open_fit(laptop, app_url, "ref=cmu:08_07&iterations=600&seed=2")
     compare = laptop.get_by_role("button", name="Compare the four schedules")
     _on_first_screen(laptop, compare, "the Compare button")
@@ -123,7 +103,7 @@ def test_compare_the_four_schedules_draws_four_labelled_curves(app_url, laptop):
     assert not laptop.js_errors, laptop.js_errors
 
 
-def test_play_buttons_leave_the_search_sliders_label_readable(app_url, laptop):
+def test_play_buttons_leave_the_search_sliders_label_readable(app_url, laptop):  # noqa: F811
     _open_fit(laptop, app_url, "ref=cmu:07_01&iterations=200&seed=3")
     laptop.get_by_role("button", name="Run the fit").click()
     laptop.get_by_text("iterations/s").first.wait_for(timeout=120000)

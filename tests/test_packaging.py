@@ -26,13 +26,18 @@ def requirement_lines(path: Path) -> list[str]:
     return [line for line in lines if line]
 
 
-@pytest.fixture(scope="module")
-def metadata(tmp_path_factory):
-    """The core metadata setuptools builds from pyproject.toml (a copy of it, README and walkfit/)."""
-    work = tmp_path_factory.mktemp("build")
+def package_sources(work: Path) -> Path:
+    """`work` holding what the build reads of the checkout: pyproject.toml, README.md, walkfit/."""
     shutil.copy(REPO / "pyproject.toml", work)
     shutil.copy(REPO / "README.md", work)
     shutil.copytree(REPO / "walkfit", work / "walkfit", ignore=shutil.ignore_patterns("__pycache__"))
+    return work
+
+
+@pytest.fixture(scope="module")
+def metadata(tmp_path_factory):
+    """The core metadata setuptools builds from pyproject.toml (a copy of it, README and walkfit/)."""
+    work = package_sources(tmp_path_factory.mktemp("build"))
     out = work / "out"
     out.mkdir()
     code = ("from setuptools import build_meta; "
@@ -79,10 +84,7 @@ def test_metadata_requires_what_pyproject_lists(metadata):
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory):
     """A wheel built from a copy of the checkout (pyproject.toml, README and walkfit/)."""
-    work = tmp_path_factory.mktemp("wheel")
-    shutil.copy(REPO / "pyproject.toml", work)
-    shutil.copy(REPO / "README.md", work)
-    shutil.copytree(REPO / "walkfit", work / "walkfit", ignore=shutil.ignore_patterns("__pycache__"))
+    work = package_sources(tmp_path_factory.mktemp("wheel"))
     code = ("from setuptools import build_meta; "
             f"print(build_meta.build_wheel({str(work / 'dist')!r}))")
     done = subprocess.run([sys.executable, "-c", code], cwd=work, capture_output=True, text=True)

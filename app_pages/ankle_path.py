@@ -3,11 +3,9 @@ import numpy as np
 import streamlit as st
 
 from ui import charts, params, presentation, reference
-from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, bounds, default_attributes
-from walkfit.plotting import PROCEDURAL_COLOUR, swing_figure
-from walkfit.plotting.colours import lighter
-from walkfit.skeleton import limb_lengths
-from walkfit.swing import LEGS, compare_swings
+from walkfit.mocap import LEGS, compare_swings
+from walkfit.plotting import PROCEDURAL_COLOUR, lighter, swing_figure
+from walkfit.walk import ATTRIBUTES, VECTOR_NAMES, bounds, default_attributes, limb_lengths
 
 st.title("Ankle path")
 st.caption("While a leg swings, its ankle follows two Bézier curves joined at the peak; four walk "
@@ -94,10 +92,10 @@ presentation.explain(
 ,
     label="The two curves, point by point")
 presentation.in_the_code(
-    "`walkfit.walk_model.swing_control_points` builds the two curves from the attributes "
-    "(with `walkfit.bezier.ankle_path_control_points`), and `walkfit.walk_model.swing_ankle` moves the "
-    "ankle along them at the eased time (`walkfit.walk_model.ease`, `walkfit.bezier.cubic_bezier`). The "
+    "`walkfit.walk.swing_control_points` builds the two curves from the attributes "
+    "(with `walkfit.walk.ankle_path_control_points`), and `walkfit.walk._walk_model.swing_ankle` moves the "
+    "ankle along them at the eased time (`walkfit.walk.ease`, `walkfit.walk.cubic_bezier`). The "
     "lift point is where the rear foot's roll about its toe leaves the ankle at K3 "
-    "(`walkfit.walk_model.lift_off`). The recorded ankles are compared with the curves by "
-    "`walkfit.swing.compare_swings`.")
+    "(`walkfit.walk.lift_off`). The recorded ankles are compared with the curves by "
+    "`walkfit.mocap.compare_swings`.")
 params.share_caption()

@@ -3,9 +3,6 @@ import numpy as np
 import streamlit as st
 
 from ui import charts, params, presentation, reference
-from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES, PhaseFrames, bounds, default_attributes
-from walkfit.generator import generate_cycle
-from walkfit.measures import measure_key_frames
 from walkfit.plotting import (
     LOA1_TRAILS,
     PROCEDURAL_COLOUR,
@@ -14,7 +11,16 @@ from walkfit.plotting import (
     key_frame_views,
     skeleton_animation,
 )
-from walkfit.skeleton import limb_lengths
+from walkfit.walk import (
+    ATTRIBUTES,
+    VECTOR_NAMES,
+    PhaseFrames,
+    bounds,
+    default_attributes,
+    generate_cycle,
+    limb_lengths,
+    measure_key_frames,
+)
 
 st.title("Walk attributes")
 st.caption("The procedural walk is made from 13 attributes (the paper's Table 1). Move a control: "
@@ -126,14 +132,15 @@ presentation.explain(
     "the ranges Table 1's, many in terms of L. Choose another reference walk to see its skeleton.",
     label="How to read this page")
 presentation.in_the_code(
-    "each rule is one function of the reference model `walkfit.walk_model`: the step "
-    "length and the leg angles put the hip over the stance ankle (`walkfit.walk_model.key_frame_hips`, "
-    "`walkfit.walk_model.pendulum_hip`; in double support `walkfit.walk_model.double_support_hip`), "
-    "the legs follow by two-bone IK (`walkfit.walk_model.leg_ik`), the rear foot rolls about its toe "
-    "(`walkfit.walk_model.rear_foot_roll`), the swing ankle follows the Bézier curves "
-    "(`walkfit.walk_model.swing_ankle`, the Ankle path page), the arms swing "
-    "(`walkfit.walk_model.upper_arm_angles`) with the elbow rule (`walkfit.walk_model.forearm_angle`), "
-    "and the right step is the left one mirrored (`walkfit.walk_model.mirrored_pose`); the ease is "
-    "`walkfit.walk_model.ease`. The page draws the same walk from the fast generator "
-    "(`walkfit.generator.generate_cycle`) and measures it with `walkfit.measures.measure_key_frames`.")
+    "each rule is one function of the reference model `walkfit.walk._walk_model`: the step "
+    "length and the leg angles put the hip over the stance ankle (`walkfit.walk.key_frame_hips`, "
+    "`walkfit.walk._walk_model.pendulum_hip`; in double support "
+    "`walkfit.walk._walk_model.double_support_hip`), "
+    "the legs follow by two-bone IK (`walkfit.walk.leg_ik`), the rear foot rolls about its toe "
+    "(`walkfit.walk._walk_model.rear_foot_roll`), the swing ankle follows the Bézier curves "
+    "(`walkfit.walk._walk_model.swing_ankle`, the Ankle path page), the arms swing "
+    "(`walkfit.walk.upper_arm_angles`) with the elbow rule (`walkfit.walk.forearm_angle`), "
+    "and the right step is the left one mirrored (`walkfit.walk.mirrored_pose`); the ease is "
+    "`walkfit.walk.ease`. The page draws the same walk from the fast generator "
+    "(`walkfit.walk.generate_cycle`) and measures it with `walkfit.walk.measure_key_frames`.")
 params.share_caption()

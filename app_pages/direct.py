@@ -2,7 +2,7 @@
 import streamlit as st
 
 from ui import charts, direct, params, reference
-from walkfit.adaptation import SPEED_RANGE, STEP_RANGE, walk_gait
+from walkfit.directing import SPEED_RANGE, STEP_RANGE, walk_gait
 from walkfit.errors import WalkfitError
 
 st.title("Direct the walk")
@@ -22,8 +22,8 @@ fitted = direct.fitted_walk(ref, source, model_label)
 if fitted is None:
     st.info("There is no such fit of this walk: run one on the **Fit** page, or choose another.")
     st.stop()
-st.caption(f"Directing {fitted.how}. In the code: `walkfit.adaptation.adapt_walk`, then "
-           "`walkfit.many_steps.walk_many_steps` (its swing cleaned by `walkfit.many_steps.clean_swing`).")
+st.caption(f"Directing {fitted.how}. In the code: `walkfit.directing.adapt_walk`, then "
+           "`walkfit.directing.walk_many_steps` (its swing cleaned by `walkfit.directing.clean_swing`).")
 recordings = direct.recordings(ref)
 own_speed = walk_gait(ref).speed
 

@@ -3,12 +3,20 @@ import streamlit as st
 
 from ui import params, reference, stored_results
 from walkfit.errors import WalkfitError
-from walkfit.experiments import PAPER_TABLE2_SCHEDULES, available_peers, race, run_table2
-from walkfit.experiments.figures import heatmap_t0_c, t0_c_grid, table2_boxes
-from walkfit.fitting.objective import WalkObjective
-from walkfit.fitting.schedules import SCHEDULES
-from walkfit.mocap.cmu import DEFAULT_STYLES
-from walkfit.plotting import fitting as fitplots
+from walkfit.experiments import (
+    PAPER_TABLE2_SCHEDULES,
+    anytime_curves,
+    available_peers,
+    best_known_values,
+    run_race,
+    run_table2,
+    t0_c_grid,
+    time_curves,
+    time_to_target,
+)
+from walkfit.fitting import SCHEDULES, WalkObjective
+from walkfit.mocap import DEFAULT_STYLES
+from walkfit.plotting import heatmap_t0_c, peers_figure, race_figure, table2_boxes
 
 TABLE2_KEY, GRID_KEY, RACE_KEY = "_wf_table2", "_wf_t0c", "_wf_race"
 #: The short race's budgets: a method that takes its budget up front (the paper's annealing, whose
@@ -59,7 +67,7 @@ with tab_peers:
         peers_table, peers_runs, peers_record = stored_peers
         st.dataframe(stored_results.plain_table(peers_table), hide_index=True, width="stretch",
                      key="stored_peers")
-        st.plotly_chart(fitplots.peers_figure(peers_runs), key="stored_peers_chart", width="stretch")
+        st.plotly_chart(peers_figure(peers_runs), key="stored_peers_chart", width="stretch")
         st.caption(stored_results.measured(peers_record) + f" {peers_record['settings']['seeds']} seeds, "
                    f"{peers_record['settings']['budget']} evaluations per run. The short race below runs "
                    "these methods on the current reference walk.")
@@ -76,7 +84,7 @@ with tab_race:
         curves, timed, race_settings = stored_race
         shown = st.multiselect("Clips", race_settings["clips"], default=race_settings["clips"][:2],
                                key="race_clips", **params.BOUND)
-        st.plotly_chart(fitplots.race_figure(curves if x_column == "evaluations" else timed, x=x_column,
+        st.plotly_chart(race_figure(curves if x_column == "evaluations" else timed, x=x_column,
                                              clips=shown), key="race_stored_chart", width="stretch")
         st.caption(stored_results.race_measured(race_settings)
                    + f" {race_settings['seeds']} seeds, budgets up to {race_settings['max_budget']:,} "
@@ -191,7 +199,7 @@ with st.form("race_form"):
 if go_race and methods:
     bar, progress = progress_bar("Race runs")
     try:
-        st.session_state[RACE_KEY] = race.run_race([ref], methods=methods, seeds=race_seeds,
+        st.session_state[RACE_KEY] = run_race([ref], methods=methods, seeds=race_seeds,
                                                    max_budget=max_budget, budgets=SHORT_RACE_BUDGETS,
                                                    progress=progress)
     except WalkfitError as err:
@@ -199,10 +207,10 @@ if go_race and methods:
     bar.empty()
 short = st.session_state.get(RACE_KEY)
 if short is not None:
-    best = race.best_known_values(short)
-    frame = race.anytime_curves(short, best) if x_column == "evaluations" else race.time_curves(short, best)
-    st.plotly_chart(fitplots.race_figure(frame, x=x_column), key="race_short_chart", width="stretch")
-    st.dataframe(stored_results.plain_table(race.time_to_target(short, best)), hide_index=True,
+    best = best_known_values(short)
+    frame = anytime_curves(short, best) if x_column == "evaluations" else time_curves(short, best)
+    st.plotly_chart(race_figure(frame, x=x_column), key="race_short_chart", width="stretch")
+    st.dataframe(stored_results.plain_table(time_to_target(short, best)), hide_index=True,
                  width="stretch")
     n_methods, n_seeds = len(short.settings["methods"]), short.settings["seeds"]
     st.caption(f"{n_methods} method{'s' * (n_methods != 1)} × {n_seeds} seed{'s' * (n_seeds != 1)} "

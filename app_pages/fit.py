@@ -5,13 +5,27 @@ import time
 import streamlit as st
 
 from ui import charts, fit_views, params, presentation, reference
-from walkfit.extensions import ModelSpec
-from walkfit.fitting import SCHEDULES, anneal, anneal_schedules, calibrate_c, fit_least_squares
-from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_SCHEDULE, DEFAULT_T0
-from walkfit.fitting.least_squares import DEFAULT_MAX_NFEV
-from walkfit.fitting.objective import WalkObjective
-from walkfit.plotting import fitting as fitplots
-from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS
+from walkfit.fitting import (
+    DEFAULT_C,
+    DEFAULT_ITERATIONS,
+    DEFAULT_MAX_NFEV,
+    DEFAULT_SCHEDULE,
+    DEFAULT_T0,
+    SCHEDULES,
+    WalkObjective,
+    anneal,
+    anneal_schedules,
+    calibrate_c,
+    fit_least_squares,
+)
+from walkfit.plotting import (
+    COMPARE_LAYOUTS,
+    attribute_comparison_figure,
+    joint_group_error_figure,
+    objective_figure,
+    runs_figure,
+)
+from walkfit.walk import ModelSpec
 
 RESULT_KEY = "_wf_fit_result"   # the run shown in detail (a FitRecord)
 BOOK_KEY = "_wf_fit_runs"       # the session's runs (a RunBook)
@@ -153,7 +167,7 @@ def runs_view(runs, group):
         view = st.session_state["fit_view"]
     if view == VIEWS[1]:
         by_schedule = {r.result.settings["schedule"]: r for r in group}
-        fig = fitplots.runs_figure({name: r.curve() for name, r in by_schedule.items()},
+        fig = runs_figure({name: r.curve() for name, r in by_schedule.items()},
                                    temperatures={name: r.result.trace["temperature"].to_numpy()
                                                  for name, r in by_schedule.items()},
                                    marks={name: fit_views.convergence_iteration(r)
@@ -162,7 +176,7 @@ def runs_view(runs, group):
         fig.update_layout(title=f"The four schedules from one start, {group[0].label.split(', ', 2)[-1]}",
                           height=420)
     else:
-        fig = fitplots.runs_figure({r.label: r.curve() for r in runs}, uirevision="fit-runs")
+        fig = runs_figure({r.label: r.curve() for r in runs}, uirevision="fit-runs")
         fig.update_layout(height=420)
     st.plotly_chart(presentation.scaled(fig), key="fit_runs_chart", width="stretch")
     if group:
@@ -258,7 +272,7 @@ if record is not None:
                       value=result.nit - 1, key=f"replay_{record.number}",
                       help="-1 is the start (the default attributes).")
         st.caption(fit_views.iteration_caption(result, k, model))
-        st.plotly_chart(presentation.scaled(fitplots.objective_figure(
+        st.plotly_chart(presentation.scaled(objective_figure(
             trace["current"].to_numpy(), trace["best"].to_numpy(), trace["temperature"].to_numpy(),
             iteration=max(k, 0), local_search_end=result.n_local)),
             key="fit_objective_chart", width="stretch")
@@ -273,14 +287,14 @@ if record is not None:
                               key="fit_skeletons_chart")
         col_err, col_attr = st.columns(2)
         with col_err:
-            st.plotly_chart(presentation.scaled(fitplots.joint_group_error_figure(
+            st.plotly_chart(presentation.scaled(joint_group_error_figure(
                 objective.rms_cm(x_k).drop("all").to_dict(),
                 compare=objective.rms_cm(default_x).drop("all").to_dict(),
                 labels=(f"iteration {k}", "default attributes"), unit="RMS error (cm)")),
                 key="fit_error_chart", width="stretch")
         with col_attr:
             hidden = None if ref.hidden_vector is None else model.search_vector(ref.hidden_vector)
-            st.plotly_chart(presentation.scaled(fitplots.attribute_comparison_figure(
+            st.plotly_chart(presentation.scaled(attribute_comparison_figure(
                 model.names, x_k, default_x, objective.lower, objective.upper, hidden=hidden,
                 units=fit_views.vector_units(model))), key="fit_attributes_chart", width="stretch")
 

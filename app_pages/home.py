@@ -2,7 +2,7 @@
 import streamlit as st
 
 from ui import charts, presentation, reference
-from walkfit.plotting import skeleton3d
+from walkfit.plotting import MOCAP_COLOUR, skeleton_animation
 
 st.title("walkfit: fitting a procedural walk to motion capture")
 st.markdown(
@@ -54,26 +54,26 @@ st.graphviz_chart(
 presentation.in_the_code(
     "In the code, each step is one part of the `walkfit` library, to read beside the paper "
     "(`docs/ARCHITECTURE.md` lists every concept's file and function):\n\n"
-    "* a clip by name: `walkfit.clips.resolve_clip`; reading it: `walkfit.mocap.load_motion`;\n"
-    "* retargeting to LOA1: `walkfit.mocap.retarget.retarget_to_loa1`;\n"
-    "* key frames K1 K2 K3 (Fig. 1) and the phase frames: `walkfit.mocap.keyframes.detect_gait_events`, "
-    "`walkfit.mocap.keyframes.cut_cycle`; the whole clip to a reference walk: "
+    "* a clip by name: `walkfit.mocap.resolve_clip`; reading it: `walkfit.mocap.load_motion`;\n"
+    "* retargeting to LOA1: `walkfit.mocap.retarget_to_loa1`;\n"
+    "* key frames K1 K2 K3 (Fig. 1) and the phase frames: `walkfit.mocap.detect_gait_events`, "
+    "`walkfit.mocap.cut_cycle`; the whole clip to a reference walk: "
     "`walkfit.mocap.reference_from_motion`;\n"
-    "* the procedural walk of the 13 attributes (Table 1): the reference model `walkfit.walk_model`, "
-    "one function per rule (`walkfit.walk_model.frame_pose` poses one frame), computed fast by "
-    "`walkfit.generator.generate_positions`;\n"
-    "* the objective f (eq. 1-2): `walkfit.fitting.objective.WalkObjective`;\n"
-    "* hill climbing (Fig. 2): `walkfit.fitting.hill_climbing.hill_climb`; simulated annealing "
-    "(Fig. 3): `walkfit.fitting.annealing.anneal`, with the cooling schedules (eq. 3-5) of "
-    "`walkfit.fitting.schedules.temperature_schedule`."
+    "* the procedural walk of the 13 attributes (Table 1): the reference model `walkfit.walk._walk_model`, "
+    "one function per rule (`walkfit.walk.frame_pose` poses one frame), computed fast by "
+    "`walkfit.walk.generate_positions`;\n"
+    "* the objective f (eq. 1-2): `walkfit.fitting.WalkObjective`;\n"
+    "* hill climbing (Fig. 2): `walkfit.fitting.hill_climb`; simulated annealing "
+    "(Fig. 3): `walkfit.fitting.anneal`, with the cooling schedules (eq. 3-5) of "
+    "`walkfit.fitting.temperature_schedule`."
 )
 
 reference.render_picker()
 with walker:
     ref = reference.current_reference()
-    charts.skeleton_chart(skeleton3d.skeleton_animation(
+    charts.skeleton_chart(skeleton_animation(
         ref.positions, ref.skeleton.parents, frame_rate=ref.frame_rate, names=[f"reference walk {ref.name}"],
-        colors=[skeleton3d.MOCAP_COLOUR], joint_names=ref.skeleton.names,
+        colors=[MOCAP_COLOUR], joint_names=ref.skeleton.names,
         title="The reference walk: one gait cycle (press ▶ Play)", uirevision="home-3d", as_dict=True),
         key="home_3d")
 

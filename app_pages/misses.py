@@ -2,11 +2,16 @@
 import streamlit as st
 
 from ui import charts, misses, params, presentation, reference
-from walkfit.diagnosis import diagnose
-from walkfit.extensions import EXTENSIONS, PAPER_MODEL, ModelSpec
-from walkfit.generator import generate_positions
-from walkfit.plotting import diagnosis as figures
-from walkfit.plotting.skeleton3d import COMPARE_LAYOUTS, compare_walks
+from walkfit.fitting import diagnose
+from walkfit.plotting import (
+    COMPARE_LAYOUTS,
+    compare_walks,
+    drops_figure,
+    error_parts_figure,
+    error_strip_figure,
+    offsets_figure,
+)
+from walkfit.walk import EXTENSIONS, PAPER_MODEL, ModelSpec, generate_positions
 
 st.title("What the model misses")
 st.caption("What is left after the paper's best fit is what the walk model cannot do; tick an "
@@ -66,12 +71,12 @@ if exact:
     st.success("Nothing left to explain: every joint of the fitted walk is where the reference's is "
                "(RMS error below a micrometre), so there is no residual to split or rank.")
 else:
-    charts.show(figures.error_parts_figure(tables), key="misses_parts")
+    charts.show(error_parts_figure(tables), key="misses_parts")
     st.caption("Each bar is one group's squared RMS error: the constant part squared (solid) under the "
                "varying part squared (light); the label is the RMS in cm. Wrists and ankles weigh double "
                "in the objective.")
-    charts.show(figures.offsets_figure(diagnosis.joint_table()), key="misses_offsets")
-    charts.show(figures.error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
+    charts.show(offsets_figure(diagnosis.joint_table()), key="misses_offsets")
+    charts.show(error_strip_figure(diagnosis.distances(), key_frames=ref.key_frames),
                     key="misses_strip")
 
 positions, _ = generate_positions(full, ref.phase_frames, ref.skeleton)
@@ -87,6 +92,6 @@ charts.skeleton_chart(compare_walks(positions, ref.positions, ref.skeleton.paren
 
 rest = misses.ranked_drops(ref, ref.fingerprint, tuple(x), model.extensions)
 if len(rest) and not exact:
-    charts.show(figures.drops_figure(rest, fun, title="What each extension not ticked would lower the "
+    charts.show(drops_figure(rest, fun, title="What each extension not ticked would lower the "
                                                           "objective by (first order)"),
                     key="misses_drops")

@@ -5,8 +5,8 @@ import streamlit as st
 
 from ui import charts, misses, params, reference
 from walkfit.errors import WalkfitError
-from walkfit.mocap.keyframes import CYCLE_KEYS, cycle_from_key_frames, foot_curves
-from walkfit.plotting import skeleton3d, walk2d
+from walkfit.mocap import CYCLE_KEYS, cycle_from_key_frames, foot_curves
+from walkfit.plotting import MOCAP_COLOUR, foot_events_figure, side_by_side_offsets, skeleton_animation
 
 st.title("Mocap and key frames")
 st.markdown(
@@ -33,12 +33,12 @@ if ref.motion is not None:
     recorded = ref.motion.positions()
     layout = st.segmented_control("Show the two skeletons", ["overlaid", "side by side"], default="overlaid",
                                   required=True, key="mocap_layout", **params.BOUND)
-    fig3d = skeleton3d.skeleton_animation(
+    fig3d = skeleton_animation(
         [recorded, ref.positions], [ref.motion.skeleton.parents, parents], frame_rate=ref.frame_rate,
         names=[f"recorded skeleton ({ref.motion.skeleton.n_joints} joints)",
                "LOA1 joints at the recorded positions (21 joints)"],
-        colors=["#7f7f7f", skeleton3d.MOCAP_COLOUR], title="One gait cycle of the clip (as Fig. 7)",
-        offsets=skeleton3d.side_by_side_offsets(2, 1.3, axis="z") if layout == "side by side" else None,
+        colors=["#7f7f7f", MOCAP_COLOUR], title="One gait cycle of the clip (as Fig. 7)",
+        offsets=side_by_side_offsets(2, 1.3, axis="z") if layout == "side by side" else None,
         uirevision=f"mocap-3d-{layout}")
     gap = misses.target_gap(ref, ref.fingerprint)
     st.caption("Grey: the recorded skeleton as captured; blue: LOA1's 21 joints at the positions of the "
@@ -51,9 +51,9 @@ if ref.motion is not None:
                "follow the recorded neck exactly, so fitting against it would only add that error "
                "(docs/RESULTS.md, \"What the fit compares against\").")
 else:
-    fig3d = skeleton3d.skeleton_animation(ref.positions, parents, frame_rate=ref.frame_rate,
+    fig3d = skeleton_animation(ref.positions, parents, frame_rate=ref.frame_rate,
                                           names=[f"LOA1 reference {ref.name}"],
-                                          colors=[skeleton3d.MOCAP_COLOUR],
+                                          colors=[MOCAP_COLOUR],
                                           joint_names=ref.skeleton.names, uirevision="mocap-3d")
     st.caption("The synthetic target has no recorded clip behind it: it is already an LOA1 walk. "
                "Pick a CMU clip on the Home page to see a recorded skeleton retargeted.")
@@ -85,7 +85,7 @@ else:
 
 curves = foot_curves(ref.positions, ref.frame_rate)
 height, speed = curves["ankle_height"], curves["toe_speed"]
-fig = walk2d.foot_events_figure(curves["time"], height["left"], height["right"], speed["left"],
+fig = foot_events_figure(curves["time"], height["left"], height["right"], speed["left"],
                                 speed["right"], {k: [min(v, F - 1)] for k, v in kf.items()},
                                 title="Ankle height and toe speed of the cycle, key frames marked",
                                 uirevision="mocap-events")

@@ -2,9 +2,8 @@
 import streamlit as st
 
 from ui import annealing_steps, charts, params, presentation, reference
-from walkfit.fitting.annealing import DEFAULT_SCHEDULE
-from walkfit.fitting.schedules import SCHEDULES, temperature_schedule
-from walkfit.plotting import fitting as fitplots
+from walkfit.fitting import DEFAULT_SCHEDULE, SCHEDULES, acceptance_probability, temperature_schedule
+from walkfit.plotting import acceptance_figure, schedules_figure
 
 st.title("Cooling schedules")
 st.markdown(
@@ -15,9 +14,9 @@ st.markdown(
     "almost never when T is near 0 (the search settles). The *cooling schedule* is the shape of "
     "that fall."
 )
-presentation.in_the_code("`walkfit.fitting.schedules.temperature_schedule` (the paper's eq. 3-5 and "
-           "walkfit's tanh), `walkfit.fitting.annealing.acceptance_probability` (the probability) and "
-           "`walkfit.fitting.annealing.anneal` (the search, the paper's Fig. 3).")
+presentation.in_the_code("`walkfit.fitting.temperature_schedule` (the paper's eq. 3-5 and "
+           "walkfit's tanh), `walkfit.fitting.acceptance_probability` (the probability) and "
+           "`walkfit.fitting.anneal` (the search, the paper's Fig. 3).")
 params.share_caption()
 
 col_t0, col_n = st.columns(2)
@@ -27,7 +26,7 @@ t0 = col_t0.slider("Start temperature T0", min_value=1.0, max_value=1000.0, valu
 n = col_n.slider("Iterations n", min_value=10, max_value=3000, value=1000, step=10, key="n",
                  help="The schedule reaches T = 0 at iteration n − 1.", **params.BOUND)
 temps = {name: temperature_schedule(name, t0, n) for name in SCHEDULES}
-charts.show(fitplots.schedules_figure(temps), key="schedules_chart")
+charts.show(schedules_figure(temps), key="schedules_chart")
 st.page_link("app_pages/fit.py", label="Their effect on a fit: Compare the four schedules on the Fit page", icon=":material/compare_arrows:")  # noqa: E501
 st.markdown(
     "* **linear**: T falls by the same amount every iteration.\n"
@@ -44,17 +43,17 @@ st.markdown(
     "the same worse neighbour is accepted less often; with a smaller C the search wanders more. "
     "T0 and C act together: only the ratio C/T matters, so doubling both changes nothing. "
     "walkfit's objective is in square metres, not the paper's units, so the paper's C = 2000 is a "
-    "starting point only (the Fit page can calibrate C: `walkfit.fitting.calibration.calibrate_c`)."
+    "starting point only (the Fit page can calibrate C: `walkfit.fitting.calibrate_c`)."
 )
 col_de, col_c = st.columns(2)
 delta_e = col_de.number_input("ΔE: how much worse the neighbour is", min_value=1e-6, max_value=10.0,
                               value=0.1, step=0.01, format="%.4f", key="delta_e", **params.BOUND)
 c = col_c.number_input("C (probability suppress)", min_value=0.01, max_value=1e7, value=2000.0,
                        step=100.0, key="c", **params.BOUND)
-charts.show(fitplots.acceptance_figure(temps, delta_e, c), key="acceptance_chart")
+charts.show(acceptance_figure(temps, delta_e, c), key="acceptance_chart")
 mid = n // 2
-p_start = float(fitplots.acceptance_probability(delta_e, c, temps["linear"][1] if n > 1 else 0.0))
-p_mid = float(fitplots.acceptance_probability(delta_e, c, temps["linear"][mid]))
+p_start = float(acceptance_probability(delta_e, c, temps["linear"][1] if n > 1 else 0.0))
+p_mid = float(acceptance_probability(delta_e, c, temps["linear"][mid]))
 st.markdown(f"With the linear schedule, a neighbour {delta_e:g} worse is accepted with probability "
             f"**{p_start:.3f}** at the start and **{p_mid:.3f}** halfway (iteration {mid}).")
 
@@ -80,9 +79,9 @@ presentation.explain(
     "u is below the probability.",
     label="How one decision is made")
 presentation.in_the_code(
-    "`walkfit.fitting.neighbours.draw_moves` draws the neighbours (and the draws u) of "
-    "a run from its seed, `walkfit.fitting.annealing.lockstep_iteration` makes one decision, and the "
-    "table below is `walkfit.fitting.decisions.decision_table` of the run's result."
+    "`walkfit.fitting.draw_moves` draws the neighbours (and the draws u) of "
+    "a run from its seed, `walkfit.fitting._annealing.lockstep_iteration` makes one decision, and the "
+    "table below is `walkfit.fitting.decision_table` of the run's result."
 )
 col_sched, col_neighbour, col_seed = st.columns(3)
 with col_sched:

@@ -15,16 +15,12 @@ script imports the ``walkfit`` of the checkout it sits in).
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
 import numpy as np
+from bench_fitting import rate, report
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from bench_fitting import rate, report  # noqa: E402
-
-from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb, synthetic_reference  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb
+from walkfit.mocap import synthetic_reference
 
 
 def trivial(X):

@@ -6,7 +6,7 @@ Prints numbers; never asserts. Usage::
 
 Measures, on a synthetic target (130-frame cycle, 11 sampled frames):
 objective evaluations/s for one vector and for batches of 1, 16, 256 and 1024; the generator alone
-as the objective calls it (:func:`walkfit.generator.generate_root_relative` with the objective's
+as the objective calls it (:func:`walkfit.walk.generate_root_relative` with the objective's
 frames and joints) for the same batches; the objective's own share of one evaluation and of a
 batch of 1024 (timed alternately with the generator); SA iterations/s for one chain and for 20
 chains in lock step; hill-climbing iterations/s.
@@ -16,17 +16,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from walkfit.attributes import NEIGHBOUR_STEPS  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb, synthetic_reference  # noqa: E402
-from walkfit.generator import generate_root_relative  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb
+from walkfit.mocap import synthetic_reference
+from walkfit.walk import (
+    NEIGHBOUR_STEPS,
+    generate_root_relative,
+)
 
 
 def rate(fn, per_call, seconds, windows=3):

@@ -2,10 +2,10 @@
 
 The fitting objective samples every 12th frame of a cycle (about 11 frames) and the joints it
 compares (head, elbows, wrists, ankles, feet, plus the root it subtracts). This script times
-exactly that call of :func:`walkfit.generator.generate_positions`, for one vector at a time (a
+exactly that call of :func:`walkfit.walk.generate_positions`, for one vector at a time (a
 single annealing chain) and for a batch (independent chains or candidate sets), the same two in
-the form the objective uses (:func:`walkfit.generator.generate_root_relative`: root-relative
-(y, z), batch axis last, no world placement), and a full :func:`walkfit.generator.generate_cycle`
+the form the objective uses (:func:`walkfit.walk.generate_root_relative`: root-relative
+(y, z), batch axis last, no world placement), and a full :func:`walkfit.walk.generate_cycle`
 for comparison.
 
     python benchmarks/bench_generator.py [--batch 1024] [--repeat 7]
@@ -19,17 +19,20 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes  # noqa: E402
-from walkfit.generator import generate_cycle, generate_positions, generate_root_relative  # noqa: E402
-from walkfit.skeleton import default_skeleton, limb_lengths  # noqa: E402
+from walkfit.walk import (
+    DEFAULT_PHASE_FRAMES,
+    bounds,
+    default_attributes,
+    default_skeleton,
+    generate_cycle,
+    generate_positions,
+    generate_root_relative,
+    limb_lengths,
+)
 
 OBJECTIVE_JOINTS = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist",
                     "l_ankle", "r_ankle", "l_toe", "r_toe"]

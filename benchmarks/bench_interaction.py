@@ -31,10 +31,9 @@ import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests"))
+from browser_app import CHROMIUM, CHROMIUM_ARGS, VIEWPORT, running_app, wait_idle
 
-from browser_app import CHROMIUM, CHROMIUM_ARGS, VIEWPORT, running_app, wait_idle  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 #: The aims of the issue: median and largest seconds from a control to its picture.
 AIM_MEDIAN, AIM_MAX = 0.3, 0.6
@@ -213,7 +212,6 @@ def playback(browser, url: str) -> dict:
     """Frames drawn per second while Walk attributes' 3-D walk plays, and bare plotly.js's for the
     same figure in the same browser."""
     import plotly
-
     from browser_app import CHART_3D, play_and_count
 
     tab = browser.new_page(viewport=VIEWPORT)

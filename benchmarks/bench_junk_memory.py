@@ -4,8 +4,8 @@ Writes 50 MB of random printable text (seed 0) as ``junk.txt``, ``junk.bvh`` and
 50 MB file whose first 4 KB are 07_01.bvh's real hierarchy followed by the same junk; runs
 ``/usr/bin/time -v python3 -m walkfit inspect FILE`` on each (and on a missing file: the
 interpreter with walkfit imported, the baseline) and prints the peak resident set size. Then, in
-process, the upload path of the app (:func:`walkfit.uploads.classify_upload` and
-:func:`walkfit.uploads.reference_from_upload`) on 19 MB of the same junk, with ``tracemalloc``'s
+process, the upload path of the app (:func:`walkfit.mocap.classify_upload` and
+:func:`walkfit.mocap.reference_from_upload`) on 19 MB of the same junk, with ``tracemalloc``'s
 peak of what it allocates beyond the upload's bytes.
 
 ``python3 benchmarks/bench_junk_memory.py [--mb 50] [--repo CHECKOUT]`` (Debian's ``time`` package provides
@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from walkfit.clips import SHARED_CLIP_FOLDER
+from walkfit.mocap import SHARED_CLIP_FOLDER
 
 REPO = Path(__file__).resolve().parents[1]
 CMU = SHARED_CLIP_FOLDER
@@ -78,7 +78,7 @@ def main(argv=None) -> int:
 
     import walkfit.mocap  # noqa: F401  (imported first: tracemalloc counts the upload only)
     from walkfit.errors import WalkfitError
-    from walkfit.uploads import classify_upload, reference_from_upload
+    from walkfit.mocap import classify_upload, reference_from_upload
 
     upload = junk(19_000_000)
     tracemalloc.start()

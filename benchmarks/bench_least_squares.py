@@ -36,20 +36,18 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import walking_clips
+from walkfit.fitting import WalkObjective, fit_least_squares
+from walkfit.fitting import _least_squares as lsq
+from walkfit.mocap import resolve_clip
 
-from walkfit.clips import resolve_clip  # noqa: E402
-from walkfit.experiments.race import walking_clips  # noqa: E402
-from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
-from walkfit.fitting import least_squares as lsq  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def lm_stage(problem, x0, weight: float) -> None:

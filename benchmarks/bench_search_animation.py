@@ -23,15 +23,10 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import tempfile
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests"))
-sys.path.insert(0, str(REPO))
-
-from browser_app import (  # noqa: E402
+from browser_app import (
     CHART_3D,
     CHROMIUM,
     CHROMIUM_ARGS,
@@ -41,6 +36,8 @@ from browser_app import (  # noqa: E402
     running_app,
     wait_idle,
 )
+
+REPO = Path(__file__).resolve().parents[1]
 
 COUNT = """async ([seconds]) => { const el = document.getElementById('plot'); let frames = 0;
   el.on('plotly_animatingframe', () => { frames += 1; });
@@ -82,9 +79,9 @@ def main(argv=None) -> int:
 
     from conftest import find_cmu_dir
     from ui.fit_views import search_figure
-    from walkfit.clips import resolve_clip
     from walkfit.fitting import WalkObjective, anneal, calibrate_c
-    from walkfit.plotting.search import SNAPSHOT_MS
+    from walkfit.mocap import resolve_clip
+    from walkfit.plotting import SNAPSHOT_MS
 
     clips = find_cmu_dir()
     env = dict(os.environ, PYTHONPATH=str(REPO))

@@ -9,12 +9,9 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
-from pathlib import Path
 
 # run from a checkout without installing: the repository root is the folder above benchmarks/
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 
 def main(argv=None) -> int:
@@ -26,7 +23,7 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
 
-    from walkfit.experiments.table2 import resolve_references, run_table2
+    from walkfit.experiments import resolve_references, run_table2
 
     start = time.perf_counter()
     references = resolve_references(args.clips)

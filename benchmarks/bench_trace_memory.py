@@ -18,7 +18,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 RUN = """
 import resource, sys
-from walkfit.fitting import WalkObjective, anneal, synthetic_reference
+from walkfit.fitting import WalkObjective, anneal
+from walkfit.mocap import synthetic_reference
 f = WalkObjective(synthetic_reference(seed=0))
 r = anneal(f, f.default_vector(), iterations=int(sys.argv[1]), seed=0)
 r.convergence(); r.convergence(truncate=True)

@@ -70,9 +70,9 @@ def measure(tree: Path, seconds: float) -> dict:
 _WORKLOAD = """
 import sys
 import numpy as np
-from walkfit.attributes import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
-from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
-from walkfit.skeleton import default_skeleton, limb_lengths
+from walkfit.walk import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
+from walkfit.walk import generate_cycle, generate_positions, generate_root_relative
+from walkfit.walk import default_skeleton, limb_lengths
 sk = default_skeleton()
 joints = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist", "l_ankle",
           "r_ankle", "l_toe", "r_toe"]

@@ -1,7 +1,7 @@
 """The ablation table: every walking clip fitted by the paper's model, by the paper's model plus
 each extension alone, by the paper's model plus all of them, and plus the kept ones.
 
-For each clip (``walkfit.mocap.cmu.WALKING_TRIALS``, read from ``../shared/mocap/cmu``) and model,
+For each clip (``walkfit.mocap.WALKING_TRIALS``, read from ``../shared/mocap/cmu``) and model,
 the best objective (eq. 1-2, ``walkfit.fitting.WalkObjective`` with ``model=``, the continuous
 reach) by the strongest method, confirmed by another:
 
@@ -26,8 +26,8 @@ same clip are kept, and seed the starts of the models run now).
 ``docs/RESULTS.md`` (the ablation, with each row's command, and the targets of issue 13); with
 ``--diagnose`` also what is left of the kept model's fit of each of ``--clips``: per joint group,
 the RMS over every frame of the cycle split into its constant and varying parts, the signed mean
-error of each joint (``walkfit.diagnosis.diagnose``), and what each candidate rule not in the
-model would still lower the objective by to first order (``walkfit.diagnosis.first_order_drops``).
+error of each joint (``walkfit.fitting.diagnose``), and what each candidate rule not in the
+model would still lower the objective by to first order (``walkfit.fitting.first_order_drops``).
 
 Usage::
 
@@ -48,17 +48,19 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import (
+    git_commit,
+    markdown_table,
+)
+from walkfit.fitting import AXES, WalkObjective, anneal_chains, diagnose, first_order_drops, fit_least_squares
+from walkfit.mocap import (
+    WALKING_TRIALS,
+    random_hidden_vector,
+    resolve_clip,
+)
+from walkfit.walk import EXTENSIONS, KEPT_EXTENSIONS, ModelSpec
 
-from walkfit.clips import resolve_clip  # noqa: E402
-from walkfit.diagnosis import AXES, diagnose, first_order_drops  # noqa: E402
-from walkfit.experiments.stored import git_commit  # noqa: E402
-from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.extensions import EXTENSIONS, KEPT_EXTENSIONS, ModelSpec  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_chains, fit_least_squares  # noqa: E402
-from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
-from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 #: The models of the table, by name: the paper's, each extension alone, all, the kept ones.
 EXTENSION_NAMES = tuple(e.name for e in EXTENSIONS)

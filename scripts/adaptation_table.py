@@ -2,16 +2,16 @@
 
 For the same-performer CMU clips (07_01, 07_05, 07_12; 08_01, 08_04, 08_07):
 
-1. the gait rule's data and fit (:func:`walkfit.experiments.adaptation.rule_data`,
-   :func:`walkfit.adaptation.fit_gait_rule` on every speed clip and without each performer);
-2. the rule checked leave-one-performer-out (:func:`walkfit.experiments.adaptation.rule_check`);
+1. the gait rule's data and fit (:func:`walkfit.experiments.rule_data`,
+   :func:`walkfit.directing.fit_gait_rule` on every speed clip and without each performer);
+2. the rule checked leave-one-performer-out (:func:`walkfit.experiments.rule_check`);
 3. on every ordered same-performer pair, for both models (the paper's, and every extension) and
    both requests (the target's speed; its speed and step), the objective (eq. 1-2, m^2) of the
    adapted walk and the baselines (a)-(d) against the target recording
-   (:func:`walkfit.experiments.adaptation.adaptation_table`);
+   (:func:`walkfit.experiments.adaptation_table`);
 4. the RMS per joint group (cm) of each, for the request of speed and step;
 5. for the pairs with 08_07, what the adapted walk misses next to the floor
-   (:func:`walkfit.experiments.adaptation.style_diagnosis`).
+   (:func:`walkfit.experiments.style_diagnosis`).
 
 Fits: least squares from the default attributes, 1500 evaluations (paper's model) or 3000
 (extended), seed 0. About two minutes on one core.
@@ -27,21 +27,21 @@ from pathlib import Path
 
 import pandas as pd
 
-from walkfit.adaptation import DEFAULT_RULE, fit_gait_rule, walk_gait
-from walkfit.clips import default_clip_folders, resolve_clip
-from walkfit.experiments.adaptation import (
+from walkfit.directing import DEFAULT_RULE, fit_gait_rule, walk_gait
+from walkfit.experiments import (
     CANDIDATES,
     MODELS,
     REQUESTS,
     SAME_PERFORMER_CLIPS,
     SPEED_CLIPS,
     adaptation_table,
+    markdown_table,
     rule_check,
     rule_data,
     style_diagnosis,
 )
-from walkfit.experiments.table2 import markdown_table
-from walkfit.fitting.objective import GROUPS
+from walkfit.fitting import GROUPS
+from walkfit.mocap import default_clip_folders, resolve_clip
 
 SHORT = {"adapted": "adapted", CANDIDATES[1]: "(a)", CANDIDATES[2]: "(b)", CANDIDATES[3]: "(c)",
          CANDIDATES[4]: "(d) floor"}

@@ -25,13 +25,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import markdown_table
+from walkfit.fitting import DEFAULT_C, DEFAULT_T0, WalkObjective, anneal_schedules, calibrate_c
+from walkfit.mocap import SHARED_CLIP_FOLDER, resolve_clips
 
-from walkfit.clips import SHARED_CLIP_FOLDER, resolve_clips  # noqa: E402
-from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_schedules, calibrate_c  # noqa: E402
-from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def annealing_gain(result) -> float:

@@ -1,4 +1,4 @@
-"""How real walkers swing their arms: the data behind ``walkfit.generator.ARM_CENTRE_DEG``.
+"""How real walkers swing their arms: the data behind ``walkfit.walk.ARM_CENTRE_DEG``.
 
 For every walking clip found (one file per trial: the ``.bvh`` when there is one, else the
 ``.amc``), the reference cycle (:func:`walkfit.mocap.load_reference`) gives each upper arm's
@@ -21,11 +21,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.mocap import (
+    WALKING_TRIALS,
+    load_reference,
+)
 
-from walkfit.mocap import load_reference  # noqa: E402
-from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def sagittal_angle(v: np.ndarray) -> np.ndarray:

@@ -1,7 +1,7 @@
 """The best-known objective of every walking clip, by the strongest method, confirmed by the others.
 
 For each walking clip of the clip folder (every BVH and AMC trial but the stylised 131_* ones,
-:func:`walkfit.experiments.race.walking_clips`): the least-squares fit
+:func:`walkfit.experiments.walking_clips`): the least-squares fit
 (:func:`walkfit.fitting.fit_least_squares`, the strongest method of the race in
 ``docs/RESULTS.md``) from ``--starts`` starts (the default attributes, then random reachable vectors
 within 4 neighour ranges of them), each with ``--evaluations`` evaluations (restarts included).
@@ -28,14 +28,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import walking_clips
+from walkfit.fitting import WalkObjective, fit_least_squares
+from walkfit.mocap import (
+    load_clip,
+    locate_clip,
+    random_hidden_vector,
+)
+from walkfit.walk import VECTOR_NAMES
 
-from walkfit.attributes import VECTOR_NAMES  # noqa: E402
-from walkfit.clips import load_clip, locate_clip  # noqa: E402
-from walkfit.experiments.race import walking_clips  # noqa: E402
-from walkfit.fitting import WalkObjective, fit_least_squares  # noqa: E402
-from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 START_SPREAD = 4.0
 

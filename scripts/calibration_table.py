@@ -19,19 +19,16 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import markdown_table
+from walkfit.fitting import DEFAULT_C, DEFAULT_T0, WalkObjective, anneal_chains, calibrate_c
+from walkfit.mocap import STYLE_OF_TRIAL, load_reference, synthetic_reference
 
-from walkfit.experiments.table2 import STYLE_OF_TRIAL, markdown_table  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_chains, calibrate_c, synthetic_reference  # noqa: E402
-from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0  # noqa: E402
-from walkfit.mocap import load_reference  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def targets(cmu_dir: Path, synthetic_seeds) -> list:

@@ -9,7 +9,7 @@ names end in ``wall`` (seconds, which differ from run to run). Exit code 0 when 
 is identical, 1 otherwise (the first differing rows are printed).
 
 Both runs read the clips from the same folder (``--clip-dir``, default the first of
-:func:`walkfit.clips.default_clip_folders`), given to each as ``$WALKFIT_MOCAP_DIR``: a temporary
+:func:`walkfit.mocap.default_clip_folders`), given to each as ``$WALKFIT_MOCAP_DIR``: a temporary
 worktree has no ``../shared`` beside it.
 """
 from __future__ import annotations
@@ -61,7 +61,7 @@ def main(argv=None) -> int:
     parser.add_argument("new", nargs="?", help="the other commit (default: this working tree)")
     parser.add_argument("--clip-dir", type=Path, help="folder of the CMU clips for both runs")
     args = parser.parse_args(argv)
-    from walkfit.clips import default_clip_folders
+    from walkfit.mocap import default_clip_folders
 
     clip_dir = args.clip_dir or next(iter(default_clip_folders()), None)
     if clip_dir is None:

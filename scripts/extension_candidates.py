@@ -1,10 +1,10 @@
 """Which extensions pay: candidate rules tried on every walking clip, chosen by forward selection.
 
-This is the measurement that chose walkfit's extensions (``walkfit.extensions``). Each candidate
+This is the measurement that chose walkfit's extensions (``walkfit.walk._extensions``). Each candidate
 rule is tried here as a quick, vectorised *approximation*: a change applied to the paper's walk
-(``walkfit.generator.generate_positions``) after it is generated, not a rule inside the model.
+(``walkfit.walk.generate_positions``) after it is generated, not a rule inside the model.
 The rules that paid were then written into the readable model and the kernel exactly
-(``walkfit.walk_model``, ``docs/WALK_GENERATOR.md``, "Extensions") and measured again with the
+(``walkfit.walk._walk_model``, ``docs/WALK_GENERATOR.md``, "Extensions") and measured again with the
 real objective (``scripts/ablation.py``, ``docs/RESULTS.md``); the others were left out.
 
 Candidates (components; the paper's walk at the neutral values):
@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from multiprocessing import Pool
 from pathlib import Path
@@ -56,19 +55,26 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import least_squares
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.fitting import DEFAULT_WEIGHTS, GROUP_JOINTS, WalkObjective, anneal_chains, hill_climb
+from walkfit.mocap import (
+    WALKING_TRIALS,
+    random_hidden_vector,
+    resolve_clip,
+)
+from walkfit.walk import (
+    ARM_CENTRE_DEG,
+    EASE_LIMITS,
+    ELBOW_GAIN,
+    ELBOW_REST_DEG,
+    NEIGHBOUR_STEPS,
+    VECTOR_NAMES,
+    bounds,
+    generate_positions,
+    limb_lengths,
+)
+from walkfit.walk import _walk_kernel as kernel
 
-from walkfit import _walk_kernel as kernel  # noqa: E402
-from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES, bounds  # noqa: E402
-from walkfit.clips import resolve_clip  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_chains, hill_climb  # noqa: E402
-from walkfit.fitting.objective import DEFAULT_WEIGHTS, GROUP_JOINTS  # noqa: E402
-from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
-from walkfit.generator import generate_positions  # noqa: E402
-from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
-from walkfit.skeleton import limb_lengths  # noqa: E402
-from walkfit.walk_model import ARM_CENTRE_DEG, EASE_LIMITS, ELBOW_GAIN, ELBOW_REST_DEG  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 DEG = np.pi / 180
 #: component: (neutral, lower, upper, neighbour step)

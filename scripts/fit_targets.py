@@ -20,23 +20,27 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import sys
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import markdown_table
+from walkfit.fitting import (
+    GROUP_JOINTS,
+    GROUPS,
+    WalkObjective,
+    fit_least_squares,
+)
+from walkfit.mocap import (
+    WALKING_TRIALS,
+    random_hidden_vector,
+    resolve_clip,
+    retarget_to_loa1,
+)
 
-from walkfit.clips import resolve_clip  # noqa: E402
-from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.fitting import GROUPS, WalkObjective, fit_least_squares  # noqa: E402
-from walkfit.fitting.objective import GROUP_JOINTS  # noqa: E402
-from walkfit.fitting.synthetic import random_hidden_vector  # noqa: E402
-from walkfit.mocap import retarget_to_loa1  # noqa: E402
-from walkfit.mocap.cmu import WALKING_TRIALS  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def best_fit(objective: WalkObjective, starts: int, evaluations: int, seed: int) -> np.ndarray:

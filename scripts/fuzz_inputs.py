@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from walkfit.clips import SHARED_CLIP_FOLDER
+from walkfit.mocap import SHARED_CLIP_FOLDER
 
 #: The sample BVH clips walkfit ships, and ASF/AMC pairs of the CMU folder.
 BVH_CLIPS = ("07_01", "07_05", "07_12", "08_07")
@@ -176,8 +176,7 @@ def _alarm(signum, frame):
 def run_case(case: Case):
     """(outcome, seconds, reference walk or None) of one case; see the module docstring."""
     from walkfit.errors import WalkfitError, WalkfitWarning
-    from walkfit.mocap import read_asf
-    from walkfit.mocap.loading import load_motion, reference_from_motion
+    from walkfit.mocap import load_motion, read_asf, reference_from_motion
 
     previous = signal.signal(signal.SIGALRM, _alarm)
     signal.alarm(CASE_SECONDS)

@@ -18,7 +18,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from walkfit.clips import SHARED_CLIP_FOLDER
+from walkfit.mocap import SHARED_CLIP_FOLDER
 
 REPO = Path(__file__).resolve().parents[1]
 CMU = SHARED_CLIP_FOLDER

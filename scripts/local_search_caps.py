@@ -15,18 +15,16 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import markdown_table
+from walkfit.fitting import WalkObjective, anneal_chains
+from walkfit.mocap import load_reference
 
-from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_chains  # noqa: E402
-from walkfit.mocap import load_reference  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None) -> int:

@@ -5,10 +5,10 @@ paper's simulated annealing with ``walkfit fit``'s defaults, seed 0), walked at 
 its own skeleton. Then, for every ordered pair of recordings of one performer among the CMU
 walking clips (07_01, 07_05, 07_12; 08_01, 08_04, 08_07): the source is fitted by least squares
 (the paper's model, 1500 evaluations, or all seven extensions, 3000), directed to the target's
-speed on the target's skeleton (:func:`walkfit.adaptation.adapt_walk`), and walked for
-``--cycles`` cycles (:func:`walkfit.many_steps.directed_walk`). Each walk is walked once as it is
-and once with its swing cleaned (:func:`walkfit.many_steps.clean_swing`). Prints
-:func:`walkfit.many_steps.check_walk`'s measurements of both, and the objective (eq. 1-2) of
+speed on the target's skeleton (:func:`walkfit.directing.adapt_walk`), and walked for
+``--cycles`` cycles (:func:`walkfit.directing.directed_walk`). Each walk is walked once as it is
+and once with its swing cleaned (:func:`walkfit.directing.clean_swing`). Prints
+:func:`walkfit.directing.check_walk`'s measurements of both, and the objective (eq. 1-2) of
 each against the clip or the target:
 
 * slide: the stance foot's largest horizontal speed over its stance frames (cm/s);
@@ -33,14 +33,19 @@ from pathlib import Path
 
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.directing import (
+    WalkRequest,
+    adapt_walk,
+    cleaning_checks,
+    directed_walk_checks,
+    performer_recordings,
+    walk_gait,
+)
+from walkfit.fitting import WalkObjective, anneal, fit_least_squares
+from walkfit.mocap import resolve_clip
+from walkfit.walk import ModelSpec
 
-from walkfit.adaptation import WalkRequest, adapt_walk, walk_gait  # noqa: E402
-from walkfit.clips import resolve_clip  # noqa: E402
-from walkfit.extensions import ModelSpec  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal, fit_least_squares  # noqa: E402
-from walkfit.many_steps import cleaning_checks, directed_walk_checks, performer_recordings  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 #: The models and the least-squares budget each is fitted with (issue 21's measurement).
 MODELS = {"paper": (ModelSpec(), 1500), "all": (ModelSpec("all"), 3000)}

@@ -7,19 +7,19 @@
 Each prints Markdown tables, once with walkfit's Table 2 settings (C calibrated per clip, the
 'mixed' neighbour) and once with the paper's literal ones (C = 2000, the one-attribute
 neighbour). Every run anneals 1000 iterations with the power schedule at T0 = 400 from the
-default attributes; seeds are the master seeds 0..N-1 of :mod:`walkfit.experiments.figures`
+default attributes; seeds are the master seeds 0..N-1 of :func:`walkfit.experiments.derive_seed`
 (medians over them).
 
-* ``fig9``: :func:`~walkfit.experiments.figures.c_runs` without local search for C = 200, 2000,
+* ``fig9``: :func:`~walkfit.experiments._c_runs` without local search for C = 200, 2000,
   the calibrated C and 20000: final objective, uphill moves accepted, how far the curve climbs in
   all (the sum of its rises, m²) and the convergence point (relative tolerance 0.2 %, 200
   iterations; the window may run past the end, and how many runs converge with it inside).
-* ``fig10``: :func:`~walkfit.experiments.figures.local_search_runs`: the local search's length and
+* ``fig10``: :func:`~walkfit.experiments._local_search_runs`: the local search's length and
   the value where it ends, the final objective and the convergence point, with and without it.
-* ``fig12``: :func:`~walkfit.experiments.figures.fitted_walk_measures` for the default attributes,
+* ``fig12``: :func:`~walkfit.experiments._fitted_walk_measures` for the default attributes,
   the seed-0 fit with local search under each setting and the best known vector of
   ``data/best_known.json``; the figure itself is
-  :func:`~walkfit.experiments.figures.fig12_fitted_walk` (``--html DIR`` writes it per clip).
+  :func:`~walkfit.experiments._fig12_fitted_walk` (``--html DIR`` writes it per clip).
 """
 from __future__ import annotations
 
@@ -31,18 +31,20 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-
-from walkfit.attributes import VECTOR_NAMES  # noqa: E402
-from walkfit.experiments import figures  # noqa: E402
-from walkfit.experiments.table2 import (  # noqa: E402
+from walkfit.experiments import (
+    c_runs,
     calibrated_c,
     convergence_point,
+    fitted_walk_measures,
+    local_search_runs,
     markdown_table,
     resolve_references,
 )
-from walkfit.fitting import WalkObjective, anneal  # noqa: E402
+from walkfit.fitting import WalkObjective, anneal
+from walkfit.plotting import fig12_fitted_walk
+from walkfit.walk import VECTOR_NAMES
+
+REPO = Path(__file__).resolve().parents[1]
 
 #: The two settings every table is printed for: label -> (C or 'auto', neighbour).
 SETTINGS = {"walkfit (calibrated C, mixed)": ("auto", "mixed"),
@@ -83,7 +85,7 @@ def fig9(references, seeds) -> pd.DataFrame:
             calibrated = _c_of("auto", ref, neighbour)
             cs = sorted((200.0, 2000.0, calibrated, 20000.0))
             for seed in range(seeds):
-                runs = figures.c_runs(objective, x0, cs, schedule="power", neighbour=neighbour,
+                runs = c_runs(objective, x0, cs, schedule="power", neighbour=neighbour,
                                       seed=seed)
                 for c_value, result in zip(cs, runs.values()):
                     rows.append({"neighbour": neighbour, "clip": ref.name,
@@ -99,7 +101,7 @@ def fig10(references, seeds) -> pd.DataFrame:
             x0 = objective.default_vector()
             c_value = _c_of(c, ref, neighbour)
             for seed in range(seeds):
-                runs = figures.local_search_runs(objective, x0, schedule="power", c=c_value,
+                runs = local_search_runs(objective, x0, schedule="power", c=c_value,
                                                  neighbour=neighbour, seed=seed)
                 for run_label, result in runs.items():
                     current = result.trace["current"].to_numpy(dtype=float)
@@ -125,10 +127,10 @@ def fig12(references, html=None) -> dict:
         if ref.name in best_known:
             named = best_known[ref.name]["best_vector"]
             vectors["best known"] = np.array([named[name] for name in VECTOR_NAMES], dtype=float)
-        tables[ref.name] = figures.fitted_walk_measures(objective, vectors)
+        tables[ref.name] = fitted_walk_measures(objective, vectors)
         if html is not None:
             Path(html).mkdir(parents=True, exist_ok=True)
-            figures.fig12_fitted_walk(ref, vectors["fit, walkfit"]).write_html(
+            fig12_fitted_walk(ref, vectors["fit, walkfit"]).write_html(
                 Path(html) / f"fig12_{ref.name}.html", include_plotlyjs="cdn")
     return tables
 

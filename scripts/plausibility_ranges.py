@@ -2,7 +2,7 @@
 
 For each BVH and AMC clip: frame rate, the largest joint distance from the root, stature (head
 top above the floor), leg length (hip to ankle), duty factor, flight fraction, walking speed,
-step length and step height, measured as :mod:`walkfit.mocap.plausibility` measures them, and the
+step length and step height, measured as :mod:`walkfit.mocap._plausibility` measures them, and the
 extremes over the clips; the "CMU" figures of ``HUMAN_RANGES`` are these.
 
 ``python3 scripts/plausibility_ranges.py [--cmu-dir DIR]``
@@ -15,13 +15,18 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from walkfit.clips import SHARED_CLIP_FOLDER
-from walkfit.mocap.heading import normalise_heading
-from walkfit.mocap.keyframes import cut_cycle, detect_gait_events
-from walkfit.mocap.loading import load_motion
-from walkfit.mocap.plausibility import foot_contact, measure_gait
-from walkfit.mocap.retarget import loa1_positions, toe_tip_positions
-from walkfit.skeleton import LOA1_JOINTS
+from walkfit.mocap import (
+    SHARED_CLIP_FOLDER,
+    cut_cycle,
+    detect_gait_events,
+    foot_contact,
+    loa1_positions,
+    load_motion,
+    normalise_heading,
+    plausibility_measures,
+    toe_tip_positions,
+)
+from walkfit.walk import LOA1_JOINTS
 
 J = {name: k for k, name in enumerate(LOA1_JOINTS)}
 
@@ -39,7 +44,7 @@ def measures(path: Path) -> dict:
     legs = np.mean([np.linalg.norm(t[:, J[f"{s}_hip"]] - t[:, J[f"{s}_knee"]], axis=-1)
                     + np.linalg.norm(t[:, J[f"{s}_knee"]] - t[:, J[f"{s}_ankle"]], axis=-1)
                     for s in "lr"])
-    gait = measure_gait(t, events.walking_speed, cycle.start, cycle.stop)
+    gait = plausibility_measures(t, events.walking_speed, cycle.start, cycle.stop)
     return {"clip": path.name, "frame rate": motion.frame_rate,
             "joint distance from the root": float(np.linalg.norm(d, axis=-1).max()),
             "stature": float(np.median(t[:, J["head_top"], 1])), "leg length": float(legs),

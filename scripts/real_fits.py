@@ -24,13 +24,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import markdown_table
+from walkfit.fitting import DEFAULT_NEIGHBOUR, NEIGHBOURS, REACH_MODES, WalkObjective, anneal_chains
+from walkfit.mocap import load_reference
 
-from walkfit.experiments.table2 import markdown_table  # noqa: E402
-from walkfit.fitting import REACH_MODES, WalkObjective, anneal_chains  # noqa: E402
-from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS  # noqa: E402
-from walkfit.mocap import load_reference  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None) -> int:

@@ -23,10 +23,9 @@ from pathlib import Path
 
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
+from walkfit.experiments import PAPER_TABLE2_SCHEDULES, Table2Result, markdown_table
 
-from walkfit.experiments.table2 import PAPER_TABLE2_SCHEDULES, Table2Result, markdown_table  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 KEYS = ["clip", "local_search", "schedule"]
 

@@ -2,11 +2,11 @@
 
 The tests read the CMU clips of the first of these folders (:func:`clip_files`, decided once as
 the run starts): ``../shared/mocap/cmu`` beside the repository; ``$WALKFIT_MOCAP_DIR`` when it
-holds the 17 sample files (:data:`walkfit.mocap.samples.SAMPLE_FILES`); the sample files in
+holds the 17 sample files (:data:`walkfit.mocap._samples.SAMPLE_FILES`); the sample files in
 walkfit's cache; the sample files downloaded into the cache (the same files, byte for byte,
 checked by sha256). Without any of them (offline), :func:`cmu_dir` is a folder of the session
 holding the four clips shipped in the package and the ASF/AMC pairs of :data:`CONVERTED`,
-written from two of them by :func:`walkfit.mocap.asf_amc.write_asf_amc`.
+written from two of them by :func:`walkfit.mocap._asf_amc.write_asf_amc`.
 
 Tests that run over "every clip" take the clips the folder holds (:func:`clip_files`), so the
 set is known when pytest collects. Every test that uses ``cmu_dir`` is marked ``network``;
@@ -21,11 +21,10 @@ from pathlib import Path
 
 import pytest
 
-from walkfit.clips import SHARED_CLIP_FOLDER
 from walkfit.errors import DownloadError
-from walkfit.mocap import read_bvh, reference_frame_count, samples
-from walkfit.mocap.asf_amc import write_asf_amc
-from walkfit.mocap.cmu import INDEX_FILENAME
+from walkfit.mocap import SHARED_CLIP_FOLDER, read_bvh, reference_frame_count, write_asf_amc
+from walkfit.mocap import _samples as samples
+from walkfit.mocap._cmu import INDEX_FILENAME
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED_CMU_DIR = SHARED_CLIP_FOLDER
@@ -116,7 +115,7 @@ def cmu_dir(tmp_path_factory) -> Path:
     """The real CMU clips: the folder of :func:`clip_files`.
 
     Offline, a folder of the session with the four clips shipped in the package
-    (:data:`walkfit.mocap.samples.SHIPPED_CLIPS`) and, for the tests of the ASF/AMC reader, the
+    (:data:`walkfit.mocap._samples.SHIPPED_CLIPS`) and, for the tests of the ASF/AMC reader, the
     pairs of :data:`CONVERTED`: ASF/AMC files written from the shipped BVH (conversions, not
     CMU's own AMC files).
     """

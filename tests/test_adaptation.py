@@ -1,4 +1,5 @@
-"""walkfit.adaptation and walkfit.experiments.adaptation: the gait rule, the directed walk, the baselines."""
+"""walkfit.directing._adaptation and walkfit.experiments._adaptation: the gait rule, the directed walk,
+the baselines."""
 from __future__ import annotations
 
 import math
@@ -7,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from walkfit.adaptation import (
+from walkfit.directing._adaptation import (
     DEFAULT_RULE,
     FORWARD_LENGTHS,
     Gait,
@@ -21,10 +22,8 @@ from walkfit.adaptation import (
     resampled_recording,
     walk_gait,
 )
-from walkfit.attributes import PhaseFrames
-from walkfit.clips import resolve_clip
 from walkfit.errors import InputError, InputTypeError
-from walkfit.experiments.adaptation import (
+from walkfit.experiments._adaptation import (
     CANDIDATES,
     SPEED_CLIPS,
     compare_pair,
@@ -32,11 +31,9 @@ from walkfit.experiments.adaptation import (
     leave_one_out_rules,
     rule_check,
 )
-from walkfit.extensions import ModelSpec
-from walkfit.fitting import WalkObjective, synthetic_reference
-from walkfit.generator import generate_positions
-from walkfit.skeleton import limb_lengths
-from walkfit.walk_model import key_frame_hips
+from walkfit.fitting import WalkObjective
+from walkfit.mocap import resolve_clip, synthetic_reference
+from walkfit.walk import ModelSpec, PhaseFrames, generate_positions, key_frame_hips, limb_lengths
 
 ALL = ModelSpec("all")
 
@@ -203,7 +200,7 @@ def test_a_faster_request_moves_stride_and_timing_and_keeps_the_style(synthetic)
 
 def _other_leg_distances(vector, limbs):
     """Hip to the front ankle at K2 and to the rear ankle at K3 (both flat, at ankle height)."""
-    from walkfit.attributes import WalkAttributes
+    from walkfit.walk import WalkAttributes
 
     hips = key_frame_hips(WalkAttributes.from_vector(vector), limbs)
     step = vector[0]

@@ -202,7 +202,7 @@ def test_local_search_cap_and_sweeps():
 
 @pytest.mark.parametrize("neighbour", ["mixed", "one-attribute"])
 def test_result_records_each_iterations_move_and_uniform_as_drawn(neighbour):
-    from walkfit.fitting.neighbours import draw_moves
+    from walkfit.fitting import draw_moves
 
     f = Counted(bumpy)
     steps = np.array([0.2, 0.3, 0.1])
@@ -235,7 +235,7 @@ def test_result_records_each_iterations_move_and_uniform_as_drawn(neighbour):
 
 
 def test_a_shared_local_search_gives_the_results_of_chains_that_climb_themselves():
-    from walkfit.fitting.annealing import local_search
+    from walkfit.fitting._annealing import local_search
 
     f = Counted(bumpy)
     kw = dict(t0=1.0, c=5.0, iterations=300, steps=[0.2, 0.2])
@@ -259,7 +259,7 @@ def test_a_shared_local_search_gives_the_results_of_chains_that_climb_themselves
     ({"callback": lambda info: False}, "callback"),
 ])
 def test_a_shared_local_search_must_be_the_one_the_chains_would_run(kwargs, match):
-    from walkfit.fitting.annealing import local_search
+    from walkfit.fitting._annealing import local_search
 
     record = local_search(bumpy, [1.7, -1.2], iterations=300, steps=[0.2, 0.2])
     args = dict(x0=[1.7, -1.2], t0=1.0, c=5.0, iterations=300, steps=[0.2, 0.2]) | kwargs
@@ -270,7 +270,8 @@ def test_a_shared_local_search_must_be_the_one_the_chains_would_run(kwargs, matc
 
 
 def test_anneal_schedules_equals_one_run_per_schedule_and_batches_them():
-    from walkfit.fitting import WalkObjective, anneal_schedules, synthetic_reference
+    from walkfit.fitting import WalkObjective, anneal_schedules
+    from walkfit.mocap import synthetic_reference
 
     objective = WalkObjective(synthetic_reference(seed=3))
     x0 = objective.default_vector()

@@ -9,12 +9,11 @@ import numpy as np
 import pytest
 
 from test_app_pages import figure, open_clip_page, open_page
-from walkfit.adaptation import WalkRequest, adapt_walk, adapted_objective, walk_gait
+from walkfit.directing import WalkRequest, adapt_walk, adapted_objective, directed_walk, walk_gait
 from walkfit.errors import WalkfitError
 from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.many_steps import directed_walk
 from walkfit.mocap import load_reference, read_bvh
-from walkfit.plotting.skeleton3d import sample_frames
+from walkfit.plotting._skeleton3d import sample_frames
 
 PAGE = "app_pages/direct.py"
 
@@ -119,7 +118,7 @@ def test_direct_page_sources_the_fit_page_run_and_the_stored_fit(cmu_dir, monkey
     assert any("the Fit page's run" in c.value and f"{record.result.fun:.4g}" in c.value for c in at.caption)
     at.selectbox(key="direct_source").set_value("the stored best fit").run()
     from ui.misses import stored_fit
-    from walkfit.extensions import PAPER_MODEL
+    from walkfit.walk import PAPER_MODEL
 
     stored = stored_fit(at.session_state["_wf_reference"], PAPER_MODEL)
     assert stored is not None

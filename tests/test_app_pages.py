@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
 
-from walkfit.attributes import VECTOR_NAMES, default_attributes
-from walkfit.fitting.schedules import temperature_schedule
-from walkfit.mocap import samples
+from walkfit.fitting import temperature_schedule
+from walkfit.mocap import _samples as samples
+from walkfit.walk import VECTOR_NAMES, default_attributes
 
 APP = Path(__file__).resolve().parents[1] / "app.py"
 TIMEOUT = 120
@@ -138,7 +138,7 @@ def test_the_app_opens_on_the_shipped_cmu_walk_and_synthetic_is_one_click_away(m
 
 
 def test_without_the_shipped_clip_the_app_opens_on_the_synthetic_walk(monkeypatch, tmp_path):
-    from walkfit import clips
+    from walkfit.mocap import _clips as clips
 
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(tmp_path))
     monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
@@ -178,8 +178,7 @@ def test_attributes_page_has_a_control_per_attribute_and_redraws():
     assert not at.exception
     side2 = figure(at, "attributes_side")
     # measured on the skeleton: the legs cannot reach 0.80 m with the default angles, and say so
-    from walkfit.generator import generate_cycle
-    from walkfit.measures import measure_key_frames
+    from walkfit.walk import generate_cycle, measure_key_frames
 
     ref = at.session_state["_wf_reference"]
     vector = np.array([at.slider(key=name).value for name in VECTOR_NAMES])
@@ -219,16 +218,15 @@ def walk_link(vector) -> dict:
 
 def fitted_vector(seed=0):
     """A walk that is not the default one: the synthetic target's hidden attributes of `seed`."""
-    from walkfit.fitting import synthetic_reference
+    from walkfit.mocap import synthetic_reference
 
     return synthetic_reference(seed=seed).hidden_vector
 
 
 @pytest.mark.data
 def test_attributes_page_draws_the_linked_walk_on_the_reference_skeleton(cmu_dir, monkeypatch):
-    from walkfit.generator import generate_cycle
-    from walkfit.plotting.skeleton3d import to_plot_axes
-    from walkfit.skeleton import default_skeleton
+    from walkfit.plotting._skeleton3d import to_plot_axes
+    from walkfit.walk import default_skeleton, generate_cycle
 
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
     vector = fitted_vector(1)
@@ -287,7 +285,7 @@ def test_ankle_path_control_point_moves_its_polygon_point():
 
 
 def test_ankle_path_draws_the_linked_walk_over_both_recorded_ankles():
-    from walkfit.swing import compare_swings
+    from walkfit.mocap import compare_swings
 
     vector = fitted_vector(2)
     at = open_page("app_pages/ankle_path.py", **walk_link(vector))
@@ -382,8 +380,7 @@ def test_schedules_page_step_mode_shows_each_decision():
 def test_schedules_page_step_table_follows_the_mixed_neighbours_draws():
     from ui.annealing_steps import N_DECISIONS
     from ui.fit_views import ALL_LABEL
-    from walkfit.fitting.neighbours import ALL_ATTRIBUTES, default_steps, draw_moves
-    from walkfit.fitting.objective import WalkObjective
+    from walkfit.fitting import ALL_ATTRIBUTES, WalkObjective, default_steps, draw_moves
 
     at = open_page("app_pages/schedules.py", n="300", step_seed="0")
     assert at.selectbox(key="step_neighbour").value == "mixed"
@@ -423,7 +420,7 @@ def test_schedules_page_step_table_follows_the_mixed_neighbours_draws():
 
 
 def test_schedules_page_one_attribute_neighbour_from_the_control_and_the_link():
-    from walkfit.fitting.neighbours import default_steps, draw_moves
+    from walkfit.fitting import default_steps, draw_moves
 
     at = open_page("app_pages/schedules.py", n="300")
     at.selectbox(key="step_neighbour").set_value("one-attribute").run()
@@ -445,7 +442,7 @@ def test_schedules_page_one_attribute_neighbour_from_the_control_and_the_link():
 
 def test_first_decisions_rejects_an_unknown_neighbour():
     from ui import annealing_steps
-    from walkfit.fitting import synthetic_reference
+    from walkfit.mocap import synthetic_reference
 
     with pytest.raises(ValueError, match="neighbour"):
         annealing_steps.first_decisions(synthetic_reference(seed=0), "power", 400.0, 100, 2000.0, 0,
@@ -479,7 +476,7 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     skel = figure(at, "fit_skeletons_chart")
     assert len(skel["frames"]) > 10
     assert at.segmented_control(key="fit_compare").value == "side by side"
-    from walkfit.plotting.search import best_so_far, snapshot_iterations
+    from walkfit.plotting._search import best_so_far, snapshot_iterations
 
     search = figure(at, "fit_search_chart")
     its = snapshot_iterations(result.nit)
@@ -531,8 +528,7 @@ def test_fit_page_keeps_the_sessions_runs_overlaid_and_removes_or_replays_any():
 
 
 def test_fit_page_compares_the_four_schedules_from_one_start_and_seed():
-    from walkfit.fitting import SCHEDULES, anneal, calibrate_c
-    from walkfit.fitting.objective import WalkObjective
+    from walkfit.fitting import SCHEDULES, WalkObjective, anneal, calibrate_c
 
     at = open_page("app_pages/fit.py", iterations="300", seed="5")
     at.button(key="fit_compare_schedules").click().run()
@@ -586,7 +582,7 @@ def test_fit_page_method_selector_runs_the_least_squares_fit():
 
 
 def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
-    from walkfit.fitting import synthetic_reference
+    from walkfit.mocap import synthetic_reference
 
     at = open_page("app_pages/fit.py", iterations="20", seed="1")
     at.button(key="fit_run").click().run()
@@ -617,8 +613,7 @@ def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):
 
 
 def test_fit_page_calibrates_c():
-    from walkfit.fitting import calibrate_c
-    from walkfit.fitting.objective import WalkObjective
+    from walkfit.fitting import WalkObjective, calibrate_c
 
     at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.3", fit_t0="100")
     at.button(key="fit_run").click().run()
@@ -642,8 +637,7 @@ def test_fit_page_same_seed_same_result():
 
 def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
     from ui import fit_views
-    from walkfit.fitting import anneal
-    from walkfit.fitting.objective import WalkObjective
+    from walkfit.fitting import WalkObjective, anneal
 
     at = open_page("app_pages/fit.py", iterations="80", seed="4", calibrate="false")
     assert at.selectbox(key="neighbour").value == "mixed"
@@ -677,8 +671,7 @@ def test_fit_page_neighbour_reaches_the_run_and_names_all_attribute_moves():
 
 
 def test_fit_page_calibrates_c_with_the_chosen_neighbour():
-    from walkfit.fitting import calibrate_c
-    from walkfit.fitting.objective import WalkObjective
+    from walkfit.fitting import WalkObjective, calibrate_c
 
     at = open_page("app_pages/fit.py", iterations="20", calibrate="true", p_start="0.5",
                    neighbour="one-attribute")
@@ -703,9 +696,9 @@ def test_attribute_names_name_all_attribute_moves_and_reject_others():
 
 def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extended_one():
     from ui import fit_views
-    from walkfit.extensions import ModelSpec
     from walkfit.fitting import WalkObjective, fit_least_squares
     from walkfit.mocap import read_bvh
+    from walkfit.walk import ModelSpec
 
     at = open_page("app_pages/fit.py")
     assert at.multiselect(key="fit_model").value == []
@@ -771,9 +764,8 @@ def test_misses_page_says_an_exact_fit_misses_nothing():
 
 @pytest.mark.data
 def test_misses_page_diagnoses_the_papers_fit_and_an_extension_refits_lower(cmu_dir, monkeypatch):
-    from walkfit.diagnosis import diagnose, refit
-    from walkfit.extensions import EXTENSIONS, ModelSpec
-    from walkfit.fitting import WalkObjective
+    from walkfit.fitting import WalkObjective, diagnose, refit
+    from walkfit.walk import EXTENSIONS, ModelSpec
 
     at = open_clip_page("app_pages/misses.py", "08_07", cmu_dir, monkeypatch)
     ref = at.session_state["_wf_reference"]
@@ -861,8 +853,7 @@ def test_experiments_page_draws_the_stored_race():
 
 def test_experiments_page_shows_the_stored_results_without_pressing_anything():
     from ui import stored_results
-    from walkfit.experiments.stored import read_comparison, read_t0c_grid
-    from walkfit.experiments.table2 import Table2Result
+    from walkfit.experiments import Table2Result, read_comparison, read_t0c_grid
 
     data = Path(__file__).resolve().parents[1] / "data"
     at = open_page("app_pages/experiments.py")
@@ -980,7 +971,7 @@ def test_fit_page_chooses_its_clip(cmu_dir, monkeypatch):
 
 def test_first_decisions_are_cached_by_the_references_value_not_its_identity():
     from ui import annealing_steps
-    from walkfit.fitting import synthetic_reference
+    from walkfit.mocap import synthetic_reference
 
     a, same, other = synthetic_reference(seed=0), synthetic_reference(seed=0), synthetic_reference(seed=1)
     first = annealing_steps.first_decisions(a, "power", 400.0, 20, 2000.0, 0, "mixed")

@@ -2,7 +2,7 @@
 
 A bad upload must show the reader's message and keep the previous reference walk. Uploads go
 through ``st.file_uploader`` in AppTest, the same code path the page uses
-(:func:`walkfit.uploads.classify_upload`, tested in ``test_clips.py``, sorts the files).
+(:func:`walkfit.mocap._uploads.classify_upload`, tested in ``test_clips.py``, sorts the files).
 """
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ from test_app_pages import APP, TIMEOUT, open_page
 from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
 from test_mocap_clips import available
 from ui import reference
-from walkfit.mocap import samples
-from walkfit.uploads import MAX_UPLOAD_MB
+from walkfit.mocap import MAX_UPLOAD_MB
+from walkfit.mocap import _samples as samples
 
 REF, CHOICE = reference.REFERENCE_KEY, reference.CHOICE_KEY
 
@@ -141,7 +141,7 @@ def test_trial_not_at_hand_is_downloaded_with_progress(cmu_dir, tmp_path, monkey
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(empty))
     monkeypatch.setenv("WALKFIT_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("WALKFIT_CMU_URL", mirror)
-    from walkfit import clips
+    from walkfit.mocap import _clips as clips
     monkeypatch.setattr(clips, "default_clip_folders", lambda: (empty,))   # 07_05 ships: hide the package's
     at = open_page()
     # nor among the clips shipped in the package (07_05.bvh is one)

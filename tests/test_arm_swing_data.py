@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from conftest import converted_files
-from walkfit.generator import ARM_CENTRE_DEG
+from walkfit.walk import ARM_CENTRE_DEG
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "arm_swing.py"
 

@@ -4,19 +4,21 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import (
+from walkfit.errors import WalkfitError
+from walkfit.walk import (
     ATTRIBUTES,
     DEFAULT_PHASE_FRAMES,
     NEIGHBOUR_STEPS,
     VECTOR_NAMES,
+    LimbLengths,
     PhaseFrames,
     WalkAttributes,
     bounds,
     default_attributes,
+    default_skeleton,
+    loa1_skeleton,
     validate_vector,
 )
-from walkfit.errors import WalkfitError
-from walkfit.skeleton import LimbLengths, default_skeleton, loa1_skeleton
 
 TABLE1_ORDER = ("step_length step_height arm_angle forward_angle backward_angle ease_exponent "
                 "land_z land_y lift_z lift_y peak1_z peak1_y peak2_z peak2_y").split()

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.bezier import ankle_path, ankle_path_control_points, cubic_bezier, power_coefficients
+from walkfit.walk._bezier import ankle_path, ankle_path_control_points, cubic_bezier, power_coefficients
 
 
 def de_casteljau(P, u):

@@ -17,7 +17,6 @@ import urllib.parse
 from pathlib import Path
 
 import pytest
-
 from browser_app import (
     CHART_3D,
     CHROMIUM,
@@ -30,6 +29,7 @@ from browser_app import (
     running_app,
     wait_idle,
 )
+
 from conftest import find_cmu_dir
 
 pytestmark = pytest.mark.browser
@@ -39,7 +39,7 @@ ARTIFACTS = REPO / "artifacts"
 
 #: The walkers each page's first 3-D chart shows on opening, by colour (procedural red, mocap blue).
 WALKERS = {"": ("blue",), "attributes": ("red",), "mocap": ("blue",), "misses": ("red", "blue")}
-#: Skeleton colours of walkfit.plotting.colours (procedural red, mocap blue), RGB.
+#: Skeleton colours of walkfit.plotting._colours (procedural red, mocap blue), RGB.
 SKELETON_RGB = {"red": (0xD6, 0x27, 0x28), "blue": (0x1F, 0x77, 0xB4)}
 #: Issue 15: at 1400 x 1000 the 3-D walkers stand at least this share of their chart's height.
 MIN_WALKER_HEIGHT = 0.60
@@ -319,12 +319,11 @@ def _check_search_plays(tab):
 
 
 def _check_fitted_curves(tab, values):
-    """The Ankle path chart draws the curves of the linked walk (computed here with walkfit.swing)."""
+    """The Ankle path chart draws the curves of the linked walk (computed here with walkfit.mocap._swing)."""
     import numpy as np
 
-    from walkfit.attributes import VECTOR_NAMES, default_attributes
-    from walkfit.fitting import synthetic_reference
-    from walkfit.swing import compare_swings
+    from walkfit.mocap import compare_swings, synthetic_reference
+    from walkfit.walk import VECTOR_NAMES, default_attributes
 
     ref = synthetic_reference(seed=0)                       # the session's walk: the link has no ref
     vector = np.array([values[name] for name in VECTOR_NAMES])
@@ -361,7 +360,7 @@ def _long_table2_link(app_url) -> str:
     iterations, every schedule, and, when the CMU clips are here, the four styles as well. The
     current reference walk is the synthetic one, so that it is none of the four styles (the app
     opens on 07_01, and Table 2 refuses a clip named twice)."""
-    from walkfit.mocap.cmu import DEFAULT_STYLES
+    from walkfit.mocap import DEFAULT_STYLES
 
     clips = ["current reference walk"]
     if find_cmu_dir() is not None:
@@ -449,7 +448,7 @@ def test_controls_and_their_pictures_share_the_first_screen(app_url, browser):
 
 
 #: Text of Walk attributes' "In the code" note.
-CODE_NOTE = "walkfit.walk_model.leg_ik"
+CODE_NOTE = "walkfit.walk._walk_model.leg_ik"
 
 
 def test_presentation_mode_hides_the_code_notes_and_stays_in_the_link(app_url, browser):

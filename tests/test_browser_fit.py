@@ -1,6 +1,6 @@
 """The Fit page in a real browser at a laptop's 1280 x 720: one screen per idea, runs side by side.
 
-Debian's Chromium driven by Playwright against ``streamlit run app.py`` (``tests/browser_app.py``):
+Debian's Chromium driven by Playwright against ``streamlit run app.py`` (``benchmarks/browser_app.py``):
 the Run button and the objective chart it fills share the first screen; the sidebar's reference
 walk stays while a fit runs; after "Compare the four schedules" the chart draws four labelled
 curves; the search animation's Play / Pause buttons leave the slider's label readable.
@@ -10,8 +10,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from browser_app import CHART_3D, heading, wait_idle
+
 from test_browser import app_url, browser  # noqa: F401  (fixtures: one app and one Chromium per module)
 
 pytestmark = pytest.mark.browser

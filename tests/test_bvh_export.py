@@ -6,8 +6,6 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from test_mocap_clips import available, clip
-from walkfit.attributes import PhaseFrames, default_attributes
-from walkfit.generator import generate_cycle
 from walkfit.mocap import (
     Motion,
     bvh_text,
@@ -17,7 +15,14 @@ from walkfit.mocap import (
     retarget_to_loa1,
     write_bvh,
 )
-from walkfit.skeleton import LOA1_JOINTS, Skeleton, default_skeleton
+from walkfit.walk import (
+    LOA1_JOINTS,
+    PhaseFrames,
+    Skeleton,
+    default_attributes,
+    default_skeleton,
+    generate_cycle,
+)
 
 
 @pytest.mark.parametrize("name", ["07_01.bvh", available("08_01.amc", "08_07.amc")])

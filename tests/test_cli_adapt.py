@@ -6,12 +6,11 @@ import json
 import numpy as np
 import pytest
 
-from walkfit.adaptation import DEFAULT_RULE, WalkRequest, adapt_walk, walk_gait
 from walkfit.cli import main
-from walkfit.clips import resolve_clip
-from walkfit.experiments.adaptation import CANDIDATES, compare_pair, fit_walk, leave_one_out_rules
-from walkfit.extensions import ModelSpec
-from walkfit.mocap import load_motion
+from walkfit.directing import DEFAULT_RULE, WalkRequest, adapt_walk, walk_gait
+from walkfit.experiments._adaptation import CANDIDATES, compare_pair, fit_walk, leave_one_out_rules
+from walkfit.mocap import load_motion, resolve_clip
+from walkfit.walk import ModelSpec
 
 
 def run(capsys, *argv):
@@ -53,7 +52,7 @@ def test_adapt_json_is_the_library_adaptation(capsys):
                        "--model", "arm_lag", "--evaluations", "60", "--json")
     assert code == 0
     rep = json.loads(out)
-    from walkfit.fitting import synthetic_reference
+    from walkfit.mocap import synthetic_reference
 
     ref = synthetic_reference(seed=1)
     model = ModelSpec(["arm_lag"])
@@ -82,8 +81,8 @@ def test_adapt_writes_the_requested_cycles_as_bvh(capsys, tmp_path):
 def test_adapt_to_a_target_gives_the_table_numbers(capsys, clip_folder):
     """The speed request takes the rule measured without the source's performer when every speed
     clip is at hand (../shared), else the default rule, and says which."""
-    from walkfit.adaptation import DEFAULT_RULE
-    from walkfit.experiments.adaptation import SPEED_CLIPS
+    from walkfit.directing import DEFAULT_RULE
+    from walkfit.experiments import SPEED_CLIPS
 
     code, out, _ = run(capsys, "adapt", "07_12", "--to", "07_01", "--model", "all", "--json")
     assert code == 0

@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from walkfit.cli import experiments as cli_experiments
-from walkfit.experiments.table2 import cell_seeds, run_table2
+from walkfit.cli import _experiments as cli_experiments
+from walkfit.experiments import cell_seeds, run_table2
 
 CLIPS = ["synthetic:1", "synthetic:2"]
 SMALL = ["--runs", "3", "--iterations", "200", "--schedules", "power", "linear",
@@ -147,7 +147,7 @@ def test_race_cli_rejects_an_unknown_method():
 
 
 def test_table2_out_stores_the_tables_with_the_command_commit_and_date(tmp_path):
-    from walkfit.experiments.table2 import Table2Result
+    from walkfit.experiments import Table2Result
 
     out = tmp_path / "stored"
     assert main(["table2", "--clips", CLIPS[0], *SMALL, "--window-inside", "--out", str(out)]) == 0
@@ -163,9 +163,8 @@ def test_table2_out_stores_the_tables_with_the_command_commit_and_date(tmp_path)
 
 
 def test_t0c_grid_prints_and_stores_its_runs(tmp_path, capsys):
-    from walkfit.experiments.figures import t0_c_grid
-    from walkfit.experiments.stored import read_t0c_grid
-    from walkfit.experiments.table2 import make_objective, resolve_references
+    from walkfit.experiments import read_t0c_grid, t0_c_grid
+    from walkfit.experiments._table2 import make_objective, resolve_references
 
     out = tmp_path / "t0c"
     argv = ["t0c", "--clip", "synthetic:1", "--t0", "10", "100", "--c", "20", "2000", "--runs", "2",
@@ -191,7 +190,7 @@ def test_t0c_refuses_a_bad_temperature(capsys):
 
 
 def test_compare_out_stores_the_comparison(tmp_path):
-    from walkfit.experiments.stored import read_comparison
+    from walkfit.experiments import read_comparison
 
     out = tmp_path / "peers"
     assert main(["compare", "--clips", CLIPS[0], "--budget", "40", "--seeds", "1", "--optimisers",

@@ -7,10 +7,11 @@ import json
 import numpy as np
 import pytest
 
-from walkfit.attributes import VECTOR_NAMES
-from walkfit.cli import fit as fit_cli
+from walkfit.cli import _fit as fit_cli
 from walkfit.cli import main
-from walkfit.fitting import GROUPS, WalkObjective, anneal, synthetic_reference
+from walkfit.fitting import GROUPS, WalkObjective, anneal
+from walkfit.mocap import synthetic_reference
+from walkfit.walk import VECTOR_NAMES
 
 
 def run(capsys, *argv):
@@ -175,8 +176,8 @@ def test_fit_quiet_and_non_terminal_runs_draw_no_bar(capsys):
 
 
 def test_fit_extended_model_matches_the_library_and_reports_every_component(capsys):
-    from walkfit.extensions import ModelSpec
     from walkfit.fitting import fit_least_squares
+    from walkfit.walk import ModelSpec
 
     code, out, _ = run(capsys, "fit", "synthetic:3", "--method", "least-squares", "--max-nfev", "300",
                        "--model", "torso_lean,arm_lag", "--json")

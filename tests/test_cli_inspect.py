@@ -7,7 +7,7 @@ import re
 import shutil
 
 from test_mocap_clips import available
-from walkfit.cli import inspect as inspect_cli
+from walkfit.cli import _inspect as inspect_cli
 from walkfit.cli import main
 
 

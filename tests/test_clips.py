@@ -1,5 +1,5 @@
-"""Clip names (walkfit.clips): one grammar, one place that finds clips, one error per bad name,
-whether the command line, Table 2 or the app is asked; and uploads (walkfit.uploads)."""
+"""Clip names (walkfit.mocap._clips): one grammar, one place that finds clips, one error per bad name,
+whether the command line, Table 2 or the app is asked; and uploads (walkfit.mocap._uploads)."""
 from __future__ import annotations
 
 import functools
@@ -10,8 +10,11 @@ import threading
 import numpy as np
 import pytest
 
-from walkfit import clips
-from walkfit.clips import (
+from walkfit.errors import DownloadError, InputError, MocapFormatError, WalkfitError
+from walkfit.mocap import MAX_UPLOAD_MB, classify_upload, load_reference, synthetic_reference
+from walkfit.mocap import _clips as clips
+from walkfit.mocap import _samples as samples
+from walkfit.mocap._clips import (
     ClipLocation,
     default_clip_folders,
     locate_clip,
@@ -19,10 +22,6 @@ from walkfit.clips import (
     resolve_clip,
     resolve_clips,
 )
-from walkfit.errors import DownloadError, InputError, MocapFormatError, WalkfitError
-from walkfit.fitting import synthetic_reference
-from walkfit.mocap import load_reference, samples
-from walkfit.uploads import MAX_UPLOAD_MB, classify_upload
 
 
 @pytest.fixture()
@@ -241,8 +240,8 @@ def test_a_name_that_is_not_text_or_a_path_is_a_type_error():
 def test_the_same_bad_name_gives_the_same_error_in_the_cli_table2_and_the_app(bad_folder, no_downloads,
                                                                               monkeypatch):
     from ui import reference
-    from walkfit.cli.fit import load_target
-    from walkfit.experiments.table2 import resolve_references
+    from walkfit.cli._fit import load_target
+    from walkfit.experiments import resolve_references
 
     monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(bad_folder))
     callers = {"cli": load_target, "table2": lambda name: resolve_references([name]),
@@ -307,7 +306,7 @@ def test_classify_upload_sorts_amc_and_asf():
 
 
 def test_an_upload_reads_as_the_same_walk_as_its_file(cmu_dir):
-    from walkfit.uploads import reference_from_upload
+    from walkfit.mocap import reference_from_upload
 
     ref = reference_from_upload(*classify_upload([("07.asf", (cmu_dir / "07.asf").read_bytes()),
                                                   ("07_05.amc", (cmu_dir / "07_05.amc").read_bytes())]))

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from walkfit.errors import MocapFormatError
-from walkfit.mocap import cmu
+from walkfit.mocap import _cmu as cmu
 
 SMALL_INDEX = (
     "Carnegie-Mellon Graphics Lab Motion Capture Database\r\n"

@@ -7,8 +7,7 @@ import pytest
 distributed = pytest.importorskip("distributed", reason="dask.distributed is an optional extra")
 
 from test_table2 import SETTINGS, drop_wall, grid_clips, objective_factory  # noqa: E402
-from walkfit.experiments.distributed import run_tasks  # noqa: E402
-from walkfit.experiments.table2 import run_table2  # noqa: E402
+from walkfit.experiments import run_table2, run_tasks  # noqa: E402
 
 
 def square(x):

@@ -6,9 +6,8 @@ import pytest
 
 from test_annealing import Counted, bumpy
 from walkfit.errors import InputError, InputTypeError
-from walkfit.fitting import anneal, hill_climb
-from walkfit.fitting.decisions import DECISION_COLUMNS, decision_table
-from walkfit.fitting.neighbours import ALL_ATTRIBUTES, draw_moves
+from walkfit.fitting import ALL_ATTRIBUTES, anneal, draw_moves, hill_climb
+from walkfit.fitting._decisions import DECISION_COLUMNS, decision_table
 
 STEPS = np.array([0.2, 0.3, 0.1])
 

@@ -1,17 +1,21 @@
-"""walkfit.diagnosis: the fit's residual per group and frame, its parts, and what would lower it."""
+"""walkfit.fitting._diagnosis: the fit's residual per group and frame, its parts, and what would lower it."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from walkfit.attributes import PhaseFrames
-from walkfit.diagnosis import AXES, diagnose, first_order_drops, rank_extensions, refit, target_gap
-from walkfit.extensions import ModelSpec
-from walkfit.fitting import synthetic_reference
-from walkfit.fitting.objective import GROUPS, WalkObjective
-from walkfit.generator import generate_positions
-from walkfit.reference import ReferenceWalk
-from walkfit.walk_model import Extensions
+from walkfit.fitting import (
+    AXES,
+    GROUPS,
+    WalkObjective,
+    diagnose,
+    first_order_drops,
+    rank_extensions,
+    refit,
+    target_gap,
+)
+from walkfit.mocap import ReferenceWalk, synthetic_reference
+from walkfit.walk import Extensions, ModelSpec, PhaseFrames, generate_positions
 
 PF = PhaseFrames(22, 12, 24)
 

@@ -19,14 +19,14 @@ REPO = Path(__file__).resolve().parents[1]
 ARCHITECTURE = REPO / "docs" / "ARCHITECTURE.md"
 #: A Python name, possibly dotted (``WalkAttributes.to_vector``).
 NAME = re.compile(r"^[A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*$")
-#: A dotted name inside backticks that starts at the package: ```walkfit.walk_model.ease```.
+#: A dotted name inside backticks that starts at the package: ```walkfit.walk._walk_model.ease```.
 DOTTED = re.compile(r"`(walkfit(?:\.[A-Za-z_]\w*)+)")
-#: A repository path inside backticks: ```walkfit/clips.py```, ```docs/FITTING.md```.
+#: A repository path inside backticks: ```walkfit/mocap/_clips.py```, ```docs/FITTING.md```.
 REPO_PATH = re.compile(r"`((?:walkfit|docs|notebooks|tests|benchmarks|scripts|app_pages|ui|data)/[\w./-]*)`")
 
 
 def module_name(path: str) -> str:
-    """``'walkfit/mocap/bvh.py'`` -> ``'walkfit.mocap.bvh'`` (a package's ``__init__.py`` -> the package)."""
+    """``'walkfit/mocap/_bvh.py'`` -> ``'walkfit.mocap._bvh'`` (``__init__.py`` -> the package)."""
     parts = Path(path).with_suffix("").parts
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
@@ -118,8 +118,41 @@ def test_the_concept_tables_name_each_walk_rule_in_the_reference_model():
     rules = {"pendulum_hip", "double_support_hip", "rear_foot_roll", "swing_ankle", "ease", "leg_ik",
              "upper_arm_angles", "forearm_angle", "mirrored_pose"}
     named = {name for row in architecture_tables(("concept", "file", "names"))
-             if backticked(row["file"]) == ["walkfit/walk_model.py"] for name in backticked(row["names"])}
-    assert rules <= named, f"rules without a row in walkfit/walk_model.py: {sorted(rules - named)}"
+             if backticked(row["file"]) == ["walkfit/walk/_walk_model.py"]
+             for name in backticked(row["names"])}
+    assert rules <= named, f"rules without a row in walkfit/walk/_walk_model.py: {sorted(rules - named)}"
+
+
+def public_name_lists() -> dict[str, list[str]]:
+    """``{face: [names]}`` from the "Public names" section: a ``### `face``` heading, then a table
+    whose first column is each name in backticks."""
+    text = ARCHITECTURE.read_text(encoding="utf-8")
+    section = text[text.index("## Public names"):]
+    section = section[:section.index("\n## ", 1)]
+    lists, face = {}, None
+    for line in section.splitlines():
+        heading = re.match(r"^### `([\w.]+)`", line)
+        if heading:
+            face = heading.group(1)
+            lists[face] = []
+        elif face and line.startswith("| `"):
+            lists[face].append(backticked(line.split("|")[1])[0])
+    return lists
+
+
+def test_the_public_names_section_is_every_subpackages_all():
+    faces = ["walkfit", "walkfit.errors", *(f"walkfit.{s}" for s in
+             ("walk", "mocap", "fitting", "directing", "experiments", "plotting", "cli"))]
+    listed = public_name_lists()
+    assert sorted(listed) == sorted(faces), "a public face without its list, or a list of no face"
+    for face in faces:
+        names = importlib.import_module(face).__all__
+        assert sorted(listed[face]) == sorted(names), (
+            f"{face}: in __all__ but not in docs/ARCHITECTURE.md: {sorted(set(names) - set(listed[face]))}; "
+            f"listed but not in __all__: {sorted(set(listed[face]) - set(names))}")
+    for line in ARCHITECTURE.read_text(encoding="utf-8").splitlines():
+        if line.startswith("| `") and line.rstrip().endswith("|  |"):
+            raise AssertionError(f"a public name without its line: {line}")
 
 
 def explanation_texts() -> dict[str, str]:

@@ -5,19 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import NEIGHBOUR_STEPS, PhaseFrames
 from walkfit.errors import InputError
-from walkfit.extensions import ModelSpec
-from walkfit.fitting import (
-    WalkObjective,
-    anneal,
-    calibrate_c,
-    fit_least_squares,
-    hill_climb,
-    synthetic_reference,
-)
-from walkfit.generator import generate_positions
-from walkfit.reference import ReferenceWalk
+from walkfit.fitting import WalkObjective, anneal, calibrate_c, fit_least_squares, hill_climb
+from walkfit.mocap import ReferenceWalk, synthetic_reference
+from walkfit.walk import NEIGHBOUR_STEPS, ModelSpec, PhaseFrames, generate_positions
 
 PF = PhaseFrames(22, 12, 24)
 MODEL = ModelSpec(["arm_lag", "torso_lean"])

@@ -1,4 +1,4 @@
-"""The extensions of the paper's walk (walkfit.extensions, walk_model's rules, the kernel's).
+"""The extensions of the paper's walk (walkfit.walk._extensions, walk_model's rules, the kernel's).
 
 * With every extension at its neutral value the walk is the paper's bit for bit: the kernel's
   extended path against its paper path (single vectors, batches, batches mixing neutral and
@@ -19,16 +19,22 @@ import math
 import numpy as np
 import pytest
 
-from walkfit import walk_model as model
-from walkfit.attributes import (
+from walkfit.errors import InputError, InputTypeError
+from walkfit.walk import (
+    LOA1_JOINTS,
     NEIGHBOUR_STEPS,
     VECTOR_NAMES,
+    Extensions,
+    LimbLengths,
     PhaseFrames,
     bounds,
     default_attributes,
+    generate_cycle,
+    generate_positions,
+    generate_root_relative,
 )
-from walkfit.errors import InputError, InputTypeError
-from walkfit.extensions import (
+from walkfit.walk import _walk_model as model
+from walkfit.walk._extensions import (
     COMPONENT_NAMES,
     COMPONENTS,
     EXTENDED_SIZE,
@@ -38,9 +44,6 @@ from walkfit.extensions import (
     ModelSpec,
     split_vector,
 )
-from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
-from walkfit.skeleton import LOA1_JOINTS, LimbLengths
-from walkfit.walk_model import Extensions
 
 J = {name: i for i, name in enumerate(LOA1_JOINTS)}
 PF = PhaseFrames(20, 9, 23)

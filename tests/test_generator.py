@@ -1,7 +1,7 @@
 """The procedural walk generator: geometry of the attributes, clamping, mirroring, sampling, batching.
 
 The geometric tests that take the ``cycles`` fixture run on the generator's cycles and on the
-reference model's (``walkfit.walk_model``) alike.
+reference model's (``walkfit.walk._walk_model``) alike.
 
 Tolerances: positions to 1e-9 m where a rule holds exactly by construction, 1 mm where an attribute
 is read back from the output, angles to 0.1 degree, sampled/batched vs full to 1e-12.
@@ -16,11 +16,18 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from walkfit import walk_model
-from walkfit.attributes import DEFAULT_PHASE_FRAMES, PhaseFrames, WalkAttributes, bounds, default_attributes
-from walkfit.bezier import ankle_path_control_points, cubic_bezier
 from walkfit.errors import WalkfitError
-from walkfit.generator import (
+from walkfit.walk import (
+    DEFAULT_PHASE_FRAMES,
+    PhaseFrames,
+    WalkAttributes,
+    ankle_path_control_points,
+    bounds,
+    cubic_bezier,
+    default_attributes,
+)
+from walkfit.walk import _walk_model as walk_model
+from walkfit.walk._generator import (
     ARM_CENTRE_DEG,
     ELBOW_GAIN,
     ELBOW_REST_DEG,
@@ -31,7 +38,7 @@ from walkfit.generator import (
     generate_positions,
     generate_root_relative,
 )
-from walkfit.skeleton import (
+from walkfit.walk._skeleton import (
     LOA1_MIRROR,
     LimbLengths,
     default_skeleton,

@@ -62,7 +62,7 @@ def test_bad_arguments(kwargs, word):
 
 
 def test_the_climb_record_carries_its_counts_and_why_it_ended():
-    from walkfit.fitting.hill_climbing import ClimbRecord, ClimbSettings, climb
+    from walkfit.fitting._hill_climbing import ClimbRecord, ClimbSettings, climb
 
     f = Counted(lambda X: np.sum((X - 1.0) ** 2, axis=1))
     settings = ClimbSettings(steps=(0.25, 0.5), max_steps_per_attribute=2, max_iterations=100,

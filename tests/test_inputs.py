@@ -10,10 +10,18 @@ import pytest
 from conftest import clip_files
 from test_mocap_clips import available
 from walkfit.errors import ImplausibleClipError, MocapFormatError, SkeletonMismatchWarning, WalkfitError
-from walkfit.mocap import load_motion, load_reference, read_amc, read_asf, read_bvh
-from walkfit.mocap.loading import clip_gait
-from walkfit.mocap.motion import SNIFF_BYTES
-from walkfit.mocap.plausibility import HUMAN_RANGES, foot_contact, measure_gait
+from walkfit.mocap import (
+    HUMAN_RANGES,
+    foot_contact,
+    load_motion,
+    load_reference,
+    plausibility_measures,
+    read_amc,
+    read_asf,
+    read_bvh,
+)
+from walkfit.mocap._loading import clip_gait
+from walkfit.mocap._motion import SNIFF_BYTES
 
 BOM = "\ufeff".encode()
 
@@ -157,7 +165,7 @@ def test_every_cmu_walk_is_plausible_and_its_measures_lie_inside_the_ranges(cmu_
     motion = load_motion(cmu_dir / name)
     walked, targets, events, cycle = clip_gait(motion)
     assert foot_contact(targets).mean() > HUMAN_RANGES["duty factor"].low
-    measures = measure_gait(targets, events.walking_speed, cycle.start, cycle.stop)
+    measures = plausibility_measures(targets, events.walking_speed, cycle.start, cycle.stop)
     for quantity, value in zip(("walking speed", "step length", "step height"), measures):
         r = HUMAN_RANGES[quantity]
         assert r.low < value < r.high, (quantity, value)
@@ -217,8 +225,7 @@ def _lift_in_double_support(motion, lift=0.15):
 
 
 def clip_gait_targets(motion):
-    from walkfit.mocap.heading import normalise_heading
-    from walkfit.mocap.retarget import loa1_positions
+    from walkfit.mocap import loa1_positions, normalise_heading
 
     walked = normalise_heading(motion)
     return loa1_positions(walked, walked.positions())
@@ -298,7 +305,8 @@ def test_the_app_shows_the_mismatch_as_a_warning(cmu_dir):
 
 @pytest.fixture(scope="module")
 def synthetic_objective():
-    from walkfit.fitting import WalkObjective, synthetic_reference
+    from walkfit.fitting import WalkObjective
+    from walkfit.mocap import synthetic_reference
 
     return WalkObjective(synthetic_reference(seed=0))
 
@@ -326,10 +334,10 @@ def test_budgets_past_their_bound_are_refused_at_once(args, words, capsys):
 
 
 def test_library_budgets_are_bounded(synthetic_objective):
-    from walkfit.cli.fit import MAX_BENCH_BATCH, MAX_BENCH_SECONDS, measure
+    from walkfit.cli._fit import MAX_BENCH_BATCH, MAX_BENCH_SECONDS, measure
     from walkfit.fitting import anneal, fit_least_squares
-    from walkfit.fitting.annealing import MAX_ITERATIONS
-    from walkfit.fitting.least_squares import MAX_NFEV
+    from walkfit.fitting._annealing import MAX_ITERATIONS
+    from walkfit.fitting._least_squares import MAX_NFEV
 
     x0 = synthetic_objective.default_vector()
     with pytest.raises(ValueError, match=r"iterations = 1000001 is outside \[1, 1e\+06\]"):
@@ -380,7 +388,7 @@ def test_the_papers_settings_do_not_warn(synthetic_objective, schedule):
 
 
 def test_a_linear_schedule_at_the_float_maximum_stays_finite():
-    from walkfit.fitting.schedules import temperature_schedule
+    from walkfit.fitting import temperature_schedule
 
     t = temperature_schedule("linear", 1e308, 1000)
     assert np.all(np.isfinite(t)) and t[0] == 1e308 and t[-1] == 0 and np.all(np.diff(t) <= 0)
@@ -423,7 +431,7 @@ def test_save_bvh_on_a_folder_is_refused_and_leaves_nothing(tmp_path, capsys):
 
 
 def test_a_destination_lost_during_the_fit_still_prints_the_result(tmp_path, capsys, monkeypatch):
-    import walkfit.cli.fit as fit_cli
+    import walkfit.cli._fit as fit_cli
 
     folder = tmp_path / "out"
     folder.mkdir()
@@ -449,8 +457,8 @@ def test_a_destination_lost_during_the_fit_still_prints_the_result(tmp_path, cap
 def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch):
     import os
 
-    from walkfit.destinations import write_atomic
     from walkfit.errors import OutputError
+    from walkfit.mocap._destinations import write_atomic
 
     path = tmp_path / "walk.bvh"
     path.write_text("old\n")

@@ -16,12 +16,17 @@ from test_mocap_clips import (
     available,
     clip,
 )
-from walkfit.attributes import PhaseFrames
 from walkfit.errors import GaitDetectionError
-from walkfit.mocap import CYCLE_KEYS, cut_cycle, detect_gait_events, loa1_positions, normalise_heading
-from walkfit.mocap.keyframes import measure_gait
-from walkfit.mocap.retarget import toe_tip_positions
-from walkfit.skeleton import LOA1_JOINTS
+from walkfit.mocap import (
+    CYCLE_KEYS,
+    cut_cycle,
+    detect_gait_events,
+    loa1_positions,
+    measure_gait,
+    normalise_heading,
+    toe_tip_positions,
+)
+from walkfit.walk import LOA1_JOINTS, PhaseFrames
 
 HAND = json.loads((Path(__file__).parent / "data" / "hand_marked_keyframes.json").read_text())
 _cache = {}
@@ -148,8 +153,7 @@ def test_measured_gait(cmu_dir):
 
 
 def test_procedural_walk_legs_cross_where_the_generator_says():
-    from walkfit.attributes import default_attributes
-    from walkfit.generator import generate_cycle
+    from walkfit.walk import default_attributes, generate_cycle
 
     cycle = generate_cycle(default_attributes(), PhaseFrames(24, 10, 28))
     pos = cycle.positions
@@ -178,7 +182,7 @@ def test_without_toe_tips_the_toe_base_rule_is_a_little_later(cmu_dir, name):
 
 @pytest.mark.parametrize("name", ["07_01.bvh", "08_07.bvh"])
 def test_key_frames_set_by_hand_give_the_detected_cycles_phase_frames(cmu_dir, name):
-    from walkfit.mocap.keyframes import cycle_from_key_frames
+    from walkfit.mocap import cycle_from_key_frames
 
     _, ev = events_of(cmu_dir, name)
     detected = cut_cycle(ev)
@@ -189,7 +193,7 @@ def test_key_frames_set_by_hand_give_the_detected_cycles_phase_frames(cmu_dir, n
 
 
 def test_key_frames_set_by_hand_must_be_complete_and_in_order():
-    from walkfit.mocap.keyframes import cycle_from_key_frames
+    from walkfit.mocap import cycle_from_key_frames
 
     keys = {"K1_left": 0, "K2_left": 26, "K3_left": 39, "K1_right": 65, "K2_right": 91,
             "K3_right": 104}

@@ -1,20 +1,12 @@
-"""The residuals, the continuous reach, and the least-squares fit (walkfit.fitting.least_squares)."""
+"""The residuals, the continuous reach, and the least-squares fit (walkfit.fitting._least_squares)."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from walkfit.fitting import (
-    PENALTY,
-    REACH_WEIGHT,
-    WalkObjective,
-    anneal,
-    fit_least_squares,
-    hill_climb,
-    synthetic_reference,
-)
-from walkfit.fitting.synthetic import random_hidden_vector
-from walkfit.generator import generate_positions
+from walkfit.fitting import PENALTY, REACH_WEIGHT, WalkObjective, anneal, fit_least_squares, hill_climb
+from walkfit.mocap import random_hidden_vector, synthetic_reference
+from walkfit.walk import generate_positions
 
 
 @pytest.fixture(scope="module")

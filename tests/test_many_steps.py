@@ -15,22 +15,30 @@ import numpy as np
 import pytest
 
 from conftest import clip_files
-from walkfit.adaptation import WalkRequest, adapt_walk, walk_gait
-from walkfit.attributes import PhaseFrames, default_attributes
-from walkfit.bezier import ankle_path_control_points, cubic_bezier
-from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.generator import WalkCycle, generate_cycle
-from walkfit.many_steps import (
+from walkfit.directing import (
     ManyStepWalk,
+    WalkRequest,
+    adapt_walk,
     check_walk,
     clean_swing,
     directed_walk,
     directed_walk_checks,
     performer_recordings,
+    walk_gait,
     walk_many_steps,
 )
+from walkfit.fitting import WalkObjective, fit_least_squares
 from walkfit.mocap import load_reference, write_bvh
-from walkfit.skeleton import LOA1_JOINTS, LimbLengths
+from walkfit.walk import (
+    LOA1_JOINTS,
+    LimbLengths,
+    PhaseFrames,
+    WalkCycle,
+    ankle_path_control_points,
+    cubic_bezier,
+    default_attributes,
+    generate_cycle,
+)
 
 PHASES = PhaseFrames(26, 13, 26)
 #: Joint positions read back from a BVH file must match walkfit's within 0.01 mm.
@@ -150,7 +158,7 @@ def test_bad_input():
 
 @cache
 def _fitted(folder: str, name: str, model_name: str = "paper"):
-    from walkfit.extensions import ModelSpec
+    from walkfit.walk import ModelSpec
 
     ref = load_reference(Path(folder) / f"{name}.bvh")
     model = ModelSpec() if model_name == "paper" else ModelSpec(model_name)

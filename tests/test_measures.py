@@ -4,10 +4,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import PhaseFrames, bounds, default_attributes
-from walkfit.generator import generate_cycle
-from walkfit.measures import measure_key_frames, sagittal_angle
-from walkfit.skeleton import LimbLengths, default_skeleton, limb_lengths, loa1_skeleton
+from walkfit.walk import (
+    LimbLengths,
+    PhaseFrames,
+    bounds,
+    default_attributes,
+    default_skeleton,
+    generate_cycle,
+    limb_lengths,
+    loa1_skeleton,
+)
+from walkfit.walk._measures import measure_key_frames, sagittal_angle
 
 VECTOR_INDEX = {"step_length": 0, "arm_angle": 2, "forward_angle": 3, "backward_angle": 4}
 

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import clip_files
-from walkfit.mocap import load_motion, read_bvh
-from walkfit.mocap.samples import SHIPPED_CLIPS
+from walkfit.mocap import SHIPPED_CLIPS, load_motion, read_bvh
 
 #: The stylised trials (Michael Jackson styled) are not walking clips (docs/KEY_FRAMES.md).
 STYLISED_TRIALS = ("131_01", "131_02")

@@ -139,7 +139,7 @@ def fuzz_outcomes(cmu_dir):
 
 
 def test_every_mutated_clip_is_a_clear_refusal_or_a_plausible_walk(fuzz_outcomes):
-    from walkfit.mocap.plausibility import HUMAN_RANGES
+    from walkfit.mocap import HUMAN_RANGES
 
     kinds = {case.mutation for case, *_ in fuzz_outcomes}
     assert kinds >= {"truncation", "spike", "units", "bom", "line endings",

@@ -7,19 +7,19 @@ import pytest
 from test_mocap_clips import available, clip
 from walkfit.errors import GaitDetectionError, MocapFormatError
 from walkfit.mocap import (
+    ReferenceWalk,
     cut_cycle,
     detect_gait_events,
-    find_asf,
     loa1_positions,
     load_motion,
     load_reference,
     normalise_heading,
     read_bvh,
     reference_from_motion,
+    toe_tip_positions,
 )
-from walkfit.mocap.retarget import toe_tip_positions
-from walkfit.reference import ReferenceWalk
-from walkfit.skeleton import LOA1_JOINTS, limb_lengths
+from walkfit.mocap._cmu import find_asf
+from walkfit.walk import LOA1_JOINTS, limb_lengths
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +113,7 @@ def test_a_raw_cgspeed_bvh_gives_the_same_reference(cmu_dir, ref_0701):
 def test_fingerprints_are_values_of_the_walk(cmu_dir, ref_0701):
     from dataclasses import replace
 
-    from walkfit.attributes import PhaseFrames
+    from walkfit.walk import PhaseFrames
 
     again = load_reference(cmu_dir / "07_01.bvh")
     assert again is not ref_0701 and again.fingerprint == ref_0701.fingerprint

@@ -15,8 +15,8 @@ from walkfit.mocap import (
     normalise_heading,
     retarget_to_loa1,
 )
-from walkfit.mocap.retarget import LIMB_JOINTS, kabsch, minimal_rotation
-from walkfit.skeleton import LOA1_JOINTS, Skeleton, forward_kinematics
+from walkfit.mocap._retarget import LIMB_JOINTS, kabsch, minimal_rotation
+from walkfit.walk import LOA1_JOINTS, Skeleton, forward_kinematics
 
 ARMS = ("l_shoulder", "l_elbow", "l_wrist", "r_shoulder", "r_elbow", "r_wrist")
 _cache = {}

@@ -6,9 +6,9 @@ import pytest
 
 from walkfit.errors import InputError
 from walkfit.mocap import Motion, read_amc, read_asf, read_bvh
-from walkfit.mocap.asf_amc import CGSPEED_BONES, CMU_BONE_AXES, write_asf_amc
-from walkfit.mocap.samples import SHIPPED_CLIPS, shipped_clip_folder
-from walkfit.skeleton import Skeleton
+from walkfit.mocap._asf_amc import CGSPEED_BONES, CMU_BONE_AXES, write_asf_amc
+from walkfit.mocap._samples import SHIPPED_CLIPS, shipped_clip_folder
+from walkfit.walk import Skeleton
 
 
 def acclaim_name(joint: str) -> str:

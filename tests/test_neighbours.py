@@ -1,12 +1,12 @@
-"""The SA neighbour definitions of walkfit.fitting.neighbours, and anneal's use of them."""
+"""The SA neighbour definitions of walkfit.fitting._neighbours, and anneal's use of them."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from walkfit.attributes import NEIGHBOUR_STEPS
 from walkfit.fitting import anneal, anneal_chains, calibrate_c
-from walkfit.fitting.neighbours import ALL_ATTRIBUTE_SHARE, ALL_ATTRIBUTES, NEIGHBOURS, draw_moves
+from walkfit.fitting._neighbours import ALL_ATTRIBUTE_SHARE, ALL_ATTRIBUTES, NEIGHBOURS, draw_moves
+from walkfit.walk import NEIGHBOUR_STEPS
 
 STEPS = np.asarray(NEIGHBOUR_STEPS, dtype=float)
 N = 20_000

@@ -8,20 +8,20 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from walkfit.attributes import NEIGHBOUR_STEPS, PhaseFrames
 from walkfit.fitting import (
     DEFAULT_WEIGHTS,
     GROUPS,
+    NEIGHBOURS,
     PENALTY,
     REACH_WEIGHT,
     WalkObjective,
     anneal,
     anneal_chains,
     calibrate_c,
-    synthetic_reference,
+    draw_moves,
 )
-from walkfit.fitting.neighbours import NEIGHBOURS, draw_moves
-from walkfit.generator import generate_positions
+from walkfit.mocap import synthetic_reference
+from walkfit.walk import NEIGHBOUR_STEPS, PhaseFrames, generate_positions
 
 JOINTS = {"head": ["head_top"], "elbows": ["l_elbow", "r_elbow"],
           "wrists": ["l_wrist", "r_wrist"], "ankles": ["l_ankle", "r_ankle"],

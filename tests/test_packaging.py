@@ -96,7 +96,7 @@ def test_the_wheel_ships_the_four_sample_clips_byte_for_byte(wheel):
     import hashlib
     import zipfile
 
-    from walkfit.mocap import samples
+    from walkfit.mocap import _samples as samples
 
     with zipfile.ZipFile(wheel) as archive:
         names = set(archive.namelist())

@@ -5,16 +5,19 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from walkfit.experiments import peers, race
-from walkfit.experiments.peers import (
+from walkfit.experiments import _peers as peers
+from walkfit.experiments import _race as race
+from walkfit.experiments._peers import (
     BUDGET_AWARE,
     PEERS,
     RecordedObjective,
     available_peers,
     run_peer,
 )
-from walkfit.fitting import WalkObjective, synthetic_reference
-from walkfit.generator import generate_positions
+from walkfit.fitting import WalkObjective
+from walkfit.mocap import synthetic_reference
+from walkfit.plotting import write_race_figures
+from walkfit.walk import generate_positions
 
 ALL_PEERS = list(available_peers())
 
@@ -150,7 +153,7 @@ def test_optional_peers_follow_their_packages():
     ({"jobs": 0}, "jobs"), ({"optimisers": ["bfgs"]}, "optimisers"),
 ])
 def test_compare_peers_rejects_bad_arguments_before_loading(kwargs, match):
-    from walkfit.experiments.peers import compare_peers
+    from walkfit.experiments import compare_peers
 
     with pytest.raises(ValueError, match=match):
         compare_peers(["no_such_clip"], **kwargs)
@@ -208,8 +211,13 @@ def test_race_writes_and_reads_back(tiny_race, tmp_path):
     back = race.RaceResult.read(tmp_path)
     pd.testing.assert_frame_equal(back.runs, tiny_race.runs, check_dtype=False)
     assert back.settings["seeds"] == 2
-    paths = race.write_race_tables(back, tmp_path, race.best_known_values(back))
-    assert paths["race_evaluations"].read_text().count("walkfit_least_squares") >= 1
+    best_known = race.best_known_values(back)
+    paths = race.write_race_tables(back, tmp_path, best_known)
+    assert sorted(paths) == ["best_known", "curves", "targets", "time_curves"]
+    assert all(p.exists() for p in paths.values())
+    figures = write_race_figures(race.race_tables(back, best_known), tmp_path)
+    assert figures["race_evaluations"].read_text().count("walkfit_least_squares") >= 1
+    assert figures["race_time"].exists()
     with pytest.raises(ValueError, match="no race data"):
         race.RaceResult.read(tmp_path / "nothing")
 

@@ -1,4 +1,4 @@
-"""Figures of the search (walkfit.plotting.fitting): data drawn is the data given, bad input refused."""
+"""Figures of the search (walkfit.plotting._fitting): data drawn is the data given, bad input refused."""
 from __future__ import annotations
 
 import math
@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from walkfit.plotting import fitting as pf
+from walkfit.plotting import _fitting as pf
 
 
 def test_schedules_figure_draws_each_curve_as_given():

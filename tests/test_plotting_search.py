@@ -4,11 +4,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.fitting import WalkObjective, anneal, hill_climb, synthetic_reference
-from walkfit.generator import generate_positions
+from walkfit.fitting import WalkObjective, anneal, hill_climb
+from walkfit.mocap import synthetic_reference
 from walkfit.plotting import MOCAP_COLOUR, PROCEDURAL_COLOUR, search_animation
-from walkfit.plotting.search import best_so_far, snapshot_iterations
-from walkfit.plotting.skeleton3d import on_root_path, to_plot_axes
+from walkfit.plotting._search import best_so_far, snapshot_iterations
+from walkfit.plotting._skeleton3d import on_root_path, to_plot_axes
+from walkfit.walk import generate_positions
 
 
 @pytest.fixture(scope="module")

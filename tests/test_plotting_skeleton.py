@@ -21,9 +21,9 @@ from walkfit.plotting import (
     skeleton_animation,
     skeleton_pose,
 )
-from walkfit.plotting.skeleton3d import sample_frames, to_plot_axes
-from walkfit.plotting.walk2d import angle_between
-from walkfit.skeleton import LOA1_PARENTS, default_skeleton, forward_kinematics
+from walkfit.plotting._skeleton3d import sample_frames, to_plot_axes
+from walkfit.plotting._walk2d import angle_between
+from walkfit.walk import LOA1_PARENTS, default_skeleton, forward_kinematics
 
 HAND_PARENTS = np.array([-1, 0, 1, 2, 0, 4, 0, 6])          # root, two legs, a spine
 
@@ -143,7 +143,7 @@ def test_fixed_camera_holds_every_frame_of_every_motion():
 
 
 def test_scene_box_has_the_same_height_whatever_its_length():
-    from walkfit.plotting.scene3d import BOX_HEIGHT
+    from walkfit.plotting._scene3d import BOX_HEIGHT
 
     positions, sk = loa1_walk(n_frames=240)
     short = skeleton_animation(positions, sk.parents, frame_rate=120)
@@ -243,7 +243,7 @@ def test_animation_serialises_to_json_with_none_separators():
 
 
 def test_real_bvh_clip_animation(cmu_dir):
-    from walkfit.mocap.bvh import read_bvh
+    from walkfit.mocap import read_bvh
 
     motion = read_bvh(cmu_dir / "07_01.bvh")
     positions = motion.positions()
@@ -261,8 +261,7 @@ def test_real_bvh_clip_animation(cmu_dir):
 # --- footprints and trails -------------------------------------------------------------------
 
 def procedural_cycle(vector=None):
-    from walkfit.attributes import PhaseFrames, default_attributes
-    from walkfit.generator import generate_cycle
+    from walkfit.walk import PhaseFrames, default_attributes, generate_cycle
 
     return generate_cycle(default_attributes() if vector is None else vector, PhaseFrames(26, 13, 26))
 
@@ -284,9 +283,8 @@ def test_footprints_lie_under_the_resting_feet():
 
 
 def test_trails_are_the_joints_paths_in_a_lighter_colour():
-    from walkfit.plotting import LOA1_TRAILS
-    from walkfit.plotting.colours import lighter
-    from walkfit.plotting.scene3d import TRAIL_LIGHTNESS
+    from walkfit.plotting import LOA1_TRAILS, lighter
+    from walkfit.plotting._scene3d import TRAIL_LIGHTNESS
 
     cycle = procedural_cycle()
     fig = skeleton_animation(cycle.positions, cycle.skeleton.parents, frame_rate=120, names=["walk"],
@@ -306,7 +304,7 @@ def test_trails_are_the_joints_paths_in_a_lighter_colour():
 
 
 def test_camera_track_is_the_least_squares_line_of_the_roots():
-    from walkfit.plotting.scene3d import camera_track
+    from walkfit.plotting._scene3d import camera_track
 
     t = np.arange(50) / 10.0
     assert np.allclose(camera_track(0.3 + 1.2 * t, 10.0), 0.3 + 1.2 * t)
@@ -320,7 +318,7 @@ def test_camera_track_is_the_least_squares_line_of_the_roots():
 
 def test_compare_walks_overlay_puts_the_procedural_walk_on_the_mocap_root_path():
     from walkfit.plotting import compare_walks
-    from walkfit.plotting.skeleton3d import on_root_path
+    from walkfit.plotting._skeleton3d import on_root_path
 
     mocap, sk = loa1_walk(n_frames=130)
     procedural = procedural_cycle().positions
@@ -339,7 +337,7 @@ def test_compare_walks_overlay_puts_the_procedural_walk_on_the_mocap_root_path()
 
 def test_compare_walks_side_by_side_puts_the_procedural_walk_behind_on_its_own_path():
     from walkfit.plotting import compare_walks
-    from walkfit.plotting.skeleton3d import SIDE_BY_SIDE_SPACING
+    from walkfit.plotting._skeleton3d import SIDE_BY_SIDE_SPACING
 
     mocap, sk = loa1_walk(n_frames=130)
     procedural = procedural_cycle().positions
@@ -355,7 +353,10 @@ def test_compare_walks_side_by_side_puts_the_procedural_walk_behind_on_its_own_p
 
 
 def test_one_source_for_the_walk_colours():
-    from walkfit.plotting import colours, fitting, skeleton3d, walk2d
+    from walkfit.plotting import _colours as colours
+    from walkfit.plotting import _fitting as fitting
+    from walkfit.plotting import _skeleton3d as skeleton3d
+    from walkfit.plotting import _walk2d as walk2d
 
     for module in (fitting, skeleton3d, walk2d):
         assert module.PROCEDURAL_COLOUR is colours.PROCEDURAL_COLOUR
@@ -364,7 +365,7 @@ def test_one_source_for_the_walk_colours():
 
 
 def test_lighter_mixes_with_white():
-    from walkfit.plotting.colours import lighter
+    from walkfit.plotting import lighter
 
     assert lighter("#d62728", 0.0) == "rgb(214,39,40)" and lighter("#d62728", 1.0) == "rgb(255,255,255)"
     with pytest.raises(ValueError, match="colour"):
@@ -558,8 +559,7 @@ def test_foot_events_bad_input(kwargs, name):
 # --- with the procedural walk ----------------------------------------------------------------
 
 def test_figures_of_a_generated_cycle():
-    from walkfit.attributes import PhaseFrames, default_attributes
-    from walkfit.generator import generate_cycle
+    from walkfit.walk import PhaseFrames, default_attributes, generate_cycle
 
     cycle = generate_cycle(default_attributes(), PhaseFrames(26, 13, 26), frame_rate=120.0)
     pos, sk = cycle.positions, cycle.skeleton

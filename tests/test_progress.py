@@ -6,9 +6,9 @@ import re
 
 import pytest
 
+from walkfit._progress import CallbackProgressBar, TerminalProgress
 from walkfit.cli import main
 from walkfit.errors import InputTypeError
-from walkfit.progress import CallbackProgressBar, TerminalProgress
 
 
 class Terminal(io.StringIO):

@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from walkfit.cli import experiments as cli_experiments
-from walkfit.experiments import race
+from walkfit.cli import _experiments as cli_experiments
+from walkfit.experiments import _race as race
 
 TINY = {"seeds": 2, "max_budget": 300, "budgets": race.RACE_BUDGETS}   # as the CLI runs it
 

@@ -24,7 +24,7 @@ import pytest
 
 from conftest import converted_files
 from walkfit.fitting import WalkObjective, anneal_chains
-from walkfit.mocap import samples
+from walkfit.mocap import _samples as samples
 
 BEST_KNOWN = Path(__file__).resolve().parents[1] / "data" / "best_known.json"
 SEEDS = tuple(range(15))
@@ -80,7 +80,7 @@ def test_best_known_file_is_complete(best_known):
 
 @pytest.mark.data
 def test_best_known_covers_every_walking_clip(cmu_dir, best_known):
-    from walkfit.experiments.race import walking_clips
+    from walkfit.experiments import walking_clips
 
     # every walking trial of a folder of real clips; offline, the shipped ones
     shipped = {f.name[:-4] for f in samples.SHIPPED_CLIPS}
@@ -90,8 +90,8 @@ def test_best_known_covers_every_walking_clip(cmu_dir, best_known):
 @pytest.mark.data
 @pytest.mark.parametrize("clip", CLIPS)
 def test_best_known_vector_is_reachable_and_has_the_stored_objective(cmu_dir, best_known, clip):
-    from walkfit.attributes import VECTOR_NAMES
     from walkfit.mocap import load_reference
+    from walkfit.walk import VECTOR_NAMES
 
     entry = best_known["clips"][clip]
     f = WalkObjective(load_reference(cmu_dir / entry["file"]))

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from walkfit.experiments.table2 import run_table2
+from walkfit.experiments import run_table2
 
 REPO = Path(__file__).resolve().parents[1]
 

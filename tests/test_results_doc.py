@@ -14,8 +14,7 @@ from pathlib import Path
 import pytest
 
 from walkfit.cli import build_parser
-from walkfit.experiments.stored import read_results
-from walkfit.experiments.table2 import Table2Result, beside_paper
+from walkfit.experiments import Table2Result, beside_paper, read_results
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "docs" / "RESULTS.md"

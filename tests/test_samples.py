@@ -15,8 +15,8 @@ import pytest
 from conftest import converted_files
 from walkfit.cli import main
 from walkfit.errors import DownloadError, InputError
-from walkfit.mocap import samples
-from walkfit.mocap.cmu import INDEX_FILENAME
+from walkfit.mocap import _samples as samples
+from walkfit.mocap._cmu import INDEX_FILENAME
 
 
 def sha256(data: bytes) -> str:

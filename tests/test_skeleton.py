@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from walkfit.skeleton import (
+from walkfit.walk._skeleton import (
     LOA1_JOINTS,
     LOA1_MIRROR,
     LimbLengths,

@@ -4,12 +4,27 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import PhaseFrames, WalkAttributes, bounds, default_attributes
-from walkfit.bezier import cubic_bezier
-from walkfit.fitting import synthetic_reference
-from walkfit.generator import generate_cycle
-from walkfit.skeleton import LimbLengths, default_skeleton, limb_lengths, loa1_skeleton
-from walkfit.swing import LEGS, compare_swings, control_points, curve_points, distance_to_curve, swing_path
+from walkfit.mocap import synthetic_reference
+from walkfit.mocap._swing import (
+    LEGS,
+    compare_swings,
+    control_points,
+    curve_points,
+    distance_to_curve,
+    swing_path,
+)
+from walkfit.walk import (
+    LimbLengths,
+    PhaseFrames,
+    WalkAttributes,
+    bounds,
+    cubic_bezier,
+    default_attributes,
+    default_skeleton,
+    generate_cycle,
+    limb_lengths,
+    loa1_skeleton,
+)
 
 PHASES = PhaseFrames(24, 11, 27)
 

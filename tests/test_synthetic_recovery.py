@@ -9,8 +9,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES
-from walkfit.fitting import WalkObjective, anneal, anneal_chains, calibrate_c, synthetic_reference
+from walkfit.fitting import WalkObjective, anneal, anneal_chains, calibrate_c
+from walkfit.mocap import synthetic_reference
+from walkfit.walk import NEIGHBOUR_STEPS, VECTOR_NAMES
 
 #: An attribute "influences the sampled frames" when moving it by one neighbour range (alone,
 #: either way) from the hidden vector raises the objective by at least this much (m^2).

@@ -6,8 +6,8 @@ import pandas as pd
 import pytest
 
 from walkfit.errors import InputError, InputTypeError
-from walkfit.experiments import table2
-from walkfit.experiments.table2 import cell_seeds, run_table2
+from walkfit.experiments import _table2 as table2
+from walkfit.experiments import cell_seeds, run_table2
 from walkfit.fitting import WalkObjective, anneal
 
 ITER = 200
@@ -223,8 +223,7 @@ def test_whole_window_mode_cannot_converge_after_iterations_minus_window(clips):
 
 
 def test_c_auto_is_calibrated_per_clip_and_recorded(serial, clips):
-    from walkfit.fitting import calibrate_c
-    from walkfit.fitting.annealing import DEFAULT_T0
+    from walkfit.fitting import DEFAULT_T0, calibrate_c
 
     for ref in serial.references:
         f = WalkObjective(ref)
@@ -234,7 +233,7 @@ def test_c_auto_is_calibrated_per_clip_and_recorded(serial, clips):
 
 
 def test_c_none_uses_anneals_default(clips):
-    from walkfit.fitting.annealing import DEFAULT_C
+    from walkfit.fitting import DEFAULT_C
 
     res = run_table2(clips[:1], c=None, runs=1, iterations=30, schedules=("cos",),
                      local_search=(False,), window=10)
@@ -349,7 +348,7 @@ def test_one_attribute_runs_rerun_from_their_seeds_and_differ_from_mixed(serial,
 
 
 def test_style_of_clip_is_cmus_style_to_trial_mapping_turned_round():
-    from walkfit.mocap import cmu
+    from walkfit.mocap import _cmu as cmu
 
     assert {trial: style for style, trial in cmu.DEFAULT_STYLES.items()} == table2.STYLE_OF_TRIAL
     assert table2.PAPER_TABLE2_SCHEDULES == ("cos", "power", "linear")

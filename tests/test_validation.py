@@ -4,8 +4,7 @@ import numbers
 import numpy as np
 import pytest
 
-from walkfit.errors import GaitDetectionError, InputError, InputTypeError, MocapFormatError, WalkfitError
-from walkfit.validation import (
+from walkfit._validation import (
     as_rng,
     check_array,
     check_bool,
@@ -17,6 +16,7 @@ from walkfit.validation import (
     check_scalar,
     interval_text,
 )
+from walkfit.errors import GaitDetectionError, InputError, InputTypeError, MocapFormatError, WalkfitError
 
 
 def test_input_errors_are_both_walkfit_errors_and_the_standard_types():

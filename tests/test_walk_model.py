@@ -1,6 +1,6 @@
-"""The readable reference model (walkfit.walk_model): each rule's geometry, and the fast kernel
-behind walkfit.generator equal to it, for the paper's vectors and for vectors with every extension
-(walkfit.extensions; their own geometry and neutral values: tests/test_extensions.py).
+"""The readable reference model (walkfit.walk._walk_model): each rule's geometry, and the fast kernel
+behind walkfit.walk._generator equal to it, for the paper's vectors and for vectors with every extension
+(walkfit.walk._extensions; their own geometry and neutral values: tests/test_extensions.py).
 
 Tolerances: 1e-9 m between kernel and model (they compute the same rules in different ways:
 Horner's rule against the Bernstein form, half-angle tangents against sin and cos, a planar
@@ -18,12 +18,25 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from walkfit import _walk_kernel, bezier, generator
-from walkfit import walk_model as model
-from walkfit.attributes import PhaseFrames, WalkAttributes, bounds, default_attributes
-from walkfit.extensions import COMPONENTS, NEUTRAL_VALUES, split_vector
-from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
-from walkfit.skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths, loa1_skeleton
+from walkfit.walk import (
+    LOA1_JOINTS,
+    LimbLengths,
+    PhaseFrames,
+    WalkAttributes,
+    bounds,
+    default_attributes,
+    default_skeleton,
+    generate_cycle,
+    generate_positions,
+    generate_root_relative,
+    limb_lengths,
+    loa1_skeleton,
+)
+from walkfit.walk import _bezier as bezier
+from walkfit.walk import _generator as generator
+from walkfit.walk import _walk_kernel as _walk_kernel
+from walkfit.walk import _walk_model as model
+from walkfit.walk._extensions import COMPONENTS, NEUTRAL_VALUES, split_vector
 
 REPO = Path(__file__).resolve().parents[1]
 J = {name: i for i, name in enumerate(LOA1_JOINTS)}
@@ -38,7 +51,7 @@ CONSTANTS = ("KEY_REACH", "REACH_MARGIN", "ARM_CENTRE_DEG", "ELBOW_REST_DEG", "E
 
 def box_vectors(limbs, n, seed, extended=False):
     """Vectors spread over the whole Table 1 box, plus natural ones near the default walk; with
-    ``extended``, full extended vectors (the 14 components of walkfit.extensions after them: mild
+    ``extended``, full extended vectors (the 14 components of walkfit.walk._extensions after them: mild
     values with the natural walks, anything in their ranges with the others)."""
     rng = np.random.default_rng(seed)
     lo, hi = bounds(limbs.leg_length)
@@ -125,8 +138,8 @@ def test_the_ease_and_bezier_functions_the_app_draws_are_the_models():
                         assert imported is the_models[alias.name], (path.name, node.module, alias.name)
                         seen.add((path.name, alias.name))
     # the figures of the ease (Walk attributes page) and of the swing curves (Ankle path page)
-    assert {("walk_views.py", "ease"), ("walk_views.py", "cubic_bezier"), ("swing.py", "cubic_bezier"),
-            ("swing.py", "ankle_path_control_points")} <= seen, seen
+    assert {("_walk_views.py", "ease"), ("_walk_views.py", "cubic_bezier"), ("_swing.py", "cubic_bezier"),
+            ("_swing.py", "ankle_path_control_points")} <= seen, seen
 
 
 def test_the_model_poses_the_swing_with_the_bezier_and_ease_functions(monkeypatch):

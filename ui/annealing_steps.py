@@ -2,7 +2,7 @@
 
 The run is :func:`walkfit.fitting.anneal` itself (no local search, so every iteration is an SA
 decision), stopped by its callback after :data:`N_DECISIONS` iterations. Its result records every
-iteration's move and random draw; :func:`walkfit.fitting.decisions.decision_table` lays them out,
+iteration's move and random draw; :func:`walkfit.fitting.decision_table` lays them out,
 so the table shows the very draw that decided each move. With the ``'mixed'`` neighbour (the
 default) about half of the moves change every attribute at once; their rows name no single
 attribute, leave ``from`` and ``to`` empty and give the move's size in neighbour ranges. The run is
@@ -18,17 +18,22 @@ import pandas as pd
 import streamlit as st
 
 from ui.fit_views import attribute_names, vector_units
-from walkfit.attributes import VECTOR_NAMES, default_attributes
-from walkfit.fitting import anneal
-from walkfit.fitting.decisions import decision_table
-from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, check_neighbour, default_steps, largest_component
-from walkfit.fitting.objective import WalkObjective
-from walkfit.reference import ReferenceWalk
+from walkfit.fitting import (
+    DEFAULT_NEIGHBOUR,
+    WalkObjective,
+    anneal,
+    check_neighbour,
+    decision_table,
+    default_steps,
+    largest_component,
+)
+from walkfit.mocap import ReferenceWalk
+from walkfit.walk import VECTOR_NAMES, default_attributes
 
 #: How many decisions are shown.
 N_DECISIONS = 40
 
-#: The table's column headers, from :func:`walkfit.fitting.decisions.decision_table`'s columns.
+#: The table's column headers, from :func:`walkfit.fitting.decision_table`'s columns.
 HEADERS = {"step_ranges": "step (ranges)", "f_current": "f current", "f_neighbour": "f neighbour",
            "delta": "ΔE", "temperature": "T", "uniform": "u"}
 
@@ -121,7 +126,7 @@ def first_decisions(ref: ReferenceWalk, schedule: str, t0: float, n: int, c: flo
     seed : int
         Seed of the run.
     neighbour : {'mixed', 'one-attribute'}, default 'mixed'
-        SA's neighbour definition (:mod:`walkfit.fitting.neighbours`).
+        SA's neighbour definition (:mod:`walkfit.fitting._neighbours`).
 
     Returns
     -------

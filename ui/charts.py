@@ -8,7 +8,7 @@ time a 3-D animation takes on the server), so :func:`show` hands the dict over a
 checked (:class:`_Checked`). The dict builders are tested against their ``go.Figure`` twins.
 
 :func:`skeleton_chart` shows a 3-D skeleton figure (its height and camera are the figure's own:
-:mod:`walkfit.plotting.scene3d` sizes the scene so the walkers fill it).
+:mod:`walkfit.plotting._scene3d` sizes the scene so the walkers fill it).
 """
 from __future__ import annotations
 

@@ -17,22 +17,23 @@ import streamlit as st
 from threadpoolctl import threadpool_limits
 
 from ui import misses, reference
-from walkfit.adaptation import SPEED_RANGE, WalkRequest, adapt_walk, adapted_objective, walk_gait
-from walkfit.errors import WalkfitError
-from walkfit.extensions import ModelSpec
-from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.many_steps import (
+from walkfit.directing import (
+    SPEED_RANGE,
     ManyStepWalk,
+    WalkRequest,
+    adapt_walk,
+    adapted_objective,
     directed_walk,
     nearest_recording,
     performer_recordings,
     repeated_cycle,
+    walk_gait,
 )
-from walkfit.mocap import write_bvh
-from walkfit.plotting.colours import MOCAP_COLOUR, PROCEDURAL_COLOUR
-from walkfit.plotting.skeleton3d import side_by_side_offsets
-from walkfit.plotting.walk_steps import walk_steps_animation
-from walkfit.reference import ReferenceWalk
+from walkfit.errors import WalkfitError
+from walkfit.fitting import WalkObjective, fit_least_squares
+from walkfit.mocap import ReferenceWalk, write_bvh
+from walkfit.plotting import MOCAP_COLOUR, PROCEDURAL_COLOUR, side_by_side_offsets, walk_steps_animation
+from walkfit.walk import ModelSpec
 
 #: Where the Fit page keeps its last run (app_pages/fit.py's RESULT_KEY).
 FIT_PAGE_RESULT = "_wf_fit_result"
@@ -144,7 +145,7 @@ def directed_view(ref: ReferenceWalk, fitted: FittedWalk, speed: float, step_len
     Raises
     ------
     walkfit.errors.WalkfitError
-        A request the model cannot walk (:func:`walkfit.adaptation.adapt_walk` names the attribute).
+        A request the model cannot walk (:func:`walkfit.directing.adapt_walk` names the attribute).
     """
     return _directed_view(ref, ref.fingerprint, tuple(fitted.vector.tolist()), fitted.model.extensions,
                           speed, step_length, cycles, performer, tuple(r.fingerprint for r in performer),

@@ -12,15 +12,19 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
-from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES
-from walkfit.extensions import EXTENSION_BY_NAME, EXTENSIONS, PAPER_MODEL, ModelSpec
-from walkfit.fitting.convergence import DEFAULT_WINDOW, convergence
-from walkfit.fitting.neighbours import ALL_ATTRIBUTES
-from walkfit.fitting.result import FitResult
-from walkfit.generator import generate_cycle, generate_positions
-from walkfit.mocap import write_bvh
+from walkfit.fitting import ALL_ATTRIBUTES, DEFAULT_WINDOW, FitResult, convergence
+from walkfit.mocap import ReferenceWalk, write_bvh
 from walkfit.plotting import compare_walks, search_animation
-from walkfit.reference import ReferenceWalk
+from walkfit.walk import (
+    ATTRIBUTES,
+    EXTENSION_BY_NAME,
+    EXTENSIONS,
+    PAPER_MODEL,
+    VECTOR_NAMES,
+    ModelSpec,
+    generate_cycle,
+    generate_positions,
+)
 
 
 @dataclass(frozen=True)
@@ -31,7 +35,7 @@ class FitRecord:
     ----------
     result : FitResult
     reference_key : str
-        :attr:`~walkfit.reference.ReferenceWalk.fingerprint` of the reference walk it was run
+        :attr:`~walkfit.mocap.ReferenceWalk.fingerprint` of the reference walk it was run
         against (a new walk hides old results).
     reference_name : str
     c : float
@@ -245,7 +249,7 @@ def attribute_names(dimensions, all_label: str = ALL_LABEL, names=VECTOR_NAMES) 
     ----------
     dimensions : array_like of int
         A trace's ``dimension`` column: an index into ``names``, or
-        :data:`walkfit.fitting.neighbours.ALL_ATTRIBUTES` (-1) for an all-attribute move.
+        :data:`walkfit.fitting.ALL_ATTRIBUTES` (-1) for an all-attribute move.
     all_label : str
         Name of an all-attribute move.
     names : sequence of str
@@ -319,7 +323,7 @@ def compare_figure(x, ref: ReferenceWalk, layout: str, *, phase_frames=None, tit
     Parameters
     ----------
     x : array_like, shape (14,) or (14 + E,)
-        Attribute vector, or a full extended one (:meth:`walkfit.extensions.ModelSpec.full_vector`).
+        Attribute vector, or a full extended one (:meth:`walkfit.walk.ModelSpec.full_vector`).
     ref : ReferenceWalk
         Supplies the skeleton, the phase frames and the blue walk.
     layout : {'overlay', 'side by side'}

@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import streamlit as st
 
-from walkfit.clips import ClipLocation, load_clip
-from walkfit.reference import ReferenceWalk
-from walkfit.uploads import reference_from_upload
+from walkfit.mocap import ClipLocation, ReferenceWalk, load_clip, reference_from_upload
 
 
 @st.cache_data(max_entries=16, show_spinner="Reading the clip…")
@@ -22,14 +20,14 @@ def _read(location: ClipLocation, mtime: float | None) -> ReferenceWalk:
 
 
 def reference(location: ClipLocation) -> ReferenceWalk:
-    """The reference walk at a location (:func:`walkfit.clips.load_clip`), read once per server.
+    """The reference walk at a location (:func:`walkfit.mocap.load_clip`), read once per server.
 
     The cache key is the location and its file's modification time, so an edited file is read
     again.
 
     Parameters
     ----------
-    location : walkfit.clips.ClipLocation
+    location : walkfit.mocap.ClipLocation
 
     Returns
     -------
@@ -47,7 +45,7 @@ def reference(location: ClipLocation) -> ReferenceWalk:
 @st.cache_data(max_entries=8, show_spinner="Reading the upload…")
 def clip_from_upload(name: str, data: bytes, asf_name: str | None = None,
                      asf_data: bytes | None = None) -> ReferenceWalk:
-    """The reference walk of uploaded bytes (:func:`walkfit.uploads.reference_from_upload`).
+    """The reference walk of uploaded bytes (:func:`walkfit.mocap.reference_from_upload`).
 
     Raises
     ------

@@ -3,9 +3,9 @@
 The page diagnoses the paper model's best fit of the reference walk and refits it with the
 extensions a reader ticks. The paper's fit is the stored one of ``data/extended_fits.json``
 (``scripts/ablation.py``'s serious search) when the reference is the clip it was made on (same
-:attr:`walkfit.reference.ReferenceWalk.fingerprint`), else a fit run here (the least-squares fit
-from the default attributes, :func:`walkfit.diagnosis.refit`, with ``st.progress``). The refits
-are :func:`walkfit.diagnosis.refit` too (least squares from the paper's fit, a second at most).
+:attr:`walkfit.mocap.ReferenceWalk.fingerprint`), else a fit run here (the least-squares fit
+from the default attributes, :func:`walkfit.fitting.refit`, with ``st.progress``). The refits
+are :func:`walkfit.fitting.refit` too (least squares from the paper's fit, a second at most).
 Every fit is kept in this session's ``st.session_state``, keyed by the reference and the model.
 """
 from __future__ import annotations
@@ -16,11 +16,10 @@ from pathlib import Path
 import numpy as np
 import streamlit as st
 
-from walkfit.diagnosis import REFIT_EVALUATIONS, first_order_drops, refit
-from walkfit.diagnosis import target_gap as walkfit_target_gap
-from walkfit.extensions import PAPER_MODEL, ModelSpec
-from walkfit.fitting.objective import WalkObjective
-from walkfit.reference import ReferenceWalk
+from walkfit.fitting import REFIT_EVALUATIONS, WalkObjective, first_order_drops, refit
+from walkfit.fitting import target_gap as walkfit_target_gap
+from walkfit.mocap import ReferenceWalk
+from walkfit.walk import PAPER_MODEL, ModelSpec
 
 #: The serious search's best vectors (scripts/ablation.py).
 STORED_FITS = Path(__file__).resolve().parents[1] / "data" / "extended_fits.json"
@@ -112,13 +111,13 @@ def model_fit(ref: ReferenceWalk, paper_x, model: ModelSpec):
 
 @st.cache_data(show_spinner="Ranking the extensions…", max_entries=32)
 def ranked_drops(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensions: tuple):
-    """:func:`walkfit.diagnosis.first_order_drops` of a model's fit (cached by the fingerprint)."""
+    """:func:`walkfit.fitting.first_order_drops` of a model's fit (cached by the fingerprint)."""
     del fingerprint  # cache key only
     return first_order_drops(_ref, np.array(vector), ModelSpec(extensions))
 
 
 @st.cache_data(show_spinner=False, max_entries=16)
 def target_gap(_ref: ReferenceWalk, fingerprint: str):
-    """:func:`walkfit.diagnosis.target_gap` of the reference (cached by its fingerprint)."""
+    """:func:`walkfit.fitting.target_gap` of the reference (cached by its fingerprint)."""
     del fingerprint  # cache key only
     return walkfit_target_gap(_ref)

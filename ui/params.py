@@ -10,8 +10,8 @@ from __future__ import annotations
 import streamlit as st
 
 from ui.reference import QUERY_KEY
-from walkfit.attributes import ATTRIBUTES, VECTOR_NAMES
-from walkfit.fitting.neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS, all_attribute_scale
+from walkfit.fitting import DEFAULT_NEIGHBOUR, NEIGHBOURS, all_attribute_scale
+from walkfit.walk import ATTRIBUTES, VECTOR_NAMES
 
 #: Pass as ``**BOUND`` together with ``key=...`` to a widget to keep it in the link.
 BOUND = {"bind": "query-params"}
@@ -70,7 +70,7 @@ def neighbour_select(key: str = "neighbour", label: str = "Random neighbour") ->
     Returns
     -------
     str
-        One of :data:`walkfit.fitting.neighbours.NEIGHBOURS` (default ``'mixed'``).
+        One of :data:`walkfit.fitting.NEIGHBOURS` (default ``'mixed'``).
     """
     return st.selectbox(label, NEIGHBOURS, index=NEIGHBOURS.index(DEFAULT_NEIGHBOUR), key=key,
                         help=NEIGHBOUR_HELP, **BOUND)
@@ -91,7 +91,7 @@ def attribute_slider(name: str, lower, upper, default, label: str | None = None,
                      help: str | None = None) -> float:
     """A slider of one attribute-vector component, kept in the link under the component's name.
 
-    Every page that shows a walk names its controls after :data:`walkfit.attributes.VECTOR_NAMES`,
+    Every page that shows a walk names its controls after :data:`walkfit.walk.VECTOR_NAMES`,
     so one link (:func:`walk_query`) opens the same walk on any of them.
 
     Parameters
@@ -99,7 +99,7 @@ def attribute_slider(name: str, lower, upper, default, label: str | None = None,
     name : str
         A name of ``VECTOR_NAMES`` (widget key and query parameter).
     lower, upper : array_like, shape (14,)
-        The ranges of every component (``walkfit.attributes.bounds``).
+        The ranges of every component (``walkfit.walk.bounds``).
     default : array_like, shape (14,)
         The default walk's vector.
     label : str, optional

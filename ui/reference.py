@@ -1,21 +1,21 @@
 """The reference walk of this browser session, the picker that chooses it, and uploads.
 
-Every page fits or compares against one :class:`walkfit.reference.ReferenceWalk`, kept in
+Every page fits or compares against one :class:`walkfit.mocap.ReferenceWalk`, kept in
 ``st.session_state`` (so each browser session has its own). It is chosen by a *choice* string,
-a clip name of :mod:`walkfit.clips` (the same names as ``python -m walkfit fit``), which also
+a clip name of :mod:`walkfit.mocap._clips` (the same names as ``python -m walkfit fit``), which also
 goes into the page's link as ``?ref=...`` so a shared link opens the same walk: ``synthetic`` or
 ``synthetic:<seed>``, ``cmu:<trial>`` (from the local clip folder, the
 download cache, else downloaded from CMU's site or ``$WALKFIT_CMU_URL``), ``file:<path>``. Files
 and folders named by path can only be opened inside the clip folders
-(:func:`walkfit.clips.default_clip_folders`) or a folder chosen on the Home page in this session:
+(:func:`walkfit.mocap.default_clip_folders`) or a folder chosen on the Home page in this session:
 a link cannot make the server open any other file.
 
 A session opens on :func:`default_choice`: the real CMU walk 07_01 from the sample clips the
-package ships (:data:`walkfit.mocap.samples.DEFAULT_CLIP`), found offline; the synthetic walk
+package ships (:data:`walkfit.mocap.DEFAULT_CLIP`), found offline; the synthetic walk
 only when that clip cannot be read.
 
 An upload (BVH, or ASF + AMC) goes through :func:`accept_upload`, the same code path the page's
-``st.file_uploader`` uses and tests can call with bytes (:func:`walkfit.uploads.classify_upload`
+``st.file_uploader`` uses and tests can call with bytes (:func:`walkfit.mocap.classify_upload`
 sorts the files). A bad file (wrong format, corrupt, too large) leaves the previous reference
 walk in place and stores the reader's message, which :func:`show_error` displays.
 """
@@ -27,10 +27,20 @@ from pathlib import Path
 import streamlit as st
 
 from ui import loaders
-from walkfit import clips, uploads
 from walkfit.errors import WalkfitError
-from walkfit.mocap import cmu, samples
-from walkfit.reference import ReferenceWalk
+from walkfit.mocap import (
+    DEFAULT_CLIP,
+    DEFAULT_STYLES,
+    MAX_UPLOAD_MB,
+    STYLE_OF_TRIAL,
+    UPLOAD_TYPES,
+    ReferenceWalk,
+    classify_upload,
+    default_clip_folders,
+    list_local_clips,
+    locate_clip,
+    upload_warnings,
+)
 
 #: session_state keys (all prefixed, so they cannot clash with a page's widget keys).
 REFERENCE_KEY = "_wf_reference"
@@ -48,11 +58,11 @@ SYNTHETIC_CHOICE = "synthetic"
 
 def clip_folders() -> list[Path]:
     """The folders this session may open clips from: the clip folders and those chosen on Home."""
-    return [*clips.default_clip_folders(), *map(Path, st.session_state.get(FOLDERS_KEY, ()))]
+    return [*default_clip_folders(), *map(Path, st.session_state.get(FOLDERS_KEY, ()))]
 
 
 def load_choice(choice: str, progress: Callable[[int, int | None], None] | None = None) -> ReferenceWalk:
-    """The reference walk a choice string names (a clip name of :mod:`walkfit.clips`).
+    """The reference walk a choice string names (a clip name of :mod:`walkfit.mocap._clips`).
 
     Parameters
     ----------
@@ -71,17 +81,17 @@ def load_choice(choice: str, progress: Callable[[int, int | None], None] | None 
         A name that names nothing (or a file outside :func:`clip_folders`), a clip that cannot
         be read or downloaded.
     """
-    location = clips.locate_clip(choice, download=True, progress=progress,
+    location = locate_clip(choice, download=True, progress=progress,
                                  confine_to=clip_folders())
     return loaders.reference(location)
 
 
 def default_choice() -> str:
-    """The choice a session opens on: ``cmu:07_01`` (:data:`walkfit.mocap.samples.DEFAULT_CLIP`,
+    """The choice a session opens on: ``cmu:07_01`` (:data:`walkfit.mocap.DEFAULT_CLIP`,
     shipped with the package) when it can be located offline, else ``'synthetic'``."""
-    choice = f"cmu:{samples.DEFAULT_CLIP}"
+    choice = f"cmu:{DEFAULT_CLIP}"
     try:
-        clips.locate_clip(choice, download=False, confine_to=clip_folders())
+        locate_clip(choice, download=False, confine_to=clip_folders())
     except WalkfitError:
         return SYNTHETIC_CHOICE
     return choice
@@ -167,14 +177,14 @@ def accept_upload(files: Sequence[tuple[str, bytes]]) -> bool:
     """
     previous = current_reference()
     try:
-        upload = uploads.classify_upload(files)
+        upload = classify_upload(files)
         ref = loaders.clip_from_upload(*upload)
     except WalkfitError as err:
         st.session_state[ERROR_KEY] = (f"Upload refused: {err}. The reference walk stays "
                                        f"{previous.name!r}.")
         return False
     set_reference(ref, None)
-    st.session_state[WARNING_KEY] = uploads.upload_warnings(upload[0], upload[2])
+    st.session_state[WARNING_KEY] = upload_warnings(upload[0], upload[2])
     return True
 
 
@@ -192,7 +202,7 @@ def handle_uploader(uploaded) -> None:
 
 def show_error() -> None:
     """Show the last refusal (bad upload, failed download), if any, as ``st.error``, and the
-    current upload's warnings (:func:`walkfit.uploads.upload_warnings`) as ``st.warning``."""
+    current upload's warnings (:func:`walkfit.mocap.upload_warnings`) as ``st.warning``."""
     message = st.session_state.get(ERROR_KEY)
     if message:
         st.error(message, icon=":material/error:")
@@ -232,7 +242,7 @@ def _quick_label(choice) -> str:
     if choice.startswith("synthetic"):
         return "synthetic target" + ("" if choice == "synthetic" else f" (seed {choice.partition(':')[2]})")
     trial = choice.partition(":")[2]
-    style = cmu.STYLE_OF_TRIAL.get(trial)
+    style = STYLE_OF_TRIAL.get(trial)
     return f"{trial} ({style})" if style else Path(trial).name
 
 
@@ -247,7 +257,7 @@ def quick_picker(key: str = "quick_reference") -> None:
     target and the four styles, plus the current walk when it is something else.
     """
     current = current_choice()
-    options = ["synthetic"] + [f"cmu:{t}" for t in cmu.DEFAULT_STYLES.values()]
+    options = ["synthetic"] + [f"cmu:{t}" for t in DEFAULT_STYLES.values()]
     if current not in options:
         options = [current] + options
     st.session_state[key] = current
@@ -277,8 +287,8 @@ def render_picker() -> None:
         _render_local_tab()
     with tab_upload:
         uploaded = st.file_uploader(
-            "A BVH file, or an ASF skeleton together with its AMC motion", type=list(uploads.UPLOAD_TYPES),
-            accept_multiple_files=True, max_upload_size=uploads.MAX_UPLOAD_MB, key="picker_upload")
+            "A BVH file, or an ASF skeleton together with its AMC motion", type=list(UPLOAD_TYPES),
+            accept_multiple_files=True, max_upload_size=MAX_UPLOAD_MB, key="picker_upload")
         handle_uploader(uploaded)
     with slot.container():
         show_error()
@@ -289,8 +299,8 @@ def _render_cmu_tab() -> None:
     st.markdown("The four walking styles walkfit fits, one click each. A trial is taken from the "
                 "local clip folder when it is there, else from the download cache, else "
                 "downloaded from mocap.cs.cmu.edu.")
-    cols = st.columns(len(cmu.DEFAULT_STYLES))
-    for col, (style, trial) in zip(cols, cmu.DEFAULT_STYLES.items()):
+    cols = st.columns(len(DEFAULT_STYLES))
+    for col, (style, trial) in zip(cols, DEFAULT_STYLES.items()):
         if col.button(f"{trial} · {style}", key=f"picker_style_{trial}", width="stretch"):
             _choose_with_progress(f"cmu:{trial}")
     with st.form("picker_cmu_form", border=False):
@@ -313,14 +323,14 @@ def _choose_with_progress(choice: str) -> None:
 
 
 def _render_local_tab() -> None:
-    default = next((f for f in clips.default_clip_folders() if f.is_dir()), None)
+    default = next((f for f in default_clip_folders() if f.is_dir()), None)
     folder = st.text_input("Folder of BVH or ASF + AMC files", value="" if default is None else str(default),
                            key="picker_folder")
     if not folder.strip():
         st.info("Set a folder (or the environment variable WALKFIT_MOCAP_DIR).")
         return
     try:
-        found = cmu.list_local_clips(folder.strip())
+        found = list_local_clips(folder.strip())
     except WalkfitError as err:
         st.warning(str(err))
         return

@@ -17,9 +17,17 @@ import pandas as pd
 import streamlit as st
 
 from walkfit.errors import WalkfitError
-from walkfit.experiments import race
-from walkfit.experiments.stored import read_comparison, read_t0c_grid
-from walkfit.experiments.table2 import Table2Result
+from walkfit.experiments import (
+    RaceResult,
+    Table2Result,
+    anytime_curves,
+    best_known_values,
+    method_sittings,
+    read_comparison,
+    read_t0c_grid,
+    stored_best_known,
+    time_curves,
+)
 
 #: The repository's data folder.
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -56,25 +64,25 @@ def _comparison(folder: str, stamp: tuple):
 @st.cache_data(max_entries=4, show_spinner=False)
 def _race(folder: str, stamp: tuple, best_known: str):
     del stamp
-    result = race.RaceResult.read(folder)
-    best = race.best_known_values(result, race.stored_best_known(best_known))
-    return race.anytime_curves(result, best), race.time_curves(result, best), result.settings
+    result = RaceResult.read(folder)
+    best = best_known_values(result, stored_best_known(best_known))
+    return anytime_curves(result, best), time_curves(result, best), result.settings
 
 
 def table2(folder=None) -> Table2Result:
-    """The stored Table 2 (:meth:`walkfit.experiments.table2.Table2Result.read`)."""
+    """The stored Table 2 (:meth:`walkfit.experiments.Table2Result.read`)."""
     folder = TABLE2 if folder is None else folder
     return _table2(str(folder), _stamp(folder))
 
 
 def t0c_grid(folder=None):
-    """The stored T0 x C grid and its record (:func:`walkfit.experiments.stored.read_t0c_grid`)."""
+    """The stored T0 x C grid and its record (:func:`walkfit.experiments.read_t0c_grid`)."""
     folder = T0C if folder is None else folder
     return _t0c(str(folder), _stamp(folder))
 
 
 def comparison(folder=None):
-    """The stored comparison: table, runs, record (:func:`walkfit.experiments.stored.read_comparison`)."""
+    """The stored comparison: table, runs, record (:func:`walkfit.experiments.read_comparison`)."""
     folder = COMPARISON if folder is None else folder
     return _comparison(str(folder), _stamp(folder))
 
@@ -92,10 +100,10 @@ def measured(record: dict, lead: str = "Measured by") -> str:
 
 
 def race_measured(settings: dict, lead: str = "Stored:") -> str:
-    """:func:`measured` for a race: each sitting (:func:`walkfit.experiments.race.method_sittings`)
+    """:func:`measured` for a race: each sitting (:func:`walkfit.experiments.method_sittings`)
     named once, with the methods measured in it when there is more than one."""
     methods_of = {}
-    for method, sitting in race.method_sittings(settings).items():
+    for method, sitting in method_sittings(settings).items():
         methods_of.setdefault(_sitting_text(sitting), []).append(method)
     if len(methods_of) == 1:
         return f"{lead} {next(iter(methods_of))}."

@@ -16,11 +16,13 @@ The contract follows scikit-learn's (``sklearn.utils.check_scalar``):
 
 All of them are :class:`WalkfitError`, so the app and the command line catch that one class and
 show its message; code that expects the standard library's types (``except ValueError``) keeps
-working. :mod:`walkfit.validation` holds the checks that raise the first two.
+working. :mod:`walkfit._validation` holds the checks that raise the first two.
 """
 from __future__ import annotations
 
-from pathlib import Path
+__all__ = ["WalkfitError", "InputError", "InputTypeError", "MocapFormatError", "GaitDetectionError",
+           "ImplausibleClipError", "OutputError", "DownloadError", "WalkfitWarning",
+           "SkeletonMismatchWarning", "SearchWarning"]
 
 
 class WalkfitError(Exception):
@@ -63,7 +65,7 @@ class GaitDetectionError(InputError):
 
 
 class ImplausibleClipError(InputError):
-    """A clip reads, but is not a human walk (:mod:`walkfit.mocap.plausibility` names the quantity)."""
+    """A clip reads, but is not a human walk (:mod:`walkfit.mocap._plausibility` names the quantity)."""
 
 
 class WalkfitWarning(UserWarning):
@@ -84,11 +86,3 @@ class OutputError(WalkfitError):
 
 class DownloadError(WalkfitError):
     """A download failed (offline, HTTP error, timeout, size or checksum mismatch)."""
-
-
-def display_name(path) -> str:
-    """The short name of a file for messages (``Path(path).name``), or the string itself."""
-    try:
-        return Path(path).name
-    except TypeError:
-        return str(path)

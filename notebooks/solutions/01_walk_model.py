@@ -5,11 +5,18 @@ exercise prints its answer.
 """
 import numpy as np
 
-from walkfit import walk_model
-from walkfit.attributes import VECTOR_NAMES, PhaseFrames, WalkAttributes, default_attributes
-from walkfit.bezier import ankle_path_control_points, cubic_bezier
-from walkfit.generator import generate_cycle, generate_positions
-from walkfit.skeleton import LOA1_MIRROR, default_skeleton, limb_lengths
+from walkfit.walk import (
+    VECTOR_NAMES,
+    PhaseFrames,
+    WalkAttributes,
+    ankle_path_control_points,
+    cubic_bezier,
+    default_attributes,
+    generate_cycle,
+    generate_positions,
+)
+from walkfit.walk import _walk_model as walk_model
+from walkfit.walk._skeleton import LOA1_MIRROR, default_skeleton, limb_lengths
 
 skeleton = default_skeleton()
 limbs = limb_lengths(skeleton)

@@ -9,18 +9,18 @@ import sys
 import numpy as np
 import pandas as pd
 
-from walkfit.clips import default_clip_folders
 from walkfit.mocap import (
     cut_cycle,
+    default_clip_folders,
     detect_gait_events,
     loa1_positions,
     load_motion,
     normalise_heading,
     reference_from_motion,
     retarget_to_loa1,
+    sample_folder,
     toe_tip_positions,
 )
-from walkfit.mocap.samples import sample_folder
 
 CLIP_DIR = sample_folder(*default_clip_folders())
 if CLIP_DIR is None:

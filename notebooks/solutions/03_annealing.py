@@ -8,13 +8,10 @@ the sample clips of ``walkfit samples``), else a synthetic reference.
 import numpy as np
 import pandas as pd
 
-from walkfit.attributes import NEIGHBOUR_STEPS, VECTOR_NAMES
-from walkfit.clips import default_clip_folders
-from walkfit.experiments.table2 import convergence_point
-from walkfit.fitting import SCHEDULES, WalkObjective, anneal, anneal_chains, calibrate_c, synthetic_reference
-from walkfit.fitting.neighbours import ALL_ATTRIBUTES
-from walkfit.mocap import load_reference
-from walkfit.mocap.samples import sample_folder
+from walkfit.experiments import convergence_point
+from walkfit.fitting import ALL_ATTRIBUTES, SCHEDULES, WalkObjective, anneal, anneal_chains, calibrate_c
+from walkfit.mocap import default_clip_folders, load_reference, sample_folder, synthetic_reference
+from walkfit.walk import NEIGHBOUR_STEPS, VECTOR_NAMES
 
 CLIP_DIR = sample_folder(*default_clip_folders())
 if CLIP_DIR is not None:

@@ -7,9 +7,8 @@ Run from anywhere once walkfit is installed: ``python notebooks/solutions/04_rep
 
 import pandas as pd
 
-from walkfit.clips import default_clip_folders
-from walkfit.experiments import STYLE_OF_TRIAL, compare_peers, run_table2, summarise_peers
-from walkfit.mocap.samples import sample_folder
+from walkfit.experiments import compare_peers, run_table2, summarise_peers
+from walkfit.mocap import STYLE_OF_TRIAL, default_clip_folders, sample_folder
 
 pd.set_option("display.width", 160)
 CLIP_DIR = sample_folder(*default_clip_folders())

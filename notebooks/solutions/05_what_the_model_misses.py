@@ -9,15 +9,16 @@ and 5 are skipped and exercise 3 (a synthetic walk) still runs.
 import numpy as np
 import pandas as pd
 
-from walkfit.clips import default_clip_folders
-from walkfit.diagnosis import diagnose, first_order_drops, rank_extensions, refit
-from walkfit.extensions import ModelSpec
-from walkfit.fitting import fit_least_squares, synthetic_reference
-from walkfit.fitting.objective import WalkObjective
-from walkfit.generator import generate_positions
-from walkfit.mocap.samples import sample_folder
-from walkfit.reference import ReferenceWalk
-from walkfit.walk_model import Extensions
+from walkfit.fitting import (
+    WalkObjective,
+    diagnose,
+    first_order_drops,
+    fit_least_squares,
+    rank_extensions,
+    refit,
+)
+from walkfit.mocap import ReferenceWalk, default_clip_folders, sample_folder, synthetic_reference
+from walkfit.walk import Extensions, ModelSpec, generate_positions
 
 CLIP_DIR = sample_folder(*default_clip_folders())
 pd.set_option("display.width", 120)

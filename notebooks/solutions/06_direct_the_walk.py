@@ -11,14 +11,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from walkfit.adaptation import WalkRequest, adapt_walk, fit_gait_rule, walk_gait
-from walkfit.clips import default_clip_folders
-from walkfit.experiments.adaptation import CANDIDATES, compare_pair, fit_walk
-from walkfit.extensions import ModelSpec
-from walkfit.generator import generate_positions
-from walkfit.many_steps import directed_walk
-from walkfit.mocap import load_motion, load_reference, write_bvh
-from walkfit.mocap.samples import sample_folder
+from walkfit.directing import WalkRequest, adapt_walk, directed_walk, fit_gait_rule, walk_gait
+from walkfit.experiments import CANDIDATES, compare_pair, fit_walk
+from walkfit.mocap import default_clip_folders, load_motion, load_reference, sample_folder, write_bvh
+from walkfit.walk import ModelSpec, generate_positions
 
 CLIP_DIR = sample_folder(*default_clip_folders())
 EXTENDED = ModelSpec("all")

@@ -2,7 +2,7 @@
 
 Each subcommand group lives in its own module with a ``register(subparsers)`` function that adds
 its parser(s) and sets ``func``, a callable ``(args) -> int`` returning the exit code. Long
-commands show their progress with :class:`walkfit.progress.TerminalProgress` (off with
+commands show their progress with :class:`walkfit._progress.TerminalProgress` (off with
 ``--quiet`` and when stderr is not a terminal).
 """
 from __future__ import annotations
@@ -15,6 +15,8 @@ import warnings
 
 from walkfit import __version__
 from walkfit.errors import WalkfitError, WalkfitWarning
+
+__all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
 #: Modules (under ``walkfit.cli``) that register subcommands, in the order of ``--help``.
 COMMAND_MODULES: tuple[str, ...] = ("inspect", "fit", "adapt", "experiments", "samples")
@@ -30,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in COMMAND_MODULES:
-        importlib.import_module(f"walkfit.cli.{name}").register(sub)
+        importlib.import_module(f"walkfit.cli._{name}").register(sub)
     return parser
 
 

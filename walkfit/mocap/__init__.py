@@ -1,58 +1,83 @@
-"""Motion capture: read BVH and ASF/AMC clips, normalise, retarget to LOA1, find gait key frames,
-cut one cycle into a :class:`~walkfit.reference.ReferenceWalk`, export BVH; the CMU catalogue.
+"""Motion capture: read and write BVH and ASF/AMC clips, check that they are a real walk, retarget
+them to LOA1, find the gait's key frames and cut one cycle into a :class:`ReferenceWalk`; find
+clips in folders, the CMU database and the shipped samples.
 
-The usual entry points are :func:`load_reference` (a file to a reference walk) and
-:func:`load_motion` / :func:`reference_from_motion` (the two halves).
+The usual entry points are :func:`load_reference` (a file to a reference walk),
+:func:`load_motion` / :func:`reference_from_motion` (the two halves) and :func:`resolve_clip`
+(a clip's name, ``"07_01"`` or ``"synthetic"``, to a reference walk).
 """
-from walkfit.mocap import cmu
-from walkfit.mocap.asf_amc import AsfSkeleton, read_amc, read_asf
-from walkfit.mocap.bvh import read_bvh, reference_frame_count
-from walkfit.mocap.cmu import (
-                               CmuIndex,
-                               LocalClip,
-                               TrialFiles,
-                               TrialId,
-                               cached_trial,
-                               default_cache_dir,
-                               download_trial,
-                               find_asf,
-                               list_local_clips,
-                               load_index,
-                               mocap_dir,
-                               parse_trial_id,
-                               read_index,
-                               trial_urls,
+from walkfit.mocap._asf_amc import CMU_FRAME_RATE, AsfSkeleton, read_amc, read_asf, write_asf_amc
+from walkfit.mocap._bvh import read_bvh, reference_frame_count
+from walkfit.mocap._clips import (
+    SHARED_CLIP_FOLDER,
+    ClipLocation,
+    default_clip_folders,
+    load_clip,
+    locate_clip,
+    resolve_clip,
+    resolve_clips,
 )
-from walkfit.mocap.export import bvh_text, write_bvh
-from walkfit.mocap.heading import normalise_heading, walking_direction
-from walkfit.mocap.keyframes import (
-                               CYCLE_KEYS,
-                               GaitCycle,
-                               GaitEvents,
-                               cut_cycle,
-                               cycle_from_key_frames,
-                               detect_gait_events,
-                               measure_gait,
+from walkfit.mocap._cmu import (
+    DEFAULT_STYLES,
+    STYLE_OF_TRIAL,
+    WALKING_TRIALS,
+    download_trial,
+    list_local_clips,
 )
-from walkfit.mocap.loading import load_motion, load_reference, reference_from_motion
-from walkfit.mocap.motion import Motion
-from walkfit.mocap.retarget import (
-                               CORRESPONDENCE,
-                               Retargeted,
-                               find_correspondence,
-                               loa1_positions,
-                               measure_limbs,
-                               retarget_to_loa1,
-                               toe_tip_positions,
+from walkfit.mocap._export import bvh_text, write_bvh
+from walkfit.mocap._heading import normalise_heading, walking_direction
+from walkfit.mocap._keyframes import (
+    CYCLE_KEYS,
+    GaitCycle,
+    GaitEvents,
+    cut_cycle,
+    cycle_from_key_frames,
+    detect_gait_events,
+    foot_curves,
+    measure_gait,
+)
+from walkfit.mocap._loading import load_motion, load_reference, reference_from_motion
+from walkfit.mocap._motion import Motion
+from walkfit.mocap._plausibility import HUMAN_RANGES, foot_contact, plausibility_measures
+from walkfit.mocap._reference import ReferenceWalk
+from walkfit.mocap._retarget import (
+    CORRESPONDENCE,
+    Retargeted,
+    find_correspondence,
+    loa1_positions,
+    measure_limbs,
+    retarget_to_loa1,
+    toe_tip_positions,
+)
+from walkfit.mocap._samples import DEFAULT_CLIP, SHIPPED_CLIPS, fetch_samples, sample_folder
+from walkfit.mocap._swing import LEGS, SwingComparison, compare_swings
+from walkfit.mocap._synthetic import random_hidden_vector, synthetic_reference
+from walkfit.mocap._uploads import (
+    MAX_UPLOAD_MB,
+    UPLOAD_TYPES,
+    classify_upload,
+    reference_from_upload,
+    upload_warnings,
 )
 
 __all__ = [
-    "Motion", "read_bvh", "reference_frame_count", "AsfSkeleton", "read_asf", "read_amc",
-    "load_motion", "find_asf", "normalise_heading", "walking_direction",
-    "CORRESPONDENCE", "find_correspondence", "loa1_positions", "measure_limbs",
-    "retarget_to_loa1", "Retargeted", "toe_tip_positions", "detect_gait_events", "measure_gait",
-    "cut_cycle", "cycle_from_key_frames", "GaitEvents", "GaitCycle", "CYCLE_KEYS",
-    "reference_from_motion", "load_reference", "write_bvh", "bvh_text", "cmu", "CmuIndex",
-    "LocalClip", "TrialFiles", "TrialId", "cached_trial", "default_cache_dir", "download_trial",
-    "list_local_clips", "load_index", "mocap_dir", "parse_trial_id", "read_index", "trial_urls",
+    "MAX_UPLOAD_MB", "UPLOAD_TYPES", "upload_warnings",
+    # the motion container and its files
+    "Motion", "read_bvh", "write_bvh", "bvh_text", "reference_frame_count", "AsfSkeleton",
+    "read_asf", "read_amc", "write_asf_amc", "CMU_FRAME_RATE", "load_motion",
+    # a motion to a reference walk
+    "normalise_heading", "walking_direction", "CORRESPONDENCE", "Retargeted", "find_correspondence",
+    "loa1_positions", "measure_limbs", "retarget_to_loa1", "toe_tip_positions", "CYCLE_KEYS",
+    "GaitCycle", "GaitEvents", "cut_cycle", "cycle_from_key_frames", "detect_gait_events",
+    "foot_curves", "measure_gait", "reference_from_motion", "load_reference", "ReferenceWalk",
+    # is it a real walk
+    "HUMAN_RANGES", "foot_contact", "plausibility_measures",
+    # clips by name: folders, CMU, the shipped samples, uploads, a synthetic walk
+    "SHARED_CLIP_FOLDER", "ClipLocation", "default_clip_folders", "load_clip", "locate_clip",
+    "resolve_clip", "resolve_clips", "DEFAULT_STYLES", "STYLE_OF_TRIAL", "WALKING_TRIALS",
+    "download_trial", "list_local_clips", "DEFAULT_CLIP", "SHIPPED_CLIPS", "fetch_samples",
+    "sample_folder", "classify_upload", "reference_from_upload", "random_hidden_vector",
+    "synthetic_reference",
+    # the swing curves over a recorded ankle's path
+    "LEGS", "SwingComparison", "compare_swings",
 ]

@@ -1,32 +1,73 @@
-"""Plotly figures of walkfit's skeletons, walks and searches, used by the app and the notebooks.
+"""Plotly figures of walkfit's skeletons, walks, searches and experiments, for the app and the
+notebooks. No Streamlit here: every function returns a :class:`plotly.graph_objects.Figure` (or,
+where asked with ``as_dict=True``, the same figure as a plain dict, for speed).
 
-No Streamlit here: every function returns a :class:`plotly.graph_objects.Figure`.
+* 3-D: :func:`skeleton_pose`, :func:`skeleton_animation`, :func:`compare_walks` (the procedural
+  walk against a mocap walk), :func:`walk_steps_animation` (a walk of many steps),
+  :func:`search_animation` (a search's best walk so far and its objective);
+* side views and 2-D: :func:`side_view`, :func:`ankle_path_figure`, :func:`foot_events_figure`,
+  :func:`key_frame_views`, :func:`ease_figure`, :func:`swing_figure`;
+* the searches: :func:`schedules_figure`, :func:`acceptance_figure`, :func:`objective_figure`,
+  :func:`runs_figure`, :func:`peers_figure`, :func:`race_figure`;
+* the paper's experiments: :func:`fig8_iterations` ... :func:`fig12_fitted_walk`,
+  :func:`heatmap_t0_c`, :func:`table2_boxes`;
+* what the model misses: :func:`error_parts_figure`, :func:`offsets_figure`,
+  :func:`error_strip_figure`, :func:`drops_figure`.
 
-* :mod:`walkfit.plotting.colours`: the colours of every figure (procedural red, mocap blue).
-* :mod:`walkfit.plotting.scene3d`: the 3-D scene: axes, the camera that follows the walkers, the
-  ground with footprints, trails.
-* :mod:`walkfit.plotting.skeleton3d`: 3-D poses and animations of one or more skeletons, and the
-  procedural walk compared with a mocap walk (overlaid or side by side).
-* :mod:`walkfit.plotting.search`: a search as an animation (the best walk so far and the objective).
-* :mod:`walkfit.plotting.walk2d`: side (sagittal) views, the ankle's Bézier path, foot events.
-* :mod:`walkfit.plotting.walk_views`: the attributes measured at the key frames, the ease, the
-  swing curves over a recorded ankle's path.
-* :mod:`walkfit.plotting.fitting`: cooling schedules, acceptance, objective curves.
+The colours of every figure are :data:`PROCEDURAL_COLOUR` (red) and :data:`MOCAP_COLOUR` (blue).
 """
-from walkfit.plotting.colours import MOCAP_COLOUR, PROCEDURAL_COLOUR
-from walkfit.plotting.search import search_animation
-from walkfit.plotting.skeleton3d import (
-                                         LOA1_FEET,
-                                         LOA1_TRAILS,
-                                         compare_walks,
-                                         side_by_side_offsets,
-                                         skeleton_animation,
-                                         skeleton_pose,
+from walkfit.plotting._colours import MOCAP_COLOUR, PROCEDURAL_COLOUR, lighter
+from walkfit.plotting._diagnosis import drops_figure, error_parts_figure, error_strip_figure, offsets_figure
+from walkfit.plotting._experiments import (
+    fig8_iterations,
+    fig9_c,
+    fig10_local_search,
+    fig11_failure,
+    fig12_fitted_walk,
+    heatmap_t0_c,
+    table2_boxes,
 )
-from walkfit.plotting.walk2d import add_angle, add_measure, ankle_path_figure, foot_events_figure, side_view
-from walkfit.plotting.walk_views import ease_figure, key_frame_views, swing_figure
+from walkfit.plotting._fitting import (
+    acceptance_figure,
+    attribute_comparison_figure,
+    joint_group_error_figure,
+    objective_figure,
+    peers_figure,
+    race_figure,
+    runs_figure,
+    schedules_figure,
+    write_race_figures,
+)
+from walkfit.plotting._search import SNAPSHOT_MS, search_animation
+from walkfit.plotting._skeleton3d import (
+    COMPARE_LAYOUTS,
+    LOA1_FEET,
+    LOA1_TRAILS,
+    compare_walks,
+    side_by_side_offsets,
+    skeleton_animation,
+    skeleton_pose,
+)
+from walkfit.plotting._walk2d import add_angle, add_measure, ankle_path_figure, foot_events_figure, side_view
+from walkfit.plotting._walk_steps import walk_steps_animation
+from walkfit.plotting._walk_views import ease_figure, key_frame_views, swing_figure
 
-__all__ = ["LOA1_FEET", "LOA1_TRAILS", "MOCAP_COLOUR", "PROCEDURAL_COLOUR", "add_angle", "add_measure",
-           "ankle_path_figure", "compare_walks", "ease_figure", "foot_events_figure", "key_frame_views",
-           "search_animation", "side_by_side_offsets", "side_view", "skeleton_animation",
-           "skeleton_pose", "swing_figure"]
+__all__ = [
+    "MOCAP_COLOUR", "PROCEDURAL_COLOUR", "lighter",
+    # 3-D
+    "COMPARE_LAYOUTS", "LOA1_FEET", "LOA1_TRAILS", "compare_walks", "side_by_side_offsets",
+    "skeleton_animation", "skeleton_pose", "walk_steps_animation", "SNAPSHOT_MS",
+    "search_animation",
+    # side views and 2-D
+    "add_angle", "add_measure", "ankle_path_figure", "foot_events_figure", "side_view",
+    "ease_figure", "key_frame_views", "swing_figure",
+    # the searches
+    "acceptance_figure", "attribute_comparison_figure", "joint_group_error_figure",
+    "objective_figure", "peers_figure", "race_figure", "runs_figure", "schedules_figure",
+    "write_race_figures",
+    # the paper's experiments
+    "fig8_iterations", "fig9_c", "fig10_local_search", "fig11_failure", "fig12_fitted_walk",
+    "heatmap_t0_c", "table2_boxes",
+    # what the model misses
+    "drops_figure", "error_parts_figure", "error_strip_figure", "offsets_figure",
+]

@@ -20,19 +20,27 @@ import argparse
 import os
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 
-from walkfit.walk import (
-    DEFAULT_PHASE_FRAMES,
-    bounds,
-    default_attributes,
-    default_skeleton,
-    generate_cycle,
-    generate_positions,
-    generate_root_relative,
-    limb_lengths,
-)
+import walkfit
+
+if (Path(walkfit.__file__).parent / "walk").is_dir():
+    from walkfit.walk import (
+        DEFAULT_PHASE_FRAMES,
+        bounds,
+        default_attributes,
+        default_skeleton,
+        generate_cycle,
+        generate_positions,
+        generate_root_relative,
+        limb_lengths,
+    )
+else:   # a commit before the layered package (benchmarks/compare_commits.py times old commits too)
+    from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes
+    from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
+    from walkfit.skeleton import default_skeleton, limb_lengths
 
 OBJECTIVE_JOINTS = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist",
                     "l_ankle", "r_ankle", "l_toe", "r_toe"]

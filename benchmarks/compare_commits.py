@@ -6,7 +6,9 @@ Checks out both commits into temporary git worktrees and, round after round (old
 ...), runs in each ``python -m walkfit bench --seconds S --json`` (objective evaluations per
 second, single and batched, and one annealing chain's iterations per second) and
 ``benchmarks/bench_generator.py`` (generator throughput; NEW's copy of the script in both trees,
-so that both are timed by the same code). Prints every round's figures, then per figure the
+so that both are timed by the same code; it imports from ``walkfit.walk`` or, in a commit
+before the layered package, from ``walkfit.generator``), each tree's ``walkfit`` first on ``PYTHONPATH``
+(not the installed one). Prints every round's figures, then per figure the
 median over the rounds of each commit and the ratio new / old of the medians (above 1: NEW is
 faster), the smallest and largest ratio of a round's pair, and the ratio of the best rounds.
 
@@ -48,8 +50,14 @@ def _git(*args, cwd=REPO) -> str:
                           text=True).stdout.strip()
 
 
+def _tree_environment(tree: Path, **extra) -> dict:
+    """The environment of a run in `tree`: its walkfit first on the path (not the installed one)."""
+    return {**os.environ, "PYTHONPATH": str(tree), **extra}
+
+
 def _run(args, cwd) -> str:
-    result = subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True)
+    result = subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True,
+                            env=_tree_environment(cwd))
     if result.returncode != 0:
         raise SystemExit(f"{' '.join(args)} failed in {cwd}:\n{result.stderr}")
     return result.stdout
@@ -69,10 +77,17 @@ def measure(tree: Path, seconds: float) -> dict:
 # One generator call per workload, timed in instructions (the names are bench_generator's figures).
 _WORKLOAD = """
 import sys
+from pathlib import Path
 import numpy as np
-from walkfit.walk import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
-from walkfit.walk import generate_cycle, generate_positions, generate_root_relative
-from walkfit.walk import default_skeleton, limb_lengths
+import walkfit
+if (Path(walkfit.__file__).parent / "walk").is_dir():
+    from walkfit.walk import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
+    from walkfit.walk import generate_cycle, generate_positions, generate_root_relative
+    from walkfit.walk import default_skeleton, limb_lengths
+else:   # a commit before the layered package
+    from walkfit.attributes import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
+    from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
+    from walkfit.skeleton import default_skeleton, limb_lengths
 sk = default_skeleton()
 joints = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist", "l_ankle",
           "r_ankle", "l_toe", "r_toe"]
@@ -102,7 +117,7 @@ def instructions_per_call(tree: Path, workload: str) -> float:
         result = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
                                  sys.executable, "-c", _WORKLOAD, workload, str(calls)],
                                 cwd=tree, capture_output=True, text=True,
-                                env={**os.environ, **_DETERMINISTIC})
+                                env=_tree_environment(tree, **_DETERMINISTIC))
         match = _COLLECTED.search(result.stderr)
         if result.returncode != 0 or not match:
             raise SystemExit(f"valgrind failed in {tree}:\n{result.stderr[-2000:]}")

@@ -6,8 +6,8 @@ Prints numbers; never asserts. Usage::
 
 Measures, on a synthetic target (130-frame cycle, 11 sampled frames):
 objective evaluations/s for one vector and for batches of 1, 16, 256 and 1024; the generator alone
-as the objective calls it (:func:`walkfit.walk.generate_root_relative` with the objective's
-frames and joints) for the same batches; the objective's own share of one evaluation and of a
+as the objective calls it (the request it prepared once, with the reach excess) for the same
+batches; the objective's own share of one evaluation and of a
 batch of 1024 (timed alternately with the generator); SA iterations/s for one chain and for 20
 chains in lock step; hill-climbing iterations/s.
 Each rate is the best of three timing windows of ``--seconds`` (the machine is shared).
@@ -22,10 +22,7 @@ import numpy as np
 
 from walkfit.fitting import WalkObjective, anneal, anneal_chains, hill_climb
 from walkfit.mocap import synthetic_reference
-from walkfit.walk import (
-    NEIGHBOUR_STEPS,
-    generate_root_relative,
-)
+from walkfit.walk import NEIGHBOUR_STEPS
 
 
 def rate(fn, per_call, seconds, windows=3):
@@ -75,9 +72,8 @@ def main(argv=None) -> int:
     x0 = f.default_vector()
     rng = np.random.default_rng(0)
     out = {}
-    def gen(c):  # the generator as the objective calls it (hashable frame and joint keys)
-        return generate_root_relative(c, f.phase_frames, f.skeleton, frames=f._frames_key,
-                                      joints=f._rel_joints_key)
+    def gen(c):  # the generator as the objective calls it: its prepared walk, the reach excess
+        return list(f._relative_walk.root_relative_chunks(c))
 
     for b in (1, 16, 256, 1024):
         cands = x0 + rng.uniform(-1, 1, (b, 14)) * NEIGHBOUR_STEPS

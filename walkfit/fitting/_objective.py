@@ -56,7 +56,7 @@ from walkfit._validation import check_array, check_instance, check_integer, chec
 from walkfit.errors import InputError, SearchWarning
 from walkfit.mocap._reference import ReferenceWalk
 from walkfit.walk._extensions import PAPER_MODEL, ModelSpec
-from walkfit.walk._generator import generate_positions, root_relative_chunks
+from walkfit.walk._generator import PreparedWalk
 from walkfit.walk._skeleton import limb_lengths
 
 #: Joint groups of eq. (2) and their LOA1 joints.
@@ -201,9 +201,10 @@ class WalkObjective:
         self._group_of = np.array([g for g in GROUPS for _ in GROUP_JOINTS[g]])
         self._joints = np.concatenate([[self.skeleton.index("HumanoidRoot")],
                                        self.skeleton.indices(names)])
-        # hashable copies: the generator caches its frame tables by them
-        self._frames_key = tuple(int(i) for i in self.frames)
-        self._joints_key = tuple(int(j) for j in self._joints)
+        # the generator's request, checked and built once (an evaluation does the arithmetic alone):
+        # the sampled frames of the root and the compared joints, and of the joints relative to it
+        self._walk = PreparedWalk(self.phase_frames, self.skeleton, self.frames, self._joints)
+        self._relative_walk = PreparedWalk(self.phase_frames, self.skeleton, self.frames, self._joints[1:])
         ref = reference.positions[self.frames][:, self._joints]
         self._target = np.ascontiguousarray(ref[:, 1:] - ref[:, :1])  # (K, 9, 3) root-relative
         self._w = np.array([self.weights[g] for g in self._group_of])  # (9,)
@@ -216,12 +217,11 @@ class WalkObjective:
         # same for every vector (each joint keeps its rest x), so their weighted squares are one
         # constant. An extended walk gives all three (C = 3: x, y, z) and no constant.
         K = len(self.frames)
-        self._rel_joints_key = self._joints_key[1:]
         compared = slice(1, None) if self.model.is_paper else slice(None)
         self._target_rel = np.ascontiguousarray(self._target[..., compared].transpose(2, 0, 1)
                                                 .reshape(-1, K * len(names)))
         self._w_rel = np.ascontiguousarray(self._w_coords[..., compared].transpose(2, 0, 1)
-                                           .reshape(-1, K * len(names)))
+                                           .reshape(-1))          # (C K 9,)
         self._x_term = 0.0
         if self.model.is_paper:
             pos, _ = self._positions(self.default_vector()[None])
@@ -229,7 +229,7 @@ class WalkObjective:
             self._x_term = float(np.sum(self._w_coords[..., 0] * dx * dx))
         self._width = self.upper - self.lower
         self._lower_list, self._upper_list = self.lower.tolist(), self.upper.tolist()
-        self._sqrt_w_rel = np.sqrt(self._w_rel).ravel()          # (C K 9,) for the residuals
+        self._sqrt_w_rel = np.sqrt(self._w_rel)                  # (C K 9,) for the residuals
         self.n_residuals = int(self._sqrt_w_rel.size) + 2        # + the x constant + the reach
         self.nfev = 0
 
@@ -282,44 +282,37 @@ class WalkObjective:
         (the generator's one-vector path computes what a batch row does, in the same order);
         :func:`anneal_chains` relies on it.
         """
-        return generate_positions(self._generator_vectors(X), self.phase_frames, self.skeleton,
-                                  frames=self._frames_key, joints=self._joints_key)
+        return self._walk.positions(self._generator_vectors(X))
 
-    def _chunks(self, X):
-        """The generator's root-relative chunks of X (rows in the box), with the reach excess."""
-        return root_relative_chunks(self._generator_vectors(X), self.phase_frames, self.skeleton,
-                                    frames=self._frames_key, joints=self._rel_joints_key, reach_excess=True)
-
-    def _chunk_differences(self, yz):
-        """A chunk's generated minus target coordinates, a fresh C-ordered (B, C, K * 9) array.
-
-        The C order is given explicitly: numpy would lay the output out like the transposed
-        input, and row sums would then run in another order (pairwise only along contiguous rows).
-        """
-        diff = np.empty((yz.shape[2], yz.shape[0], yz.shape[1]))
-        np.subtract(yz.transpose(2, 0, 1), self._target_rel, out=diff)
-        return diff
-
-    def _weighted_sums(self, X):
+    def _weighted_sums(self, X, residuals=None):
         """Eq. (1) on the clamped poses of rows of X in the box: (B,), unreachable (B,), excess (B,).
 
         The generator's root-relative heights and forward coordinates (and x, extended)
-        (:func:`walkfit.walk._generator.root_relative_chunks`: chunks of at most
-        :data:`walkfit.walk._generator.BATCH_CHUNK` rows, batch axis last), each summed while it is in
-        cache: minus the target (:meth:`_chunk_differences`), squared and weighted in place and
-        summed along each row of its (B, C K 9) view, plus the constant of the x coordinates.
-        The same elements in the same memory order whatever B, so a row's sum does not depend
-        on the batch it is in.
+        (:meth:`walkfit.walk._generator.PreparedWalk.root_relative_chunks`: chunks of at most
+        :data:`walkfit.walk._generator.BATCH_CHUNK` rows, batch axis last), each summed while it is
+        in cache: minus the target, written into a fresh C-ordered (B, C K 9) array (numpy would
+        lay the output out like the transposed input, and the row sums would then run in another
+        order: pairwise only along contiguous rows), squared and weighted in place and summed along
+        each row, plus the constant of the x coordinates. The same elements in the same memory
+        order whatever B, so a row's sum does not depend on the batch it is in.
+
+        With ``residuals`` (a (B, M) array, :meth:`residuals`'), its first ``C K 9`` columns are
+        written too: the differences times the square roots of their weights, from the same pass.
         """
         n = X.shape[0]
         out, excess = np.empty(n), np.empty(n)
         unreachable = np.empty(n, dtype=bool)
-        for b0, b1, yz, bad, clamped in self._chunks(X):
-            unreachable[b0:b1], excess[b0:b1] = bad, clamped
-            diff = self._chunk_differences(yz)
+        target, w = self._target_rel, self._w_rel
+        for b0, b1, yz, unreachable[b0:b1], excess[b0:b1] in self._relative_walk.root_relative_chunks(
+                self._generator_vectors(X)):
+            diff = np.empty((b1 - b0, yz.shape[0], yz.shape[1]))           # (B, C, K 9)
+            np.subtract(yz.transpose(2, 0, 1), target, out=diff)
+            diff = diff.reshape(b1 - b0, -1)
+            if residuals is not None:
+                np.multiply(diff, self._sqrt_w_rel, out=residuals[b0:b1, :w.size])
             diff *= diff
-            diff *= self._w_rel
-            out[b0:b1] = diff.reshape(b1 - b0, -1).sum(axis=1)
+            diff *= w
+            out[b0:b1] = diff.sum(axis=1)
         out += self._x_term
         return out, unreachable, excess
 
@@ -446,22 +439,14 @@ class WalkObjective:
         """
         X, single = self._in_box(x)
         n = X.shape[0]
-        out, values = np.empty((n, self.n_residuals)), np.empty(n)
-        excess, unreachable = np.empty(n), np.empty(n, dtype=bool)
-        for b0, b1, yz, unreachable[b0:b1], excess[b0:b1] in self._chunks(X):
-            diff = self._chunk_differences(yz).reshape(b1 - b0, -1)
-            np.multiply(diff, self._sqrt_w_rel, out=out[b0:b1, :-2])
-            if with_values:   # the arithmetic of _weighted_sums, in its order
-                diff *= diff
-                diff *= self._w_rel.reshape(-1)
-                values[b0:b1] = diff.sum(axis=1)
+        out = np.empty((n, self.n_residuals))
+        values, unreachable, excess = self._weighted_sums(X, residuals=out)
         out[:, -2] = math.sqrt(self._x_term)
         np.multiply(excess, math.sqrt(self.reach_weight), out=out[:, -1])
         self.nfev += n
         r = out[0] if single else out
         if not with_values:
             return r
-        values += self._x_term
         values = self._penalised(values, unreachable, excess)
         return (r, float(values[0]), float(excess[0])) if single else (r, values, excess)
 

@@ -91,11 +91,72 @@ def _body_geometry(skeleton) -> kernel.BodyGeometry:
     return _geometry_of_skeleton(_check_skeleton(skeleton))
 
 
+class PreparedWalk:
+    """One request of frames and joints on one skeleton and phase frames, checked once.
+
+    What the public functions check and look up on every call (the phase frames, the skeleton's
+    geometry, the frame table of the frames and joints, the forward-kinematics rows of the
+    joints) is done when a PreparedWalk is made; its methods then compute the walk of vectors
+    that are already checked, and nothing else.
+    The fitting objective (:class:`walkfit.fitting.WalkObjective`) holds one for its reference;
+    the public functions below make one per call, so both run the same code.
+
+    Parameters
+    ----------
+    phase_frames, skeleton, frames, joints
+        As for :func:`generate_positions`.
+
+    Examples
+    --------
+    >>> from walkfit.walk._attributes import default_attributes, PhaseFrames
+    >>> walk = PreparedWalk(PhaseFrames(26, 13, 26), None, [0, 12], ["HumanoidRoot", "l_ankle"])
+    >>> V = default_attributes().to_vector()[None]
+    >>> [(b0, b1, yz.shape) for b0, b1, yz, _, _ in walk.root_relative_chunks(V)]
+    [(0, 1, (2, 4, 1))]
+    """
+
+    __slots__ = ("body", "table", "_fk_relative", "_fk_world")
+
+    def __init__(self, phase_frames, skeleton, frames, joints):
+        self.body = body = _body_geometry(skeleton)
+        self.table = table = kernel.request_table(_check_phase_frames(phase_frames), frames, joints)
+        self._fk_relative = kernel.fk_rows_for(body, table.rows, True, table.needs_knees)
+        self._fk_world = kernel.fk_rows_for(body, table.rows, False, table.needs_knees)
+
+    def root_relative_chunks(self, V, reach_excess=True):
+        """:func:`root_relative_chunks` of checked vectors V (B, 14) or (B, 14 + E), finite floats.
+
+        Yields ``b0, b1, yz, unreachable, excess`` (``excess`` None without ``reach_excess``).
+        """
+        body, table = self.body, self.table
+        for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True,
+                                                        reach_excess=reach_excess, fk=self._fk_relative):
+            yield b0, b1, _root_relative(poses, body, table), poses.unreachable, poses.reach_excess
+
+    def positions(self, V):
+        """:func:`generate_positions` of checked vectors V: positions (B, K, Jsel, 3), unreachable (B,)."""
+        body, table = self.body, self.table
+        B = V.shape[0]
+        out = np.empty((B, table.n_frames, len(table.joints), 3))
+        unreachable = np.empty(B, dtype=bool)
+        for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, fk=self._fk_world):
+            _world_positions(poses, body, table, out[b0:b1])
+            unreachable[b0:b1] = poses.unreachable
+        return out, unreachable
+
+
 def _request(vectors, phase_frames, skeleton, frames, joints):
-    """Checked vectors (B, 14), whether one was given, the skeleton's constants and the frame table."""
+    """Checked vectors (B, 14), whether one (14,) vector was given, and the request's PreparedWalk."""
     V, single = kernel.check_vectors(vectors)
-    pf = _check_phase_frames(phase_frames)
-    return V, single, _body_geometry(skeleton), kernel.request_table(pf, frames, joints)
+    return V, single, PreparedWalk(phase_frames, skeleton, frames, joints)
+
+
+def _batch_request(vectors, phase_frames, skeleton, frames, joints):
+    """:func:`_request` of a batch (B, 14): one (14,) vector is refused."""
+    V, single, walk = _request(vectors, phase_frames, skeleton, frames, joints)
+    if single:
+        raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
+    return V, walk
 
 
 def _root_relative(poses, body, table):
@@ -145,11 +206,8 @@ def generate_root_relative(vectors, phase_frames, skeleton=None, frames=None, jo
     >>> yz.shape, float(yz[0, 0, 0]), bool(bad[0])
     ((2, 4, 1), 0.0, False)
     """
-    V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
-    if single:
-        raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    chunks = [(_root_relative(poses, body, table), poses.unreachable)
-              for _, _, poses in kernel.evaluate_in_chunks(V, body, table, relative=True)]
+    V, walk = _batch_request(vectors, phase_frames, skeleton, frames, joints)
+    chunks = [(yz, unreachable) for _, _, yz, unreachable, _ in walk.root_relative_chunks(V, False)]
     if len(chunks) == 1:
         return chunks[0]
     return (np.concatenate([yz for yz, _ in chunks], axis=2),
@@ -183,15 +241,9 @@ def root_relative_chunks(vectors, phase_frames, skeleton=None, frames=None, join
         frames, plus how far the key-frame reaches lie outside the limits); 0 exactly where
         `unreachable` is False, and continuous in the vector.
     """
-    V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
-    if single:
-        raise InputError(f"vectors must have shape (B, 14), got {np.shape(vectors)}")
-    for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True,
-                                                    reach_excess=reach_excess):
-        if reach_excess:
-            yield b0, b1, _root_relative(poses, body, table), poses.unreachable, poses.reach_excess
-        else:
-            yield b0, b1, _root_relative(poses, body, table), poses.unreachable
+    V, walk = _batch_request(vectors, phase_frames, skeleton, frames, joints)
+    for chunk in walk.root_relative_chunks(V, reach_excess):
+        yield chunk if reach_excess else chunk[:4]
 
 
 def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints=None):
@@ -237,13 +289,8 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
     >>> pos.shape, bad.shape
     ((2, 130, 21, 3), (2,))
     """
-    V, single, body, table = _request(vectors, phase_frames, skeleton, frames, joints)
-    B = V.shape[0]
-    out = np.empty((B, table.n_frames, len(table.joints), 3))
-    unreachable = np.empty(B, dtype=bool)
-    for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table):
-        _world_positions(poses, body, table, out[b0:b1])
-        unreachable[b0:b1] = poses.unreachable
+    V, single, walk = _request(vectors, phase_frames, skeleton, frames, joints)
+    out, unreachable = walk.positions(V)
     if single:
         return out[0], unreachable[0]
     return out, unreachable

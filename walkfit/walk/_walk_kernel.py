@@ -695,12 +695,14 @@ def swing_coefficients(constants: VectorConstants, body: BodyGeometry) -> np.nda
     return coefficients.reshape(4, 2, 2, 1, B)
 
 
-def eased_progress(table: FrameTable, ease_exponent) -> np.ndarray:
-    """walk_model.ease of [phase time, arm time] at every frame, (2, K, B).
+def eased_progress(table: FrameTable, ease_exponent, arm_time=True) -> np.ndarray:
+    """walk_model.ease of [phase time, arm time] at every frame, (2, K, B); without ``arm_time``
+    of the phase time alone, (1, K, B) (the paper's arms are not posed, or an extended walk's
+    arms, which keep their own clock: :func:`extended_arm_angles`).
 
     As ``1 / (1 + ((1 - t) / t)^e)``: one power instead of two; 1 at t = 1, 0 at t = 0.
     """
-    progress = table.ease_odds ** ease_exponent
+    progress = (table.ease_odds if arm_time else table.ease_odds[:1]) ** ease_exponent
     progress += 1.0
     np.divide(1.0, progress, out=progress)
     return progress
@@ -965,16 +967,18 @@ class Poses:
 
 
 def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
-             want_angles=False, relative=False, reach_excess=False) -> Poses:
+             want_angles=False, relative=False, reach_excess=False, fk=None) -> Poses:
     """Closed-form poses of the requested frames, in the left step's coordinates.
 
     With ``relative``, yz is relative to the root (row 0) instead, which then holds for the right
     step too (its forward shift S cancels). The arithmetic does not depend on the batch size (a
     batch and single evaluations agree bit for bit): each segment's (y, z) vector is a 2-term
     product, each row a sum of segment vectors with coefficients 0, 1, 2 (folding the two products
-    into one matrix would let BLAS reorder the sums by shape).
+    into one matrix would let BLAS reorder the sums by shape). ``fk``: :func:`fk_rows_for`'s
+    result for this request, when the caller holds it (else it is looked up).
     """
-    progress = eased_progress(table, constants.ease_exponent)
+    paper_arms = constants.extensions is None and (table.needs_arms or want_angles)
+    progress = eased_progress(table, constants.ease_exponent, arm_time=paper_arms)
     root_z, hip_y = root_path(constants, body, table)
     target_z, target_y, foot_angle = ankle_targets(constants, progress, body, table)
     # two-bone IK: the hip -> ankle target, its length clamped to the reachable (flagged)
@@ -986,12 +990,12 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
     distance = np.hypot(forward, down)
     reach = np.minimum(np.maximum(distance, body.reach_min), body.reach_max)
     clamped = reach != distance                                    # (2, K, B)
-    if not (table.needs_arms or want_angles):   # the arm rows are not computed (see fk_rows_for)
-        upper = forearm = foot_angle            # any finite values do
-    elif constants.extensions is None:
+    if paper_arms:
         upper, forearm = arm_angles(constants, progress, table)
-    else:
+    elif table.needs_arms or want_angles:
         upper, forearm = extended_arm_angles(constants, table)
+    else:   # the arm rows are not computed (see fk_rows_for)
+        upper = forearm = foot_angle            # any finite values do
     K, B = root_z.shape
     knees = table.needs_knees or want_angles
     if knees:
@@ -1005,13 +1009,16 @@ def evaluate(constants: VectorConstants, body: BodyGeometry, table: FrameTable,
         segments = np.concatenate((hip_ankle_lines(forward, down, distance, reach),
                                    (body.segment_rest[5:] @ trig).swapaxes(0, 1)), axis=1)  # (2, 7, K B)
     lateral = None if planes is None else tilt_legs(segments, planes, body, knees)
-    rows, const = fk_rows_for(body, table.rows, relative, knees)
+    rows, const = fk_rows_for(body, table.rows, relative, knees) if fk is None else fk
     yz = rows @ segments                                                      # (2, R, K B)
     if not relative:     # relative to the root, the base (hip height, root z) cancels
         yz += np.concatenate((hip_y, root_z)).reshape(2, 1, K * B)
     yz += const
     unreachable = np.logical_or.reduce(clamped, axis=(0, 1)) | constants.key_reach_fails
-    excess = clamped_lengths(distance, reach) + constants.key_reach_excess if reach_excess else None
+    excess = None
+    if reach_excess:   # 0 exactly where reachable: computed only for a chunk with an unreachable row
+        excess = (clamped_lengths(distance, reach) + constants.key_reach_excess if unreachable.any()
+                  else np.zeros(B))
     extension = None if planes is None else ExtendedPoses(
         (rows @ lateral).reshape(const.shape[1], K, B), torso_moves(constants.extensions, body, table),
         planes.sway, np.stack([planes.cos, planes.sin]) if want_angles else None)
@@ -1030,18 +1037,20 @@ def clamped_lengths(distance, reach) -> np.ndarray:
     return np.ascontiguousarray(gap.T).sum(axis=1)
 
 
-def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False, reach_excess=False):
+def evaluate_in_chunks(V, body: BodyGeometry, table: FrameTable, relative=False, reach_excess=False,
+                       fk=None):
     """Evaluate a batch in chunks of at most BATCH_CHUNK vectors (the temporaries then stay in
     cache: several times faster than one big batch), the per-vector constants once for all.
 
-    Yields ``b0, b1, poses``: the chunk's rows ``b0:b1`` of V and their :class:`Poses`.
+    Yields ``b0, b1, poses``: the chunk's rows ``b0:b1`` of V and their :class:`Poses` (``fk``
+    as for :func:`evaluate`).
     """
     constants = vector_constants(V, body, table)
     B = V.shape[0]
     for b0 in range(0, max(B, 1), BATCH_CHUNK):
         b1 = min(b0 + BATCH_CHUNK, B)
         yield b0, b1, evaluate(constants if b1 - b0 == B else constants.columns(b0, b1), body, table,
-                               relative=relative, reach_excess=reach_excess)
+                               relative=relative, reach_excess=reach_excess, fk=fk)
 
 
 def world_positions(yz, step_length, body: BodyGeometry, table: FrameTable, out=None):

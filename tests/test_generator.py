@@ -19,6 +19,8 @@ from hypothesis import strategies as st
 from walkfit.errors import WalkfitError
 from walkfit.walk import (
     DEFAULT_PHASE_FRAMES,
+    NEIGHBOUR_STEPS,
+    ModelSpec,
     PhaseFrames,
     WalkAttributes,
     ankle_path_control_points,
@@ -26,17 +28,21 @@ from walkfit.walk import (
     cubic_bezier,
     default_attributes,
 )
+from walkfit.walk import _walk_kernel as kernel
 from walkfit.walk import _walk_model as walk_model
+from walkfit.walk._extensions import EXTENSIONS
 from walkfit.walk._generator import (
     ARM_CENTRE_DEG,
     ELBOW_GAIN,
     ELBOW_REST_DEG,
     KEY_REACH,
+    PreparedWalk,
     WalkCycle,
     ease,
     generate_cycle,
     generate_positions,
     generate_root_relative,
+    root_relative_chunks,
 )
 from walkfit.walk._skeleton import (
     LOA1_MIRROR,
@@ -650,3 +656,64 @@ def test_lateral_limb_offsets_are_realised_at_every_frame_with_exact_bones():
     pos, _ = generate_positions(vecs, PF, sk, frames=[0, 7, 30], joints=["l_ankle", "r_wrist"])
     full = np.stack([generate_cycle(v, PF, sk).positions for v in vecs])
     np.testing.assert_allclose(pos, full[:, [0, 7, 30]][:, :, [J["l_ankle"], J["r_wrist"]]], atol=1e-12)
+
+
+def _extended_vectors(n, seed):
+    """Full extended vectors (14 + E) around the defaults, every extension away from neutral."""
+    model = ModelSpec([e.name for e in EXTENSIONS])
+    rng = np.random.default_rng(seed)
+    x = model.default_vector(default_skeleton())
+    steps = np.asarray(model.steps)
+    lower, upper = model.bounds(limb_lengths(default_skeleton()).leg_length)
+    return model.full_vectors(np.clip(x + rng.uniform(-3, 3, (n, x.size)) * steps, lower, upper))
+
+
+def test_the_arm_time_ease_row_is_computed_only_for_the_papers_posed_arms(monkeypatch):
+    rows, ease_rows = [], kernel.eased_progress
+
+    def spy(table, exponent, arm_time=True):
+        progress = ease_rows(table, exponent, arm_time)
+        rows.append(progress.shape[0])
+        return progress
+
+    def both_rows(table, exponent, arm_time=True):   # every row, used or not
+        return ease_rows(table, exponent, True)
+
+    pf, V = DEFAULT_PHASE_FRAMES, _extended_vectors(40, seed=4)
+    monkeypatch.setattr(kernel, "eased_progress", both_rows)
+    positions_all_rows = generate_positions(V, pf)[0]
+    cycle_all_rows = generate_cycle(V[3], pf)
+    monkeypatch.setattr(kernel, "eased_progress", spy)
+    positions = generate_positions(V, pf)[0]
+    cycle = generate_cycle(V[3], pf)
+    assert rows == [1, 1]                  # the extended walk: its arms keep their own clock
+    np.testing.assert_allclose(positions, positions_all_rows, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cycle.positions, cycle_all_rows.positions, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(cycle.local_rotations, cycle_all_rows.local_rotations, rtol=0, atol=1e-12)
+    v = default_attributes().to_vector()
+    rows.clear()
+    generate_positions(v, pf)                                   # the paper's arms are posed
+    generate_positions(v, pf, joints=["l_ankle", "r_toe"])      # no arm joint asked for
+    generate_cycle(v, pf)                                       # the angles of every segment
+    assert rows == [2, 1, 2]
+
+
+def test_a_prepared_walk_computes_what_the_public_functions_do():
+    sk, pf = default_skeleton(), PhaseFrames(20, 10, 22)
+    frames, joints = [0, 5, 17, 30, 51, 3], ["HumanoidRoot", "l_wrist", "r_knee", "r_toe", "head_top"]
+    paper = default_attributes(sk).to_vector() + np.random.default_rng(2).uniform(
+        -2, 2, (300, 14)) * np.asarray(NEIGHBOUR_STEPS)
+    for V in (paper, _extended_vectors(300, seed=5)):
+        walk = PreparedWalk(pf, sk, frames, joints)
+        positions, unreachable = walk.positions(V)
+        expected = generate_positions(V, pf, sk, frames=frames, joints=joints)
+        assert np.array_equal(positions, expected[0]) and np.array_equal(unreachable, expected[1])
+        assert unreachable.any() and not unreachable.all()
+        prepared = list(walk.root_relative_chunks(V))
+        public = list(root_relative_chunks(V, pf, sk, frames=frames, joints=joints, reach_excess=True))
+        assert [c[:2] for c in prepared] == [(0, 128), (128, 256), (256, 300)]
+        for mine, theirs in zip(prepared, public, strict=True):
+            assert all(np.array_equal(a, b) for a, b in zip(mine, theirs, strict=True))
+        excess = np.concatenate([c[4] for c in prepared])
+        assert np.array_equal(excess > 0, unreachable)          # 0 exactly where reachable
+        assert [c[4] for c in walk.root_relative_chunks(V, reach_excess=False)] == [None] * 3

@@ -21,7 +21,9 @@ from walkfit.fitting import (
     draw_moves,
 )
 from walkfit.mocap import synthetic_reference
-from walkfit.walk import NEIGHBOUR_STEPS, PhaseFrames, generate_positions
+from walkfit.walk import NEIGHBOUR_STEPS, ModelSpec, PhaseFrames, generate_positions
+from walkfit.walk import _generator as generator
+from walkfit.walk import _walk_kernel as kernel
 
 JOINTS = {"head": ["head_top"], "elbows": ["l_elbow", "r_elbow"],
           "wrists": ["l_wrist", "r_wrist"], "ankles": ["l_ankle", "r_ankle"],
@@ -253,3 +255,65 @@ def test_synthetic_reference_options():
                      ({"skeleton": "cmu"}, "skeleton")):
         with pytest.raises(TypeError, match=word):
             synthetic_reference(**kw)
+
+
+#: Distinct weights per group: a residual that took another group's weight would show.
+ODD_WEIGHTS = {"head": 0.3, "elbows": 1.7, "wrists": 2.9, "ankles": 0.6, "feet": 4.1}
+
+
+def _around(f, n, seed, spread=3.0):
+    """Vectors in the box around the defaults, many of them unreachable."""
+    rng = np.random.default_rng(seed)
+    return np.clip(f.default_vector() + rng.uniform(-spread, spread, (n, f.n_dims)) * f.steps,
+                   f.lower, f.upper)
+
+
+@pytest.mark.parametrize("model", [None, ModelSpec(["torso_lean", "pelvis_sway", "arm_lag"])],
+                         ids=["paper", "extended"])
+def test_squared_residuals_sum_to_the_objective_for_batches_and_single_vectors(ref, model):
+    f = WalkObjective(ref, weights=ODD_WEIGHTS, sampling_period=7, model=model)
+    X = _around(f, 140, seed=8)                       # two generator chunks
+    values, excess = f.evaluate_reach(X)
+    assert (excess > 0).sum() > 10 and (excess == 0).sum() > 10    # both kinds
+    R = f.residuals(X)
+    np.testing.assert_allclose(np.sum(R ** 2, axis=1), values, rtol=1e-12)
+    for k in (0, 5, 129):
+        r = f.residuals(X[k])
+        assert r.shape == (f.n_residuals,)
+        assert np.sum(r ** 2) == pytest.approx(f(X[k]), rel=1e-12)
+    # the residuals themselves, written out from the public generator (not the objective's pass)
+    pos, _ = generate_positions(f._generator_vectors(X), ref.phase_frames, ref.skeleton,
+                                frames=f.frames)
+    sk = ref.skeleton
+    names = [j for g in GROUPS for j in JOINTS[g]]
+    root = ref.positions[f.frames][:, [sk.index("HumanoidRoot")]]
+    gap = (pos[:, :, sk.indices(names)] - pos[:, :, [sk.index("HumanoidRoot")]]
+           - (ref.positions[f.frames][:, sk.indices(names)] - root))           # (B, K, 9, 3)
+    weight = np.sqrt([ODD_WEIGHTS[g] for g in GROUPS for _ in JOINTS[g]])[:, None]
+    compared = slice(1, None) if model is None else slice(None)
+    expected = (gap * weight)[..., compared].transpose(0, 3, 1, 2).reshape(len(X), -1)
+    np.testing.assert_allclose(R[:, :expected.shape[1]], expected, rtol=0, atol=1e-12)
+    x_term = np.sum((gap[..., 0] * weight[:, 0]) ** 2, axis=(1, 2)) if model is None else np.zeros(len(X))
+    np.testing.assert_allclose(R[:, -2] ** 2, x_term, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(R[:, -1], np.sqrt(REACH_WEIGHT) * excess, rtol=1e-12)
+
+
+def test_an_evaluation_checks_and_looks_up_nothing(ref, monkeypatch):
+    f = WalkObjective(ref, model=ModelSpec(["arm_lag"]))
+    X = _around(f, 20, seed=1)
+    values, excess = f.evaluate_reach(X)
+    residuals = f.residuals(X)
+
+    def refused(*args, **kwargs):
+        raise AssertionError("an evaluation checked or looked up its request again")
+
+    for module, name in ((kernel, "check_vectors"), (kernel, "request_table"), (kernel, "frame_table"),
+                         (kernel, "fk_rows_for"), (generator, "_check_phase_frames"),
+                         (generator, "_body_geometry"), (generator, "_check_skeleton")):
+        monkeypatch.setattr(module, name, refused)
+    assert np.array_equal(f.evaluate_reach(X)[0], values)
+    assert np.array_equal(f.evaluate_reach(X)[1], excess)
+    assert [f(x) for x in X] == values.tolist()
+    assert np.array_equal(f.residuals(X), residuals)
+    with pytest.raises(AssertionError, match="checked or looked up"):   # the public path does
+        generate_positions(X[0, :14], ref.phase_frames, ref.skeleton)

@@ -717,3 +717,8 @@ def test_a_prepared_walk_computes_what_the_public_functions_do():
         excess = np.concatenate([c[4] for c in prepared])
         assert np.array_equal(excess > 0, unreachable)          # 0 exactly where reachable
         assert [c[4] for c in walk.root_relative_chunks(V, reach_excess=False)] == [None] * 3
+        for b0, b1 in ((0, 1), (0, 128), (7, 9)):                 # one chunk at once
+            one = walk.root_relative(V[b0:b1])
+            whole = list(root_relative_chunks(V[b0:b1], pf, sk, frames=frames, joints=joints,
+                                              reach_excess=True))
+            assert len(whole) == 1 and all(np.array_equal(a, b) for a, b in zip(one, whole[0][2:]))

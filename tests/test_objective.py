@@ -20,6 +20,7 @@ from walkfit.fitting import (
     calibrate_c,
     draw_moves,
 )
+from walkfit.fitting._evaluation import BestFeasible, beats, better_than
 from walkfit.mocap import synthetic_reference
 from walkfit.walk import NEIGHBOUR_STEPS, ModelSpec, PhaseFrames, generate_positions
 from walkfit.walk import _generator as generator
@@ -317,3 +318,19 @@ def test_an_evaluation_checks_and_looks_up_nothing(ref, monkeypatch):
     assert np.array_equal(f.residuals(X), residuals)
     with pytest.raises(AssertionError, match="checked or looked up"):   # the public path does
         generate_positions(X[0, :14], ref.phase_frames, ref.skeleton)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from([0.0, 1.0, 2.0]), st.booleans(), st.sampled_from([0.0, 1.0, 2.0]),
+                          st.booleans()), min_size=1, max_size=6), st.booleans())
+def test_a_candidate_beats_the_best_when_feasible_first_then_lower(rows, ties):
+    values, feasible, best_values, best_feasible = (np.array(c) for c in zip(*rows))
+    expected = [(not f, v) < (not bf, bv) or (ties and (f, v) == (bf, bv))
+                for v, f, bv, bf in rows]
+    assert better_than(values, feasible, best_values, best_feasible, ties).tolist() == expected
+    assert [beats(*row, ties) for row in rows] == expected               # one chain's scalars
+    best = BestFeasible(np.zeros((1, 1)), best_values[:1], best_feasible[:1])   # one chain's best
+    best.update(np.ones((1, 1)), values[:1], feasible[:1], ties=ties)
+    assert best.x[0, 0] == float(expected[0])
+    assert (best.values[0], best.feasible[0]) == ((values if expected[0] else best_values)[0],
+                                                  (feasible if expected[0] else best_feasible)[0])

@@ -130,7 +130,7 @@ def evaluate_reach(objective, candidates: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def better_than(values, feasible, best_values, best_feasible, ties: bool = False) -> np.ndarray:
     """Where a candidate beats the best so far: feasible first, then a strictly lower value
-    (``ties``: a lower or equal one).
+    (``ties``: a lower or equal one). :func:`beats` for arrays.
 
     Examples
     --------
@@ -138,9 +138,23 @@ def better_than(values, feasible, best_values, best_feasible, ties: bool = False
     ...             np.array([2.0, 2.0, 2.0]), np.array([False, True, True])).tolist()
     [True, False, False]
     """
-    feasible, best_feasible = np.asarray(feasible), np.asarray(best_feasible)
-    lower = (np.asarray(values) <= best_values) if ties else (np.asarray(values) < best_values)
-    return (feasible & ~best_feasible) | ((feasible == best_feasible) & lower)
+    lower = np.less_equal(values, best_values) if ties else np.less(values, best_values)
+    # as feasible as the best: a lower value wins; else the feasible one of the two
+    return np.where(np.equal(feasible, best_feasible), lower, feasible)
+
+
+def beats(value: float, feasible: bool, best_value: float, best_feasible: bool, ties: bool = False) -> bool:
+    """Whether one candidate beats the best so far: :func:`better_than` of one chain, with Python
+    scalars (several times quicker than numpy calls on one-element arrays).
+
+    Examples
+    --------
+    >>> beats(5.0, True, 2.0, False), beats(2.0, True, 2.0, True), beats(2.0, True, 2.0, True, ties=True)
+    (True, False, True)
+    """
+    if feasible != best_feasible:
+        return feasible
+    return value <= best_value if ties else value < best_value
 
 
 class BestFeasible:
@@ -168,6 +182,11 @@ class BestFeasible:
                ties: bool = False) -> None:
         """Take each chain's candidate where it is better (``where``: only those chains;
         ``ties``: an equal value wins too, as for a hill climb that moves on a plateau)."""
+        if len(self.values) == 1:      # one chain (a single search): with Python scalars
+            if (where is None or bool(where[0])) and beats(
+                    float(values[0]), bool(feasible[0]), float(self.values[0]), bool(self.feasible[0]), ties):
+                self.x[0], self.values[0], self.feasible[0] = x[0], values[0], feasible[0]
+            return
         better = better_than(values, feasible, self.values, self.feasible, ties)
         if where is not None:
             better &= where

@@ -56,7 +56,7 @@ from walkfit._validation import check_array, check_instance, check_integer, chec
 from walkfit.errors import InputError, SearchWarning
 from walkfit.mocap._reference import ReferenceWalk
 from walkfit.walk._extensions import PAPER_MODEL, ModelSpec
-from walkfit.walk._generator import PreparedWalk
+from walkfit.walk._generator import BATCH_CHUNK, PreparedWalk
 from walkfit.walk._skeleton import limb_lengths
 
 #: Joint groups of eq. (2) and their LOA1 joints.
@@ -237,7 +237,8 @@ class WalkObjective:
     def _as_batch(self, x):
         X = np.asarray(x, dtype=float)
         single = X.ndim == 1
-        X = np.atleast_2d(X)
+        if single:
+            X = X[None]
         if X.ndim != 2 or X.shape[1] != self.n_dims:
             model = "" if self.model.is_paper else f" for {self.model!r}"
             raise InputError(f"x must have shape ({self.n_dims},) or (B, {self.n_dims}){model}, "
@@ -290,31 +291,41 @@ class WalkObjective:
         The generator's root-relative heights and forward coordinates (and x, extended)
         (:meth:`walkfit.walk._generator.PreparedWalk.root_relative_chunks`: chunks of at most
         :data:`walkfit.walk._generator.BATCH_CHUNK` rows, batch axis last), each summed while it is
-        in cache: minus the target, written into a fresh C-ordered (B, C K 9) array (numpy would
-        lay the output out like the transposed input, and the row sums would then run in another
-        order: pairwise only along contiguous rows), squared and weighted in place and summed along
-        each row, plus the constant of the x coordinates. The same elements in the same memory
-        order whatever B, so a row's sum does not depend on the batch it is in.
-
-        With ``residuals`` (a (B, M) array, :meth:`residuals`'), its first ``C K 9`` columns are
-        written too: the differences times the square roots of their weights, from the same pass.
+        in cache (:meth:`_chunk_sums`). With ``residuals`` (a (B, M) array, :meth:`residuals`'),
+        its first ``C K 9`` columns are written too, from the same pass.
         """
-        n = X.shape[0]
+        V, n = self._generator_vectors(X), X.shape[0]
+        if n <= BATCH_CHUNK:          # one chunk: its arrays are the batch's
+            yz, unreachable, excess = self._relative_walk.root_relative(V)
+            return self._chunk_sums(yz, residuals), unreachable, excess
         out, excess = np.empty(n), np.empty(n)
         unreachable = np.empty(n, dtype=bool)
-        target, w = self._target_rel, self._w_rel
-        for b0, b1, yz, unreachable[b0:b1], excess[b0:b1] in self._relative_walk.root_relative_chunks(
-                self._generator_vectors(X)):
-            diff = np.empty((b1 - b0, yz.shape[0], yz.shape[1]))           # (B, C, K 9)
-            np.subtract(yz.transpose(2, 0, 1), target, out=diff)
-            diff = diff.reshape(b1 - b0, -1)
-            if residuals is not None:
-                np.multiply(diff, self._sqrt_w_rel, out=residuals[b0:b1, :w.size])
-            diff *= diff
-            diff *= w
-            out[b0:b1] = diff.sum(axis=1)
-        out += self._x_term
+        for b0, b1, yz, unreachable[b0:b1], excess[b0:b1] in self._relative_walk.root_relative_chunks(V):
+            out[b0:b1] = self._chunk_sums(yz, None if residuals is None else residuals[b0:b1])
         return out, unreachable, excess
+
+    def _chunk_sums(self, yz, residuals=None):
+        """Eq. (1) of a chunk's root-relative coordinates ``yz`` (C, K 9, B): (B,).
+
+        Minus the target, written into a fresh C-ordered (B, C K 9) array (numpy would lay the
+        output out like the transposed input, and the row sums would then run in another order:
+        pairwise only along contiguous rows), squared and weighted in place and summed along each
+        row, plus the constant of the x coordinates. The same elements in the same memory order
+        whatever B, so a row's sum does not depend on the batch it is in. With ``residuals``
+        ((B, M)), the differences times the square roots of their weights go into its first
+        ``C K 9`` columns.
+        """
+        B = yz.shape[2]
+        diff = np.empty((B, yz.shape[0], yz.shape[1]))                     # (B, C, K 9)
+        np.subtract(yz.transpose(2, 0, 1), self._target_rel, out=diff)
+        diff = diff.reshape(B, -1)
+        if residuals is not None:
+            np.multiply(diff, self._sqrt_w_rel, out=residuals[:, :diff.shape[1]])
+        diff *= diff
+        diff *= self._w_rel
+        out = np.add.reduce(diff, axis=1)
+        out += self._x_term
+        return out
 
     def _values(self, X):
         """Objective for a batch (B, D) -> (B,), and the reach excess (B,), without counting.

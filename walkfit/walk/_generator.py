@@ -133,6 +133,14 @@ class PreparedWalk:
                                                         reach_excess=reach_excess, fk=self._fk_relative):
             yield b0, b1, _root_relative(poses, body, table), poses.unreachable, poses.reach_excess
 
+    def root_relative(self, V, reach_excess=True):
+        """The one chunk of :meth:`root_relative_chunks` of at most :data:`BATCH_CHUNK` checked
+        vectors V: ``yz, unreachable, excess``."""
+        body, table = self.body, self.table
+        poses = kernel.evaluate(kernel.vector_constants(V, body, table), body, table, relative=True,
+                                reach_excess=reach_excess, fk=self._fk_relative)
+        return _root_relative(poses, body, table), poses.unreachable, poses.reach_excess
+
     def positions(self, V):
         """:func:`generate_positions` of checked vectors V: positions (B, K, Jsel, 3), unreachable (B,)."""
         body, table = self.body, self.table

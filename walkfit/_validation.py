@@ -21,6 +21,7 @@ walkfit.errors.InputTypeError: iterations must be an integer, got float 2.5
 """
 from __future__ import annotations
 
+import dataclasses
 import numbers
 from pathlib import Path
 
@@ -222,6 +223,45 @@ def check_instance(x, name: str, cls, what: str | None = None):
             what = " or ".join(f"a {c.__name__}" for c in names)
         raise InputTypeError(f"{name} must be {what}, got {_type_name(x)} {x!r}"[:300])
     return x
+
+
+def with_options(settings, settings_class, options: dict, name: str = "settings"):
+    """A settings dataclass ``settings`` (None: ``settings_class()``) with ``options`` replaced.
+
+    The keyword options a public function takes besides its ``settings`` (``anneal(..., t0=1.0)``)
+    are fields of its settings dataclass; ``dataclasses.replace`` builds (and so validates) the
+    new object once. An option that is no field is an :class:`InputTypeError` naming it and
+    listing the valid ones.
+
+    Examples
+    --------
+    >>> @dataclasses.dataclass(frozen=True)
+    ... class Demo:
+    ...     runs: int = 1
+    >>> with_options(None, Demo, {"runs": 3})
+    Demo(runs=3)
+    >>> with_options(Demo(), Demo, {"rnus": 3})
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.InputTypeError: unknown option 'rnus'; the options (fields of Demo) are: runs
+    """
+    if settings is None:
+        settings = settings_class()
+    else:
+        check_instance(settings, name, settings_class)
+    fields = [f.name for f in dataclasses.fields(settings_class) if f.init]
+    unknown = [key for key in options if key not in fields]
+    if unknown:
+        raise InputTypeError(
+            f"unknown option{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}; "
+            f"the options (fields of {settings_class.__name__}) are: {', '.join(fields)}")
+    return dataclasses.replace(settings, **options) if options else settings
+
+
+def set_fields(instance, **values) -> None:
+    """Store validated ``values`` on a frozen dataclass ``instance`` (from its ``__post_init__``)."""
+    for key, value in values.items():
+        object.__setattr__(instance, key, value)
 
 
 def _shape_text(shape) -> str:

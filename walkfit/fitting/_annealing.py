@@ -32,7 +32,8 @@ as :class:`~walkfit.fitting.WalkObjective`'s do not).
 
 The search in named parts, as scipy's ``optimize/_dual_annealing.py`` splits its own:
 
-* :class:`AnnealSettings`: the validated settings of a run (:func:`check_settings`);
+* :class:`AnnealSettings`: the validated options of a run; :class:`ChainSettings`
+  (:func:`chain_settings`) the settings of one chain, resolved against the objective;
 * :class:`ChainDraws` (:func:`draw_chain`): the visiting distribution, one chain's temperatures,
   moves and acceptance uniforms drawn up front; :class:`LockstepPlan` lays the chains side by side;
 * :class:`ChainStates`: the energy state, every chain's current vector and the record of each
@@ -43,6 +44,7 @@ The search in named parts, as scipy's ``optimize/_dual_annealing.py`` splits its
 """
 from __future__ import annotations
 
+import dataclasses
 import numbers
 import warnings
 from dataclasses import dataclass
@@ -59,6 +61,8 @@ from walkfit._validation import (
     check_option,
     check_positive,
     check_scalar,
+    set_fields,
+    with_options,
 )
 from walkfit.errors import InputError, InputTypeError, SearchWarning
 from walkfit.fitting._evaluation import BestFeasible, check_start, evaluate, evaluate_reach, penalty_level
@@ -164,7 +168,81 @@ def acceptance_probability(delta_e, c, temperature) -> np.ndarray:
 
 @dataclass(frozen=True)
 class AnnealSettings:
-    """The validated settings of an annealing run (see :func:`anneal_chains` for each).
+    """The options of an annealing run (:func:`anneal`, :func:`anneal_chains`,
+    :func:`anneal_schedules`), validated when made.
+
+    Each search takes ``settings=AnnealSettings(...)`` and/or these fields as keyword options
+    (``anneal(f, x0, t0=1.0)`` is ``anneal(f, x0, settings=AnnealSettings(t0=1.0))``).
+
+    Parameters
+    ----------
+    schedule : {'linear', 'cos', 'power', 'tanh'}, default 'power'
+        Cooling schedule (eq. 3-5, and walkfit's tanh).
+    t0 : float, default 400
+        Start temperature, > 0.
+    c : float, default 2000
+        Probability-suppress constant C, > 0 (see :func:`~walkfit.fitting.calibrate_c` for our
+        units).
+    iterations : int, default 1000
+        Total budget of iterations per chain (local search included), in
+        ``[1, MAX_ITERATIONS]`` (:data:`MAX_ITERATIONS`: the trace's memory).
+    local_search : bool, default True
+        Run hill climbing first, inside the budget.
+    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
+        SA's random neighbour (:mod:`walkfit.fitting._neighbours`): one attribute moved within its
+        neighbour range, or (``'mixed'``) that half the time and every attribute at once the other
+        half. The trace's ``dimension`` is -1 for an all-attribute move.
+    steps : array_like, shape (D,), optional
+        Neighbour ranges; default the objective's (as :func:`~walkfit.fitting.hill_climb`).
+    local_search_max_iterations : int, optional
+        Cap on hill-climbing iterations, in ``[0, iterations - 1]``; default ``iterations // 2``.
+    max_steps_per_attribute : int, default 2
+        The local search's cap of iterations per attribute in one pass.
+    local_search_sweeps : int, default DEFAULT_LOCAL_SEARCH_SWEEPS
+        Hill climbing's passes over the attributes (it stops early after a pass that improves
+        nothing, or at its iteration cap).
+
+    Examples
+    --------
+    >>> AnnealSettings(t0=1, iterations=300).t0
+    1.0
+    >>> AnnealSettings(schedule="exp")
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.InputError: schedule = 'exp' is not one of ('linear', 'cos', 'power', 'tanh')
+    """
+
+    schedule: str = DEFAULT_SCHEDULE
+    t0: float = DEFAULT_T0
+    c: float = DEFAULT_C
+    iterations: int = DEFAULT_ITERATIONS
+    local_search: bool = True
+    neighbour: str = DEFAULT_NEIGHBOUR
+    steps: tuple | None = None
+    local_search_max_iterations: int | None = None
+    max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS
+    local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS
+
+    def __post_init__(self):
+        iterations = check_integer(self.iterations, "iterations", min_val=1, max_val=MAX_ITERATIONS)
+        cap = self.local_search_max_iterations
+        set_fields(
+            self, schedule=check_option(self.schedule, "schedule", SCHEDULES),
+            t0=check_positive(self.t0, "t0"), c=check_positive(self.c, "c"), iterations=iterations,
+            local_search=check_bool(self.local_search, "local_search"),
+            neighbour=check_neighbour(self.neighbour),
+            steps=None if self.steps is None else tuple(check_array(self.steps, "steps").tolist()),
+            local_search_max_iterations=None if cap is None else check_integer(
+                cap, "local_search_max_iterations", min_val=0, max_val=iterations - 1),
+            max_steps_per_attribute=check_integer(self.max_steps_per_attribute,
+                                                  "max_steps_per_attribute", min_val=1),
+            local_search_sweeps=check_integer(self.local_search_sweeps, "local_search_sweeps",
+                                              min_val=1))
+
+
+@dataclass(frozen=True)
+class ChainSettings:
+    """The settings of one chain: :class:`AnnealSettings` resolved against the objective.
 
     Attributes
     ----------
@@ -203,42 +281,24 @@ class AnnealSettings:
                 "seed": int(seed) if isinstance(seed, numbers.Integral) else None}
 
 
-def local_search_settings(iterations: int, dim: int, *, steps=None, objective=None,
-                          local_search_max_iterations: int | None = None,
-                          max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
-                          local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> ClimbSettings:
-    """The local search's settings within a budget of ``iterations`` (validated); the steps
-    default to the objective's (:func:`walkfit.fitting._neighbours.resolve_steps`).
+def chain_settings(options: AnnealSettings, dim: int, objective=None) -> ChainSettings:
+    """A chain's settings for a D-dimensional search; the steps default to the objective's
+    (:func:`walkfit.fitting._neighbours.resolve_steps`).
 
     Examples
     --------
-    >>> local_search_settings(1000, 2, steps=[0.1, 0.1]).max_iterations
+    >>> chain_settings(AnnealSettings(steps=[0.1, 0.1]), 2).climb.max_iterations
     500
     """
-    iterations = check_integer(iterations, "iterations", min_val=1, max_val=MAX_ITERATIONS)
-    if local_search_max_iterations is None:
-        cap = iterations // 2
-    else:
-        cap = check_integer(local_search_max_iterations, "local_search_max_iterations", min_val=0,
-                            max_val=iterations - 1)
-    return ClimbSettings(
-        steps=tuple(resolve_steps(steps, dim, objective).tolist()),
-        max_steps_per_attribute=check_integer(max_steps_per_attribute, "max_steps_per_attribute",
-                                              min_val=1),
-        max_iterations=cap,
-        sweeps=check_integer(local_search_sweeps, "local_search_sweeps", min_val=1))
-
-
-def check_settings(dim: int, *, schedule, t0, c, iterations, local_search, neighbour,
-                   **local) -> AnnealSettings:
-    """The settings of :func:`anneal_chains`, validated; ``local`` as :func:`local_search_settings`."""
-    return AnnealSettings(
-        schedule=check_option(schedule, "schedule", SCHEDULES),
-        t0=check_positive(t0, "t0"), c=check_positive(c, "c"),
-        iterations=check_integer(iterations, "iterations", min_val=1, max_val=MAX_ITERATIONS),
-        local_search=check_bool(local_search, "local_search"),
-        neighbour=check_neighbour(neighbour),
-        climb=local_search_settings(iterations, dim, **local))
+    cap = options.local_search_max_iterations
+    climb = ClimbSettings(
+        steps=tuple(resolve_steps(options.steps, dim, objective).tolist()),
+        max_steps_per_attribute=options.max_steps_per_attribute,
+        max_iterations=options.iterations // 2 if cap is None else cap,
+        sweeps=options.local_search_sweeps)
+    return ChainSettings(schedule=options.schedule, t0=options.t0, c=options.c,
+                         iterations=options.iterations, local_search=options.local_search,
+                         neighbour=options.neighbour, climb=climb)
 
 
 def check_chains(x0, seeds) -> tuple[np.ndarray, list]:
@@ -286,13 +346,13 @@ class ChainDraws:
     uniforms: np.ndarray
 
 
-def draw_chain(rng: np.random.Generator, n_iterations: int, settings: AnnealSettings) -> ChainDraws:
+def draw_chain(rng: np.random.Generator, n_iterations: int, settings: ChainSettings) -> ChainDraws:
     """The schedule and the random numbers of ``n_iterations`` SA iterations of one chain.
 
     Examples
     --------
-    >>> s = check_settings(2, schedule="linear", t0=1.0, c=5.0, iterations=4, local_search=False,
-    ...                    neighbour="mixed", steps=[0.1, 0.1])
+    >>> s = chain_settings(AnnealSettings(schedule="linear", t0=1.0, c=5.0, iterations=4,
+    ...                                   local_search=False, steps=[0.1, 0.1]), 2)
     >>> draws = draw_chain(np.random.default_rng(0), 4, s)
     >>> draws.temperatures.tolist(), draws.moves.shape
     ([1.0, 0.6666666666666667, 0.33333333333333337, 0.0], (4, 2))
@@ -525,15 +585,14 @@ def run_lockstep(objective, states: ChainStates, plan: LockstepPlan, callback,
 # The local search
 
 
-def local_search(objective, x0, *, iterations: int = DEFAULT_ITERATIONS, steps=None,
-                 local_search_max_iterations: int | None = None,
-                 max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
-                 local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS) -> ClimbRecord:
+def local_search(objective, x0, *, settings: AnnealSettings | None = None,
+                 **options) -> ClimbRecord:
     """The local search :func:`anneal` runs from ``x0`` within a budget of ``iterations``.
 
     It has no randomness, so chains that start at the same ``x0`` climb identically: pass its
     result to :func:`anneal_chains` (``local_search_result=``) to climb once for all of them.
-    Parameters as :func:`anneal_chains`.
+    ``settings`` and ``options`` as :func:`anneal` (only ``iterations``, ``steps`` and the local
+    search's caps matter here).
 
     Returns
     -------
@@ -547,16 +606,14 @@ def local_search(objective, x0, *, iterations: int = DEFAULT_ITERATIONS, steps=N
     >>> record.x, record.nit, record.nfev
     (array([1., 1.]), 6, 12)
     """
+    options = with_options(settings, AnnealSettings, options)
     x = check_start(x0)
-    settings = local_search_settings(
-        iterations, x.shape[0], steps=steps, objective=objective,
-        local_search_max_iterations=local_search_max_iterations,
-        max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
+    climb_settings = chain_settings(options, x.shape[0], objective).climb
     fx = float(evaluate(objective, x[None, :])[0])
-    return climb(objective, x, fx, settings)
+    return climb(objective, x, fx, climb_settings)
 
 
-def _check_shared_climb(record, starts: np.ndarray, settings: AnnealSettings, callback) -> ClimbRecord:
+def _check_shared_climb(record, starts: np.ndarray, settings: ChainSettings, callback) -> ClimbRecord:
     """A precomputed local search, if it is the one these chains would run."""
     check_instance(record, "local_search_result", ClimbRecord, "a ClimbRecord from local_search()")
     if not settings.local_search:
@@ -572,7 +629,7 @@ def _check_shared_climb(record, starts: np.ndarray, settings: AnnealSettings, ca
     return record
 
 
-def _start_and_climb(objective, starts: np.ndarray, settings: AnnealSettings, callback,
+def _start_and_climb(objective, starts: np.ndarray, settings: ChainSettings, callback,
                      shared) -> list:
     """Each chain's local search (an empty record without one), from its start evaluated alone."""
     if shared is not None:
@@ -612,7 +669,7 @@ def _sa_columns(k: int, states: ChainStates, draws: ChainDraws, n_sa: int):
 
 
 def chain_result(record: ClimbRecord, sa_columns: dict, *, best_x: np.ndarray, best_value: float,
-                 message: str, settings: AnnealSettings, seed, penalty: float,
+                 message: str, settings: ChainSettings, seed, penalty: float,
                  feasible: bool = True) -> FitResult:
     """One chain's :class:`FitResult`: its local search (``record``), then its SA iterations."""
     h, m = record.nit, len(sa_columns["current"])
@@ -653,7 +710,7 @@ def uphill_acceptance(states: ChainStates, done: np.ndarray) -> np.ndarray:
 
 
 def warn_if_every_move_accepted(states: ChainStates, done: np.ndarray,
-                                settings: AnnealSettings) -> bool:
+                                settings: ChainSettings) -> bool:
     """Warn (:class:`~walkfit.errors.SearchWarning`) when ``t0`` and ``c`` accepted every move.
 
     When every chain accepted more than :data:`BLIND_FRACTION` of its uphill moves
@@ -677,14 +734,9 @@ def warn_if_every_move_accepted(states: ChainStates, done: np.ndarray,
     return True
 
 
-def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
-                  t0: float = DEFAULT_T0, c: float = DEFAULT_C,
-                  iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
-                  steps=None, local_search_max_iterations: int | None = None,
-                  max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
-                  local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
-                  neighbour: str = DEFAULT_NEIGHBOUR, callback=None,
-                  local_search_result: ClimbRecord | None = None) -> list[FitResult]:
+def anneal_chains(objective, x0, *, seeds, callback=None,
+                  local_search_result: ClimbRecord | None = None,
+                  settings: AnnealSettings | None = None, **options) -> list[FitResult]:
     """Run K independent simulated-annealing chains as one batched computation.
 
     Parameters
@@ -696,30 +748,6 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     seeds : sequence of length K
         One seed per chain (int, ``numpy.random.Generator`` or None), each normalised with
         :func:`walkfit._validation.as_rng` (``numpy.random.default_rng``).
-    schedule : {'linear', 'cos', 'power', 'tanh'}, default 'power'
-        Cooling schedule (eq. 3-5, and walkfit's tanh).
-    t0 : float, default 400
-        Start temperature, > 0.
-    c : float, default 2000
-        Probability-suppress constant C, > 0 (see :func:`~walkfit.fitting.calibrate_c` for our units).
-    iterations : int, default 1000
-        Total budget of iterations per chain (local search included), in
-        ``[1, MAX_ITERATIONS]`` (:data:`MAX_ITERATIONS`: the trace's memory).
-    local_search : bool, default True
-        Run hill climbing first, inside the budget.
-    steps : array_like, shape (D,), optional
-        Neighbour ranges; default the objective's (as :func:`~walkfit.fitting.hill_climb`).
-    local_search_max_iterations : int, optional
-        Cap on hill-climbing iterations, in ``[0, iterations - 1]``; default ``iterations // 2``.
-    max_steps_per_attribute : int, default 2
-        The local search's cap of iterations per attribute in one pass.
-    local_search_sweeps : int, default DEFAULT_LOCAL_SEARCH_SWEEPS
-        Hill climbing's passes over the attributes (it stops early after a pass that improves
-        nothing, or at its iteration cap).
-    neighbour : {'mixed', 'one-attribute'}, default 'mixed'
-        SA's random neighbour (:mod:`walkfit.fitting._neighbours`): one attribute moved within its
-        neighbour range, or (``'mixed'``) that half the time and every attribute at once the other
-        half. The trace's ``dimension`` is -1 for an all-attribute move.
     callback : callable, optional
         ``callback(info)`` after every iteration of every chain, ``info`` an
         :class:`IterationInfo` (``info.chain`` says which); returning True stops that chain.
@@ -729,6 +757,12 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
         climbing itself. The results are those of chains that climbed (their ``nfev`` counts the
         climb's evaluations, ``fun0`` is the climb's start value), while the objective evaluates
         the climb once. Needs ``local_search=True`` and no ``callback``.
+    settings : AnnealSettings, optional
+        The schedule, ``t0``, ``c``, the budget of ``iterations``, the local search and the
+        neighbour (default ``AnnealSettings()``: the paper's).
+    **options
+        Fields of :class:`AnnealSettings` that replace those of ``settings`` (``t0=1.0``, ...);
+        any other name is an :class:`~walkfit.errors.InputTypeError`.
 
     Returns
     -------
@@ -743,15 +777,12 @@ def anneal_chains(objective, x0, *, seeds, schedule: str = DEFAULT_SCHEDULE,
     >>> [r.nit for r in rs], all(r.fun < 0.01 for r in rs)
     ([300, 300], True)
     """
+    options = with_options(settings, AnnealSettings, options)
     starts, seeds = check_chains(x0, seeds)
-    settings = check_settings(
-        starts.shape[1], schedule=schedule, t0=t0, c=c, iterations=iterations,
-        local_search=local_search, neighbour=neighbour, steps=steps, objective=objective,
-        local_search_max_iterations=local_search_max_iterations,
-        max_steps_per_attribute=max_steps_per_attribute, local_search_sweeps=local_search_sweeps)
+    chain = chain_settings(options, starts.shape[1], objective)
     check_callable(callback, "callback", allow_none=True)
-    climbs = _start_and_climb(objective, starts, settings, callback, local_search_result)
-    return _run_chains(objective, climbs, seeds, [settings] * len(seeds), callback)
+    climbs = _start_and_climb(objective, starts, chain, callback, local_search_result)
+    return _run_chains(objective, climbs, seeds, [chain] * len(seeds), callback)
 
 
 def _run_chains(objective, climbs: list, seeds: list, settings: list, callback) -> list[FitResult]:
@@ -787,10 +818,8 @@ def _run_chains(objective, climbs: list, seeds: list, settings: list, callback) 
     return results
 
 
-def anneal_schedules(objective, x0, *, schedules=SCHEDULES, seed=None, t0: float = DEFAULT_T0,
-                     c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS,
-                     local_search: bool = True, steps=None, neighbour: str = DEFAULT_NEIGHBOUR,
-                     callback=None) -> dict[str, FitResult]:
+def anneal_schedules(objective, x0, *, schedules=SCHEDULES, seed=None, callback=None,
+                     settings: AnnealSettings | None = None, **options) -> dict[str, FitResult]:
     """One annealing run per cooling schedule, from the same start with the same seed, as batched chains.
 
     The paper's Table 2 for one seed: every schedule's chain draws its moves and uniforms from
@@ -801,7 +830,7 @@ def anneal_schedules(objective, x0, *, schedules=SCHEDULES, seed=None, t0: float
 
     Parameters
     ----------
-    objective, x0, t0, c, iterations, local_search, steps, neighbour
+    objective, x0
         As :func:`anneal_chains` (``x0`` of shape (D,)).
     schedules : sequence of str, default all four
         Distinct names of :data:`walkfit.fitting.SCHEDULES`.
@@ -811,6 +840,10 @@ def anneal_schedules(objective, x0, *, schedules=SCHEDULES, seed=None, t0: float
     callback : callable, optional
         As :func:`anneal_chains`; ``info.chain`` is the schedule's position in ``schedules``
         (the hill climb, run once for all of them, reports as chain 0).
+    settings : AnnealSettings, optional
+        As :func:`anneal_chains`; its ``schedule`` gives way to each of ``schedules``.
+    **options
+        Fields of :class:`AnnealSettings` other than ``schedule``, as :func:`anneal_chains`.
 
     Returns
     -------
@@ -824,24 +857,22 @@ def anneal_schedules(objective, x0, *, schedules=SCHEDULES, seed=None, t0: float
     >>> list(runs), all(r.fun < 0.05 for r in runs.values())
     (['linear', 'cos', 'power', 'tanh'], True)
     """
+    if "schedule" in options:
+        raise InputTypeError("anneal_schedules takes schedules=[...], not schedule=")
+    options = with_options(settings, AnnealSettings, options)
     names = [check_option(name, "schedules", SCHEDULES) for name in schedules]
     if not names or len(set(names)) != len(names):
         raise InputError(f"schedules must name distinct cooling schedules, got {list(schedules)!r}")
     starts, seeds = check_chains(x0, [seed] * len(names))
-    settings = [check_settings(starts.shape[1], schedule=name, t0=t0, c=c, iterations=iterations,
-                               local_search=local_search, neighbour=neighbour, steps=steps,
-                               objective=objective) for name in names]
+    chain = chain_settings(options, starts.shape[1], objective)
+    chains = [dataclasses.replace(chain, schedule=name) for name in names]
     check_callable(callback, "callback", allow_none=True)
-    climbs = _start_and_climb(objective, starts[:1], settings[0], callback, None) * len(names)
-    return dict(zip(names, _run_chains(objective, climbs, seeds, settings, callback)))
+    climbs = _start_and_climb(objective, starts[:1], chains[0], callback, None) * len(names)
+    return dict(zip(names, _run_chains(objective, climbs, seeds, chains, callback)))
 
 
-def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAULT_T0,
-           c: float = DEFAULT_C, iterations: int = DEFAULT_ITERATIONS, local_search: bool = True,
-           seed=None, callback=None, steps=None, local_search_max_iterations: int | None = None,
-           max_steps_per_attribute: int = DEFAULT_LOCAL_SEARCH_MAX_STEPS,
-           local_search_sweeps: int = DEFAULT_LOCAL_SEARCH_SWEEPS,
-           neighbour: str = DEFAULT_NEIGHBOUR) -> FitResult:
+def anneal(objective, x0, *, seed=None, callback=None, settings: AnnealSettings | None = None,
+           **options) -> FitResult:
     """Simulated annealing (Fig. 3), optionally after hill climbing, within ``iterations``.
 
     A random neighbour (default ``neighbour='mixed'``) is, half the time, one dimension chosen
@@ -851,8 +882,9 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
     (``neighbour='one-attribute'``: always the first kind); not clipped: out-of-box candidates get
     the objective's penalty. Accept if ``dE < 0``, else with probability ``exp(-C dE / T)``; the
     last iteration has ``T = 0`` and accepts only downhill moves. See the module docstring for
-    the budget with local search, and :func:`anneal_chains` for the parameters (``seed`` here is
-    one seed: int, Generator or None). This is ``anneal_chains(..., seeds=[seed])[0]``.
+    the budget with local search, :class:`AnnealSettings` for the options (``settings`` and/or
+    its fields as keywords) and :func:`anneal_chains` for the rest (``seed`` here is one seed:
+    int, Generator or None). This is ``anneal_chains(..., seeds=[seed])[0]``.
 
     Returns
     -------
@@ -867,9 +899,5 @@ def anneal(objective, x0, *, schedule: str = DEFAULT_SCHEDULE, t0: float = DEFAU
     >>> r.nit, r.nfev == 1 + 2 * r.n_local + (r.nit - r.n_local), round(float(r.x[0]), 1)
     (200, True, 0.5)
     """
-    return anneal_chains(objective, x0, seeds=[seed], schedule=schedule, t0=t0, c=c,
-                         iterations=iterations, local_search=local_search, steps=steps,
-                         local_search_max_iterations=local_search_max_iterations,
-                         max_steps_per_attribute=max_steps_per_attribute,
-                         local_search_sweeps=local_search_sweeps, neighbour=neighbour,
-                         callback=callback)[0]
+    return anneal_chains(objective, x0, seeds=[seed], callback=callback, settings=settings,
+                         **options)[0]

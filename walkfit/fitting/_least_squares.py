@@ -38,7 +38,16 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from walkfit._validation import as_rng, check_callable, check_integer, check_positive, check_scalar
+from walkfit._validation import (
+    as_rng,
+    check_bool,
+    check_callable,
+    check_integer,
+    check_positive,
+    check_scalar,
+    set_fields,
+    with_options,
+)
 from walkfit.errors import InputError
 from walkfit.fitting._evaluation import BestFeasible, check_in_box, check_start, penalty_level
 from walkfit.fitting._result import FitResult, IterationInfo, make_trace
@@ -73,13 +82,45 @@ class _Stop(Exception):
 
 @dataclass(frozen=True)
 class LeastSquaresSettings:
-    """The validated settings of :func:`fit_least_squares` (see there for each)."""
+    """The options of :func:`fit_least_squares`, validated when made.
 
-    max_nfev: int
-    reach_weights: tuple
-    diff_step: float
-    restarts: bool
-    restart_spread: float
+    Parameters
+    ----------
+    max_nfev : int, default 500
+        Budget of objective evaluations, Jacobians and the back-off included, in
+        ``[D + 2, MAX_NFEV]``: one step takes the start, D evaluations of the Jacobian and the
+        trial (:data:`MAX_NFEV`).
+    reach_weights : sequence of float, default (1e2, 1e4, 1e6)
+        The reach weights of the continuation stages, each > 0.
+    diff_step : float, default 1e-6
+        Finite-difference step, in neighbour ranges.
+    restarts : bool, default True
+        Spend the budget left after a start on restarts near the best vector.
+    restart_spread : float, default 2
+        A restart moves each attribute by a uniform draw of up to this many neighbour ranges.
+
+    Examples
+    --------
+    >>> LeastSquaresSettings(max_nfev=100, reach_weights=[10]).reach_weights
+    (10.0,)
+    """
+
+    max_nfev: int = DEFAULT_MAX_NFEV
+    reach_weights: tuple = REACH_WEIGHTS
+    diff_step: float = DIFF_STEP
+    restarts: bool = True
+    restart_spread: float = RESTART_SPREAD
+
+    def __post_init__(self):
+        weights = tuple(check_positive(w, f"reach_weights[{k}]")
+                        for k, w in enumerate(self.reach_weights))
+        if not weights:
+            raise InputError("reach_weights must hold at least one weight, got none")
+        set_fields(
+            self, max_nfev=check_integer(self.max_nfev, "max_nfev", min_val=2, max_val=MAX_NFEV),
+            reach_weights=weights, diff_step=check_positive(self.diff_step, "diff_step"),
+            restarts=check_bool(self.restarts, "restarts"),
+            restart_spread=check_scalar(self.restart_spread, "restart_spread", min_val=0))
 
     def report(self, seed) -> dict:
         """The settings as :attr:`FitResult.settings` records them."""
@@ -279,21 +320,6 @@ def _starts_message(notes) -> str:
     return f"{starts}: " + ", ".join(f"{n} {note}" for note, n in counts.items())
 
 
-def check_least_squares_settings(*, max_nfev, reach_weights, diff_step, restarts,
-                                 restart_spread) -> LeastSquaresSettings:
-    """The settings of :func:`fit_least_squares`, validated."""
-    weights = tuple(check_positive(w, f"reach_weights[{k}]") for k, w in enumerate(reach_weights))
-    if not weights:
-        raise InputError("reach_weights must hold at least one weight, got none")
-    from walkfit._validation import check_bool
-
-    return LeastSquaresSettings(
-        max_nfev=check_integer(max_nfev, "max_nfev", min_val=2, max_val=MAX_NFEV),
-        reach_weights=weights, diff_step=check_positive(diff_step, "diff_step"),
-        restarts=check_bool(restarts, "restarts"),
-        restart_spread=check_scalar(restart_spread, "restart_spread", min_val=0))
-
-
 def _result(problem, trace, x0, fun0, settings, seed, message, ended_normally) -> FitResult:
     rows = trace.rows
     phase, current, best, delta, accepted, xs, moves = (list(c) for c in zip(*rows)) if rows else \
@@ -313,9 +339,8 @@ def _result(problem, trace, x0, fun0, settings, seed, message, ended_normally) -
         settings=settings.report(seed), moves=np.array(moves, dtype=float).reshape(n, dim))
 
 
-def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=None,
-                      callback=None, reach_weights=REACH_WEIGHTS, diff_step: float = DIFF_STEP,
-                      restarts: bool = True, restart_spread: float = RESTART_SPREAD) -> FitResult:
+def fit_least_squares(objective, x0, *, seed=None, callback=None,
+                      settings: LeastSquaresSettings | None = None, **options) -> FitResult:
     """Fit by nonlinear least squares: scipy's trust region on the residuals, batched Jacobians.
 
     Parameters
@@ -325,23 +350,17 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
         ``reach_weight``, ``reach_excess``, ``lower``, ``upper`` and ``steps``).
     x0 : array_like, shape (D,)
         Start, inside ``[objective.lower, objective.upper]``.
-    max_nfev : int, default 500
-        Budget of objective evaluations, Jacobians and the back-off included, in
-        ``[D + 2, MAX_NFEV]``: one step takes the start, D evaluations of the Jacobian and the
-        trial (:data:`MAX_NFEV`).
     seed : None, int or Generator
         Randomness of the restarts (:func:`walkfit._validation.as_rng`); the first start has none.
     callback : callable, optional
         ``callback(info)`` after every iteration, ``info`` an :class:`IterationInfo` (phase
         ``'least_squares'``; ``best_fun`` the best reachable so far); returning True stops.
-    reach_weights : sequence of float, default (1e2, 1e4, 1e6)
-        The reach weights of the continuation stages, each > 0.
-    diff_step : float, default 1e-6
-        Finite-difference step, in neighbour ranges.
-    restarts : bool, default True
-        Spend the budget left after a start on restarts near the best vector.
-    restart_spread : float, default 2
-        A restart moves each attribute by a uniform draw of up to this many neighbour ranges.
+    settings : LeastSquaresSettings, optional
+        The budget ``max_nfev``, the reach weights, the finite-difference step and the restarts
+        (default ``LeastSquaresSettings()``).
+    **options
+        Fields of :class:`LeastSquaresSettings` that replace those of ``settings``
+        (``max_nfev=400``, ...); any other name is an :class:`~walkfit.errors.InputTypeError`.
 
     Returns
     -------
@@ -360,11 +379,8 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
     >>> r.nfev == f.nfev <= 400, r.fun < 1e-6, bool(np.abs(r.x - ref.hidden_vector).max() < 1e-3)
     (True, True, True)
     """
+    settings = with_options(settings, LeastSquaresSettings, options)
     x = check_in_box(objective, check_start(x0))
-    lower, upper = np.asarray(objective.lower, float), np.asarray(objective.upper, float)
-    settings = check_least_squares_settings(max_nfev=max_nfev, reach_weights=reach_weights,
-                                            diff_step=diff_step, restarts=restarts,
-                                            restart_spread=restart_spread)
     if settings.max_nfev < x.size + 2:
         raise InputError(f"max_nfev = {settings.max_nfev} is too small for one step: a step takes "
                          f"{x.size + 2} evaluations (the start, {x.size} for the Jacobian, the "
@@ -376,22 +392,30 @@ def fit_least_squares(objective, x0, *, max_nfev: int = DEFAULT_MAX_NFEV, seed=N
     problem = ResidualProblem(objective, settings.max_nfev, settings.diff_step, callback, trace, best)
     R0, values0 = problem._evaluate(x[None, :])
     fun0 = float(values0[0])
-    reserve = min(BACK_OFF_CANDIDATES, max(settings.max_nfev - 1 - x.shape[0] - 1, 0))
-    notes = []
     problem.start_at(x, R0[0], fun0)
+    notes = _run_starts(problem, settings, rng)
+    return _result(problem, trace, x, fun0, settings, seed, _starts_message(notes),
+                   ended_normally=not problem.stopped_by_callback)
+
+
+def _run_starts(problem: ResidualProblem, settings: LeastSquaresSettings, rng) -> list[str]:
+    """The first start (already set on ``problem``), then restarts near the best vector while the
+    budget lasts; how each start ended."""
+    objective = problem.objective
+    dim = problem.best.x.shape[1]
+    lower, upper = np.asarray(objective.lower, float), np.asarray(objective.upper, float)
+    reserve = min(BACK_OFF_CANDIDATES, max(settings.max_nfev - 1 - dim - 1, 0))
+    notes = []
     while True:
         notes.append(_one_start(problem, settings, reserve))
         left = problem.budget - problem.used
         if problem.stopped_by_callback or not settings.restarts or left < MIN_RESTART_EVALUATIONS:
-            break
+            return notes
         spread = settings.restart_spread * np.asarray(objective.steps, dtype=float)
-        start = np.clip(problem.best.x[0] + rng.uniform(-1.0, 1.0, x.shape) * spread, lower, upper)
+        start = np.clip(problem.best.x[0] + rng.uniform(-1.0, 1.0, dim) * spread, lower, upper)
         try:
             R, values = problem._evaluate(start[None, :])
         except _Stop:
-            break
+            return notes
         problem.start_at(start, R[0], values[0])
         problem.reach_gradient = None
-    message = _starts_message(notes)
-    return _result(problem, trace, x, fun0, settings, seed, message,
-                   ended_normally=not problem.stopped_by_callback)

@@ -352,7 +352,7 @@ def test_style_of_clip_is_cmus_style_to_trial_mapping_turned_round():
 
     assert {trial: style for style, trial in cmu.DEFAULT_STYLES.items()} == table2.STYLE_OF_TRIAL
     assert table2.PAPER_TABLE2_SCHEDULES == ("cos", "power", "linear")
-    assert run_table2.__kwdefaults__["schedules"] == table2.PAPER_TABLE2_SCHEDULES
+    assert table2.Table2Settings().schedules == table2.PAPER_TABLE2_SCHEDULES
 
 
 def test_shared_local_search_climbs_once_for_the_cell():

@@ -2,8 +2,8 @@
 the directed walks' table, stored results, and where the runs go (this process, worker
 processes, Dask).
 
-* :func:`run_table2` (styles x local search x schedule x runs, batched chains) and
-  :class:`Table2Result`, the paper's table beside ours (:func:`paper_table2`, :func:`beside_paper`);
+* :func:`run_table2` (styles x local search x schedule x runs, batched chains; its options in
+  :class:`Table2Settings`) and :class:`Table2Result`, the paper's table beside ours (:func:`paper_table2`, :func:`beside_paper`);
 * the runs of Fig. 8-12 and the T0 x C map (:func:`iteration_count_runs`, :func:`c_runs`,
   :func:`local_search_runs`, :func:`t0_c_grid`, :func:`failing_pair`, :func:`fitted_walk_measures`;
   their figures are in :mod:`walkfit.plotting`);
@@ -72,6 +72,7 @@ from walkfit.experiments._table2 import (
     DEFAULT_RUNS,
     PAPER_TABLE2_SCHEDULES,
     Table2Result,
+    Table2Settings,
     beside_paper,
     calibrated_c,
     cell_seeds,
@@ -86,7 +87,7 @@ from walkfit.experiments._table2 import (
 __all__ = [
     "best_known_values", "method_sittings", "stored_best_known", "time_curves",
     # Table 2
-    "run_table2", "Table2Result", "DEFAULT_RUNS", "PAPER_TABLE2_SCHEDULES", "paper_table2",
+    "run_table2", "Table2Settings", "Table2Result", "DEFAULT_RUNS", "PAPER_TABLE2_SCHEDULES", "paper_table2",
     "beside_paper", "markdown_table", "calibrated_c", "convergence_point", "derive_seed",
     "cell_seeds", "resolve_references",
     # the figures' runs

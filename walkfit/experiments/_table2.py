@@ -29,7 +29,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from walkfit._validation import check_bool, check_callable, check_integer, check_option, check_positive
+from walkfit._validation import (
+    check_bool,
+    check_callable,
+    check_integer,
+    check_option,
+    check_positive,
+    set_fields,
+    with_options,
+)
 from walkfit.errors import InputError
 from walkfit.experiments._distributed import run_tasks, validate_jobs
 from walkfit.fitting._annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_T0, anneal_chains
@@ -53,6 +61,7 @@ __all__ = [
     "convergence_point",
     "shared_local_search_chains",
     "run_table2",
+    "Table2Settings",
     "summarise_runs",
     "markdown_table",
     "Table2Result",
@@ -282,22 +291,152 @@ def calibrated_c(reference, t0=None, target_acceptance=DEFAULT_TARGET_ACCEPTANCE
 # One task = some runs of one cell
 
 
+def _check_positive_or_none(value, name):
+    return None if value is None else check_positive(value, name)
+
+
+@dataclass(frozen=True)
+class Table2Settings:
+    """The grid and the runs of :func:`run_table2`, validated when made.
+
+    :func:`run_table2` takes ``settings=Table2Settings(...)`` and/or these fields as keyword
+    options (``run_table2(clips, runs=3)``).
+
+    Parameters
+    ----------
+    runs : int, default 10
+        Runs per cell.
+    iterations : int, default 1000
+        Iterations of each run (local search included, as in the paper), >= 2.
+    schedules : sequence of str, default ('cos', 'power', 'linear')
+        Cooling schedules, from :data:`walkfit.fitting.SCHEDULES`; the default is the
+        paper's Table 2 (:data:`PAPER_TABLE2_SCHEDULES`).
+    local_search : sequence of bool, default (True, False)
+        Hill climbing before annealing or not.
+    t0 : float or None
+        Start temperature; None leaves :func:`walkfit.fitting.anneal`'s default.
+    c : float, 'auto' or None, default 'auto'
+        Acceptance constant C; ``'auto'`` calibrates it per clip with
+        :func:`walkfit.fitting.calibrate_c` at the start vector (deterministic) so that a median
+        uphill move is accepted with ``target_acceptance`` at T0 (the paper tuned its C = 2000 by
+        hand for its own objective's units, which walkfit's do not share); None: ``anneal``'s
+        default (the paper's 2000).
+    seed : int, default 0
+        Master seed (see :func:`derive_seed`).
+    window : int, default 200
+        Convergence window (iterations), :data:`walkfit.fitting.DEFAULT_WINDOW`.
+    tol, rtol : float or None
+        Absolute or relative convergence tolerance (at most one); neither uses
+        :func:`walkfit.fitting._convergence`'s default (relative 0.2 %).
+    truncate_window : bool, default True
+        The paper's reading of convergence, where the window may run past the last iteration
+        (see :func:`convergence_point`); False requires a whole window inside the run, so no run
+        of ``iterations`` can converge after ``iterations - window``.
+    target_acceptance : float, default 0.5
+        For ``c='auto'``.
+    neighbour : {'mixed', 'one-attribute'}, optional
+        Simulated annealing's random neighbour (:mod:`walkfit.fitting._neighbours`), used by every
+        run and by the C calibration; None (default): :func:`walkfit.fitting.anneal`'s default,
+        ``'mixed'``. The run seeds do not depend on it, so two tables that differ
+        only in ``neighbour`` run the same seeds (a paired comparison).
+    share_local_search : bool, default True
+        Climb once per cell instead of once per run (:func:`shared_local_search_chains`); the
+        runs are the same either way.
+
+    Examples
+    --------
+    >>> Table2Settings(runs=3, schedules=["power"]).schedules
+    ('power',)
+    >>> Table2Settings(tol=0.1, rtol=0.1)
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.InputError: give at most one of tol and rtol, got tol=0.1, rtol=0.1
+    """
+
+    runs: int = DEFAULT_RUNS
+    iterations: int = DEFAULT_ITERATIONS
+    schedules: tuple = PAPER_TABLE2_SCHEDULES
+    local_search: tuple = (True, False)
+    t0: float | None = None
+    c: float | str | None = "auto"
+    seed: int = 0
+    window: int = DEFAULT_WINDOW
+    tol: float | None = None
+    rtol: float | None = None
+    truncate_window: bool = True
+    target_acceptance: float = DEFAULT_TARGET_ACCEPTANCE
+    neighbour: str | None = None
+    share_local_search: bool = True
+
+    def __post_init__(self):
+        schedules, local_search, c = tuple(self.schedules), tuple(self.local_search), self.c
+        if not schedules:
+            raise InputError("schedules must name at least one schedule, got none")
+        if not local_search:
+            raise InputError("local_search must hold True and/or False, got none")
+        if isinstance(c, str) and c != "auto":
+            raise InputError(f"c must be a positive number, 'auto' or None, got {c!r}")
+        if self.tol is not None and self.rtol is not None:
+            raise InputError(f"give at most one of tol and rtol, got tol={self.tol!r}, "
+                             f"rtol={self.rtol!r}")
+        set_fields(
+            self, seed=check_integer(self.seed, "seed", min_val=0),
+            iterations=check_integer(self.iterations, "iterations", min_val=2),
+            runs=check_integer(self.runs, "runs", min_val=1),
+            schedules=tuple(check_option(name, "schedules", SCHEDULES) for name in schedules),
+            local_search=tuple(check_bool(flag, "local_search") for flag in local_search),
+            t0=_check_positive_or_none(self.t0, "t0"),
+            c=c if isinstance(c, str) else _check_positive_or_none(c, "c"),
+            neighbour=DEFAULT_NEIGHBOUR if self.neighbour is None else check_neighbour(self.neighbour),
+            target_acceptance=check_target_acceptance(self.target_acceptance),
+            window=check_integer(self.window, "window", min_val=1),
+            tol=_check_positive_or_none(self.tol, "tol"),
+            rtol=_check_positive_or_none(self.rtol, "rtol"),
+            truncate_window=check_bool(self.truncate_window, "truncate_window"),
+            share_local_search=check_bool(self.share_local_search, "share_local_search"))
+
+    def record(self) -> dict:
+        """The settings as :attr:`Table2Result.settings` records them (before the clips and their C)."""
+        return {name: getattr(self, name) for name in _RECORDED_SETTINGS}
+
+    @classmethod
+    def from_record(cls, record: dict) -> Table2Settings:
+        """The settings a :attr:`Table2Result.settings` record holds."""
+        return cls(**{name: record[name] for name in _RECORDED_SETTINGS if name in record})
+
+
+#: The fields of :class:`Table2Settings` in the order a result's settings record them.
+_RECORDED_SETTINGS = ("seed", "iterations", "runs", "schedules", "local_search", "t0", "c",
+                      "neighbour", "target_acceptance", "window", "tol", "rtol", "truncate_window",
+                      "share_local_search")
+
+
 @dataclass(frozen=True)
 class _CellTask:
+    """Some runs of one cell (a clip, local search or not, a schedule): one worker's task.
+
+    ``runs`` are the run indices, ``seeds`` their seeds (one each), ``c`` the clip's C (None:
+    :func:`walkfit.fitting.anneal`'s default).
+    """
+
     reference: object
-    style: str
     local_search: bool
     schedule: str
-    runs: tuple[int, ...]   # run indices
-    seeds: tuple[int, ...]  # one per run
-    iterations: int
-    options: dict           # t0, c (only those set), neighbour
-    window: int
-    tol: float | None
-    rtol: float | None
-    truncate: bool
-    share_local_search: bool
-    objective_factory: object
+    runs: tuple[int, ...]
+    seeds: tuple[int, ...]
+    c: float | None
+    settings: Table2Settings
+    objective_factory: object = None
+
+    @property
+    def style(self) -> str:
+        """The clip's walking style (its trial id when it has none)."""
+        return STYLE_OF_TRIAL.get(self.reference.name, self.reference.name)
+
+    @property
+    def options(self) -> dict:
+        """The annealing options the grid sets (:func:`annealing_options`)."""
+        return annealing_options(self.settings.t0, self.c, self.settings.neighbour)
 
 
 def convergence_point(values, window=DEFAULT_WINDOW, tol=None, rtol=None, truncate=False):
@@ -328,11 +467,6 @@ def convergence_point(values, window=DEFAULT_WINDOW, tol=None, rtol=None, trunca
     return int(out.iteration), float(out.value)
 
 
-#: Options of :func:`walkfit.fitting.anneal_chains` that shape its local search.
-_LOCAL_SEARCH_OPTIONS = ("steps", "local_search_max_iterations", "max_steps_per_attribute",
-                         "local_search_sweeps")
-
-
 def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **options) -> list:
     """Chains that all start at ``x0`` with local search, the local search done once.
 
@@ -359,8 +493,7 @@ def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **
     """
     from walkfit.fitting._annealing import local_search
 
-    climb_options = {k: v for k, v in options.items() if k in _LOCAL_SEARCH_OPTIONS}
-    record = local_search(objective, x0, iterations=iterations, **climb_options)
+    record = local_search(objective, x0, iterations=iterations, **options)
     return anneal_chains(objective, x0, seeds=list(seeds), schedule=schedule, iterations=iterations,
                          local_search=True, local_search_result=record, **options)
 
@@ -369,43 +502,48 @@ def _run_cell(task: _CellTask) -> list[dict]:
     start = time.perf_counter()
     objective = make_objective(task.reference, task.objective_factory)
     x0 = start_vector(task.reference)
-    if task.local_search and task.share_local_search:
+    settings = task.settings
+    if task.local_search and settings.share_local_search:
         results = shared_local_search_chains(objective, x0, seeds=list(task.seeds),
-                                             schedule=task.schedule, iterations=task.iterations,
-                                             **task.options)
+                                             schedule=task.schedule,
+                                             iterations=settings.iterations, **task.options)
     else:
         results = anneal_chains(objective, x0, seeds=list(task.seeds), schedule=task.schedule,
-                                iterations=task.iterations, local_search=task.local_search,
+                                iterations=settings.iterations, local_search=task.local_search,
                                 **task.options)
     wall = time.perf_counter() - start
-    rows = []
-    for run, seed, result in zip(task.runs, task.seeds, results):
-        curve = result.trace["current"].to_numpy(dtype=float)
-        to_converge, value = convergence_point(curve, task.window, task.tol, task.rtol,
-                                               task.truncate)
-        inside, inside_value = convergence_point(curve, task.window, task.tol, task.rtol, False)
-        rows.append({
-            "clip": task.reference.name,
-            "style": task.style,
-            "local_search": task.local_search,
-            "schedule": task.schedule,
-            "run": run,
-            "seed": seed,
-            "t0": task.options.get("t0", DEFAULT_T0),
-            "c": task.options.get("c", DEFAULT_C),
-            "neighbour": task.options.get("neighbour", DEFAULT_NEIGHBOUR),
-            "iterations_to_converge": to_converge,
-            "converged_value": value,
-            "iterations_window_inside": inside,
-            "value_window_inside": inside_value,
-            "final_value": float(curve[-1]),
-            "best_value": float(result.fun),
-            "nit": int(result.nit),
-            "n_local": int(result.n_local),
-            "nfev": int(result.nfev),
-            "task_wall": wall,
-        })
-    return rows
+    return [{**_run_row(task, run, seed, result), "task_wall": wall}
+            for run, seed, result in zip(task.runs, task.seeds, results)]
+
+
+def _run_row(task: _CellTask, run: int, seed: int, result) -> dict:
+    """One run's row of :attr:`Table2Result.runs` (its wall time aside)."""
+    settings, options = task.settings, task.options
+    curve = result.trace["current"].to_numpy(dtype=float)
+    to_converge, value = convergence_point(curve, settings.window, settings.tol, settings.rtol,
+                                           settings.truncate_window)
+    inside, inside_value = convergence_point(curve, settings.window, settings.tol, settings.rtol,
+                                             False)
+    return {
+        "clip": task.reference.name,
+        "style": task.style,
+        "local_search": task.local_search,
+        "schedule": task.schedule,
+        "run": run,
+        "seed": seed,
+        "t0": options.get("t0", DEFAULT_T0),
+        "c": options.get("c", DEFAULT_C),
+        "neighbour": options.get("neighbour", DEFAULT_NEIGHBOUR),
+        "iterations_to_converge": to_converge,
+        "converged_value": value,
+        "iterations_window_inside": inside,
+        "value_window_inside": inside_value,
+        "final_value": float(curve[-1]),
+        "best_value": float(result.fun),
+        "nit": int(result.nit),
+        "n_local": int(result.n_local),
+        "nfev": int(result.nfev),
+    }
 
 
 # --------------------------------------------------------------------------------------------
@@ -553,14 +691,9 @@ class Table2Result:
         cell = self.runs[mask]
         if cell.empty:
             raise InputError(f"no cell ({clip!r}, {local_search!r}, {schedule!r}) in this table")
-        settings = self.settings
-        options = annealing_options(settings.get("t0"), settings["c_by_clip"].get(clip),
-                                    settings["neighbour"])
-        task = _CellTask(ref, cell["style"].iloc[0], bool(local_search), schedule,
-                         tuple(int(r) for r in cell["run"]), tuple(int(x) for x in cell["seed"]),
-                         settings["iterations"], options, settings["window"], settings["tol"],
-                         settings["rtol"], settings["truncate_window"],
-                         settings["share_local_search"], objective_factory)
+        task = _CellTask(ref, bool(local_search), schedule, tuple(int(r) for r in cell["run"]),
+                         tuple(int(x) for x in cell["seed"]), self.settings["c_by_clip"].get(clip),
+                         Table2Settings.from_record(self.settings), objective_factory)
         return pd.DataFrame(_run_cell(task)).drop(columns="task_wall")
 
 
@@ -585,122 +718,49 @@ def annealing_options(t0, c, neighbour=None) -> dict:
     return options
 
 
-def _check_positive_or_none(value, name):
-    return None if value is None else check_positive(value, name)
+def _grid_tasks(references, settings: Table2Settings, chains_per_task, objective_factory):
+    """The tasks of the grid (cells, or parts of cells of ``chains_per_task`` runs) and C per clip."""
+    runs = settings.runs
+    step = chains_per_task or runs
+    tasks, c_by_clip = [], {}
+    for ref in references:
+        c = settings.c
+        if c == "auto":
+            c = calibrated_c(ref, settings.t0, settings.target_acceptance, objective_factory,
+                             settings.neighbour)
+        c_by_clip[ref.name] = c
+        for with_local_search in settings.local_search:
+            for schedule in settings.schedules:
+                seeds = cell_seeds(settings.seed, ref.name, with_local_search, schedule, runs)
+                for first in range(0, runs, step):
+                    index = tuple(range(first, min(first + step, runs)))
+                    tasks.append(_CellTask(ref, with_local_search, schedule, index,
+                                           seeds[first:first + len(index)], c, settings,
+                                           objective_factory))
+    return tasks, c_by_clip
 
 
-def _check_grid(*, runs, iterations, schedules, local_search, t0, c, seed, window, tol, rtol,
-                truncate_window, target_acceptance, neighbour, share_local_search, jobs, progress,
-                chains_per_task) -> dict:
-    """:func:`run_table2`'s arguments, validated, as its result's ``settings`` record them."""
-    schedules = tuple(schedules)
-    if not schedules:
-        raise InputError("schedules must name at least one schedule, got none")
-    local_search = tuple(local_search)
-    if not local_search:
-        raise InputError("local_search must hold True and/or False, got none")
-    if isinstance(c, str) and c != "auto":
-        raise InputError(f"c must be a positive number, 'auto' or None, got {c!r}")
-    if tol is not None and rtol is not None:
-        raise InputError(f"give at most one of tol and rtol, got tol={tol!r}, rtol={rtol!r}")
+def _check_execution(jobs, progress, chains_per_task) -> None:
+    """:func:`run_table2`'s ``jobs``, ``progress`` and ``chains_per_task``, validated."""
     validate_jobs(jobs)
     check_callable(progress, "progress", allow_none=True)
     if chains_per_task is not None:
         check_integer(chains_per_task, "chains_per_task", min_val=1)
-    return {
-        "seed": check_integer(seed, "seed", min_val=0),
-        "iterations": check_integer(iterations, "iterations", min_val=2),
-        "runs": check_integer(runs, "runs", min_val=1),
-        "schedules": tuple(check_option(name, "schedules", SCHEDULES) for name in schedules),
-        "local_search": tuple(check_bool(flag, "local_search") for flag in local_search),
-        "t0": _check_positive_or_none(t0, "t0"),
-        "c": c if isinstance(c, str) else _check_positive_or_none(c, "c"),
-        "neighbour": DEFAULT_NEIGHBOUR if neighbour is None else check_neighbour(neighbour),
-        "target_acceptance": check_target_acceptance(target_acceptance),
-        "window": check_integer(window, "window", min_val=1),
-        "tol": _check_positive_or_none(tol, "tol"),
-        "rtol": _check_positive_or_none(rtol, "rtol"),
-        "truncate_window": check_bool(truncate_window, "truncate_window"),
-        "share_local_search": check_bool(share_local_search, "share_local_search"),
-    }
 
 
-def _grid_tasks(references, settings: dict, chains_per_task, objective_factory):
-    """The tasks of the grid (cells, or parts of cells of ``chains_per_task`` runs) and C per clip."""
-    runs = settings["runs"]
-    step = chains_per_task or runs
-    tasks, c_by_clip = [], {}
-    for ref in references:
-        c = settings["c"]
-        if c == "auto":
-            c = calibrated_c(ref, settings["t0"], settings["target_acceptance"], objective_factory,
-                             settings["neighbour"])
-        c_by_clip[ref.name] = c
-        options = annealing_options(settings["t0"], c, settings["neighbour"])
-        for with_local_search in settings["local_search"]:
-            for schedule in settings["schedules"]:
-                seeds = cell_seeds(settings["seed"], ref.name, with_local_search, schedule, runs)
-                for first in range(0, runs, step):
-                    index = tuple(range(first, min(first + step, runs)))
-                    tasks.append(_CellTask(
-                        ref, STYLE_OF_TRIAL.get(ref.name, ref.name), with_local_search, schedule,
-                        index, seeds[first:first + len(index)], settings["iterations"], options,
-                        settings["window"], settings["tol"], settings["rtol"],
-                        settings["truncate_window"], settings["share_local_search"],
-                        objective_factory))
-    return tasks, c_by_clip
-
-
-def run_table2(clips=None, *, runs=DEFAULT_RUNS, iterations=DEFAULT_ITERATIONS,
-               schedules=PAPER_TABLE2_SCHEDULES, local_search=(True, False), t0=None, c="auto",
-               seed=0, window=DEFAULT_WINDOW, tol=None, rtol=None, truncate_window=True,
-               target_acceptance=DEFAULT_TARGET_ACCEPTANCE, neighbour=None,
-               share_local_search=True, jobs=1, scheduler=None, progress=None,
-               chains_per_task=None, clip_dir=None, objective_factory=None) -> Table2Result:
+def run_table2(clips=None, *, settings: Table2Settings | None = None, jobs=1, scheduler=None,
+               progress=None, chains_per_task=None, clip_dir=None, objective_factory=None,
+               **options) -> Table2Result:
     """Run the Table 2 grid: clips x local search x schedules x runs.
 
     Parameters
     ----------
     clips : sequence or None
         See :func:`resolve_references` (default: the four CMU styles).
-    runs : int, default 10
-        Runs per cell.
-    iterations : int, default 1000
-        Iterations of each run (local search included, as in the paper).
-    schedules : sequence of str, default ('cos', 'power', 'linear')
-        Cooling schedules, from :data:`walkfit.fitting.SCHEDULES`; the default is the
-        paper's Table 2 (:data:`PAPER_TABLE2_SCHEDULES`).
-    local_search : sequence of bool, default (True, False)
-        Hill climbing before annealing or not.
-    t0 : float or None
-        Start temperature; None leaves :func:`walkfit.fitting.anneal`'s default.
-    c : float, 'auto' or None, default 'auto'
-        Acceptance constant C; ``'auto'`` calibrates it per clip with
-        :func:`walkfit.fitting.calibrate_c` at the start vector (deterministic) so that a median
-        uphill move is accepted with ``target_acceptance`` at T0 (the paper tuned its C = 2000 by
-        hand for its own objective's units, which walkfit's do not share); None: ``anneal``'s
-        default (the paper's 2000).
-    target_acceptance : float, default 0.5
-        For ``c='auto'``.
-    neighbour : {'mixed', 'one-attribute'}, optional
-        Simulated annealing's random neighbour (:mod:`walkfit.fitting._neighbours`), used by every
-        run and by the C calibration; None (default): :func:`walkfit.fitting.anneal`'s default,
-        ``'mixed'``. The run seeds do not depend on it, so two tables that differ
-        only in ``neighbour`` run the same seeds (a paired comparison).
-    share_local_search : bool, default True
-        Climb once per cell instead of once per run (:func:`shared_local_search_chains`); the
-        runs are the same either way.
-    seed : int, default 0
-        Master seed (see :func:`derive_seed`).
-    window : int, default 200
-        Convergence window (iterations), :data:`walkfit.fitting.DEFAULT_WINDOW`.
-    tol, rtol : float or None
-        Absolute or relative convergence tolerance (at most one); neither uses
-        :func:`walkfit.fitting._convergence`'s default (relative 0.2 %).
-    truncate_window : bool, default True
-        The paper's reading of convergence, where the window may run past the last iteration
-        (see :func:`convergence_point`); False requires a whole window inside the run, so no run
-        of ``iterations`` can converge after ``iterations - window``.
+    settings : Table2Settings, optional
+        The grid (runs, iterations, schedules, local search), the annealing (``t0``, ``c``,
+        ``neighbour``), the master seed and convergence (default ``Table2Settings()``: the
+        paper's grid with C calibrated per clip).
     jobs : int or None, default 1
         Worker processes (see :func:`walkfit.experiments.run_tasks`).
     scheduler : str or distributed.Client or None
@@ -717,22 +777,21 @@ def run_table2(clips=None, *, runs=DEFAULT_RUNS, iterations=DEFAULT_ITERATIONS,
     objective_factory : callable or None
         ``factory(reference) -> objective`` (default :class:`walkfit.fitting.WalkObjective`);
         must be picklable for ``jobs > 1`` or Dask.
+    **options
+        Fields of :class:`Table2Settings` that replace those of ``settings`` (``runs=3``,
+        ``c=2000.0``, ...); any other name is an :class:`~walkfit.errors.InputTypeError`.
 
     Returns
     -------
     Table2Result
     """
-    settings = _check_grid(
-        runs=runs, iterations=iterations, schedules=schedules, local_search=local_search, t0=t0,
-        c=c, seed=seed, window=window, tol=tol, rtol=rtol, truncate_window=truncate_window,
-        target_acceptance=target_acceptance, neighbour=neighbour,
-        share_local_search=share_local_search, jobs=jobs, progress=progress,
-        chains_per_task=chains_per_task)
+    settings = with_options(settings, Table2Settings, options)
+    _check_execution(jobs, progress, chains_per_task)
     references = resolve_references(clips, clip_dir)
     tasks, c_by_clip = _grid_tasks(references, settings, chains_per_task, objective_factory)
     start = time.perf_counter()
     chunks = run_tasks(_run_cell, tasks, jobs=jobs, scheduler=scheduler, progress=progress)
     wall = time.perf_counter() - start
     run_table = pd.DataFrame([row for chunk in chunks for row in chunk])
-    settings = {**settings, "c": c, "c_by_clip": c_by_clip, "clips": [r.name for r in references]}
-    return Table2Result(summarise_runs(run_table), run_table, settings, wall, references)
+    record = {**settings.record(), "c_by_clip": c_by_clip, "clips": [r.name for r in references]}
+    return Table2Result(summarise_runs(run_table), run_table, record, wall, references)

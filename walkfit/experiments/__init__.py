@@ -3,10 +3,11 @@ the directed walks' table, stored results, and where the runs go (this process, 
 processes, Dask).
 
 * :func:`run_table2` (styles x local search x schedule x runs, batched chains; its options in
-  :class:`Table2Settings`) and :class:`Table2Result`, the paper's table beside ours (:func:`paper_table2`, :func:`beside_paper`);
+  :class:`Table2Settings`) and :class:`Table2Result`, the paper's table beside ours
+  (:func:`paper_table2`, :func:`beside_paper`);
 * the runs of Fig. 8-12 and the T0 x C map (:func:`iteration_count_runs`, :func:`c_runs`,
-  :func:`local_search_runs`, :func:`t0_c_grid`, :func:`failing_pair`, :func:`fitted_walk_measures`;
-  their figures are in :mod:`walkfit.plotting`);
+  :func:`local_search_runs`, :func:`t0_c_grid`, :func:`failing_pair`, :func:`fitted_walk_measures`,
+  their annealing in :class:`FigureRunSettings`; their figures are in :mod:`walkfit.plotting`);
 * :func:`compare_peers` (scipy's optimisers, CMA-ES and Nevergrad on the same objective and
   evaluation budget) and :func:`run_race` (anytime curves, time to 1 % and 0.1 % of the best known);
 * :func:`adaptation_table` (a directed walk against the performer's own recording);
@@ -29,6 +30,7 @@ from walkfit.experiments._adaptation import (
 )
 from walkfit.experiments._distributed import run_tasks
 from walkfit.experiments._figure_runs import (
+    FigureRunSettings,
     c_runs,
     failing_pair,
     fitted_walk_measures,
@@ -39,6 +41,7 @@ from walkfit.experiments._figure_runs import (
 from walkfit.experiments._peers import (
     PEERS,
     PeerResult,
+    PeerSettings,
     RecordedObjective,
     available_peers,
     compare_peers,
@@ -49,6 +52,7 @@ from walkfit.experiments._race import (
     RACE_BUDGETS,
     TARGETS,
     RaceResult,
+    RaceSettings,
     anytime_curves,
     best_known_values,
     method_sittings,
@@ -91,12 +95,13 @@ __all__ = [
     "beside_paper", "markdown_table", "calibrated_c", "convergence_point", "derive_seed",
     "cell_seeds", "resolve_references",
     # the figures' runs
-    "iteration_count_runs", "c_runs", "local_search_runs", "t0_c_grid", "failing_pair",
+    "FigureRunSettings", "iteration_count_runs", "c_runs", "local_search_runs", "t0_c_grid", "failing_pair",
     "fitted_walk_measures",
     # other optimisers and the race
-    "PEERS", "PeerResult", "RecordedObjective", "available_peers", "compare_peers", "run_peer",
-    "summarise_peers", "RACE_BUDGETS", "TARGETS", "RaceResult", "anytime_curves", "race_tables",
-    "run_race", "time_to_target", "walkfit_against_peers", "walking_clips", "write_race_tables",
+    "PEERS", "PeerResult", "PeerSettings", "RecordedObjective", "available_peers", "compare_peers",
+    "run_peer", "summarise_peers", "RACE_BUDGETS", "TARGETS", "RaceResult", "RaceSettings",
+    "anytime_curves", "race_tables", "run_race", "time_to_target", "walkfit_against_peers",
+    "walking_clips", "write_race_tables",
     # directed walks against recordings
     "CANDIDATES", "MODELS", "REQUESTS", "SAME_PERFORMER_CLIPS", "SPEED_CLIPS", "PairComparison",
     "adaptation_table", "compare_pair", "fit_walk", "rule_check", "rule_data", "style_diagnosis",

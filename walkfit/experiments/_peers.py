@@ -58,12 +58,20 @@ import numpy as np
 import pandas as pd
 from scipy import optimize
 
-from walkfit._validation import as_rng, check_callable, check_integer, check_option
+from walkfit._validation import (
+    as_rng,
+    check_callable,
+    check_integer,
+    check_option,
+    set_fields,
+    with_options,
+)
 from walkfit.errors import InputError
 from walkfit.fitting._evaluation import BestFeasible, check_in_box
 
 __all__ = [
     "PEERS",
+    "PeerSettings",
     "BUDGET_AWARE",
     "DEFAULT_BUDGET",
     "DEFAULT_SEEDS",
@@ -105,8 +113,6 @@ CMA_SIGMA0: float = 1.0
 CMA_RESTARTS: int = 9
 #: Candidates NGOpt is asked for at a time (one batch of the objective).
 NGOPT_WORKERS: int = 14
-#: The paper's annealing settings.
-PAPER_T0, PAPER_C = 400.0, 2000.0
 
 
 class _BudgetExhausted(Exception):
@@ -320,8 +326,9 @@ def _run_walkfit_sa(f, x0, budget, seed, neighbour):
     left = budget - 2 - climbed.nfev               # the start, the climb, the annealing's start
     messages = [f"local search: {climbed.nit} iterations, {climbed.nfev} evaluations"]
     if left >= 2:
-        result = anneal(f, climbed.x, schedule="power", t0=PAPER_T0, c=PAPER_C, iterations=left,
-                        local_search=False, seed=seed, neighbour=neighbour)
+        # the paper's T0 and C: anneal's defaults
+        result = anneal(f, climbed.x, schedule="power", iterations=left, local_search=False,
+                        seed=seed, neighbour=neighbour)
         messages.append(result.message)
     return "; ".join(messages)
 
@@ -483,29 +490,68 @@ def _run_peer_task(task: _PeerTask) -> dict:
     }
 
 
-def compare_peers(clips=None, *, budget=DEFAULT_BUDGET, seeds=DEFAULT_SEEDS, optimisers=None,
-                  seed=0, jobs=1, scheduler=None, progress=None, objective_factory=None,
-                  clip_dir=None) -> pd.DataFrame:
+@dataclass(frozen=True)
+class PeerSettings:
+    """The runs of :func:`compare_peers`, validated when made.
+
+    Parameters
+    ----------
+    budget : int, default 1000
+        Evaluations per run, the same for every peer.
+    seeds : int, default 5
+        Runs (seeds) per peer and clip.
+    optimisers : sequence of str or None
+        Peers to run, names of :data:`PEERS` (default :func:`available_peers`).
+    seed : int, default 0
+        Master seed; each run's seed is derived from it keyed by clip, optimiser and run index.
+
+    Examples
+    --------
+    >>> PeerSettings(budget=200, optimisers=["nelder_mead"]).optimisers
+    ('nelder_mead',)
+    """
+
+    budget: int = DEFAULT_BUDGET
+    seeds: int = DEFAULT_SEEDS
+    optimisers: tuple | None = None
+    seed: int = 0
+
+    def __post_init__(self):
+        names = None if self.optimisers is None else tuple(
+            check_option(name, "optimisers", PEERS) for name in self.optimisers)
+        set_fields(self, budget=check_integer(self.budget, "budget", min_val=1),
+                   seeds=check_integer(self.seeds, "seeds", min_val=1),
+                   optimisers=names, seed=check_integer(self.seed, "seed", min_val=0))
+
+    def available_optimisers(self) -> tuple[str, ...]:
+        """The peers to run; an :class:`~walkfit.errors.InputError` for one not installed here."""
+        names = available_peers() if self.optimisers is None else self.optimisers
+        missing = [n for n in names if n not in available_peers()]
+        if missing:
+            raise InputError(f"optimisers {missing} are not available here (optional package missing)")
+        return names
+
+
+def compare_peers(clips=None, *, settings: PeerSettings | None = None, jobs=1, scheduler=None,
+                  progress=None, objective_factory=None, clip_dir=None, **options) -> pd.DataFrame:
     """Run every peer on every clip with the same budget; one row per run.
 
     Parameters
     ----------
     clips : sequence of str or ReferenceWalk, or None
         As for :func:`walkfit.experiments.run_table2` (default: the four CMU styles).
-    budget : int, default 1000
-        Evaluations per run, the same for every peer.
-    seeds : int, default 5
-        Runs (seeds) per peer and clip.
-    optimisers : sequence of str or None
-        Peers to run (default :func:`available_peers`).
-    seed : int, default 0
-        Master seed; each run's seed is derived from it keyed by clip, optimiser and run index.
+    settings : PeerSettings, optional
+        The budget, the seeds per peer and clip, the peers and the master seed (default
+        ``PeerSettings()``).
     jobs, scheduler, progress
         As for :func:`walkfit.experiments.run_tasks`.
     objective_factory : callable or None
         ``factory(reference) -> objective``; default :class:`walkfit.fitting.WalkObjective`.
     clip_dir : str or Path or None
         Folder for clip names.
+    **options
+        Fields of :class:`PeerSettings` that replace those of ``settings`` (``budget=250``, ...);
+        any other name is an :class:`~walkfit.errors.InputTypeError`.
 
     Returns
     -------
@@ -516,21 +562,14 @@ def compare_peers(clips=None, *, budget=DEFAULT_BUDGET, seeds=DEFAULT_SEEDS, opt
     from walkfit.experiments._distributed import run_tasks, validate_jobs
     from walkfit.experiments._table2 import derive_seed, resolve_references
 
-    budget = check_integer(budget, "budget", min_val=1)
-    seeds = check_integer(seeds, "seeds", min_val=1)
-    check_integer(seed, "seed", min_val=0)
+    settings = with_options(settings, PeerSettings, options)
     validate_jobs(jobs)
-    names = available_peers() if optimisers is None else tuple(optimisers)
-    for name in names:
-        check_option(name, "optimisers", PEERS)
-    missing = [n for n in names if n not in available_peers()]
-    if missing:
-        raise InputError(f"optimisers {missing} are not available here (optional package missing)")
+    names = settings.available_optimisers()
     references = resolve_references(clips, clip_dir)
     tasks = [
-        _PeerTask(ref, name, k, derive_seed(seed, "peers", ref.name, name, k), budget,
-                  objective_factory)
-        for ref in references for name in names for k in range(seeds)
+        _PeerTask(ref, name, k, derive_seed(settings.seed, "peers", ref.name, name, k),
+                  settings.budget, objective_factory)
+        for ref in references for name in names for k in range(settings.seeds)
     ]
     rows = run_tasks(_run_peer_task, tasks, jobs=jobs, scheduler=scheduler, progress=progress)
     return pd.DataFrame(rows)

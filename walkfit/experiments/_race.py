@@ -33,13 +33,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from walkfit._validation import check_integer, check_option
+from walkfit._validation import check_integer, check_option, set_fields, with_options
 from walkfit.errors import InputError
 from walkfit.experiments._peers import BUDGET_AWARE, available_peers, run_peer
 from walkfit.experiments._stored import git_commit
 
-__all__ = ["RACE_BUDGETS", "TARGETS", "RaceResult", "walking_clips", "run_race", "replace_methods",
-           "method_sittings", "anytime_curves", "time_curves", "time_to_target",
+__all__ = ["RACE_BUDGETS", "TARGETS", "RaceResult", "RaceSettings", "walking_clips", "run_race",
+           "replace_methods", "method_sittings", "anytime_curves", "time_curves", "time_to_target",
            "best_known_values"]
 
 #: The budgets a budget-aware method runs with, and the evaluations the curves are read at.
@@ -188,51 +188,86 @@ def _budgets_of(method: str, max_budget: int, budgets) -> list[int]:
     return [b for b in budgets if b <= cap]
 
 
-def run_race(clips=None, *, methods=None, seeds: int = 5, max_budget: int = RACE_BUDGETS[-1],
-             budgets=RACE_BUDGETS, seed: int = 0, jobs=1, progress=None,
-             clip_dir=None) -> RaceResult:
-    """Run every method on every clip with ``seeds`` seeds; the runs and their improvements.
+@dataclass(frozen=True)
+class RaceSettings:
+    """The runs of :func:`run_race`, validated when made.
 
     Parameters
     ----------
-    clips : sequence of str or ReferenceWalk, optional
-        Default: :func:`walking_clips` of ``clip_dir``.
     methods : sequence of str, optional
-        Names of :data:`walkfit.experiments.PEERS` (default: every available one).
+        Names of :data:`walkfit.experiments.PEERS` installed here (default: every available one).
     seeds : int, default 5
         Seeds per method and clip, >= 1.
     max_budget : int, default 30000
         Evaluations of an anytime run; budget-aware methods run with every budget of
         ``budgets`` up to it (NGOpt up to :data:`NGOPT_MAX_BUDGET`).
     budgets : sequence of int
-        See above.
+        See above (kept sorted, without repeats).
     seed : int, default 0
         Master seed; run seeds are derived from it by clip, method and seed index.
+
+    Examples
+    --------
+    >>> RaceSettings(seeds=2, budgets=[300, 100, 300]).budgets
+    (100, 300)
+    """
+
+    methods: tuple | None = None
+    seeds: int = 5
+    max_budget: int = RACE_BUDGETS[-1]
+    budgets: tuple = RACE_BUDGETS
+    seed: int = 0
+
+    def __post_init__(self):
+        methods = None if self.methods is None else tuple(
+            check_option(name, "methods", available_peers()) for name in self.methods)
+        set_fields(
+            self, methods=methods, seeds=check_integer(self.seeds, "seeds", min_val=1),
+            max_budget=check_integer(self.max_budget, "max_budget", min_val=4),
+            budgets=tuple(sorted({check_integer(b, "budgets", min_val=4) for b in self.budgets})),
+            seed=check_integer(self.seed, "seed", min_val=0))
+
+
+def _race_tasks(references, names, settings: RaceSettings) -> list[_RaceTask]:
+    """Every run of the race: clip x method x seed x budget (one budget for most methods)."""
+    from walkfit.experiments._table2 import derive_seed
+
+    return [_RaceTask(ref, name, k, derive_seed(settings.seed, "race", ref.name, name, k), budget)
+            for ref in references for name in names for k in range(settings.seeds)
+            for budget in _budgets_of(name, settings.max_budget, settings.budgets)]
+
+
+def run_race(clips=None, *, settings: RaceSettings | None = None, jobs=1, progress=None,
+             clip_dir=None, **options) -> RaceResult:
+    """Run every method on every clip with ``seeds`` seeds; the runs and their improvements.
+
+    Parameters
+    ----------
+    clips : sequence of str or ReferenceWalk, optional
+        Default: :func:`walking_clips` of ``clip_dir``.
+    settings : RaceSettings, optional
+        The methods, the seeds, the budgets and the master seed (default ``RaceSettings()``).
     jobs, progress
         As for :func:`walkfit.experiments.run_tasks`.
     clip_dir : str or Path, optional
         Folder for clip names.
+    **options
+        Fields of :class:`RaceSettings` that replace those of ``settings`` (``seeds=3``, ...);
+        any other name is an :class:`~walkfit.errors.InputTypeError`.
 
     Returns
     -------
     RaceResult
     """
     from walkfit.experiments._distributed import run_tasks, validate_jobs
-    from walkfit.experiments._table2 import derive_seed, resolve_references
+    from walkfit.experiments._table2 import resolve_references
 
-    seeds = check_integer(seeds, "seeds", min_val=1)
-    max_budget = check_integer(max_budget, "max_budget", min_val=4)
-    budgets = sorted({check_integer(b, "budgets", min_val=4) for b in budgets})
-    check_integer(seed, "seed", min_val=0)
+    settings = with_options(settings, RaceSettings, options)
     validate_jobs(jobs)
-    names = available_peers() if methods is None else tuple(methods)
-    for name in names:
-        check_option(name, "methods", available_peers())
+    names = available_peers() if settings.methods is None else settings.methods
     references = resolve_references(walking_clips(clip_dir) if clips is None else clips, clip_dir)
     commit = git_commit()          # the code that runs, before anything else changes it
-    tasks = [_RaceTask(ref, name, k, derive_seed(seed, "race", ref.name, name, k), budget)
-             for ref in references for name in names for k in range(seeds)
-             for budget in _budgets_of(name, max_budget, budgets)]
+    tasks = _race_tasks(references, names, settings)
     # the longest tasks first, so that the processes finish together
     order = sorted(range(len(tasks)), key=lambda i: -tasks[i].budget)
     done = run_tasks(_run_race_task, [tasks[i] for i in order], jobs=jobs, progress=progress)
@@ -241,11 +276,12 @@ def run_race(clips=None, *, methods=None, seeds: int = 5, max_budget: int = RACE
         results[i] = result
     runs = pd.DataFrame([r["run"] for r in results])
     events = pd.DataFrame([e for r in results for e in r["events"]])
-    settings = {"clips": [ref.name for ref in references], "methods": list(names),
-                "seeds": seeds, "max_budget": max_budget, "budgets": budgets, "seed": seed,
-                "ngopt_max_budget": NGOPT_MAX_BUDGET, "event_resolution": EVENT_RESOLUTION,
-                "git_commit": commit, "jobs": jobs, "events_exact_at_curve_points": True}
-    return RaceResult(runs, events, settings)
+    record = {"clips": [ref.name for ref in references], "methods": list(names),
+              "seeds": settings.seeds, "max_budget": settings.max_budget,
+              "budgets": list(settings.budgets), "seed": settings.seed,
+              "ngopt_max_budget": NGOPT_MAX_BUDGET, "event_resolution": EVENT_RESOLUTION,
+              "git_commit": commit, "jobs": jobs, "events_exact_at_curve_points": True}
+    return RaceResult(runs, events, record)
 
 
 def method_sittings(settings: dict) -> dict:

@@ -225,8 +225,9 @@ def check_instance(x, name: str, cls, what: str | None = None):
     return x
 
 
-def with_options(settings, settings_class, options: dict, name: str = "settings"):
-    """A settings dataclass ``settings`` (None: ``settings_class()``) with ``options`` replaced.
+def with_options(settings, settings_class, options: dict, name: str = "settings", default=None):
+    """A settings dataclass ``settings`` with ``options`` replaced; None: ``default`` (a
+    function's own defaults), or else ``settings_class()``.
 
     The keyword options a public function takes besides its ``settings`` (``anneal(..., t0=1.0)``)
     are fields of its settings dataclass; ``dataclasses.replace`` builds (and so validates) the
@@ -246,7 +247,7 @@ def with_options(settings, settings_class, options: dict, name: str = "settings"
     walkfit.errors.InputTypeError: unknown option 'rnus'; the options (fields of Demo) are: runs
     """
     if settings is None:
-        settings = settings_class()
+        settings = settings_class() if default is None else default
     else:
         check_instance(settings, name, settings_class)
     fields = [f.name for f in dataclasses.fields(settings_class) if f.init]

@@ -289,6 +289,22 @@ def runs_figure(curves, *, temperatures=None, marks=None, local_search_end=None,
         fig.add_trace(go.Scatter(x=np.arange(values.size), y=values, mode="lines", name=name,
                                  line=dict(color=colour[name], width=2)))
     temps = {} if temperatures is None else _check_mapping("temperatures", temperatures)
+    _add_temperatures(fig, lines, temps, colour)
+    _add_marks(fig, lines, {} if marks is None else dict(marks), colour)
+    start = _shade_local_search(fig, lines, local_search_end)
+    if not lines:
+        fig.add_annotation(text="no run yet", showarrow=False, xref="paper", yref="paper", x=0.5, y=0.5,
+                           font=dict(size=16, color=MUTED_COLOUR))
+    fig.update_layout(title="Objective f per iteration, run by run", xaxis_title="iteration",
+                      yaxis_title="objective f", uirevision=uirevision,
+                      yaxis_range=robust_range([], [v[start:] for v in lines.values()]),
+                      legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0),
+                      margin=dict(l=50, r=60 if temps else 20, t=80, b=40))
+    return fig
+
+
+def _add_temperatures(fig: go.Figure, lines: dict, temps: dict, colour: dict) -> None:
+    """:func:`runs_figure`'s temperatures: dashed, on a second y axis."""
     for name, values in temps.items():
         if name not in lines:
             raise InputError(f"temperatures[{name!r}] names no curve; curves are {list(lines)}")
@@ -299,7 +315,11 @@ def runs_figure(curves, *, temperatures=None, marks=None, local_search_end=None,
         top = max(float(np.nanmax(v)) if np.isfinite(v).any() else 0.0 for v in temps.values())
         fig.update_layout(yaxis2=dict(title="temperature T", overlaying="y", side="right",
                                       showgrid=False, range=[0.0, 1.05 * max(top, 1e-12)]))
-    for name, k in ({} if marks is None else dict(marks)).items():
+
+
+def _add_marks(fig: go.Figure, lines: dict, marks: dict, colour: dict) -> None:
+    """:func:`runs_figure`'s marks: a diamond on each marked run's curve."""
+    for name, k in marks.items():
         if k is None:
             continue
         if name not in lines:
@@ -312,25 +332,21 @@ def runs_figure(curves, *, temperatures=None, marks=None, local_search_end=None,
                                              line=dict(color="black", width=1)), showlegend=False,
                                  hovertemplate=f"{name}: converged at iteration %{{x}}, "
                                                "f = %{y:.5g}<extra></extra>"))
-    start = 0
-    if local_search_end is not None:
-        start = int(local_search_end)
-        longest = max((v.size for v in lines.values()), default=0)
-        if not 0 <= start < max(longest, 1):
-            raise InputError(f"local_search_end must be in [0, {max(longest - 1, 0)}], "
-                             f"got {local_search_end!r}")
-        if start > 0:
-            fig.add_vrect(x0=0, x1=start, fillcolor="#bcbd22", opacity=0.15, line_width=0,
-                          annotation_text="hill climbing", annotation_position="top left")
-    if not lines:
-        fig.add_annotation(text="no run yet", showarrow=False, xref="paper", yref="paper", x=0.5, y=0.5,
-                           font=dict(size=16, color=MUTED_COLOUR))
-    fig.update_layout(title="Objective f per iteration, run by run", xaxis_title="iteration",
-                      yaxis_title="objective f", uirevision=uirevision,
-                      yaxis_range=robust_range([], [v[start:] for v in lines.values()]),
-                      legend=dict(orientation="h", y=1.02, yanchor="bottom", x=0),
-                      margin=dict(l=50, r=60 if temps else 20, t=80, b=40))
-    return fig
+
+
+def _shade_local_search(fig: go.Figure, lines: dict, local_search_end) -> int:
+    """:func:`runs_figure`'s shaded hill climb; the iteration its y range starts at."""
+    if local_search_end is None:
+        return 0
+    start = int(local_search_end)
+    longest = max((v.size for v in lines.values()), default=0)
+    if not 0 <= start < max(longest, 1):
+        raise InputError(f"local_search_end must be in [0, {max(longest - 1, 0)}], "
+                         f"got {local_search_end!r}")
+    if start > 0:
+        fig.add_vrect(x0=0, x1=start, fillcolor="#bcbd22", opacity=0.15, line_width=0,
+                      annotation_text="hill climbing", annotation_position="top left")
+    return start
 
 
 def joint_group_error_figure(errors, *, compare=None, labels=("fitted", "default"),

@@ -14,18 +14,27 @@ The scene (axes, the camera that follows the walkers, the ground, footprints and
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import plotly.graph_objects as go
 
-from walkfit._validation import check_integer, check_option, check_positive, check_scalar
+from walkfit._validation import (
+    check_bool,
+    check_integer,
+    check_option,
+    check_positive,
+    check_scalar,
+    set_fields,
+    with_options,
+)
 from walkfit.errors import InputError
 from walkfit.plotting import _scene3d as scene3d
 from walkfit.plotting._colours import MOCAP_COLOUR, MOTION_COLOURS, PROCEDURAL_COLOUR
 from walkfit.plotting._scene3d import check_labels, to_plot_axes
 from walkfit.walk._skeleton import LOA1_JOINTS, LOA1_PARENTS
 
-__all__ = ["LOA1_FEET", "LOA1_TRAILS", "MOCAP_COLOUR", "PROCEDURAL_COLOUR", "bone_pairs",
+__all__ = ["AnimationSettings", "LOA1_FEET", "LOA1_TRAILS", "MOCAP_COLOUR", "PROCEDURAL_COLOUR", "bone_pairs",
            "check_parents", "check_positions", "compare_walks", "on_root_path", "sample_frames",
            "segment_coordinates", "side_by_side_offsets", "skeleton_animation", "skeleton_pose",
            "to_plot_axes"]
@@ -339,9 +348,70 @@ def _check_offsets(offsets, m) -> np.ndarray:
     return shifts
 
 
-def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=None, colors=None,
-                       offsets=None, title=None, joint_names=None, camera="follow", trails=None,
-                       feet="auto", uirevision="skeleton-animation", as_dict=False) -> go.Figure | dict:
+@dataclass(frozen=True)
+class AnimationSettings:
+    """How :func:`skeleton_animation` (and :func:`compare_walks`, :func:`walk_steps_animation`)
+    draw their walkers, validated when made; pass it as ``settings=`` and/or its fields as
+    keyword options.
+
+    Parameters
+    ----------
+    target_fps : float, default 30
+        Playback rate to sample to, > 0 (never above the motions' frame rate).
+    names : sequence of str, optional
+        Legend names; default ``'skeleton 1'``, ...
+    colors : sequence of str, optional
+        One colour per motion; default red, blue, green, ... (procedural red, mocap blue).
+    offsets : array_like, shape (M, 3) or (3,), optional
+        Translation added to each motion (walkfit axes, metres). None overlays the motions;
+        :func:`side_by_side_offsets` places them side by side.
+    title : str, optional
+    joint_names : sequence of str, optional
+        Hover names of the first motion's joints.
+    camera : {'follow', 'fixed'}, default 'follow'
+    trails : sequence of int, or one such sequence per motion, optional
+        Joints whose paths over the whole motion are drawn (e.g. :data:`LOA1_TRAILS`).
+    feet : 'auto', sequence of (int, int), one such sequence per motion, or None
+        Per foot, the joints bounding its footprint (:func:`walkfit.plotting._scene3d.foot_contacts`).
+        ``'auto'``: :data:`LOA1_FEET` for the motions of LOA1 skeletons (their parents are
+        :data:`walkfit.walk.LOA1_PARENTS`), none for others.
+    uirevision : str, default 'skeleton-animation'
+        Kept in the layout and scene so the camera survives reruns.
+    as_dict : bool, default False
+        Return the figure as plotly's dict (``data``, ``layout``, ``frames``), built without
+        plotly's validation (many times faster; ``go.Figure(d)`` of it is the figure returned
+        otherwise), for an app that redraws it at every change.
+
+    Examples
+    --------
+    >>> AnimationSettings(camera="fixed").camera
+    'fixed'
+    >>> AnimationSettings(camera="orbit")
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.InputError: camera = 'orbit' is not one of ('follow', 'fixed')
+    """
+
+    target_fps: float = 30.0
+    names: Sequence[str] | None = None
+    colors: Sequence[str] | None = None
+    offsets: object = None
+    title: str | None = None
+    joint_names: Sequence[str] | None = None
+    camera: str = "follow"
+    trails: object = None
+    feet: object = "auto"
+    uirevision: str = "skeleton-animation"
+    as_dict: bool = False
+
+    def __post_init__(self):
+        set_fields(self, target_fps=check_positive(self.target_fps, "target_fps"),
+                   camera=check_option(self.camera, "camera", scene3d.CAMERAS),
+                   as_dict=check_bool(self.as_dict, "as_dict"))
+
+
+def skeleton_animation(motions, parents, *, frame_rate, settings: AnimationSettings | None = None,
+                       **options) -> go.Figure | dict:
     """One or more skeletons walking, as a 3-D plotly animation with play/pause and a slider.
 
     Frames are sampled to about `target_fps` (:func:`sample_frames`); a motion shorter than the
@@ -361,31 +431,12 @@ def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=N
         Parent of each joint (``-1`` for the root, parent before child).
     frame_rate : float
         Frames per second of the motions, > 0.
-    target_fps : float
-        Playback rate to sample to, > 0 (never above `frame_rate`).
-    names : sequence of str, optional
-        Legend names; default ``'skeleton 1'``, ...
-    colors : sequence of str, optional
-        One colour per motion; default red, blue, green, ... (procedural red, mocap blue).
-    offsets : array_like, shape (M, 3) or (3,), optional
-        Translation added to each motion (walkfit axes, metres). None overlays the motions;
-        :func:`side_by_side_offsets` places them side by side.
-    title : str, optional
-    joint_names : sequence of str, optional
-        Hover names of the first motion's joints.
-    camera : {'follow', 'fixed'}
-    trails : sequence of int, or one such sequence per motion, optional
-        Joints whose paths over the whole motion are drawn (e.g. :data:`LOA1_TRAILS`).
-    feet : 'auto', sequence of (int, int), one such sequence per motion, or None
-        Per foot, the joints bounding its footprint (:func:`walkfit.plotting._scene3d.foot_contacts`).
-        ``'auto'``: :data:`LOA1_FEET` for the motions of LOA1 skeletons (their parents are
-        :data:`walkfit.walk.LOA1_PARENTS`), none for others.
-    uirevision : str
-        Kept in the layout and scene so the camera survives reruns.
-    as_dict : bool
-        Return the figure as plotly's dict (``data``, ``layout``, ``frames``), built without
-        plotly's validation (many times faster; ``go.Figure(d)`` of it is the figure returned
-        otherwise), for an app that redraws it at every change.
+    settings : AnimationSettings, optional
+        The playback rate, names, colours, offsets, title, camera, trails, feet, ``uirevision``
+        and ``as_dict`` (default ``AnimationSettings()``).
+    **options
+        Fields of :class:`AnimationSettings` that replace those of ``settings``
+        (``names=['walk']``, ...); any other name is an :class:`~walkfit.errors.InputTypeError`.
 
     Returns
     -------
@@ -403,37 +454,48 @@ def skeleton_animation(motions, parents, *, frame_rate, target_fps=30.0, names=N
     >>> len(fig.frames), len(fig.data), fig.frames[0].layout.scene.xaxis.range
     (31, 4, (-0.1, 0.1))
     """
+    settings = with_options(settings, AnimationSettings, options)
     arrays, bones = _check_motions(motions, parents)
-    check_option(camera, "camera", scene3d.CAMERAS)
     m = len(arrays)
-    names = check_labels(names, "names", m, lambda i: f"skeleton {i + 1}")
-    colors = check_labels(colors, "colors", m, lambda i: MOTION_COLOURS[i % len(MOTION_COLOURS)])
-    n_joints = [a.shape[1] for a in arrays]
-    trail_joints = scene3d.check_joint_lists(trails, "trails", m, n_joints)
-    if isinstance(feet, str):
-        check_option(feet, "feet", ("auto",))
-        feet = [LOA1_FEET if _is_loa1(b) else [] for b in bones]
-    foot_pairs = scene3d.check_joint_lists(feet, "feet", m, n_joints, pairs=True)
-    plots = [to_plot_axes(a + s) for a, s in zip(arrays, _check_offsets(offsets, m))]
-    idx, fps = sample_frames(max(len(p) for p in plots), frame_rate, target_fps)
-    world = [*scene3d.ground_traces([0, 0], [0, 0])]       # replaced below, once the extent is known
-    for plot, joints, pairs, colour, name in zip(plots, trail_joints, foot_pairs, colors, names):
-        if pairs:
-            world.append(scene3d.footprint_trace(scene3d.foot_contacts(plot, pairs, frame_rate),
-                                                 colour, name))
-        if joints:
-            world.append(scene3d.trail_trace(scene3d.joint_paths(plot, joints), colour, name))
-    bounds, windows = _view(plots, idx, frame_rate, camera)
-    world[:2] = scene3d.ground_traces(*scene3d.ground_extent(
+    names = check_labels(settings.names, "names", m, lambda i: f"skeleton {i + 1}")
+    colors = check_labels(settings.colors, "colors", m,
+                          lambda i: MOTION_COLOURS[i % len(MOTION_COLOURS)])
+    plots = [to_plot_axes(a + s) for a, s in zip(arrays, _check_offsets(settings.offsets, m))]
+    world = _marks(plots, bones, settings, colors, names, frame_rate)
+    idx, fps = sample_frames(max(len(p) for p in plots), frame_rate, settings.target_fps)
+    bounds, windows = _view(plots, idx, frame_rate, settings.camera)
+    world[:0] = scene3d.ground_traces(*scene3d.ground_extent(
         np.concatenate([p.reshape(-1, 3) for p in plots]), [windows.min(), windows.max()]))
     first = []
     for i, plot in enumerate(plots):
-        first += pose_traces(plot[0], bones[i], colors[i], names[i], joint_names if i == 0 else None)
-    layout = _figure_layout(scene3d.scene_layout(bounds, uirevision), title, uirevision)
+        first += pose_traces(plot[0], bones[i], colors[i], names[i],
+                             settings.joint_names if i == 0 else None)
+    layout = _figure_layout(scene3d.scene_layout(bounds, settings.uirevision), settings.title,
+                            settings.uirevision)
     layout.update(updatemenus=[play_buttons(1000.0 / fps)], sliders=[time_slider(idx / frame_rate)])
+    follow = windows if settings.camera == "follow" else None
     spec = {"data": [*world, *first], "layout": layout,
-            "frames": _frames(plots, bones, idx, windows if camera == "follow" else None, len(world))}
-    return _figure(spec, as_dict)
+            "frames": _frames(plots, bones, idx, follow, len(world))}
+    return _figure(spec, settings.as_dict)
+
+
+def _marks(plots, bones, settings: AnimationSettings, colors, names, frame_rate) -> list:
+    """Each motion's footprints and trails (as ``settings`` asks for them), in plot axes."""
+    n_joints = [p.shape[1] for p in plots]
+    trail_joints = scene3d.check_joint_lists(settings.trails, "trails", len(plots), n_joints)
+    feet = settings.feet
+    if isinstance(feet, str):
+        check_option(feet, "feet", ("auto",))
+        feet = [LOA1_FEET if _is_loa1(b) else [] for b in bones]
+    foot_pairs = scene3d.check_joint_lists(feet, "feet", len(plots), n_joints, pairs=True)
+    marks = []
+    for plot, joints, pairs, colour, name in zip(plots, trail_joints, foot_pairs, colors, names):
+        if pairs:
+            marks.append(scene3d.footprint_trace(scene3d.foot_contacts(plot, pairs, frame_rate),
+                                                 colour, name))
+        if joints:
+            marks.append(scene3d.trail_trace(scene3d.joint_paths(plot, joints), colour, name))
+    return marks
 
 
 def _is_loa1(bones) -> bool:
@@ -471,9 +533,13 @@ def _frames(plots, bones, idx, windows, first_trace) -> list:
     return frames
 
 
-def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay",
-                  names=("procedural walk", "motion capture"), trails=True, title=None,
-                  joint_names=None, uirevision="compare-walks", as_dict=False) -> go.Figure | dict:
+#: :func:`compare_walks`'s own defaults: the two walks' names and its ``uirevision``.
+_COMPARE_SETTINGS = AnimationSettings(names=("procedural walk", "motion capture"),
+                                      uirevision="compare-walks")
+
+
+def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay", trails=True,
+                  settings: AnimationSettings | None = None, **options) -> go.Figure | dict:
     """The procedural walk (red) and a motion-capture walk (blue) of LOA1 skeletons, animated.
 
     Parameters
@@ -487,20 +553,22 @@ def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay",
         (:func:`on_root_path`), so the picture shows what the objective compares, as in the
         paper's Fig. 7. ``'side by side'``: each on its own root path, the procedural walk
         :data:`SIDE_BY_SIDE_SPACING` behind, so that it stands on the left (Fig. 12).
-    names : pair of str
     trails : bool
         Draw the paths of the ankles and the wrists (:data:`LOA1_TRAILS`).
-    title : str, optional
-    joint_names : sequence of str, optional
-    uirevision : str
-    as_dict : bool
-        As :func:`skeleton_animation`'s.
+    settings : AnimationSettings, optional
+        The names (a pair; default ``('procedural walk', 'motion capture')``), title, joint
+        names, playback rate, camera, ``uirevision`` (default ``'compare-walks'``) and
+        ``as_dict``, as :func:`skeleton_animation`'s; the colours, offsets and trails are this
+        function's.
+    **options
+        Fields of :class:`AnimationSettings` that replace those of ``settings``.
 
     Returns
     -------
     plotly.graph_objects.Figure, or dict with `as_dict`
         :func:`skeleton_animation` of the two walks, with their footprints.
     """
+    settings = with_options(settings, AnimationSettings, options, default=_COMPARE_SETTINGS)
     check_option(layout, "layout", COMPARE_LAYOUTS)
     procedural = check_positions(procedural, "procedural", "(F, J, 3)")
     mocap = check_positions(mocap, "mocap", "(F, J, 3)")
@@ -508,10 +576,10 @@ def compare_walks(procedural, mocap, parents, *, frame_rate, layout="overlay",
         procedural, offsets = on_root_path(procedural, mocap[:, 0]), None
     else:
         offsets = side_by_side_offsets(2, SIDE_BY_SIDE_SPACING, axis="z")
-    return skeleton_animation([procedural, mocap], parents, frame_rate=frame_rate, names=list(names),
-                              colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR], offsets=offsets, title=title,
-                              joint_names=joint_names, trails=LOA1_TRAILS if trails else None,
-                              uirevision=uirevision, as_dict=as_dict)
+    names = _COMPARE_SETTINGS.names if settings.names is None else settings.names
+    return skeleton_animation([procedural, mocap], parents, frame_rate=frame_rate, settings=settings,
+                              names=list(names), colors=[PROCEDURAL_COLOUR, MOCAP_COLOUR],
+                              offsets=offsets, trails=LOA1_TRAILS if trails else None)
 
 
 def play_buttons(frame_ms) -> dict:

@@ -14,11 +14,13 @@ vertical one, drawn at equal scale.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from walkfit._validation import with_options
 from walkfit.errors import InputError
 from walkfit.plotting._colours import MOCAP_COLOUR, PROCEDURAL_COLOUR, SECOND_CURVE_COLOUR
 from walkfit.plotting._skeleton3d import bone_pairs, check_parents, check_positions, segment_coordinates
@@ -55,21 +57,12 @@ def _sagittal_layout(fig, title, uirevision, xtitle="z: forward (m)", ytitle="y:
     return fig
 
 
-def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk", markers=None,
-              annotations=None, fade=True, title=None, uirevision="side-view") -> go.Figure:
-    """A side (sagittal) strobe view of selected frames of a walk.
-
-    Each selected frame is drawn as one line trace of its bones, projected on the (z, y) plane;
-    with `fade` earlier frames are lighter. The ground is the line y = 0.
+@dataclass(frozen=True)
+class SideViewSettings:
+    """How :func:`side_view` draws a walk; pass it as ``settings=`` and/or its fields as options.
 
     Parameters
     ----------
-    positions : array_like, shape (F, J, 3)
-        Joint positions in walkfit's axes (metres, +Y up, walking along +Z).
-    parents : array_like of int, shape (J,)
-        Parent of each joint (``-1`` for the root, parent before child).
-    frames : sequence of int, optional
-        Frame indices to draw (each in ``[0, F)``); default 8 frames spread over the clip.
     color : str
         Colour of the skeletons.
     name : str
@@ -84,6 +77,36 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
     title : str, optional
     uirevision : str
         Keeps zoom when the figure is redrawn.
+    """
+
+    color: str = MOCAP_COLOUR
+    name: str = "walk"
+    markers: object = None
+    annotations: object = None
+    fade: bool = True
+    title: str | None = None
+    uirevision: str = "side-view"
+
+
+def side_view(positions, parents, frames=None, *, settings: SideViewSettings | None = None,
+              **options) -> go.Figure:
+    """A side (sagittal) strobe view of selected frames of a walk.
+
+    Each selected frame is drawn as one line trace of its bones, projected on the (z, y) plane;
+    with `fade` earlier frames are lighter. The ground is the line y = 0.
+
+    Parameters
+    ----------
+    positions : array_like, shape (F, J, 3)
+        Joint positions in walkfit's axes (metres, +Y up, walking along +Z).
+    parents : array_like of int, shape (J,)
+        Parent of each joint (``-1`` for the root, parent before child).
+    frames : sequence of int, optional
+        Frame indices to draw (each in ``[0, F)``); default 8 frames spread over the clip.
+    settings : SideViewSettings, optional
+        The colour, name, markers, annotations, fading, title and ``uirevision``.
+    **options
+        Fields of :class:`SideViewSettings` that replace those of ``settings``.
 
     Returns
     -------
@@ -99,6 +122,8 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
     >>> [t.name for t in fig.data]
     ['ground', 'walk frame 0', 'walk frame 9']
     """
+    settings = with_options(settings, SideViewSettings, options)
+    color, name, fade = settings.color, settings.name, settings.fade
     pos = check_positions(positions, "positions", "(F, J, 3)")
     bones = bone_pairs(check_parents(parents, "parents", pos.shape[1]))
     n_frames = pos.shape[0]
@@ -118,9 +143,9 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
                                  legendgroup=name, showlegend=bool(k == frames[-1]),
                                  opacity=float(opacity), line={"color": color, "width": 2},
                                  marker={"color": color, "size": 4}, hoverinfo="name"))
-    _add_markers(fig, markers)
-    _add_annotations(fig, annotations)
-    return _sagittal_layout(fig, title, uirevision)
+    _add_markers(fig, settings.markers)
+    _add_annotations(fig, settings.annotations)
+    return _sagittal_layout(fig, settings.title, settings.uirevision)
 
 
 def _frame_indices(frames, name, n_frames) -> np.ndarray:

@@ -15,11 +15,13 @@ from __future__ import annotations
 import numpy as np
 import plotly.graph_objects as go
 
-from walkfit._validation import check_positive
+from walkfit._validation import check_positive, with_options
+from walkfit.errors import InputError
 from walkfit.plotting import _scene3d as scene3d
 from walkfit.plotting import _skeleton3d as skeleton3d
 from walkfit.plotting._colours import MOTION_COLOURS
 from walkfit.plotting._scene3d import check_labels, to_plot_axes
+from walkfit.plotting._skeleton3d import AnimationSettings
 
 __all__ = ["PlainFramesFigure", "bone_walk", "walk_steps_animation"]
 
@@ -98,8 +100,14 @@ class PlainFramesFigure(go.Figure):
         return self.to_dict()
 
 
-def walk_steps_animation(motions, parents, *, frame_rate, target_fps=30.0, names=None, colors=None,
-                         offsets=None, title=None, uirevision="walk-steps") -> go.Figure:
+#: :func:`walk_steps_animation`'s own default ``uirevision``.
+_WALK_STEPS_SETTINGS = AnimationSettings(uirevision="walk-steps")
+#: The fields of :class:`~walkfit.plotting.AnimationSettings` this animation has no use for.
+_FIXED_FIELDS = ("joint_names", "camera", "trails", "feet", "as_dict")
+
+
+def walk_steps_animation(motions, parents, *, frame_rate, settings: AnimationSettings | None = None,
+                         **options) -> go.Figure:
     """Walks of several cycles, animated: :func:`~walkfit.plotting.skeleton_animation`'s
     picture, built fast.
 
@@ -109,9 +117,15 @@ def walk_steps_animation(motions, parents, *, frame_rate, target_fps=30.0, names
         Joint positions per frame (walkfit axes, metres), frame counts may differ.
     parents : array_like of int (J,)
         One skeleton's parents, shared by every motion.
-    frame_rate, target_fps, names, colors, offsets, title, uirevision
-        As for :func:`~walkfit.plotting.skeleton_animation` (the camera follows; the
-        footprints of LOA1 skeletons are drawn).
+    frame_rate : float
+        As for :func:`~walkfit.plotting.skeleton_animation`.
+    settings : AnimationSettings, optional
+        Its ``target_fps``, ``names``, ``colors``, ``offsets``, ``title`` and ``uirevision``
+        (default ``'walk-steps'``), as for :func:`~walkfit.plotting.skeleton_animation`; the
+        camera follows, the footprints of LOA1 skeletons are drawn, and the other fields must
+        keep their defaults.
+    **options
+        Those fields of :class:`~walkfit.plotting.AnimationSettings`, replacing ``settings``'s.
 
     Returns
     -------
@@ -128,6 +142,14 @@ def walk_steps_animation(motions, parents, *, frame_rate, target_fps=30.0, names
     >>> len(frames), frames[30]["data"][0]["z"].tolist()
     (31, [1.0, 0.0, 1.0])
     """
+    settings = with_options(settings, AnimationSettings, options, default=_WALK_STEPS_SETTINGS)
+    changed = [name for name in _FIXED_FIELDS
+               if getattr(settings, name) != getattr(_WALK_STEPS_SETTINGS, name)]
+    if changed:
+        raise InputError(f"walk_steps_animation draws with the default {', '.join(changed)}; "
+                         f"got {', '.join(f'{n}={getattr(settings, n)!r}' for n in changed)}")
+    names, colors, offsets = settings.names, settings.colors, settings.offsets
+    target_fps, title, uirevision = settings.target_fps, settings.title, settings.uirevision
     arrays, bones = skeleton3d._check_motions(list(motions), parents)
     frame_rate = check_positive(frame_rate, "frame_rate")
     m = len(arrays)

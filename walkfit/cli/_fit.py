@@ -359,17 +359,14 @@ def _positive(kind):
 
 def register(subparsers) -> None:
     """Add the ``fit`` and ``bench`` subcommands."""
-    from walkfit.fitting._annealing import (
-        DEFAULT_C,
-        DEFAULT_ITERATIONS,
-        DEFAULT_SCHEDULE,
-        DEFAULT_T0,
-        MAX_ITERATIONS,
-    )
+    _add_fit_parser(subparsers)
+    _add_bench_parser(subparsers)
+
+
+def _add_fit_parser(subparsers) -> None:
+    """The ``fit`` subcommand: the target, the method, the model, the search, the outputs."""
     from walkfit.fitting._least_squares import DEFAULT_MAX_NFEV, MAX_NFEV
-    from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
     from walkfit.fitting._objective import REACH_MODES
-    from walkfit.fitting._schedules import SCHEDULES
     from walkfit.walk._extensions import EXTENSIONS
 
     p = subparsers.add_parser(
@@ -395,6 +392,36 @@ def register(subparsers) -> None:
     p.add_argument("--reach", choices=REACH_MODES, default=REACH_MODES[0],
                    help="how a clamped reach enters the objective: 'continuous' (default) or "
                         "'penalty' (the cliff)")
+    _add_annealing_arguments(p)
+    p.add_argument("--sampling-period", type=_positive(int), default=12,
+                   help="sampling period s of eq. (1), frames (default 12)")
+    p.add_argument("--noise", type=_non_negative, default=0.0,
+                   help="synthetic targets: position noise, m (default 0)")
+    p.add_argument("--sway", type=_non_negative, default=0.0,
+                   help="synthetic targets: torso sway amplitude, deg (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON document")
+    p.add_argument("--save-bvh", metavar="PATH", default=None,
+                   help="write the fitted walk cycle as BVH (the destination is checked before "
+                        "the fit; a failed write still prints the result)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (there is none either when stderr is not a terminal)")
+    p.set_defaults(func=_fit)
+
+
+
+def _add_annealing_arguments(p) -> None:
+    """``fit``'s simulated annealing: schedule, T0, C (or its calibration), budget, local search,
+    neighbour, seed."""
+    from walkfit.fitting._annealing import (
+        DEFAULT_C,
+        DEFAULT_ITERATIONS,
+        DEFAULT_SCHEDULE,
+        DEFAULT_T0,
+        MAX_ITERATIONS,
+    )
+    from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
+    from walkfit.fitting._schedules import SCHEDULES
+
     p.add_argument("--schedule", choices=SCHEDULES, default=DEFAULT_SCHEDULE,
                    help=f"cooling schedule (default {DEFAULT_SCHEDULE})")
     p.add_argument("--t0", type=_positive(float), default=DEFAULT_T0,
@@ -415,20 +442,10 @@ def register(subparsers) -> None:
                         "change one attribute, half change all at once) or 'one-attribute' "
                         "(always one); --calibrate samples the same kind")
     p.add_argument("--seed", type=int, default=0, help="seed of the random moves (default 0)")
-    p.add_argument("--sampling-period", type=_positive(int), default=12,
-                   help="sampling period s of eq. (1), frames (default 12)")
-    p.add_argument("--noise", type=_non_negative, default=0.0,
-                   help="synthetic targets: position noise, m (default 0)")
-    p.add_argument("--sway", type=_non_negative, default=0.0,
-                   help="synthetic targets: torso sway amplitude, deg (default 0)")
-    p.add_argument("--json", action="store_true", help="print one JSON document")
-    p.add_argument("--save-bvh", metavar="PATH", default=None,
-                   help="write the fitted walk cycle as BVH (the destination is checked before "
-                        "the fit; a failed write still prints the result)")
-    p.add_argument("--quiet", action="store_true",
-                   help="no progress bar (there is none either when stderr is not a terminal)")
-    p.set_defaults(func=_fit)
 
+
+def _add_bench_parser(subparsers) -> None:
+    """The ``bench`` subcommand."""
     b = subparsers.add_parser("bench", help="measure objective and annealing speed",
                               description="Objective evaluations per second (single, batched) "
                                           "and SA iterations per second, on a synthetic walk.")

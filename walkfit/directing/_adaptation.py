@@ -515,21 +515,33 @@ def adapt_walk(vector, request: WalkRequest, source, *, model: ModelSpec | None 
     repair_evaluations = check_integer(repair_evaluations, "repair_evaluations", min_val=0)
     limbs = limb_lengths(skeleton)
     leg, reach = limbs.leg_length, stance_reach(limbs)
-    if request.step_length is not None:
-        step = request.step_length
-    elif request.cadence is not None:
-        step = 60.0 * request.speed / request.cadence
-    else:
-        step = rule.step_length(gait, request.speed, leg)
+    step = _requested_step(request, rule, gait, leg)
     k = (step / leg) / gait.relative_step
     if check_bool(exact_speed, "exact_speed"):
         k = step / (float(x[0]) * leg / gait.leg_length)
     step_frames = gait.frame_rate * step / request.speed
     phase_frames = _phase_frames(step_frames, rule.double_support(gait, request.speed, leg),
                                  gait.phase_frames)
-    size = leg / gait.leg_length
+    by_rule = _scaled(x, model.names, k, leg / gait.leg_length, reach)
+    _check_inside_box(by_rule, model, leg, request, step)
+    adapted, repaired = _reachable(by_rule, model, phase_frames, skeleton, gait.frame_rate,
+                                   repair_evaluations)
+    return AdaptedWalk(adapted, model, phase_frames, skeleton, gait.frame_rate, request, gait,
+                       float(step), float(k), repaired, _moved(x, by_rule, adapted, model.names))
 
-    by_rule = _scaled(x, model.names, k, size, reach)
+
+def _requested_step(request: WalkRequest, rule: GaitRule, gait: Gait, leg: float) -> float:
+    """The travel per step the request asks for: given, from the cadence, or by the rule."""
+    if request.step_length is not None:
+        return request.step_length
+    if request.cadence is not None:
+        return 60.0 * request.speed / request.cadence
+    return rule.step_length(gait, request.speed, leg)
+
+
+def _check_inside_box(by_rule: np.ndarray, model: ModelSpec, leg: float, request: WalkRequest,
+                      step: float) -> None:
+    """An :class:`~walkfit.errors.InputError` when the rule's vector leaves the attribute box."""
     lower, upper = model.bounds(leg)
     outside = np.flatnonzero((by_rule < lower) | (by_rule > upper))
     if outside.size:
@@ -538,15 +550,15 @@ def adapt_walk(vector, request: WalkRequest, source, *, model: ModelSpec | None 
             f"adapt_walk: the request ({request.speed:g} m/s, {step:.3g} m per step) asks for "
             f"{model.names[i]} = {by_rule[i]:.4g}, outside its range [{lower[i]:.4g}, {upper[i]:.4g}] "
             f"for a leg length of {leg:.3g} m; ask for a shorter step or a lower speed")
-    adapted, repaired = _reachable(by_rule, model, phase_frames, skeleton, gait.frame_rate,
-                                   repair_evaluations)
-    changed = [i for i in range(model.dim)
+
+
+def _moved(x: np.ndarray, by_rule: np.ndarray, adapted: np.ndarray, names) -> pd.DataFrame:
+    """The components the rule or the repair changed: before, by the rule, after."""
+    changed = [i for i in range(len(x))
                if not (math.isclose(adapted[i], x[i], rel_tol=1e-12, abs_tol=1e-12)
                        and math.isclose(by_rule[i], x[i], rel_tol=1e-12, abs_tol=1e-12))]
-    moved = pd.DataFrame({"before": x[changed], "rule": by_rule[changed], "after": adapted[changed]},
-                         index=pd.Index([model.names[i] for i in changed], name="component"))
-    return AdaptedWalk(adapted, model, phase_frames, skeleton, gait.frame_rate, request, gait,
-                       float(step), float(k), repaired, moved)
+    return pd.DataFrame({"before": x[changed], "rule": by_rule[changed], "after": adapted[changed]},
+                        index=pd.Index([names[i] for i in changed], name="component"))
 
 
 # ---------------------------------------------------------------------------------------------

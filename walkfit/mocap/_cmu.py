@@ -27,7 +27,7 @@ from walkfit.errors import DownloadError, InputError, InputTypeError, MocapForma
 from walkfit.mocap._downloads import (
     DEFAULT_RETRIES,
     DEFAULT_TIMEOUT,
-    check_download_options,
+    DownloadOptions,
     check_url,
     default_cache_dir,
     download_file,
@@ -422,7 +422,7 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL,
     """
     tid = parse_trial_id(trial)
     asf_url, amc_url = trial_urls(tid.name, base_url)
-    timeout, retries, progress = check_download_options(timeout, retries, progress)
+    options = DownloadOptions(timeout, retries, progress)
     hashes = KNOWN_SHA256 if sha256 is None else check_instance(sha256, "sha256", Mapping,
                                                                 "a mapping of file name to sha256")
     folder = cmu_cache_dir(cache_dir)
@@ -431,8 +431,8 @@ def download_trial(trial, cache_dir=None, base_url: str = CMU_BASE_URL,
     fetched = []
     offset = 0
     for url, dest, check in jobs:
-        if fetch_file(url, dest, sha256=hashes.get(dest.name), timeout=timeout, retries=retries,
-                      progress=progress, check=check, offset=offset,
+        if fetch_file(url, dest, sha256=hashes.get(dest.name), options=options, check=check,
+                      offset=offset,
                       missing=f"no such file on the server: is {tid.name} a CMU trial id?"):
             fetched.append(dest)
         offset += dest.stat().st_size

@@ -26,11 +26,12 @@ import os
 import re
 import socket
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 from walkfit import __version__
 from walkfit._progress import CallbackProgressBar, ProgressCallback
-from walkfit._validation import check_callable, check_integer, check_positive
+from walkfit._validation import check_callable, check_instance, check_integer, check_positive, set_fields
 from walkfit.errors import DownloadError, InputError
 
 #: The User-Agent of walkfit's requests.
@@ -80,10 +81,38 @@ def check_url(url, name: str = "url") -> str:
     return url.rstrip("/")
 
 
-def check_download_options(timeout, retries, progress) -> tuple[float, int, ProgressCallback | None]:
-    """Validate the options every download takes: `timeout` > 0 s, `retries` >= 0, `progress`."""
-    return (check_positive(timeout, "timeout", "s"), check_integer(retries, "retries", min_val=0),
-            check_callable(progress, "progress", allow_none=True))
+@dataclass(frozen=True)
+class DownloadOptions:
+    """The options every download takes, validated when made.
+
+    Parameters
+    ----------
+    timeout : float, default 10
+        Seconds to wait for the connection and for each read, > 0.
+    retries : int, default 2
+        Further attempts after a timeout, a dropped connection, an HTTP 5xx answer or a checksum
+        mismatch, >= 0 (pooch waits 1 s before the first, 2 s before the second, ...).
+    progress : callable, optional
+        ``progress(bytes_done, bytes_total_or_None)`` while a file downloads.
+
+    Examples
+    --------
+    >>> DownloadOptions(timeout=5).timeout
+    5.0
+    >>> DownloadOptions(retries=-1)
+    Traceback (most recent call last):
+    ...
+    walkfit.errors.InputError: retries = -1 is outside [0, inf)
+    """
+
+    timeout: float = DEFAULT_TIMEOUT
+    retries: int = DEFAULT_RETRIES
+    progress: ProgressCallback | None = None
+
+    def __post_init__(self):
+        set_fields(self, timeout=check_positive(self.timeout, "timeout", "s"),
+                   retries=check_integer(self.retries, "retries", min_val=0),
+                   progress=check_callable(self.progress, "progress", allow_none=True))
 
 
 def download_file(url: str, dest, *, sha256: str | None = None, timeout: float = DEFAULT_TIMEOUT,
@@ -124,15 +153,15 @@ def download_file(url: str, dest, *, sha256: str | None = None, timeout: float =
         Naming `url` and what happened: no network, timeout, dropped connection, HTTP error,
         checksum mismatch, or the reason `check` gave.
     """
-    fetch_file(url, dest, sha256=sha256, timeout=timeout, retries=retries, progress=progress,
+    fetch_file(url, dest, sha256=sha256, options=DownloadOptions(timeout, retries, progress),
                check=check)
     return Path(dest)
 
 
-def fetch_file(url: str, dest, *, sha256=None, timeout=DEFAULT_TIMEOUT, retries=DEFAULT_RETRIES,
-               progress=None, check=None, offset: int = 0,
-               missing: str = "no such file on the server") -> bool:
-    """:func:`download_file`, telling whether it downloaded.
+def fetch_file(url: str, dest, *, sha256=None, options: DownloadOptions | None = None, check=None,
+               offset: int = 0, missing: str = "no such file on the server") -> bool:
+    """:func:`download_file`, telling whether it downloaded; ``options`` the timeout, retries and
+    progress callback (default ``DownloadOptions()``).
 
     `offset` is added to both numbers the progress callback gets (files fetched before this one
     in the same download); `missing` explains an HTTP 404 in the error message.
@@ -146,7 +175,9 @@ def fetch_file(url: str, dest, *, sha256=None, timeout=DEFAULT_TIMEOUT, retries=
     import requests
 
     url = check_url(url)
-    timeout, retries, progress = check_download_options(timeout, retries, progress)
+    options = check_instance(options, "options", DownloadOptions) if options is not None \
+        else DownloadOptions()
+    timeout, retries, progress = options.timeout, options.retries, options.progress
     if sha256 is not None and not (isinstance(sha256, str) and re.fullmatch(r"[0-9a-fA-F]{64}", sha256)):
         raise InputError(f"sha256 = {sha256!r} must be 64 hex digits")
     dest = Path(dest)

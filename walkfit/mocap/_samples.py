@@ -31,6 +31,7 @@ True
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 from pathlib import Path
 from typing import NamedTuple
 
@@ -39,7 +40,7 @@ from walkfit.errors import InputError
 from walkfit.mocap._downloads import (
     DEFAULT_RETRIES,
     DEFAULT_TIMEOUT,
-    check_download_options,
+    DownloadOptions,
     check_url,
     default_cache_dir,
     fetch_file,
@@ -231,14 +232,15 @@ def fetch_samples(names=None, cache_dir=None, *, base_url: str | None = None,
     """
     files = _select(names)
     base_url = check_url(samples_url() if base_url is None else base_url, "base_url")
-    timeout, retries, progress = check_download_options(timeout, retries, progress)
+    options = DownloadOptions(timeout, retries, progress)
+    progress = options.progress
     folder = samples_dir(cache_dir)
     total = sum(f.size for f in files)
     done = 0
     for file in files:
+        each = replace(options, progress=None if progress is None else _whole(progress, total))
         fetch_file(sample_url(file, base_url), folder / file.name, sha256=file.sha256,
-                   timeout=timeout, retries=retries, offset=done,
-                   progress=None if progress is None else _whole(progress, total))
+                   options=each, offset=done)
         done += file.size
         if progress is not None:
             progress(done, total)

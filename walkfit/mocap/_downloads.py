@@ -132,13 +132,8 @@ def download_file(url: str, dest, *, sha256: str | None = None, timeout: float =
         The file to write; its folder is created when missing.
     sha256 : str, optional
         The expected hex digest of the whole file.
-    timeout : float, default 10
-        Seconds to wait for the connection and for each read, > 0.
-    retries : int, default 2
-        Further attempts after a timeout, a dropped connection, an HTTP 5xx answer or a checksum
-        mismatch, >= 0 (pooch waits 1 s before the first, 2 s before the second, ...).
-    progress : callable, optional
-        ``progress(bytes_done, bytes_total_or_None)`` while the file downloads.
+    timeout, retries, progress
+        As :class:`DownloadOptions` (default 10 s, 2 retries, no progress callback).
     check : callable, optional
         ``check(first_bytes) -> None or reason``: a reason refuses the file (it is removed).
 

@@ -6,7 +6,7 @@ holds the 17 sample files (:data:`walkfit.mocap._samples.SAMPLE_FILES`); the sam
 walkfit's cache; the sample files downloaded into the cache (the same files, byte for byte,
 checked by sha256). Without any of them (offline), :func:`cmu_dir` is a folder of the session
 holding the four clips shipped in the package and the ASF/AMC pairs of :data:`CONVERTED`,
-written from two of them by :func:`walkfit.mocap._asf_amc.write_asf_amc`.
+written from two of them by :func:`walkfit.mocap._asf_amc.save_asf_amc`.
 
 Tests that run over "every clip" take the clips the folder holds (:func:`clip_files`), so the
 set is known when pytest collects. Every test that uses ``cmu_dir`` is marked ``network``;
@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from walkfit.errors import DownloadError
-from walkfit.mocap import SHARED_CLIP_FOLDER, read_bvh, reference_frame_count, write_asf_amc
+from walkfit.mocap import SHARED_CLIP_FOLDER, load_bvh, reference_frame_count, save_asf_amc
 from walkfit.mocap import _samples as samples
 from walkfit.mocap._cmu import INDEX_FILENAME
 
@@ -126,10 +126,10 @@ def cmu_dir(tmp_path_factory) -> Path:
     for file in samples.SHIPPED_CLIPS:
         shutil.copy(samples.shipped_clip_folder() / file.name, folder / file.name)
     for bvh_name, asf_name, amc_name, newline in CONVERTED:
-        bvh = read_bvh(folder / bvh_name)
+        bvh = load_bvh(folder / bvh_name)
         captured = bvh.frames(reference_frame_count(bvh))
-        write_asf_amc(captured, folder / asf_name, folder / amc_name, dof_tolerance=1e-4,
-                      name=asf_name[:-4], newline=newline)
+        save_asf_amc(captured, folder / asf_name, folder / amc_name, dof_tolerance=1e-4,
+                     name=asf_name[:-4], newline=newline)
     return folder
 
 

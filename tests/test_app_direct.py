@@ -12,7 +12,7 @@ from test_app_pages import figure, open_clip_page, open_page
 from walkfit.directing import WalkRequest, adapt_walk, adapted_objective, directed_walk, walk_gait
 from walkfit.errors import WalkfitError
 from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.mocap import load_reference, read_bvh
+from walkfit.mocap import load_bvh, load_reference
 from walkfit.plotting._skeleton3d import sample_frames
 
 PAGE = "app_pages/direct.py"
@@ -90,7 +90,7 @@ def test_direct_page_stride_and_cycles_sliders(cmu_dir, monkeypatch):
     assert labels == ["Download the walk (BVH, 2 cycles)"]
     from ui.direct import bvh_text
 
-    assert read_bvh(bvh_text(walk), name="walk.bvh").n_frames == walk.n_frames
+    assert load_bvh(bvh_text(walk), name="walk.bvh").n_frames == walk.n_frames
 
 
 def test_direct_page_without_a_recording_of_the_performer():

@@ -597,13 +597,13 @@ def test_fit_result_stays_for_an_equal_reference_walk_and_hides_for_another():
 
 def test_fit_page_downloads_hold_the_fitted_walk(tmp_path):
     from ui import fit_views
-    from walkfit.mocap import read_bvh
+    from walkfit.mocap import load_bvh
 
     at = open_page("app_pages/fit.py", iterations="30", seed="2")
     at.button(key="fit_run").click().run()
     record = at.session_state["_wf_fit_result"]
     ref = at.session_state["_wf_reference"]
-    motion = read_bvh(fit_views.fitted_bvh(record.result.x, ref), name="fitted.bvh")
+    motion = load_bvh(fit_views.fitted_bvh(record.result.x, ref), name="fitted.bvh")
     assert motion.n_frames == ref.phase_frames.cycle_frames
     assert motion.frame_rate == pytest.approx(ref.frame_rate, rel=1e-3)
     data = json.loads(json.dumps(fit_views.result_dict(record.result, ref, record)))
@@ -697,7 +697,7 @@ def test_attribute_names_name_all_attribute_moves_and_reject_others():
 def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extended_one():
     from ui import fit_views
     from walkfit.fitting import WalkObjective, fit_least_squares
-    from walkfit.mocap import read_bvh
+    from walkfit.mocap import load_bvh
     from walkfit.walk import ModelSpec
 
     at = open_page("app_pages/fit.py")
@@ -725,7 +725,7 @@ def test_fit_page_model_selector_defaults_to_the_papers_model_and_fits_an_extend
     figure(at, "fit_skeletons_chart")
     data = json.loads(json.dumps(fit_views.result_dict(record.result, ref, record)))
     assert data["extensions"] == ["arm_lag", "torso_lean"] and list(data["x"]) == list(model.names)
-    motion = read_bvh(fit_views.fitted_bvh(record.result.x, ref, model), name="fitted.bvh")
+    motion = load_bvh(fit_views.fitted_bvh(record.result.x, ref, model), name="fitted.bvh")
     assert motion.n_frames == ref.phase_frames.cycle_frames
 
 

@@ -8,13 +8,13 @@ from scipy.spatial.transform import Rotation
 from test_mocap_clips import available, clip
 from walkfit.mocap import (
     Motion,
-    bvh_text,
+    load_bvh,
     load_motion,
     normalise_heading,
-    read_bvh,
     retarget_to_loa1,
-    write_bvh,
+    save_bvh,
 )
+from walkfit.mocap._bvh import bvh_text
 from walkfit.walk import (
     LOA1_JOINTS,
     PhaseFrames,
@@ -28,8 +28,8 @@ from walkfit.walk import (
 @pytest.mark.parametrize("name", ["07_01.bvh", available("08_01.amc", "08_07.amc")])
 def test_mocap_round_trip(cmu_dir, tmp_path, name):
     motion = clip(str(cmu_dir), name)
-    path = write_bvh(motion, tmp_path / "out.bvh")
-    back = read_bvh(path)
+    path = save_bvh(motion, tmp_path / "out.bvh")
+    back = load_bvh(path)
     assert back.n_frames == motion.n_frames and back.frame_rate == motion.frame_rate
     # joint names survive, end sites included (an AMC's leaf "<bone>_end" becomes a joint with
     # a zero-length End Site, so the file may hold a few more joints)
@@ -44,8 +44,8 @@ def test_mocap_round_trip(cmu_dir, tmp_path, name):
 
 def test_procedural_walk_round_trip(tmp_path):
     cycle = generate_cycle(default_attributes(), PhaseFrames(20, 8, 22))
-    path = write_bvh(cycle, tmp_path / "walk.bvh")
-    back = read_bvh(path)
+    path = save_bvh(cycle, tmp_path / "walk.bvh")
+    back = load_bvh(path)
     assert back.n_frames == cycle.positions.shape[0]
     idx = back.skeleton.indices(LOA1_JOINTS)
     assert np.abs(back.positions()[:, idx] - cycle.positions).max() < 1e-6
@@ -53,12 +53,11 @@ def test_procedural_walk_round_trip(tmp_path):
 
 def test_retargeted_clip_round_trip(cmu_dir, tmp_path):
     r = retarget_to_loa1(normalise_heading(clip(str(cmu_dir), "07_05.amc")))
-    text = write_bvh(None, skeleton=r.skeleton, local_rotations=r.local_rotations,
-                     root_positions=r.root_positions, frame_rate=120.0)
-    back = read_bvh(text, scale=1.0)
+    text = bvh_text(r.skeleton, r.local_rotations, r.root_positions, 120.0)
+    back = load_bvh(text, scale=1.0)
     idx = back.skeleton.indices(LOA1_JOINTS)
     assert np.abs(back.positions()[:, idx] - r.positions).max() < 1e-6
-    again = read_bvh(write_bvh(r.as_motion()), scale=1.0)
+    again = load_bvh(save_bvh(r.as_motion()), scale=1.0)
     assert np.abs(again.positions()[:, idx] - r.positions).max() < 1e-6
     assert again.frame_rate == 120.0
 
@@ -71,7 +70,7 @@ def test_gimbal_lock_and_position_channels_round_trip():
     tr = np.tile(sk.offsets, (3, 1, 1))
     tr[:, 1] += [[0, 0.1, 0], [0.05, 0, 0], [0, 0, 0]]
     m = Motion(sk, np.array([[0, 1, 0], [0.1, 1, 0], [0.2, 1.1, 0]]), rot, 60.0, "t", tr)
-    back = read_bvh(write_bvh(m), scale=1.0)
+    back = load_bvh(save_bvh(m), scale=1.0)
     assert np.abs(back.positions()[:, :3] - m.positions()).max() < 1e-6
 
 
@@ -86,4 +85,4 @@ def test_bad_input():
     with pytest.raises(ValueError, match="frame_rate"):
         bvh_text(sk, np.tile(np.eye(3), (2, sk.n_joints, 1, 1)), np.zeros((2, 3)), 0.0)
     with pytest.raises(TypeError, match="ReferenceWalk|Motion"):
-        write_bvh(object())
+        save_bvh(object())

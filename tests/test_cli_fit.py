@@ -131,7 +131,7 @@ def test_save_bvh(capsys, tmp_path):
     path = tmp_path / "fit.bvh"
     code, out, _ = run(capsys, "fit", "synthetic", "--iterations", "20", "--save-bvh", str(path))
     assert code == 0 and path.is_file() and str(path) in out
-    motion = mocap.read_bvh(path)
+    motion = mocap.load_bvh(path)
     assert motion.root_positions.shape[0] == synthetic_reference(seed=0).n_frames
 
 

@@ -13,12 +13,12 @@ from walkfit.errors import ImplausibleClipError, MocapFormatError, SkeletonMisma
 from walkfit.mocap import (
     HUMAN_RANGES,
     foot_contact,
+    load_asf_amc,
+    load_bvh,
     load_motion,
     load_reference,
     plausibility_measures,
-    read_amc,
     read_asf,
-    read_bvh,
 )
 from walkfit.mocap._loading import clip_gait
 from walkfit.mocap._motion import SNIFF_BYTES
@@ -41,7 +41,7 @@ def test_a_byte_order_mark_is_read_in_a_bvh_file(cmu_dir, tmp_path, as_path):
     source = tmp_path / "bom.bvh" if as_path else BOM + data
     if as_path:
         source.write_bytes(BOM + data)
-    with_bom, plain = read_bvh(source, name="bom.bvh"), read_bvh(data, name="plain.bvh")
+    with_bom, plain = load_bvh(source, name="bom.bvh"), load_bvh(data, name="plain.bvh")
     assert with_bom.skeleton.names == plain.skeleton.names
     assert np.array_equal(with_bom.positions(), plain.positions())
 
@@ -59,7 +59,7 @@ def test_a_byte_order_mark_is_read_in_an_amc_file(cmu_dir, tmp_path, as_path):
     source = tmp_path / AMC_08 if as_path else BOM + text.encode()
     if as_path:
         source.write_bytes(BOM + text.encode())
-    with_bom, plain = read_amc(source, asf, name="bom.amc"), read_amc(text.encode(), asf)
+    with_bom, plain = load_asf_amc(asf, source, name="bom.amc"), load_asf_amc(asf, text.encode())
     assert with_bom.n_frames == plain.n_frames == 4
     assert np.array_equal(with_bom.positions(), plain.positions())
 
@@ -72,9 +72,9 @@ def _junk(size, seed=0):
 
 
 @pytest.mark.parametrize("reader,words", [
-    (read_bvh, "expected 'HIERARCHY'"),
+    (load_bvh, "expected 'HIERARCHY'"),
     (read_asf, "not an ASF file"),
-    (lambda source: read_amc(source, read_asf(_TINY_ASF)), "not an AMC file"),
+    (lambda source: load_asf_amc(read_asf(_TINY_ASF), source), "not an AMC file"),
 ])
 def test_junk_is_refused_after_reading_a_bounded_prefix(tmp_path, monkeypatch, reader, words):
     path = tmp_path / "junk"
@@ -488,11 +488,11 @@ def test_a_real_hierarchy_followed_by_junk_is_refused_within_three_times_its_siz
     header = head + b"MOTION\nFrames: 100000\nFrame Time: 0.0083333\n"
     path = tmp_path / "header_then_junk.bvh"
     path.write_bytes(header + b"x" + _junk(5_000_000))
-    read_bvh(cmu_dir / "07_12.bvh")       # imports and first calls outside the measurement
+    load_bvh(cmu_dir / "07_12.bvh")       # imports and first calls outside the measurement
     tracemalloc.start()
     try:
         with pytest.raises(MocapFormatError, match="value 'x.*' is not a number") as err:
-            read_bvh(path)
+            load_bvh(path)
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()

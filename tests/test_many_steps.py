@@ -28,7 +28,7 @@ from walkfit.directing import (
     walk_many_steps,
 )
 from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.mocap import load_reference, write_bvh
+from walkfit.mocap import load_reference, save_bvh
 from walkfit.walk import (
     LOA1_JOINTS,
     LimbLengths,
@@ -203,7 +203,7 @@ def _bvh_walk(cmu_dir):
 @pytest.mark.data
 def test_bvh_of_many_steps_read_by_bvhio(cmu_dir, tmp_path):
     walk = _bvh_walk(cmu_dir)
-    path = write_bvh(walk, tmp_path / "walk.bvh")
+    path = save_bvh(walk, tmp_path / "walk.bvh")
     root = bvhio.readAsHierarchy(str(path))
     joints = {joint.Name: joint for joint, _, _ in root.layout()}
     assert set(LOA1_JOINTS) <= set(joints)
@@ -222,7 +222,7 @@ def test_bvh_of_many_steps_read_by_bvhio(cmu_dir, tmp_path):
 @pytest.mark.skipif(shutil.which("blender") is None, reason="Blender is not installed")
 def test_blender_imports_the_bvh_of_many_steps(cmu_dir, tmp_path):
     walk = _bvh_walk(cmu_dir)
-    path = write_bvh(walk, tmp_path / "walk.bvh")
+    path = save_bvh(walk, tmp_path / "walk.bvh")
     frames = [0, walk.cycle_frames - 1, walk.cycle_frames, walk.n_frames - 1]
     out, script = tmp_path / "blender.json", tmp_path / "import_bvh.py"
     script.write_text(BLENDER_SCRIPT)
@@ -244,5 +244,5 @@ def test_blender_imports_the_bvh_of_many_steps(cmu_dir, tmp_path):
 def test_many_step_walk_is_a_walk_cycle_for_the_exporter():
     walk = walk_many_steps(default_attributes(), PHASES, cycles=2)
     assert isinstance(walk, ManyStepWalk)
-    text = write_bvh(walk)
+    text = save_bvh(walk)
     assert f"Frames: {walk.n_frames}" in text

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import clip_files
-from walkfit.mocap import SHIPPED_CLIPS, load_motion, read_bvh
+from walkfit.mocap import SHIPPED_CLIPS, load_bvh, load_motion
 
 #: The stylised trials (Michael Jackson styled) are not walking clips (docs/KEY_FRAMES.md).
 STYLISED_TRIALS = ("131_01", "131_02")
@@ -31,9 +31,9 @@ PAIRED_TRIALS = tuple((n[:-4], n.split("_")[0]) for n in WALKING_CLIPS
 
 @functools.cache
 def clip(folder: str, name: str, raw: bool = False):
-    """The clip ``name`` of ``folder`` through :func:`load_motion` (``raw``: :func:`read_bvh`, all frames)."""
+    """The clip ``name`` of ``folder`` through :func:`load_motion` (``raw``: :func:`load_bvh`, all frames)."""
     path = Path(folder) / name
-    return read_bvh(path) if raw else load_motion(path)
+    return load_bvh(path) if raw else load_motion(path)
 
 
 def frames_header(path: Path) -> int:

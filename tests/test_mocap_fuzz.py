@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from test_mocap_clips import available
 from walkfit.errors import MocapFormatError
-from walkfit.mocap import read_amc, read_asf, read_bvh
+from walkfit.mocap import load_asf_amc, load_bvh, read_asf
 
 GARBAGE = ["nan", "inf", "-inf", "1e999", "x", "", "{", "}", "JOINT", "End", "Site", "OFFSET",
            "CHANNELS", "3", "-1", "99999999999999999999", "0x1F", "1,5", "\x00", "\u00e9\u2603",
@@ -84,7 +84,7 @@ FUZZ = settings(max_examples=40, deadline=2000, derandomize=True,
 def test_mutated_bvh(short_bvh, ops):
     text = mutate(short_bvh, ops)
     try:
-        motion = read_bvh(text, name="07_12.bvh")
+        motion = load_bvh(text, name="07_12.bvh")
     except MocapFormatError as exc:
         assert exc.path == "<upload 07_12.bvh>"
         return
@@ -100,7 +100,7 @@ def test_mutated_asf_amc(short_amc, ops, target):
     else:
         amc = mutate(amc, ops).splitlines()
     try:
-        motion = read_amc("\n".join(amc) + "\n", read_asf("\n".join(asf) + "\n"))
+        motion = load_asf_amc(read_asf("\n".join(asf) + "\n"), "\n".join(amc) + "\n")
     except MocapFormatError:
         return
     check_motion(motion)

@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from test_mocap_clips import PAIRED_TRIALS, WALKING_CLIPS, available, clip
 from walkfit.errors import MocapFormatError
-from walkfit.mocap import load_motion, read_amc, read_asf, read_bvh
+from walkfit.mocap import load_asf_amc, load_bvh, load_motion, read_asf
 
 CMU_METRES = 0.0254 / 0.45
 
@@ -108,9 +108,9 @@ def test_units_are_metres_from_the_files_own_numbers(cmu_dir):
 
 def test_text_bytes_and_path_read_the_same(cmu_dir):
     path = cmu_dir / "07_12.bvh"
-    a = read_bvh(path)
-    b = read_bvh(path.read_bytes(), name="07_12.bvh")
-    c = read_bvh(path.read_text().replace("\n", "\r\n"))
+    a = load_bvh(path)
+    b = load_bvh(path.read_bytes(), name="07_12.bvh")
+    c = load_bvh(path.read_text().replace("\n", "\r\n"))
     for m in (b, c):
         assert np.array_equal(m.local_rotations, a.local_rotations)
         assert np.array_equal(m.root_positions, a.root_positions)
@@ -122,8 +122,8 @@ def test_crlf_and_lf_asf_amc_read_the_same(cmu_dir):
     amc = (cmu_dir / amc_name).read_bytes()
     asf = (cmu_dir / "08.asf").read_bytes()
     assert b"\r\n" in amc
-    a = read_amc(amc, read_asf(asf), name=amc_name)
-    b = read_amc(amc.replace(b"\r\n", b"\n"), read_asf(asf.replace(b"\r\n", b"\n")))
+    a = load_asf_amc(read_asf(asf), amc, name=amc_name)
+    b = load_asf_amc(read_asf(asf.replace(b"\r\n", b"\n")), amc.replace(b"\r\n", b"\n"))
     assert np.array_equal(a.local_rotations, b.local_rotations)
     assert np.allclose(a.positions(), clip(str(cmu_dir), amc_name).positions())
 
@@ -131,7 +131,7 @@ def test_crlf_and_lf_asf_amc_read_the_same(cmu_dir):
 # --- conventions, on files written here ------------------------------------------------------
 
 def test_rotation_order_is_the_channel_order_applied_intrinsically():
-    m = read_bvh(TINY_BVH, scale=1.0)
+    m = load_bvh(TINY_BVH, scale=1.0)
     expect = Rotation.from_euler("XYZ", [-40, 5, 60], degrees=True).as_matrix()
     assert np.allclose(m.local_rotations[1, 1], expect)
     root = Rotation.from_euler("ZYX", [90, 0, 0], degrees=True).as_matrix()
@@ -146,17 +146,17 @@ def test_position_channels_on_a_joint_replace_its_offset():
     lines = text.splitlines()
     lines[-2] = "0 1 0 0 0 0 0.2 -0.3 0.1 0 0 0"
     lines[-1] = "0 1 0 0 0 0 0.1 -0.1 0 0 0 0"
-    m = read_bvh("\n".join(lines), scale=1.0)
+    m = load_bvh("\n".join(lines), scale=1.0)
     pos = m.positions()
     assert np.allclose(pos[0, 1], [0.2, 0.7, 0.1]) and np.allclose(pos[1, 1], [0.1, 0.9, 0])
 
 
 def test_scale_is_guessed_from_the_height():
     cm = TINY_BVH.replace("0.1 -0.1 0", "10 -50 0").replace("0 -0.4 0", "0 -45 0")
-    assert np.isclose(read_bvh(cm).skeleton.bone_lengths()[2], 0.45)
-    assert np.isclose(read_bvh(TINY_BVH).skeleton.bone_lengths()[2], 0.4)
+    assert np.isclose(load_bvh(cm).skeleton.bone_lengths()[2], 0.45)
+    assert np.isclose(load_bvh(TINY_BVH).skeleton.bone_lengths()[2], 0.4)
     with pytest.raises(ValueError, match="scale"):
-        read_bvh(TINY_BVH, scale=-1)
+        load_bvh(TINY_BVH, scale=-1)
 
 
 # --- bad BVH files: each names the file and the line -------------------------------------------
@@ -201,7 +201,7 @@ BAD_BVH = {  # edit of the 0-based line list -> expected 1-based line of the err
 def test_bad_bvh_raises_with_file_and_line(case):
     edit, line, words = BAD_BVH[case]
     with pytest.raises(MocapFormatError) as info:
-        read_bvh(_mutate(edit), name="bad.bvh")
+        load_bvh(_mutate(edit), name="bad.bvh")
     err = info.value
     assert err.path == "<upload bad.bvh>"
     assert err.line == line, str(err)
@@ -219,7 +219,7 @@ def test_empty_and_garbage_files(tmp_path, content, words):
     else:
         path.write_bytes(content)
     with pytest.raises(MocapFormatError, match=words) as info:
-        read_bvh(path)
+        load_bvh(path)
     assert info.value.path == str(path)
     with pytest.raises(MocapFormatError, match=words):
         load_motion(path)
@@ -227,7 +227,7 @@ def test_empty_and_garbage_files(tmp_path, content, words):
 
 def test_missing_file_is_a_mocap_error(tmp_path):
     with pytest.raises(MocapFormatError, match="cannot read"):
-        read_bvh(tmp_path / "nope.bvh")
+        load_bvh(tmp_path / "nope.bvh")
 
 
 def test_huge_frames_header_is_not_allocated():
@@ -235,7 +235,7 @@ def test_huge_frames_header_is_not_allocated():
     tracemalloc.start()
     try:
         with pytest.raises(MocapFormatError, match="truncated"):
-            read_bvh(text)
+            load_bvh(text)
         peak = tracemalloc.get_traced_memory()[1]
     finally:
         tracemalloc.stop()
@@ -259,13 +259,13 @@ def amc_head(cmu_dir):
 
 def _amc_error(asf, lines):
     with pytest.raises(MocapFormatError) as info:
-        read_amc("\n".join(lines) + "\n", asf, name="08_01.amc")
+        load_asf_amc(asf, "\n".join(lines) + "\n", name="08_01.amc")
     assert info.value.path == "<upload 08_01.amc>"
     return info.value
 
 
 def test_amc_head_reads(asf_08, amc_head):
-    m = read_amc("\n".join(amc_head) + "\n", asf_08)
+    m = load_asf_amc(asf_08, "\n".join(amc_head) + "\n")
     assert m.n_frames == 3
 
 
@@ -372,7 +372,7 @@ def test_acclaim_axis_dof_order_and_angle_units(angle, unit):
 root 0.1 0.9 0 {30 * unit} 0 0
 shin {20 * unit} {-50 * unit}
 """
-    m = read_amc(amc, asf)
+    m = load_asf_amc(asf, amc)
     c = Rotation.from_euler("zyx", [90, 0, 0], degrees=True).as_matrix()
     dof = Rotation.from_euler("zx", [20, -50], degrees=True).as_matrix()  # rz first, then rx
     local = c @ dof @ c.T

@@ -11,10 +11,10 @@ from walkfit.mocap import (
     cut_cycle,
     detect_gait_events,
     loa1_positions,
+    load_bvh,
     load_motion,
     load_reference,
     normalise_heading,
-    read_bvh,
     reference_from_motion,
     toe_tip_positions,
 )
@@ -81,7 +81,7 @@ def test_uploads_are_named(cmu_dir):
     ref = reference_from_motion(load_motion(data, name="07_12.bvh"), "07_12")
     assert ref.source == "upload:07_12.bvh" and ref.n_frames > 0
     with pytest.raises(MocapFormatError, match=r"<upload 07_12.bvh>, line"):
-        read_bvh(data[: len(data) // 2], name="07_12.bvh")
+        load_bvh(data[: len(data) // 2], name="07_12.bvh")
 
 
 def test_amc_finds_its_asf_and_a_missing_one_is_reported(cmu_dir, tmp_path):

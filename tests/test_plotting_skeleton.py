@@ -243,9 +243,9 @@ def test_animation_serialises_to_json_with_none_separators():
 
 
 def test_real_bvh_clip_animation(cmu_dir):
-    from walkfit.mocap import read_bvh
+    from walkfit.mocap import load_bvh
 
-    motion = read_bvh(cmu_dir / "07_01.bvh")
+    motion = load_bvh(cmu_dir / "07_01.bvh")
     positions = motion.positions()
     fig = skeleton_animation(positions, motion.skeleton.parents, frame_rate=motion.frame_rate,
                              joint_names=motion.skeleton.names)

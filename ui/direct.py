@@ -31,7 +31,7 @@ from walkfit.directing import (
 )
 from walkfit.errors import WalkfitError
 from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.mocap import ReferenceWalk, write_bvh
+from walkfit.mocap import ReferenceWalk, save_bvh
 from walkfit.plotting import MOCAP_COLOUR, PROCEDURAL_COLOUR, side_by_side_offsets, walk_steps_animation
 from walkfit.walk import ModelSpec
 
@@ -193,4 +193,4 @@ def _directed_view(_ref: ReferenceWalk, fingerprint: str, vector: tuple, extensi
 
 def bvh_text(walk: ManyStepWalk) -> str:
     """The directed walk as BVH text (every cycle)."""
-    return write_bvh(walk)
+    return save_bvh(walk)

@@ -13,7 +13,7 @@ import pandas as pd
 import plotly.graph_objects as go
 
 from walkfit.fitting import ALL_ATTRIBUTES, DEFAULT_WINDOW, FitResult, convergence
-from walkfit.mocap import ReferenceWalk, write_bvh
+from walkfit.mocap import ReferenceWalk, save_bvh
 from walkfit.plotting import compare_walks, search_animation
 from walkfit.walk import (
     ATTRIBUTES,
@@ -355,7 +355,7 @@ def fitted_bvh(x, ref: ReferenceWalk, model: ModelSpec = PAPER_MODEL) -> str:
     """The procedural walk of ``x`` (a search vector of ``model``; one cycle, the reference's
     skeleton) as BVH text."""
     cycle = generate_cycle(model.full_vector(x), ref.phase_frames, ref.skeleton, frame_rate=ref.frame_rate)
-    return write_bvh(cycle)
+    return save_bvh(cycle)
 
 
 def result_dict(result: FitResult, ref: ReferenceWalk, record: FitRecord) -> dict:

@@ -13,7 +13,7 @@ import pandas as pd
 
 from walkfit.directing import WalkRequest, adapt_walk, directed_walk, fit_gait_rule, walk_gait
 from walkfit.experiments import CANDIDATES, compare_pair, fit_walk
-from walkfit.mocap import default_clip_folders, load_motion, load_reference, sample_folder, write_bvh
+from walkfit.mocap import default_clip_folders, load_motion, load_reference, sample_folder, save_bvh
 from walkfit.walk import ModelSpec, generate_positions
 
 CLIP_DIR = sample_folder(*default_clip_folders())
@@ -71,7 +71,7 @@ print("\n5. Export")
 goal = walk_gait(walks["07_12"])
 adapted = adapt_walk(fit.x, WalkRequest(goal.speed, step_length=goal.step_length), normal,
                      model=EXTENDED, skeleton=walks["07_12"].skeleton)
-path = write_bvh(directed_walk(adapted, cycles=6), Path(tempfile.mkdtemp()) / "six.bvh")
+path = save_bvh(directed_walk(adapted, cycles=6), Path(tempfile.mkdtemp()) / "six.bvh")
 motion = load_motion(path)
 travel = motion.root_positions[-1, 2] - motion.root_positions[0, 2]
 print(f"   {motion.n_frames} frames (6 x {adapted.phase_frames.cycle_frames}); the root travels "

@@ -134,9 +134,9 @@ def _adapt(args) -> int:
         report["comparisons"] = [dict(pair.as_dict(), rule=rule_text) for pair, rule_text in pairs]
     if args.save_bvh:
         from walkfit.directing._many_steps import directed_walk
-        from walkfit.mocap import write_bvh
+        from walkfit.mocap import save_bvh
 
-        write_bvh(directed_walk(adapted, cycles=args.cycles), args.save_bvh)
+        save_bvh(directed_walk(adapted, cycles=args.cycles), args.save_bvh)
         report["bvh"] = {"path": str(args.save_bvh), "cycles": args.cycles}
     if args.json:
         json.dump(report, sys.stdout, indent=2)

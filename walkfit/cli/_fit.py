@@ -253,13 +253,13 @@ def _fit(args) -> int:
     result, c, wall = _run_fit(args, objective, x0)
     unwritten = None
     if args.save_bvh:
-        from walkfit.mocap import write_bvh
+        from walkfit.mocap import save_bvh
         from walkfit.walk._generator import generate_cycle
 
         cycle = generate_cycle(objective.model.full_vector(result.x), ref.phase_frames,
                                ref.skeleton, frame_rate=ref.frame_rate)
         try:
-            write_bvh(cycle, args.save_bvh)
+            save_bvh(cycle, args.save_bvh)
         except OutputError as exc:   # found after the fit: print the result all the same
             unwritten = exc
     report = _fit_report(args, ref, objective, x0, f_before, result, c, wall)

@@ -72,7 +72,7 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     WalkfitError
         A name that names no clip (or a synthetic walk), a reader's or the gait detection's error.
     """
-    from walkfit.mocap._bvh import read_bvh, reference_frame_count
+    from walkfit.mocap._bvh import load_bvh, reference_frame_count
     from walkfit.mocap._clips import locate_clip
     from walkfit.mocap._keyframes import measure_gait
     from walkfit.mocap._loading import clip_gait, load_motion
@@ -84,7 +84,7 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     path = location.path
     skipped = 0
     if path.suffix.lower() == ".bvh":
-        raw = read_bvh(path)
+        raw = load_bvh(path)
         skipped = reference_frame_count(raw)
         motion = raw.frames(skipped) if skipped else raw
     else:

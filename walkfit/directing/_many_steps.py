@@ -4,7 +4,7 @@
 ``cycles`` times, each one two step lengths further along +Z, so that the root walks forward in
 a straight line at the walk's speed, ``2 S / cycle duration``. The result is a
 :class:`ManyStepWalk`, a :class:`~walkfit.walk.WalkCycle` with every frame of every cycle
-(``write_bvh`` exports it as it exports one cycle).
+(``save_bvh`` exports it as it exports one cycle).
 
 :func:`check_walk` measures what makes a walk of many steps walkable:
 

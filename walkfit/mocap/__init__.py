@@ -4,10 +4,13 @@ clips in folders, the CMU database and the shipped samples.
 
 The usual entry points are :func:`load_reference` (a file to a reference walk),
 :func:`load_motion` / :func:`reference_from_motion` (the two halves) and :func:`resolve_clip`
-(a clip's name, ``"07_01"`` or ``"synthetic"``, to a reference walk).
+(a clip's name, ``"07_01"`` or ``"synthetic"``, to a reference walk). Each file format has one
+module and a symmetric pair, ``load_*`` / ``save_*`` (:func:`load_bvh` / :func:`save_bvh`,
+:func:`load_asf_amc` / :func:`save_asf_amc`); :func:`load_motion` / :func:`save_motion` choose
+the format by the file's extension.
 """
-from walkfit.mocap._asf_amc import CMU_FRAME_RATE, AsfSkeleton, read_amc, read_asf, write_asf_amc
-from walkfit.mocap._bvh import read_bvh, reference_frame_count
+from walkfit.mocap._asf_amc import CMU_FRAME_RATE, AsfSkeleton, load_asf_amc, read_asf, save_asf_amc
+from walkfit.mocap._bvh import load_bvh, reference_frame_count, save_bvh
 from walkfit.mocap._clips import (
     SHARED_CLIP_FOLDER,
     ClipLocation,
@@ -24,7 +27,6 @@ from walkfit.mocap._cmu import (
     download_trial,
     list_local_clips,
 )
-from walkfit.mocap._export import bvh_text, write_bvh
 from walkfit.mocap._heading import normalise_heading, walking_direction
 from walkfit.mocap._keyframes import (
     CYCLE_KEYS,
@@ -36,7 +38,7 @@ from walkfit.mocap._keyframes import (
     foot_curves,
     measure_gait,
 )
-from walkfit.mocap._loading import load_motion, load_reference, reference_from_motion
+from walkfit.mocap._loading import load_motion, load_reference, reference_from_motion, save_motion
 from walkfit.mocap._motion import Motion
 from walkfit.mocap._plausibility import HUMAN_RANGES, foot_contact, plausibility_measures
 from walkfit.mocap._reference import ReferenceWalk
@@ -63,8 +65,8 @@ from walkfit.mocap._uploads import (
 __all__ = [
     "MAX_UPLOAD_MB", "UPLOAD_TYPES", "upload_warnings",
     # the motion container and its files
-    "Motion", "read_bvh", "write_bvh", "bvh_text", "reference_frame_count", "AsfSkeleton",
-    "read_asf", "read_amc", "write_asf_amc", "CMU_FRAME_RATE", "load_motion",
+    "Motion", "load_bvh", "save_bvh", "reference_frame_count", "AsfSkeleton", "read_asf",
+    "load_asf_amc", "save_asf_amc", "CMU_FRAME_RATE", "load_motion", "save_motion",
     # a motion to a reference walk
     "normalise_heading", "walking_direction", "CORRESPONDENCE", "Retargeted", "find_correspondence",
     "loa1_positions", "measure_limbs", "retarget_to_loa1", "toe_tip_positions", "CYCLE_KEYS",

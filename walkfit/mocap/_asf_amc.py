@@ -1,4 +1,4 @@
-"""Acclaim ASF (skeleton) and AMC (motion) readers and a writer, as used by the CMU database.
+"""Acclaim ASF (skeleton) and AMC (motion) files, as used by the CMU database: read and write.
 
 Acclaim convention: each bone has a rest ``direction`` (unit vector, world frame of the rest
 pose) and ``length``, and an ``axis`` (three angles and their order) giving the bone's local
@@ -14,8 +14,9 @@ joint ``<bone>_end``. Joint 0 is ``root``. Lengths are converted with ``metres =
 * 0.0254`` (Acclaim lengths divided by ``:units length`` are inches; CMU: x 0.0254/0.45).
 
 Errors in either file raise :class:`walkfit.errors.MocapFormatError` naming file and line.
-:func:`write_asf_amc` writes a motion (a cgspeed BVH of a CMU trial with CMU's bone names) as
-an ASF and an AMC that these readers read back as the same motion.
+:func:`read_asf` reads a skeleton, :func:`load_asf_amc` a skeleton and its motion;
+:func:`save_asf_amc` writes a motion (a cgspeed BVH of a CMU trial with CMU's bone names) as an
+ASF and an AMC that :func:`load_asf_amc` reads back as the same motion.
 """
 from __future__ import annotations
 
@@ -442,8 +443,9 @@ def _floats(tokens, count, where, lineno, what):
     return [finite_number(t, where, lineno, what) for t in tokens]
 
 
-def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
-    """Read an Acclaim AMC motion against its ASF skeleton into a :class:`Motion`.
+def load_asf_amc(asf, amc, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
+    """Read an Acclaim AMC motion against its ASF skeleton into a :class:`Motion`
+    (:func:`save_asf_amc` writes the pair back).
 
     The steps: lay out the columns (the root's channels, then each bone's dofs:
     :func:`_amc_layout`), read the frames line by line into one row each (:class:`_AmcFrames`),
@@ -451,12 +453,12 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
 
     Parameters
     ----------
-    source : str, os.PathLike or bytes
-        A path, or the file's content (``bytes``, or ``str`` holding a newline).
     asf : AsfSkeleton or str or os.PathLike or bytes
         The skeleton, or an ASF file (path or content) to read with :func:`read_asf`.
+    amc : str, os.PathLike or bytes
+        A path, or the AMC file's content (``bytes``, or ``str`` holding a newline).
     name : str or None
-        Display name for content given as text.
+        Display name for AMC content given as text.
     frame_rate : float
         Frames per second (AMC stores none; CMU captured at 120).
 
@@ -476,7 +478,7 @@ def read_amc(source, asf, name=None, frame_rate=CMU_FRAME_RATE) -> Motion:
     frame_rate = check_positive(frame_rate, "frame_rate")
     if not isinstance(asf, AsfSkeleton):
         asf = read_asf(asf)
-    text, where = read_text_source(source, name, sniff=sniff_amc)
+    text, where = read_text_source(amc, name, sniff=sniff_amc)
     lines = text.splitlines()
     layout = _amc_layout(asf)
     frames = _AmcFrames(asf, layout, where)
@@ -715,10 +717,10 @@ CMU_LENGTH_UNIT = 0.45
 _STILL = 1e-12
 
 
-def write_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=None,
-                  dof_tolerance: float = 1e-9, name: str = "walkfit", newline: str = "\n") -> AsfSkeleton:
-    """Write a motion as an Acclaim ASF skeleton and AMC motion that :func:`read_asf` and
-    :func:`read_amc` read back as the same motion.
+def save_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=None,
+                 dof_tolerance: float = 1e-9, name: str = "walkfit", newline: str = "\n") -> AsfSkeleton:
+    """Write a motion as an Acclaim ASF skeleton and AMC motion that :func:`load_asf_amc` reads
+    back as the same motion.
 
     Each joint but the root and the leaves starts a bone; a leaf is the end of its parent's bone
     (as :meth:`AsfSkeleton.skeleton` makes ``<bone>_end``). A bone's vector is the offset of its

@@ -1,4 +1,5 @@
-"""BVH reader (Biovision hierarchy) into a :class:`~walkfit.mocap.Motion`.
+"""BVH (Biovision hierarchy) files: :func:`load_bvh` reads one into a :class:`~walkfit.mocap.Motion`,
+:func:`save_bvh` writes any motion (a clip, a procedural walk) as one.
 
 Supported: any rotation order per joint (the channels' order, applied intrinsically, i.e.
 ``Zrotation Yrotation Xrotation`` gives ``R = Rz @ Ry @ Rx``), End Sites (they become joints with
@@ -21,11 +22,14 @@ used to preallocate.
 from __future__ import annotations
 
 import re
+import warnings
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from walkfit.errors import MocapFormatError
+from walkfit._validation import check_array, check_positive
+from walkfit.errors import InputError, InputTypeError, MocapFormatError
+from walkfit.mocap._destinations import write_atomic
 from walkfit.mocap._motion import SNIFF_BYTES, Motion, first_lines, read_text_source
 from walkfit.mocap._tokens import finite_number, is_count, scale_option
 from walkfit.walk._skeleton import Skeleton
@@ -94,7 +98,7 @@ def _rotation_matrices(angles_deg: np.ndarray, axes: list[str]) -> np.ndarray:
     return out
 
 
-def read_bvh(source, name=None, scale="auto") -> Motion:
+def load_bvh(source, name=None, scale="auto") -> Motion:
     """Read a BVH file into a :class:`Motion` (metres, +Y up).
 
     Parameters
@@ -137,7 +141,7 @@ def read_bvh(source, name=None, scale="auto") -> Motion:
     ... 0 1 0 0 0 0
     ... 0 1 0 90 0 0
     ... '''
-    >>> m = read_bvh(text, scale=1.0)
+    >>> m = load_bvh(text, scale=1.0)
     >>> m.skeleton.names, m.n_frames, m.frame_rate
     (('Hips', 'Hips_End'), 2, 100.0)
     >>> np.round(m.positions()[1, 1], 6).tolist()   # the 90 deg Z turn tips the end site to -x
@@ -532,3 +536,178 @@ def reference_frame_count(motion: Motion, max_frames: int = 10) -> int:
     if count >= min(max_frames, motion.n_frames):
         return 0  # no captured frame within reach: a synthetic or hand-made clip
     return count
+
+
+# ----------------------------------------------------------------------------------------------
+# Writing: any motion to BVH text
+# ----------------------------------------------------------------------------------------------
+# The file is in metres, +Y up, with ``Xposition Yposition Zposition Zrotation Xrotation
+# Yrotation`` on the root and ``Zrotation Xrotation Yrotation`` on every other joint (the order
+# most tools write). A leaf joint named ``<parent>_End`` (as the reader names End Sites) is
+# written as an End Site; any other leaf is written as a joint with a zero-length End Site, so
+# its name survives. No reference pose is added: frame k of the file is frame k of the motion.
+
+_WRITE_ORDER = "ZXY"
+_ROT_CHANNELS = "Zrotation Xrotation Yrotation"
+
+
+def _fmt(values) -> str:
+    return " ".join(f"{v + 0.0:.10g}" for v in values)  # + 0.0: no "-0"
+
+
+def bvh_text(skeleton: Skeleton, local_rotations, root_positions, frame_rate: float,
+             translations=None) -> str:
+    """The BVH text of a motion given as arrays (what :func:`save_bvh` writes).
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        J joints, offsets in metres.
+    local_rotations : array_like, shape (F, J, 3, 3)
+    root_positions : array_like, shape (F, 3)
+    frame_rate : float
+        Frames per second (> 0).
+    translations : array_like of shape (F, J, 3) or None
+        Per-frame local offsets (then every joint gets position channels).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+        For shapes that do not match the skeleton, non-finite values or a bad frame rate.
+    InputTypeError
+        For arrays that are not numbers.
+
+    Examples
+    --------
+    >>> sk = Skeleton(("root", "root_End"), [-1, 0], [[0, 0, 0], [0, 1.0, 0]])
+    >>> text = bvh_text(sk, np.tile(np.eye(3), (1, 2, 1, 1)), np.zeros((1, 3)), 100.0)
+    >>> print(text.splitlines()[1], text.splitlines()[-2:])
+    ROOT root ['Frame Time: 0.01', '0 0 0 0 0 0']
+    """
+    rot, root, tr = _checked_arrays(skeleton, local_rotations, root_positions, translations)
+    frame_rate = check_positive(frame_rate, "frame_rate")
+    lines, order = _hierarchy_lines(skeleton, tr is not None)
+    data = _channel_rows(rot, root, tr, order)
+    lines.extend(["MOTION", f"Frames: {rot.shape[0]}", f"Frame Time: {1.0 / frame_rate:.10g}"])
+    lines.extend(_fmt(row) for row in data)
+    return "\n".join(lines) + "\n"
+
+
+def _checked_arrays(skeleton: Skeleton, local_rotations, root_positions, translations):
+    """The motion's rotations (F, J, 3, 3), root positions (F, 3) and translations (F, J, 3)
+    or None, checked against the skeleton: at least one frame, every value finite."""
+    n_joints = skeleton.n_joints
+    rot = check_array(local_rotations, "local_rotations", shape=("F", n_joints, 3, 3), finite=False)
+    root = check_array(root_positions, "root_positions", shape=(rot.shape[0], 3), finite=False)
+    if rot.shape[0] < 1:
+        raise InputError("the motion has no frames")
+    if not (np.all(np.isfinite(rot)) and np.all(np.isfinite(root))):
+        raise InputError("the motion holds NaN or inf")
+    tr = None
+    if translations is not None:
+        tr = check_array(translations, "translations", shape=(rot.shape[0], n_joints, 3))
+    return rot, root, tr
+
+
+def _hierarchy_lines(skeleton: Skeleton, with_translations: bool) -> tuple[list, list]:
+    """The HIERARCHY section's lines, and the joints that have channels in file order."""
+    n_joints, parents, names = skeleton.n_joints, skeleton.parents, skeleton.names
+    children = [[] for _ in range(n_joints)]
+    for j in range(1, n_joints):
+        children[parents[j]].append(j)
+    end_site = [not children[j] and j > 0 and not with_translations
+                and names[j] == f"{names[parents[j]]}_End" for j in range(n_joints)]
+    lines = ["HIERARCHY"]
+    order = []
+    stack = [("open", 0, 0)]  # iterative depth-first walk: no recursion limit on deep skeletons
+    while stack:
+        action, j, depth = stack.pop()
+        pad = "\t" * depth
+        if action == "close":
+            if not children[j]:
+                lines.extend([f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET 0 0 0", f"{pad}\t}}"])
+            lines.append(f"{pad}}}")
+        elif end_site[j]:
+            lines.extend([f"{pad}End Site", f"{pad}{{", f"{pad}\tOFFSET {_fmt(skeleton.offsets[j])}",
+                          f"{pad}}}"])
+        else:
+            keyword = "ROOT" if j == 0 else "JOINT"
+            offset = np.zeros(3) if j == 0 else skeleton.offsets[j]
+            lines.extend([f"{pad}{keyword} {names[j]}", f"{pad}{{", f"{pad}\tOFFSET {_fmt(offset)}"])
+            if j == 0 or with_translations:
+                lines.append(f"{pad}\tCHANNELS 6 Xposition Yposition Zposition {_ROT_CHANNELS}")
+            else:
+                lines.append(f"{pad}\tCHANNELS 3 {_ROT_CHANNELS}")
+            order.append(j)
+            stack.append(("close", j, depth))
+            stack.extend(("open", c, depth + 1) for c in reversed(children[j]))
+    return lines, order
+
+
+def _channel_rows(rot, root, tr, order) -> np.ndarray:
+    """The MOTION section's values, shape (F, channels): per joint of `order` its positions
+    (the root's, or its translations) then its ``Z X Y`` Euler angles in degrees."""
+    n_frames = rot.shape[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # gimbal lock: angles still reproduce R
+        euler = Rotation.from_matrix(rot[:, order].reshape(-1, 3, 3)).as_euler(
+            _WRITE_ORDER, degrees=True).reshape(n_frames, len(order), 3)
+    columns = []
+    for k, j in enumerate(order):
+        if j == 0:
+            columns.append(root)
+        elif tr is not None:
+            columns.append(tr[:, j])
+        columns.append(euler[:, k])
+    return np.concatenate(columns, axis=1)
+
+
+def save_bvh(motion, path=None):
+    """Write a motion as a BVH file that :func:`load_bvh` reads back as the same motion.
+
+    Parameters
+    ----------
+    motion : Motion or WalkCycle
+        Anything with ``skeleton``, ``local_rotations``, ``root_positions`` and ``frame_rate``
+        (a mocap :class:`~walkfit.mocap.Motion`, a procedural :class:`~walkfit.walk.WalkCycle`
+        or :class:`~walkfit.directing.ManyStepWalk`); per-frame ``translations`` when it has them.
+    path : str, os.PathLike or None
+        Where to write; ``None`` returns the text instead.
+
+    Returns
+    -------
+    pathlib.Path or str
+        The path written, or the text when ``path`` is None.
+
+    Raises
+    ------
+    InputTypeError
+        When ``motion`` lacks the needed attributes.
+    InputError
+        For inconsistent arrays.
+    OutputError
+        When ``path`` cannot be written (:func:`walkfit.mocap._destinations.write_atomic`: nothing is
+        left behind).
+
+    Examples
+    --------
+    >>> sk = Skeleton(("root", "root_End"), [-1, 0], [[0, 0, 0], [0, 1.0, 0]])
+    >>> motion = Motion(sk, np.zeros((2, 3)), np.tile(np.eye(3), (2, 2, 1, 1)), 100.0, "example")
+    >>> load_bvh(save_bvh(motion), scale=1.0).positions()[1, 1].tolist()
+    [0.0, 1.0, 0.0]
+    """
+    missing = [a for a in ("skeleton", "local_rotations", "root_positions", "frame_rate")
+               if not hasattr(motion, a)]
+    if missing:
+        raise InputTypeError(
+            f"save_bvh: {type(motion).__name__} has no {', '.join(missing)}; pass a Motion "
+            "or WalkCycle (a ReferenceWalk's .motion is a Motion)")
+    text = bvh_text(motion.skeleton, motion.local_rotations, motion.root_positions,
+                    motion.frame_rate, getattr(motion, "translations", None))
+    if path is None:
+        return text
+    return write_atomic(path, text, "path")

@@ -2,7 +2,8 @@
 
 :func:`load_motion` chooses the reader by extension; :func:`reference_from_motion` runs the
 pipeline (heading normalisation, LOA1 positions, key frames, one cycle from K1 with the left
-leg swinging); :func:`load_reference` does both.
+leg swinging); :func:`load_reference` does both. :func:`save_motion` writes a motion in the
+format its file's extension names, which :func:`load_motion` reads back.
 """
 from __future__ import annotations
 
@@ -14,8 +15,8 @@ import numpy as np
 
 from walkfit._validation import check_instance, display_name
 from walkfit.errors import InputError, MocapFormatError
-from walkfit.mocap._asf_amc import CMU_FRAME_RATE, read_amc, read_asf
-from walkfit.mocap._bvh import read_bvh, reference_frame_count
+from walkfit.mocap._asf_amc import CMU_FRAME_RATE, load_asf_amc, read_asf, save_asf_amc
+from walkfit.mocap._bvh import load_bvh, reference_frame_count, save_bvh
 from walkfit.mocap._cmu import find_asf
 from walkfit.mocap._heading import normalise_heading, yaw_to_forward
 from walkfit.mocap._keyframes import GaitCycle, GaitEvents, cut_cycle, detect_gait_events
@@ -76,7 +77,7 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         guessed = True
     where = label if is_path else f"<upload {name}>" if name else "<text>"
     if suffix == ".bvh":
-        motion = read_bvh(source, name=name)
+        motion = load_bvh(source, name=name)
         if drop_reference_frames:
             skip = reference_frame_count(motion)
             if skip:
@@ -96,11 +97,58 @@ def load_motion(source, asf=None, name=None, drop_reference_frames=True,
         skeleton = asf if not isinstance(asf, (str, Path, bytes, bytearray)) else read_asf(asf)
         check_asf_units(skeleton)
         warn_if_other_subject(label or where, skeleton)
-        return read_amc(source, skeleton, name=name, frame_rate=frame_rate)
+        return load_asf_amc(skeleton, source, name=name, frame_rate=frame_rate)
     if suffix == ".asf":
         raise MocapFormatError(where, None, "an ASF file holds a skeleton, not a motion: load its .amc")
     raise MocapFormatError(where, None,
                            f"unknown motion file type {suffix or '(none)'!r}: expected .bvh or .amc")
+
+
+def save_motion(motion: Motion, path, asf_path=None) -> Path:
+    """Write a motion in the format of its file's extension, as :func:`load_motion` reads it back.
+
+    Parameters
+    ----------
+    motion : Motion
+        For ``.bvh`` anything :func:`~walkfit.mocap.save_bvh` takes (a procedural walk too).
+    path : str or os.PathLike
+        A ``.bvh`` or ``.amc`` file.
+    asf_path : str, os.PathLike or None
+        The ASF skeleton of an ``.amc`` (default: beside it, with its name: ``walk.asf`` for
+        ``walk.amc``).
+
+    Returns
+    -------
+    pathlib.Path
+        The motion's file.
+
+    Raises
+    ------
+    InputError
+        For an extension other than ``.bvh`` and ``.amc``; for an ASF given with a BVH; for a
+        default ASF that :func:`load_motion` would not find because the subject's ASF
+        (``07.asf`` for ``07_05.amc``) is beside it.
+    OutputError
+        When a BVH file cannot be written.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix == ".bvh":
+        if asf_path is not None:
+            raise InputError(f"save_motion: {path.name} is a BVH file, which holds its skeleton; "
+                             "asf_path is for .amc files")
+        return save_bvh(motion, path)
+    if suffix != ".amc":
+        raise InputError(f"save_motion: unknown motion file type {suffix or '(none)'!r} of {path}: "
+                         "expected .bvh or .amc")
+    if asf_path is None:
+        asf_path = path.with_suffix(".asf")
+        subject = path.with_name(f"{path.stem.split('_')[0]}.asf")
+        if subject != asf_path and subject.exists():
+            raise InputError(f"save_motion: {subject} is beside {path.name}, and load_motion would "
+                             f"read that skeleton instead of {asf_path.name}; pass asf_path=")
+    save_asf_amc(motion, asf_path, path)
+    return path
 
 
 class ClipGait(NamedTuple):
@@ -181,7 +229,7 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     overrides : dict of str to int or None
         Key frames set by hand, as frames of ``motion`` (see :func:`~walkfit.mocap.cut_cycle`).
         Leading conversion poses (:func:`~walkfit.mocap.reference_frame_count`, e.g. from a
-        cgspeed BVH read with :func:`~walkfit.mocap.read_bvh`) are dropped first; override
+        cgspeed BVH read with :func:`~walkfit.mocap.load_bvh`) are dropped first; override
         frames still count them.
     cycle : int or None
         Which complete cycle (default: the one nearest the clip's middle).
@@ -205,7 +253,7 @@ def reference_from_motion(motion: Motion, name: str, source=None, overrides=None
     check_instance(name, "name", str, "a non-empty string")
     if not name:
         raise InputError("name must be a non-empty string, got ''")
-    skip = reference_frame_count(motion)  # a cgspeed BVH read with read_bvh still has its pose
+    skip = reference_frame_count(motion)  # a cgspeed BVH read with load_bvh still has its pose
     if skip:
         overrides = {k: v - skip for k, v in (overrides or {}).items()}
         motion = motion.frames(skip)

@@ -14,11 +14,12 @@ import numpy as np
 
 from walkfit._validation import check_positive
 from walkfit.errors import InputError, InputTypeError, MocapFormatError
+from walkfit.walk._frames import TimedFrames
 from walkfit.walk._skeleton import Skeleton, forward_kinematics
 
 
 @dataclass(frozen=True, eq=False)
-class Motion:
+class Motion(TimedFrames):
     """A skeletal motion: skeleton, root translation and local joint rotations per frame.
 
     Attributes
@@ -55,6 +56,7 @@ class Motion:
     frame_rate: float
     source: str = ""
     translations: np.ndarray | None = None
+    _frame_array = "root_positions"
 
     def __post_init__(self):
         root = np.asarray(self.root_positions, dtype=float)
@@ -76,16 +78,6 @@ class Motion:
                     f"translations must have shape ({root.shape[0]}, {n_joints}, 3), got {tr.shape}"
                 )
             object.__setattr__(self, "translations", tr)
-
-    @property
-    def n_frames(self) -> int:
-        """Number of frames F."""
-        return self.root_positions.shape[0]
-
-    @property
-    def duration(self) -> float:
-        """``n_frames / frame_rate`` in seconds."""
-        return self.n_frames / self.frame_rate
 
     def positions(self) -> np.ndarray:
         """World joint positions by forward kinematics, shape (F, J, 3), metres."""

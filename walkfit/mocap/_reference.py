@@ -14,11 +14,12 @@ import numpy as np
 
 from walkfit._validation import check_array
 from walkfit.walk._attributes import PhaseFrames
+from walkfit.walk._frames import TimedFrames
 from walkfit.walk._skeleton import Skeleton
 
 
 @dataclass(frozen=True, eq=False)
-class ReferenceWalk:
+class ReferenceWalk(TimedFrames):
     """One gait cycle of LOA1 joint positions, with what is needed to align a procedural walk.
 
     Attributes
@@ -89,13 +90,3 @@ class ReferenceWalk:
             digest.update(str(values.shape).encode("ascii"))
             digest.update(values.tobytes())
         return digest.hexdigest()
-
-    @property
-    def n_frames(self) -> int:
-        """Number of frames in the cycle."""
-        return self.positions.shape[0]
-
-    @property
-    def duration(self) -> float:
-        """Length of the cycle in seconds."""
-        return self.n_frames / self.frame_rate

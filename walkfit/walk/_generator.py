@@ -28,6 +28,7 @@ from walkfit._validation import check_instance, check_scalar
 from walkfit.errors import InputError, InputTypeError
 from walkfit.walk import _walk_kernel as kernel
 from walkfit.walk._attributes import PhaseFrames, WalkAttributes
+from walkfit.walk._frames import TimedFrames
 from walkfit.walk._skeleton import (
     LOA1_PARENTS,
     LimbLengths,
@@ -250,7 +251,7 @@ def generate_positions(vectors, phase_frames, skeleton=None, frames=None, joints
 
 
 @dataclass(frozen=True, eq=False)
-class WalkCycle:
+class WalkCycle(TimedFrames):
     """One generated gait cycle (left step, then the mirrored right step).
 
     Attributes
@@ -284,16 +285,6 @@ class WalkCycle:
     phase_frames: PhaseFrames
     attributes: WalkAttributes
     extensions: Extensions = NEUTRAL
-
-    @property
-    def n_frames(self) -> int:
-        """Frames in the cycle, F."""
-        return self.positions.shape[0]
-
-    @property
-    def duration(self) -> float:
-        """Length of the cycle in seconds."""
-        return self.n_frames / self.frame_rate
 
     @property
     def any_unreachable(self) -> bool:

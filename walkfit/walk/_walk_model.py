@@ -38,6 +38,7 @@ from walkfit._validation import check_array, check_instance, check_integer
 from walkfit.errors import InputError, InputTypeError
 from walkfit.walk import _bezier as bezier
 from walkfit.walk._attributes import PhaseFrames, WalkAttributes
+from walkfit.walk._frames import FrameCount
 from walkfit.walk._skeleton import LOA1_JOINTS, LOA1_PARENTS, LimbLengths, forward_kinematics, loa1_skeleton
 
 #: Sagittal hip-to-ankle distance of the stance leg at K1, K2, K3 and through single support, as a
@@ -1170,7 +1171,7 @@ def pose_positions(pose: Pose, limbs: LimbLengths) -> np.ndarray:
 # ----------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
-class ModelCycle:
+class ModelCycle(FrameCount):
     """Every frame of a gait cycle from the reference model.
 
     Attributes

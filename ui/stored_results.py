@@ -4,9 +4,11 @@ Each is a folder under ``data/`` written by the command that regenerates it (``w
 --out data/table2``, ``walkfit t0c --out data/t0c``, ``walkfit compare --out data/compare``,
 ``walkfit race --out data/race``), with a JSON record of the command, the commit and the date.
 Each loader reads the module's folder constant when called (None), so a test can point it
-elsewhere. The loaders are cached per folder and files' modification times, so a regenerated folder is read
-again; a missing or damaged file raises :class:`walkfit.errors.WalkfitError` naming it, which
-:func:`show` turns into a message on the page while the rest of the page goes on.
+elsewhere. The loaders are cached per folder and its files' modification times and sizes
+(:func:`ui.loaders.file_stamp`; the race's also by the best-known values' file), so a regenerated
+folder or an edited file is read again; a missing or damaged file raises
+:class:`walkfit.errors.WalkfitError` naming it, which :func:`show` turns into a message on the
+page while the rest of the page goes on.
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 import streamlit as st
 
+from ui.loaders import file_stamp
 from walkfit.errors import WalkfitError
 from walkfit.experiments import (
     RaceResult,
@@ -36,11 +39,9 @@ BEST_KNOWN = DATA / "best_known.json"
 
 
 def _stamp(folder: str) -> tuple:
-    """The folder's files and their modification times (the loaders' cache key)."""
+    """The folder's files with their modification times and sizes (the loaders' cache key)."""
     path = Path(folder)
-    if not path.is_dir():
-        return ()
-    return tuple(sorted((p.name, p.stat().st_mtime) for p in path.iterdir() if p.is_file()))
+    return file_stamp(path.iterdir()) if path.is_dir() else ()
 
 
 @st.cache_data(max_entries=4, show_spinner=False)
@@ -62,8 +63,8 @@ def _comparison(folder: str, stamp: tuple):
 
 
 @st.cache_data(max_entries=4, show_spinner=False)
-def _race(folder: str, stamp: tuple, best_known: str):
-    del stamp
+def _race(folder: str, stamp: tuple, best_known: str, best_known_stamp: tuple):
+    del stamp, best_known_stamp
     result = RaceResult.read(folder)
     best = best_known_values(result, stored_best_known(best_known))
     return anytime_curves(result, best), time_curves(result, best), result.settings
@@ -91,7 +92,7 @@ def race_curves(folder=None, best_known=None):
     """The stored race's curves against evaluations and wall time, and its settings."""
     folder = RACE if folder is None else folder
     best_known = BEST_KNOWN if best_known is None else best_known
-    return _race(str(folder), _stamp(folder), str(best_known))
+    return _race(str(folder), _stamp(folder), str(best_known), file_stamp([best_known]))
 
 
 def measured(record: dict, lead: str = "Measured by") -> str:

@@ -80,3 +80,4 @@ def test_frames_and_seconds_are_defined_once_for_every_container(container):
                                 for f in getattr(cls, "__dataclass_fields__", {})}
     else:
         assert not hasattr(container, "duration")
+

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from walkfit._validation import check_positive
+from walkfit._validation import check_array, check_positive
 from walkfit.errors import InputError, InputTypeError, MocapFormatError
 from walkfit.walk._frames import TimedFrames
 from walkfit.walk._skeleton import Skeleton, forward_kinematics
@@ -59,24 +59,16 @@ class Motion(TimedFrames):
     _frame_array = "root_positions"
 
     def __post_init__(self):
-        root = np.asarray(self.root_positions, dtype=float)
-        rot = np.asarray(self.local_rotations, dtype=float)
-        n_joints = self.skeleton.n_joints
-        if root.ndim != 2 or root.shape[1] != 3:
-            raise InputError(f"root_positions must have shape (F, 3), got {root.shape}")
-        if rot.shape != (root.shape[0], n_joints, 3, 3):
-            raise InputError(
-                f"local_rotations must have shape ({root.shape[0]}, {n_joints}, 3, 3), got {rot.shape}"
-            )
+        root = check_array(self.root_positions, "root_positions", shape=("F", 3), finite=False)
+        n_frames, n_joints = root.shape[0], self.skeleton.n_joints
+        rot = check_array(self.local_rotations, "local_rotations", shape=(n_frames, n_joints, 3, 3),
+                          finite=False)
         object.__setattr__(self, "root_positions", root)
         object.__setattr__(self, "local_rotations", rot)
         object.__setattr__(self, "frame_rate", check_positive(self.frame_rate, "frame_rate"))
         if self.translations is not None:
-            tr = np.asarray(self.translations, dtype=float)
-            if tr.shape != (root.shape[0], n_joints, 3):
-                raise InputError(
-                    f"translations must have shape ({root.shape[0]}, {n_joints}, 3), got {tr.shape}"
-                )
+            tr = check_array(self.translations, "translations", shape=(n_frames, n_joints, 3),
+                             finite=False)
             object.__setattr__(self, "translations", tr)
 
     def positions(self) -> np.ndarray:

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from walkfit._validation import check_array
 from walkfit.errors import InputError, MocapFormatError
 from walkfit.mocap._heading import yaw_matrix
 from walkfit.mocap._motion import Motion
@@ -135,11 +136,8 @@ def _clip_positions(motion: Motion, positions) -> np.ndarray:
     """``motion.positions()``, or the given positions checked to be the motion's (F, J, 3)."""
     if positions is None:
         return motion.positions()
-    pos = np.asarray(positions, dtype=float)
-    if pos.shape != (motion.n_frames, motion.skeleton.n_joints, 3):
-        raise InputError(f"positions must have shape ({motion.n_frames}, "
-                         f"{motion.skeleton.n_joints}, 3), got {pos.shape}")
-    return pos
+    return check_array(positions, "positions", shape=(motion.n_frames, motion.skeleton.n_joints, 3),
+                       finite=False)
 
 
 def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.ndarray:
@@ -171,10 +169,7 @@ def loa1_positions(motion: Motion, positions: np.ndarray | None = None) -> np.nd
 
 def _loa1_targets(targets) -> np.ndarray:
     """LOA1 positions as a float array, checked to have shape (F, 21, 3)."""
-    t = np.asarray(targets, dtype=float)
-    if t.ndim != 3 or t.shape[1:] != (len(LOA1_JOINTS), 3):
-        raise InputError(f"targets must have shape (F, {len(LOA1_JOINTS)}, 3), got {t.shape}")
-    return t
+    return check_array(targets, "targets", shape=("F", len(LOA1_JOINTS), 3), finite=False)
 
 
 def _stance_mask(targets: np.ndarray, side: str) -> np.ndarray:
@@ -356,11 +351,11 @@ def kabsch(rest: np.ndarray, target: np.ndarray, weights=None) -> np.ndarray:
     >>> bool(np.allclose(kabsch(rest, rest @ r.T), r))
     True
     """
-    rest = np.asarray(rest, dtype=float)
+    rest = check_array(rest, "rest", shape=("C", 3), finite=False)
     target = np.asarray(target, dtype=float)
-    if rest.ndim != 2 or rest.shape[1] != 3 or target.shape[-2:] != rest.shape:
-        raise InputError(f"rest must have shape (C, 3) and target (..., C, 3); got {rest.shape} "
-                         f"and {target.shape}")
+    if target.shape[-2:] != rest.shape:
+        raise InputError(f"target must have shape (..., {rest.shape[0]}, 3) as rest has "
+                         f"{rest.shape[0]} points, got {target.shape}")
     w = np.ones(rest.shape[0]) if weights is None else np.asarray(weights, dtype=float)
     h = np.einsum("c,ci,...cj->...ij", w, rest, target)
     u, _, vt = np.linalg.svd(h)

@@ -131,9 +131,10 @@ def ankle_path(lift, peak, land, lift_cp, peak1_cp, peak2_cp, land_cp, n=50):
     ((9, 2), [0.0, 0.1], [0.6, 0.08])
     """
     n = check_integer(n, "ankle_path: n", min_val=2)
-    cps = ankle_path_control_points(lift, peak, land, lift_cp, peak1_cp, peak2_cp, land_cp)
-    if cps.shape != (2, 4, 2):
-        raise InputError(f"ankle_path: points must have shape (2,), got control points {cps.shape}")
+    points = {"lift": lift, "peak": peak, "land": land, "lift_cp": lift_cp, "peak1_cp": peak1_cp,
+              "peak2_cp": peak2_cp, "land_cp": land_cp}
+    cps = ankle_path_control_points(*(check_array(value, f"ankle_path: {name}", shape=(2,), finite=False)
+                                      for name, value in points.items()))
     u = np.linspace(0.0, 1.0, n)
     first = cubic_bezier(cps[0], u)
     second = cubic_bezier(cps[1], u)

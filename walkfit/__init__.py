@@ -30,8 +30,8 @@ __version__ = "0.1.0"
 _HOMES = {
     "WalkAttributes": "walk", "generate_cycle": "walk", "walk_cycle": "walk", "ModelSpec": "walk",
     "PAPER_MODEL": "walk",
-    "Motion": "mocap", "ReferenceWalk": "mocap", "load_motion": "mocap", "load_reference": "mocap",
-    "resolve_clip": "mocap",
+    "Motion": "mocap", "ReferenceWalk": "mocap", "load_motion": "mocap", "save_motion": "mocap",
+    "load_reference": "mocap", "resolve_clip": "mocap",
     "WalkObjective": "fitting", "hill_climb": "fitting", "anneal": "fitting",
     "anneal_schedules": "fitting", "fit_least_squares": "fitting", "temperature_schedule": "fitting",
     "convergence": "fitting", "FitResult": "fitting",

@@ -38,6 +38,9 @@ class Motion(TimedFrames):
         Per-frame local offsets for files that animate joint positions (BVH position channels
         on non-root joints). ``None`` (the usual case) means the skeleton's fixed offsets.
 
+    ``n_frames`` (F) and ``duration`` (seconds) are every motion container's
+    (:class:`walkfit.walk._frames.TimedFrames`).
+
     Examples
     --------
     >>> import numpy as np

@@ -43,6 +43,9 @@ class ReferenceWalk(TimedFrames):
         For synthetic references, the attribute vector that generated them.
     motion : object or None
         The original :class:`walkfit.mocap.Motion` for display, when there is one.
+
+    ``n_frames`` (the cycle's F) and ``duration`` (seconds) are every motion container's
+    (:class:`walkfit.walk._frames.TimedFrames`).
     """
 
     name: str

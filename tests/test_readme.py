@@ -118,3 +118,14 @@ def test_venv_without_ensurepip_gets_pip_from_debians_wheel(tmp_path):
                           text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("pip ") and str(tmp_path / ".venv") in done.stdout
+
+
+def test_the_library_example_runs_and_prints_what_it_says():
+    import subprocess
+    import sys
+
+    (block,) = re.findall(r"```python\n(.*?)```", README, re.S)
+    done = subprocess.run([sys.executable, "-c", block], capture_output=True, text=True, timeout=300,
+                          cwd=REPO)
+    assert done.returncode == 0, done.stderr
+    assert re.fullmatch(r"objective \d+\.\d{3} m² after \d+ evaluations\n", done.stdout), done.stdout

@@ -448,7 +448,7 @@ def test_controls_and_their_pictures_share_the_first_screen(app_url, browser):
 
 
 #: Text of Walk attributes' "In the code" note.
-CODE_NOTE = "walkfit.walk._walk_model.leg_ik"
+CODE_NOTE = "walkfit.walk.leg_ik"
 
 
 def test_presentation_mode_hides_the_code_notes_and_stays_in_the_link(app_url, browser):

@@ -76,3 +76,16 @@ def test_the_race_curves_follow_an_edited_best_known_file(tmp_path):
     assert not again.equals(first)
     assert again.equals(stored_results._race.__wrapped__(
         str(tmp_path / "race"), (), str(best_known), ())[0])
+
+
+def test_the_stored_extended_fits_follow_an_edited_file(tmp_path, monkeypatch):
+    from ui import misses
+
+    stored = tmp_path / "extended_fits.json"
+    monkeypatch.setattr(misses, "STORED_FITS", stored)
+    assert misses.stored_fits() == {}
+    stored.write_text(json.dumps({"clips": {"07_01": {"fingerprint": "a"}}}))
+    assert misses.stored_fits() == {"07_01": {"fingerprint": "a"}}
+    rewrite_keeping_time(stored, json.dumps({"clips": {"07_01": {"fingerprint": "a"},
+                                                       "08_07": {"fingerprint": "b"}}}))
+    assert set(misses.stored_fits()) == {"07_01", "08_07"}

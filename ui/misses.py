@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import streamlit as st
 
+from ui.loaders import file_stamp
 from walkfit.fitting import REFIT_EVALUATIONS, WalkObjective, first_order_drops, refit
 from walkfit.fitting import target_gap as walkfit_target_gap
 from walkfit.mocap import ReferenceWalk
@@ -44,12 +45,18 @@ def change_text(fun: float, paper_fun: float, exact: bool) -> str | None:
     return f"{100 * (fun / paper_fun - 1):.1f} %"
 
 
-@st.cache_data(show_spinner=False)
 def stored_fits() -> dict:
-    """``data/extended_fits.json``'s clips (empty when the file is missing)."""
-    if not STORED_FITS.is_file():
+    """``data/extended_fits.json``'s clips (empty when the file is missing), read again when the
+    file changes (the cache key holds its modification time and size: :func:`ui.loaders.file_stamp`)."""
+    return _stored_fits(str(STORED_FITS), file_stamp([STORED_FITS]))
+
+
+@st.cache_data(show_spinner=False)
+def _stored_fits(path: str, stamp: tuple) -> dict:
+    del stamp  # cache key only
+    if not Path(path).is_file():
         return {}
-    return json.loads(STORED_FITS.read_text())["clips"]
+    return json.loads(Path(path).read_text())["clips"]
 
 
 def stored_fit(ref: ReferenceWalk, model: ModelSpec):

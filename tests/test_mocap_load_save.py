@@ -97,3 +97,13 @@ def test_save_motion_refuses_what_load_motion_would_not_read_back(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["07.asf"]   # nothing written
     with pytest.raises(InputTypeError, match="save_bvh: ReferenceWalk has no"):
         save_bvh(synthetic_reference(seed=1))
+
+
+@pytest.mark.parametrize("suffix", [".bvh", ".amc"])
+def test_a_save_to_a_missing_folder_names_it_and_leaves_nothing(tmp_path, suffix):
+    from walkfit.errors import OutputError
+
+    with pytest.raises(OutputError, match="does not exist"):
+        save_motion(captured("07_12.bvh"), tmp_path / "missing" / f"walk{suffix}",
+                    **({"asf_path": tmp_path / "walk.asf"} if suffix == ".amc" else {}))
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

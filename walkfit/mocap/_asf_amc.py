@@ -28,6 +28,7 @@ from scipy.spatial.transform import Rotation
 
 from walkfit._validation import check_instance, check_option, check_positive, check_scalar
 from walkfit.errors import InputError, MocapFormatError
+from walkfit.mocap._destinations import check_destination, write_atomic
 from walkfit.mocap._motion import Motion, first_lines, read_text_source
 from walkfit.mocap._tokens import finite_number, is_count, scale_option
 from walkfit.walk._skeleton import Skeleton
@@ -764,6 +765,9 @@ def save_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=No
         For a motion the Acclaim format cannot hold (a joint whose children start at different
         points, a child of the root away from it, per-frame offsets, two joints of one bone
         name) or a bad `newline` or `dof_tolerance`.
+    OutputError
+        When a file cannot be written (each is written through a temporary file renamed over it:
+        :func:`walkfit.mocap._destinations.write_atomic`).
     """
     check_instance(motion, "motion", Motion)
     check_option(newline, "newline", ("\n", "\r\n"))
@@ -776,9 +780,11 @@ def save_asf_amc(motion: Motion, asf_path, amc_path, *, bone_names=None, axes=No
     asf, angles = _asf_of_motion(motion, names, axes, name, dof_tolerance)
     asf_lines = _asf_lines(asf)
     amc_lines = _amc_lines(motion, asf, angles)
-    for path, lines in ((asf_path, asf_lines), (amc_path, amc_lines)):
-        with open(path, "w", encoding="utf-8", newline=newline) as out:
-            out.write("\n".join(lines) + "\n")
+    files = ((asf_path, asf_lines, "asf_path"), (amc_path, amc_lines, "amc_path"))
+    for path, _, what in files:
+        check_destination(path, what)     # both, before either is written
+    for path, lines, what in files:
+        write_atomic(path, newline.join(lines) + newline, what, newline="")
     return read_asf(asf_path)
 
 

@@ -66,7 +66,7 @@ def check_destination(path, what: str = "path") -> Path:
     return path
 
 
-def write_atomic(path, text: str, what: str = "path") -> Path:
+def write_atomic(path, text: str, what: str = "path", newline: str | None = None) -> Path:
     """Write ``text`` (UTF-8) to ``path`` through a temporary file renamed over it.
 
     Parameters
@@ -75,6 +75,9 @@ def write_atomic(path, text: str, what: str = "path") -> Path:
     text : str
     what : str
         The option or parameter that gave the path, for the message.
+    newline : str or None
+        As for :func:`open`: None writes each ``'\\n'`` as the system's line ending, ``''`` writes
+        the text as it is.
 
     Returns
     -------
@@ -89,7 +92,7 @@ def write_atomic(path, text: str, what: str = "path") -> Path:
     """
     path = check_destination(path, what)
     try:
-        handle = tempfile.NamedTemporaryFile("w", encoding="utf-8", dir=path.parent,
+        handle = tempfile.NamedTemporaryFile("w", encoding="utf-8", newline=newline, dir=path.parent,
                                              prefix=f".{path.name}.", suffix=".tmp", delete=False)
     except OSError as exc:
         raise OutputError(f"{what}: cannot write {path}: {exc.strerror or exc}") from exc

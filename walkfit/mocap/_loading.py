@@ -129,7 +129,12 @@ def save_motion(motion: Motion, path, asf_path=None) -> Path:
         default ASF that :func:`load_motion` would not find because the subject's ASF
         (``07.asf`` for ``07_05.amc``) is beside it.
     OutputError
-        When a BVH file cannot be written.
+        When a file cannot be written.
+
+    Notes
+    -----
+    An AMC stores no frame rate: read one back with ``load_motion(path, frame_rate=...)`` unless it
+    is CMU's 120 frames per second.
     """
     path = Path(path)
     suffix = path.suffix.lower()

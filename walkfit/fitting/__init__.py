@@ -6,7 +6,8 @@
   per cooling schedule, same start and seed), the cooling schedules of eq. (3)-(5)
   (:func:`temperature_schedule`), the probability-suppress constant C (:func:`calibrate_c`) and
   convergence (:func:`convergence`);
-* walkfit's least-squares fit of the same residuals (:func:`fit_least_squares`);
+* walkfit's least-squares fit of the same residuals (:func:`fit_least_squares`), from several
+  starts (:func:`fit_least_squares_multistart`);
 * every search returns a :class:`FitResult`; :func:`decision_table` reads an annealing run's
   decisions back from it;
 * what the model misses (:func:`diagnose`, :func:`rank_extensions`, :func:`refit`).
@@ -39,6 +40,7 @@ from walkfit.fitting._diagnosis import (
 )
 from walkfit.fitting._hill_climbing import hill_climb
 from walkfit.fitting._least_squares import DEFAULT_MAX_NFEV, LeastSquaresSettings, fit_least_squares
+from walkfit.fitting._multistart import MultiStartResult, fit_least_squares_multistart
 from walkfit.fitting._neighbours import (
     ALL_ATTRIBUTES,
     DEFAULT_NEIGHBOUR,
@@ -73,7 +75,8 @@ __all__ = [
     "DEFAULT_WINDOW", "ALL_ATTRIBUTES", "DEFAULT_NEIGHBOUR", "NEIGHBOURS", "all_attribute_scale",
     "axis_neighbours", "check_neighbour", "default_steps", "draw_moves", "largest_component",
     # least squares
-    "fit_least_squares", "LeastSquaresSettings", "DEFAULT_MAX_NFEV",
+    "fit_least_squares", "LeastSquaresSettings", "DEFAULT_MAX_NFEV", "fit_least_squares_multistart",
+    "MultiStartResult",
     # results
     "FitResult", "IterationInfo", "decision_table",
     # what the model misses

@@ -5,12 +5,12 @@ For each clip (``walkfit.mocap.WALKING_TRIALS``, read from ``../shared/mocap/cmu
 the best objective (eq. 1-2, ``walkfit.fitting.WalkObjective`` with ``model=``, the continuous
 reach) by the strongest method, confirmed by another:
 
-1. the least-squares fit (``walkfit.fitting.fit_least_squares``, restarts included) from
-   ``--starts`` starts of ``--evaluations`` evaluations each: the paper model's best vector for the
-   clip with every extension neutral (so no extended model ends above the paper's), the default
-   attributes, for the models with several extensions the components each found alone, then
-   random vectors (``random_hidden_vector`` for the 14, each component uniform within 4 neighbour
-   steps of its neutral value);
+1. the least-squares fit (``walkfit.fitting.fit_least_squares_multistart``, restarts included)
+   from ``--starts`` starts of ``--evaluations`` evaluations each: the paper model's best vector
+   for the clip with every extension neutral (so no extended model ends above the paper's), the
+   default attributes, for the models with several extensions the components each found alone,
+   then random vectors (``random_hidden_vector`` for the 14, each component uniform within 4
+   neighbour steps of its neutral value);
 2. the confirmation: ``--confirm`` annealing chains (``anneal_chains``, the paper's settings and the
    model's neighbour steps) of ``--anneal-iterations`` iterations from the default vector; the
    ``annealing above`` column is how far the best of them ended above the least-squares best
@@ -52,12 +52,16 @@ from walkfit.experiments import (
     git_commit,
     markdown_table,
 )
-from walkfit.fitting import AXES, WalkObjective, anneal_chains, diagnose, first_order_drops, fit_least_squares
-from walkfit.mocap import (
-    WALKING_TRIALS,
-    random_hidden_vector,
-    resolve_clip,
+from walkfit.fitting import (
+    AXES,
+    WalkObjective,
+    anneal_chains,
+    diagnose,
+    first_order_drops,
+    fit_least_squares,
+    fit_least_squares_multistart,
 )
+from walkfit.mocap import WALKING_TRIALS, resolve_clip
 from walkfit.walk import EXTENSIONS, KEPT_EXTENSIONS, ModelSpec
 
 REPO = Path(__file__).resolve().parents[1]
@@ -67,8 +71,6 @@ EXTENSION_NAMES = tuple(e.name for e in EXTENSIONS)
 #: Every extension but one ("all_but_<name>"): what that one adds to the others.
 LEAVE_ONE_OUT = tuple(f"all_but_{name}" for name in EXTENSION_NAMES)
 MODELS = ("paper",) + EXTENSION_NAMES + ("all", "kept") + LEAVE_ONE_OUT
-#: Random starts lie within this many neighbour steps of the defaults (as scripts/best_known.py).
-START_SPREAD = 4.0
 
 
 def model_of(name: str) -> ModelSpec:
@@ -80,8 +82,8 @@ def model_of(name: str) -> ModelSpec:
     return ModelSpec("all") if name == "all" else ModelSpec(KEPT_EXTENSIONS if name == "kept" else [name])
 
 
-def starts_for(f: WalkObjective, known: dict, n: int, rng) -> np.ndarray:
-    """The starts of a model's fits (the docstring's step 1): (n, dim), or more when known is."""
+def given_starts(f: WalkObjective, known: dict) -> np.ndarray:
+    """The starts of a model's fits before the random ones (the docstring's step 1): (S, dim)."""
     model = f.model
     starts = []
     if "paper" in known:
@@ -103,20 +105,16 @@ def starts_for(f: WalkObjective, known: dict, n: int, rng) -> np.ndarray:
                     reduced[model.names.index(component)] = value
             starts.append(reduced)
     starts.append(f.default_vector())
-    components = np.array([c.neutral for c in model.components])
-    steps = f.steps[14:]
-    while len(starts) < n:
-        x = np.concatenate([random_hidden_vector(f.skeleton, f.phase_frames, spread=START_SPREAD, seed=rng),
-                            components + rng.uniform(-START_SPREAD, START_SPREAD, components.shape) * steps])
-        starts.append(np.clip(x, f.lower, f.upper))
     return np.array(starts)
 
 
-def search(f: WalkObjective, starts: np.ndarray, args, seed: int):
-    """The least-squares best of the starts, and the annealing confirmation (docstring's step 2)."""
-    runs = [fit_least_squares(f, x, max_nfev=args.evaluations, seed=seed + k) for k, x in enumerate(starts)]
-    best = min(runs, key=lambda r: r.fun)
+def search(f: WalkObjective, given: np.ndarray, args, index: int):
+    """The least-squares best of the given starts and random ones (``--starts`` in all, seeded by
+    ``--seed`` and the model's index), and the annealing confirmation (docstring's step 2)."""
+    best = fit_least_squares_multistart(f, given, starts=max(args.starts, len(given)),
+                                        seed=[args.seed, index], max_nfev=args.evaluations)
     x, fun = best.x, float(best.fun)
+    seed = args.seed * 1000 + 100 * index      # the confirmation's chains and polish
     above = float("nan")
     if args.confirm:
         chains = anneal_chains(f, f.default_vector(), seeds=[seed + 500 + k for k in range(args.confirm)],
@@ -155,10 +153,8 @@ def clip_rows(clip: str, models, args, stored_clip: dict) -> tuple[list, dict]:
         model = model_of(name)
         f = WalkObjective(reference, model=model)
         index = MODELS.index(name)
-        rng = np.random.default_rng([args.seed, index])
         t = time.perf_counter()
-        starts = starts_for(f, known, args.starts, rng)
-        x, fun, above = search(f, starts, args, args.seed * 1000 + 100 * index)
+        x, fun, above = search(f, given_starts(f, known), args, index)
         known[name] = {"x": x[:14], "fun": fun, "components": dict(zip(model.names[14:], x[14:]))}
         rms = f.rms_cm(x)
         stored[name] = {"extensions": list(model.extensions), "objective": fun,

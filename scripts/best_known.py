@@ -4,7 +4,8 @@ For each walking clip of the clip folder (every BVH and AMC trial but the stylis
 :func:`walkfit.experiments.walking_clips`): the least-squares fit
 (:func:`walkfit.fitting.fit_least_squares`, the strongest method of the race in
 ``docs/RESULTS.md``) from ``--starts`` starts (the default attributes, then random reachable vectors
-within 4 neighour ranges of them), each with ``--evaluations`` evaluations (restarts included).
+within 4 neighbour ranges of them: :func:`walkfit.fitting.fit_least_squares_multistart`), each with
+``--evaluations`` evaluations (restarts included).
 The best reachable vector of all is written to ``data/best_known.json`` with the command, date,
 commit and settings. With ``--race DIR`` (a folder written by ``walkfit race``), every method of
 the race is compared with it: its best run, and how far its median run at the largest budget
@@ -20,26 +21,18 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
-from walkfit.experiments import walking_clips
-from walkfit.fitting import WalkObjective, fit_least_squares
-from walkfit.mocap import (
-    load_clip,
-    locate_clip,
-    random_hidden_vector,
-)
+from walkfit.experiments import git_commit, walking_clips
+from walkfit.fitting import DEFAULT_START_SPREAD, WalkObjective, fit_least_squares_multistart
+from walkfit.mocap import SHARED_CLIP_FOLDER, load_clip, locate_clip
 from walkfit.walk import VECTOR_NAMES
 
 REPO = Path(__file__).resolve().parents[1]
-
-START_SPREAD = 4.0
 
 
 def search(clip: str, cmu_dir: Path, starts: int, evaluations: int, seed: int) -> dict:
@@ -50,24 +43,20 @@ def search(clip: str, cmu_dir: Path, starts: int, evaluations: int, seed: int) -
     ref = load_clip(location)
     f = WalkObjective(ref)
     x_default = f.default_vector()
-    rng = np.random.default_rng(seed)
-    x0 = [x_default] + [random_hidden_vector(ref.skeleton, ref.phase_frames, spread=START_SPREAD,
-                                             seed=rng) for _ in range(starts - 1)]
     t = time.perf_counter()
-    runs = [fit_least_squares(f, x, max_nfev=evaluations, seed=seed * 1000 + k)
-            for k, x in enumerate(x0)]
+    fit = fit_least_squares_multistart(f, x_default, starts=starts, seed=seed, max_nfev=evaluations)
     wall = time.perf_counter() - t
-    best = min(runs, key=lambda r: r.fun)
-    assert f.reach_excess(best.x) == 0.0
+    assert f.reach_excess(fit.x) == 0.0
     return {
         "file": Path(location.path).name, "frames": int(ref.n_frames),
         "phase_frames": list(ref.phase_frames),
         "default_objective": float(f(x_default)),
-        "best_objective": float(best.fun),
-        "best_vector": dict(zip(VECTOR_NAMES, map(float, best.x))),
-        "best_rms_cm": {k: float(v) for k, v in f.rms_cm(best.x).items()},
-        "best_start": int(runs.index(best)),
-        "start_objectives": [float(r.fun) for r in runs],
+        "best_objective": float(fit.fun),
+        "best_vector": dict(zip(VECTOR_NAMES, map(float, fit.x))),
+        "best_rms_cm": {k: float(v) for k, v in f.rms_cm(fit.x).items()},
+        "best_start": fit.best_start,
+        "start_objectives": [float(r.fun) for r in fit.runs],
+        "start_seeds": list(fit.seeds),
         "seconds": wall,
     }
 
@@ -90,40 +79,28 @@ def confirmations(race_dir: Path, best: dict) -> dict:
     return out
 
 
-def _commit():
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True,
-                                text=True, check=True).stdout.strip()
-        dirty = bool(subprocess.run(["git", "status", "--porcelain", "--", "walkfit"], cwd=REPO,
-                                    capture_output=True, text=True, check=True).stdout.strip())
-    except (OSError, subprocess.CalledProcessError):
-        return None, None
-    return commit, dirty
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--clips", nargs="+", help="default: every walking clip of --cmu-dir")
     ap.add_argument("--starts", type=int, default=10)
     ap.add_argument("--evaluations", type=int, default=30_000)
     ap.add_argument("--seed", type=int, default=2026)
-    ap.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    ap.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     ap.add_argument("--race", type=Path, help="a folder written by 'walkfit race' to compare with")
     ap.add_argument("--out", type=Path, default=REPO / "data" / "best_known.json")
     args = ap.parse_args(argv)
     clips = args.clips or walking_clips(args.cmu_dir)
-    commit, dirty = _commit()
     out = {
         "command": "python scripts/best_known.py " + " ".join(argv if argv is not None
                                                                else sys.argv[1:]),
         "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
-        "git_commit": commit,
-        "walkfit_has_uncommitted_changes": dirty,
+        "git_commit": git_commit(),
         "settings": {"method": "fit_least_squares", "starts": args.starts,
                      "evaluations_per_start": args.evaluations, "reach": "continuous",
                      "sampling_period": 12, "weights": "default",
-                     "start_spread_neighbour_ranges": START_SPREAD, "seed": args.seed,
-                     "start_seeds": f"seed * 1000 + k, k = 0..{args.starts - 1}"},
+                     "start_spread_neighbour_ranges": DEFAULT_START_SPREAD, "seed": args.seed,
+                     "start_seeds": "drawn from seed after the random starts "
+                                    "(fit_least_squares_multistart; each clip's start_seeds)"},
         "clips": {},
     }
     for clip in clips:

@@ -33,7 +33,7 @@ rear foot in double support; the reach of both legs is checked at every sampled 
 tilt under the sway and the knees are not posed (the objective has no knee).
 
 Forward selection: for each clip the paper's best vector (``data/best_known.json``, else a
-12-chain search here); then, step by step, every remaining candidate is added to the chosen ones
+12-start least-squares fit here); then, step by step, every remaining candidate is added to the chosen ones
 and fitted on every clip (``--chains`` annealing chains of ``--iterations`` iterations from the
 paper's best and random starts, a least-squares polish, a hill climb), and the candidate with the
 lowest mean of (best objective / paper's best objective) over the clips is chosen. Prints every
@@ -55,12 +55,15 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import least_squares
 
-from walkfit.fitting import DEFAULT_WEIGHTS, GROUP_JOINTS, WalkObjective, anneal_chains, hill_climb
-from walkfit.mocap import (
-    WALKING_TRIALS,
-    random_hidden_vector,
-    resolve_clip,
+from walkfit.fitting import (
+    DEFAULT_WEIGHTS,
+    GROUP_JOINTS,
+    WalkObjective,
+    anneal_chains,
+    fit_least_squares_multistart,
+    hill_climb,
 )
+from walkfit.mocap import WALKING_TRIALS, resolve_clip
 from walkfit.walk import (
     ARM_CENTRE_DEG,
     EASE_LIMITS,
@@ -69,10 +72,13 @@ from walkfit.walk import (
     NEIGHBOUR_STEPS,
     VECTOR_NAMES,
     bounds,
+    ease,
     generate_positions,
     limb_lengths,
+    reach_limits,
+    rear_foot_roll,
+    stance_reach,
 )
-from walkfit.walk import _walk_kernel as kernel
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -103,11 +109,6 @@ NEUTRAL = np.array([COMPONENTS[n][0] for n in NAMES])
 JOINTS = tuple(j for g in GROUP_JOINTS for j in GROUP_JOINTS[g])
 
 
-def ease(t, e):
-    odds = np.divide(1.0 - t, t, out=np.full_like(t, np.inf), where=t > 0)
-    return 1.0 / (1.0 + odds ** e)
-
-
 def arm_segment(length, angle, outset, sign, plane):
     """An arm segment's (x, y, z) at a sagittal angle, turned inwards by ``plane`` (rad)."""
     z, y = length * np.sin(angle), -length * np.cos(angle)
@@ -120,7 +121,7 @@ class CandidateWalk:
     def __init__(self, reference, period=12):
         self.reference, self.skeleton, self.pf = reference, reference.skeleton, reference.phase_frames
         self.limbs = limb_lengths(self.skeleton)
-        self.body = kernel.body_geometry(self.limbs)
+        self.stance_reach, self.reach_max = stance_reach(self.limbs), reach_limits(self.limbs)[1]
         n = min(reference.n_frames, self.pf.cycle_frames)
         self.frames = np.arange(0, n, period)
         n1, n2, n3 = self.pf
@@ -137,7 +138,7 @@ class CandidateWalk:
 
     def hip_path(self, V, e):
         """The hip's (z, y) in the left step's coordinates (B, K): pendulum and Hermite curves."""
-        r, ah = self.body.stance_reach, self.body.ankle_height
+        r, ah = self.stance_reach, self.limbs.ankle_height
         S, aF, aB, c = V[:, :1], V[:, 3:4] * DEG, V[:, 4:5] * DEG, e["cross"] * DEG
         n1, n2, n3 = self.pf
         t = self.t
@@ -156,6 +157,13 @@ class CandidateWalk:
         yh = h[0] * y2 + h[1] * vy2 + h[2] * y3 + h[3] * vy3
         return np.where(self.p2, zh, z), np.where(self.p2, yh, y)
 
+    def rear_ankle(self, hip_z, hip_y):
+        """The rear ankle's (z, y) rolled about its toe base for the hips (arrays of one shape)."""
+        rolled = [rear_foot_roll((z, y), self.limbs.foot, self.limbs).ankle
+                  for z, y in zip(hip_z.ravel().tolist(), hip_y.ravel().tolist())]
+        ankle_z, ankle_y = np.array(rolled, dtype=float).reshape(-1, 2).T
+        return ankle_z.reshape(hip_z.shape), ankle_y.reshape(hip_z.shape)
+
     def legs_relative(self, V, e, world):
         """The leg joints relative to the changed root (B, K, J, 3), and the legs' reach failures."""
         neutral = {k: np.full_like(v, COMPONENTS[k][0]) for k, v in e.items()}
@@ -163,7 +171,7 @@ class CandidateWalk:
         z1, y1 = self.hip_path(V, e)
         if self.p2.any():       # the rear foot re-rolled about its toe for the new hip
             k2 = np.flatnonzero(self.p2)
-            _, ankle_z, ankle_y = kernel.foot_roll(z1[:, k2] - self.body.foot, y1[:, k2], self.body, np)
+            ankle_z, ankle_y = self.rear_ankle(z1[:, k2], y1[:, k2])
             for column, k in enumerate(k2):
                 joint = self.index["l_ankle" if self.right[k] else "r_ankle"]
                 world[:, k, joint, 2] = ankle_z[:, column] + (V[:, 0] if self.right[k] else 0.0)
@@ -178,7 +186,7 @@ class CandidateWalk:
         for side in "lr":
             ankle = world[:, :, self.index[f"{side}_ankle"]]
             reach = np.hypot(ankle[..., 2] - root[..., 2], hip_y - ankle[..., 1])
-            fails |= (reach > self.body.reach_max).any(axis=1)
+            fails |= (reach > self.reach_max).any(axis=1)
         sway = e["sway_c"] * np.cos(self.cycle) + e["sway_s"] * np.sin(self.cycle)
         relative[:, :, self.legs, 0] -= sway[:, :, None]
         psi = (e["pyaw_c"] * np.cos(self.cycle) + e["pyaw_s"] * np.sin(self.cycle)) * DEG
@@ -295,19 +303,13 @@ def fit(reference, candidates, paper_x, chains, iterations, seed):
 
 
 def paper_best(clip: str) -> list:
-    """The paper's best vector for a clip: data/best_known.json's, else a 12-chain search."""
+    """The paper's best vector for a clip: data/best_known.json's, else a 12-start least-squares
+    fit (``scripts/best_known.py``'s search, 6000 evaluations a start)."""
     known = json.loads((REPO / "data" / "best_known.json").read_text())["clips"]
     if clip in known:
         return [known[clip]["best_vector"][n] for n in VECTOR_NAMES]
-    reference = resolve_clip(clip)
-    f = WalkObjective(reference)
-    rng = np.random.default_rng(1)
-    starts = [f.default_vector()] + [random_hidden_vector(reference.skeleton, reference.phase_frames,
-                                                          spread=4.0, seed=rng) for _ in range(11)]
-    runs = anneal_chains(f, np.array(starts), seeds=list(range(12)), iterations=6000)
-    best = min(runs, key=lambda r: r.fun)
-    polish = hill_climb(f, best.x, sweeps=10)
-    return (polish.x if polish.fun < best.fun else best.x).tolist()
+    f = WalkObjective(resolve_clip(clip))
+    return fit_least_squares_multistart(f, f.default_vector(), starts=12, seed=1, max_nfev=6000).x.tolist()
 
 
 def _job(task):

@@ -7,11 +7,11 @@ skeleton posed by inverse kinematics to follow the recording (``walkfit.mocap.re
 For every walking clip this script measures both targets side by side:
 
 * how far the IK-posed skeleton lies from the recorded positions at the objective's joints (the
-  largest distance over the cycle, per joint group, in mm);
-* the best objective found against each target by the same search (the least-squares fit,
-  ``walkfit.fitting.fit_least_squares`` with restarts, from ``--starts`` starts: the default
-  attributes and random vectors within 4 neighbour ranges of them), and each best vector scored
-  against the other target.
+  largest distance over the cycle, per joint group, in mm: ``walkfit.fitting.target_gap``);
+* the best objective found against each target by the same search (the least-squares fit with
+  restarts, from ``--starts`` starts: the default attributes and random vectors within 4
+  neighbour ranges of them, ``walkfit.fitting.fit_least_squares_multistart``), and each best
+  vector scored against the other target.
 
 Usage::
 
@@ -21,50 +21,23 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from walkfit.experiments import markdown_table
-from walkfit.fitting import (
-    GROUP_JOINTS,
-    GROUPS,
-    WalkObjective,
-    fit_least_squares,
-)
-from walkfit.mocap import (
-    WALKING_TRIALS,
-    random_hidden_vector,
-    resolve_clip,
-    retarget_to_loa1,
-)
-
-REPO = Path(__file__).resolve().parents[1]
-
-
-def best_fit(objective: WalkObjective, starts: int, evaluations: int, seed: int) -> np.ndarray:
-    """The best reachable vector of least-squares fits from ``starts`` starts."""
-    ref = objective.reference
-    rng = np.random.default_rng(seed)
-    x0 = [objective.default_vector()] + [
-        random_hidden_vector(ref.skeleton, ref.phase_frames, spread=4.0, seed=rng) for _ in range(starts - 1)]
-    runs = [fit_least_squares(objective, x, max_nfev=evaluations, seed=seed * 1000 + k)
-            for k, x in enumerate(x0)]
-    return min(runs, key=lambda r: r.fun).x
+from walkfit.fitting import GROUPS, WalkObjective, fit_least_squares_multistart, target_gap
+from walkfit.mocap import WALKING_TRIALS, resolve_clip, retarget_to_loa1
 
 
 def compare(clip: str, starts: int, evaluations: int, seed: int) -> dict:
     copied = resolve_clip(clip)
     posed = replace(copied, positions=retarget_to_loa1(copied.motion).positions)
-    distance = np.linalg.norm(posed.positions - copied.positions, axis=-1)       # (F, 21)
-    row = {"clip": clip}
-    for group in GROUPS:
-        joints = copied.skeleton.indices(GROUP_JOINTS[group])
-        row[f"{group}: max IK distance (mm)"] = 1000.0 * float(distance[:, joints].max())
+    gaps = target_gap(copied)
+    row = {"clip": clip, **{f"{group}: max IK distance (mm)": gaps[group] for group in GROUPS}}
     f_copied, f_posed = WalkObjective(copied), WalkObjective(posed)
-    x_copied = best_fit(f_copied, starts, evaluations, seed)
-    x_posed = best_fit(f_posed, starts, evaluations, seed)
+    x_copied, x_posed = (fit_least_squares_multistart(f, f.default_vector(), starts=starts, seed=seed,
+                                                      max_nfev=evaluations).x
+                         for f in (f_copied, f_posed))
     row.update({
         "best vs recorded (m²)": f_copied(x_copied), "best vs IK pose (m²)": f_posed(x_posed),
         "IK-pose best scored vs recorded (m²)": f_copied(x_posed),

@@ -40,7 +40,7 @@ from walkfit.fitting._diagnosis import (
 )
 from walkfit.fitting._hill_climbing import hill_climb
 from walkfit.fitting._least_squares import DEFAULT_MAX_NFEV, LeastSquaresSettings, fit_least_squares
-from walkfit.fitting._multistart import MultiStartResult, fit_least_squares_multistart
+from walkfit.fitting._multistart import DEFAULT_START_SPREAD, MultiStartResult, fit_least_squares_multistart
 from walkfit.fitting._neighbours import (
     ALL_ATTRIBUTES,
     DEFAULT_NEIGHBOUR,
@@ -76,7 +76,7 @@ __all__ = [
     "axis_neighbours", "check_neighbour", "default_steps", "draw_moves", "largest_component",
     # least squares
     "fit_least_squares", "LeastSquaresSettings", "DEFAULT_MAX_NFEV", "fit_least_squares_multistart",
-    "MultiStartResult",
+    "MultiStartResult", "DEFAULT_START_SPREAD",
     # results
     "FitResult", "IterationInfo", "decision_table",
     # what the model misses

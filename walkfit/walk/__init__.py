@@ -53,6 +53,9 @@ from walkfit.walk._walk_model import (
     lift_off,
     mirrored_pose,
     pose_positions,
+    reach_limits,
+    rear_foot_roll,
+    stance_reach,
     swing_control_points,
     upper_arm_angles,
     walk_cycle,
@@ -69,6 +72,7 @@ __all__ = [
     "ARM_CENTRE_DEG", "EASE_LIMITS", "ELBOW_GAIN", "ELBOW_REST_DEG", "Extensions", "ModelCycle",
     "ankle_targets", "arm_swing", "ease", "forearm_angle", "frame_phase", "frame_pose",
     "hip_position", "key_frame_hips", "leg_ik", "lift_off", "mirrored_pose", "pose_positions",
+    "reach_limits", "rear_foot_roll", "stance_reach",
     "swing_control_points", "upper_arm_angles", "walk_cycle",
     "ankle_path", "ankle_path_control_points", "cubic_bezier",
     # the fast generator

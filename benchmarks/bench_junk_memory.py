@@ -6,7 +6,8 @@ Writes 50 MB of random printable text (seed 0) as ``junk.txt``, ``junk.bvh`` and
 interpreter with walkfit imported, the baseline) and prints the peak resident set size. Then, in
 process, the upload path of the app (:func:`walkfit.mocap.classify_upload` and
 :func:`walkfit.mocap.reference_from_upload`) on 19 MB of the same junk, with ``tracemalloc``'s
-peak of what it allocates beyond the upload's bytes.
+peak of what it allocates beyond the upload's bytes (the walkfit this interpreter imports: set
+``PYTHONPATH`` to measure another checkout's).
 
 ``python3 benchmarks/bench_junk_memory.py [--mb 50] [--repo CHECKOUT]`` (Debian's ``time`` package provides
 ``/usr/bin/time``); docs/INPUTS.md quotes its output.
@@ -52,9 +53,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mb", type=float, default=50.0, help="size of the junk files (MB)")
     parser.add_argument("--repo", type=Path, default=REPO,
-                        help="the checkout whose walkfit is measured (default: this one)")
+                        help="the checkout whose 'walkfit inspect' is measured (default: this one); "
+                             "the upload path runs the walkfit this interpreter imports")
     args = parser.parse_args(argv)
-    sys.path.insert(0, str(args.repo))
     size = int(args.mb * 1e6)
     data = junk(size)
     with tempfile.TemporaryDirectory() as tmp:

@@ -7,7 +7,7 @@ Without ``--browser``: the server's share of opening a page, the median of N war
 page's script. With ``--browser``: what a user waits for, in headless Chromium (Debian's
 ``/usr/bin/chromium``, software WebGL) at a 1400 x 1000 window: the first load of the app, then
 N rounds of clicking every page in the sidebar, each timed from the click until the page's title
-and charts are drawn and Streamlit is idle (``tests/browser_app.py``, as ``tests/test_browser.py``
+and charts are drawn and Streamlit is idle (``benchmarks/browser_app.py``, as ``tests/test_browser.py``
 times them); and the animation frames drawn per second while the Walk attributes page's 3-D walk
 plays. ``--app-dir`` runs another checkout's app with the same driver, to compare two versions in
 one sitting.
@@ -17,10 +17,11 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import tempfile
 import time
 from pathlib import Path
+
+from walkfit.mocap import SHARED_CLIP_FOLDER
 
 REPO = Path(__file__).resolve().parents[1]
 PAGES = ("home", "attributes", "ankle_path", "mocap", "schedules", "fit", "misses", "experiments")
@@ -47,9 +48,6 @@ def server_times(runs: int) -> None:
 
 
 def browser_times(runs: int, app_dir: Path) -> None:
-    sys.path.insert(0, str(REPO / "tests"))
-    from playwright.sync_api import sync_playwright
-
     from browser_app import (
         CHART_3D,
         CHROMIUM,
@@ -60,13 +58,12 @@ def browser_times(runs: int, app_dir: Path) -> None:
         running_app,
         wait_drawn,
     )
-    from browser_app import PAGES as URL_PAGES
-    from conftest import find_cmu_dir
+    from browser_app import PAGES as URL_PAGES  # beside this script (benchmarks/)
+    from playwright.sync_api import sync_playwright
 
     env = dict(os.environ, PYTHONPATH=str(app_dir))
-    clips = find_cmu_dir()
-    if clips is not None:
-        env["WALKFIT_MOCAP_DIR"] = str(clips)
+    if (SHARED_CLIP_FOLDER / "07_01.bvh").is_file():   # the app of another checkout reads these too
+        env["WALKFIT_MOCAP_DIR"] = str(SHARED_CLIP_FOLDER)
     order = list(URL_PAGES)[1:] + [""]
     times = {path: [] for path in order}
     fps = []

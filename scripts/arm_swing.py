@@ -22,11 +22,10 @@ import numpy as np
 import pandas as pd
 
 from walkfit.mocap import (
+    SHARED_CLIP_FOLDER,
     WALKING_TRIALS,
     load_reference,
 )
-
-REPO = Path(__file__).resolve().parents[1]
 
 
 def sagittal_angle(v: np.ndarray) -> np.ndarray:
@@ -56,7 +55,7 @@ def arm_table(cmu_dir: Path) -> pd.DataFrame:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     args = parser.parse_args(argv)
     table = arm_table(args.cmu_dir)
     if table.empty:

@@ -26,9 +26,7 @@ import pandas as pd
 
 from walkfit.experiments import markdown_table
 from walkfit.fitting import DEFAULT_C, DEFAULT_T0, WalkObjective, anneal_chains, calibrate_c
-from walkfit.mocap import STYLE_OF_TRIAL, load_reference, synthetic_reference
-
-REPO = Path(__file__).resolve().parents[1]
+from walkfit.mocap import SHARED_CLIP_FOLDER, STYLE_OF_TRIAL, load_reference, synthetic_reference
 
 
 def targets(cmu_dir: Path, synthetic_seeds) -> list:
@@ -57,7 +55,7 @@ def row(reference, seeds: int) -> dict:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     parser.add_argument("--seeds", type=int, default=15,
                         help="fits per target and C (default 15; 0: the calibration only)")
     parser.add_argument("--synthetic", type=int, nargs="*", default=[0, 1, 2],

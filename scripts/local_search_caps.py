@@ -22,14 +22,14 @@ import pandas as pd
 
 from walkfit.experiments import markdown_table
 from walkfit.fitting import WalkObjective, anneal_chains
-from walkfit.mocap import load_reference
+from walkfit.mocap import SHARED_CLIP_FOLDER, load_reference
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     parser.add_argument("--seeds", type=int, default=16, help="seeds 0..N-1 (default 16)")
     parser.add_argument("--caps", type=int, nargs="+", default=[2, 3, 5, 20],
                         help="caps of iterations per attribute and pass (default 2 3 5 20)")

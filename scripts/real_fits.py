@@ -26,14 +26,14 @@ import pandas as pd
 
 from walkfit.experiments import markdown_table
 from walkfit.fitting import DEFAULT_NEIGHBOUR, NEIGHBOURS, REACH_MODES, WalkObjective, anneal_chains
-from walkfit.mocap import load_reference
+from walkfit.mocap import SHARED_CLIP_FOLDER, load_reference
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     parser.add_argument("--seeds", type=int, default=15, help="number of seeds 0..N-1 (default 15)")
     parser.add_argument("--neighbour", choices=NEIGHBOURS, default=DEFAULT_NEIGHBOUR,
                         help=f"SA neighbour definition (default {DEFAULT_NEIGHBOUR})")

@@ -171,10 +171,18 @@ def test_each_public_name_has_one_home():
     assert not twice, f"names in two subpackages' __all__: {twice}"
 
 
+#: Outside code that imports a private module on purpose: {file: private modules it may import}.
+PRIVATE_ON_PURPOSE = {
+    # measures variants of the least-squares fit's own stages (swaps _stage and _one_start)
+    "benchmarks/bench_least_squares.py": {"walkfit.fitting._least_squares"},
+}
+
+
 def test_outside_code_imports_only_public_names():
-    """The app, its helpers, the notebooks and the scripts use the public faces, not private modules."""
+    """The app, its helpers, the notebooks, the scripts and the benchmarks use the public faces,
+    not private modules (but for :data:`PRIVATE_ON_PURPOSE`)."""
     faces = public_faces()
-    sources = [p for d in ("ui", "app_pages", "scripts") for p in (ROOT / d).rglob("*.py")]
+    sources = [p for d in ("ui", "app_pages", "scripts", "benchmarks") for p in (ROOT / d).rglob("*.py")]
     sources.append(ROOT / "app.py")
     texts = [(p, p.read_text(encoding="utf-8")) for p in sources]
     for notebook in sorted((ROOT / "notebooks").rglob("*.ipynb")):
@@ -184,17 +192,34 @@ def test_outside_code_imports_only_public_names():
                                           if not line.lstrip().startswith(("%", "!")))))
     wrong = []
     for path, text in texts:
+        allowed = PRIVATE_ON_PURPOSE.get(path.relative_to(ROOT).as_posix(), set())
         for node in ast.walk(ast.parse(text)):
             if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "walkfit":
                 for alias in node.names:
+                    if f"{node.module}.{alias.name}" in allowed:
+                        continue
                     if node.module not in faces or alias.name not in faces[node.module]:
                         wrong.append(f"{path.relative_to(ROOT)}:{node.lineno}: "
                                      f"from {node.module} import {alias.name}")
             elif isinstance(node, ast.Import):
                 for alias in node.names:
-                    if alias.name.startswith("walkfit.") and alias.name not in faces:
+                    if alias.name.startswith("walkfit.") and alias.name not in faces \
+                            and alias.name not in allowed:
                         wrong.append(f"{path.relative_to(ROOT)}:{node.lineno}: import {alias.name}")
     assert not wrong, "private imports outside the library:\n" + "\n".join(wrong)
+
+
+def test_scripts_and_benchmarks_do_not_edit_the_import_path():
+    """walkfit is installed (editable); a script finds it without ``sys.path`` edits or loading
+    files by path (``importlib.util.spec_from_file_location``)."""
+    edits = []
+    for path in sorted(p for d in ("scripts", "benchmarks") for p in (ROOT / d).rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Attribute) and node.attr == "path"
+                    and isinstance(node.value, ast.Name) and node.value.id == "sys") or \
+                    (isinstance(node, ast.Attribute) and node.attr == "spec_from_file_location"):
+                edits.append(f"{path.relative_to(ROOT)}:{node.lineno}")
+    assert not edits, "import path edits:\n" + "\n".join(edits)
 
 
 # ---- function size ------------------------------------------------------------------------------

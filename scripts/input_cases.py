@@ -25,7 +25,10 @@ CMU = SHARED_CLIP_FOLDER
 BOM = b"\xef\xbb\xbf"
 
 
-def _set_channel(lines, frame, column, value):
+def set_channel(lines, frame, column, value):
+    """The lines of a BVH file with one channel value of one motion frame replaced (a copy):
+    ``column`` of the ``frame``-th line after ``MOTION``'s ``Frames`` and ``Frame Time`` lines.
+    ``tests/test_inputs.py`` builds its cases with it too."""
     lines = list(lines)
     k = lines.index("MOTION") + 3 + frame
     parts = lines[k].split()
@@ -49,7 +52,7 @@ def build(folder: Path) -> list[tuple[str, list[str]]]:
     frames = int(lines[lines.index("MOTION") + 1].split()[1])
     high = list(lines)
     for frame in range(frames):
-        high = _set_channel(high, frame, 1, "1e300")
+        high = set_channel(high, frame, 1, "1e300")
     offset = list(lines)
     k = next(i for i, s in enumerate(offset) if "OFFSET" in s and i > 5)
     offset[k] = "OFFSET 0 1e308 0"
@@ -58,11 +61,11 @@ def build(folder: Path) -> list[tuple[str, list[str]]]:
     fit = ["fit", "synthetic", "--iterations", "200"]
     return [
         ("rotation channel spiked to 1e30",
-         ["inspect", write("spike_1e30.bvh", _set_channel(lines, 100, 10, "1e30"))]),
+         ["inspect", write("spike_1e30.bvh", set_channel(lines, 100, 10, "1e30"))]),
         ("rotation channel spiked to 1e8",
-         ["inspect", write("spike_1e8.bvh", _set_channel(lines, 100, 10, "1e8"))]),
+         ["inspect", write("spike_1e8.bvh", set_channel(lines, 100, 10, "1e8"))]),
         ("root height spiked to 1e8 on one frame",
-         ["inspect", write("root_spike_1e8.bvh", _set_channel(lines, 100, 1, "1e8"))]),
+         ["inspect", write("root_spike_1e8.bvh", set_channel(lines, 100, 1, "1e8"))]),
         ("OFFSET 1e308", ["inspect", write("offset_1e308.bvh", offset)]),
         ("root height 1e300 on every frame", ["inspect", write("root_1e300.bvh", high)]),
         ("ASF :units length 0.0045",

@@ -9,6 +9,7 @@ import pytest
 
 from conftest import clip_files
 from test_mocap_clips import available
+from test_result_scripts import script
 from walkfit.errors import ImplausibleClipError, MocapFormatError, SkeletonMismatchWarning, WalkfitError
 from walkfit.mocap import (
     HUMAN_RANGES,
@@ -146,14 +147,8 @@ def _write(tmp_path, name, lines):
     return path
 
 
-def _set_channel(lines, frame, column, value):
-    """The lines with one channel value of one motion frame replaced."""
-    lines = list(lines)
-    k = lines.index("MOTION") + 3 + frame
-    parts = lines[k].split()
-    parts[column] = value
-    lines[k] = " ".join(parts)
-    return lines
+#: One motion channel of a BVH file's lines replaced (scripts/input_cases.py's cases do the same).
+_set_channel = script("input_cases").set_channel
 
 
 #: Every walk of the tests' CMU folder (conftest.clip_files).

@@ -195,9 +195,10 @@ def test_the_pelvis_sway_moves_the_root_sideways_while_the_feet_keep_their_track
             np.testing.assert_allclose(lengths, length, atol=1e-12)
 
 
-def test_the_elbow_flexion_has_its_rest_at_the_rearmost_and_its_gain_per_degree():
-    rest, gain = 25.0, 0.3
-    c = cycle_of(elbow_rest=rest, elbow_gain=gain)
+def test_the_elbow_flexion_adds_its_offsets_to_the_papers_rest_and_gain():
+    rest_offset, gain_offset = 10.0, -0.2
+    rest, gain = model.ELBOW_REST_DEG + rest_offset, model.ELBOW_GAIN + gain_offset     # 25, 0.3
+    c = cycle_of(elbow_rest_offset=rest_offset, elbow_gain_offset=gain_offset)
     p = c.positions
     upper = upper_arm_angle(p, "l")
     flexion = sagittal_angle(p[:, J["l_wrist"]] - p[:, J["l_elbow"]]) - upper

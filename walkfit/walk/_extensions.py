@@ -19,7 +19,8 @@ extension              rule (``docs/WALK_GENERATOR.md``, "Extensions")
                        centre, than the right
 ``pelvis_sway``        the root sways sideways over the stance foot, once a cycle; the feet stay
                        on their tracks (the legs tilt)
-``elbow_flexion``      the elbow's flexion at the arm's rearmost and its gain per degree of swing
+``elbow_flexion``      more or less elbow flexion at the arm's rearmost and per degree of swing
+                       than the paper's rule
 ``torso_sway``         the torso pitches twice a cycle and rolls once a cycle about the root
 =====================  =============================================================================
 
@@ -38,7 +39,7 @@ import numpy as np
 
 from walkfit.errors import InputError, InputTypeError
 from walkfit.walk._attributes import NEIGHBOUR_STEPS, VECTOR_NAMES, bounds, default_attributes
-from walkfit.walk._walk_model import ELBOW_GAIN, ELBOW_REST_DEG, NEUTRAL, Extensions
+from walkfit.walk._walk_model import NEUTRAL, Extensions
 
 # ---------------------------------------------------------------------------------------------
 # The components and the extensions
@@ -140,14 +141,14 @@ EXTENSIONS: tuple = (
                Component("pelvis_sway_sin", "Sway a quarter cycle on", "m", 0.0, -0.1, 0.1, 0.005,
                          "b: the root's sideways offset a quarter cycle after K1."))),
     Extension("elbow_flexion", "Elbow flexion",
-              "The elbow's flexion at the arm's rearmost and its rise per degree the arm is ahead "
-              "of it, searched instead of the paper's fixed 15 degrees and 0.5.",
-              (Component("elbow_rest", "Elbow at the rearmost", "deg", ELBOW_REST_DEG, -30.0, 90.0, 3.0,
-                         "Elbow flexion with the upper arm at its rearmost (ELBOW_REST_DEG in the "
-                         "paper's walk)."),
-               Component("elbow_gain", "Elbow gain", "", ELBOW_GAIN, -1.0, 2.0, 0.05,
-                         "Extra flexion per degree the upper arm is ahead of its rearmost "
-                         "(ELBOW_GAIN in the paper's walk)."))),
+              "More or less elbow flexion at the arm's rearmost and rise per degree the arm is "
+              "ahead of it than the paper's 15 degrees and 0.5 (ELBOW_REST_DEG, ELBOW_GAIN).",
+              (Component("elbow_rest_offset", "Elbow at the rearmost, added", "deg", 0.0, -45.0, 75.0,
+                         3.0, "Elbow flexion with the upper arm at its rearmost, added to the "
+                         "paper's ELBOW_REST_DEG (15 degrees)."),
+               Component("elbow_gain_offset", "Elbow gain, added", "", 0.0, -1.5, 1.5, 0.05,
+                         "Flexion per degree the upper arm is ahead of its rearmost, added to the "
+                         "paper's ELBOW_GAIN (0.5)."))),
     Extension("torso_sway", "Torso sway",
               "The torso pitches twice a cycle and rolls once a cycle about the root: "
               "pitch(f) = a cos(4 pi f / F) + b sin(4 pi f / F), "

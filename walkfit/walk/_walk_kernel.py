@@ -901,8 +901,9 @@ def extended_arm_angles(constants: VectorConstants, table: FrameTable):
     centre = ARM_CENTRE_DEG + 0.5 * side * ext[EXT["arm_centre_difference"]]                # degrees
     arm_sign = np.where(forward, 1.0, -1.0) * np.array([1.0, -1.0])[:, None, None]
     upper = arm_sign * (swing * (progress - 0.5)) + centre * _DEG
-    gain = ext[EXT["elbow_gain"]]
-    forearm = (1.0 + gain) * upper + ((ext[EXT["elbow_rest"]] - gain * centre) * _DEG + 0.5 * gain * swing)
+    gain = ELBOW_GAIN + ext[EXT["elbow_gain_offset"]]          # the paper's, plus the extension's
+    rest = ELBOW_REST_DEG + ext[EXT["elbow_rest_offset"]]
+    forearm = (1.0 + gain) * upper + ((rest - gain * centre) * _DEG + 0.5 * gain * swing)
     return upper, forearm
 
 

@@ -104,8 +104,9 @@ class Extensions:
         The left arm's swing range and centre minus the right's, degrees (:func:`arm_swing`).
     pelvis_sway_cos, pelvis_sway_sin : float
         The root's sideways sway, metres (:func:`pelvis_sway`).
-    elbow_rest, elbow_gain : float
-        The elbow rule's flexion at the rearmost (degrees) and gain (:func:`forearm_angle`).
+    elbow_rest_offset, elbow_gain_offset : float
+        Added to the paper's elbow rule: degrees of flexion at the rearmost on top of
+        :data:`ELBOW_REST_DEG`, and gain on top of :data:`ELBOW_GAIN` (:func:`forearm_angle`).
     torso_pitch_cos, torso_pitch_sin, torso_roll_cos, torso_roll_sin : float
         The torso's pitch and roll waves, degrees (:func:`torso_angles`).
 
@@ -125,8 +126,8 @@ class Extensions:
     arm_centre_difference: float = 0.0
     pelvis_sway_cos: float = 0.0
     pelvis_sway_sin: float = 0.0
-    elbow_rest: float = ELBOW_REST_DEG
-    elbow_gain: float = ELBOW_GAIN
+    elbow_rest_offset: float = 0.0
+    elbow_gain_offset: float = 0.0
     torso_pitch_cos: float = 0.0
     torso_pitch_sin: float = 0.0
     torso_roll_cos: float = 0.0
@@ -872,10 +873,11 @@ def upper_arm_angles(phase: FramePhase, attributes: WalkAttributes,
 def forearm_angle(upper_arm: float, swing: tuple, extensions: Extensions = NEUTRAL) -> float:
     """The elbow rule: the forearm's angle, flexed forward of the upper arm's (rad).
 
-    Flexion ``ELBOW_REST_DEG + ELBOW_GAIN * (upper-arm angle - (c - A/2))``: 15 degrees at the
-    rearmost, 0.5 degree more per degree the arm is ahead of it (the elbow flexion extension
-    searches the 15 and the 0.5). ``WALK_GENERATOR.md``, "Elbow flexion rule". The wrist
-    continues the forearm.
+    The paper's walk: flexion ``ELBOW_REST_DEG + ELBOW_GAIN * (upper-arm angle - (c - A/2))``,
+    15 degrees at the rearmost, 0.5 degree more per degree the arm is ahead of it
+    (``WALK_GENERATOR.md``, "Elbow flexion rule"). The elbow flexion extension adds to the two:
+    ``extensions.elbow_rest_offset`` degrees at the rearmost and ``extensions.elbow_gain_offset``
+    to the gain (both 0 in the paper's walk). The wrist continues the forearm.
 
     Parameters
     ----------
@@ -892,10 +894,14 @@ def forearm_angle(upper_arm: float, swing: tuple, extensions: Extensions = NEUTR
     >>> rearmost = swing[1] - swing[0] / 2
     >>> round(math.degrees(forearm_angle(rearmost, swing) - rearmost), 6)
     15.0
+    >>> round(math.degrees(forearm_angle(rearmost, swing, Extensions(elbow_rest_offset=5.0)) - rearmost), 6)
+    20.0
     """
     swing_range, centre = swing
     rearmost = centre - swing_range / 2
-    return upper_arm + math.radians(extensions.elbow_rest) + extensions.elbow_gain * (upper_arm - rearmost)
+    flexion_at_rearmost = ELBOW_REST_DEG + extensions.elbow_rest_offset
+    gain = ELBOW_GAIN + extensions.elbow_gain_offset
+    return upper_arm + math.radians(flexion_at_rearmost) + gain * (upper_arm - rearmost)
 
 
 # ----------------------------------------------------------------------------------------------

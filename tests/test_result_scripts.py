@@ -1,4 +1,5 @@
-"""The scripts behind docs/RESULTS.md's findings: scripts/table2_findings.py, scripts/paper_figures.py."""
+"""The scripts behind docs/RESULTS.md's findings: scripts/table2_findings.py, scripts/paper_figures.py,
+scripts/best_known.py and scripts/fit_targets.py (they call the library's multi-start fit and IK gap)."""
 from __future__ import annotations
 
 import importlib.util
@@ -56,3 +57,36 @@ def test_paper_figures_fig12_prints_the_measures_of_each_vector(capsys):
     out = capsys.readouterr().out
     assert "| quantity | unit | mocap | default | fit, walkfit | fit, paper |" in out
     assert "| step length | m |" in out
+
+
+def test_best_known_records_the_multistart_fit_of_each_clip(cmu_dir, tmp_path, capsys):
+    import json
+
+    from walkfit.fitting import WalkObjective, fit_least_squares_multistart
+    from walkfit.mocap import load_clip, locate_clip
+
+    out = tmp_path / "best.json"
+    assert script("best_known").main(["--clips", "07_01", "--starts", "2", "--evaluations", "60",
+                                      "--seed", "4", "--cmu-dir", str(cmu_dir), "--out", str(out)]) == 0
+    entry = json.loads(out.read_text())["clips"]["07_01"]
+    f = WalkObjective(load_clip(locate_clip("07_01", folders=[cmu_dir])))
+    fit = fit_least_squares_multistart(f, f.default_vector(), starts=2, seed=4, max_nfev=60)
+    assert entry["start_objectives"] == [r.fun for r in fit.runs]
+    assert entry["start_seeds"] == list(fit.seeds) and entry["best_start"] == fit.best_start
+    assert entry["best_objective"] == fit.fun == min(entry["start_objectives"])
+    assert f"best {fit.fun:.6g}" in capsys.readouterr().out
+
+
+def test_fit_targets_reports_the_librarys_ik_gap_and_fit(cmu_dir, monkeypatch):
+    from walkfit.fitting import GROUPS, WalkObjective, fit_least_squares_multistart, target_gap
+    from walkfit.mocap import resolve_clip
+
+    monkeypatch.setenv("WALKFIT_MOCAP_DIR", str(cmu_dir))
+    row = script("fit_targets").compare("07_01", starts=2, evaluations=40, seed=0)
+    recorded = resolve_clip("07_01")
+    gaps = target_gap(recorded)
+    for group in GROUPS:
+        assert row[f"{group}: max IK distance (mm)"] == gaps[group]
+    f = WalkObjective(recorded)
+    fit = fit_least_squares_multistart(f, f.default_vector(), starts=2, seed=0, max_nfev=40)
+    assert row["best vs recorded (m²)"] == fit.fun

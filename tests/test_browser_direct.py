@@ -7,8 +7,8 @@ from __future__ import annotations
 import time
 
 import pytest
-
 from browser_app import CHART_3D, heading, wait_idle
+
 from test_browser import (  # noqa: F401  (fixtures)
     ARTIFACTS,
     MEASURES,

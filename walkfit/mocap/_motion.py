@@ -12,13 +12,14 @@ from pathlib import Path
 
 import numpy as np
 
-from walkfit._validation import check_positive
+from walkfit._validation import check_array, check_positive
 from walkfit.errors import InputError, InputTypeError, MocapFormatError
+from walkfit.walk._frames import TimedFrames
 from walkfit.walk._skeleton import Skeleton, forward_kinematics
 
 
 @dataclass(frozen=True, eq=False)
-class Motion:
+class Motion(TimedFrames):
     """A skeletal motion: skeleton, root translation and local joint rotations per frame.
 
     Attributes
@@ -36,6 +37,9 @@ class Motion:
     translations : ndarray of shape (F, J, 3) or None
         Per-frame local offsets for files that animate joint positions (BVH position channels
         on non-root joints). ``None`` (the usual case) means the skeleton's fixed offsets.
+
+    ``n_frames`` (F) and ``duration`` (seconds) are every motion container's
+    (:class:`walkfit.walk._frames.TimedFrames`).
 
     Examples
     --------
@@ -55,37 +59,20 @@ class Motion:
     frame_rate: float
     source: str = ""
     translations: np.ndarray | None = None
+    _frame_array = "root_positions"
 
     def __post_init__(self):
-        root = np.asarray(self.root_positions, dtype=float)
-        rot = np.asarray(self.local_rotations, dtype=float)
-        n_joints = self.skeleton.n_joints
-        if root.ndim != 2 or root.shape[1] != 3:
-            raise InputError(f"root_positions must have shape (F, 3), got {root.shape}")
-        if rot.shape != (root.shape[0], n_joints, 3, 3):
-            raise InputError(
-                f"local_rotations must have shape ({root.shape[0]}, {n_joints}, 3, 3), got {rot.shape}"
-            )
+        root = check_array(self.root_positions, "root_positions", shape=("F", 3), finite=False)
+        n_frames, n_joints = root.shape[0], self.skeleton.n_joints
+        rot = check_array(self.local_rotations, "local_rotations", shape=(n_frames, n_joints, 3, 3),
+                          finite=False)
         object.__setattr__(self, "root_positions", root)
         object.__setattr__(self, "local_rotations", rot)
         object.__setattr__(self, "frame_rate", check_positive(self.frame_rate, "frame_rate"))
         if self.translations is not None:
-            tr = np.asarray(self.translations, dtype=float)
-            if tr.shape != (root.shape[0], n_joints, 3):
-                raise InputError(
-                    f"translations must have shape ({root.shape[0]}, {n_joints}, 3), got {tr.shape}"
-                )
+            tr = check_array(self.translations, "translations", shape=(n_frames, n_joints, 3),
+                             finite=False)
             object.__setattr__(self, "translations", tr)
-
-    @property
-    def n_frames(self) -> int:
-        """Number of frames F."""
-        return self.root_positions.shape[0]
-
-    @property
-    def duration(self) -> float:
-        """``n_frames / frame_rate`` in seconds."""
-        return self.n_frames / self.frame_rate
 
     def positions(self) -> np.ndarray:
         """World joint positions by forward kinematics, shape (F, J, 3), metres."""

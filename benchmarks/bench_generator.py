@@ -17,6 +17,7 @@ cost of one small numpy call at the time, to compare machines.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import statistics
 import time
@@ -37,10 +38,15 @@ if (Path(walkfit.__file__).parent / "walk").is_dir():
         generate_root_relative,
         limb_lengths,
     )
-else:   # a commit before the layered package (benchmarks/compare_commits.py times old commits too)
-    from walkfit.attributes import DEFAULT_PHASE_FRAMES, bounds, default_attributes
-    from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
-    from walkfit.skeleton import default_skeleton, limb_lengths
+else:   # a commit before the layered package (benchmarks/compare_commits.py times old commits
+    # with this script): the same public names, from the modules that held them there
+    _HOMES_BEFORE_THE_LAYERS = {
+        "walkfit.attributes": ("DEFAULT_PHASE_FRAMES", "bounds", "default_attributes"),
+        "walkfit.generator": ("generate_cycle", "generate_positions", "generate_root_relative"),
+        "walkfit.skeleton": ("default_skeleton", "limb_lengths"),
+    }
+    globals().update({name: getattr(importlib.import_module(module), name)
+                      for module, names in _HOMES_BEFORE_THE_LAYERS.items() for name in names})
 
 OBJECTIVE_JOINTS = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist",
                     "l_ankle", "r_ankle", "l_toe", "r_toe"]

@@ -16,8 +16,9 @@ On a shared machine the figures move by 10-30 % with the load: alternating keeps
 under the same conditions, the median of several rounds damps single disturbed runs, and the
 best round of each is the one least disturbed. The load average is printed with every round.
 
-``--instructions`` adds a measure the load does not move: the instructions one call of the
-generator executes (single vector, batch of 1024, full cycle), counted by valgrind's callgrind
+``--instructions`` adds a measure the load does not move: the instructions one call executes
+(of the generator: single vector, batch of 1024, full cycle; of the objective, single and batched,
+and one annealing chain's iteration, as ``walkfit bench`` times them), counted by valgrind's callgrind
 (``apt-get install valgrind``) as the difference between a run of many calls and a run of one,
 for each commit, with a fixed hash seed and one BLAS thread (the same count every run).
 
@@ -74,7 +75,8 @@ def measure(tree: Path, seconds: float) -> dict:
     return figures
 
 
-# One generator call per workload, timed in instructions (the names are bench_generator's figures).
+# One call per workload, timed in instructions: the generator's (the names are bench_generator's
+# figures) and the objective's and one annealing chain's as `python -m walkfit bench` times them.
 _WORKLOAD = """
 import sys
 from pathlib import Path
@@ -83,11 +85,15 @@ import walkfit
 if (Path(walkfit.__file__).parent / "walk").is_dir():
     from walkfit.walk import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
     from walkfit.walk import generate_cycle, generate_positions, generate_root_relative
-    from walkfit.walk import default_skeleton, limb_lengths
+    from walkfit.walk import default_skeleton, limb_lengths, NEIGHBOUR_STEPS
+    from walkfit.mocap import synthetic_reference
 else:   # a commit before the layered package
     from walkfit.attributes import DEFAULT_PHASE_FRAMES as pf, bounds, default_attributes
     from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
     from walkfit.skeleton import default_skeleton, limb_lengths
+    from walkfit.attributes import NEIGHBOUR_STEPS
+    from walkfit.fitting.synthetic import synthetic_reference
+from walkfit.fitting import WalkObjective, anneal
 sk = default_skeleton()
 joints = ["HumanoidRoot", "head_top", "l_elbow", "r_elbow", "l_wrist", "r_wrist", "l_ankle",
           "r_ankle", "l_toe", "r_toe"]
@@ -100,12 +106,23 @@ call = {"single vector, 11 frames": lambda: generate_positions(v, pf, sk, frames
                                                                       joints=joints[1:]),
         "root-relative, batch of 1024": lambda: generate_root_relative(V, pf, sk, frames=frames,
                                                                       joints=joints[1:]),
-        "full cycle with rotations (130 frames)": lambda: generate_cycle(v, pf, sk)}[sys.argv[1]]
-for _ in range(int(sys.argv[2])):
-    call()
+        "full cycle with rotations (130 frames)": lambda: generate_cycle(v, pf, sk)}
+f = WalkObjective(synthetic_reference(seed=0))          # as walkfit bench (cli/_fit.py, measure)
+x0 = f.default_vector()
+cands = x0 + np.random.default_rng(0).uniform(-1, 1, (1024, x0.size)) * NEIGHBOUR_STEPS
+call.update({"objective, single vector": lambda: f(cands[0]),
+             "objective, batch of 1024": lambda: f(cands)})
+n = int(sys.argv[2])
+if sys.argv[1] == "SA iteration, single chain":        # n iterations of one chain
+    anneal(f, x0, iterations=n, local_search=False, seed=0)
+else:
+    for _ in range(n):
+        call[sys.argv[1]]()
 """
 _COUNTED_CALLS = {"single vector, 11 frames": 1000, "root-relative, single vector": 1000,
-                  "root-relative, batch of 1024": 20, "full cycle with rotations (130 frames)": 200}
+                  "root-relative, batch of 1024": 20, "full cycle with rotations (130 frames)": 200,
+                  "objective, single vector": 1000, "objective, batch of 1024": 20,
+                  "SA iteration, single chain": 1000}
 # A fixed hash seed and one BLAS thread (idle BLAS threads spin) make a count the same every run.
 _DETERMINISTIC = {"PYTHONHASHSEED": "0", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 _COLLECTED = re.compile(r"Collected\s*:\s*(\d+)")

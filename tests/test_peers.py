@@ -161,11 +161,10 @@ def test_compare_peers_rejects_bad_arguments_before_loading(kwargs, match):
 
 @pytest.mark.parametrize("name", ["walkfit_sa_paper", "walkfit_sa_mixed"])
 def test_walkfit_annealing_peers_run_with_the_papers_t0_and_c_of_anneal(name, ref, monkeypatch):
-    import walkfit.fitting as fitting
     from walkfit.fitting import DEFAULT_C, DEFAULT_T0
 
-    runs, anneal = [], fitting.anneal
-    monkeypatch.setattr(fitting, "anneal", lambda *a, **k: runs.append(anneal(*a, **k)) or runs[-1])
+    runs, anneal = [], peers.anneal
+    monkeypatch.setattr(peers, "anneal", lambda *a, **k: runs.append(anneal(*a, **k)) or runs[-1])
     run_peer(name, WalkObjective(ref), WalkObjective(ref).default_vector(), budget=200, seed=0)
     assert runs and all((r.settings["t0"], r.settings["c"]) == (DEFAULT_T0, DEFAULT_C) for r in runs)
 

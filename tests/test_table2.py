@@ -312,7 +312,7 @@ def test_neighbour_reaches_every_chain_and_the_calibration(clips, monkeypatch):
         return real_calibrate(*args, **kwargs)
 
     monkeypatch.setattr(table2, "anneal_chains", spy_chains)
-    monkeypatch.setattr(fitting, "calibrate_c", spy_calibrate)
+    monkeypatch.setattr(table2, "calibrate_c", spy_calibrate)
     res = run_table2(clips, seed=7, neighbour="one-attribute", runs=RUNS, iterations=ITER,
                      schedules=("power",), local_search=(True, False), window=WINDOW)
     assert calibrations == ["one-attribute"] * len(clips)

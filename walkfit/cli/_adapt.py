@@ -25,10 +25,24 @@ import sys
 import pandas as pd
 
 from walkfit.cli._arguments import number
+from walkfit.directing._adaptation import (
+    CADENCE_RANGE,
+    DEFAULT_RULE,
+    SPEED_RANGE,
+    STEP_RANGE,
+    WalkRequest,
+    adapt_walk,
+    performer_of,
+    walk_gait,
+)
+from walkfit.directing._many_steps import directed_walk
+from walkfit.errors import InputError, WalkfitError
+from walkfit.experiments._adaptation import REQUESTS, SPEED_CLIPS, compare_pair, fit_walk, leave_one_out_rules
+from walkfit.mocap import save_bvh
+from walkfit.mocap._clips import resolve_clip
 
 
 def _request(args, target_gait):
-    from walkfit.directing._adaptation import WalkRequest
 
     speed = args.speed if args.speed is not None else target_gait.speed
     return WalkRequest(speed, step_length=args.step_length, cadence=args.cadence)
@@ -38,10 +52,6 @@ def _leave_out_rule(source, target):
     """The rule measured without the source's performer, when it is one of the speed clips'
     (the table's rule for the request of speed alone) and those clips are at hand in the clip
     folders (nothing is downloaded for it); else the default rule, saying why."""
-    from walkfit.directing._adaptation import DEFAULT_RULE, performer_of
-    from walkfit.errors import WalkfitError
-    from walkfit.experiments._adaptation import SPEED_CLIPS, leave_one_out_rules
-    from walkfit.mocap._clips import resolve_clip
 
     performer = performer_of(source.name)
     if performer not in {performer_of(c) for c in SPEED_CLIPS}:
@@ -99,9 +109,6 @@ def _print_pair(pair, rule_text) -> None:
 
 def _adapt(args) -> int:
     from walkfit.cli._fit import load_target
-    from walkfit.directing._adaptation import DEFAULT_RULE, adapt_walk, walk_gait
-    from walkfit.errors import InputError
-    from walkfit.experiments._adaptation import REQUESTS, compare_pair, fit_walk
 
     if args.speed is None and args.to is None:
         raise InputError("adapt: give --speed V (m/s), or --to TARGET to take the target's speed")
@@ -133,8 +140,6 @@ def _adapt(args) -> int:
         report["target"] = target.name
         report["comparisons"] = [dict(pair.as_dict(), rule=rule_text) for pair, rule_text in pairs]
     if args.save_bvh:
-        from walkfit.directing._many_steps import directed_walk
-        from walkfit.mocap import save_bvh
 
         save_bvh(directed_walk(adapted, cycles=args.cycles), args.save_bvh)
         report["bvh"] = {"path": str(args.save_bvh), "cycles": args.cycles}
@@ -153,7 +158,6 @@ def _adapt(args) -> int:
 def register(subparsers) -> None:
     """Add the ``adapt`` subcommand."""
     from walkfit.cli._fit import parse_model
-    from walkfit.directing._adaptation import CADENCE_RANGE, SPEED_RANGE, STEP_RANGE
 
     p = subparsers.add_parser(
         "adapt", help="direct a fitted walk to a new speed and stride",

@@ -29,6 +29,24 @@ from pathlib import Path
 from walkfit._progress import TerminalProgress
 from walkfit.cli._arguments import number
 from walkfit.errors import InputError
+from walkfit.experiments._figure_runs import t0_c_grid
+from walkfit.experiments._peers import PEERS, available_peers, compare_peers, summarise_peers
+from walkfit.experiments._race import RaceResult, replace_methods, run_race
+from walkfit.experiments._stored import write_results
+from walkfit.experiments._table2 import (
+    PAPER_TABLE2_SCHEDULES,
+    beside_paper,
+    make_objective,
+    markdown_table,
+    resolve_references,
+    run_table2,
+)
+from walkfit.fitting import WalkObjective
+from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
+from walkfit.fitting._objective import REACH_MODES
+from walkfit.fitting._schedules import SCHEDULES
+from walkfit.mocap._destinations import check_destination, write_atomic
+from walkfit.plotting import write_race_figures
 
 __all__ = ["register", "run_table2_command", "run_compare_command", "run_race_command",
            "run_t0c_command", "t0c_pivot"]
@@ -41,7 +59,6 @@ _c_value = number(float, above=0, keywords=("auto",))
 
 
 def _add_common(p):
-    from walkfit.fitting._objective import REACH_MODES
 
     p.add_argument("--clips", nargs="+", metavar="CLIP",
                    help="clip names, files, folders or synthetic[:K] "
@@ -63,10 +80,6 @@ def _add_common(p):
 
 def register(subparsers) -> None:
     """Add the ``table2`` and ``compare`` subcommands."""
-    from walkfit.experiments._peers import PEERS
-    from walkfit.experiments._table2 import PAPER_TABLE2_SCHEDULES
-    from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
-    from walkfit.fitting._schedules import SCHEDULES
 
     p = subparsers.add_parser(
         "table2", help="reproduce the paper's Table 2",
@@ -122,7 +135,6 @@ def register(subparsers) -> None:
 
 
 def _register_t0c(subparsers, schedules, neighbours) -> None:
-    from walkfit.fitting._objective import REACH_MODES
 
     g = subparsers.add_parser(
         "t0c", help="the T0 x C grid of the paper's Fig. 11",
@@ -200,7 +212,6 @@ def _register_race(subparsers, peers) -> None:
 
 
 def _write(args, table, markdown_text, runs):
-    from walkfit.mocap._destinations import write_atomic
 
     if args.csv:
         write_atomic(args.csv, table.to_csv(index=False), "--csv")
@@ -212,7 +223,6 @@ def _write(args, table, markdown_text, runs):
 
 def objective_factory(args):
     """The objective of ``--reach`` (a picklable factory ``reference -> WalkObjective``)."""
-    from walkfit.fitting import WalkObjective
 
     return functools.partial(WalkObjective, reach=args.reach)
 
@@ -221,7 +231,6 @@ def check_output_files(args) -> None:
     """The file options a command writes after its runs (``--csv``, ``--markdown``,
     ``--runs-csv``, ``--beside-paper``), checked before the runs
     (:func:`walkfit.mocap._destinations.check_destination`), so no result is lost to a bad path."""
-    from walkfit.mocap._destinations import check_destination
 
     for option in ("csv", "markdown", "runs_csv", "beside_paper"):
         path = getattr(args, option, None)
@@ -231,7 +240,6 @@ def check_output_files(args) -> None:
 
 def run_table2_command(args) -> int:
     """``walkfit table2``."""
-    from walkfit.experiments._table2 import run_table2
 
     check_output_files(args)
 
@@ -255,8 +263,6 @@ def run_table2_command(args) -> int:
         result.write(args.out, **_record(args))
     print(text)
     if args.beside_paper:
-        from walkfit.experiments._table2 import beside_paper, markdown_table
-        from walkfit.mocap._destinations import write_atomic
 
         side = markdown_table(beside_paper(result.table))
         write_atomic(args.beside_paper, side + "\n", "--beside-paper")
@@ -274,8 +280,6 @@ def run_table2_command(args) -> int:
 
 def run_compare_command(args) -> int:
     """``walkfit compare``."""
-    from walkfit.experiments._peers import compare_peers, summarise_peers
-    from walkfit.experiments._table2 import markdown_table
 
     check_output_files(args)
     start = time.perf_counter()
@@ -292,14 +296,12 @@ def run_compare_command(args) -> int:
     text = markdown_table(table)
     _write(args, table, text, runs)
     if args.out:
-        from walkfit.experiments._stored import write_results
 
         write_results(args.out, {"table.csv": table, "runs.csv": runs}, "compare.json",
                       {"settings": {"budget": args.budget, "seeds": args.seeds, "seed": args.seed,
                                     "clips": sorted(runs["clip"].unique().tolist())},
                        "wall_seconds": round(time.perf_counter() - start, 1), **_record(args)})
     print(text)
-    from walkfit.experiments._peers import available_peers
 
     if "cma_es" not in available_peers():
         print("\nnote: cma_es left out: the optional package 'cma' is not installed")
@@ -309,7 +311,6 @@ def run_compare_command(args) -> int:
 
 def _race_result(args):
     """The race: run now, or (``--tables-only``) the one stored in ``--out``."""
-    from walkfit.experiments._race import RaceResult, replace_methods, run_race
 
     if args.tables_only:
         return RaceResult.read(args.out)
@@ -341,8 +342,6 @@ def run_race_command(args) -> int:
         walkfit_against_peers,
         write_race_tables,
     )
-    from walkfit.experiments._table2 import markdown_table
-    from walkfit.plotting import write_race_figures
 
     start = time.perf_counter()
     try:
@@ -380,8 +379,6 @@ def run_t0c_command(args) -> int:
     """``walkfit t0c``."""
     import pandas as pd
 
-    from walkfit.experiments._figure_runs import t0_c_grid
-    from walkfit.experiments._table2 import make_objective, markdown_table, resolve_references
 
     start = time.perf_counter()
     try:
@@ -406,7 +403,6 @@ def run_t0c_command(args) -> int:
           f"(start {float(objective(x0[None, :])[0]):.4g}):\n" + markdown_table(table))
     wall = time.perf_counter() - start
     if args.out:
-        from walkfit.experiments._stored import write_results
 
         write_results(args.out, {"grid.csv": grid}, "t0c.json",
                       {"settings": {k: getattr(args, k) for k in

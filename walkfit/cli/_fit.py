@@ -25,10 +25,21 @@ import time
 import numpy as np
 import pandas as pd
 
+from walkfit._progress import TerminalProgress
 from walkfit._validation import check_integer, check_scalar
 from walkfit.cli._arguments import number
-from walkfit.errors import OutputError
+from walkfit.errors import InputError, OutputError
+from walkfit.fitting import WalkObjective, anneal, calibrate_c, fit_least_squares
+from walkfit.fitting._least_squares import DEFAULT_MAX_NFEV, MAX_NFEV
+from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
+from walkfit.fitting._objective import REACH_MODES
+from walkfit.fitting._schedules import SCHEDULES
+from walkfit.mocap import save_bvh, synthetic_reference
+from walkfit.mocap._clips import resolve_clip
 from walkfit.mocap._destinations import check_destination
+from walkfit.walk._attributes import NEIGHBOUR_STEPS
+from walkfit.walk._extensions import EXTENSIONS, ModelSpec
+from walkfit.walk._generator import generate_cycle
 
 #: Bounds of ``bench``: a measurement of at most 10 minutes (there are three), a batch whose
 #: evaluation peaks near 0.2 GB (65,536 vectors: docs/INPUTS.md).
@@ -58,7 +69,6 @@ def load_target(spec: str, *, noise: float = 0.0, sway: float = 0.0, quiet: bool
     walkfit.errors.WalkfitError
         A name that names nothing, an unreadable clip, a failed download.
     """
-    from walkfit.mocap._clips import resolve_clip
 
     return resolve_clip(spec, noise=noise, sway=sway, download=True,
                         progress=None if quiet else _download_notice(spec))
@@ -88,7 +98,6 @@ def _progress_callback(progress, total, every):
 
 def _search(args, objective, x0, callback):
     """The fit the arguments ask for: (result, C or None)."""
-    from walkfit.fitting import anneal, calibrate_c, fit_least_squares
 
     if args.method == "least-squares":
         return fit_least_squares(objective, x0, max_nfev=args.max_nfev, seed=args.seed,
@@ -105,7 +114,6 @@ def _search(args, objective, x0, callback):
 
 def _run_fit(args, objective, x0):
     """Run the search with a progress bar on a terminal (unless ``--quiet``): result, C, wall."""
-    from walkfit._progress import TerminalProgress
 
     shown = not args.quiet and hasattr(sys.stderr, "isatty") and sys.stderr.isatty()
     with TerminalProgress("fit", unit="it", quiet=not shown) as progress:
@@ -227,8 +235,6 @@ def model_description(extensions) -> str:
 
 def parse_model(text: str):
     """``--model``'s argparse type: ``'paper'``, ``'all'`` or ``NAME[,NAME...]`` as a ModelSpec."""
-    from walkfit.errors import InputError
-    from walkfit.walk._extensions import ModelSpec
 
     if text == "paper":
         return ModelSpec()
@@ -240,7 +246,6 @@ def parse_model(text: str):
 
 
 def _fit(args) -> int:
-    from walkfit.fitting import WalkObjective
 
     if args.save_bvh:
         check_destination(args.save_bvh, "--save-bvh")
@@ -253,8 +258,6 @@ def _fit(args) -> int:
     result, c, wall = _run_fit(args, objective, x0)
     unwritten = None
     if args.save_bvh:
-        from walkfit.mocap import save_bvh
-        from walkfit.walk._generator import generate_cycle
 
         cycle = generate_cycle(objective.model.full_vector(result.x), ref.phase_frames,
                                ref.skeleton, frame_rate=ref.frame_rate)
@@ -295,8 +298,6 @@ def measure(seconds: float = 1.0, batch: int = 1024, seed: int = 0) -> dict:
         ``single_evals_per_s``, ``batched_evals_per_s``, ``sa_iterations_per_s``, ``batch``,
         ``sampled_frames``.
     """
-    from walkfit.fitting import WalkObjective, anneal
-    from walkfit.mocap import synthetic_reference
 
     seconds = check_scalar(seconds, "seconds", min_val=0, max_val=MAX_BENCH_SECONDS,
                            include_boundaries="right", unit="s")
@@ -305,7 +306,6 @@ def measure(seconds: float = 1.0, batch: int = 1024, seed: int = 0) -> dict:
     f = WalkObjective(ref)
     rng = np.random.default_rng(seed)
     x0 = f.default_vector()
-    from walkfit.walk._attributes import NEIGHBOUR_STEPS
 
     cands = x0 + rng.uniform(-1, 1, (batch, x0.size)) * NEIGHBOUR_STEPS
 
@@ -365,9 +365,6 @@ def register(subparsers) -> None:
 
 def _add_fit_parser(subparsers) -> None:
     """The ``fit`` subcommand: the target, the method, the model, the search, the outputs."""
-    from walkfit.fitting._least_squares import DEFAULT_MAX_NFEV, MAX_NFEV
-    from walkfit.fitting._objective import REACH_MODES
-    from walkfit.walk._extensions import EXTENSIONS
 
     p = subparsers.add_parser(
         "fit", help="fit the procedural walk to a clip or a synthetic walk",
@@ -419,8 +416,6 @@ def _add_annealing_arguments(p) -> None:
         DEFAULT_T0,
         MAX_ITERATIONS,
     )
-    from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, NEIGHBOURS
-    from walkfit.fitting._schedules import SCHEDULES
 
     p.add_argument("--schedule", choices=SCHEDULES, default=DEFAULT_SCHEDULE,
                    help=f"cooling schedule (default {DEFAULT_SCHEDULE})")

@@ -13,6 +13,10 @@ import argparse
 import json
 
 from walkfit.errors import InputError
+from walkfit.mocap._bvh import load_bvh, reference_frame_count
+from walkfit.mocap._clips import locate_clip
+from walkfit.mocap._keyframes import measure_gait
+from walkfit.mocap._loading import clip_gait, load_motion
 
 
 def register(subparsers) -> None:
@@ -72,10 +76,6 @@ def inspect_clip(clip, asf=None, overrides=None, cycle=None) -> dict:
     WalkfitError
         A name that names no clip (or a synthetic walk), a reader's or the gait detection's error.
     """
-    from walkfit.mocap._bvh import load_bvh, reference_frame_count
-    from walkfit.mocap._clips import locate_clip
-    from walkfit.mocap._keyframes import measure_gait
-    from walkfit.mocap._loading import clip_gait, load_motion
 
     location = locate_clip(clip, asf=asf, download=True)
     if location.path is None:

@@ -10,6 +10,7 @@ be fetched (offline) it prints nothing on stdout, says why on stderr and exits w
 from __future__ import annotations
 
 from walkfit._progress import TerminalProgress
+from walkfit.mocap import _samples as samples
 
 __all__ = ["register", "run_samples_command"]
 
@@ -32,7 +33,6 @@ def register(subparsers) -> None:
 
 def run_samples_command(args) -> int:
     """``walkfit samples``."""
-    from walkfit.mocap import _samples as samples
 
     if args.list:
         for file in samples.SAMPLE_FILES:

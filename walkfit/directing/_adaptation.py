@@ -51,6 +51,7 @@ import pandas as pd
 
 from walkfit._validation import check_array, check_bool, check_instance, check_integer, check_scalar
 from walkfit.errors import InputError
+from walkfit.fitting import fit_least_squares
 from walkfit.fitting._objective import DEFAULT_WEIGHTS, GROUP_JOINTS, GROUPS, WalkObjective
 from walkfit.mocap._reference import ReferenceWalk
 from walkfit.walk._attributes import PhaseFrames
@@ -443,7 +444,6 @@ def _reachable(vector, model, phase_frames, skeleton, frame_rate, evaluations):
     :data:`REPAIR_SAMPLING_PERIOD` frames, from the vector: the reachable walk closest in joint
     positions.
     """
-    from walkfit.fitting import fit_least_squares
 
     full = model.full_vector(vector)
     positions, bad = generate_positions(full, phase_frames, skeleton)

@@ -47,6 +47,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from walkfit._validation import check_array, check_bool, check_instance, check_integer
+from walkfit.mocap._cmu import WALKING_TRIALS
 from walkfit.walk._attributes import WalkAttributes
 from walkfit.walk._generator import WalkCycle, _cycle_input, generate_cycle
 from walkfit.walk._skeleton import LOA1_JOINTS, LimbLengths, default_skeleton, limb_lengths
@@ -460,7 +461,6 @@ def performer_recordings(name: str) -> tuple:
     ()
     """
     from walkfit.directing._adaptation import performer_of
-    from walkfit.mocap._cmu import WALKING_TRIALS
 
     performer = performer_of(name)
     return tuple(trial for trial in WALKING_TRIALS if performer_of(trial) == performer)

@@ -45,6 +45,7 @@ from walkfit.directing._adaptation import (
     walk_gait,
 )
 from walkfit.fitting import WalkObjective, fit_least_squares
+from walkfit.fitting._diagnosis import diagnose
 from walkfit.mocap._reference import ReferenceWalk
 from walkfit.walk._attributes import DEFAULT_PHASE_FRAMES
 from walkfit.walk._extensions import KEPT_EXTENSIONS, PAPER_MODEL, ModelSpec
@@ -339,7 +340,6 @@ def style_diagnosis(pair: PairComparison, target: ReferenceWalk) -> pd.DataFrame
     """
     from dataclasses import replace
 
-    from walkfit.fitting._diagnosis import diagnose
 
     check_instance(pair, "pair", PairComparison)
     ad = pair.adapted

@@ -33,10 +33,13 @@ from walkfit._validation import (
 )
 from walkfit.errors import InputError, InputTypeError
 from walkfit.experiments._table2 import annealing_options, derive_seed
+from walkfit.fitting import anneal, anneal_chains
 from walkfit.fitting._annealing import DEFAULT_ITERATIONS, DEFAULT_SCHEDULE
 from walkfit.fitting._convergence import DEFAULT_WINDOW
 from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, check_neighbour
 from walkfit.fitting._schedules import SCHEDULES
+from walkfit.walk._generator import generate_cycle
+from walkfit.walk._measures import measure_key_frames
 
 __all__ = ["FigureRunSettings", "iteration_count_runs", "c_runs", "local_search_runs", "t0_c_grid",
            "failing_pair", "fitted_walk_measures"]
@@ -115,7 +118,6 @@ def _settings_of(runner: str, varied: tuple, settings, options) -> FigureRunSett
 
 def _anneal_run(objective, x0, settings: FigureRunSettings, seed, **varied):
     """One annealing run of a figure: ``settings`` with the runner's ``varied`` values."""
-    from walkfit.fitting import anneal
 
     fields = {"schedule": settings.schedule, "iterations": settings.iterations,
               "local_search": settings.local_search}
@@ -246,7 +248,6 @@ def t0_c_grid(objective, x0, t0s, cs, *, seed=0, progress=None,
         iterations_to_converge, converged_value``.
     """
     from walkfit.experiments._table2 import convergence_point
-    from walkfit.fitting import anneal_chains
 
     settings = _settings_of("t0_c_grid", ("t0", "c"), settings, options)
     for name, values in (("t0s", t0s), ("cs", cs)):
@@ -300,7 +301,6 @@ def failing_pair(grid: pd.DataFrame) -> tuple[float, float]:
 
 def _cycle_of(reference, x):
     """The procedural gait cycle of ``x`` on the reference's skeleton and phase frames."""
-    from walkfit.walk._generator import generate_cycle
 
     return generate_cycle(np.asarray(x, dtype=float), reference.phase_frames, reference.skeleton,
                           frame_rate=reference.frame_rate)
@@ -335,7 +335,6 @@ def fitted_walk_measures(objective, vectors) -> pd.DataFrame:
     >>> bool(t.loc[t['quantity'] == 'RMS error: all', 'hidden'].item() < 1e-6)
     True
     """
-    from walkfit.walk._measures import measure_key_frames
 
     reference = objective.reference
     vectors = {label: np.asarray(x, dtype=float) for label, x in vectors.items()}

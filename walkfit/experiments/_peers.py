@@ -67,6 +67,8 @@ from walkfit._validation import (
     with_options,
 )
 from walkfit.errors import InputError
+from walkfit.fitting import anneal, fit_least_squares
+from walkfit.fitting._annealing import local_search
 from walkfit.fitting._evaluation import BestFeasible, check_in_box
 
 __all__ = [
@@ -312,14 +314,11 @@ class PeerResult:
 
 
 def _run_walkfit_least_squares(f, x0, budget, seed):
-    from walkfit.fitting import fit_least_squares
 
     return fit_least_squares(f, x0, max_nfev=budget, seed=seed).message
 
 
 def _run_walkfit_sa(f, x0, budget, seed, neighbour):
-    from walkfit.fitting import anneal
-    from walkfit.fitting._annealing import local_search
 
     check_integer(budget, "budget", min_val=4)   # the start, a climb's test and two SA iterations
     climbed = local_search(f, x0, iterations=max(budget // 2, 1))

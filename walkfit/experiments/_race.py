@@ -37,6 +37,8 @@ from walkfit._validation import check_integer, check_option, set_fields, with_op
 from walkfit.errors import InputError
 from walkfit.experiments._peers import BUDGET_AWARE, available_peers, run_peer
 from walkfit.experiments._stored import git_commit
+from walkfit.mocap._clips import default_clip_folders
+from walkfit.mocap._cmu import list_local_clips
 
 __all__ = ["RACE_BUDGETS", "TARGETS", "RaceResult", "RaceSettings", "walking_clips", "run_race",
            "replace_methods", "method_sittings", "anytime_curves", "time_curves", "time_to_target",
@@ -78,8 +80,6 @@ def walking_clips(clip_dir=None) -> list[str]:
     list of str
         Clip names, sorted (one per trial: the BVH where a trial has both).
     """
-    from walkfit.mocap._clips import default_clip_folders
-    from walkfit.mocap._cmu import list_local_clips
 
     folder = clip_dir
     if folder is None:

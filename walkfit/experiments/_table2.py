@@ -40,12 +40,16 @@ from walkfit._validation import (
 )
 from walkfit.errors import InputError
 from walkfit.experiments._distributed import run_tasks, validate_jobs
-from walkfit.fitting._annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_T0, anneal_chains
+from walkfit.fitting import WalkObjective, calibrate_c, convergence
+from walkfit.fitting._annealing import DEFAULT_C, DEFAULT_ITERATIONS, DEFAULT_T0, anneal_chains, local_search
 from walkfit.fitting._calibration import DEFAULT_TARGET_ACCEPTANCE, check_target_acceptance
 from walkfit.fitting._convergence import DEFAULT_WINDOW
 from walkfit.fitting._neighbours import DEFAULT_NEIGHBOUR, check_neighbour
 from walkfit.fitting._schedules import SCHEDULES
+from walkfit.mocap._clips import resolve_clips
 from walkfit.mocap._cmu import STYLE_OF_TRIAL
+from walkfit.walk._attributes import bounds, default_attributes
+from walkfit.walk._skeleton import limb_lengths
 
 __all__ = [
     "PAPER_TABLE2_SCHEDULES",
@@ -239,7 +243,6 @@ def resolve_references(clips=None, clip_dir=None) -> list:
     walkfit.errors.WalkfitError
         When a file cannot be read.
     """
-    from walkfit.mocap._clips import resolve_clips
 
     return resolve_clips(list(STYLE_OF_TRIAL) if clips is None else clips,
                          folders=None if clip_dir is None else [clip_dir])
@@ -248,7 +251,6 @@ def resolve_references(clips=None, clip_dir=None) -> list:
 def make_objective(reference, factory=None):
     """The objective of a clip: ``factory(reference)``, default :class:`walkfit.fitting.WalkObjective`."""
     if factory is None:
-        from walkfit.fitting import WalkObjective
 
         factory = WalkObjective
     return factory(reference)
@@ -256,15 +258,12 @@ def make_objective(reference, factory=None):
 
 def start_vector(reference) -> np.ndarray:
     """The start of every fit on ``reference``: the default attributes for its skeleton, (14,)."""
-    from walkfit.walk._attributes import default_attributes
 
     return np.asarray(default_attributes(reference.skeleton).to_vector(), dtype=float)
 
 
 def attribute_box(reference) -> tuple[np.ndarray, np.ndarray]:
     """The attribute box (Table 1) for the reference's leg length: ``(lower (14,), upper (14,))``."""
-    from walkfit.walk._attributes import bounds
-    from walkfit.walk._skeleton import limb_lengths
 
     lower, upper = bounds(limb_lengths(reference.skeleton).leg_length)
     return np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
@@ -278,7 +277,6 @@ def calibrated_c(reference, t0=None, target_acceptance=DEFAULT_TARGET_ACCEPTANCE
     definition whose moves are sampled (None: the default, ``'mixed'``); use the one the runs will
     use.
     """
-    from walkfit.fitting import calibrate_c
 
     objective = make_objective(reference, objective_factory)
     return float(calibrate_c(objective, start_vector(reference),
@@ -459,7 +457,6 @@ def convergence_point(values, window=DEFAULT_WINDOW, tol=None, rtol=None, trunca
     >>> convergence_point([5.0, 2.0, 1.0], window=3, tol=0.01, truncate=True)
     (2, 1.0)
     """
-    from walkfit.fitting import convergence
 
     out = convergence(values, window=window, tol=tol, rtol=rtol, truncate=truncate)
     if not out.converged:
@@ -491,7 +488,6 @@ def shared_local_search_chains(objective, x0, *, seeds, schedule, iterations, **
     list of FitResult
         One per seed.
     """
-    from walkfit.fitting._annealing import local_search
 
     record = local_search(objective, x0, iterations=iterations, **options)
     return anneal_chains(objective, x0, seeds=list(seeds), schedule=schedule, iterations=iterations,

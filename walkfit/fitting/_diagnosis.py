@@ -30,7 +30,9 @@ import pandas as pd
 
 from walkfit._validation import check_instance
 from walkfit.fitting._objective import GROUP_JOINTS, GROUPS, WalkObjective
+from walkfit.mocap import retarget_to_loa1
 from walkfit.mocap._reference import ReferenceWalk
+from walkfit.walk._extensions import PAPER_MODEL, ModelSpec
 from walkfit.walk._generator import generate_positions
 
 #: The walker's axes in the order of a position's coordinates (x, y, z).
@@ -292,7 +294,6 @@ def refit(reference: ReferenceWalk, vector, model=None, target=None, *,
     (('arm_lag',), (15,), 0.0)
     """
     from walkfit.fitting import fit_least_squares
-    from walkfit.walk._extensions import PAPER_MODEL, ModelSpec
 
     model = PAPER_MODEL if model is None else check_instance(model, "model", ModelSpec)
     if target is None:
@@ -332,7 +333,6 @@ def rank_extensions(reference: ReferenceWalk, vector, model=None, candidates=Non
         (:func:`first_order_drops`), its share of the objective, and with ``refit_each`` the
         ``fitted drop (m²)`` and its share.
     """
-    from walkfit.walk._extensions import PAPER_MODEL
 
     model = PAPER_MODEL if model is None else model
     current = float(WalkObjective(reference, model=model)(np.asarray(vector, dtype=float)))
@@ -365,7 +365,6 @@ def target_gap(reference: ReferenceWalk) -> pd.Series:
         Largest distance (mm) per group of :data:`walkfit.fitting.GROUPS` and over all
         21 joints (``'any joint'``); empty for a reference without a recorded motion.
     """
-    from walkfit.mocap import retarget_to_loa1
 
     check_instance(reference, "reference", ReferenceWalk)
     if reference.motion is None:

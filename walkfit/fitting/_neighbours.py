@@ -39,6 +39,7 @@ import numpy as np
 
 from walkfit._validation import check_array, check_option
 from walkfit.errors import InputError
+from walkfit.walk._attributes import NEIGHBOUR_STEPS
 
 #: Neighbour definitions of simulated annealing (see the module docstring).
 NEIGHBOURS: tuple[str, ...] = ("mixed", "one-attribute")
@@ -52,7 +53,6 @@ ALL_ATTRIBUTES: int = -1
 
 def default_steps() -> np.ndarray:
     """Table 1's neighbour ranges, ``walkfit.walk.NEIGHBOUR_STEPS``, shape (14,)."""
-    from walkfit.walk._attributes import NEIGHBOUR_STEPS
 
     return np.asarray(NEIGHBOUR_STEPS, dtype=float).copy()
 

@@ -164,7 +164,7 @@ def runs_view(runs, group):
     else:
         fig = fitplots.runs_figure({r.label: r.curve() for r in runs}, uirevision="fit-runs")
         fig.update_layout(height=420)
-    st.plotly_chart(presentation.scaled(fig), key="fit_runs_chart", width="stretch")
+    charts.show(fig, key="fit_runs_chart")
     if group:
         st.segmented_control("Show", VIEWS, required=True, key="fit_view", label_visibility="collapsed")
     if view == VIEWS[1]:
@@ -258,10 +258,9 @@ if record is not None:
                       value=result.nit - 1, key=f"replay_{record.number}",
                       help="-1 is the start (the default attributes).")
         st.caption(fit_views.iteration_caption(result, k, model))
-        st.plotly_chart(presentation.scaled(fitplots.objective_figure(
+        charts.show(fitplots.objective_figure(
             trace["current"].to_numpy(), trace["best"].to_numpy(), trace["temperature"].to_numpy(),
-            iteration=max(k, 0), local_search_end=result.n_local)),
-            key="fit_objective_chart", width="stretch")
+            iteration=max(k, 0), local_search_end=result.n_local), key="fit_objective_chart")
         x_k = result.x_at(k)
         layout = st.segmented_control("Compare the walks", COMPARE_LAYOUTS, default="side by side",
                                       required=True, key="fit_compare", **params.BOUND,
@@ -273,16 +272,16 @@ if record is not None:
                               key="fit_skeletons_chart")
         col_err, col_attr = st.columns(2)
         with col_err:
-            st.plotly_chart(presentation.scaled(fitplots.joint_group_error_figure(
+            charts.show(fitplots.joint_group_error_figure(
                 objective.rms_cm(x_k).drop("all").to_dict(),
                 compare=objective.rms_cm(default_x).drop("all").to_dict(),
-                labels=(f"iteration {k}", "default attributes"), unit="RMS error (cm)")),
-                key="fit_error_chart", width="stretch")
+                labels=(f"iteration {k}", "default attributes"), unit="RMS error (cm)"),
+                key="fit_error_chart")
         with col_attr:
             hidden = None if ref.hidden_vector is None else model.search_vector(ref.hidden_vector)
-            st.plotly_chart(presentation.scaled(fitplots.attribute_comparison_figure(
+            charts.show(fitplots.attribute_comparison_figure(
                 model.names, x_k, default_x, objective.lower, objective.upper, hidden=hidden,
-                units=fit_views.vector_units(model))), key="fit_attributes_chart", width="stretch")
+                units=fit_views.vector_units(model)), key="fit_attributes_chart")
 
     replay()
     col_bvh, col_json = st.columns(2)

@@ -67,11 +67,19 @@ def _decode(value):
     return value
 
 
+def chart_elements(at: AppTest) -> list:
+    """The page's plotly charts: ``st.plotly_chart`` elements and ``ui.charts``' component."""
+    return [*at.get("plotly_chart"), *(c for c in at.get("bidi_component")
+                                       if c.proto.component_name == "walkfit_plotly_react")]
+
+
 def figure(at: AppTest, key: str) -> dict:
     """The plotly figure (as a dict) of the chart with widget key ``key``."""
-    charts = [c for c in at.get("plotly_chart") if c.proto.id.endswith(f"-{key}")]
-    assert charts, f"no plotly chart with key {key!r}; have {[c.proto.id for c in at.get('plotly_chart')]}"
-    return _decode(json.loads(charts[0].proto.spec))
+    charts = [c for c in chart_elements(at) if c.proto.id.endswith(f"-{key}")]
+    assert charts, f"no plotly chart with key {key!r}; have {[c.proto.id for c in chart_elements(at)]}"
+    proto = charts[0].proto
+    spec = json.loads(proto.json)["figure"] if hasattr(proto, "component_name") else proto.spec
+    return _decode(json.loads(spec))
 
 
 def trace(fig: dict, name: str) -> dict:
@@ -464,7 +472,7 @@ def test_fit_page_completes_a_short_run_and_replays_it():
     assert at.checkbox(key="local").value and at.checkbox(key="calibrate").value
     assert at.number_input(key="p_start").value == 0.05
     assert at.number_input(key="fit_c").value == 2000.0
-    charts = at.get("plotly_chart")
+    charts = chart_elements(at)
     assert [c.proto.id for c in charts] and len(charts) == 1, "results shown before any run"
     assert figure(at, "fit_runs_chart")["data"] == [], "a curve drawn before any run"
     at.number_input(key="iterations").set_value(60)
@@ -759,7 +767,7 @@ def test_misses_page_says_an_exact_fit_misses_nothing():
     assert any("Nothing left to explain" in m.value for m in at.success)
     # no share, no ranking, no residual charts of rounding noise, no red arrow of 0.0 %
     assert not any("%" in c.label for c in at.checkbox), [c.label for c in at.checkbox]
-    keys = {c.proto.id for c in at.get("plotly_chart")}
+    keys = {c.proto.id for c in chart_elements(at)}
     for key in ("misses_drops", "misses_parts", "misses_offsets", "misses_strip"):
         assert not any(key in k for k in keys), f"{key} is drawn for an exact fit"
     assert all(not m.proto.delta for m in at.metric), [m.proto.delta for m in at.metric]

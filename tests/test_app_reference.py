@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from streamlit.testing.v1 import AppTest
 
-from test_app_pages import APP, TIMEOUT, open_page
+from test_app_pages import APP, TIMEOUT, chart_elements, open_page
 from test_clips import cmu_mirror  # noqa: F401 (the fixture of a local CMU mirror)
 from test_mocap_clips import available
 from ui import reference
@@ -49,7 +49,7 @@ def test_corrupt_upload_shows_the_reader_error_and_keeps_the_walk():
     np.testing.assert_array_equal(at.session_state[REF].positions, before.positions)
     assert at.session_state[CHOICE] == "synthetic"
     # the rest of the page is still there
-    assert at.get("plotly_chart") and at.get("graphviz_chart")
+    assert chart_elements(at) and at.get("graphviz_chart")
 
 
 def test_wrong_format_and_too_large_uploads_are_refused():
@@ -168,7 +168,7 @@ def test_bad_upload_loses_nothing_else():
     at.switch_page("app_pages/fit.py").run()
     assert not at.exception
     assert at.session_state["_wf_fit_result"] is record
-    assert at.get("plotly_chart"), "the fit result is no longer shown"
+    assert chart_elements(at), "the fit result is no longer shown"
     assert "20 iterations" in at.success[0].value
 
 

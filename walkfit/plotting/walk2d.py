@@ -154,7 +154,7 @@ def _add_annotations(fig, annotations):
             raise InputError(f"annotations[{i}]={item!r}: expected (z, y, text) or a dict")
 
 
-def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure:
+def add_measure(fig, start, end, label, *, color="black", lift=0.0, legend=False) -> go.Figure:
     """Draw a labelled dimension line from `start` to `end` (each (z, y)), e.g. a step length.
 
     Parameters
@@ -168,6 +168,9 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure
     color : str
     lift : float
         The line is drawn this far above the points (metres), with thin leaders down to them.
+    legend : bool
+        Write `label` in the legend (beside the line's symbol) instead of over the line's
+        middle, where it could cover the skeleton or run past the plot's edge.
 
     Examples
     --------
@@ -184,14 +187,15 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure
     fig.add_trace(go.Scatter(x=[p[0], q[0]], y=[p[1], q[1]], mode="lines+markers", name=label,
                              line={"color": color, "width": 1.5},
                              marker={"symbol": "line-ns-open", "size": 10, "color": color},
-                             showlegend=False, hoverinfo="name"))
+                             showlegend=legend, hoverinfo="name"))
     if lift:
         fig.add_trace(go.Scatter(x=[a[0], p[0], None, b[0], q[0]], y=[a[1], p[1], None, b[1], q[1]],
                                  mode="lines", line={"color": color, "width": 0.5, "dash": "dot"},
                                  showlegend=False, hoverinfo="skip"))
-    mid = (p + q) / 2
-    fig.add_annotation(x=mid[0], y=mid[1], text=label, showarrow=False, yshift=10,
-                       font={"color": color})
+    if not legend:
+        mid = (p + q) / 2
+        fig.add_annotation(x=mid[0], y=mid[1], text=label, showarrow=False, yshift=10,
+                           font={"color": color})
     return fig
 
 
@@ -199,7 +203,8 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0) -> go.Figure
 angle_between = sagittal_angle
 
 
-def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black") -> go.Figure:
+def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black",
+              legend=False) -> go.Figure:
     """Mark the angle at `vertex` between the rays to `a` and to `b` (default: the vertical).
 
     Draws both rays (the vertical one dashed, as long as the other) and an arc of `radius`
@@ -217,6 +222,9 @@ def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black")
     radius : float
         Arc radius in metres, > 0.
     color : str
+    legend : bool
+        Write the label in the legend (beside the arc's colour) instead of next to the arc, where
+        it may lie on the bones.
 
     Examples
     --------
@@ -239,13 +247,14 @@ def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black")
     fig.add_trace(go.Scatter(x=[v[0], pb[0]], y=[v[1], pb[1]], mode="lines", showlegend=False,
                              line={"color": color, "width": 1, "dash": "dash" if b is None else None},
                              hoverinfo="skip"))
-    fig.add_trace(go.Scatter(x=v[0] + radius * np.cos(ts), y=v[1] + radius * np.sin(ts),
-                             mode="lines", showlegend=False, line={"color": color, "width": 1},
-                             hoverinfo="skip"))
-    mid = t0 + sweep / 2
     text = f"{angle:.1f}°" if label is None else f"{label} = {angle:.1f}°"
-    fig.add_annotation(x=v[0] + 1.4 * radius * np.cos(mid), y=v[1] + 1.4 * radius * np.sin(mid),
-                       text=text, showarrow=False, font={"color": color})
+    fig.add_trace(go.Scatter(x=v[0] + radius * np.cos(ts), y=v[1] + radius * np.sin(ts),
+                             mode="lines", name=text, showlegend=legend,
+                             line={"color": color, "width": 1 + legend}, hoverinfo="name"))
+    if not legend:
+        mid = t0 + sweep / 2
+        fig.add_annotation(x=v[0] + 1.4 * radius * np.cos(mid), y=v[1] + 1.4 * radius * np.sin(mid),
+                           text=text, showarrow=False, font={"color": color})
     return fig
 
 

@@ -48,20 +48,21 @@ def key_frame_views(positions, parents, measures: KeyFrameMeasures, *, color=PRO
     -------
     (plotly.graph_objects.Figure, plotly.graph_objects.Figure)
         K2 with the step length, the forward angle and the arm swing; K3 with the backward angle.
+        Each value is written in the legend beside its colour, off the skeleton.
     """
     m = check_instance(measures, "measures", KeyFrameMeasures)
     at_k2 = side_view(positions, parents, frames=[m.k2], color=color, name="K2", fade=False,
                       title="K2: the left heel strikes", uirevision=f"{uirevision}-k2")
     add_measure(at_k2, m.rear_ankle, m.front_ankle, f"step length {m.step_length:.2f} m", lift=-0.06,
-                color=MEASURE_COLOURS["step length"])
+                color=MEASURE_COLOURS["step length"], legend=True)
     add_angle(at_k2, m.rear_hip, m.rear_ankle, label="forward angle",
-              color=MEASURE_COLOURS["forward angle"])
+              color=MEASURE_COLOURS["forward angle"], legend=True)
     add_angle(at_k2, m.shoulder, m.elbow_front, m.elbow_back, label="arm swing",
-              color=MEASURE_COLOURS["arm swing"])
+              color=MEASURE_COLOURS["arm swing"], legend=True)
     at_k3 = side_view(positions, parents, frames=[m.k3], color=color, name="K3", fade=False,
                       title="K3: the right toe leaves", uirevision=f"{uirevision}-k3")
     add_angle(at_k3, m.front_hip, m.front_ankle_k3, label="backward angle",
-              color=MEASURE_COLOURS["backward angle"])
+              color=MEASURE_COLOURS["backward angle"], legend=True)
     return at_k2, at_k3
 
 

@@ -498,3 +498,41 @@ def test_screenshots_of_every_page_in_both_modes(app_url, browser):
                 tab.screenshot(path=str(ARTIFACTS / f"screen_{name}_{mode}.png"))
     finally:
         tab.context.close()
+
+
+#: Fresh sessions the link test opens (the address bar kept the old link in 2 of 3 of them).
+FRESH_SESSIONS = 3
+
+
+def _link_query(tab) -> dict:
+    return urllib.parse.parse_qs(urllib.parse.urlparse(tab.url).query)
+
+
+def test_ticking_extensions_puts_them_in_the_link_in_every_fresh_session(app_url, browser):
+    """Each session ticks one extension as soon as its box shows (the page may still be running),
+    a second one once the page is idle, then unticks the first: the link follows every tick."""
+    from walkfit.extensions import EXTENSIONS
+
+    first, second = EXTENSIONS[1], EXTENSIONS[2]
+    for session in range(FRESH_SESSIONS):
+        tab = browser.new_context(viewport=VIEWPORT).new_page()
+        try:
+            tab.goto(f"{app_url}/misses?ref=cmu:07_01")
+            boxes = {ext.name: tab.locator('[data-testid="stMain"] [data-testid="stCheckbox"]',
+                                           has_text=ext.label).first for ext in (first, second)}
+            boxes[first.name].locator("label").first.click(timeout=60000)
+            wait_idle(tab, timeout_ms=60000)
+            boxes[second.name].locator("label").first.click()
+            wait_idle(tab, timeout_ms=60000)
+            for ext in (first, second):
+                assert boxes[ext.name].get_by_role("checkbox").is_checked(), \
+                    f"session {session}: {ext.label} not ticked"
+                assert _link_query(tab).get(f"ext_{ext.name}") == ["true"], \
+                    f"session {session}: {ext.label} ticked, but the link is {tab.url}"
+            boxes[first.name].locator("label").first.click()
+            wait_idle(tab, timeout_ms=60000)
+            query = _link_query(tab)
+            assert f"ext_{first.name}" not in query and query.get(f"ext_{second.name}") == ["true"], \
+                f"session {session}: {first.label} unticked, but the link is {tab.url}"
+        finally:
+            tab.context.close()

@@ -100,7 +100,7 @@ def walk_view():
                                   uirevision=f"attributes-compare-{compare}", as_dict=True)
         charts.skeleton_chart(fig3d, key="attributes_3d")
     side_k2, side_k3 = key_frame_views(cycle.positions, skeleton.parents, measure_key_frames(
-        cycle.positions, cycle.key_frames), uirevision="attributes-side")
+        cycle.positions, cycle.key_frames), uirevision="attributes-side", as_dict=True)
     col_k2, col_k3, col_ease = st.columns(3)
     with col_k2:
         charts.show(side_k2, key="attributes_side")

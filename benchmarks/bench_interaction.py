@@ -46,7 +46,8 @@ SETTLE_SECONDS = 0.6
 class Slider:
     """A slider found by its label text (or the nth slider of the page); pressed with → (``key``:
     ← for a slider that starts at its right end), so every press asks for a value not drawn before
-    (no cache of earlier values helps)."""
+    (no cache of earlier values helps). ``key="bounce"``: →, turning to ← at the slider's end
+    (and back at its start), for a slider with fewer steps than presses: values come again."""
     label: str | None = None
     nth: int = 0
     key: str = "ArrowRight"
@@ -58,7 +59,15 @@ class Slider:
         return sliders.nth(self.nth).get_by_role("slider")
 
     def operate(self, tab, k: int) -> None:
-        self.locate(tab).press(self.key)
+        slider = self.locate(tab)
+        key = self.key
+        if key == "bounce":
+            value, low, high = slider.evaluate("el => [el.value, el.min, el.max].map(Number)")
+            going_left = getattr(tab, "_wf_going_left", False)
+            going_left = (going_left or value >= high) and value > low
+            tab._wf_going_left = going_left
+            key = "ArrowLeft" if going_left else "ArrowRight"
+        slider.press(key)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -115,7 +124,9 @@ ENTRIES = [
           name="Fit: every run / the four schedules", setup=(Click(("Compare the four schedules",)),)),
     # Direct the walk: the walk fitted on the spot (least squares), then directed
     Entry("direct?ref=cmu:07_01", Slider("Speed (m/s)"), name="Direct the walk: speed"),
-    Entry("direct?ref=cmu:07_01", Slider("Gait cycles (two steps each)"), name="Direct the walk: cycles"),
+    # 1 to 8 cycles: from 1, → to 8 then ← (the last two values were drawn before)
+    Entry("direct?ref=cmu:07_01&direct_cycles=1", Slider("Gait cycles (two steps each)", key="bounce"),
+          name="Direct the walk: cycles"),
 ]
 
 #: The in-page monitor: the time of the last key press or mouse press, of every chart's last new

@@ -3,7 +3,9 @@ read, neither on the bones nor past the plot's edge, for walks across the attrib
 from __future__ import annotations
 
 import numpy as np
+import plotly.graph_objects as go
 import pytest
+from plotly.io.json import to_json_plotly
 
 from walkfit.attributes import PhaseFrames, bounds, default_attributes
 from walkfit.generator import generate_cycle
@@ -91,3 +93,15 @@ def test_the_measures_named_in_the_legend_are_the_walks_measures():
     for label, value in [("forward angle", measures.forward_angle), ("arm swing", measures.arm_swing),
                          ("backward angle", measures.backward_angle)]:
         assert f"{label} = {value:.1f}°" in names, names
+
+
+def test_the_figure_dicts_are_the_figures():
+    """``as_dict=True`` (the app's lean path) builds the same figures, unvalidated."""
+    for skeleton, cycle in walks(count=2):
+        measures = measure_key_frames(cycle.positions, cycle.key_frames)
+        figures = key_frame_views(cycle.positions, skeleton.parents, measures)
+        dicts = key_frame_views(cycle.positions, skeleton.parents, measures, as_dict=True)
+        for fig, spec in zip(figures, dicts):
+            assert isinstance(spec, dict)
+            assert go.Figure(spec).to_dict() == fig.to_dict()
+            assert to_json_plotly(spec)     # sendable as it is

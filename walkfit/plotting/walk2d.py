@@ -45,18 +45,43 @@ def _points2(values, name, rows=None) -> np.ndarray:
     return arr
 
 
+def _sagittal_layout_dict(title, uirevision, xtitle="z: forward (m)", ytitle="y: up (m)") -> dict:
+    """The layout of a side view: equal metres on both axes, light grid, legend below."""
+    axis = {"showgrid": True, "gridcolor": "#eeeeee", "zeroline": False}
+    layout = {"uirevision": uirevision, "plot_bgcolor": "white",
+              "margin": {"l": 50, "r": 10, "t": 40 if title else 10, "b": 40},
+              "legend": {"orientation": "h", "y": -0.15},
+              "xaxis": {"title": {"text": xtitle}, **axis},
+              "yaxis": {"title": {"text": ytitle}, **axis, "scaleanchor": "x", "scaleratio": 1}}
+    if title is not None:
+        layout["title"] = {"text": title}
+    return layout
+
+
 def _sagittal_layout(fig, title, uirevision, xtitle="z: forward (m)", ytitle="y: up (m)"):
-    fig.update_layout(title=title, uirevision=uirevision, plot_bgcolor="white",
-                      margin={"l": 50, "r": 10, "t": 40 if title else 10, "b": 40},
-                      legend={"orientation": "h", "y": -0.15})
-    fig.update_xaxes(title_text=xtitle, showgrid=True, gridcolor="#eeeeee", zeroline=False)
-    fig.update_yaxes(title_text=ytitle, showgrid=True, gridcolor="#eeeeee", zeroline=False,
-                     scaleanchor="x", scaleratio=1)
+    fig.update_layout(_sagittal_layout_dict(title, uirevision, xtitle, ytitle))
     return fig
 
 
+def _add_trace(fig, trace: dict) -> None:
+    """Append a trace dict to a ``go.Figure`` (validated) or to a figure dict (as it is)."""
+    if isinstance(fig, dict):
+        fig.setdefault("data", []).append(trace)
+    else:
+        fig.add_trace(trace)
+
+
+def _add_annotation(fig, annotation: dict) -> None:
+    """Append an annotation dict to a ``go.Figure`` or to a figure dict."""
+    if isinstance(fig, dict):
+        fig.setdefault("layout", {}).setdefault("annotations", []).append(annotation)
+    else:
+        fig.add_annotation(annotation)
+
+
 def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk", markers=None,
-              annotations=None, fade=True, title=None, uirevision="side-view") -> go.Figure:
+              annotations=None, fade=True, title=None, uirevision="side-view",
+              as_dict=False) -> go.Figure | dict:
     """A side (sagittal) strobe view of selected frames of a walk.
 
     Each selected frame is drawn as one line trace of its bones, projected on the (z, y) plane;
@@ -84,10 +109,14 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
     title : str, optional
     uirevision : str
         Keeps zoom when the figure is redrawn.
+    as_dict : bool
+        Return plotly's figure dict, built without plotly's validation (``go.Figure(d)`` of it
+        is the figure returned otherwise), for an app that redraws it at every change;
+        :func:`add_measure` and :func:`add_angle` draw on either.
 
     Returns
     -------
-    plotly.graph_objects.Figure
+    plotly.graph_objects.Figure, or dict with `as_dict`
         Traces: ground, one per selected frame (named ``'{name} frame k'``, J - 1 segments
         each), then one per marker entry.
 
@@ -107,20 +136,22 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
     frames = _frame_indices(frames, "frames", n_frames)
     sag = pos[..., [2, 1]]                                   # (F, J, 2): (z, y)
     z_low, z_high = float(sag[frames, :, 0].min()) - 0.1, float(sag[frames, :, 0].max()) + 0.1
-    fig = go.Figure(go.Scatter(x=[z_low, z_high], y=[0.0, 0.0], mode="lines", name="ground",
-                               line={"color": "#888888", "width": 1}, hoverinfo="skip",
-                               showlegend=False))
+    spec = {"data": [{"type": "scatter", "x": [z_low, z_high], "y": [0.0, 0.0], "mode": "lines",
+                      "name": "ground", "line": {"color": "#888888", "width": 1}, "hoverinfo": "skip",
+                      "showlegend": False}],
+            "layout": _sagittal_layout_dict(title, uirevision)}
     opacities = np.linspace(0.25, 1.0, len(frames)) if fade and len(frames) > 1 \
         else np.ones(len(frames))
     for k, opacity in zip(frames, opacities):
         zs, ys = segment_coordinates(sag[k], bones)
-        fig.add_trace(go.Scatter(x=zs, y=ys, mode="lines+markers", name=f"{name} frame {k}",
-                                 legendgroup=name, showlegend=bool(k == frames[-1]),
-                                 opacity=float(opacity), line={"color": color, "width": 2},
-                                 marker={"color": color, "size": 4}, hoverinfo="name"))
-    _add_markers(fig, markers)
-    _add_annotations(fig, annotations)
-    return _sagittal_layout(fig, title, uirevision)
+        spec["data"].append({"type": "scatter", "x": zs.tolist(), "y": ys.tolist(), "mode": "lines+markers",
+                             "name": f"{name} frame {k}", "legendgroup": name,
+                             "showlegend": bool(k == frames[-1]), "opacity": float(opacity),
+                             "line": {"color": color, "width": 2}, "marker": {"color": color, "size": 4},
+                             "hoverinfo": "name"})
+    _add_markers(spec, markers)
+    _add_annotations(spec, annotations)
+    return spec if as_dict else go.Figure(spec)
 
 
 def _frame_indices(frames, name, n_frames) -> np.ndarray:
@@ -140,16 +171,18 @@ def _add_markers(fig, markers, **trace_kwargs):
                          f"{type(markers).__name__}")
     for label, points in markers.items():
         pts = _points2(points, f"markers[{label!r}]")
-        fig.add_trace(go.Scatter(x=pts[:, 0], y=pts[:, 1], mode="markers", name=str(label),
-                                 marker={"size": 9, "symbol": "x"}, **trace_kwargs))
+        _add_trace(fig, {"type": "scatter", "x": pts[:, 0].tolist(), "y": pts[:, 1].tolist(),
+                         "mode": "markers", "name": str(label), "marker": {"size": 9, "symbol": "x"},
+                         **trace_kwargs})
 
 
 def _add_annotations(fig, annotations):
     for i, item in enumerate(annotations or ()):
         if isinstance(item, Mapping):
-            fig.add_annotation(**item)
+            _add_annotation(fig, dict(item))
         elif isinstance(item, Sequence) and len(item) == 3 and isinstance(item[2], str):
-            fig.add_annotation(x=float(item[0]), y=float(item[1]), text=item[2], showarrow=False)
+            _add_annotation(fig, {"x": float(item[0]), "y": float(item[1]), "text": item[2],
+                                  "showarrow": False})
         else:
             raise InputError(f"annotations[{i}]={item!r}: expected (z, y, text) or a dict")
 
@@ -159,8 +192,9 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0, legend=False
 
     Parameters
     ----------
-    fig : plotly.graph_objects.Figure
-        A 2-D figure, e.g. from :func:`side_view`; changed in place and returned.
+    fig : plotly.graph_objects.Figure or dict
+        A 2-D figure, e.g. from :func:`side_view` (a dict with ``as_dict``); changed in place and
+        returned.
     start, end : array_like, shape (2,)
         End points (z, y) in metres.
     label : str
@@ -184,18 +218,19 @@ def add_measure(fig, start, end, label, *, color="black", lift=0.0, legend=False
         raise InputError(f"lift={lift!r}: expected a finite number (metres)")
     up = np.array([0.0, float(lift)])
     p, q = a + up, b + up
-    fig.add_trace(go.Scatter(x=[p[0], q[0]], y=[p[1], q[1]], mode="lines+markers", name=label,
-                             line={"color": color, "width": 1.5},
-                             marker={"symbol": "line-ns-open", "size": 10, "color": color},
-                             showlegend=legend, hoverinfo="name"))
+    _add_trace(fig, {"type": "scatter", "x": [float(p[0]), float(q[0])], "y": [float(p[1]), float(q[1])],
+                     "mode": "lines+markers", "name": label, "line": {"color": color, "width": 1.5},
+                     "marker": {"symbol": "line-ns-open", "size": 10, "color": color},
+                     "showlegend": bool(legend), "hoverinfo": "name"})
     if lift:
-        fig.add_trace(go.Scatter(x=[a[0], p[0], None, b[0], q[0]], y=[a[1], p[1], None, b[1], q[1]],
-                                 mode="lines", line={"color": color, "width": 0.5, "dash": "dot"},
-                                 showlegend=False, hoverinfo="skip"))
+        _add_trace(fig, {"type": "scatter", "x": [float(a[0]), float(p[0]), None, float(b[0]), float(q[0])],
+                         "y": [float(a[1]), float(p[1]), None, float(b[1]), float(q[1])], "mode": "lines",
+                         "line": {"color": color, "width": 0.5, "dash": "dot"}, "showlegend": False,
+                         "hoverinfo": "skip"})
     if not legend:
         mid = (p + q) / 2
-        fig.add_annotation(x=mid[0], y=mid[1], text=label, showarrow=False, yshift=10,
-                           font={"color": color})
+        _add_annotation(fig, {"x": float(mid[0]), "y": float(mid[1]), "text": label, "showarrow": False,
+                              "yshift": 10, "font": {"color": color}})
     return fig
 
 
@@ -213,7 +248,7 @@ def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black",
 
     Parameters
     ----------
-    fig : plotly.graph_objects.Figure
+    fig : plotly.graph_objects.Figure or dict
         Changed in place and returned.
     vertex, a, b : array_like, shape (2,)
         Points (z, y); `b` None means straight down from `vertex`.
@@ -242,19 +277,21 @@ def add_angle(fig, vertex, a, b=None, label=None, *, radius=0.15, color="black",
     t1 = np.arctan2(*(pb - v)[::-1])
     sweep = (t1 - t0 + np.pi) % (2 * np.pi) - np.pi          # the short way round
     ts = t0 + np.linspace(0.0, 1.0, 24) * sweep
-    fig.add_trace(go.Scatter(x=[v[0], pa[0]], y=[v[1], pa[1]], mode="lines", showlegend=False,
-                             line={"color": color, "width": 1}, hoverinfo="skip"))
-    fig.add_trace(go.Scatter(x=[v[0], pb[0]], y=[v[1], pb[1]], mode="lines", showlegend=False,
-                             line={"color": color, "width": 1, "dash": "dash" if b is None else None},
-                             hoverinfo="skip"))
+    ray = {"type": "scatter", "mode": "lines", "showlegend": False, "hoverinfo": "skip"}
+    _add_trace(fig, {**ray, "x": [float(v[0]), float(pa[0])], "y": [float(v[1]), float(pa[1])],
+                     "line": {"color": color, "width": 1}})
+    _add_trace(fig, {**ray, "x": [float(v[0]), float(pb[0])], "y": [float(v[1]), float(pb[1])],
+                     "line": {"color": color, "width": 1, **({"dash": "dash"} if b is None else {})}})
     text = f"{angle:.1f}°" if label is None else f"{label} = {angle:.1f}°"
-    fig.add_trace(go.Scatter(x=v[0] + radius * np.cos(ts), y=v[1] + radius * np.sin(ts),
-                             mode="lines", name=text, showlegend=legend,
-                             line={"color": color, "width": 1 + legend}, hoverinfo="name"))
+    _add_trace(fig, {"type": "scatter", "x": (v[0] + radius * np.cos(ts)).tolist(),
+                     "y": (v[1] + radius * np.sin(ts)).tolist(), "mode": "lines", "name": text,
+                     "showlegend": bool(legend), "line": {"color": color, "width": 1 + bool(legend)},
+                     "hoverinfo": "name"})
     if not legend:
         mid = t0 + sweep / 2
-        fig.add_annotation(x=v[0] + 1.4 * radius * np.cos(mid), y=v[1] + 1.4 * radius * np.sin(mid),
-                           text=text, showarrow=False, font={"color": color})
+        _add_annotation(fig, {"x": float(v[0] + 1.4 * radius * np.cos(mid)),
+                              "y": float(v[1] + 1.4 * radius * np.sin(mid)), "text": text,
+                              "showarrow": False, "font": {"color": color}})
     return fig
 
 

@@ -29,7 +29,7 @@ _CURVE_POINTS = 100
 
 
 def key_frame_views(positions, parents, measures: KeyFrameMeasures, *, color=PROCEDURAL_COLOUR,
-                    uirevision="key-frames") -> tuple[go.Figure, go.Figure]:
+                    uirevision="key-frames", as_dict=False) -> tuple[go.Figure | dict, go.Figure | dict]:
     """The walk at K2 and at K3 from the side, each attribute drawn where it is measured.
 
     Parameters
@@ -43,16 +43,18 @@ def key_frame_views(positions, parents, measures: KeyFrameMeasures, *, color=PRO
         The skeleton's colour.
     uirevision : str
         Prefix of the two figures' ``uirevision``.
+    as_dict : bool
+        Return plotly's figure dicts, built without validation (:func:`side_view`).
 
     Returns
     -------
-    (plotly.graph_objects.Figure, plotly.graph_objects.Figure)
+    (plotly.graph_objects.Figure, plotly.graph_objects.Figure), or two dicts with `as_dict`
         K2 with the step length, the forward angle and the arm swing; K3 with the backward angle.
         Each value is written in the legend beside its colour, off the skeleton.
     """
     m = check_instance(measures, "measures", KeyFrameMeasures)
     at_k2 = side_view(positions, parents, frames=[m.k2], color=color, name="K2", fade=False,
-                      title="K2: the left heel strikes", uirevision=f"{uirevision}-k2")
+                      title="K2: the left heel strikes", uirevision=f"{uirevision}-k2", as_dict=as_dict)
     add_measure(at_k2, m.rear_ankle, m.front_ankle, f"step length {m.step_length:.2f} m", lift=-0.06,
                 color=MEASURE_COLOURS["step length"], legend=True)
     add_angle(at_k2, m.rear_hip, m.rear_ankle, label="forward angle",
@@ -60,7 +62,7 @@ def key_frame_views(positions, parents, measures: KeyFrameMeasures, *, color=PRO
     add_angle(at_k2, m.shoulder, m.elbow_front, m.elbow_back, label="arm swing",
               color=MEASURE_COLOURS["arm swing"], legend=True)
     at_k3 = side_view(positions, parents, frames=[m.k3], color=color, name="K3", fade=False,
-                      title="K3: the right toe leaves", uirevision=f"{uirevision}-k3")
+                      title="K3: the right toe leaves", uirevision=f"{uirevision}-k3", as_dict=as_dict)
     add_angle(at_k3, m.front_hip, m.front_ankle_k3, label="backward angle",
               color=MEASURE_COLOURS["backward angle"], legend=True)
     return at_k2, at_k3

@@ -536,3 +536,49 @@ def test_ticking_extensions_puts_them_in_the_link_in_every_fresh_session(app_url
                 f"session {session}: {first.label} unticked, but the link is {tab.url}"
         finally:
             tab.context.close()
+
+
+def test_a_chart_stays_on_the_page_and_takes_the_new_figure(app_url, browser):
+    """ui.charts' component: a slider press updates the same chart element (Plotly.react into the
+    same div; the 3-D scene keeps its WebGL canvas) with the new walk, and a side view too."""
+    tab = browser.new_context(viewport=VIEWPORT).new_page()
+    try:
+        tab.goto(f"{app_url}/attributes?ref=cmu:07_01")
+        chart = tab.locator(CHART_3D).first
+        chart.locator("canvas").first.wait_for(state="visible", timeout=60000)
+        wait_idle(tab, timeout_ms=60000)
+        side = tab.locator('[data-testid="stMain"] .js-plotly-plot', has_text="K2:").first
+        before = [c.evaluate("el => { el._wfKept = true; el._wfCanvas = el.querySelector('canvas'); "
+                             "return JSON.stringify(el.data); }") for c in (chart, side)]
+        slider = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]', has_text="Step Length")
+        slider.get_by_role("slider").first.press("ArrowRight")
+        wait_idle(tab, timeout_ms=60000)
+        for c, old, name in zip((chart, side), before, ("the 3-D walk", "the K2 view")):
+            kept, new = c.evaluate("el => [el._wfKept === true, JSON.stringify(el.data)]")
+            assert kept, f"{name} was replaced by a new element"
+            assert new != old, f"{name} still shows the old walk"
+        assert chart.evaluate("el => el.querySelector('canvas') === el._wfCanvas"), "a new WebGL canvas"
+    finally:
+        tab.context.close()
+
+
+def test_charts_fall_back_to_plotly_chart(browser, tmp_path):
+    """With WALKFIT_CHARTS=plotly_chart the pages draw with st.plotly_chart, and a slider press
+    still shows the new walk (in a new chart element)."""
+    env = dict(os.environ, PYTHONPATH=str(REPO), WALKFIT_CHARTS="plotly_chart")
+    with running_app(REPO, env, tmp_path / "streamlit.log") as url:
+        tab = browser.new_context(viewport=VIEWPORT).new_page()
+        try:
+            tab.goto(f"{url}/attributes?ref=cmu:07_01")
+            chart = tab.locator(f'[data-testid="stPlotlyChart"] {CHART_3D}').first
+            chart.locator("canvas").first.wait_for(state="visible", timeout=60000)
+            wait_idle(tab, timeout_ms=60000)
+            assert tab.locator(".walkfit-chart").count() == 0, "the component drew a chart"
+            old = chart.evaluate("el => JSON.stringify(el.data)")
+            slider = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]', has_text="Step Length")
+            slider.get_by_role("slider").first.press("ArrowRight")
+            wait_idle(tab, timeout_ms=60000)
+            chart.locator("canvas").first.wait_for(state="visible", timeout=60000)
+            assert chart.evaluate("el => JSON.stringify(el.data)") != old, "the 3-D walk did not change"
+        finally:
+            tab.context.close()

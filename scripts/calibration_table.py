@@ -19,19 +19,14 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-
-from walkfit.experiments.table2 import STYLE_OF_TRIAL, markdown_table  # noqa: E402
-from walkfit.fitting import WalkObjective, anneal_chains, calibrate_c, synthetic_reference  # noqa: E402
-from walkfit.fitting.annealing import DEFAULT_C, DEFAULT_T0  # noqa: E402
-from walkfit.mocap import load_reference  # noqa: E402
+from walkfit.experiments import markdown_table
+from walkfit.fitting import DEFAULT_C, DEFAULT_T0, WalkObjective, anneal_chains, calibrate_c
+from walkfit.mocap import SHARED_CLIP_FOLDER, STYLE_OF_TRIAL, load_reference, synthetic_reference
 
 
 def targets(cmu_dir: Path, synthetic_seeds) -> list:
@@ -60,7 +55,7 @@ def row(reference, seeds: int) -> dict:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cmu-dir", type=Path, default=REPO.parent / "shared" / "mocap" / "cmu")
+    parser.add_argument("--cmu-dir", type=Path, default=SHARED_CLIP_FOLDER)
     parser.add_argument("--seeds", type=int, default=15,
                         help="fits per target and C (default 15; 0: the calibration only)")
     parser.add_argument("--synthetic", type=int, nargs="*", default=[0, 1, 2],

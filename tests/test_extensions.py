@@ -1,4 +1,4 @@
-"""The extensions of the paper's walk (walkfit.extensions, walk_model's rules, the kernel's).
+"""The extensions of the paper's walk (walkfit.walk._extensions, walk_model's rules, the kernel's).
 
 * With every extension at its neutral value the walk is the paper's bit for bit: the kernel's
   extended path against its paper path (single vectors, batches, batches mixing neutral and
@@ -19,16 +19,22 @@ import math
 import numpy as np
 import pytest
 
-from walkfit import walk_model as model
-from walkfit.attributes import (
+from walkfit.errors import InputError, InputTypeError
+from walkfit.walk import (
+    LOA1_JOINTS,
     NEIGHBOUR_STEPS,
     VECTOR_NAMES,
+    Extensions,
+    LimbLengths,
     PhaseFrames,
     bounds,
     default_attributes,
+    generate_cycle,
+    generate_positions,
+    generate_root_relative,
 )
-from walkfit.errors import InputError, InputTypeError
-from walkfit.extensions import (
+from walkfit.walk import _walk_model as model
+from walkfit.walk._extensions import (
     COMPONENT_NAMES,
     COMPONENTS,
     EXTENDED_SIZE,
@@ -38,9 +44,6 @@ from walkfit.extensions import (
     ModelSpec,
     split_vector,
 )
-from walkfit.generator import generate_cycle, generate_positions, generate_root_relative
-from walkfit.skeleton import LOA1_JOINTS, LimbLengths
-from walkfit.walk_model import Extensions
 
 J = {name: i for i, name in enumerate(LOA1_JOINTS)}
 PF = PhaseFrames(20, 9, 23)
@@ -192,9 +195,10 @@ def test_the_pelvis_sway_moves_the_root_sideways_while_the_feet_keep_their_track
             np.testing.assert_allclose(lengths, length, atol=1e-12)
 
 
-def test_the_elbow_flexion_has_its_rest_at_the_rearmost_and_its_gain_per_degree():
-    rest, gain = 25.0, 0.3
-    c = cycle_of(elbow_rest=rest, elbow_gain=gain)
+def test_the_elbow_flexion_adds_its_offsets_to_the_papers_rest_and_gain():
+    rest_offset, gain_offset = 10.0, -0.2
+    rest, gain = model.ELBOW_REST_DEG + rest_offset, model.ELBOW_GAIN + gain_offset     # 25, 0.3
+    c = cycle_of(elbow_rest_offset=rest_offset, elbow_gain_offset=gain_offset)
     p = c.positions
     upper = upper_arm_angle(p, "l")
     flexion = sagittal_angle(p[:, J["l_wrist"]] - p[:, J["l_elbow"]]) - upper

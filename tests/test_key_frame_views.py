@@ -7,11 +7,11 @@ import plotly.graph_objects as go
 import pytest
 from plotly.io.json import to_json_plotly
 
-from walkfit.attributes import PhaseFrames, bounds, default_attributes
-from walkfit.generator import generate_cycle
-from walkfit.measures import measure_key_frames
 from walkfit.plotting import key_frame_views
-from walkfit.skeleton import default_skeleton, limb_lengths
+from walkfit.walk._attributes import PhaseFrames, bounds, default_attributes
+from walkfit.walk._generator import generate_cycle
+from walkfit.walk._measures import measure_key_frames
+from walkfit.walk._skeleton import default_skeleton, limb_lengths
 
 #: A label's box in metres per character (width) and its height: text at plotly's 12 px font in
 #: a side view about 300 px wide showing about 1.5 m is about 0.03 m a character, 0.07 m tall.

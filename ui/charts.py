@@ -16,7 +16,7 @@ the environment variable :data:`ENV` is ``"plotly_chart"``, :func:`show` uses
 ``st.plotly_chart``.
 
 :func:`skeleton_chart` shows a 3-D skeleton figure (its height and camera are the figure's own:
-:mod:`walkfit.plotting.scene3d` sizes the scene so the walkers fill it).
+:mod:`walkfit.plotting._scene3d` sizes the scene so the walkers fill it).
 """
 from __future__ import annotations
 

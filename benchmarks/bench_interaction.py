@@ -33,6 +33,8 @@ from pathlib import Path
 
 from browser_app import CHROMIUM, CHROMIUM_ARGS, VIEWPORT, running_app, wait_idle
 
+from walkfit.mocap import SHARED_CLIP_FOLDER
+
 REPO = Path(__file__).resolve().parents[1]
 
 #: The aims of the issue: median and largest seconds from a control to its picture.
@@ -246,12 +248,9 @@ def playback(browser, url: str) -> dict:
 def measure(entries, presses: int, app_dir: Path) -> list[dict]:
     from playwright.sync_api import sync_playwright
 
-    from conftest import find_cmu_dir
-
     env = dict(os.environ, PYTHONPATH=str(app_dir))
-    clips = find_cmu_dir()
-    if clips is not None:
-        env["WALKFIT_MOCAP_DIR"] = str(clips)
+    if (SHARED_CLIP_FOLDER / "07_01.bvh").is_file():   # the app of another checkout reads these too
+        env["WALKFIT_MOCAP_DIR"] = str(SHARED_CLIP_FOLDER)
     rows = []
     with tempfile.TemporaryDirectory() as tmp, running_app(app_dir, env, Path(tmp) / "log") as url, \
             sync_playwright() as pw:

@@ -14,7 +14,6 @@ starts are drawn first, in order, then one integer seed per start for the restar
 """
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -22,15 +21,14 @@ import numpy as np
 from walkfit._validation import as_rng, check_array, check_integer, check_scalar
 from walkfit.errors import InputError
 from walkfit.fitting._evaluation import check_in_box
-from walkfit.fitting._least_squares import fit_least_squares
+from walkfit.fitting._least_squares import LeastSquaresSettings, fit_least_squares
 from walkfit.fitting._result import FitResult
 from walkfit.mocap import random_hidden_vector
 
 #: How far the random starts lie from the defaults at most, in neighbour ranges (steps).
 DEFAULT_START_SPREAD: float = 4.0
 #: The options :func:`fit_least_squares_multistart` hands to every start's fit.
-_OPTIONS = tuple(name for name, p in inspect.signature(fit_least_squares).parameters.items()
-                 if p.kind is p.KEYWORD_ONLY and name != "seed")
+_OPTIONS = ("callback", "settings", *(f.name for f in fields(LeastSquaresSettings)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,9 +97,9 @@ def fit_least_squares_multistart(objective, x0, *, starts: int | None = None, se
     spread : float, default 4
         How far the random starts lie from the defaults at most, in neighbour ranges, >= 0.
     **options
-        :func:`fit_least_squares`'s keyword options for every start (``max_nfev``: the budget
-        of each start, ``reach_weights``, ``diff_step``, ``restarts``, ``restart_spread``,
-        ``callback``).
+        :func:`fit_least_squares`'s keyword options for every start: ``callback``, ``settings``
+        (a :class:`LeastSquaresSettings`) and its fields (``max_nfev``: the budget of each start,
+        ``reach_weights``, ``diff_step``, ``restarts``, ``restart_spread``).
 
     Returns
     -------

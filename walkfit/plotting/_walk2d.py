@@ -14,11 +14,13 @@ vertical one, drawn at equal scale.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from walkfit._validation import with_options
 from walkfit.errors import InputError
 from walkfit.plotting._colours import MOCAP_COLOUR, PROCEDURAL_COLOUR, SECOND_CURVE_COLOUR
 from walkfit.plotting._skeleton3d import bone_pairs, check_parents, check_positions, segment_coordinates
@@ -79,21 +81,12 @@ def _add_annotation(fig, annotation: dict) -> None:
         fig.add_annotation(annotation)
 
 
-def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk", markers=None,
-              annotations=None, fade=True, title=None, uirevision="side-view") -> go.Figure:
-    """A side (sagittal) strobe view of selected frames of a walk.
-
-    Each selected frame is drawn as one line trace of its bones, projected on the (z, y) plane;
-    with `fade` earlier frames are lighter. The ground is the line y = 0.
+@dataclass(frozen=True)
+class SideViewSettings:
+    """How :func:`side_view` draws a walk; pass it as ``settings=`` and/or its fields as options.
 
     Parameters
     ----------
-    positions : array_like, shape (F, J, 3)
-        Joint positions in walkfit's axes (metres, +Y up, walking along +Z).
-    parents : array_like of int, shape (J,)
-        Parent of each joint (``-1`` for the root, parent before child).
-    frames : sequence of int, optional
-        Frame indices to draw (each in ``[0, F)``); default 8 frames spread over the clip.
     color : str
         Colour of the skeletons.
     name : str
@@ -108,6 +101,36 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
     title : str, optional
     uirevision : str
         Keeps zoom when the figure is redrawn.
+    """
+
+    color: str = MOCAP_COLOUR
+    name: str = "walk"
+    markers: object = None
+    annotations: object = None
+    fade: bool = True
+    title: str | None = None
+    uirevision: str = "side-view"
+
+
+def side_view(positions, parents, frames=None, *, settings: SideViewSettings | None = None,
+              **options) -> go.Figure:
+    """A side (sagittal) strobe view of selected frames of a walk.
+
+    Each selected frame is drawn as one line trace of its bones, projected on the (z, y) plane;
+    with `fade` earlier frames are lighter. The ground is the line y = 0.
+
+    Parameters
+    ----------
+    positions : array_like, shape (F, J, 3)
+        Joint positions in walkfit's axes (metres, +Y up, walking along +Z).
+    parents : array_like of int, shape (J,)
+        Parent of each joint (``-1`` for the root, parent before child).
+    frames : sequence of int, optional
+        Frame indices to draw (each in ``[0, F)``); default 8 frames spread over the clip.
+    settings : SideViewSettings, optional
+        The colour, name, markers, annotations, fading, title and ``uirevision``.
+    **options
+        Fields of :class:`SideViewSettings` that replace those of ``settings``.
 
     Returns
     -------
@@ -123,16 +146,16 @@ def side_view(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk
     >>> [t.name for t in fig.data]
     ['ground', 'walk frame 0', 'walk frame 9']
     """
-    return go.Figure(side_view_spec(positions, parents, frames, color=color, name=name, markers=markers,
-                                    annotations=annotations, fade=fade, title=title,
-                                    uirevision=uirevision))
+    return go.Figure(side_view_spec(positions, parents, frames, settings=settings, **options))
 
 
-def side_view_spec(positions, parents, frames=None, *, color=MOCAP_COLOUR, name="walk", markers=None,
-                   annotations=None, fade=True, title=None, uirevision="side-view") -> dict:
+def side_view_spec(positions, parents, frames=None, *, settings: SideViewSettings | None = None,
+                   **options) -> dict:
     """:func:`side_view` as plotly's figure dict, built without plotly's validation
     (``go.Figure(d)`` of it is :func:`side_view`'s figure), for an app that redraws it at every
     change; :func:`add_measure` and :func:`add_angle` draw on either."""
+    settings = with_options(settings, SideViewSettings, options)
+    color, name, fade = settings.color, settings.name, settings.fade
     pos = check_positions(positions, "positions", "(F, J, 3)")
     bones = bone_pairs(check_parents(parents, "parents", pos.shape[1]))
     n_frames = pos.shape[0]
@@ -144,7 +167,7 @@ def side_view_spec(positions, parents, frames=None, *, color=MOCAP_COLOUR, name=
     spec = {"data": [{"type": "scatter", "x": [z_low, z_high], "y": [0.0, 0.0], "mode": "lines",
                       "name": "ground", "line": {"color": "#888888", "width": 1}, "hoverinfo": "skip",
                       "showlegend": False}],
-            "layout": _sagittal_layout_dict(title, uirevision)}
+            "layout": _sagittal_layout_dict(settings.title, settings.uirevision)}
     opacities = np.linspace(0.25, 1.0, len(frames)) if fade and len(frames) > 1 \
         else np.ones(len(frames))
     for k, opacity in zip(frames, opacities):
@@ -154,8 +177,8 @@ def side_view_spec(positions, parents, frames=None, *, color=MOCAP_COLOUR, name=
                              "showlegend": bool(k == frames[-1]), "opacity": float(opacity),
                              "line": {"color": color, "width": 2}, "marker": {"color": color, "size": 4},
                              "hoverinfo": "name"})
-    _add_markers(spec, markers)
-    _add_annotations(spec, annotations)
+    _add_markers(spec, settings.markers)
+    _add_annotations(spec, settings.annotations)
     return spec
 
 

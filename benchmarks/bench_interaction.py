@@ -33,6 +33,8 @@ from pathlib import Path
 
 from browser_app import CHROMIUM, CHROMIUM_ARGS, VIEWPORT, running_app, wait_idle
 
+from walkfit.mocap import SHARED_CLIP_FOLDER
+
 REPO = Path(__file__).resolve().parents[1]
 
 #: The aims of the issue: median and largest seconds from a control to its picture.
@@ -45,7 +47,8 @@ SETTLE_SECONDS = 0.6
 class Slider:
     """A slider found by its label text (or the nth slider of the page); pressed with → (``key``:
     ← for a slider that starts at its right end), so every press asks for a value not drawn before
-    (no cache of earlier values helps)."""
+    (no cache of earlier values helps). ``key="bounce"``: →, turning to ← at the slider's end
+    (and back at its start), for a slider with fewer steps than presses: values come again."""
     label: str | None = None
     nth: int = 0
     key: str = "ArrowRight"
@@ -57,7 +60,15 @@ class Slider:
         return sliders.nth(self.nth).get_by_role("slider")
 
     def operate(self, tab, k: int) -> None:
-        self.locate(tab).press(self.key)
+        slider = self.locate(tab)
+        key = self.key
+        if key == "bounce":
+            value, low, high = slider.evaluate("el => [el.value, el.min, el.max].map(Number)")
+            going_left = getattr(tab, "_wf_going_left", False)
+            going_left = (going_left or value >= high) and value > low
+            tab._wf_going_left = going_left
+            key = "ArrowLeft" if going_left else "ArrowRight"
+        slider.press(key)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -114,7 +125,9 @@ ENTRIES = [
           name="Fit: every run / the four schedules", setup=(Click(("Compare the four schedules",)),)),
     # Direct the walk: the walk fitted on the spot (least squares), then directed
     Entry("direct?ref=cmu:07_01", Slider("Speed (m/s)"), name="Direct the walk: speed"),
-    Entry("direct?ref=cmu:07_01", Slider("Gait cycles (two steps each)"), name="Direct the walk: cycles"),
+    # 1 to 8 cycles: from 1, → to 8 then ← (the last two values were drawn before)
+    Entry("direct?ref=cmu:07_01&direct_cycles=1", Slider("Gait cycles (two steps each)", key="bounce"),
+          name="Direct the walk: cycles"),
 ]
 
 #: The in-page monitor: the time of the last key press or mouse press, of every chart's last new
@@ -235,12 +248,9 @@ def playback(browser, url: str) -> dict:
 def measure(entries, presses: int, app_dir: Path) -> list[dict]:
     from playwright.sync_api import sync_playwright
 
-    from conftest import find_cmu_dir
-
     env = dict(os.environ, PYTHONPATH=str(app_dir))
-    clips = find_cmu_dir()
-    if clips is not None:
-        env["WALKFIT_MOCAP_DIR"] = str(clips)
+    if (SHARED_CLIP_FOLDER / "07_01.bvh").is_file():   # the app of another checkout reads these too
+        env["WALKFIT_MOCAP_DIR"] = str(SHARED_CLIP_FOLDER)
     rows = []
     with tempfile.TemporaryDirectory() as tmp, running_app(app_dir, env, Path(tmp) / "log") as url, \
             sync_playwright() as pw:

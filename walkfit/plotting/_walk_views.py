@@ -19,7 +19,7 @@ from walkfit._validation import check_instance, check_scalar
 from walkfit.errors import InputError
 from walkfit.mocap._swing import LEGS, SwingComparison
 from walkfit.plotting._colours import MEASURE_COLOURS, MUTED_COLOUR, PROCEDURAL_COLOUR
-from walkfit.plotting._walk2d import add_angle, add_measure, ankle_path_figure, side_view
+from walkfit.plotting._walk2d import add_angle, add_measure, ankle_path_figure, side_view_spec
 from walkfit.walk._bezier import cubic_bezier
 from walkfit.walk._measures import KeyFrameMeasures
 from walkfit.walk._walk_model import ease
@@ -29,7 +29,7 @@ _CURVE_POINTS = 100
 
 
 def key_frame_views(positions, parents, measures: KeyFrameMeasures, *, color=PROCEDURAL_COLOUR,
-                    uirevision="key-frames") -> tuple[go.Figure, go.Figure]:
+                    uirevision="key-frames", as_dict=False) -> tuple[go.Figure | dict, go.Figure | dict]:
     """The walk at K2 and at K3 from the side, each attribute drawn where it is measured.
 
     Parameters
@@ -43,26 +43,30 @@ def key_frame_views(positions, parents, measures: KeyFrameMeasures, *, color=PRO
         The skeleton's colour.
     uirevision : str
         Prefix of the two figures' ``uirevision``.
+    as_dict : bool
+        Return plotly's figure dicts, built without validation (``go.Figure(d)`` of each is the
+        figure returned otherwise).
 
     Returns
     -------
-    (plotly.graph_objects.Figure, plotly.graph_objects.Figure)
+    (plotly.graph_objects.Figure, plotly.graph_objects.Figure), or two dicts with `as_dict`
         K2 with the step length, the forward angle and the arm swing; K3 with the backward angle.
+        Each value is written in the legend beside its colour, off the skeleton.
     """
     m = check_instance(measures, "measures", KeyFrameMeasures)
-    at_k2 = side_view(positions, parents, frames=[m.k2], color=color, name="K2", fade=False,
-                      title="K2: the left heel strikes", uirevision=f"{uirevision}-k2")
+    at_k2 = side_view_spec(positions, parents, frames=[m.k2], color=color, name="K2", fade=False,
+                           title="K2: the left heel strikes", uirevision=f"{uirevision}-k2")
     add_measure(at_k2, m.rear_ankle, m.front_ankle, f"step length {m.step_length:.2f} m", lift=-0.06,
-                color=MEASURE_COLOURS["step length"])
+                color=MEASURE_COLOURS["step length"], legend=True)
     add_angle(at_k2, m.rear_hip, m.rear_ankle, label="forward angle",
-              color=MEASURE_COLOURS["forward angle"])
+              color=MEASURE_COLOURS["forward angle"], legend=True)
     add_angle(at_k2, m.shoulder, m.elbow_front, m.elbow_back, label="arm swing",
-              color=MEASURE_COLOURS["arm swing"])
-    at_k3 = side_view(positions, parents, frames=[m.k3], color=color, name="K3", fade=False,
-                      title="K3: the right toe leaves", uirevision=f"{uirevision}-k3")
+              color=MEASURE_COLOURS["arm swing"], legend=True)
+    at_k3 = side_view_spec(positions, parents, frames=[m.k3], color=color, name="K3", fade=False,
+                           title="K3: the right toe leaves", uirevision=f"{uirevision}-k3")
     add_angle(at_k3, m.front_hip, m.front_ankle_k3, label="backward angle",
-              color=MEASURE_COLOURS["backward angle"])
-    return at_k2, at_k3
+              color=MEASURE_COLOURS["backward angle"], legend=True)
+    return (at_k2, at_k3) if as_dict else (go.Figure(at_k2), go.Figure(at_k3))
 
 
 def ease_figure(exponent, *, samples=101, uirevision="ease") -> go.Figure:

@@ -77,13 +77,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
 
-    from conftest import find_cmu_dir
-    from ui.fit_views import search_figure
     from walkfit.fitting import WalkObjective, anneal, calibrate_c
-    from walkfit.mocap import resolve_clip
-    from walkfit.plotting import SNAPSHOT_MS
+    from walkfit.mocap import SHARED_CLIP_FOLDER, resolve_clip
+    from walkfit.plotting import SNAPSHOT_MS, search_animation
 
-    clips = find_cmu_dir()
+    clips = SHARED_CLIP_FOLDER if (SHARED_CLIP_FOLDER / f"{args.clip}.bvh").is_file() else None
     env = dict(os.environ, PYTHONPATH=str(REPO))
     if clips is not None:
         env["WALKFIT_MOCAP_DIR"] = str(clips)
@@ -91,7 +89,8 @@ def main(argv=None) -> int:
     objective = WalkObjective(ref)
     x0 = objective.default_vector()
     result = anneal(objective, x0, seed=0, c=calibrate_c(objective, x0, t0=400.0, target_acceptance=0.05))
-    figure_json = search_figure(result, ref).to_json()
+    # the Fit page's figure (ui.fit_views.search_figure draws the same with its title)
+    figure_json = search_animation(result, ref).to_json()
     app, bare = [], []
     with tempfile.TemporaryDirectory() as tmp, running_app(REPO, env, Path(tmp) / "log") as url, \
             sync_playwright() as pw:

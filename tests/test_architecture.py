@@ -222,6 +222,19 @@ def test_scripts_and_benchmarks_do_not_edit_the_import_path():
     assert not edits, "import path edits:\n" + "\n".join(edits)
 
 
+def test_scripts_import_only_what_an_installed_walkfit_and_their_folder_give():
+    """A script runs as ``python3 scripts/NAME.py``: it sees the installed packages and its own
+    folder, not the tests' conftest, the app's ``ui`` or ``app_pages``."""
+    found = []
+    for path in sorted(p for d in ("scripts", "benchmarks") for p in (ROOT / d).rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else [])
+            found += [f"{path.relative_to(ROOT)}:{node.lineno}: {n}" for n in names
+                      if n.split(".")[0] in {"conftest", "ui", "app_pages", "tests"}]
+    assert not found, "imports a script cannot make:\n" + "\n".join(found)
+
+
 # ---- function size ------------------------------------------------------------------------------
 
 def test_no_function_in_the_library_is_over_80_lines():

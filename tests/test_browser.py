@@ -497,3 +497,87 @@ def test_screenshots_of_every_page_in_both_modes(app_url, browser):
                 tab.screenshot(path=str(ARTIFACTS / f"screen_{name}_{mode}.png"))
     finally:
         tab.context.close()
+
+
+#: Fresh sessions the link test opens (the address bar kept the old link in 2 of 3 of them).
+FRESH_SESSIONS = 3
+
+
+def _link_query(tab) -> dict:
+    return urllib.parse.parse_qs(urllib.parse.urlparse(tab.url).query)
+
+
+def test_ticking_extensions_puts_them_in_the_link_in_every_fresh_session(app_url, browser):
+    """Each session ticks one extension as soon as its box shows (the page may still be running),
+    a second one once the page is idle, then unticks the first: the link follows every tick."""
+    from walkfit.walk._extensions import EXTENSIONS
+
+    first, second = EXTENSIONS[1], EXTENSIONS[2]
+    for session in range(FRESH_SESSIONS):
+        tab = browser.new_context(viewport=VIEWPORT).new_page()
+        try:
+            tab.goto(f"{app_url}/misses?ref=cmu:07_01")
+            boxes = {ext.name: tab.locator('[data-testid="stMain"] [data-testid="stCheckbox"]',
+                                           has_text=ext.label).first for ext in (first, second)}
+            boxes[first.name].locator("label").first.click(timeout=60000)
+            wait_idle(tab, timeout_ms=60000)
+            boxes[second.name].locator("label").first.click()
+            wait_idle(tab, timeout_ms=60000)
+            for ext in (first, second):
+                assert boxes[ext.name].get_by_role("checkbox").is_checked(), \
+                    f"session {session}: {ext.label} not ticked"
+                assert _link_query(tab).get(f"ext_{ext.name}") == ["true"], \
+                    f"session {session}: {ext.label} ticked, but the link is {tab.url}"
+            boxes[first.name].locator("label").first.click()
+            wait_idle(tab, timeout_ms=60000)
+            query = _link_query(tab)
+            assert f"ext_{first.name}" not in query and query.get(f"ext_{second.name}") == ["true"], \
+                f"session {session}: {first.label} unticked, but the link is {tab.url}"
+        finally:
+            tab.context.close()
+
+
+def test_a_chart_stays_on_the_page_and_takes_the_new_figure(app_url, browser):
+    """ui.charts' component: a slider press updates the same chart element (Plotly.react into the
+    same div; the 3-D scene keeps its WebGL canvas) with the new walk, and a side view too."""
+    tab = browser.new_context(viewport=VIEWPORT).new_page()
+    try:
+        tab.goto(f"{app_url}/attributes?ref=cmu:07_01")
+        chart = tab.locator(CHART_3D).first
+        chart.locator("canvas").first.wait_for(state="visible", timeout=60000)
+        wait_idle(tab, timeout_ms=60000)
+        side = tab.locator('[data-testid="stMain"] .js-plotly-plot', has_text="K2:").first
+        before = [c.evaluate("el => { el._wfKept = true; el._wfCanvas = el.querySelector('canvas'); "
+                             "return JSON.stringify(el.data); }") for c in (chart, side)]
+        slider = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]', has_text="Step Length")
+        slider.get_by_role("slider").first.press("ArrowRight")
+        wait_idle(tab, timeout_ms=60000)
+        for c, old, name in zip((chart, side), before, ("the 3-D walk", "the K2 view")):
+            kept, new = c.evaluate("el => [el._wfKept === true, JSON.stringify(el.data)]")
+            assert kept, f"{name} was replaced by a new element"
+            assert new != old, f"{name} still shows the old walk"
+        assert chart.evaluate("el => el.querySelector('canvas') === el._wfCanvas"), "a new WebGL canvas"
+    finally:
+        tab.context.close()
+
+
+def test_charts_fall_back_to_plotly_chart(browser, tmp_path):
+    """With WALKFIT_CHARTS=plotly_chart the pages draw with st.plotly_chart, and a slider press
+    still shows the new walk (in a new chart element)."""
+    env = dict(os.environ, PYTHONPATH=str(REPO), WALKFIT_CHARTS="plotly_chart")
+    with running_app(REPO, env, tmp_path / "streamlit.log") as url:
+        tab = browser.new_context(viewport=VIEWPORT).new_page()
+        try:
+            tab.goto(f"{url}/attributes?ref=cmu:07_01")
+            chart = tab.locator(f'[data-testid="stPlotlyChart"] {CHART_3D}').first
+            chart.locator("canvas").first.wait_for(state="visible", timeout=60000)
+            wait_idle(tab, timeout_ms=60000)
+            assert tab.locator(".walkfit-chart").count() == 0, "the component drew a chart"
+            old = chart.evaluate("el => JSON.stringify(el.data)")
+            slider = tab.locator('[data-testid="stMain"] [data-testid="stSlider"]', has_text="Step Length")
+            slider.get_by_role("slider").first.press("ArrowRight")
+            wait_idle(tab, timeout_ms=60000)
+            chart.locator("canvas").first.wait_for(state="visible", timeout=60000)
+            assert chart.evaluate("el => JSON.stringify(el.data)") != old, "the 3-D walk did not change"
+        finally:
+            tab.context.close()

@@ -31,7 +31,15 @@ import tempfile
 import time
 from pathlib import Path
 
-from browser_app import CHROMIUM, CHROMIUM_ARGS, VIEWPORT, running_app, wait_idle
+from browser_app import (
+    CHROMIUM,
+    CHROMIUM_ARGS,
+    VIEWPORT,
+    app_dir_option,
+    checked_app_dir,
+    running_app,
+    wait_idle,
+)
 
 from walkfit.mocap import SHARED_CLIP_FOLDER
 
@@ -305,13 +313,11 @@ def main(argv=None) -> int:
     parser.add_argument("--presses", type=int, default=8, help="timed presses per control (default 8)")
     parser.add_argument("--only", action="append", default=[],
                         help="only the entries whose url starts with this (repeatable)")
-    parser.add_argument("--app-dir", type=Path, default=REPO,
-                        help="the checkout whose app.py to run (default this one)")
+    app_dir_option(parser)
     args = parser.parse_args(argv)
     if args.presses < 2:
         parser.error(f"--presses must be >= 2, got {args.presses}")
-    if not (args.app_dir / "app.py").is_file():
-        parser.error(f"--app-dir: no app.py in {args.app_dir}")
+    app_dir = checked_app_dir(parser, args.app_dir)
     entries = [e for e in ENTRIES if not args.only or any(e.url.startswith(o) for o in args.only)]
     if not entries:
         parser.error(f"--only {args.only}: no entry's url starts so")
@@ -319,7 +325,7 @@ def main(argv=None) -> int:
         parser.error(f"needs Debian's Chromium at {CHROMIUM}")
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {_load()} at the start, "
           f"{args.presses} presses per control, window {VIEWPORT['width']} x {VIEWPORT['height']}")
-    rows, fps = measure(entries, args.presses, args.app_dir.resolve())
+    rows, fps = measure(entries, args.presses, app_dir)
     print(table(rows))
     print(f"Walk attributes, the 3-D walk playing: {fps['app']:.1f} frames drawn per second; bare "
           f"plotly.js, the same figure: {fps['bare']:.1f} (ratio {fps['bare'] / max(fps['app'], 1e-9):.2f})")

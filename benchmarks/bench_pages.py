@@ -21,6 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from browser_app import app_dir_option, checked_app_dir  # beside this script (benchmarks/)
+
 from walkfit.mocap import SHARED_CLIP_FOLDER
 
 REPO = Path(__file__).resolve().parents[1]
@@ -94,15 +96,13 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=3, help="runs per page (default 3)")
     parser.add_argument("--browser", action="store_true", help="time pages in headless Chromium")
-    parser.add_argument("--app-dir", type=Path, default=REPO,
-                        help="with --browser: the checkout whose app.py to run (default this one)")
+    app_dir_option(parser, "with --browser: the checkout whose app.py to run (default this one)")
     args = parser.parse_args(argv)
     if args.runs < 1:
         parser.error(f"--runs must be >= 1, got {args.runs}")
-    if not (args.app_dir / "app.py").is_file():
-        parser.error(f"--app-dir: no app.py in {args.app_dir}")
+    app_dir = checked_app_dir(parser, args.app_dir)
     if args.browser:
-        browser_times(args.runs, args.app_dir.resolve())
+        browser_times(args.runs, app_dir)
     else:
         server_times(args.runs)
     return 0

@@ -39,6 +39,20 @@ CHART_3D = '.js-plotly-plot:has(div[id^="scene"])'
 QUIET_SECONDS = 0.5
 
 
+
+def app_dir_option(parser, help_text: str = "the checkout whose app.py to run (default this one)"):
+    """Add ``--app-dir DIR`` to a benchmark's parser: another checkout's app, run by the same
+    driver, so that two versions can be timed in one sitting."""
+    parser.add_argument("--app-dir", type=Path, default=Path(__file__).resolve().parents[1], help=help_text)
+
+
+def checked_app_dir(parser, app_dir: Path) -> Path:
+    """``app_dir`` resolved, or the parser's error when it holds no ``app.py``."""
+    if not (app_dir / "app.py").is_file():
+        parser.error(f"--app-dir: no app.py in {app_dir}")
+    return app_dir.resolve()
+
+
 def free_port() -> int:
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))

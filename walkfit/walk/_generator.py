@@ -116,13 +116,21 @@ class PreparedWalk:
     [(0, 1, (2, 4, 1))]
     """
 
-    __slots__ = ("body", "table", "_fk_relative", "_fk_world")
+    __slots__ = ("body", "table", "_fk")
 
     def __init__(self, phase_frames, skeleton, frames, joints):
-        self.body = body = _body_geometry(skeleton)
-        self.table = table = kernel.request_table(_check_phase_frames(phase_frames), frames, joints)
-        self._fk_relative = kernel.fk_rows_for(body, table.rows, True, table.needs_knees)
-        self._fk_world = kernel.fk_rows_for(body, table.rows, False, table.needs_knees)
+        self.body = _body_geometry(skeleton)
+        self.table = kernel.request_table(_check_phase_frames(phase_frames), frames, joints)
+        self._fk = {}
+
+    def _fk_rows(self, relative: bool):
+        """The forward-kinematics rows of the request, root-relative or world, looked up once
+        (a call of the public functions needs one of the two)."""
+        rows = self._fk.get(relative)
+        if rows is None:
+            rows = self._fk[relative] = kernel.fk_rows_for(self.body, self.table.rows, relative,
+                                                           self.table.needs_knees)
+        return rows
 
     def root_relative_chunks(self, V, reach_excess=True):
         """:func:`root_relative_chunks` of checked vectors V (B, 14) or (B, 14 + E), finite floats.
@@ -131,7 +139,7 @@ class PreparedWalk:
         """
         body, table = self.body, self.table
         for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, relative=True,
-                                                        reach_excess=reach_excess, fk=self._fk_relative):
+                                                        reach_excess=reach_excess, fk=self._fk_rows(True)):
             yield b0, b1, _root_relative(poses, body, table), poses.unreachable, poses.reach_excess
 
     def root_relative(self, V, reach_excess=True):
@@ -139,7 +147,7 @@ class PreparedWalk:
         vectors V: ``yz, unreachable, excess``."""
         body, table = self.body, self.table
         poses = kernel.evaluate(kernel.vector_constants(V, body, table), body, table, relative=True,
-                                reach_excess=reach_excess, fk=self._fk_relative)
+                                reach_excess=reach_excess, fk=self._fk_rows(True))
         return _root_relative(poses, body, table), poses.unreachable, poses.reach_excess
 
     def positions(self, V):
@@ -148,7 +156,7 @@ class PreparedWalk:
         B = V.shape[0]
         out = np.empty((B, table.n_frames, len(table.joints), 3))
         unreachable = np.empty(B, dtype=bool)
-        for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, fk=self._fk_world):
+        for b0, b1, poses in kernel.evaluate_in_chunks(V, body, table, fk=self._fk_rows(False)):
             _world_positions(poses, body, table, out[b0:b1])
             unreachable[b0:b1] = poses.unreachable
         return out, unreachable

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from walkfit.errors import InputError
+from walkfit.errors import InputError, InputTypeError
 from walkfit.fitting import MultiStartResult, WalkObjective, fit_least_squares, fit_least_squares_multistart
 from walkfit.mocap import random_hidden_vector, synthetic_reference
 from walkfit.walk import ModelSpec
@@ -76,7 +76,7 @@ def test_bad_starts_and_options_are_refused_by_name(objective):
     x0 = objective.default_vector()
     with pytest.raises(InputError, match="starts"):
         fit_least_squares_multistart(objective, np.array([x0, x0]), starts=1, seed=0)
-    with pytest.raises(InputError, match="max_evaluations"):
+    with pytest.raises(InputTypeError, match="unknown option 'max_evaluations'"):
         fit_least_squares_multistart(objective, x0, starts=2, seed=0, max_evaluations=100)
     with pytest.raises(InputError, match=r"x0\[1\]"):
         fit_least_squares_multistart(objective, np.array([x0, x0 + 1e6]), seed=0)

@@ -18,7 +18,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from walkfit._validation import as_rng, check_array, check_integer, check_scalar
+from walkfit._validation import as_rng, check_array, check_integer, check_scalar, with_options
 from walkfit.errors import InputError
 from walkfit.fitting._evaluation import check_in_box
 from walkfit.fitting._least_squares import LeastSquaresSettings, fit_least_squares
@@ -27,8 +27,6 @@ from walkfit.mocap import random_hidden_vector
 
 #: How far the random starts lie from the defaults at most, in neighbour ranges (steps).
 DEFAULT_START_SPREAD: float = 4.0
-#: The options :func:`fit_least_squares_multistart` hands to every start's fit.
-_OPTIONS = ("callback", "settings", *(f.name for f in fields(LeastSquaresSettings)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,7 +76,9 @@ def _given_starts(objective, x0) -> np.ndarray:
 
 
 def fit_least_squares_multistart(objective, x0, *, starts: int | None = None, seed=None,
-                                 spread: float = DEFAULT_START_SPREAD, **options) -> MultiStartResult:
+                                 spread: float = DEFAULT_START_SPREAD, callback=None,
+                                 settings: LeastSquaresSettings | None = None,
+                                 **options) -> MultiStartResult:
     """Fit by least squares from several starts and keep the best.
 
     Parameters
@@ -96,10 +96,10 @@ def fit_least_squares_multistart(objective, x0, *, starts: int | None = None, se
         (:attr:`MultiStartResult.seeds`).
     spread : float, default 4
         How far the random starts lie from the defaults at most, in neighbour ranges, >= 0.
-    **options
-        :func:`fit_least_squares`'s keyword options for every start: ``callback``, ``settings``
-        (a :class:`LeastSquaresSettings`) and its fields (``max_nfev``: the budget of each start,
-        ``reach_weights``, ``diff_step``, ``restarts``, ``restart_spread``).
+    callback, settings, **options
+        :func:`fit_least_squares`'s, for every start: the callback, a :class:`LeastSquaresSettings`
+        and its fields (``max_nfev``: the budget of each start, ``reach_weights``, ``diff_step``,
+        ``restarts``, ``restart_spread``), checked once.
 
     Returns
     -------
@@ -118,17 +118,15 @@ def fit_least_squares_multistart(objective, x0, *, starts: int | None = None, se
     >>> bool(np.array_equal(again.x, r.x)), again.seeds == r.seeds
     (True, True)
     """
-    unknown = sorted(set(options) - set(_OPTIONS))
-    if unknown:
-        raise InputError(f"fit_least_squares_multistart: unknown option(s) {unknown}; expected "
-                         f"some of {list(_OPTIONS)}")
+    settings = with_options(settings, LeastSquaresSettings, options)
     given = _given_starts(objective, x0)
     n = given.shape[0] if starts is None else check_integer(starts, "starts", min_val=given.shape[0])
     spread = check_scalar(spread, "spread", min_val=0)
     rng = as_rng(seed)
     x_starts = list(given) + [_random_start(objective, spread, rng) for _ in range(n - given.shape[0])]
     seeds = tuple(int(s) for s in rng.integers(0, 2 ** 63 - 1, size=n))
-    runs = tuple(fit_least_squares(objective, x, seed=s, **options) for x, s in zip(x_starts, seeds))
+    runs = tuple(fit_least_squares(objective, x, seed=s, callback=callback, settings=settings)
+                 for x, s in zip(x_starts, seeds))
     best_start = min(range(n), key=lambda k: runs[k].fun)
     best = runs[best_start]
     return MultiStartResult(

@@ -81,3 +81,14 @@ def test_frames_and_seconds_are_defined_once_for_every_container(container):
     else:
         assert not hasattr(container, "duration")
 
+
+
+def test_a_cut_cycle_counts_its_frames_from_its_bounds_and_takes_its_seconds_from_timed_frames():
+    # a GaitCycle holds no positions: its frames are stop - start, its duration TimedFrames'
+    from walkfit.mocap import GaitCycle
+
+    assert inspect.getattr_static(GaitCycle, "duration") is vars(TimedFrames)["duration"]
+    reference = containers()["ReferenceWalk (a clip)"]
+    cycle = GaitCycle(start=10, stop=10 + reference.n_frames, key_frames={},
+                      phase_frames=reference.phase_frames, steps={}, frame_rate=reference.frame_rate)
+    assert cycle.n_frames == reference.n_frames and cycle.duration == reference.duration

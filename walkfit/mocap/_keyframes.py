@@ -35,6 +35,7 @@ from scipy.ndimage import uniform_filter1d
 from walkfit._validation import check_array, check_integer, check_positive
 from walkfit.errors import GaitDetectionError, InputError, InputTypeError
 from walkfit.walk._attributes import PhaseFrames
+from walkfit.walk._frames import TimedFrames
 from walkfit.walk._skeleton import LOA1_JOINTS
 
 #: A swing must last at least this long (s).
@@ -233,7 +234,7 @@ def _toe_offs_from_toe_base(swings, ankle_speed, strikes, toe_ahead) -> list:
 
 
 @dataclass(frozen=True)
-class GaitCycle:
+class GaitCycle(TimedFrames):
     """One gait cycle cut from a clip.
 
     Attributes
@@ -262,13 +263,8 @@ class GaitCycle:
 
     @property
     def n_frames(self) -> int:
-        """Frames in the cycle."""
+        """Frames in the cycle (its ``duration`` is :class:`TimedFrames`')."""
         return self.stop - self.start
-
-    @property
-    def duration(self) -> float:
-        """Length of the cycle in seconds."""
-        return self.n_frames / self.frame_rate
 
     def relative_key_frames(self) -> dict:
         """Key frames counted from the cycle's first frame (``K1_left`` = 0)."""
